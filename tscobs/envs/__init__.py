@@ -1,0 +1,1 @@
+"""Environments shipped with tscobs: the grid world (and, later, Paddle and SUMO traffic)."""

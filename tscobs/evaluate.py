@@ -1,0 +1,295 @@
+"""Evaluate a mask: roll out many random policies and keep the right tail of their means.
+
+:func:`evaluate` cuts the work into :class:`Task` s of a few policies each (every rollout
+of those policies), runs them, and assembles an :class:`Evaluation`. Because every task's
+numbers depend only on its (mask, policy indices, rollout indices, seed), the result is the
+same however the work is cut. :func:`compare` evaluates several masks on the same policies
+and seeds and tests each against the first.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from tscobs import stats
+from tscobs.errors import InvalidMaskError, TscobsError
+from tscobs.features import Mask, MaskLike
+from tscobs.problems.base import Problem
+
+__all__ = [
+    "Comparison",
+    "ComparisonRow",
+    "Evaluation",
+    "Progress",
+    "Task",
+    "check_budget",
+    "compare",
+    "evaluate",
+    "tasks",
+]
+
+Progress = Callable[[int], None]
+"""Called with the number of rollouts just finished."""
+
+DEFAULT_BATCH = 100
+"""Policies per task unless told otherwise."""
+
+
+@dataclass(frozen=True)
+class Task:
+    """One unit of work: every rollout index of a few policy indices under a mask."""
+
+    mask: Mask
+    policies: tuple[int, ...]
+    rollouts: tuple[int, ...]
+    seed: int
+
+    @property
+    def size(self) -> int:
+        """The number of rollouts in the task."""
+        return len(self.policies) * len(self.rollouts)
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """The random-policy returns of one mask.
+
+    Attributes:
+        mask: the mask evaluated.
+        returns: (n_policies x n_rollouts) episode returns; row k is policy k.
+        seed: the experiment seed.
+        tail: the right-tail fraction.
+        metrics: name -> (n_policies x n_rollouts) episode metrics, if the problem
+            reports any.
+    """
+
+    mask: Mask
+    returns: np.ndarray
+    seed: int
+    tail: float = 0.15
+    metrics: dict[str, np.ndarray] = field(default_factory=dict)
+
+    @property
+    def n_policies(self) -> int:
+        """The number of policies."""
+        return int(self.returns.shape[0])
+
+    @property
+    def n_rollouts(self) -> int:
+        """The number of rollouts of each policy."""
+        return int(self.returns.shape[1])
+
+    @property
+    def policy_means(self) -> np.ndarray:
+        """(n_policies,) each policy's mean return over its rollouts."""
+        return np.asarray(self.returns.mean(axis=1))
+
+    @property
+    def right_tail(self) -> np.ndarray:
+        """The best ``tail`` fraction of :attr:`policy_means`, descending."""
+        return stats.right_tail(self.policy_means, self.tail)
+
+    @property
+    def tail_mean(self) -> float:
+        """The mean of :attr:`right_tail`: the mask's score."""
+        return float(self.right_tail.mean())
+
+    def summary(self) -> dict[str, Any]:
+        """A JSON-able summary: mask, tail mean and the shape of the sample."""
+        means = self.policy_means
+        return {
+            "mask": str(self.mask),
+            "bits": self.mask.bitstring,
+            "tail_mean": self.tail_mean,
+            "tail_size": len(self.right_tail),
+            "mean": float(means.mean()),
+            "best": float(means.max()),
+            "n_policies": self.n_policies,
+            "n_rollouts": self.n_rollouts,
+            "seed": self.seed,
+            "tail": self.tail,
+        }
+
+
+def check_budget(n_policies: int, n_rollouts: int, tail: float) -> None:
+    """Raise a :class:`TscobsError` for non-positive counts or a tail outside (0, 1]."""
+    if isinstance(n_policies, bool) or int(n_policies) != n_policies or n_policies < 1:
+        raise TscobsError(f"the number of policies must be a positive integer, got {n_policies}")
+    if isinstance(n_rollouts, bool) or int(n_rollouts) != n_rollouts or n_rollouts < 1:
+        raise TscobsError(f"the number of rollouts must be a positive integer, got {n_rollouts}")
+    if not 0.0 < float(tail) <= 1.0:
+        raise TscobsError(f"tail must be in (0, 1], got {tail}")
+
+
+def tasks(
+    mask: Mask, n_policies: int, n_rollouts: int, seed: int, batch_size: int
+) -> Iterator[Task]:
+    """Cut an evaluation into tasks of ``batch_size`` policies (all their rollouts)."""
+    rollouts = tuple(range(n_rollouts))
+    for start in range(0, n_policies, batch_size):
+        stop = min(start + batch_size, n_policies)
+        yield Task(mask, tuple(range(start, stop)), rollouts, seed)
+
+
+def evaluate(
+    problem: Problem,
+    mask: MaskLike,
+    n_policies: int = 1000,
+    n_rollouts: int = 10,
+    seed: int = 0,
+    tail: float = 0.15,
+    *,
+    batch_size: int = DEFAULT_BATCH,
+    progress: Progress | None = None,
+) -> Evaluation:
+    """Roll out ``n_policies`` random policies ``n_rollouts`` times each under ``mask``.
+
+    Args:
+        problem: the problem (feature space, env, policy family).
+        mask: the mask, as a :class:`Mask` or anything ``problem.space.mask`` parses.
+        n_policies: random policies, indices ``0 .. n_policies - 1``.
+        n_rollouts: episodes per policy, indices ``0 .. n_rollouts - 1``.
+        seed: the experiment seed; with it, the numbers are the same on every run.
+        tail: the right-tail fraction kept, in (0, 1].
+        batch_size: policies per task; does not change the numbers.
+        progress: called with the number of rollouts finished after each task.
+
+    Returns:
+        The :class:`Evaluation` of the mask.
+    """
+    check_budget(n_policies, n_rollouts, tail)
+    if batch_size < 1:
+        raise TscobsError(f"batch_size must be at least 1, got {batch_size}")
+    m = problem.space.mask(mask)
+    returns = np.empty((n_policies, n_rollouts))
+    metrics: dict[str, np.ndarray] = {}
+    for task in tasks(m, n_policies, n_rollouts, seed, batch_size):
+        result = problem.rollout(task.mask, task.policies, task.rollouts, task.seed)
+        rows = slice(task.policies[0], task.policies[-1] + 1)
+        returns[rows] = result.returns
+        for name, values in result.metrics.items():
+            metrics.setdefault(name, np.full((n_policies, n_rollouts), np.nan))[rows] = values
+        if progress is not None:
+            progress(task.size)
+    return Evaluation(mask=m, returns=returns, seed=seed, tail=tail, metrics=metrics)
+
+
+@dataclass(frozen=True)
+class ComparisonRow:
+    """One mask of a :class:`Comparison`: its evaluation and its test against the first.
+
+    Attributes:
+        evaluation: the mask's evaluation.
+        test: the first mask's tail tested against this one's (``None`` for the first).
+    """
+
+    evaluation: Evaluation
+    test: stats.TailComparison | None
+
+    @property
+    def mask(self) -> Mask:
+        """The mask."""
+        return self.evaluation.mask
+
+    @property
+    def tail_mean(self) -> float:
+        """The mask's tail mean."""
+        return self.evaluation.tail_mean
+
+    @property
+    def p_value(self) -> float | None:
+        """p-value of "the first mask's tail is greater than this one's"."""
+        return None if self.test is None else self.test.p_value
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Several masks evaluated on the same policies and seeds, each tested against the first.
+
+    Attributes:
+        rows: one per mask, in the order given; ``rows[0]`` is the reference.
+        test: the tail test used.
+        alternative: the alternative about the reference's tail.
+    """
+
+    rows: tuple[ComparisonRow, ...]
+    test: str
+    alternative: str
+
+    @property
+    def reference(self) -> Mask:
+        """The first mask, against which the others are tested."""
+        return self.rows[0].mask
+
+    def to_frame(self) -> pd.DataFrame:
+        """A table with one row per mask: tail mean, p-value, difference and its CI."""
+        records = []
+        for row in self.rows:
+            record = row.evaluation.summary()
+            t = row.test
+            record.update(
+                p_value=None if t is None else t.p_value,
+                statistic=None if t is None else t.statistic,
+                difference=None if t is None else t.difference,
+                ci_low=None if t is None else t.ci_low,
+                ci_high=None if t is None else t.ci_high,
+            )
+            records.append(record)
+        return pd.DataFrame.from_records(records)
+
+
+def compare(
+    problem: Problem,
+    masks: Sequence[MaskLike],
+    n_policies: int = 1000,
+    n_rollouts: int = 10,
+    seed: int = 0,
+    tail: float = 0.15,
+    *,
+    test: str = "welch",
+    alternative: stats.Alternative = "greater",
+    confidence: float = 0.95,
+    batch_size: int = DEFAULT_BATCH,
+    progress: Progress | None = None,
+) -> Comparison:
+    """Evaluate masks on the same policies and seeds; test the first against each other.
+
+    Args:
+        problem: the problem.
+        masks: at least two masks; the first is the reference.
+        n_policies: random policies per mask.
+        n_rollouts: episodes per policy.
+        seed: the experiment seed.
+        tail: the right-tail fraction.
+        test: ``welch`` (default), ``mannwhitney`` or ``permutation``.
+        alternative: about the reference's tail; ``greater`` asks whether the first
+            mask's tail beats each other mask's.
+        confidence: level of the bootstrap interval of each tail-mean difference.
+        batch_size: policies per task.
+        progress: called with the number of rollouts finished after each task.
+    """
+    if len(masks) < 2:
+        raise InvalidMaskError(f"compare needs at least two masks, got {len(masks)}")
+    stats.check_test(test)
+    check_budget(n_policies, n_rollouts, tail)
+    parsed = [problem.space.mask(m) for m in masks]
+    done: dict[Mask, Evaluation] = {}
+    for m in parsed:
+        if m not in done:
+            done[m] = evaluate(problem, m, n_policies, n_rollouts, seed, tail,
+                               batch_size=batch_size, progress=progress)
+    evaluations = [done[m] for m in parsed]
+    first = evaluations[0]
+    rows = [ComparisonRow(first, None)]
+    for ev in evaluations[1:]:
+        result = stats.compare_tails(
+            first.policy_means, ev.policy_means, tail, test=test,
+            alternative=alternative, confidence=confidence, seed=seed,
+        )
+        rows.append(ComparisonRow(ev, result))
+    return Comparison(rows=tuple(rows), test=test, alternative=alternative)

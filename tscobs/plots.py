@@ -1,0 +1,115 @@
+"""Figures from evaluations: the right-tail histograms of the method's Fig. 3.
+
+matplotlib is the ``plot`` extra (``pip install 'tscobs[plot]'``); it is imported only
+when a figure is drawn.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tscobs.errors import TscobsError
+from tscobs.evaluate import Evaluation
+
+__all__ = ["FORMATS", "check_plot_path", "plot_tails"]
+
+FORMATS = ("png", "pdf", "svg")
+"""File types a figure can be written as (by the path's suffix)."""
+
+
+def _pyplot() -> Any:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        raise TscobsError(
+            "plotting needs matplotlib: pip install 'tscobs[plot]'"
+        ) from None
+    return plt
+
+
+def check_plot_path(path: str | os.PathLike[str]) -> Path:
+    """Check that a figure can be written at ``path`` (suffix, folder) before any work."""
+    p = Path(path)
+    suffix = p.suffix.lower().lstrip(".")
+    if suffix not in FORMATS:
+        raise TscobsError(
+            f"cannot write a figure to {str(p)!r}: use a name ending in "
+            f"{', '.join('.' + f for f in FORMATS)}"
+        )
+    if not p.parent.is_dir():
+        raise TscobsError(f"cannot write {str(p)!r}: folder {str(p.parent)!r} does not exist")
+    return p
+
+
+def plot_tails(
+    evaluations: Sequence[Evaluation],
+    path: str | os.PathLike[str],
+    *,
+    title: str | None = None,
+    bins: int = 20,
+) -> Path:
+    """Draw the right tails of several masks: one histogram each, the mean dashed.
+
+    Args:
+        evaluations: the masks' evaluations (drawn in this order).
+        path: where to write the figure (``.png``, ``.pdf`` or ``.svg``); the file
+            appears whole or not at all.
+        title: the figure's title.
+        bins: histogram bins over the common range of the tails (returns that take
+            at most ``2 * bins`` distinct values get one bar per value).
+
+    Returns:
+        The path written.
+    """
+    target = check_plot_path(path)
+    if not evaluations:
+        raise TscobsError("nothing to plot: no evaluations given")
+    plt = _pyplot()
+    tails = [ev.right_tail for ev in evaluations]
+    pooled = np.concatenate(tails)
+    low, high = float(pooled.min()), float(pooled.max())
+    values = np.unique(pooled)
+    if len(values) <= 2 * bins:
+        # Returns on a lattice (e.g. +-10 rewards): one bar per value, centred on it.
+        step = float(np.min(np.diff(values))) if len(values) > 1 else 1.0
+        edges = np.append(values - step / 2, values[-1] + step / 2)
+    else:
+        edges = np.linspace(low, high, bins + 1)
+    fig, axes = plt.subplots(
+        len(evaluations), 1, sharex=True, squeeze=False,
+        figsize=(7.0, 1.2 + 1.1 * len(evaluations)), dpi=120,
+    )
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, (ev, tail_values) in enumerate(zip(evaluations, tails)):
+        ax = axes[i, 0]
+        colour = colours[i % len(colours)]
+        ax.hist(tail_values, bins=edges, color=colour, alpha=0.75)
+        ax.axvline(ev.tail_mean, color="black", linestyle="--", linewidth=1.2)
+        ax.set_title(f"{ev.mask}: tail mean {ev.tail_mean:.2f}", loc="left",
+                     fontsize="small")
+        ax.set_ylabel("policies", fontsize="small")
+    first = evaluations[0]
+    axes[-1, 0].set_xlabel(f"mean return of the best {first.tail:.0%} of random policies")
+    fig.suptitle(title or f"right tails ({first.n_policies} policies x "
+                          f"{first.n_rollouts} rollouts, seed {first.seed})",
+                 fontsize="medium")
+    fig.tight_layout()
+    fd, tmp = tempfile.mkstemp(suffix=target.suffix, dir=target.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp)
+        os.replace(tmp, target)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return target

@@ -1,0 +1,243 @@
+"""Random policy families: batched numpy policies identified by an index under a seed.
+
+A family draws the parameters of policy ``k`` from the experiment seed and ``k`` alone
+(:func:`tscobs.seeding.rng`), always for the *full* observation space. Evaluating under a
+mask then drops the rows of the first layer that belong to excluded inputs
+(:meth:`PolicyFamily.restrict`). This is the common-random-number rule: policy ``k`` has
+the same weights for a group under every mask, so two masks are compared on the same
+policies, not on different luck.
+
+Parameters are a dict of arrays whose first axis is the policy (batch) axis, so one call
+acts for many policies (or many episodes of them) at once.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+
+from tscobs import seeding
+from tscobs.errors import ProblemError, UnknownNameError, unknown
+
+__all__ = [
+    "POLICY_FAMILIES",
+    "Linear",
+    "MLP",
+    "Params",
+    "PolicyFamily",
+    "Sign",
+    "make_policy",
+]
+
+Params = dict[str, np.ndarray]
+"""A batch of policies' parameters: arrays with the policy axis first."""
+
+
+class PolicyFamily(ABC):
+    """A family of random policies over ``[s; 1]`` (the observation and a bias input).
+
+    Subclasses name the parameter whose rows are the inputs (:attr:`input_key`, shape
+    (n_policies x (n_inputs + 1) x width), the last row being the bias) and implement
+    :meth:`_draw` and :meth:`act`.
+    """
+
+    name: ClassVar[str]
+    input_key: ClassVar[str]
+
+    @abstractmethod
+    def _draw(
+        self, rng: np.random.Generator, n_inputs: int, n_actions: int
+    ) -> Params:
+        """Draw one policy's parameters (no batch axis) for the full input space."""
+
+    @abstractmethod
+    def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
+        """Choose actions.
+
+        Args:
+            params: a batch of n policies (restricted to the observed inputs).
+            obs: (n x n_observed) observations, row i for policy i.
+
+        Returns:
+            (n,) integer actions.
+        """
+
+    def options(self) -> dict[str, Any]:
+        """The family's settings, for reports and fingerprints."""
+        return {}
+
+    def check(self, n_actions: int) -> None:
+        """Raise :class:`ProblemError` if the family cannot act in ``n_actions``."""
+        if n_actions < 1:
+            raise ProblemError(f"{self.name} policies need at least one action")
+
+    def sample(
+        self,
+        seed: int,
+        policies: Sequence[int],
+        n_inputs: int,
+        n_actions: int,
+        key: Sequence[int] = (),
+    ) -> Params:
+        """Draw the full-space parameters of the given policy indices.
+
+        Args:
+            seed: the experiment seed.
+            policies: policy indices; policy ``k`` is the same whatever else is drawn.
+            n_inputs: size of the full observation (every group observed).
+            n_actions: size of the discrete action space.
+            key: extra key, e.g. an agent's index in a multi-agent problem, so that
+                different agents get independent policies.
+
+        Returns:
+            Parameters with a leading axis of ``len(policies)``.
+        """
+        self.check(n_actions)
+        draws = [
+            self._draw(
+                seeding.rng(seed, seeding.POLICY, int(k), *key), n_inputs, n_actions
+            )
+            for k in policies
+        ]
+        if not draws:
+            empty = self._draw(np.random.default_rng(0), n_inputs, n_actions)
+            return {name: value[None][:0] for name, value in empty.items()}
+        return {name: np.stack([d[name] for d in draws]) for name in draws[0]}
+
+    def restrict(self, params: Params, keep: np.ndarray) -> Params:
+        """Keep only the input rows ``keep`` (and the bias row) of the first layer.
+
+        Args:
+            params: full-space parameters from :meth:`sample`.
+            keep: sorted indices of the observed inputs.
+        """
+        first = params[self.input_key]
+        rows = np.append(np.asarray(keep, dtype=np.intp), first.shape[1] - 1)
+        restricted = dict(params)
+        restricted[self.input_key] = first[:, rows, :]
+        return restricted
+
+
+def repeat(params: Params, times: int) -> Params:
+    """Repeat each policy ``times`` times along the batch axis (one per rollout)."""
+    return {name: np.repeat(value, times, axis=0) for name, value in params.items()}
+
+
+def _scores(weights: np.ndarray, obs: np.ndarray) -> np.ndarray:
+    """Scores ``[s; 1] @ W`` for a batch: weights (n x (d+1) x m), obs (n x d) -> (n x m).
+
+    Row i depends only on row i of each input, computed the same way for any n, so
+    results do not depend on how policies are batched.
+    """
+    x = np.asarray(obs, dtype=np.float64)
+    return np.einsum("nd,ndm->nm", x, weights[:, :-1, :]) + weights[:, -1, :]
+
+
+class Linear(PolicyFamily):
+    """``argmax(W . [s; 1])`` with every weight drawn from U[-1, 1]."""
+
+    name = "linear"
+    input_key = "W"
+
+    def _draw(
+        self, rng: np.random.Generator, n_inputs: int, n_actions: int
+    ) -> Params:
+        return {"W": rng.uniform(-1.0, 1.0, size=(n_inputs + 1, n_actions))}
+
+    def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
+        """Return the action with the highest linear score (the first on a tie)."""
+        return np.argmax(_scores(params["W"], obs), axis=1)
+
+
+class Sign(PolicyFamily):
+    """Two linear functions of ``[s; 1]``, weights U[-1, 1]; their signs pick 1 of 4.
+
+    The action is ``2 * (f1 > 0) + (f2 > 0)``: sign patterns ``(-, -)``, ``(-, +)``,
+    ``(+, -)``, ``(+, +)`` give actions 0, 1, 2, 3. Opposite patterns give actions that
+    sum to 3; an environment whose opposite moves also sum to 3 (the grid world) lets
+    these two half-plane tests express "move toward the goal".
+    """
+
+    name = "sign"
+    input_key = "W"
+
+    def check(self, n_actions: int) -> None:
+        """The sign family needs exactly four actions."""
+        if n_actions != 4:
+            raise ProblemError(
+                f"sign policies choose among exactly 4 actions; the env has {n_actions}"
+            )
+
+    def _draw(
+        self, rng: np.random.Generator, n_inputs: int, n_actions: int
+    ) -> Params:
+        return {"W": rng.uniform(-1.0, 1.0, size=(n_inputs + 1, 2))}
+
+    def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
+        """Return ``2 * (f1 > 0) + (f2 > 0)``."""
+        f = _scores(params["W"], obs)
+        return 2 * (f[:, 0] > 0).astype(np.int64) + (f[:, 1] > 0).astype(np.int64)
+
+
+class MLP(PolicyFamily):
+    """A two-layer perceptron, ``argmax(W2 . [tanh(W1 . [s; 1]); 1])``, weights U[-1, 1].
+
+    Args:
+        hidden: width of the hidden layer.
+    """
+
+    name = "mlp"
+    input_key = "W1"
+
+    def __init__(self, hidden: int = 16) -> None:
+        if int(hidden) < 1:
+            raise ProblemError(f"mlp hidden width must be at least 1, got {hidden}")
+        self.hidden = int(hidden)
+
+    def options(self) -> dict[str, Any]:
+        """The hidden width."""
+        return {"hidden": self.hidden}
+
+    def _draw(
+        self, rng: np.random.Generator, n_inputs: int, n_actions: int
+    ) -> Params:
+        return {
+            "W1": rng.uniform(-1.0, 1.0, size=(n_inputs + 1, self.hidden)),
+            "W2": rng.uniform(-1.0, 1.0, size=(self.hidden + 1, n_actions)),
+        }
+
+    def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
+        """Return the action with the highest output of the network."""
+        hidden = np.tanh(_scores(params["W1"], obs))
+        return np.argmax(_scores(params["W2"], hidden), axis=1)
+
+
+POLICY_FAMILIES: dict[str, type[PolicyFamily]] = {
+    family.name: family for family in (Linear, Sign, MLP)
+}
+"""The policy families known by name."""
+
+
+def make_policy(spec: str | PolicyFamily, **options: Any) -> PolicyFamily:
+    """Return a policy family from its name (with options) or as given.
+
+    Raises:
+        UnknownNameError: an unknown family name (the message lists the valid ones).
+    """
+    if isinstance(spec, PolicyFamily):
+        if options:
+            raise ProblemError("options can only be given with a policy family's name")
+        return spec
+    try:
+        family = POLICY_FAMILIES[spec]
+    except KeyError:
+        raise UnknownNameError(
+            unknown("policy family", spec, sorted(POLICY_FAMILIES))
+        ) from None
+    try:
+        return family(**options)
+    except TypeError as error:
+        raise ProblemError(f"bad options for {spec} policies: {error}") from None

@@ -1,0 +1,281 @@
+"""The Problem protocol, and GymProblem: any Gymnasium env with named feature groups.
+
+A *problem* is what the engine searches over: a :class:`~tscobs.features.FeatureSpace`
+and a way to roll out random policies under a mask. :func:`tscobs.evaluate` cuts the work
+into (mask, policy indices, rollout indices, seed) tasks and calls
+:meth:`Problem.rollout` on each.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
+
+import gymnasium as gym
+import numpy as np
+
+from tscobs import seeding
+from tscobs.errors import ProblemError
+from tscobs.features import FeatureSpace, Mask, MaskLike
+from tscobs.policies import PolicyFamily, make_policy, repeat
+
+__all__ = ["BatchedEnv", "GymProblem", "MaskObservation", "Problem", "Rollouts"]
+
+
+@dataclass(frozen=True)
+class Rollouts:
+    """The outcome of one task: returns and optional per-episode metrics.
+
+    Attributes:
+        returns: (n_policies x n_rollouts) undiscounted episode returns.
+        metrics: name -> (n_policies x n_rollouts) episode metric (may be empty).
+    """
+
+    returns: np.ndarray
+    metrics: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+@runtime_checkable
+class Problem(Protocol):
+    """What the engine needs: a feature space and a way to roll out random policies."""
+
+    @property
+    def name(self) -> str:
+        """A short name for reports."""
+        ...
+
+    @property
+    def space(self) -> FeatureSpace:
+        """The feature groups masks select from."""
+        ...
+
+    def config(self) -> dict[str, Any]:
+        """Everything that determines the returns besides mask and seeds (JSON-able)."""
+        ...
+
+    def rollout(
+        self,
+        mask: Mask,
+        policies: Sequence[int],
+        rollouts: Sequence[int],
+        seed: int,
+    ) -> Rollouts:
+        """Roll out each policy index once per rollout index under ``mask``.
+
+        Must depend only on its arguments: policy ``k``'s parameters and rollout ``r``'s
+        environment seed derive from ``seed``, ``k`` and ``r``
+        (:mod:`tscobs.seeding`), whatever else is in the batch.
+        """
+        ...
+
+
+class BatchedEnv(Protocol):
+    """Many episodes of one environment stepped in lockstep (e.g. in numpy).
+
+    Episode i started from ``seeds[i]`` must follow the single env's trajectory from
+    the same seed; episodes that have ended ignore their actions and earn 0.
+    """
+
+    def reset(self, seeds: np.ndarray) -> np.ndarray:
+        """Start one episode per seed; return (n x obs_dim) observations."""
+        ...
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Step all episodes; return observations, (n,) rewards, (n,) done flags."""
+        ...
+
+
+class MaskObservation(gym.ObservationWrapper[np.ndarray, Any, np.ndarray]):
+    """Keep only some entries of a (flattened) Box observation.
+
+    Args:
+        env: an env with a Box observation space.
+        keep: the flat indices to keep, in the order given.
+    """
+
+    def __init__(self, env: gym.Env[np.ndarray, Any], keep: Sequence[int]) -> None:
+        super().__init__(env)
+        space = env.observation_space
+        if not isinstance(space, gym.spaces.Box):
+            raise ProblemError(f"expected a Box observation space, got {space}")
+        self.keep = np.asarray(keep, dtype=np.intp)
+        low = space.low.reshape(-1)[self.keep]
+        high = space.high.reshape(-1)[self.keep]
+        self.observation_space = gym.spaces.Box(low, high, dtype=space.dtype)  # type: ignore[arg-type]
+
+    def observation(self, observation: np.ndarray) -> np.ndarray:
+        """Return the kept entries."""
+        return np.asarray(observation).reshape(-1)[self.keep]
+
+
+class GymProblem:
+    """Any Gymnasium env with a Box observation and a Discrete action, as a Problem.
+
+    Args:
+        env_fn: makes the env (called once here to read its spaces, and kept).
+        groups: group name -> flat observation indices. Groups may not overlap;
+            indices in no group are always observed.
+        policy: a policy family name (``linear``, ``sign``, ``mlp``) or instance.
+        policy_options: options for a family given by name, e.g. ``{"hidden": 8}``.
+        batched_env_fn: optionally makes a :class:`BatchedEnv` of the same env; then a
+            whole task (every policy and rollout) is stepped in one numpy pass.
+        max_steps: an episode still running after this many steps is cut there.
+        name: a short name for reports.
+        config: what else determines the returns (env settings), for fingerprints.
+
+    Example:
+        >>> import gymnasium as gym
+        >>> problem = GymProblem(lambda: gym.make("CartPole-v1"),
+        ...                      {"cart": [0, 1], "pole": [2, 3]})
+        >>> str(problem.space.all())
+        'cart+pole'
+    """
+
+    def __init__(
+        self,
+        env_fn: Callable[[], gym.Env[Any, Any]],
+        groups: Mapping[str, Sequence[int]],
+        policy: str | PolicyFamily = "linear",
+        *,
+        policy_options: Mapping[str, Any] | None = None,
+        batched_env_fn: Callable[[], BatchedEnv] | None = None,
+        max_steps: int = 10_000,
+        name: str = "gym",
+        config: Mapping[str, Any] | None = None,
+    ) -> None:
+        self.env_fn = env_fn
+        self.groups = {g: [int(i) for i in idx] for g, idx in groups.items()}
+        self.policy = make_policy(policy, **dict(policy_options or {}))
+        self.batched_env_fn = batched_env_fn
+        self.max_steps = int(max_steps)
+        self._name = name
+        self._config = dict(config or {})
+        if self.max_steps < 1:
+            raise ProblemError(f"max_steps must be at least 1, got {max_steps}")
+        self._space = FeatureSpace(list(self.groups))
+        env = env_fn()
+        obs_space, act_space = env.observation_space, env.action_space
+        if not isinstance(obs_space, gym.spaces.Box):
+            raise ProblemError(
+                f"GymProblem needs a Box observation space, the env has {obs_space}"
+            )
+        if not isinstance(act_space, gym.spaces.Discrete):
+            raise ProblemError(
+                f"GymProblem needs a Discrete action space, the env has {act_space}"
+            )
+        self.n_inputs = int(np.prod(obs_space.shape))
+        self.n_actions = int(act_space.n)
+        self.policy.check(self.n_actions)
+        seen: dict[int, str] = {}
+        for group, indices in self.groups.items():
+            if not indices:
+                raise ProblemError(f"feature group {group!r} has no observation index")
+            for i in indices:
+                if not 0 <= i < self.n_inputs:
+                    raise ProblemError(
+                        f"feature group {group!r} has index {i}, outside the "
+                        f"observation's {self.n_inputs} entries"
+                    )
+                if i in seen:
+                    raise ProblemError(
+                        f"observation index {i} is in groups {seen[i]!r} and {group!r}"
+                    )
+                seen[i] = group
+        self.fixed = [i for i in range(self.n_inputs) if i not in seen]
+        self._env: gym.Env[Any, Any] | None = env
+        self._batched: BatchedEnv | None = None
+
+    @property
+    def name(self) -> str:
+        """The problem's name."""
+        return self._name
+
+    @property
+    def space(self) -> FeatureSpace:
+        """The feature groups, in the order they were given."""
+        return self._space
+
+    def config(self) -> dict[str, Any]:
+        """The problem's settings: env config, groups, policy family and options."""
+        return {
+            "name": self._name,
+            **self._config,
+            "groups": self.groups,
+            "policy": self.policy.name,
+            "policy_options": self.policy.options(),
+            "max_steps": self.max_steps,
+        }
+
+    def observed(self, mask: MaskLike) -> np.ndarray:
+        """The sorted flat observation indices seen under ``mask``."""
+        m = self._space.mask(mask)
+        chosen = [i for g in m.groups for i in self.groups[g]]
+        return np.array(sorted(self.fixed + chosen), dtype=np.intp)
+
+    def __getstate__(self) -> dict[str, Any]:
+        # Envs are rebuilt where the problem is unpickled (e.g. in a worker process).
+        state = self.__dict__.copy()
+        state["_env"] = None
+        state["_batched"] = None
+        return state
+
+    def rollout(
+        self,
+        mask: Mask,
+        policies: Sequence[int],
+        rollouts: Sequence[int],
+        seed: int,
+    ) -> Rollouts:
+        """Roll out each policy once per rollout index; see :class:`Problem`."""
+        keep = self.observed(mask)
+        full = self.policy.sample(seed, policies, self.n_inputs, self.n_actions)
+        params = self.policy.restrict(full, keep)
+        seeds = seeding.env_seeds(seed, policies, rollouts)
+        if self.batched_env_fn is not None:
+            returns = self._run_batched(params, keep, seeds)
+        else:
+            returns = self._run_single(params, keep, seeds)
+        return Rollouts(returns=returns)
+
+    def _run_batched(
+        self, params: dict[str, np.ndarray], keep: np.ndarray, seeds: np.ndarray
+    ) -> np.ndarray:
+        if self._batched is None:
+            assert self.batched_env_fn is not None
+            self._batched = self.batched_env_fn()
+        env = self._batched
+        n_policies, n_rollouts = seeds.shape
+        # Episode order is policy-major, matching seeds.ravel().
+        per_episode = repeat(params, n_rollouts)
+        obs = env.reset(seeds.ravel())
+        total = np.zeros(n_policies * n_rollouts)
+        for _ in range(self.max_steps):
+            actions = self.policy.act(per_episode, obs[:, keep])
+            obs, rewards, done = env.step(actions)
+            total += rewards
+            if done.all():
+                break
+        return total.reshape(n_policies, n_rollouts)
+
+    def _run_single(
+        self, params: dict[str, np.ndarray], keep: np.ndarray, seeds: np.ndarray
+    ) -> np.ndarray:
+        if self._env is None:
+            self._env = self.env_fn()
+        env = self._env
+        returns = np.zeros(seeds.shape)
+        for i in range(seeds.shape[0]):
+            policy = {name: value[i : i + 1] for name, value in params.items()}
+            for j in range(seeds.shape[1]):
+                obs, _ = env.reset(seed=int(seeds[i, j]))
+                total = 0.0
+                for _ in range(self.max_steps):
+                    x = np.asarray(obs, dtype=np.float64).reshape(1, -1)[:, keep]
+                    action = int(self.policy.act(policy, x)[0])
+                    obs, reward, terminated, truncated, _ = env.step(action)
+                    total += float(reward)
+                    if terminated or truncated:
+                        break
+                returns[i, j] = total
+        return returns

@@ -1,0 +1,129 @@
+"""The named problems that the command line and configs know.
+
+One table maps each name to a factory and its documented defaults; a factory's keyword
+arguments are the problem's options (``tscobs ... -o size=8``).
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from tscobs.errors import ProblemError, UnknownNameError, unknown
+from tscobs.problems.base import GymProblem, Problem
+
+__all__ = ["PROBLEMS", "ProblemSpec", "make_problem", "problem_options"]
+
+
+def gridworld(size: int = 10, horizon: int = 20, policy: str = "sign") -> GymProblem:
+    """The grid world of the method's Section 3.2 (groups x, y, t; sign policies)."""
+    from tscobs.envs.gridworld import GROUPS, BatchedGridWorld, GridWorldEnv
+
+    return GymProblem(
+        functools.partial(GridWorldEnv, size=size, horizon=horizon),
+        GROUPS,
+        policy=policy,
+        batched_env_fn=functools.partial(BatchedGridWorld, size=size, horizon=horizon),
+        name="gridworld",
+        config={"size": size, "horizon": horizon},
+    )
+
+
+def planted(
+    length: int = 20, noise: float = 3.0, policy: str = "linear"
+) -> GymProblem:
+    """A check problem: informative groups a, b and noise groups noise1, noise2."""
+    from tscobs.testing.planted import planted_problem
+
+    return planted_problem(length=length, noise=noise, policy=policy)
+
+
+@dataclass(frozen=True)
+class ProblemSpec:
+    """A named problem: its factory and the budget its experiments use by default.
+
+    Attributes:
+        factory: keyword options -> Problem.
+        description: one line for ``tscobs problems``.
+        n_policies: default random policies per mask.
+        n_rollouts: default episodes per policy.
+    """
+
+    factory: Callable[..., Problem]
+    description: str
+    n_policies: int
+    n_rollouts: int
+
+
+PROBLEMS: dict[str, ProblemSpec] = {
+    "gridworld": ProblemSpec(
+        gridworld, "10x10 grid world of Section 3.2 (x, y, t)", 1000, 10
+    ),
+    "planted": ProblemSpec(
+        planted, "two informative groups (a, b) and two noise groups", 1000, 2
+    ),
+}
+"""Every named problem."""
+
+
+def problem_options(name: str) -> dict[str, Any]:
+    """The options of problem ``name`` and their defaults."""
+    spec = _spec(name)
+    return {
+        p.name: p.default
+        for p in inspect.signature(spec.factory).parameters.values()
+        if p.default is not inspect.Parameter.empty
+    }
+
+
+def _spec(name: str) -> ProblemSpec:
+    try:
+        return PROBLEMS[name]
+    except KeyError:
+        raise UnknownNameError(unknown("problem", name, sorted(PROBLEMS))) from None
+
+
+_KINDS = {int: "an integer", float: "a number", bool: "true or false"}
+
+
+def _coerce(name: str, key: str, value: Any, default: Any) -> Any:
+    if not isinstance(value, str) or isinstance(default, str) or default is None:
+        return value
+    try:
+        if isinstance(default, bool):
+            lowered = value.lower()
+            if lowered not in ("true", "false", "1", "0", "yes", "no"):
+                raise ValueError(value)
+            return lowered in ("true", "1", "yes")
+        return type(default)(value)
+    except ValueError:
+        raise ProblemError(
+            f"option {key}={value!r} of problem {name} must be "
+            f"{_KINDS.get(type(default), type(default).__name__)}"
+        ) from None
+
+
+def make_problem(name: str, options: Mapping[str, Any] | None = None) -> Problem:
+    """Build the named problem with ``options`` (strings are converted to the option's type).
+
+    Raises:
+        UnknownNameError: an unknown problem or option (the message lists the valid ones).
+    """
+    spec = _spec(name)
+    defaults = problem_options(name)
+    kwargs: dict[str, Any] = {}
+    for key, value in (options or {}).items():
+        if key not in defaults:
+            raise UnknownNameError(
+                f"problem {name} has no option {key!r}; valid: {', '.join(sorted(defaults))}"
+            )
+        kwargs[key] = _coerce(name, key, value, defaults[key])
+    try:
+        return spec.factory(**kwargs)
+    except ValueError as error:
+        if isinstance(error, ProblemError):
+            raise
+        raise ProblemError(f"problem {name}: {error}") from None

@@ -1,0 +1,282 @@
+"""Hill Climbing over masks, from one start, several, or every mask.
+
+From the current mask the climb evaluates every neighbour (one group flipped) that has not
+been the current mask before, tests each neighbour's right tail against the current one's,
+and moves to the best neighbour that is significantly better (p < alpha); it stops when
+none is. A mask is evaluated at most once per :func:`hill_climb` call, however many
+climbs and steps reach it: all climbs of a multi-start search share the evaluations.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import pandas as pd
+
+from tscobs import stats
+from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.evaluate import DEFAULT_BATCH, Evaluation, Progress, check_budget, evaluate
+from tscobs.features import Mask, MaskLike
+from tscobs.problems.base import Problem
+
+__all__ = ["STRATEGIES", "Climb", "SearchResult", "Step", "Trial", "hill_climb"]
+
+Strategy = Literal["best", "first"]
+STRATEGIES = ("best", "first")
+"""``best``: move to the best significant neighbour; ``first``: to the first found."""
+
+
+@dataclass(frozen=True)
+class Trial:
+    """A neighbour tested against the current mask.
+
+    Attributes:
+        mask: the neighbour.
+        tail_mean: its tail mean.
+        p_value: p-value of "the neighbour's tail is greater than the current one's".
+    """
+
+    mask: Mask
+    tail_mean: float
+    p_value: float
+
+
+@dataclass(frozen=True)
+class Step:
+    """One mask on a climb's path.
+
+    Attributes:
+        mask: the current mask at this step.
+        tail_mean: its tail mean.
+        p_value: the p-value of the move into this mask from the previous step
+            (``None`` at the start).
+        trials: the neighbours tested from this mask, in the order tested.
+    """
+
+    mask: Mask
+    tail_mean: float
+    p_value: float | None
+    trials: tuple[Trial, ...]
+
+
+@dataclass(frozen=True)
+class Climb:
+    """One climb from one start.
+
+    Attributes:
+        start: the starting mask.
+        path: the masks the climb stood on, in order; the last is where it stopped.
+        n_evaluated: distinct masks this climb needed (evaluated or already known).
+    """
+
+    start: Mask
+    path: tuple[Step, ...]
+    n_evaluated: int
+
+    @property
+    def best(self) -> Mask:
+        """The mask the climb returned."""
+        return self.path[-1].mask
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """The outcome of :func:`hill_climb`.
+
+    Attributes:
+        climbs: one per start, in the order of the starts.
+        evaluations: every mask evaluated, in the order evaluated.
+        settings: the search's settings (budget, seed, tail, alpha, test, strategy).
+    """
+
+    climbs: tuple[Climb, ...]
+    evaluations: dict[Mask, Evaluation]
+    settings: dict[str, Any]
+
+    @property
+    def counts(self) -> dict[Mask, int]:
+        """How many climbs returned each mask, most frequent first."""
+        tally = Counter(c.best for c in self.climbs)
+        return dict(
+            sorted(tally.items(), key=lambda kv: (-kv[1], -self._score(kv[0]), kv[0]))
+        )
+
+    @property
+    def bests(self) -> tuple[Mask, ...]:
+        """The mask each climb returned, in the order of the starts."""
+        return tuple(c.best for c in self.climbs)
+
+    @property
+    def best(self) -> Mask:
+        """The mask returned; for several starts the most frequent (ties: higher tail)."""
+        return next(iter(self.counts))
+
+    @property
+    def path(self) -> tuple[Step, ...]:
+        """The path of the first climb (the only one for a single start)."""
+        return self.climbs[0].path
+
+    @property
+    def n_evaluated(self) -> int:
+        """Distinct masks evaluated over all climbs."""
+        return len(self.evaluations)
+
+    @property
+    def mean_evaluated(self) -> float:
+        """Average number of distinct masks a climb needed."""
+        return sum(c.n_evaluated for c in self.climbs) / len(self.climbs)
+
+    def _score(self, mask: Mask) -> float:
+        return self.evaluations[mask].tail_mean
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per evaluated mask: its summary and how many climbs returned it."""
+        counts = self.counts
+        records = []
+        for mask, ev in self.evaluations.items():
+            record = ev.summary()
+            record["returned_by"] = counts.get(mask, 0)
+            records.append(record)
+        return pd.DataFrame.from_records(records)
+
+    def path_frame(self) -> pd.DataFrame:
+        """One row per step of every climb: climb, step, mask, tail mean, p-value."""
+        records = [
+            {
+                "climb": i,
+                "start": str(climb.start),
+                "step": j,
+                "mask": str(step.mask),
+                "bits": step.mask.bitstring,
+                "tail_mean": step.tail_mean,
+                "p_value": step.p_value,
+            }
+            for i, climb in enumerate(self.climbs)
+            for j, step in enumerate(climb.path)
+        ]
+        return pd.DataFrame.from_records(records)
+
+
+def _starts(problem: Problem, start: MaskLike | Sequence[MaskLike]) -> list[Mask]:
+    space = problem.space
+    if isinstance(start, str) and start.strip().lower() == "every":
+        return space.masks()
+    if isinstance(start, (str, Mask)):
+        return [space.mask(start)]
+    starts = list(start)
+    if not starts:
+        raise TscobsError("no start mask given")
+    return [space.mask(s) for s in starts]
+
+
+def hill_climb(
+    problem: Problem,
+    start: MaskLike | Sequence[MaskLike] = "all",
+    *,
+    n_policies: int = 1000,
+    n_rollouts: int = 10,
+    seed: int = 0,
+    tail: float = 0.15,
+    alpha: float = 0.05,
+    test: str = "welch",
+    strategy: Strategy = "best",
+    batch_size: int = DEFAULT_BATCH,
+    progress: Progress | None = None,
+) -> SearchResult:
+    """Hill Climbing over the problem's masks.
+
+    Args:
+        problem: the problem to search.
+        start: a mask (``"all"``, the default, is the full space), a list of masks
+            (one climb from each), or ``"every"`` (one climb from every mask).
+        n_policies: random policies per mask.
+        n_rollouts: episodes per policy.
+        seed: the experiment seed (the same for every mask: common random numbers).
+        tail: the right-tail fraction, in (0, 1].
+        alpha: significance level of a move, in (0, 1).
+        test: ``welch`` (default), ``mannwhitney`` or ``permutation``.
+        strategy: ``best`` evaluates every untried neighbour and moves to the best
+            significant one (highest tail mean; ties: lower p-value, then bit order);
+            ``first`` tests neighbours in space order and moves to the first
+            significant one.
+        batch_size: policies per task.
+        progress: called with the number of rollouts finished after each task.
+
+    Returns:
+        A :class:`SearchResult`.
+    """
+    check_budget(n_policies, n_rollouts, tail)
+    stats.check_test(test)
+    if not 0.0 < alpha < 1.0:
+        raise TscobsError(f"alpha must be in (0, 1), got {alpha}")
+    if strategy not in STRATEGIES:
+        raise UnknownNameError(unknown("strategy", strategy, STRATEGIES))
+    starts = _starts(problem, start)
+    evaluations: dict[Mask, Evaluation] = {}
+    tested: dict[tuple[Mask, Mask], float] = {}
+
+    def get(mask: Mask) -> Evaluation:
+        if mask not in evaluations:
+            evaluations[mask] = evaluate(
+                problem, mask, n_policies, n_rollouts, seed, tail,
+                batch_size=batch_size, progress=progress,
+            )
+        return evaluations[mask]
+
+    def p_better(candidate: Mask, current: Mask) -> float:
+        key = (candidate, current)
+        if key not in tested:
+            result = stats.compare_tails(
+                get(candidate).policy_means, get(current).policy_means, tail,
+                test=test, alternative="greater", seed=seed, n_bootstrap=0,
+            )
+            tested[key] = result.p_value
+        return tested[key]
+
+    climbs = []
+    for first in starts:
+        used = {first}
+        visited = {first}
+        current = first
+        p_in: float | None = None
+        path: list[Step] = []
+        while True:
+            trials: list[Trial] = []
+            chosen: Trial | None = None
+            for neighbour in current.neighbours():
+                if neighbour in visited:
+                    continue
+                used.add(neighbour)
+                trial = Trial(neighbour, get(neighbour).tail_mean,
+                              p_better(neighbour, current))
+                trials.append(trial)
+                if strategy == "first" and trial.p_value < alpha:
+                    chosen = trial
+                    break
+            if strategy == "best":
+                significant = [t for t in trials if t.p_value < alpha]
+                if significant:
+                    chosen = min(
+                        significant, key=lambda t: (-t.tail_mean, t.p_value, t.mask)
+                    )
+            path.append(Step(current, get(current).tail_mean, p_in, tuple(trials)))
+            if chosen is None:
+                break
+            current, p_in = chosen.mask, chosen.p_value
+            visited.add(current)
+        climbs.append(Climb(first, tuple(path), len(used)))
+    settings = {
+        "problem": problem.name,
+        "n_policies": n_policies,
+        "n_rollouts": n_rollouts,
+        "seed": seed,
+        "tail": tail,
+        "alpha": alpha,
+        "test": test,
+        "strategy": strategy,
+        "starts": [str(s) for s in starts],
+    }
+    return SearchResult(tuple(climbs), evaluations, settings)

@@ -1,0 +1,131 @@
+"""A problem with a known answer: two informative feature groups and two of pure noise.
+
+Each step shows a fresh context: ``a`` and ``b``, uniform in [-1, 1], and ``noise1`` and
+``noise2``, uniform in [-noise, noise] and unrelated to anything. The right action is 1
+when ``a + b > 0`` and 0 otherwise; it earns 1, the wrong one 0. An episode lasts
+``length`` steps. A policy needs both ``a`` and ``b`` to be right every time, and the
+noise groups can only disturb a random policy's choice, so a search must keep ``a+b``
+and drop both noise groups.
+
+Contexts are a counter-based hash of (reset seed, step), so the batched env replays the
+single env exactly.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from tscobs.problems.base import GymProblem
+from tscobs.seeding import splitmix64
+
+__all__ = ["GROUPS", "BatchedPlanted", "PlantedEnv", "planted_problem"]
+
+GROUPS: dict[str, list[int]] = {"a": [0], "b": [1], "noise1": [2], "noise2": [3]}
+"""The feature groups; ``a`` and ``b`` are informative, the others noise."""
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+
+
+def contexts(seeds: np.ndarray, step: int, noise: float) -> np.ndarray:
+    """The (n x 4) contexts shown at ``step`` of the episodes reset with ``seeds``."""
+    keys = splitmix64(np.asarray(seeds, dtype=np.int64).astype(np.uint64))
+    with np.errstate(over="ignore"):
+        counters = (np.uint64(step) * np.uint64(4) + np.arange(4, dtype=np.uint64)
+                    + np.uint64(1)) * _GOLDEN
+    bits = splitmix64(keys[:, None] ^ counters[None, :])
+    uniform = (bits >> np.uint64(11)).astype(np.float64) * 2.0**-53 * 2.0 - 1.0
+    uniform[:, 2:] *= noise
+    return uniform.astype(np.float32)
+
+
+class PlantedEnv(gym.Env[np.ndarray, np.int64]):
+    """The planted problem as a Gymnasium env.
+
+    Args:
+        length: steps per episode.
+        noise: half-width of the noise groups' uniform range.
+    """
+
+    def __init__(self, length: int = 20, noise: float = 3.0) -> None:
+        self.length = length
+        self.noise = noise
+        high = np.array([1.0, 1.0, noise, noise], dtype=np.float32)
+        self.observation_space = gym.spaces.Box(-high, high, dtype=np.float32)
+        self.action_space = gym.spaces.Discrete(2)
+        self._key = 0
+        self._t = 0
+        self._obs = np.zeros(4, dtype=np.float32)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode; its contexts are a function of ``seed`` when given."""
+        super().reset(seed=seed)
+        self._key = seed if seed is not None else int(self.np_random.integers(2**62))
+        self._t = 0
+        self._obs = contexts(np.array([self._key]), 0, self.noise)[0]
+        return self._obs.copy(), {}
+
+    def step(
+        self, action: np.int64 | int
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Pay 1 for the right action, show the next context."""
+        right = int(self._obs[0] + self._obs[1] > 0)
+        reward = 1.0 if int(action) == right else 0.0
+        self._t += 1
+        self._obs = contexts(np.array([self._key]), self._t, self.noise)[0]
+        return self._obs.copy(), reward, self._t >= self.length, False, {}
+
+
+class BatchedPlanted:
+    """Many planted episodes at once; episode i replays ``PlantedEnv`` reset with seeds[i].
+
+    Args:
+        length: steps per episode.
+        noise: half-width of the noise groups' uniform range.
+    """
+
+    def __init__(self, length: int = 20, noise: float = 3.0) -> None:
+        self.length = length
+        self.noise = noise
+        self._seeds = np.zeros(0, dtype=np.int64)
+        self._obs = np.zeros((0, 4), dtype=np.float32)
+        self._t = 0
+
+    def reset(self, seeds: np.ndarray) -> np.ndarray:
+        """Start one episode per seed."""
+        self._seeds = np.asarray(seeds, dtype=np.int64)
+        self._t = 0
+        self._obs = contexts(self._seeds, 0, self.noise)
+        return self._obs.copy()
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Step every episode (they all last ``length`` steps)."""
+        right = (self._obs[:, 0] + self._obs[:, 1] > 0).astype(np.int64)
+        running = self._t < self.length
+        rewards = (np.asarray(actions) == right).astype(np.float64) * running
+        self._t += 1
+        self._obs = contexts(self._seeds, self._t, self.noise)
+        done = np.full(len(self._seeds), self._t >= self.length)
+        return self._obs.copy(), rewards, done
+
+
+def planted_problem(
+    length: int = 20, noise: float = 3.0, policy: str = "linear", batched: bool = True
+) -> GymProblem:
+    """The planted problem as a :class:`GymProblem` (batched by default)."""
+    return GymProblem(
+        functools.partial(PlantedEnv, length=length, noise=noise),
+        GROUPS,
+        policy=policy,
+        batched_env_fn=(
+            functools.partial(BatchedPlanted, length=length, noise=noise)
+            if batched else None
+        ),
+        name="planted",
+        config={"length": length, "noise": noise},
+    )
