@@ -1,7 +1,7 @@
 """The ``tscobs`` command: parse, call the library, print.
 
-Bad input (an unknown problem, group or option, an empty mask where one is needed, a tail
-outside (0, 1], a non-positive count) gives one line on stderr and exit code 2, and
+Bad input (an unknown problem, group or option, an empty mask where one is needed, a
+tail outside (0, 1], a non-positive count) gives one line on stderr and exit code 2, and
 nothing is written.
 """
 
@@ -36,26 +36,61 @@ F = TypeVar("F", bound=Callable[..., Any])
 def _budget_options(func: F) -> F:
     """The options every evaluating command shares."""
     decorators = [
-        click.option("--policies", "n_policies", type=click.IntRange(min=1),
-                     help="Random policies per mask [default: the problem's, "
-                          "1000 for gridworld]."),
-        click.option("--rollouts", "n_rollouts", type=click.IntRange(min=1),
-                     help="Episodes per policy [default: the problem's, 10 for "
-                          "gridworld]."),
-        click.option("--seed", type=int, default=0, show_default=True,
-                     help="Experiment seed: the same seed gives the same numbers."),
-        click.option("--tail", type=click.FloatRange(0.0, 1.0, min_open=True),
-                     default=0.15, show_default=True,
-                     help="Fraction of the best policies kept (the right tail), in (0, 1]."),
-        click.option("--test", type=click.Choice(stats.TESTS), default="welch",
-                     show_default=True, help="Test comparing two tails."),
-        click.option("-o", "--option", "options", multiple=True, metavar="KEY=VALUE",
-                     help="A problem option, e.g. -o size=8 (see `tscobs problems`)."),
-        click.option("--batch-size", type=click.IntRange(min=1), default=100,
-                     show_default=True,
-                     help="Policies per task (does not change the numbers)."),
-        click.option("--json", "as_json", is_flag=True,
-                     help="Print one JSON object instead of a table."),
+        click.option(
+            "--policies",
+            "n_policies",
+            type=click.IntRange(min=1),
+            help="Random policies per mask [default: the problem's, "
+            "1000 for gridworld].",
+        ),
+        click.option(
+            "--rollouts",
+            "n_rollouts",
+            type=click.IntRange(min=1),
+            help="Episodes per policy [default: the problem's, 10 for gridworld].",
+        ),
+        click.option(
+            "--seed",
+            type=int,
+            default=0,
+            show_default=True,
+            help="Experiment seed: the same seed gives the same numbers.",
+        ),
+        click.option(
+            "--tail",
+            type=click.FloatRange(0.0, 1.0, min_open=True),
+            default=0.15,
+            show_default=True,
+            help="Fraction of the best policies kept (the right tail), in (0, 1].",
+        ),
+        click.option(
+            "--test",
+            type=click.Choice(stats.TESTS),
+            default="welch",
+            show_default=True,
+            help="Test comparing two tails.",
+        ),
+        click.option(
+            "-o",
+            "--option",
+            "options",
+            multiple=True,
+            metavar="KEY=VALUE",
+            help="A problem option, e.g. -o size=8 (see `tscobs problems`).",
+        ),
+        click.option(
+            "--batch-size",
+            type=click.IntRange(min=1),
+            default=100,
+            show_default=True,
+            help="Policies per task (does not change the numbers).",
+        ),
+        click.option(
+            "--json",
+            "as_json",
+            is_flag=True,
+            help="Print one JSON object instead of a table.",
+        ),
         click.option("--quiet", "-q", is_flag=True, help="No progress bar."),
     ]
     for decorator in reversed(decorators):
@@ -86,14 +121,26 @@ def _setup(
 
 
 @contextmanager
-def _progress(total: int | None, quiet: bool, unit: str = "rollout") -> Iterator[Progress]:
+def _progress(
+    total: int | None, quiet: bool, unit: str = "rollout"
+) -> Iterator[Progress]:
     """A tqdm bar on stderr (hidden with --quiet or when stderr is not a terminal)."""
     from tqdm import tqdm
 
-    bar = tqdm(total=total, unit=unit, disable=True if quiet else None,
-               file=sys.stderr, dynamic_ncols=True, leave=False)
+    bar = tqdm(
+        total=total,
+        unit=unit,
+        disable=True if quiet else None,
+        file=sys.stderr,
+        dynamic_ncols=True,
+        leave=False,
+    )
     try:
-        yield lambda n: bar.update(n)
+
+        def advance(n: int) -> None:
+            bar.update(n)
+
+        yield advance
     finally:
         bar.close()
 
@@ -103,7 +150,9 @@ def _check_output(path: str | None) -> None:
         return
     parent = Path(path).parent
     if not parent.is_dir():
-        raise TscobsError(f"cannot write {path!r}: folder {str(parent)!r} does not exist")
+        raise TscobsError(
+            f"cannot write {path!r}: folder {str(parent)!r} does not exist"
+        )
 
 
 def _write_csv(frame: pd.DataFrame, path: str) -> None:
@@ -129,9 +178,11 @@ def _fmt(value: float | None, digits: int = 3) -> str:
 
 def _table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(headers)]
-    lines = ["  ".join(h.ljust(w) for h, w in zip(headers, widths))]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True))]
     lines.append("  ".join("-" * w for w in widths))
-    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in rows]
+    lines += [
+        "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows
+    ]
     return "\n".join(line.rstrip() for line in lines)
 
 
@@ -148,10 +199,13 @@ def _json(obj: dict[str, Any]) -> None:
     click.echo(json.dumps(clean(obj), indent=2))
 
 
-def _header(problem: Problem, n_policies: int, n_rollouts: int, seed: int,
-            tail: float) -> str:
-    return (f"{problem.name}: {n_policies} policies x {n_rollouts} rollouts, "
-            f"seed {seed}, tail {tail:g}")
+def _header(
+    problem: Problem, n_policies: int, n_rollouts: int, seed: int, tail: float
+) -> str:
+    return (
+        f"{problem.name}: {n_policies} policies x {n_rollouts} rollouts, "
+        f"seed {seed}, tail {tail:g}"
+    )
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -169,91 +223,163 @@ def cli() -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def problems_command(as_json: bool) -> None:
     """List the named problems, their feature groups and options."""
-    rows = []
+    rows: list[dict[str, Any]] = []
     for name, spec in PROBLEMS.items():
         problem = make_problem(name)
-        rows.append({
-            "name": name,
-            "description": spec.description,
-            "groups": list(problem.space.groups),
-            "options": problem_options(name),
-            "n_policies": spec.n_policies,
-            "n_rollouts": spec.n_rollouts,
-        })
+        rows.append(
+            {
+                "name": name,
+                "description": spec.description,
+                "groups": list(problem.space.groups),
+                "options": problem_options(name),
+                "n_policies": spec.n_policies,
+                "n_rollouts": spec.n_rollouts,
+            }
+        )
     if as_json:
         _json({"problems": rows})
         return
-    click.echo(_table(
-        ["problem", "groups", "policies x rollouts", "options", "description"],
-        [[r["name"], "+".join(r["groups"]), f"{r['n_policies']} x {r['n_rollouts']}",
-          " ".join(f"{k}={v}" for k, v in r["options"].items()), r["description"]]
-         for r in rows],
-    ))
+    click.echo(
+        _table(
+            ["problem", "groups", "policies x rollouts", "options", "description"],
+            [
+                [
+                    r["name"],
+                    "+".join(r["groups"]),
+                    f"{r['n_policies']} x {r['n_rollouts']}",
+                    " ".join(f"{k}={v}" for k, v in r["options"].items()),
+                    r["description"],
+                ]
+                for r in rows
+            ],
+        )
+    )
 
 
 @cli.command("evaluate")
 @click.argument("problem_name", metavar="PROBLEM")
 @click.option("--mask", "-m", required=True, help="The mask, e.g. x+y, 110, all.")
 @_budget_options
-@click.option("--csv", "csv_path", type=click.Path(dir_okay=False),
-              help="Write every rollout's return (policy, rollout, return) as CSV.")
-def evaluate_command(problem_name: str, mask: str, n_policies: int | None,
-                     n_rollouts: int | None, seed: int, tail: float, test: str,
-                     options: tuple[str, ...], batch_size: int, as_json: bool,
-                     quiet: bool, csv_path: str | None) -> None:
+@click.option(
+    "--csv",
+    "csv_path",
+    type=click.Path(dir_okay=False),
+    help="Write every rollout's return (policy, rollout, return) as CSV.",
+)
+def evaluate_command(
+    problem_name: str,
+    mask: str,
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    test: str,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    csv_path: str | None,
+) -> None:
     """Evaluate one mask: random-policy returns and their right tail.
 
     Example: tscobs evaluate gridworld --mask x+y --policies 1000 --rollouts 10 --seed 0
     """
-    problem, n_policies, n_rollouts = _setup(problem_name, options, n_policies, n_rollouts)
+    problem, n_policies, n_rollouts = _setup(
+        problem_name, options, n_policies, n_rollouts
+    )
     m = problem.space.mask(mask)
     _check_output(csv_path)
     with _progress(n_policies * n_rollouts, quiet) as progress:
-        ev = evaluate(problem, m, n_policies, n_rollouts, seed, tail,
-                      batch_size=batch_size, progress=progress)
+        ev = evaluate(
+            problem,
+            m,
+            n_policies,
+            n_rollouts,
+            seed,
+            tail,
+            batch_size=batch_size,
+            progress=progress,
+        )
     if csv_path:
         _write_csv(_returns_frame(ev), csv_path)
     summary = ev.summary()
     if as_json:
-        _json({"command": "evaluate", "problem": problem.name, **summary,
-               "p_value": None, "rows": [{**summary, "p_value": None}]})
+        _json(
+            {
+                "command": "evaluate",
+                "problem": problem.name,
+                **summary,
+                "p_value": None,
+                "rows": [{**summary, "p_value": None}],
+            }
+        )
         return
     click.echo(_header(problem, n_policies, n_rollouts, seed, tail))
-    click.echo(_table(
-        ["mask", "bits", "tail mean", "tail size", "mean", "best"],
-        [[str(ev.mask), ev.mask.bitstring, _fmt(ev.tail_mean), str(summary["tail_size"]),
-          _fmt(summary["mean"]), _fmt(summary["best"])]],
-    ))
+    click.echo(
+        _table(
+            ["mask", "bits", "tail mean", "tail size", "mean", "best"],
+            [
+                [
+                    str(ev.mask),
+                    ev.mask.bitstring,
+                    _fmt(ev.tail_mean),
+                    str(summary["tail_size"]),
+                    _fmt(summary["mean"]),
+                    _fmt(summary["best"]),
+                ]
+            ],
+        )
+    )
 
 
 def _returns_frame(ev: Evaluation) -> pd.DataFrame:
     n_p, n_r = ev.returns.shape
-    return pd.DataFrame({
-        "mask": str(ev.mask),
-        "policy": [k for k in range(n_p) for _ in range(n_r)],
-        "rollout": [r for _ in range(n_p) for r in range(n_r)],
-        "return": ev.returns.reshape(-1),
-    })
+    return pd.DataFrame(
+        {
+            "mask": str(ev.mask),
+            "policy": [k for k in range(n_p) for _ in range(n_r)],
+            "rollout": [r for _ in range(n_p) for r in range(n_r)],
+            "return": ev.returns.reshape(-1),
+        }
+    )
 
 
 @cli.command("compare")
 @click.argument("problem_name", metavar="PROBLEM")
 @click.argument("masks", nargs=-1, required=True)
 @_budget_options
-@click.option("--plot", "plot_path", type=click.Path(dir_okay=False),
-              help="Write the right-tail histograms (Fig. 3 style) to a PNG/PDF/SVG.")
-@click.option("--csv", "csv_path", type=click.Path(dir_okay=False),
-              help="Write the table as CSV.")
-def compare_command(problem_name: str, masks: tuple[str, ...], n_policies: int | None,
-                    n_rollouts: int | None, seed: int, tail: float, test: str,
-                    options: tuple[str, ...], batch_size: int, as_json: bool,
-                    quiet: bool, plot_path: str | None, csv_path: str | None) -> None:
+@click.option(
+    "--plot",
+    "plot_path",
+    type=click.Path(dir_okay=False),
+    help="Write the right-tail histograms (Fig. 3 style) to a PNG/PDF/SVG.",
+)
+@click.option(
+    "--csv", "csv_path", type=click.Path(dir_okay=False), help="Write the table as CSV."
+)
+def compare_command(
+    problem_name: str,
+    masks: tuple[str, ...],
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    test: str,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    plot_path: str | None,
+    csv_path: str | None,
+) -> None:
     """Compare masks on the same policies and seeds; test the first against each other.
 
     The p-value of each row is that of "the first mask's tail is greater than this
     mask's" under --test. Example: tscobs compare gridworld x+y x y none x+y+t
     """
-    problem, n_policies, n_rollouts = _setup(problem_name, options, n_policies, n_rollouts)
+    problem, n_policies, n_rollouts = _setup(
+        problem_name, options, n_policies, n_rollouts
+    )
     parsed = [problem.space.mask(m) for m in masks]
     if len(parsed) < 2:
         raise TscobsError("compare needs at least two masks, e.g. x+y x")
@@ -264,60 +390,128 @@ def compare_command(problem_name: str, masks: tuple[str, ...], n_policies: int |
     _check_output(csv_path)
     total = len(set(parsed)) * n_policies * n_rollouts
     with _progress(total, quiet) as progress:
-        result = compare(problem, parsed, n_policies, n_rollouts, seed, tail,
-                         test=test, batch_size=batch_size, progress=progress)
+        result = compare(
+            problem,
+            parsed,
+            n_policies,
+            n_rollouts,
+            seed,
+            tail,
+            test=test,
+            batch_size=batch_size,
+            progress=progress,
+        )
     frame = result.to_frame()
     if plot_path:
         from tscobs.plots import plot_tails
 
-        plot_tails([r.evaluation for r in result.rows], plot_path,
-                   title=f"{problem.name}: right tails ({tail:.0%} of {n_policies} "
-                         f"policies, {n_rollouts} rollouts, seed {seed})")
+        plot_tails(
+            [r.evaluation for r in result.rows],
+            plot_path,
+            title=f"{problem.name}: right tails ({tail:.0%} of {n_policies} "
+            f"policies, {n_rollouts} rollouts, seed {seed})",
+        )
     if csv_path:
         _write_csv(frame, csv_path)
     if as_json:
-        _json({"command": "compare", "problem": problem.name,
-               "reference": str(result.reference), "test": test,
-               "alternative": result.alternative, "n_policies": n_policies,
-               "n_rollouts": n_rollouts, "seed": seed, "tail": tail,
-               "rows": frame.astype(object).where(frame.notna(), None).to_dict("records")})
+        _json(
+            {
+                "command": "compare",
+                "problem": problem.name,
+                "reference": str(result.reference),
+                "test": test,
+                "alternative": result.alternative,
+                "n_policies": n_policies,
+                "n_rollouts": n_rollouts,
+                "seed": seed,
+                "tail": tail,
+                "rows": frame.astype(object)
+                .where(frame.notna(), None)
+                .to_dict("records"),
+            }
+        )
         return
-    click.echo(_header(problem, n_policies, n_rollouts, seed, tail)
-               + f"; {test} test, H1: {result.reference} has the greater tail")
-    click.echo(_table(
-        ["mask", "bits", "tail mean", "diff vs first", "95% CI", "p-value"],
-        [[str(r.mask), r.mask.bitstring, _fmt(r.tail_mean),
-          "-" if r.test is None else _fmt(r.test.difference),
-          "-" if r.test is None else f"[{_fmt(r.test.ci_low)}, {_fmt(r.test.ci_high)}]",
-          _fmt(r.p_value, 4)] for r in result.rows],
-    ))
+    click.echo(
+        _header(problem, n_policies, n_rollouts, seed, tail)
+        + f"; {test} test, H1: {result.reference} has the greater tail"
+    )
+    click.echo(
+        _table(
+            ["mask", "bits", "tail mean", "diff vs first", "95% CI", "p-value"],
+            [
+                [
+                    str(r.mask),
+                    r.mask.bitstring,
+                    _fmt(r.tail_mean),
+                    "-" if r.test is None else _fmt(r.test.difference),
+                    "-"
+                    if r.test is None
+                    else f"[{_fmt(r.test.ci_low)}, {_fmt(r.test.ci_high)}]",
+                    _fmt(r.p_value, 4),
+                ]
+                for r in result.rows
+            ],
+        )
+    )
     if plot_path:
         click.echo(f"figure written to {plot_path}")
 
 
 @cli.command("search")
 @click.argument("problem_name", metavar="PROBLEM")
-@click.option("--start", "starts", multiple=True, default=("all",), show_default=True,
-              help="Start mask (repeatable), 'all' (the full space) or 'every' "
-                   "(one climb from each mask).")
-@click.option("--alpha", type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
-              default=0.05, show_default=True, help="Significance level of a move.")
-@click.option("--strategy", type=click.Choice(STRATEGIES), default="best",
-              show_default=True,
-              help="best: move to the best significant neighbour; first: to the first.")
+@click.option(
+    "--start",
+    "starts",
+    multiple=True,
+    default=("all",),
+    show_default=True,
+    help="Start mask (repeatable), 'all' (the full space) or 'every' "
+    "(one climb from each mask).",
+)
+@click.option(
+    "--alpha",
+    type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
+    default=0.05,
+    show_default=True,
+    help="Significance level of a move.",
+)
+@click.option(
+    "--strategy",
+    type=click.Choice(STRATEGIES),
+    default="best",
+    show_default=True,
+    help="best: move to the best significant neighbour; first: to the first.",
+)
 @_budget_options
-@click.option("--csv", "csv_path", type=click.Path(dir_okay=False),
-              help="Write the path of every climb as CSV.")
-def search_command(problem_name: str, starts: tuple[str, ...], alpha: float,
-                   strategy: str, n_policies: int | None, n_rollouts: int | None,
-                   seed: int, tail: float, test: str, options: tuple[str, ...],
-                   batch_size: int, as_json: bool, quiet: bool,
-                   csv_path: str | None) -> None:
+@click.option(
+    "--csv",
+    "csv_path",
+    type=click.Path(dir_okay=False),
+    help="Write the path of every climb as CSV.",
+)
+def search_command(
+    problem_name: str,
+    starts: tuple[str, ...],
+    alpha: float,
+    strategy: str,
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    test: str,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    csv_path: str | None,
+) -> None:
     """Hill Climbing over masks: move to a significantly better neighbour until none is.
 
     Example: tscobs search gridworld --start all ; tscobs search gridworld --start every
     """
-    problem, n_policies, n_rollouts = _setup(problem_name, options, n_policies, n_rollouts)
+    problem, n_policies, n_rollouts = _setup(
+        problem_name, options, n_policies, n_rollouts
+    )
     start: Any
     if any(s.strip().lower() == "every" for s in starts):
         if len(starts) > 1:
@@ -327,17 +521,28 @@ def search_command(problem_name: str, starts: tuple[str, ...], alpha: float,
         start = [problem.space.mask(s) for s in starts]
     _check_output(csv_path)
     with _progress(None, quiet) as progress:
-        result = hill_climb(problem, start, n_policies=n_policies,
-                            n_rollouts=n_rollouts, seed=seed, tail=tail, alpha=alpha,
-                            test=test, strategy=strategy,  # type: ignore[arg-type]
-                            batch_size=batch_size, progress=progress)
+        result = hill_climb(
+            problem,
+            start,
+            n_policies=n_policies,
+            n_rollouts=n_rollouts,
+            seed=seed,
+            tail=tail,
+            alpha=alpha,
+            test=test,
+            strategy=strategy,  # type: ignore[arg-type]
+            batch_size=batch_size,
+            progress=progress,
+        )
     if csv_path:
         _write_csv(result.path_frame(), csv_path)
     if as_json:
         _json(_search_json(problem, result))
         return
-    click.echo(_header(problem, n_policies, n_rollouts, seed, tail)
-               + f"; {test} test, alpha {alpha:g}, strategy {strategy}")
+    click.echo(
+        _header(problem, n_policies, n_rollouts, seed, tail)
+        + f"; {test} test, alpha {alpha:g}, strategy {strategy}"
+    )
     if len(result.climbs) == 1:
         _print_climb(result)
     else:
@@ -346,27 +551,44 @@ def search_command(problem_name: str, starts: tuple[str, ...], alpha: float,
 
 def _print_climb(result: SearchResult) -> None:
     for i, step in enumerate(result.path):
-        moved = (f" (moved in, p = {_fmt(step.p_value, 4)})"
-                 if step.p_value is not None else " (start)")
-        click.echo(f"step {i}: {step.mask} [{step.mask.bitstring}] "
-                   f"tail mean {_fmt(step.tail_mean)}{moved}")
+        moved = (
+            f" (moved in, p = {_fmt(step.p_value, 4)})"
+            if step.p_value is not None
+            else " (start)"
+        )
+        click.echo(
+            f"step {i}: {step.mask} [{step.mask.bitstring}] "
+            f"tail mean {_fmt(step.tail_mean)}{moved}"
+        )
         nxt = result.path[i + 1].mask if i + 1 < len(result.path) else None
         for trial in step.trials:
             mark = "  <- move" if trial.mask == nxt else ""
-            click.echo(f"    {str(trial.mask):<24} tail mean {_fmt(trial.tail_mean):>8}"
-                       f"  p = {_fmt(trial.p_value, 4)}{mark}")
+            click.echo(
+                f"    {trial.mask!s:<24} tail mean {_fmt(trial.tail_mean):>8}"
+                f"  p = {_fmt(trial.p_value, 4)}{mark}"
+            )
     ev = result.evaluations[result.best]
-    click.echo(f"best: {result.best} [{result.best.bitstring}] tail mean "
-               f"{_fmt(ev.tail_mean)}; {result.n_evaluated} masks evaluated")
+    click.echo(
+        f"best: {result.best} [{result.best.bitstring}] tail mean "
+        f"{_fmt(ev.tail_mean)}; {result.n_evaluated} masks evaluated"
+    )
 
 
 def _print_multistart(result: SearchResult) -> None:
-    rows = [[str(mask), mask.bitstring, str(count),
-             _fmt(result.evaluations[mask].tail_mean)]
-            for mask, count in result.counts.items()]
+    rows = [
+        [
+            str(mask),
+            mask.bitstring,
+            str(count),
+            _fmt(result.evaluations[mask].tail_mean),
+        ]
+        for mask, count in result.counts.items()
+    ]
     click.echo(_table(["returned mask", "bits", "starts", "tail mean"], rows))
-    click.echo(f"{len(result.climbs)} starts; {result.mean_evaluated:.2f} distinct masks "
-               f"evaluated per start on average; {result.n_evaluated} in all")
+    click.echo(
+        f"{len(result.climbs)} starts; {result.mean_evaluated:.2f} distinct masks "
+        f"evaluated per start on average; {result.n_evaluated} in all"
+    )
     click.echo(f"best (most often returned): {result.best} [{result.best.bitstring}]")
 
 
@@ -380,9 +602,17 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
         for j, step in enumerate(climb.path):
             nxt = climb.path[j + 1].mask if j + 1 < len(climb.path) else None
             for trial in step.trials:
-                rows.append({"climb": i, "step": j, "from": str(step.mask),
-                             **_mask_json(trial.mask), "tail_mean": trial.tail_mean,
-                             "p_value": trial.p_value, "moved": trial.mask == nxt})
+                rows.append(
+                    {
+                        "climb": i,
+                        "step": j,
+                        "from": str(step.mask),
+                        **_mask_json(trial.mask),
+                        "tail_mean": trial.tail_mean,
+                        "p_value": trial.p_value,
+                        "moved": trial.mask == nxt,
+                    }
+                )
     return {
         "command": "search",
         "problem": problem.name,
@@ -390,16 +620,26 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
         **{"best": str(result.best), "best_bits": result.best.bitstring},
         "n_evaluated": result.n_evaluated,
         "mean_evaluated": result.mean_evaluated,
-        "counts": [{**_mask_json(m), "count": c,
-                    "tail_mean": result.evaluations[m].tail_mean}
-                   for m, c in result.counts.items()],
-        "climbs": [{
-            "start": str(c.start),
-            "best": str(c.best),
-            "n_evaluated": c.n_evaluated,
-            "path": [{**_mask_json(s.mask), "tail_mean": s.tail_mean,
-                      "p_value": s.p_value} for s in c.path],
-        } for c in result.climbs],
+        "counts": [
+            {**_mask_json(m), "count": c, "tail_mean": result.evaluations[m].tail_mean}
+            for m, c in result.counts.items()
+        ],
+        "climbs": [
+            {
+                "start": str(c.start),
+                "best": str(c.best),
+                "n_evaluated": c.n_evaluated,
+                "path": [
+                    {
+                        **_mask_json(s.mask),
+                        "tail_mean": s.tail_mean,
+                        "p_value": s.p_value,
+                    }
+                    for s in c.path
+                ],
+            }
+            for c in result.climbs
+        ],
         "evaluations": [ev.summary() for ev in result.evaluations.values()],
         "rows": rows,
     }
@@ -408,8 +648,11 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; bad input is one line on stderr and exit code 2."""
     try:
-        code = cli.main(args=list(argv) if argv is not None else None,
-                        prog_name="tscobs", standalone_mode=False)
+        code = cli.main(
+            args=list(argv) if argv is not None else None,
+            prog_name="tscobs",
+            standalone_mode=False,
+        )
     except click.exceptions.UsageError as error:
         name = error.ctx.command_path if error.ctx is not None else "tscobs"
         click.echo(f"{name}: error: {error.format_message()}", err=True)

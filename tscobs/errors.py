@@ -2,8 +2,8 @@
 
 Every error a user can cause derives from :class:`TscobsError`; the command line prints
 its message on one line and exits with code 2. Subclasses also derive from the builtin
-type a Python caller would expect (``ValueError`` for bad values, ``KeyError`` is avoided
-because its ``str()`` adds quotes).
+type a Python caller would expect (``ValueError`` for bad values, ``KeyError`` is
+avoided because its ``str()`` adds quotes).
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ class TscobsError(Exception):
 
 
 class InvalidMaskError(TscobsError, ValueError):
-    """A mask string or selection that cannot be parsed, or is empty where one is needed."""
+    """A mask that cannot be parsed, or an empty one where one is needed."""
 
 
 class UnknownGroupError(InvalidMaskError):
@@ -34,11 +34,11 @@ class UnknownNameError(TscobsError, ValueError):
 
 
 class ProblemError(TscobsError, ValueError):
-    """A problem or environment that cannot be used as given (spaces, indices, options)."""
+    """A problem or env that cannot be used as given (spaces, indices, options)."""
 
 
 def unknown(kind: str, name: str, valid: list[str] | tuple[str, ...]) -> str:
-    """Return the standard message for an unknown name: what it is and what would be valid.
+    """Return the message for an unknown name: what it is and what would be valid.
 
     Args:
         kind: what the name names, e.g. ``"problem"``.

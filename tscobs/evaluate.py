@@ -1,10 +1,10 @@
-"""Evaluate a mask: roll out many random policies and keep the right tail of their means.
+"""Evaluate a mask: roll out random policies, keep the right tail of their means.
 
-:func:`evaluate` cuts the work into :class:`Task` s of a few policies each (every rollout
-of those policies), runs them, and assembles an :class:`Evaluation`. Because every task's
-numbers depend only on its (mask, policy indices, rollout indices, seed), the result is the
-same however the work is cut. :func:`compare` evaluates several masks on the same policies
-and seeds and tests each against the first.
+:func:`evaluate` cuts the work into :class:`Task` s of a few policies each (every
+rollout of those policies), runs them, and assembles an :class:`Evaluation`. Because
+every task's numbers depend only on its (mask, policy indices, rollout indices, seed),
+the result is the same however the work is cut. :func:`compare` evaluates several masks
+on the same policies and seeds and tests each against the first.
 """
 
 from __future__ import annotations
@@ -119,9 +119,13 @@ class Evaluation:
 def check_budget(n_policies: int, n_rollouts: int, tail: float) -> None:
     """Raise a :class:`TscobsError` for non-positive counts or a tail outside (0, 1]."""
     if isinstance(n_policies, bool) or int(n_policies) != n_policies or n_policies < 1:
-        raise TscobsError(f"the number of policies must be a positive integer, got {n_policies}")
+        raise TscobsError(
+            f"the number of policies must be a positive integer, got {n_policies}"
+        )
     if isinstance(n_rollouts, bool) or int(n_rollouts) != n_rollouts or n_rollouts < 1:
-        raise TscobsError(f"the number of rollouts must be a positive integer, got {n_rollouts}")
+        raise TscobsError(
+            f"the number of rollouts must be a positive integer, got {n_rollouts}"
+        )
     if not 0.0 < float(tail) <= 1.0:
         raise TscobsError(f"tail must be in (0, 1], got {tail}")
 
@@ -173,7 +177,9 @@ def evaluate(
         rows = slice(task.policies[0], task.policies[-1] + 1)
         returns[rows] = result.returns
         for name, values in result.metrics.items():
-            metrics.setdefault(name, np.full((n_policies, n_rollouts), np.nan))[rows] = values
+            metrics.setdefault(name, np.full((n_policies, n_rollouts), np.nan))[
+                rows
+            ] = values
         if progress is not None:
             progress(task.size)
     return Evaluation(mask=m, returns=returns, seed=seed, tail=tail, metrics=metrics)
@@ -209,7 +215,7 @@ class ComparisonRow:
 
 @dataclass(frozen=True)
 class Comparison:
-    """Several masks evaluated on the same policies and seeds, each tested against the first.
+    """Masks evaluated on the same policies and seeds, each tested against the first.
 
     Attributes:
         rows: one per mask, in the order given; ``rows[0]`` is the reference.
@@ -281,15 +287,28 @@ def compare(
     done: dict[Mask, Evaluation] = {}
     for m in parsed:
         if m not in done:
-            done[m] = evaluate(problem, m, n_policies, n_rollouts, seed, tail,
-                               batch_size=batch_size, progress=progress)
+            done[m] = evaluate(
+                problem,
+                m,
+                n_policies,
+                n_rollouts,
+                seed,
+                tail,
+                batch_size=batch_size,
+                progress=progress,
+            )
     evaluations = [done[m] for m in parsed]
     first = evaluations[0]
     rows = [ComparisonRow(first, None)]
     for ev in evaluations[1:]:
         result = stats.compare_tails(
-            first.policy_means, ev.policy_means, tail, test=test,
-            alternative=alternative, confidence=confidence, seed=seed,
+            first.policy_means,
+            ev.policy_means,
+            tail,
+            test=test,
+            alternative=alternative,
+            confidence=confidence,
+            seed=seed,
         )
         rows.append(ComparisonRow(ev, result))
     return Comparison(rows=tuple(rows), test=test, alternative=alternative)

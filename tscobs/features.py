@@ -1,9 +1,9 @@
 """Feature spaces and masks: the one vocabulary of tscobs.
 
-A :class:`FeatureSpace` is an ordered tuple of named feature groups; a :class:`Mask` is a
-subset of them. Masks are written ``x+y`` (groups joined by ``+``, always printed in space
-order), as a bit string ``110`` (one digit per group, in space order), or as ``none`` /
-``all``.
+A :class:`FeatureSpace` is an ordered tuple of named feature groups; a :class:`Mask` is
+a subset of them. Masks are written ``x+y`` (groups joined by ``+``, always printed in
+space order), as a bit string ``110`` (one digit per group, in space order), or as
+``none`` / ``all``.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ __all__ = ["FeatureSpace", "Mask", "MaskLike"]
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _RESERVED = ("none", "all", "every")
+
 
 class FeatureSpace:
     """An ordered collection of named feature groups.
@@ -85,7 +86,9 @@ class FeatureSpace:
         try:
             return self._index[name]
         except KeyError:
-            raise UnknownGroupError(unknown("feature group", name, self._groups)) from None
+            raise UnknownGroupError(
+                unknown("feature group", name, self._groups)
+            ) from None
 
     def all(self) -> Mask:
         """The mask that selects every group."""
@@ -169,13 +172,16 @@ class Mask:
     def __post_init__(self) -> None:
         if len(self.bits) != len(self.space):
             raise InvalidMaskError(
-                f"mask has {len(self.bits)} bits for a space of {len(self.space)} groups"
+                f"mask has {len(self.bits)} bits for a space of "
+                f"{len(self.space)} groups"
             )
 
     @property
     def groups(self) -> tuple[str, ...]:
         """The selected group names, in space order."""
-        return tuple(g for g, on in zip(self.space.groups, self.bits) if on)
+        return tuple(
+            g for g, on in zip(self.space.groups, self.bits, strict=True) if on
+        )
 
     @property
     def bitstring(self) -> str:
@@ -198,9 +204,11 @@ class Mask:
         return sum(self.bits)
 
     def __contains__(self, name: object) -> bool:
-        return isinstance(name, str) and name in self.space and self.bits[
-            self.space.index(name)
-        ]
+        return (
+            isinstance(name, str)
+            and name in self.space
+            and self.bits[self.space.index(name)]
+        )
 
     def __lt__(self, other: Mask) -> bool:
         return self.bits < other.bits

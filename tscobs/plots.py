@@ -37,7 +37,7 @@ def _pyplot() -> Any:
 
 
 def check_plot_path(path: str | os.PathLike[str]) -> Path:
-    """Check that a figure can be written at ``path`` (suffix, folder) before any work."""
+    """Check before any work that a figure can be written at ``path``."""
     p = Path(path)
     suffix = p.suffix.lower().lstrip(".")
     if suffix not in FORMATS:
@@ -46,7 +46,9 @@ def check_plot_path(path: str | os.PathLike[str]) -> Path:
             f"{', '.join('.' + f for f in FORMATS)}"
         )
     if not p.parent.is_dir():
-        raise TscobsError(f"cannot write {str(p)!r}: folder {str(p.parent)!r} does not exist")
+        raise TscobsError(
+            f"cannot write {str(p)!r}: folder {str(p.parent)!r} does not exist"
+        )
     return p
 
 
@@ -85,23 +87,33 @@ def plot_tails(
     else:
         edges = np.linspace(low, high, bins + 1)
     fig, axes = plt.subplots(
-        len(evaluations), 1, sharex=True, squeeze=False,
-        figsize=(7.0, 1.2 + 1.1 * len(evaluations)), dpi=120,
+        len(evaluations),
+        1,
+        sharex=True,
+        squeeze=False,
+        figsize=(7.0, 1.2 + 1.1 * len(evaluations)),
+        dpi=120,
     )
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for i, (ev, tail_values) in enumerate(zip(evaluations, tails)):
+    for i, (ev, tail_values) in enumerate(zip(evaluations, tails, strict=True)):
         ax = axes[i, 0]
         colour = colours[i % len(colours)]
         ax.hist(tail_values, bins=edges, color=colour, alpha=0.75)
         ax.axvline(ev.tail_mean, color="black", linestyle="--", linewidth=1.2)
-        ax.set_title(f"{ev.mask}: tail mean {ev.tail_mean:.2f}", loc="left",
-                     fontsize="small")
+        ax.set_title(
+            f"{ev.mask}: tail mean {ev.tail_mean:.2f}", loc="left", fontsize="small"
+        )
         ax.set_ylabel("policies", fontsize="small")
     first = evaluations[0]
-    axes[-1, 0].set_xlabel(f"mean return of the best {first.tail:.0%} of random policies")
-    fig.suptitle(title or f"right tails ({first.n_policies} policies x "
-                          f"{first.n_rollouts} rollouts, seed {first.seed})",
-                 fontsize="medium")
+    axes[-1, 0].set_xlabel(
+        f"mean return of the best {first.tail:.0%} of random policies"
+    )
+    fig.suptitle(
+        title
+        or f"right tails ({first.n_policies} policies x "
+        f"{first.n_rollouts} rollouts, seed {first.seed})",
+        fontsize="medium",
+    )
     fig.tight_layout()
     fd, tmp = tempfile.mkstemp(suffix=target.suffix, dir=target.parent)
     os.close(fd)

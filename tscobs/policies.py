@@ -1,8 +1,8 @@
 """Random policy families: batched numpy policies identified by an index under a seed.
 
 A family draws the parameters of policy ``k`` from the experiment seed and ``k`` alone
-(:func:`tscobs.seeding.rng`), always for the *full* observation space. Evaluating under a
-mask then drops the rows of the first layer that belong to excluded inputs
+(:func:`tscobs.seeding.rng`), always for the *full* observation space. Evaluating under
+a mask then drops the rows of the first layer that belong to excluded inputs
 (:meth:`PolicyFamily.restrict`). This is the common-random-number rule: policy ``k`` has
 the same weights for a group under every mask, so two masks are compared on the same
 policies, not on different luck.
@@ -23,9 +23,9 @@ from tscobs import seeding
 from tscobs.errors import ProblemError, UnknownNameError, unknown
 
 __all__ = [
+    "MLP",
     "POLICY_FAMILIES",
     "Linear",
-    "MLP",
     "Params",
     "PolicyFamily",
     "Sign",
@@ -48,9 +48,7 @@ class PolicyFamily(ABC):
     input_key: ClassVar[str]
 
     @abstractmethod
-    def _draw(
-        self, rng: np.random.Generator, n_inputs: int, n_actions: int
-    ) -> Params:
+    def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
         """Draw one policy's parameters (no batch axis) for the full input space."""
 
     @abstractmethod
@@ -127,7 +125,7 @@ def repeat(params: Params, times: int) -> Params:
 
 
 def _scores(weights: np.ndarray, obs: np.ndarray) -> np.ndarray:
-    """Scores ``[s; 1] @ W`` for a batch: weights (n x (d+1) x m), obs (n x d) -> (n x m).
+    """Scores ``[s; 1] @ W``: weights (n x (d+1) x m), obs (n x d) -> (n x m).
 
     Row i depends only on row i of each input, computed the same way for any n, so
     results do not depend on how policies are batched.
@@ -142,9 +140,7 @@ class Linear(PolicyFamily):
     name = "linear"
     input_key = "W"
 
-    def _draw(
-        self, rng: np.random.Generator, n_inputs: int, n_actions: int
-    ) -> Params:
+    def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
         return {"W": rng.uniform(-1.0, 1.0, size=(n_inputs + 1, n_actions))}
 
     def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
@@ -171,9 +167,7 @@ class Sign(PolicyFamily):
                 f"sign policies choose among exactly 4 actions; the env has {n_actions}"
             )
 
-    def _draw(
-        self, rng: np.random.Generator, n_inputs: int, n_actions: int
-    ) -> Params:
+    def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
         return {"W": rng.uniform(-1.0, 1.0, size=(n_inputs + 1, 2))}
 
     def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
@@ -183,7 +177,7 @@ class Sign(PolicyFamily):
 
 
 class MLP(PolicyFamily):
-    """A two-layer perceptron, ``argmax(W2 . [tanh(W1 . [s; 1]); 1])``, weights U[-1, 1].
+    """A two-layer perceptron ``argmax(W2 . [tanh(W1 . [s; 1]); 1])``, weights U[-1, 1].
 
     Args:
         hidden: width of the hidden layer.
@@ -201,9 +195,7 @@ class MLP(PolicyFamily):
         """The hidden width."""
         return {"hidden": self.hidden}
 
-    def _draw(
-        self, rng: np.random.Generator, n_inputs: int, n_actions: int
-    ) -> Params:
+    def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
         return {
             "W1": rng.uniform(-1.0, 1.0, size=(n_inputs + 1, self.hidden)),
             "W2": rng.uniform(-1.0, 1.0, size=(self.hidden + 1, n_actions)),

@@ -1,10 +1,11 @@
 """Hill Climbing over masks, from one start, several, or every mask.
 
-From the current mask the climb evaluates every neighbour (one group flipped) that has not
-been the current mask before, tests each neighbour's right tail against the current one's,
-and moves to the best neighbour that is significantly better (p < alpha); it stops when
-none is. A mask is evaluated at most once per :func:`hill_climb` call, however many
-climbs and steps reach it: all climbs of a multi-start search share the evaluations.
+From the current mask the climb evaluates every neighbour (one group flipped) that has
+not been the current mask before, tests each neighbour's right tail against the current
+one's, and moves to the best neighbour that is significantly better (p < alpha); it
+stops when none is. A mask is evaluated at most once per :func:`hill_climb` call,
+however many climbs and steps reach it: all climbs of a multi-start search share the
+evaluations.
 """
 
 from __future__ import annotations
@@ -111,7 +112,7 @@ class SearchResult:
 
     @property
     def best(self) -> Mask:
-        """The mask returned; for several starts the most frequent (ties: higher tail)."""
+        """The mask returned; for several starts the most frequent (ties: tail)."""
         return next(iter(self.counts))
 
     @property
@@ -221,8 +222,14 @@ def hill_climb(
     def get(mask: Mask) -> Evaluation:
         if mask not in evaluations:
             evaluations[mask] = evaluate(
-                problem, mask, n_policies, n_rollouts, seed, tail,
-                batch_size=batch_size, progress=progress,
+                problem,
+                mask,
+                n_policies,
+                n_rollouts,
+                seed,
+                tail,
+                batch_size=batch_size,
+                progress=progress,
             )
         return evaluations[mask]
 
@@ -230,8 +237,13 @@ def hill_climb(
         key = (candidate, current)
         if key not in tested:
             result = stats.compare_tails(
-                get(candidate).policy_means, get(current).policy_means, tail,
-                test=test, alternative="greater", seed=seed, n_bootstrap=0,
+                get(candidate).policy_means,
+                get(current).policy_means,
+                tail,
+                test=test,
+                alternative="greater",
+                seed=seed,
+                n_bootstrap=0,
             )
             tested[key] = result.p_value
         return tested[key]
@@ -250,8 +262,9 @@ def hill_climb(
                 if neighbour in visited:
                     continue
                 used.add(neighbour)
-                trial = Trial(neighbour, get(neighbour).tail_mean,
-                              p_better(neighbour, current))
+                trial = Trial(
+                    neighbour, get(neighbour).tail_mean, p_better(neighbour, current)
+                )
                 trials.append(trial)
                 if strategy == "first" and trial.p_value < alpha:
                     chosen = trial

@@ -1,9 +1,10 @@
 """Where every random number comes from: one experiment seed, keyed by what it is for.
 
-All randomness derives from the experiment seed through :class:`numpy.random.SeedSequence`
-with a spawn key naming the stream and the indices it belongs to, never a worker or an
-order of execution. So policy ``k`` has the same weights, and rollout ``r`` of policy ``k``
-the same environment seed, under every mask, in every batch, on every executor.
+All randomness derives from the experiment seed through
+:class:`numpy.random.SeedSequence` with a spawn key naming the stream and the indices it
+belongs to, never a worker or an order of execution. So policy ``k`` has the same
+weights, and rollout ``r`` of policy ``k`` the same environment seed, under every mask,
+in every batch, on every executor.
 
 Environment seeds are needed by the thousand, so they are mixed in numpy from one
 SeedSequence state per experiment seed with the SplitMix64 finaliser, keyed by
@@ -40,7 +41,9 @@ def splitmix64(x: np.ndarray) -> np.ndarray:
         return z ^ (z >> np.uint64(31))
 
 
-def env_seeds(seed: int, policies: Sequence[int], rollouts: Sequence[int]) -> np.ndarray:
+def env_seeds(
+    seed: int, policies: Sequence[int], rollouts: Sequence[int]
+) -> np.ndarray:
     """Environment seeds, non-negative 31-bit ints: (n_policies x n_rollouts).
 
     Entry (i, j) depends only on ``seed``, ``policies[i]`` and ``rollouts[j]``.

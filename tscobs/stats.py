@@ -91,7 +91,7 @@ class TailComparison:
 
 
 def check_test(test: str) -> None:
-    """Raise :class:`~tscobs.errors.UnknownNameError` unless ``test`` is in :data:`TESTS`."""
+    """Raise an UnknownNameError unless ``test`` is in :data:`TESTS`."""
     if test not in TESTS:
         raise UnknownNameError(unknown("test", test, TESTS))
 
@@ -148,7 +148,9 @@ def _p_from_sides(greater: float, less: float, alternative: str) -> float:
     return min(1.0, 2.0 * min(greater, less))
 
 
-def welch(a: np.ndarray, b: np.ndarray, alternative: Alternative = "greater") -> TestResult:
+def welch(
+    a: np.ndarray, b: np.ndarray, alternative: Alternative = "greater"
+) -> TestResult:
     """Welch's t-test of mean(a) against mean(b).
 
     Args:
@@ -176,7 +178,11 @@ def welch(a: np.ndarray, b: np.ndarray, alternative: Alternative = "greater") ->
         if diff == 0.0:
             return TestResult(0.0, 1.0, math.nan)
         up = 0.0 if diff > 0 else 1.0
-        return TestResult(math.copysign(math.inf, diff), _p_from_sides(up, 1 - up, alternative), math.nan)
+        return TestResult(
+            math.copysign(math.inf, diff),
+            _p_from_sides(up, 1 - up, alternative),
+            math.nan,
+        )
     t = diff / math.sqrt(se2)
     df = se2**2 / (va**2 / (len(x) - 1) + vb**2 / (len(y) - 1))
     greater = float(sps.t.sf(t, df))
@@ -352,12 +358,20 @@ def compare_tails(
         result = mann_whitney(ta, tb, alternative)
     else:
         result = permutation_test(
-            a_means, b_means, tail, alternative=alternative,
-            n_resamples=n_resamples, seed=seed,
+            a_means,
+            b_means,
+            tail,
+            alternative=alternative,
+            n_resamples=n_resamples,
+            seed=seed,
         )
     if n_bootstrap > 0:
         low, high = bootstrap_ci(
-            a_means, b_means, tail, confidence=confidence, n_resamples=n_bootstrap,
+            a_means,
+            b_means,
+            tail,
+            confidence=confidence,
+            n_resamples=n_bootstrap,
             seed=seed,
         )
     else:

@@ -1,1 +1,1 @@
-"""Environments shipped with tscobs: the grid world (and, later, Paddle and SUMO traffic)."""
+"""Environments shipped with tscobs: the grid world (Paddle and SUMO come later)."""

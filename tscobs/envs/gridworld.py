@@ -7,11 +7,11 @@ observation has three feature groups, raw and not normalised:
 * ``y`` = y_goal - y_agent,
 * ``t`` = steps left until the time limit (``horizon`` at the start, 0 at the end).
 
-Actions are 0 up (y + 1), 1 left (x - 1), 2 right (x + 1), 3 down (y - 1); opposite moves
-sum to 3, which suits the ``sign`` policy family. A move off the grid leaves the agent in
-place. Reaching the goal gives +10 and ends the episode; using up the ``horizon`` steps
-without reaching it gives -10 and ends the episode (``terminated``: the time left is part
-of the state); every other step gives 0.
+Actions are 0 up (y + 1), 1 left (x - 1), 2 right (x + 1), 3 down (y - 1); opposite
+moves sum to 3, which suits the ``sign`` policy family. A move off the grid leaves the
+agent in place. Reaching the goal gives +10 and ends the episode; using up the
+``horizon`` steps without reaching it gives -10 and ends the episode (``terminated``:
+the time left is part of the state); every other step gives 0.
 
 The start is a deterministic function of the reset seed (a counter-based hash), so the
 batched env reproduces the single env episode for episode from the same seeds without
@@ -37,8 +37,9 @@ TIMEOUT_REWARD = -10.0
 # Moves as (dx, dy), indexed by action.
 _MOVES = np.array([[0, 1], [-1, 0], [1, 0], [0, -1]], dtype=np.int64)
 
+
 def start_cells(seeds: np.ndarray, size: int) -> tuple[np.ndarray, np.ndarray]:
-    """Agent and goal cells (as flat indices < size**2, always distinct) for each seed."""
+    """Agent and goal cells per seed: flat indices < size**2, always distinct."""
     h1 = splitmix64(np.asarray(seeds, dtype=np.int64).astype(np.uint64))
     h2 = splitmix64(h1)
     n_cells = np.uint64(size * size)
@@ -102,7 +103,7 @@ class GridWorldEnv(gym.Env[np.ndarray, np.int64]):
     def step(
         self, action: np.int64 | int
     ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        """Move, count down the time left, and pay +10 at the goal or -10 at the limit."""
+        """Move, count down, pay +10 at the goal or -10 at the time limit."""
         if not self.action_space.contains(np.int64(action)):
             raise ValueError(f"invalid action {action!r}; valid: 0, 1, 2, 3")
         self._agent = np.clip(self._agent + _MOVES[int(action)], 0, self.size - 1)
@@ -113,7 +114,7 @@ class GridWorldEnv(gym.Env[np.ndarray, np.int64]):
             return self._obs(), TIMEOUT_REWARD, True, False, {}
         return self._obs(), 0.0, False, False, {}
 
-    def render(self) -> str | None:  # type: ignore[override]
+    def render(self) -> str | None:
         """Draw the grid as text: ``A`` agent, ``G`` goal, top row is the highest y."""
         if self.render_mode != "ansi":
             return None

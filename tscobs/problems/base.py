@@ -1,8 +1,8 @@
 """The Problem protocol, and GymProblem: any Gymnasium env with named feature groups.
 
 A *problem* is what the engine searches over: a :class:`~tscobs.features.FeatureSpace`
-and a way to roll out random policies under a mask. :func:`tscobs.evaluate` cuts the work
-into (mask, policy indices, rollout indices, seed) tasks and calls
+and a way to roll out random policies under a mask. :func:`tscobs.evaluate` cuts the
+work into (mask, policy indices, rollout indices, seed) tasks and calls
 :meth:`Problem.rollout` on each.
 """
 
@@ -102,7 +102,7 @@ class MaskObservation(gym.ObservationWrapper[np.ndarray, Any, np.ndarray]):
         self.keep = np.asarray(keep, dtype=np.intp)
         low = space.low.reshape(-1)[self.keep]
         high = space.high.reshape(-1)[self.keep]
-        self.observation_space = gym.spaces.Box(low, high, dtype=space.dtype)  # type: ignore[arg-type]
+        self.observation_space = gym.spaces.Box(low, high, dtype=space.dtype)
 
     def observation(self, observation: np.ndarray) -> np.ndarray:
         """Return the kept entries."""

@@ -32,9 +32,7 @@ def gridworld(size: int = 10, horizon: int = 20, policy: str = "sign") -> GymPro
     )
 
 
-def planted(
-    length: int = 20, noise: float = 3.0, policy: str = "linear"
-) -> GymProblem:
+def planted(length: int = 20, noise: float = 3.0, policy: str = "linear") -> GymProblem:
     """A check problem: informative groups a, b and noise groups noise1, noise2."""
     from tscobs.testing.planted import planted_problem
 
@@ -107,10 +105,11 @@ def _coerce(name: str, key: str, value: Any, default: Any) -> Any:
 
 
 def make_problem(name: str, options: Mapping[str, Any] | None = None) -> Problem:
-    """Build the named problem with ``options`` (strings are converted to the option's type).
+    """Build the named problem; string options are converted to the option's type.
 
     Raises:
-        UnknownNameError: an unknown problem or option (the message lists the valid ones).
+        UnknownNameError: an unknown problem or option (the message lists the valid
+            ones).
     """
     spec = _spec(name)
     defaults = problem_options(name)
@@ -118,7 +117,8 @@ def make_problem(name: str, options: Mapping[str, Any] | None = None) -> Problem
     for key, value in (options or {}).items():
         if key not in defaults:
             raise UnknownNameError(
-                f"problem {name} has no option {key!r}; valid: {', '.join(sorted(defaults))}"
+                f"problem {name} has no option {key!r}; "
+                f"valid: {', '.join(sorted(defaults))}"
             )
         kwargs[key] = _coerce(name, key, value, defaults[key])
     try:

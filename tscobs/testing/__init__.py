@@ -1,5 +1,5 @@
-"""Tools for checking the engine and your own problems: planted problems with known answers."""
+"""Tools for checking the engine and your own problems: planted known answers."""
 
-from tscobs.testing.planted import PlantedEnv, BatchedPlanted, planted_problem
+from tscobs.testing.planted import BatchedPlanted, PlantedEnv, planted_problem
 
 __all__ = ["BatchedPlanted", "PlantedEnv", "planted_problem"]

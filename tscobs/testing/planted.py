@@ -34,8 +34,11 @@ def contexts(seeds: np.ndarray, step: int, noise: float) -> np.ndarray:
     """The (n x 4) contexts shown at ``step`` of the episodes reset with ``seeds``."""
     keys = splitmix64(np.asarray(seeds, dtype=np.int64).astype(np.uint64))
     with np.errstate(over="ignore"):
-        counters = (np.uint64(step) * np.uint64(4) + np.arange(4, dtype=np.uint64)
-                    + np.uint64(1)) * _GOLDEN
+        counters = (
+            np.uint64(step) * np.uint64(4)
+            + np.arange(4, dtype=np.uint64)
+            + np.uint64(1)
+        ) * _GOLDEN
     bits = splitmix64(keys[:, None] ^ counters[None, :])
     uniform = (bits >> np.uint64(11)).astype(np.float64) * 2.0**-53 * 2.0 - 1.0
     uniform[:, 2:] *= noise
@@ -82,7 +85,7 @@ class PlantedEnv(gym.Env[np.ndarray, np.int64]):
 
 
 class BatchedPlanted:
-    """Many planted episodes at once; episode i replays ``PlantedEnv`` reset with seeds[i].
+    """Many planted episodes at once; episode i replays ``PlantedEnv`` from seeds[i].
 
     Args:
         length: steps per episode.
@@ -124,7 +127,8 @@ def planted_problem(
         policy=policy,
         batched_env_fn=(
             functools.partial(BatchedPlanted, length=length, noise=noise)
-            if batched else None
+            if batched
+            else None
         ),
         name="planted",
         config={"length": length, "noise": noise},
