@@ -225,8 +225,9 @@ def permutation_test(
     """Permutation test of tail_mean(a) - tail_mean(b).
 
     The pooled per-policy means are split at random into samples of the original sizes
-    and both tail means recomputed; the p-value is the share of splits whose difference
-    is at least as extreme as the observed one. When there are no more distinct splits
+    and both tail means recomputed; the one-sided p-value is the share of splits whose
+    difference is at least as extreme as the observed one, the two-sided one twice the
+    smaller one-sided p-value (as in SciPy). When there are no more distinct splits
     than ``n_resamples`` they are all enumerated (an exact test); otherwise the Monte
     Carlo p-value is ``(1 + hits) / (1 + n_resamples)``.
 
@@ -249,14 +250,13 @@ def permutation_test(
     # Float sums of the same values in another order differ in the last bits.
     slack = 1e-9 * max(1.0, abs(observed))
 
-    def count(diffs: np.ndarray) -> tuple[int, int, int]:
+    def count(diffs: np.ndarray) -> tuple[int, int]:
         return (
             int(np.sum(diffs >= observed - slack)),
             int(np.sum(diffs <= observed + slack)),
-            int(np.sum(np.abs(diffs) >= abs(observed) - slack)),
         )
 
-    hits = np.zeros(3, dtype=np.int64)
+    hits = np.zeros(2, dtype=np.int64)
     if math.comb(n, na) <= n_resamples:
         combos = np.array(list(itertools.combinations(range(n), na)), dtype=np.intp)
         in_a = np.zeros((len(combos), n), dtype=bool)
@@ -279,8 +279,10 @@ def permutation_test(
             hits += count(diffs)
             done += m
         total, extra = n_resamples, 1
-    greater, less, both = ((h + extra) / (total + extra) for h in hits)
-    p = {"greater": greater, "less": less, "two-sided": both}[alternative]
+    greater, less = ((int(h) + extra) / (total + extra) for h in hits)
+    # Two-sided as in SciPy: twice the smaller one-sided p-value (the null
+    # distribution of a tail-mean difference need not be symmetric).
+    p = _p_from_sides(greater, less, alternative)
     return TestResult(observed, float(p))
 
 

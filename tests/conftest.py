@@ -1,0 +1,55 @@
+"""Shared fixtures: small problems with known answers."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import pytest
+
+from tscobs import seeding
+from tscobs.features import FeatureSpace, Mask
+from tscobs.problems.base import Rollouts
+
+
+class LandscapeProblem:
+    """A problem whose masks have known scores: returns ~ N(score(mask), 1) per policy.
+
+    Policy k's return under a mask is score(mask) + a standard normal draw keyed by
+    (seed, k, r), so the landscape of tail means is known in advance. It counts how
+    often each mask is rolled out, to check that a search never evaluates one twice.
+    """
+
+    def __init__(self, groups: Sequence[str], scores: dict[str, float]) -> None:
+        self._space = FeatureSpace(groups)
+        self.scores = {self._space.mask(k): v for k, v in scores.items()}
+        self.calls: dict[Mask, int] = {}
+
+    @property
+    def name(self) -> str:
+        return "landscape"
+
+    @property
+    def space(self) -> FeatureSpace:
+        return self._space
+
+    def config(self) -> dict[str, Any]:
+        return {"scores": {str(k): v for k, v in self.scores.items()}}
+
+    def rollout(
+        self, mask: Mask, policies: Sequence[int], rollouts: Sequence[int], seed: int
+    ) -> Rollouts:
+        self.calls[mask] = self.calls.get(mask, 0) + 1
+        noise = np.array(
+            [
+                [seeding.rng(seed, 9, k, r).standard_normal() for r in rollouts]
+                for k in policies
+            ]
+        )
+        return Rollouts(returns=self.scores.get(mask, 0.0) + noise)
+
+
+@pytest.fixture
+def landscape() -> type[LandscapeProblem]:
+    return LandscapeProblem

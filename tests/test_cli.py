@@ -1,0 +1,298 @@
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import tscobs
+from tscobs.cli import main
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize(
+    "command", [[], ["evaluate"], ["compare"], ["search"], ["problems"]]
+)
+def test_help_on_every_command(capsys, command):
+    code, out, _ = run(capsys, *command, "--help")
+    assert code == 0
+    assert "Usage: tscobs" in out
+
+
+def test_evaluate_json_matches_the_library(capsys):
+    code, out, _ = run(
+        capsys,
+        "evaluate",
+        "gridworld",
+        "--mask",
+        "x+y",
+        "--policies",
+        "200",
+        "--rollouts",
+        "3",
+        "--seed",
+        "4",
+        "--json",
+        "-q",
+    )
+    assert code == 0
+    data = json.loads(out)
+    ev = tscobs.evaluate(tscobs.make_problem("gridworld"), "x+y", 200, 3, 4)
+    assert data["mask"] == "x+y" and data["bits"] == "110"
+    assert data["tail_mean"] == pytest.approx(ev.tail_mean)
+    assert data["rows"][0]["p_value"] is None
+    assert data["tail_size"] == 30
+
+
+def test_evaluate_table_and_csv(capsys, tmp_path):
+    path = tmp_path / "returns.csv"
+    code, out, _ = run(
+        capsys,
+        "evaluate",
+        "gridworld",
+        "-m",
+        "110",
+        "--policies",
+        "20",
+        "--rollouts",
+        "2",
+        "--csv",
+        str(path),
+        "-q",
+    )
+    assert code == 0 and "x+y" in out and "tail mean" in out
+    frame = pd.read_csv(path)
+    assert list(frame.columns) == ["mask", "policy", "rollout", "return"]
+    assert len(frame) == 40
+
+
+def test_compare_json_plot_and_csv(capsys, tmp_path):
+    plot, csv = tmp_path / "fig3.png", tmp_path / "table.csv"
+    code, out, _ = run(
+        capsys,
+        "compare",
+        "gridworld",
+        "x+y",
+        "x",
+        "none",
+        "--policies",
+        "300",
+        "--rollouts",
+        "5",
+        "--json",
+        "-q",
+        "--plot",
+        str(plot),
+        "--csv",
+        str(csv),
+    )
+    assert code == 0
+    data = json.loads(out)
+    assert [r["mask"] for r in data["rows"]] == ["x+y", "x", "none"]
+    assert data["rows"][0]["p_value"] is None
+    assert all(0.0 <= r["p_value"] <= 1.0 for r in data["rows"][1:])
+    assert data["rows"][2]["p_value"] < 0.01
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert list(pd.read_csv(csv)["mask"]) == ["x+y", "x", "none"]
+
+
+def test_compare_table_marks_the_reference(capsys):
+    code, out, _ = run(
+        capsys,
+        "compare",
+        "gridworld",
+        "x+y",
+        "x",
+        "--policies",
+        "100",
+        "--rollouts",
+        "2",
+        "-q",
+        "--test",
+        "permutation",
+    )
+    assert code == 0
+    assert "permutation test, H1: x+y has the greater tail" in out
+
+
+def test_search_json(capsys):
+    code, out, _ = run(capsys, "search", "gridworld", "--start", "all", "--json", "-q")
+    assert code == 0
+    data = json.loads(out)
+    assert data["best"] == "x+y" and data["best_bits"] == "110"
+    assert data["n_evaluated"] == 6
+    assert [s["mask"] for s in data["climbs"][0]["path"]] == ["x+y+t", "x+y"]
+    moved = [r for r in data["rows"] if r["moved"]]
+    assert [r["mask"] for r in moved] == ["x+y"] and moved[0]["p_value"] < 0.01
+    assert all({"mask", "tail_mean", "p_value"} <= set(r) for r in data["rows"])
+
+
+def test_search_every_table(capsys, tmp_path):
+    csv = tmp_path / "path.csv"
+    code, out, _ = run(
+        capsys,
+        "search",
+        "gridworld",
+        "--start",
+        "every",
+        "--policies",
+        "300",
+        "--rollouts",
+        "5",
+        "-q",
+        "--csv",
+        str(csv),
+    )
+    assert code == 0
+    assert "returned mask" in out and "8 starts" in out
+    assert set(pd.read_csv(csv)["climb"]) == set(range(8))
+
+
+def test_problem_options(capsys):
+    code, out, _ = run(
+        capsys,
+        "evaluate",
+        "gridworld",
+        "-m",
+        "x+y",
+        "-o",
+        "size=4",
+        "-o",
+        "horizon=6",
+        "--policies",
+        "50",
+        "--rollouts",
+        "2",
+        "--json",
+        "-q",
+    )
+    assert code == 0
+    problem = tscobs.make_problem("gridworld", {"size": "4", "horizon": "6"})
+    ev = tscobs.evaluate(problem, "x+y", 50, 2, 0)
+    assert json.loads(out)["tail_mean"] == pytest.approx(ev.tail_mean)
+
+
+def test_problems_lists_groups(capsys):
+    code, out, _ = run(capsys, "problems", "--json")
+    assert code == 0
+    first = json.loads(out)["problems"][0]
+    assert first["name"] == "gridworld" and first["groups"] == ["x", "y", "t"]
+
+
+BAD = [
+    (
+        ["evaluate", "nope", "-m", "x"],
+        "unknown problem 'nope'; valid: gridworld, planted",
+    ),
+    (
+        ["evaluate", "gridworld", "-m", "x+z"],
+        "unknown feature group 'z'; valid: x, y, t",
+    ),
+    (["evaluate", "gridworld", "-m", ""], "empty mask"),
+    (["evaluate", "gridworld"], "Missing option '--mask'"),
+    (
+        ["evaluate", "gridworld", "-m", "x", "--tail", "0"],
+        "'--tail': 0.0 is not in the range",
+    ),
+    (["evaluate", "gridworld", "-m", "x", "--tail", "1.01"], "'--tail'"),
+    (["evaluate", "gridworld", "-m", "x", "--policies", "0"], "'--policies': 0 is not"),
+    (["evaluate", "gridworld", "-m", "x", "--rollouts", "-3"], "'--rollouts'"),
+    (["evaluate", "gridworld", "-m", "x", "-o", "size"], "'size' is not KEY=VALUE"),
+    (["evaluate", "gridworld", "-m", "x", "-o", "size=big"], "must be an integer"),
+    (
+        ["evaluate", "gridworld", "-m", "x", "-o", "colour=red"],
+        "has no option 'colour'",
+    ),
+    (["compare", "gridworld", "x+y"], "at least two masks"),
+    (["compare", "gridworld", "x", "q"], "unknown feature group 'q'"),
+    (["compare", "gridworld", "x", "y", "--test", "ttest"], "'--test'"),
+    (["search", "gridworld", "--start", "every", "--start", "x"], "cannot be combined"),
+    (["search", "gridworld", "--alpha", "1"], "'--alpha'"),
+    (["search", "gridworld", "--start", "010101"], "bit string '010101' has 6 digits"),
+]
+
+
+@pytest.mark.parametrize(("args", "message"), BAD)
+def test_bad_input_is_one_line_and_exit_2(capsys, args, message):
+    code, out, err = run(capsys, *args)
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and message in err
+    assert "Traceback" not in err
+
+
+def test_bad_input_writes_nothing(capsys, tmp_path):
+    plot, csv = tmp_path / "fig.png", tmp_path / "t.csv"
+    code, _, _ = run(
+        capsys,
+        "compare",
+        "gridworld",
+        "x",
+        "zz",
+        "--plot",
+        str(plot),
+        "--csv",
+        str(csv),
+    )
+    assert code == 2
+    code, _, err = run(
+        capsys,
+        "compare",
+        "gridworld",
+        "x",
+        "y",
+        "--plot",
+        str(tmp_path / "fig.txt"),
+        "--csv",
+        str(csv),
+    )
+    assert code == 2 and "use a name ending in .png" in err
+    code, _, err = run(
+        capsys,
+        "compare",
+        "gridworld",
+        "x",
+        "y",
+        "--csv",
+        str(tmp_path / "missing" / "t.csv"),
+    )
+    assert code == 2 and "does not exist" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_console_script_exit_code_and_stderr():
+    done = subprocess.run(
+        [sys.executable, "-m", "tscobs", "evaluate", "gridworld", "-m", "w"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 2
+    assert done.stderr == "tscobs: error: unknown feature group 'w'; valid: x, y, t\n"
+    assert done.stdout == ""
+
+
+def test_same_seed_same_output(capsys):
+    args = [
+        "compare",
+        "gridworld",
+        "x+y",
+        "t",
+        "--policies",
+        "100",
+        "--rollouts",
+        "2",
+        "--json",
+        "-q",
+        "--seed",
+        "9",
+    ]
+    first = run(capsys, *args)[1]
+    assert run(capsys, *args)[1] == first
+    assert np.isfinite(json.loads(first)["rows"][1]["p_value"])

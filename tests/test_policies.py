@@ -1,0 +1,94 @@
+import numpy as np
+import pytest
+
+from tscobs import seeding
+from tscobs.errors import ProblemError, UnknownNameError
+from tscobs.policies import MLP, Linear, Sign, make_policy, repeat
+
+
+@pytest.mark.parametrize("family", [Linear(), Sign(), MLP(hidden=5)])
+def test_policy_k_is_the_same_in_any_batch(family):
+    alone = family.sample(7, [3], 6, 4)
+    batch = family.sample(7, [0, 1, 2, 3, 4], 6, 4)
+    reordered = family.sample(7, [3, 0], 6, 4)
+    for name in alone:
+        np.testing.assert_array_equal(alone[name][0], batch[name][3])
+        np.testing.assert_array_equal(alone[name][0], reordered[name][0])
+
+
+@pytest.mark.parametrize("family", [Linear(), Sign(), MLP(hidden=5)])
+def test_weights_are_uniform_in_minus_one_one(family):
+    params = family.sample(0, range(200), 5, 4)
+    for value in params.values():
+        assert value.min() >= -1.0 and value.max() <= 1.0
+        assert value.min() < -0.9 and value.max() > 0.9
+
+
+def test_different_seeds_and_keys_give_different_policies():
+    a = Linear().sample(0, [0], 3, 2)["W"]
+    assert not np.array_equal(a, Linear().sample(1, [0], 3, 2)["W"])
+    assert not np.array_equal(a, Linear().sample(0, [0], 3, 2, key=(1,))["W"])
+
+
+def test_restrict_drops_rows_and_keeps_the_bias():
+    # Common random numbers: the rows kept are exactly the full-space rows.
+    family = Linear()
+    full = family.sample(0, [0, 1], 4, 3)
+    part = family.restrict(full, np.array([1, 3]))
+    assert part["W"].shape == (2, 3, 3)
+    np.testing.assert_array_equal(part["W"][:, 0], full["W"][:, 1])
+    np.testing.assert_array_equal(part["W"][:, 1], full["W"][:, 3])
+    np.testing.assert_array_equal(part["W"][:, 2], full["W"][:, 4])
+    assert family.restrict(full, np.array([], dtype=int))["W"].shape == (2, 1, 3)
+
+
+def test_linear_is_argmax_of_w_times_s1():
+    params = {"W": np.array([[[1.0, -1.0, 0.0], [0.0, 0.0, 0.5]]])}  # d=1, 3 actions
+    # scores for s: [s, -s, 0.5]
+    obs = np.array([[2.0], [-2.0], [0.1]])
+    assert Linear().act(repeat(params, 3), obs).tolist() == [0, 1, 2]
+
+
+def test_sign_maps_sign_patterns_to_actions():
+    # f1 = s0, f2 = s1 (no bias)
+    w = np.array([[[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]])
+    obs = np.array([[-1.0, -1.0], [-1.0, 1.0], [1.0, -1.0], [1.0, 1.0]])
+    assert Sign().act(repeat({"W": w}, 4), obs).tolist() == [0, 1, 2, 3]
+
+
+def test_sign_needs_four_actions():
+    with pytest.raises(ProblemError, match="exactly 4 actions"):
+        Sign().sample(0, [0], 2, 3)
+
+
+def test_mlp_computes_two_layers():
+    rng = np.random.default_rng(0)
+    params = MLP(hidden=3).sample(0, [0, 1], 2, 4)
+    obs = rng.normal(size=(2, 2))
+    for i in range(2):
+        w1, w2 = params["W1"][i], params["W2"][i]
+        h = np.tanh(np.append(obs[i], 1.0) @ w1)
+        expected = int(np.argmax(np.append(h, 1.0) @ w2))
+        assert (
+            MLP().act({"W1": w1[None], "W2": w2[None]}, obs[i : i + 1])[0] == expected
+        )
+
+
+def test_make_policy_errors():
+    with pytest.raises(
+        UnknownNameError, match="unknown policy family 'tree'; valid: linear, mlp, sign"
+    ):
+        make_policy("tree")
+    with pytest.raises(ProblemError, match="hidden width"):
+        make_policy("mlp", hidden=0)
+    assert make_policy("mlp", hidden=4).options() == {"hidden": 4}
+
+
+def test_env_seeds_depend_only_on_policy_and_rollout():
+    grid = seeding.env_seeds(3, [0, 1, 2], [0, 1])
+    assert grid.shape == (3, 2)
+    assert seeding.env_seeds(3, [2], [1])[0, 0] == grid[2, 1]
+    assert seeding.env_seed(3, 1, 0) == grid[1, 0]
+    assert len(np.unique(grid)) == 6
+    assert (grid >= 0).all() and (grid < 2**31).all()
+    assert not np.array_equal(grid, seeding.env_seeds(4, [0, 1, 2], [0, 1]))

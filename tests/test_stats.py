@@ -1,0 +1,158 @@
+import math
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+from tscobs import stats
+from tscobs.errors import TscobsError, UnknownNameError
+
+
+@pytest.mark.parametrize(
+    ("n", "tail", "k"), [(1000, 0.15, 150), (10, 0.15, 2), (3, 0.01, 1), (7, 1.0, 7)]
+)
+def test_tail_size(n, tail, k):
+    assert stats.tail_size(n, tail) == k
+
+
+@pytest.mark.parametrize("tail", [0.0, -0.1, 1.5])
+def test_tail_outside_unit_interval(tail):
+    with pytest.raises(TscobsError, match=r"tail must be in \(0, 1\]"):
+        stats.tail_size(10, tail)
+
+
+def test_right_tail_is_the_largest_values_descending():
+    values = np.array([5.0, -1.0, 3.0, 9.0, 0.0, 7.0, 2.0, 8.0, 1.0, 4.0])
+    np.testing.assert_array_equal(stats.right_tail(values, 0.3), [9.0, 8.0, 7.0])
+    assert stats.tail_mean(values, 0.3) == 8.0
+
+
+def test_welch_hand_computed():
+    # means 2.5 and 1.5; variances 5/3 and 1/3; se^2 = 0.5, t = sqrt 2;
+    # df = 0.25 / ((5/12)^2/3 + (1/12)^2/3) = 108/26.
+    result = stats.welch(np.array([1.0, 2, 3, 4]), np.array([1.0, 1, 2, 2]))
+    assert result.statistic == pytest.approx(math.sqrt(2))
+    assert result.df == pytest.approx(108 / 26)
+    assert result.p_value == pytest.approx(sps.t.sf(math.sqrt(2), 108 / 26))
+
+
+@pytest.mark.parametrize("alternative", ["greater", "less", "two-sided"])
+def test_welch_matches_scipy(alternative):
+    rng = np.random.default_rng(1)
+    a, b = rng.normal(0.3, 1.0, 40), rng.normal(0.0, 2.0, 25)
+    ours = stats.welch(a, b, alternative)
+    ref = sps.ttest_ind(a, b, equal_var=False, alternative=alternative)
+    assert ours.statistic == pytest.approx(ref.statistic)
+    assert ours.p_value == pytest.approx(ref.pvalue)
+
+
+def test_welch_with_constant_tails():
+    # SciPy gives NaN; a tail of all 10s does beat a tail of all 8s.
+    assert stats.welch(np.full(5, 10.0), np.full(5, 8.0)).p_value == 0.0
+    assert stats.welch(np.full(5, 8.0), np.full(5, 10.0)).p_value == 1.0
+    assert stats.welch(np.full(5, 8.0), np.full(5, 8.0)).p_value == 1.0
+
+
+def test_welch_needs_two_values():
+    with pytest.raises(TscobsError, match="at least 2 values in each tail"):
+        stats.welch(np.array([1.0]), np.array([1.0, 2.0]))
+
+
+def test_mann_whitney_hand_computed():
+    # Every one of the 6 pairs has a > b: U = 6, exact p = 1 / C(5, 2).
+    result = stats.mann_whitney(np.array([3.0, 4, 5]), np.array([1.0, 2]))
+    assert result.statistic == 6.0
+    assert result.p_value == pytest.approx(0.1)
+    assert stats.mann_whitney(np.ones(4), np.ones(3)).p_value == 1.0
+
+
+@pytest.mark.parametrize("alternative", ["greater", "less", "two-sided"])
+def test_mann_whitney_matches_scipy(alternative):
+    rng = np.random.default_rng(2)
+    a, b = rng.normal(0.5, 1.0, 30), rng.normal(0.0, 1.0, 35)
+    ref = sps.mannwhitneyu(a, b, alternative=alternative)
+    ours = stats.mann_whitney(a, b, alternative)
+    assert ours.statistic == pytest.approx(ref.statistic)
+    assert ours.p_value == pytest.approx(ref.pvalue)
+
+
+def test_permutation_exact_hand_computed():
+    # tail 0.5 of 2 values = the max: observed 4 - 2 = 2; of the 6 splits of
+    # {1,2,3,4} only the observed one reaches 2; two-sided is twice the smaller side.
+    a, b = np.array([3.0, 4.0]), np.array([1.0, 2.0])
+    assert stats.permutation_test(a, b, 0.5).p_value == pytest.approx(1 / 6)
+    assert stats.permutation_test(
+        a, b, 0.5, alternative="two-sided"
+    ).p_value == pytest.approx(2 / 6)  # 2 * min(1/6, 1)
+    assert stats.permutation_test(a, b, 0.5, alternative="less").p_value == 1.0
+    assert stats.permutation_test(a, b, 0.5).statistic == 2.0
+
+
+@pytest.mark.parametrize("alternative", ["greater", "less", "two-sided"])
+def test_permutation_matches_scipy_exact(alternative):
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(0.8, 1.0, 5), rng.normal(0.0, 1.0, 6)
+
+    def statistic(x, y, axis):
+        k_x, k_y = (
+            stats.tail_size(x.shape[axis], 0.4),
+            stats.tail_size(y.shape[axis], 0.4),
+        )
+        return -np.sort(-x, axis=axis)[..., :k_x].mean(axis=axis) + np.sort(
+            -y, axis=axis
+        )[..., :k_y].mean(axis=axis)
+
+    ref = sps.permutation_test(
+        (a, b),
+        statistic,
+        permutation_type="independent",
+        alternative=alternative,
+        n_resamples=10_000,
+    )
+    ours = stats.permutation_test(a, b, 0.4, alternative=alternative)
+    assert ours.statistic == pytest.approx(ref.statistic)
+    assert ours.p_value == pytest.approx(ref.pvalue)
+
+
+def test_permutation_monte_carlo_is_seeded_and_sensible():
+    rng = np.random.default_rng(4)
+    a, b = rng.normal(0.0, 1.0, 300), rng.normal(0.0, 1.0, 300)
+    p1 = stats.permutation_test(a, b, 0.15, n_resamples=2000, seed=5).p_value
+    assert p1 == stats.permutation_test(a, b, 0.15, n_resamples=2000, seed=5).p_value
+    assert 0.01 < p1 < 0.99  # same distribution
+    shifted = stats.permutation_test(a + 1.0, b, 0.15, n_resamples=2000).p_value
+    assert shifted == pytest.approx(1 / 2001)  # nothing as extreme in 2000 splits
+
+
+def test_bootstrap_ci_covers_the_shift_and_is_seeded():
+    rng = np.random.default_rng(6)
+    a, b = rng.normal(2.0, 1.0, 2000), rng.normal(0.0, 1.0, 2000)
+    low, high = stats.bootstrap_ci(a, b, 0.15, seed=1)
+    observed = stats.tail_mean(a, 0.15) - stats.tail_mean(b, 0.15)
+    assert low < observed < high
+    assert low > 1.6 and high < 2.4
+    assert (low, high) == stats.bootstrap_ci(a, b, 0.15, seed=1)
+
+
+def test_compare_tails_uses_the_tails():
+    rng = np.random.default_rng(7)
+    # Same bulk, but a has a fatter right tail: tails differ, means barely.
+    b = rng.normal(0.0, 1.0, 1000)
+    a = np.where(rng.random(1000) < 0.1, rng.normal(3.0, 0.5, 1000), b)
+    for test in stats.TESTS:
+        result = stats.compare_tails(a, b, 0.15, test=test, n_resamples=2000)
+        assert result.p_value < 0.001, test
+        assert result.n_tail == (150, 150)
+        assert result.difference > 0 and result.ci_low > 0
+        reverse = stats.compare_tails(b, a, 0.15, test=test, n_resamples=2000)
+        assert reverse.p_value > 0.99, test
+
+
+def test_compare_tails_bad_names():
+    with pytest.raises(
+        UnknownNameError,
+        match="unknown test 'ttest'; valid: welch, mannwhitney, permutation",
+    ):
+        stats.compare_tails(np.zeros(5), np.zeros(5), test="ttest")
+    with pytest.raises(UnknownNameError, match="unknown alternative"):
+        stats.compare_tails(np.zeros(5), np.zeros(5), alternative="bigger")
