@@ -98,6 +98,8 @@ def test_compare_json_plot_and_csv(capsys, tmp_path):
     assert data["rows"][0]["p_value"] is None
     assert all(0.0 <= r["p_value"] <= 1.0 for r in data["rows"][1:])
     assert data["rows"][2]["p_value"] < 0.01
+    assert data["rows"][2]["significant"] is True and data["alpha"] == 0.05
+    assert data["rows"][0]["significant"] is None
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert list(pd.read_csv(csv)["mask"]) == ["x+y", "x", "none"]
 

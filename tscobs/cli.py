@@ -98,6 +98,16 @@ def _budget_options(func: F) -> F:
     return func
 
 
+def _alpha_option(help_text: str) -> Callable[[F], F]:
+    return click.option(
+        "--alpha",
+        type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
+        default=0.05,
+        show_default=True,
+        help=help_text,
+    )
+
+
 def _parse_options(options: Sequence[str]) -> dict[str, str]:
     parsed: dict[str, str] = {}
     for item in options:
@@ -348,6 +358,7 @@ def _returns_frame(ev: Evaluation) -> pd.DataFrame:
 @click.argument("problem_name", metavar="PROBLEM")
 @click.argument("masks", nargs=-1, required=True)
 @_budget_options
+@_alpha_option("Significance level: rows with p < alpha are marked significant.")
 @click.option(
     "--plot",
     "plot_path",
@@ -369,6 +380,7 @@ def compare_command(
     batch_size: int,
     as_json: bool,
     quiet: bool,
+    alpha: float,
     plot_path: str | None,
     csv_path: str | None,
 ) -> None:
@@ -402,6 +414,9 @@ def compare_command(
             progress=progress,
         )
     frame = result.to_frame()
+    frame["significant"] = [
+        None if r.p_value is None else bool(r.p_value < alpha) for r in result.rows
+    ]
     if plot_path:
         from tscobs.plots import plot_tails
 
@@ -421,6 +436,7 @@ def compare_command(
                 "reference": str(result.reference),
                 "test": test,
                 "alternative": result.alternative,
+                "alpha": alpha,
                 "n_policies": n_policies,
                 "n_rollouts": n_rollouts,
                 "seed": seed,
@@ -434,10 +450,11 @@ def compare_command(
     click.echo(
         _header(problem, n_policies, n_rollouts, seed, tail)
         + f"; {test} test, H1: {result.reference} has the greater tail"
+        + f" (* p < {alpha:g})"
     )
     click.echo(
         _table(
-            ["mask", "bits", "tail mean", "diff vs first", "95% CI", "p-value"],
+            ["mask", "bits", "tail mean", "diff vs first", "95% CI", "p-value", "sig"],
             [
                 [
                     str(r.mask),
@@ -448,6 +465,7 @@ def compare_command(
                     if r.test is None
                     else f"[{_fmt(r.test.ci_low)}, {_fmt(r.test.ci_high)}]",
                     _fmt(r.p_value, 4),
+                    "*" if r.p_value is not None and r.p_value < alpha else "",
                 ]
                 for r in result.rows
             ],
@@ -468,13 +486,7 @@ def compare_command(
     help="Start mask (repeatable), 'all' (the full space) or 'every' "
     "(one climb from each mask).",
 )
-@click.option(
-    "--alpha",
-    type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
-    default=0.05,
-    show_default=True,
-    help="Significance level of a move.",
-)
+@_alpha_option("Significance level of a move.")
 @click.option(
     "--strategy",
     type=click.Choice(STRATEGIES),
