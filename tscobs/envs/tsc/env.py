@@ -1,0 +1,426 @@
+"""The RESCO-style multi-agent traffic-signal env, a native PettingZoo ParallelEnv.
+
+Agents are the controlled signals. Each decision step lasts ``step_length`` simulated
+seconds: a signal whose action changes its green shows the yellow (green links that turn
+red get ``y``) for ``yellow_length`` seconds, then the new green for the rest of the
+step; a signal that keeps its green keeps it all step. Signals that are not controlled
+run their own programs. An episode runs from the scenario's start to its end time
+(360 decisions on ingolstadt7) and then every agent is truncated; the last ``infos``
+carry the episode's metrics (:mod:`.metrics`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import shutil
+import tempfile
+import weakref
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from tscobs.envs.tsc import metrics as metrics_mod
+from tscobs.envs.tsc import observations, rewards, sumo
+from tscobs.envs.tsc.network import Scenario, custom, scenario
+from tscobs.envs.tsc.observations import VEHICLES, FeatureGroup, Measurement, Tracker
+from tscobs.envs.tsc.signals import Signal, SignalError, build_signal
+from tscobs.errors import TscobsError
+
+__all__ = ["TrafficSignalEnv", "parallel_env"]
+
+_LIBSUMO_OWNER: weakref.ReferenceType[TrafficSignalEnv] | None = None
+
+
+class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
+    """Traffic signal control on SUMO: one agent per controlled signal.
+
+    Args:
+        map: a RESCO map name (``ingolstadt7``, ...) or a :class:`Scenario`.
+        controlled: the signals to control: ``None`` for the map's RESCO ``lights``
+            (every signal where that list is empty), or any list of signal ids.
+        features: a preset (``resco``, ``all``, ``drq``, ``drq_norm``), group names
+            joined by ``+``, or a list of group names (:mod:`.observations`).
+        scale: ``drq_norm`` (RESCO's scaling) or ``raw``; default: the preset's.
+        reward: ``wait`` (minus the total wait, RESCO) or ``wait_norm``.
+        seed: SUMO's seed for the first reset without a seed.
+        end_time: override the scenario's end time (a shorter episode).
+        max_green: seconds after which a held green is forced to the next green
+            phase (a standard controller constraint; ``None``, the default, is RESCO's
+            behaviour: no limit).
+        keep_programs: observe but do not act: every signal runs its own program
+            (the fixed-time baseline).
+        backend: ``libsumo`` (default, in-process) or ``traci`` (a subprocess).
+        gui: show ``sumo-gui`` (needs ``backend="traci"``).
+        distance: detection distance to the next signal, metres (RESCO: 200).
+        tripinfo: collect the episode metrics from SUMO's tripinfo output.
+        sumo_args: extra SUMO command-line arguments.
+    """
+
+    metadata = {"name": "tscobs_tsc_v0", "render_modes": []}  # noqa: RUF012
+
+    def __init__(
+        self,
+        map: str | Scenario = "ingolstadt7",  # noqa: A002 (the issue's name)
+        controlled: Sequence[str] | None = None,
+        features: str | Sequence[str] = "resco",
+        scale: str | None = None,
+        reward: str = "wait",
+        seed: int = 0,
+        *,
+        end_time: int | None = None,
+        max_green: int | None = None,
+        keep_programs: bool = False,
+        backend: str = "libsumo",
+        gui: bool = False,
+        distance: float = observations.DETECTION_DISTANCE,
+        tripinfo: bool = True,
+        sumo_args: Sequence[str] = (),
+    ) -> None:
+        if isinstance(map, Scenario):
+            sc = map
+            if end_time is not None:
+                sc = dataclasses.replace(sc, end_time=int(end_time))
+        else:
+            sc = scenario(map, end_time=end_time)
+        sc.check_files()
+        self.scenario = sc
+        self.groups, self.scale = observations.resolve(features, scale)
+        self.reward_fn = rewards.resolve(reward)
+        if max_green is not None and max_green < sc.step_length:
+            raise TscobsError(
+                f"max_green must be at least the step length ({sc.step_length} s), "
+                f"got {max_green}"
+            )
+        self.max_green = max_green
+        self.keep_programs = keep_programs
+        self.backend = backend
+        self.gui = gui
+        self.distance = float(distance)
+        self.collect_tripinfo = tripinfo
+        self.sumo_args = list(sumo_args)
+        self._next_seed = int(seed)
+        self._needs = frozenset().union(
+            *(g.needs for g in self.groups), self.reward_fn.needs, {VEHICLES}
+        )
+        self._norms = np.array(
+            [g.norm if self.scale == "drq_norm" else 1.0 for g in self.groups]
+        )
+        self._conn: Any = None
+        self._tmp: str | None = None
+        self._closed = False
+        self._running = False
+
+        # Read the signals from the network once (the first simulation is kept for
+        # the first reset).
+        self._start(self._next_seed)
+        all_ids = list(self._conn.trafficlight.getIDList())
+        wanted = list(controlled) if controlled is not None else list(sc.lights)
+        if controlled is None and not wanted:
+            wanted = all_ids
+        unknown_ids = [tl for tl in wanted if tl not in all_ids]
+        if unknown_ids:
+            shown = ", ".join(all_ids[:30]) + (" ..." if len(all_ids) > 30 else "")
+            self.close()
+            raise SignalError(
+                f"unknown signal {unknown_ids[0]!r} on {sc.name}; valid: {shown}"
+            )
+        if len(set(wanted)) != len(wanted):
+            self.close()
+            raise SignalError(f"a signal is listed twice in {wanted}")
+        try:
+            self.signals = {
+                tl: build_signal(self._conn, tl, sc.lane_sets.get(tl)) for tl in wanted
+            }
+        except TscobsError:
+            self.close()
+            raise
+        self.possible_agents = list(wanted)
+        self.agents: list[str] = []
+        self._trackers = {tl: Tracker(s, self.distance) for tl, s in self.signals.items()}
+        self._obs_spaces = {
+            tl: spaces.Box(
+                low=0.0,
+                high=np.inf,
+                shape=(len(s.lanes) * len(self.groups),),
+                dtype=np.float32,
+            )
+            for tl, s in self.signals.items()
+        }
+        self._act_spaces = {tl: spaces.Discrete(s.n_actions) for tl, s in self.signals.items()}
+        self._fresh = True  # the simulation started above is unused so far
+
+    # -- spaces and layout -------------------------------------------------------
+
+    def observation_space(self, agent: str) -> spaces.Box:
+        """The agent's observation space (the same object on every call)."""
+        return self._obs_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Discrete:
+        """The agent's action space: one action per green phase."""
+        return self._act_spaces[agent]
+
+    @property
+    def feature_names(self) -> tuple[str, ...]:
+        """The observed feature groups, in observation order within a lane."""
+        return tuple(g.name for g in self.groups)
+
+    def layout(self, agent: str) -> dict[str, list[int]]:
+        """Group name -> the indices of its entries in the agent's flat observation."""
+        n_groups = len(self.groups)
+        n_lanes = len(self.signals[agent].lanes)
+        return {
+            g.name: [lane * n_groups + j for lane in range(n_lanes)]
+            for j, g in enumerate(self.groups)
+        }
+
+    # -- simulation --------------------------------------------------------------
+
+    def _sumo_args(self, seed: int) -> list[str]:
+        sc = self.scenario
+        args = [
+            "-n", str(sc.net),
+            "-r", ",".join(str(r) for r in sc.routes),
+            "--begin", str(sc.start_time),
+            "--no-step-log", "--no-warnings",
+            "--time-to-teleport", "-1",
+            "--seed", str(seed),
+        ]
+        if self.collect_tripinfo:
+            if self._tmp is None:
+                self._tmp = tempfile.mkdtemp(prefix="tscobs-")
+            args += [
+                "--tripinfo-output", os.path.join(self._tmp, "tripinfo.xml"),
+                "--tripinfo-output.write-unfinished",
+            ]
+        return args + self.sumo_args
+
+    def _start(self, seed: int) -> None:
+        global _LIBSUMO_OWNER
+        if self._closed:
+            raise TscobsError("this env has been closed")
+        self._stop()
+        if self.backend == "libsumo":
+            owner = _LIBSUMO_OWNER() if _LIBSUMO_OWNER is not None else None
+            if owner is not None and owner is not self:
+                owner._taken_over()
+            _LIBSUMO_OWNER = weakref.ref(self)
+        self._conn, _ = sumo.start(self.backend, self._sumo_args(seed), gui=self.gui)
+        self._sim_seed = seed
+        self._running = True
+
+    def _taken_over(self) -> None:
+        # libsumo runs one simulation per process: another env has started its own.
+        self._running = False
+        self._conn = None
+        self.agents = []
+
+    def _stop(self) -> None:
+        if self._running and self._conn is not None:
+            self._conn.close()
+        self._running = False
+
+    def _phase_state(self, agent: str) -> str:
+        return self.signals[agent].greens[self._phase[agent]]
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
+        """Start an episode; ``seed`` is SUMO's seed (else the next one in turn)."""
+        if seed is not None:
+            self._next_seed = int(seed)
+        sumo_seed = self._next_seed
+        self._next_seed += 1
+        if not (self._fresh and self._running and sumo_seed == self._sim_seed):
+            self._start(sumo_seed)
+        self._fresh = False
+        self._episode_seed = sumo_seed
+        self.agents = list(self.possible_agents)
+        self._time = float(self.scenario.start_time)
+        self._phase = {tl: 0 for tl in self.agents}
+        self._held = {tl: 0.0 for tl in self.agents}
+        self._queue_sum = 0.0
+        self._queue_steps = 0
+        for tracker in self._trackers.values():
+            tracker.reset()
+        if not self.keep_programs:
+            for tl in self.agents:
+                self._conn.trafficlight.setRedYellowGreenState(tl, self._phase_state(tl))
+        measurements = self._measure()
+        obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
+        return obs, {tl: {} for tl in self.agents}
+
+    def _measure(self) -> dict[str, Measurement]:
+        step = float(self.scenario.step_length)
+        out = {}
+        for tl in self.agents:
+            phase = self._program_phase(tl) if self.keep_programs else self._phase[tl]
+            out[tl] = self._trackers[tl].measure(self._conn, phase, step, self._needs)
+        return out
+
+    def _program_phase(self, agent: str) -> int:
+        # Under its own program a signal may be in yellow; report the green it matches
+        # best (its lanes' green links), for the phase features.
+        state = self._conn.trafficlight.getRedYellowGreenState(agent)
+        greens = self.signals[agent].greens
+        if state in greens:
+            return greens.index(state)
+        scores = [sum(a == b for a, b in zip(state, g, strict=True)) for g in greens]
+        return int(np.argmax(scores))
+
+    def _observe(self, agent: str, m: Measurement) -> np.ndarray:
+        signal = self.signals[agent]
+        columns = [g.compute(m, signal) for g in self.groups]
+        values = np.stack(columns, axis=1) / self._norms
+        return values.reshape(-1).astype(np.float32)
+
+    def step(
+        self, actions: dict[str, int]
+    ) -> tuple[
+        dict[str, np.ndarray],
+        dict[str, float],
+        dict[str, bool],
+        dict[str, bool],
+        dict[str, dict[str, Any]],
+    ]:
+        """Apply one action per agent and advance one decision step."""
+        if not self.agents:
+            raise TscobsError("the episode is over: call reset() first")
+        if not self._running:
+            raise TscobsError(
+                "this env's simulation was taken over by another env in this process "
+                "(libsumo runs one simulation per process): use backend='traci' to run "
+                "several at once"
+            )
+        sc = self.scenario
+        conn = self._conn
+        changed: list[str] = []
+        if not self.keep_programs:
+            for tl in self.agents:
+                if tl not in actions:
+                    raise TscobsError(f"no action given for signal {tl!r}")
+                action = int(actions[tl])
+                n = self.signals[tl].n_actions
+                if not 0 <= action < n:
+                    raise TscobsError(
+                        f"action {action} of signal {tl!r} is not in 0..{n - 1}"
+                    )
+                current = self._phase[tl]
+                if (
+                    self.max_green is not None
+                    and action == current
+                    and n > 1
+                    and self._held[tl] + sc.step_length > self.max_green
+                ):
+                    action = (current + 1) % n
+                if action != current:
+                    conn.trafficlight.setRedYellowGreenState(
+                        tl, self.signals[tl].yellow(current, action)
+                    )
+                    self._phase[tl] = action
+                    self._held[tl] = 0.0
+                    changed.append(tl)
+                self._held[tl] += sc.step_length
+        end = self._time + sc.step_length
+        if changed:
+            conn.simulationStep(self._time + sc.yellow_length)
+            for tl in changed:
+                conn.trafficlight.setRedYellowGreenState(tl, self._phase_state(tl))
+        conn.simulationStep(end)
+        self._time = end
+        measurements = self._measure()
+        obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
+        rew = {tl: self.reward_fn.compute(m) for tl, m in measurements.items()}
+        queued = [m.queue for m in measurements.values() if m.queue is not None]
+        if queued:
+            self._queue_sum += float(sum(q.sum() for q in queued))
+            self._queue_steps += 1
+        done = self._time >= sc.end_time
+        terminations = {tl: False for tl in self.agents}
+        truncations = {tl: done for tl in self.agents}
+        infos: dict[str, dict[str, Any]] = {tl: {} for tl in self.agents}
+        if done:
+            episode = self._finish()
+            infos = {tl: {"metrics": dict(episode)} for tl in self.agents}
+            self.agents = []
+        return obs, rew, terminations, truncations, infos
+
+    def _finish(self) -> dict[str, float]:
+        """End the simulation (writing unfinished trips) and read the metrics."""
+        self._stop()
+        result: dict[str, float] = {}
+        if self.collect_tripinfo and self._tmp is not None:
+            path = Path(self._tmp) / "tripinfo.xml"
+            if path.is_file():
+                result.update(metrics_mod.read_tripinfo(path))
+        result["queue"] = (
+            self._queue_sum / self._queue_steps if self._queue_steps else float("nan")
+        )
+        result["seed"] = float(self._episode_seed)
+        return result
+
+    def close(self) -> None:
+        """Stop SUMO and remove the env's temporary files."""
+        global _LIBSUMO_OWNER
+        self._stop()
+        self._closed = True
+        if _LIBSUMO_OWNER is not None and _LIBSUMO_OWNER() is self:
+            _LIBSUMO_OWNER = None
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            self._tmp = None
+
+    def __del__(self) -> None:
+        try:
+            if not self._closed:
+                self.close()
+        except Exception:  # noqa: BLE001 (never raise from a finaliser)
+            pass
+
+    def state(self) -> np.ndarray:
+        """The concatenated observations of every agent (for centralised critics)."""
+        raise NotImplementedError("state() is not provided by this env")
+
+
+def parallel_env(
+    map: str | Scenario = "ingolstadt7",  # noqa: A002
+    controlled: Sequence[str] | None = None,
+    features: str | Sequence[str] = "resco",
+    reward: str = "wait",
+    seed: int = 0,
+    *,
+    net: str | os.PathLike[str] | None = None,
+    routes: str | os.PathLike[str] | Sequence[str | os.PathLike[str]] | None = None,
+    step_length: int = 10,
+    yellow_length: int = 3,
+    start_time: int = 0,
+    end_time: int | None = None,
+    **kwargs: Any,
+) -> TrafficSignalEnv:
+    """Make the traffic env for a RESCO map, or for any ``net`` + ``routes`` files.
+
+    Example:
+        ``parallel_env(map="ingolstadt7", features="phase+wait+queue")``;
+        ``parallel_env(net="my.net.xml", routes="my.rou.xml", end_time=1800)``.
+
+    See :class:`TrafficSignalEnv` for the other options.
+    """
+    if net is not None or routes is not None:
+        if net is None or routes is None:
+            raise TscobsError("give both net and routes for a custom scenario")
+        route_list = (
+            [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
+        )
+        map = custom(
+            net, route_list, step_length=step_length, yellow_length=yellow_length,
+            start_time=start_time, end_time=end_time if end_time is not None else 3600,
+        )
+        end_time = None
+    return TrafficSignalEnv(
+        map, controlled, features, reward=reward, seed=seed, end_time=end_time, **kwargs
+    )
+

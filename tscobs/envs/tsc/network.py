@@ -1,0 +1,193 @@
+"""Scenarios: a SUMO network, its demand, RESCO's timing and lane sets.
+
+The eight RESCO maps come from one table, RESCO's own map and signal configuration
+(``data/map_config.json``, ``data/signal_config.json``), with the net and route files in
+the project's ``networks/`` and ``routes/`` folders. Any other SUMO network is a
+:func:`custom` scenario; its lanes are derived from the signals' controlled links.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from tscobs.errors import TscobsError, UnknownNameError, unknown
+
+__all__ = ["Scenario", "ScenarioError", "custom", "data_root", "maps", "scenario"]
+
+
+class ScenarioError(TscobsError, ValueError):
+    """A scenario that cannot be used: missing or malformed files, bad timing."""
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A traffic scenario.
+
+    Attributes:
+        name: the map's name.
+        net: the ``.net.xml`` file.
+        routes: the demand files (``.rou.xml``).
+        lights: the signals RESCO controls on this map (empty: all of them).
+        step_length: seconds per decision.
+        yellow_length: seconds of yellow on a phase change (within the step).
+        start_time: simulation second of the first decision.
+        end_time: simulation second at which the episode ends.
+        lane_sets: per signal, RESCO's movements (e.g. ``S-W``) -> inbound lane ids;
+            signals not listed get their lanes from their controlled links.
+    """
+
+    name: str
+    net: Path
+    routes: tuple[Path, ...]
+    lights: tuple[str, ...] = ()
+    step_length: int = 10
+    yellow_length: int = 3
+    start_time: int = 0
+    end_time: int = 3600
+    lane_sets: dict[str, dict[str, list[str]]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.step_length < 1:
+            raise ScenarioError(f"step length must be at least 1 s, got {self.step_length}")
+        if not 0 <= self.yellow_length < self.step_length:
+            raise ScenarioError(
+                f"yellow length must be in [0, step length {self.step_length}), "
+                f"got {self.yellow_length}"
+            )
+        if self.end_time <= self.start_time:
+            raise ScenarioError(
+                f"end time {self.end_time} must be after start time {self.start_time}"
+            )
+
+    @property
+    def n_decisions(self) -> int:
+        """Decisions per episode."""
+        return -(-(self.end_time - self.start_time) // self.step_length)
+
+    def check_files(self) -> None:
+        """Raise :class:`ScenarioError` if a net or route file is missing or not XML."""
+        for path, kind in [(self.net, "net"), *((r, "route") for r in self.routes)]:
+            if not path.is_file():
+                raise ScenarioError(f"{kind} file {str(path)!r} does not exist")
+            with open(path, "rb") as f:
+                head = f.read(512).lstrip()
+            if not head.startswith(b"<"):
+                raise ScenarioError(f"{kind} file {str(path)!r} is not an XML file")
+
+    def config(self) -> dict[str, Any]:
+        """The scenario's settings, for reports and fingerprints."""
+        return {
+            "map": self.name,
+            "net": self.net.name,
+            "routes": [r.name for r in self.routes],
+            "step_length": self.step_length,
+            "yellow_length": self.yellow_length,
+            "start_time": self.start_time,
+            "end_time": self.end_time,
+        }
+
+
+def data_root() -> Path:
+    """The folder holding ``networks/`` and ``routes/``.
+
+    ``TSCOBS_DATA`` if set, else the source checkout this package was installed from.
+    """
+    env = os.environ.get("TSCOBS_DATA")
+    if env:
+        return Path(env)
+    return Path(__file__).resolve().parents[3]
+
+
+@cache
+def _tables() -> tuple[dict[str, Any], dict[str, Any]]:
+    data = resources.files("tscobs.envs.tsc") / "data"
+    maps_table = json.loads((data / "map_config.json").read_text())
+    signals_table = json.loads((data / "signal_config.json").read_text())
+    return maps_table, signals_table
+
+
+def maps() -> list[str]:
+    """The names of the RESCO maps."""
+    return list(_tables()[0])
+
+
+def scenario(
+    name: str, *, end_time: int | None = None, root: Path | None = None
+) -> Scenario:
+    """The RESCO scenario ``name``.
+
+    Args:
+        name: one of :func:`maps`.
+        end_time: override the episode's end (a shorter horizon for quick runs).
+        root: folder with ``networks/`` and ``routes/`` (default :func:`data_root`).
+
+    Raises:
+        UnknownNameError: an unknown map (the message lists the valid ones).
+        ScenarioError: the map's files are not where they should be.
+    """
+    maps_table, signals_table = _tables()
+    if name not in maps_table:
+        raise UnknownNameError(unknown("map", name, maps()))
+    cfg = maps_table[name]
+    base = root or data_root()
+    net = base / "networks" / name / f"{name}.net.xml"
+    route_dir = base / "routes" / name
+    routes = tuple(sorted(route_dir.glob("*.rou.xml"))) if route_dir.is_dir() else ()
+    if not net.is_file() or not routes:
+        raise ScenarioError(
+            f"the files of map {name} are missing under {str(base)!r} (expected "
+            f"networks/{name}/{name}.net.xml and routes/{name}/*.rou.xml); set "
+            "TSCOBS_DATA to the folder that holds networks/ and routes/"
+        )
+    sig = signals_table.get(name, {})
+    lane_sets = {
+        tl: dict(v["lane_sets"]) for tl, v in sig.items() if isinstance(v, dict)
+        and "lane_sets" in v
+    }
+    start = int(cfg["start_time"])
+    end = int(cfg["end_time"]) if end_time is None else int(end_time)
+    return Scenario(
+        name=name,
+        net=net,
+        routes=routes,
+        lights=tuple(cfg["lights"]),
+        step_length=int(cfg["step_length"]),
+        yellow_length=int(cfg["yellow_length"]),
+        start_time=start,
+        end_time=end,
+        lane_sets=lane_sets,
+    )
+
+
+def custom(
+    net: str | os.PathLike[str],
+    routes: str | os.PathLike[str] | list[str | os.PathLike[str]],
+    *,
+    name: str | None = None,
+    step_length: int = 10,
+    yellow_length: int = 3,
+    start_time: int = 0,
+    end_time: int = 3600,
+    lights: tuple[str, ...] = (),
+) -> Scenario:
+    """A scenario from any SUMO net and route files (lanes from the controlled links)."""
+    route_list = [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
+    net_path = Path(net)
+    sc = Scenario(
+        name=name or net_path.name.removesuffix(".net.xml"),
+        net=net_path,
+        routes=tuple(Path(r) for r in route_list),
+        lights=tuple(lights),
+        step_length=step_length,
+        yellow_length=yellow_length,
+        start_time=start_time,
+        end_time=end_time,
+    )
+    sc.check_files()
+    return sc

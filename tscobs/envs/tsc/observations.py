@@ -1,0 +1,277 @@
+"""Per-lane feature groups: a registry, RESCO's definitions, and the reads they need.
+
+Every group gives one number per observed lane of a signal. An agent's observation is
+the flat concatenation, lane by lane, of the selected groups: for lanes l1, l2 and groups
+(phase, queue) it is ``[phase(l1), queue(l1), phase(l2), queue(l2)]``.
+
+RESCO's definitions (``Signal.observe`` and ``states.drq`` in its sources):
+
+* a vehicle is *observed* when it is on one of the signal's lanes and its next traffic
+  light (``vehicle.getNextTLS``) is at most 200 m ahead;
+* each signal keeps its own waiting counter per vehicle: when SUMO first reports an
+  observed vehicle waiting (its waiting time > 0, i.e. it went below 0.1 m/s) the counter
+  starts at SUMO's waiting time; after that it grows by the step length at every
+  observation, moving or not, until the vehicle is no longer observed by the signal;
+* ``queue`` = observed vehicles with a counter > 0, ``approach`` = those with none,
+  ``wait`` = the sum of the counters, ``speed`` = the sum of the observed speeds;
+* ``drq_norm`` scaling divides approach, wait and queue by 28 and speed by 20 * 28.
+
+``phase`` here is an indicator that the lane has a green link now. RESCO's own drq state
+instead sets 1 on the lane whose *index in the lane list* equals the current phase index
+(a quirk: it is not a one-hot of the phase and it says nothing about the lane); that
+quirk is the group ``drq_phase``, used by the ``drq`` and ``drq_norm`` presets that
+reproduce RESCO's state exactly.
+
+A new group is a new :class:`FeatureGroup` passed to :func:`register`; the env needs no
+change.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from tscobs.envs.tsc.signals import Signal
+from tscobs.errors import UnknownNameError, unknown
+
+__all__ = [
+    "DETECTION_DISTANCE",
+    "GROUPS",
+    "PRESETS",
+    "FeatureGroup",
+    "Measurement",
+    "Tracker",
+    "register",
+    "resolve",
+]
+
+DETECTION_DISTANCE = 200.0
+"""Metres to the next traffic light within which a vehicle is observed (RESCO)."""
+
+VEHICLES = "vehicles"
+SPEED = "speed"
+OCCUPANCY = "occupancy"
+
+
+@dataclass
+class Measurement:
+    """What was read for one signal at one decision step: per-lane arrays (n_lanes,).
+
+    Only the arrays the selected groups and the reward need are filled; the others
+    stay ``None``.
+    """
+
+    phase: int
+    approach: np.ndarray | None = None
+    queue: np.ndarray | None = None
+    wait: np.ndarray | None = None
+    speed: np.ndarray | None = None
+    occupancy: np.ndarray | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class FeatureGroup:
+    """A per-lane feature group.
+
+    Attributes:
+        name: the group's name (a mask token).
+        compute: (measurement, signal) -> (n_lanes,) raw values.
+        needs: the reads it needs: ``vehicles`` (observed vehicles and their waiting
+            counters), ``speed``, ``occupancy``.
+        norm: the ``drq_norm`` divisor (1 for none).
+        sensor: what a real sensor would have to measure to provide it.
+    """
+
+    name: str
+    compute: Callable[[Measurement, Signal], np.ndarray]
+    needs: frozenset[str]
+    norm: float
+    sensor: str
+
+
+def _get(m: Measurement, attr: str) -> np.ndarray:
+    value = getattr(m, attr)
+    assert value is not None, f"{attr} was not read"
+    return np.asarray(value, dtype=np.float64)
+
+
+GROUPS: dict[str, FeatureGroup] = {}
+"""The registry: group name -> definition."""
+
+
+def register(group: FeatureGroup) -> FeatureGroup:
+    """Add a feature group to the registry (replacing one of the same name)."""
+    GROUPS[group.name] = group
+    return group
+
+
+register(FeatureGroup(
+    "phase",
+    lambda m, s: s.lane_green[m.phase].astype(np.float64),
+    frozenset(),
+    1.0,
+    "the controller's own state: which lanes have green (no sensor)",
+))
+register(FeatureGroup(
+    "drq_phase",
+    lambda m, s: (np.arange(len(s.lanes)) == m.phase).astype(np.float64),
+    frozenset(),
+    1.0,
+    "RESCO's drq phase quirk: 1 on the lane whose index is the phase index",
+))
+register(FeatureGroup(
+    "approach",
+    lambda m, s: _get(m, "approach"),
+    frozenset({VEHICLES}),
+    28.0,
+    "moving vehicles within 200 m of the stop line (camera, radar or probe data)",
+))
+register(FeatureGroup(
+    "wait",
+    lambda m, s: _get(m, "wait"),
+    frozenset({VEHICLES}),
+    28.0,
+    "accumulated waiting time of stopped vehicles within 200 m (camera tracking)",
+))
+register(FeatureGroup(
+    "queue",
+    lambda m, s: _get(m, "queue"),
+    frozenset({VEHICLES}),
+    28.0,
+    "stopped (waiting) vehicles within 200 m (camera, radar or a chain of loops)",
+))
+register(FeatureGroup(
+    "speed",
+    lambda m, s: _get(m, "speed"),
+    frozenset({VEHICLES, SPEED}),
+    20.0 * 28.0,
+    "sum of the speeds of vehicles within 200 m (radar or camera)",
+))
+register(FeatureGroup(
+    "occupancy",
+    lambda m, s: _get(m, "occupancy"),
+    frozenset({OCCUPANCY}),
+    1.0,
+    "share of the lane's length covered by vehicles (SUMO's lane occupancy, 0..1; "
+    "a long loop detector or a camera)",
+))
+
+RESCO_GROUPS = ("phase", "approach", "wait", "queue", "speed")
+PRESETS: dict[str, tuple[tuple[str, ...], str]] = {
+    "resco": (RESCO_GROUPS, "drq_norm"),
+    "all": (("phase", "approach", "wait", "queue", "speed", "occupancy"), "drq_norm"),
+    "drq": (("drq_phase", "approach", "wait", "queue", "speed"), "raw"),
+    "drq_norm": (("drq_phase", "approach", "wait", "queue", "speed"), "drq_norm"),
+}
+"""Named feature sets: groups and their scaling."""
+
+SCALES = ("drq_norm", "raw")
+
+
+def resolve(
+    features: str | Sequence[str], scale: str | None = None
+) -> tuple[tuple[FeatureGroup, ...], str]:
+    """The feature groups and scaling for a preset name or a list of group names.
+
+    Raises:
+        UnknownNameError: an unknown preset, group or scale (listing the valid ones).
+    """
+    if isinstance(features, str):
+        if features in PRESETS:
+            names, default_scale = PRESETS[features]
+        else:
+            names, default_scale = tuple(p.strip() for p in features.split("+")), "drq_norm"
+    else:
+        names, default_scale = tuple(features), "drq_norm"
+    chosen = scale or default_scale
+    if chosen not in SCALES:
+        raise UnknownNameError(unknown("scale", chosen, SCALES))
+    groups = []
+    for name in names:
+        if name not in GROUPS:
+            raise UnknownNameError(
+                unknown("feature group", name, [*GROUPS, *(f"{p} (preset)" for p in PRESETS)])
+            )
+        groups.append(GROUPS[name])
+    if not groups:
+        raise UnknownNameError("no feature group selected")
+    if len({g.name for g in groups}) != len(groups):
+        raise UnknownNameError(f"feature groups listed twice in {list(names)}")
+    return tuple(groups), chosen
+
+
+class Tracker:
+    """Reads one signal's lanes and keeps RESCO's waiting counters.
+
+    Args:
+        signal: the signal.
+        distance: detection distance to the next traffic light, metres.
+    """
+
+    def __init__(self, signal: Signal, distance: float = DETECTION_DISTANCE) -> None:
+        self.signal = signal
+        self.distance = distance
+        self.counters: dict[str, float] = {}
+        self.seen: set[str] = set()
+
+    def reset(self) -> None:
+        """Forget every vehicle (a new episode)."""
+        self.counters = {}
+        self.seen = set()
+
+    def measure(
+        self, conn: Any, phase: int, step_length: float, needs: frozenset[str]
+    ) -> Measurement:
+        """Read what ``needs`` asks for; update the counters when vehicles are read."""
+        m = Measurement(phase=phase)
+        lanes = self.signal.lanes
+        n = len(lanes)
+        if OCCUPANCY in needs:
+            m.occupancy = np.array(
+                [conn.lane.getLastStepOccupancy(lane) for lane in lanes], dtype=np.float64
+            )
+        if VEHICLES not in needs:
+            return m
+        want_speed = SPEED in needs
+        approach = np.zeros(n)
+        queue = np.zeros(n)
+        wait = np.zeros(n)
+        speed = np.zeros(n)
+        counters = self.counters
+        seen: set[str] = set()
+        get_ids = conn.lane.getLastStepVehicleIDs
+        next_tls = conn.vehicle.getNextTLS
+        waiting = conn.vehicle.getWaitingTime
+        get_speed = conn.vehicle.getSpeed
+        limit = self.distance
+        for i, lane in enumerate(lanes):
+            for vehicle in get_ids(lane):
+                ahead = next_tls(vehicle)
+                if not ahead or ahead[0][2] > limit:
+                    continue
+                seen.add(vehicle)
+                if vehicle in counters:
+                    counters[vehicle] += step_length
+                else:
+                    w = waiting(vehicle)
+                    if w > 0:
+                        counters[vehicle] = w
+                c = counters.get(vehicle, 0.0)
+                if c > 0:
+                    queue[i] += 1
+                    wait[i] += c
+                else:
+                    approach[i] += 1
+                if want_speed:
+                    speed[i] += get_speed(vehicle)
+        for gone in self.seen - seen:
+            counters.pop(gone, None)
+        self.seen = seen
+        m.approach, m.queue, m.wait = approach, queue, wait
+        if want_speed:
+            m.speed = speed
+        return m
