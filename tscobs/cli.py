@@ -657,6 +657,242 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
     }
 
 
+# -- traffic: networks and baseline controllers -------------------------------------
+
+
+def _traffic_map(spec: str, end_time: int | None) -> Any:
+    """A RESCO map name, or a folder holding one .net.xml and its .rou.xml files."""
+    from tscobs.envs.tsc.network import custom, maps, scenario
+
+    path = Path(spec)
+    if spec not in maps() and path.is_dir():
+        nets = sorted(path.glob("*.net.xml"))
+        routes = sorted(path.glob("*.rou.xml"))
+        if len(nets) != 1 or not routes:
+            raise TscobsError(
+                f"folder {spec!r} must hold one .net.xml and at least one .rou.xml file"
+            )
+        return custom(nets[0], list(routes), end_time=end_time or 3600)
+    return scenario(spec, end_time=end_time)
+
+
+def _split_ids(text: str | None) -> list[str] | None:
+    if text is None:
+        return None
+    ids = [part.strip() for part in text.split(",") if part.strip()]
+    if not ids:
+        raise TscobsError("--controlled needs at least one signal id")
+    return ids
+
+
+@cli.group("networks")
+def networks_group() -> None:
+    """The RESCO maps, and synthetic scenarios made with SUMO's tools."""
+
+
+@networks_group.command("list")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+def networks_list(as_json: bool) -> None:
+    """List the RESCO maps: controlled signals, lanes, green phases and timing."""
+    from tscobs.envs.tsc.env import TrafficSignalEnv
+    from tscobs.envs.tsc.network import maps, scenario
+
+    rows: list[dict[str, Any]] = []
+    for name in maps():
+        sc = scenario(name)
+        env = TrafficSignalEnv(sc, tripinfo=False)
+        try:
+            rows.append(
+                {
+                    "map": name,
+                    "signals": len(env.possible_agents),
+                    "lanes": sum(
+                        len(env.signals[a].lanes) for a in env.possible_agents
+                    ),
+                    "green_phases": [
+                        env.signals[a].n_actions for a in env.possible_agents
+                    ],
+                    "step_length": sc.step_length,
+                    "yellow_length": sc.yellow_length,
+                    "start_time": sc.start_time,
+                    "end_time": sc.end_time,
+                    "decisions": sc.n_decisions,
+                    "resco_lights": bool(sc.lights),
+                }
+            )
+        finally:
+            env.close()
+    if as_json:
+        _json({"maps": rows})
+        return
+    click.echo(
+        _table(
+            [
+                "map",
+                "signals",
+                "lanes",
+                "green phases",
+                "step/yellow s",
+                "time",
+                "decisions",
+            ],
+            [
+                [
+                    r["map"],
+                    str(r["signals"]) + ("" if r["resco_lights"] else " (all)"),
+                    str(r["lanes"]),
+                    ",".join(str(g) for g in r["green_phases"]),
+                    f"{r['step_length']}/{r['yellow_length']}",
+                    f"{r['start_time']}-{r['end_time']}",
+                    str(r["decisions"]),
+                ]
+                for r in rows
+            ],
+        )
+    )
+
+
+@networks_group.command("generate")
+@click.argument("layout", type=click.Choice(["single", "arterial", "grid"]))
+@click.argument("out_dir", type=click.Path(file_okay=False))
+@click.option(
+    "--size",
+    type=click.IntRange(min=1),
+    default=3,
+    show_default=True,
+    help="Signals per row (arterial) or per side (grid).",
+)
+@click.option(
+    "--lanes",
+    type=click.IntRange(min=1),
+    default=2,
+    show_default=True,
+    help="Lanes per direction.",
+)
+@click.option(
+    "--length",
+    type=click.FloatRange(min=1.0),
+    default=200.0,
+    show_default=True,
+    help="Metres between junctions.",
+)
+@click.option(
+    "--demand",
+    type=click.FloatRange(min=0.0, min_open=True),
+    default=600.0,
+    show_default=True,
+    help="Vehicles per hour.",
+)
+@click.option(
+    "--end",
+    type=click.IntRange(min=1),
+    default=3600,
+    show_default=True,
+    help="Seconds of demand (the episode's length).",
+)
+@click.option(
+    "--seed",
+    type=int,
+    default=0,
+    show_default=True,
+    help="Seed of netgenerate and randomTrips.",
+)
+@click.option("--name", help="File stem [default: the layout].")
+def networks_generate(
+    layout: str,
+    out_dir: str,
+    size: int,
+    lanes: int,
+    length: float,
+    demand: float,
+    end: int,
+    seed: int,
+    name: str | None,
+) -> None:
+    """Make a synthetic scenario (net + routes) with SUMO's netgenerate and randomTrips.
+
+    Example: tscobs networks generate grid results/grid3 --size 3 --demand 900
+    """
+    from tscobs.envs.tsc.generate import generate
+
+    made = generate(
+        layout,
+        out_dir,
+        name=name,
+        size=size,
+        length=length,
+        lanes=lanes,
+        demand=demand,
+        end=end,
+        seed=seed,
+    )
+    click.echo(
+        f"net:    {made.net}\nroutes: {made.routes}\n"
+        f"run it: tscobs simulate {out_dir} --controller max-pressure"
+    )
+
+
+@cli.command("simulate")
+@click.argument("map_name", metavar="MAP")
+@click.option(
+    "--controller",
+    type=click.Choice(["fixed", "max-pressure", "greedy", "random"]),
+    default="fixed",
+    show_default=True,
+    help="The baseline controller.",
+)
+@click.option("--seed", type=int, default=0, show_default=True, help="SUMO's seed.")
+@click.option("--controlled", help="Comma-separated signal ids [default: the map's].")
+@click.option(
+    "--end-time",
+    type=click.IntRange(min=1),
+    help="End the episode at this simulation second.",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+def simulate_command(
+    map_name: str,
+    controller: str,
+    seed: int,
+    controlled: str | None,
+    end_time: int | None,
+    as_json: bool,
+) -> None:
+    """Run one episode under a baseline controller and print its metrics.
+
+    MAP is a RESCO map (see `tscobs networks list`) or a folder with a .net.xml and
+    .rou.xml (e.g. from `tscobs networks generate`).
+    Example: tscobs simulate ingolstadt7 --controller max-pressure --seed 0
+    """
+    from tscobs.envs.tsc.controllers import simulate
+
+    sc = _traffic_map(map_name, end_time)
+    result = simulate(sc, controller, seed, controlled=_split_ids(controlled))
+    if as_json:
+        _json(
+            {
+                "command": "simulate",
+                "map": sc.name,
+                "controller": controller,
+                "seed": seed,
+                **result,
+            }
+        )
+        return
+    click.echo(f"{sc.name}, {controller} control, seed {seed}")
+    labels = {
+        "delay": "average delay (s)",
+        "trip_time": "average trip time (s)",
+        "waiting_time": "waiting time per vehicle (s)",
+        "queue": "average queue (vehicles)",
+        "trips": "trips",
+        "unfinished": "unfinished trips",
+        "return": "return (summed reward)",
+    }
+    for key, label in labels.items():
+        if key in result:
+            click.echo(f"  {label:<30} {result[key]:.2f}")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; bad input is one line on stderr and exit code 2."""
     try:

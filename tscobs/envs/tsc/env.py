@@ -22,13 +22,13 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
-from pettingzoo import ParallelEnv
+from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
 
 from tscobs.envs.tsc import metrics as metrics_mod
 from tscobs.envs.tsc import observations, rewards, sumo
 from tscobs.envs.tsc.network import Scenario, custom, scenario
-from tscobs.envs.tsc.observations import VEHICLES, FeatureGroup, Measurement, Tracker
-from tscobs.envs.tsc.signals import Signal, SignalError, build_signal
+from tscobs.envs.tsc.observations import VEHICLES, Measurement, Tracker
+from tscobs.envs.tsc.signals import SignalError, build_signal
 from tscobs.errors import TscobsError
 
 __all__ = ["TrafficSignalEnv", "parallel_env"]
@@ -36,7 +36,7 @@ __all__ = ["TrafficSignalEnv", "parallel_env"]
 _LIBSUMO_OWNER: weakref.ReferenceType[TrafficSignalEnv] | None = None
 
 
-class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
+class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
     """Traffic signal control on SUMO: one agent per controlled signal.
 
     Args:
@@ -65,7 +65,7 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
 
     def __init__(
         self,
-        map: str | Scenario = "ingolstadt7",  # noqa: A002 (the issue's name)
+        map: str | Scenario = "ingolstadt7",
         controlled: Sequence[str] | None = None,
         features: str | Sequence[str] = "resco",
         scale: str | None = None,
@@ -111,6 +111,8 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
             [g.norm if self.scale == "drq_norm" else 1.0 for g in self.groups]
         )
         self._conn: Any = None
+        self.measurements: dict[str, Measurement] = {}
+        """The last decision step's reads, per agent (for controllers and metrics)."""
         self._tmp: str | None = None
         self._closed = False
         self._running = False
@@ -118,7 +120,7 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
         # Read the signals from the network once (the first simulation is kept for
         # the first reset).
         self._start(self._next_seed)
-        all_ids = list(self._conn.trafficlight.getIDList())
+        all_ids = list(self.sumo.trafficlight.getIDList())
         wanted = list(controlled) if controlled is not None else list(sc.lights)
         if controlled is None and not wanted:
             wanted = all_ids
@@ -141,7 +143,9 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
             raise
         self.possible_agents = list(wanted)
         self.agents: list[str] = []
-        self._trackers = {tl: Tracker(s, self.distance) for tl, s in self.signals.items()}
+        self._trackers = {
+            tl: Tracker(s, self.distance) for tl, s in self.signals.items()
+        }
         self._obs_spaces = {
             tl: spaces.Box(
                 low=0.0,
@@ -151,7 +155,9 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
             )
             for tl, s in self.signals.items()
         }
-        self._act_spaces = {tl: spaces.Discrete(s.n_actions) for tl, s in self.signals.items()}
+        self._act_spaces = {
+            tl: spaces.Discrete(s.n_actions) for tl, s in self.signals.items()
+        }
         self._fresh = True  # the simulation started above is unused so far
 
     # -- spaces and layout -------------------------------------------------------
@@ -163,6 +169,17 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
     def action_space(self, agent: str) -> spaces.Discrete:
         """The agent's action space: one action per green phase."""
         return self._act_spaces[agent]
+
+    @property
+    def sumo(self) -> Any:
+        """The running simulation (libsumo or a traci connection), for controllers."""
+        if not self._running:
+            raise TscobsError("no simulation is running: call reset() first")
+        return self._conn
+
+    def phase(self, agent: str) -> int:
+        """The agent's current green phase index."""
+        return self._phase[agent]
 
     @property
     def feature_names(self) -> tuple[str, ...]:
@@ -183,18 +200,25 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
     def _sumo_args(self, seed: int) -> list[str]:
         sc = self.scenario
         args = [
-            "-n", str(sc.net),
-            "-r", ",".join(str(r) for r in sc.routes),
-            "--begin", str(sc.start_time),
-            "--no-step-log", "--no-warnings",
-            "--time-to-teleport", "-1",
-            "--seed", str(seed),
+            "-n",
+            str(sc.net),
+            "-r",
+            ",".join(str(r) for r in sc.routes),
+            "--begin",
+            str(sc.start_time),
+            "--no-step-log",
+            "--no-warnings",
+            "--time-to-teleport",
+            "-1",
+            "--seed",
+            str(seed),
         ]
         if self.collect_tripinfo:
             if self._tmp is None:
                 self._tmp = tempfile.mkdtemp(prefix="tscobs-")
             args += [
-                "--tripinfo-output", os.path.join(self._tmp, "tripinfo.xml"),
+                "--tripinfo-output",
+                os.path.join(self._tmp, "tripinfo.xml"),
                 "--tripinfo-output.write-unfinished",
             ]
         return args + self.sumo_args
@@ -249,8 +273,11 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
             tracker.reset()
         if not self.keep_programs:
             for tl in self.agents:
-                self._conn.trafficlight.setRedYellowGreenState(tl, self._phase_state(tl))
+                self._conn.trafficlight.setRedYellowGreenState(
+                    tl, self._phase_state(tl)
+                )
         measurements = self._measure()
+        self.measurements = measurements
         obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
         return obs, {tl: {} for tl in self.agents}
 
@@ -333,6 +360,7 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
         conn.simulationStep(end)
         self._time = end
         measurements = self._measure()
+        self.measurements = measurements
         obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
         rew = {tl: self.reward_fn.compute(m) for tl, m in measurements.items()}
         queued = [m.queue for m in measurements.values() if m.queue is not None]
@@ -345,7 +373,10 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
         infos: dict[str, dict[str, Any]] = {tl: {} for tl in self.agents}
         if done:
             episode = self._finish()
-            infos = {tl: {"metrics": dict(episode)} for tl in self.agents}
+            infos = {
+                tl: {"metrics": dict(episode), "seed": self._episode_seed}
+                for tl in self.agents
+            }
             self.agents = []
         return obs, rew, terminations, truncations, infos
 
@@ -360,7 +391,6 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
         result["queue"] = (
             self._queue_sum / self._queue_steps if self._queue_steps else float("nan")
         )
-        result["seed"] = float(self._episode_seed)
         return result
 
     def close(self) -> None:
@@ -378,7 +408,7 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
         try:
             if not self._closed:
                 self.close()
-        except Exception:  # noqa: BLE001 (never raise from a finaliser)
+        except Exception:
             pass
 
     def state(self) -> np.ndarray:
@@ -387,7 +417,7 @@ class TrafficSignalEnv(ParallelEnv[str, np.ndarray, int]):
 
 
 def parallel_env(
-    map: str | Scenario = "ingolstadt7",  # noqa: A002
+    map: str | Scenario = "ingolstadt7",
     controlled: Sequence[str] | None = None,
     features: str | Sequence[str] = "resco",
     reward: str = "wait",
@@ -416,11 +446,14 @@ def parallel_env(
             [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
         )
         map = custom(
-            net, route_list, step_length=step_length, yellow_length=yellow_length,
-            start_time=start_time, end_time=end_time if end_time is not None else 3600,
+            net,
+            route_list,
+            step_length=step_length,
+            yellow_length=yellow_length,
+            start_time=start_time,
+            end_time=end_time if end_time is not None else 3600,
         )
         end_time = None
     return TrafficSignalEnv(
         map, controlled, features, reward=reward, seed=seed, end_time=end_time, **kwargs
     )
-

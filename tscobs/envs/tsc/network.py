@@ -54,7 +54,9 @@ class Scenario:
 
     def __post_init__(self) -> None:
         if self.step_length < 1:
-            raise ScenarioError(f"step length must be at least 1 s, got {self.step_length}")
+            raise ScenarioError(
+                f"step length must be at least 1 s, got {self.step_length}"
+            )
         if not 0 <= self.yellow_length < self.step_length:
             raise ScenarioError(
                 f"yellow length must be in [0, step length {self.step_length}), "
@@ -147,8 +149,9 @@ def scenario(
         )
     sig = signals_table.get(name, {})
     lane_sets = {
-        tl: dict(v["lane_sets"]) for tl, v in sig.items() if isinstance(v, dict)
-        and "lane_sets" in v
+        tl: dict(v["lane_sets"])
+        for tl, v in sig.items()
+        if isinstance(v, dict) and "lane_sets" in v
     }
     start = int(cfg["start_time"])
     end = int(cfg["end_time"]) if end_time is None else int(end_time)
@@ -176,7 +179,7 @@ def custom(
     end_time: int = 3600,
     lights: tuple[str, ...] = (),
 ) -> Scenario:
-    """A scenario from any SUMO net and route files (lanes from the controlled links)."""
+    """A scenario from any SUMO net and route files (lanes from controlled links)."""
     route_list = [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
     net_path = Path(net)
     sc = Scenario(

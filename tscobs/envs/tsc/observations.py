@@ -1,16 +1,16 @@
 """Per-lane feature groups: a registry, RESCO's definitions, and the reads they need.
 
 Every group gives one number per observed lane of a signal. An agent's observation is
-the flat concatenation, lane by lane, of the selected groups: for lanes l1, l2 and groups
-(phase, queue) it is ``[phase(l1), queue(l1), phase(l2), queue(l2)]``.
+the flat concatenation, lane by lane, of the selected groups: for lanes l1, l2 and
+groups (phase, queue) it is ``[phase(l1), queue(l1), phase(l2), queue(l2)]``.
 
 RESCO's definitions (``Signal.observe`` and ``states.drq`` in its sources):
 
 * a vehicle is *observed* when it is on one of the signal's lanes and its next traffic
   light (``vehicle.getNextTLS``) is at most 200 m ahead;
 * each signal keeps its own waiting counter per vehicle: when SUMO first reports an
-  observed vehicle waiting (its waiting time > 0, i.e. it went below 0.1 m/s) the counter
-  starts at SUMO's waiting time; after that it grows by the step length at every
+  observed vehicle waiting (its waiting time > 0, i.e. it went below 0.1 m/s) the
+  counter starts at SUMO's waiting time; after that it grows by the step length at every
   observation, moving or not, until the vehicle is no longer observed by the signal;
 * ``queue`` = observed vehicles with a counter > 0, ``approach`` = those with none,
   ``wait`` = the sum of the counters, ``speed`` = the sum of the observed speeds;
@@ -109,56 +109,70 @@ def register(group: FeatureGroup) -> FeatureGroup:
     return group
 
 
-register(FeatureGroup(
-    "phase",
-    lambda m, s: s.lane_green[m.phase].astype(np.float64),
-    frozenset(),
-    1.0,
-    "the controller's own state: which lanes have green (no sensor)",
-))
-register(FeatureGroup(
-    "drq_phase",
-    lambda m, s: (np.arange(len(s.lanes)) == m.phase).astype(np.float64),
-    frozenset(),
-    1.0,
-    "RESCO's drq phase quirk: 1 on the lane whose index is the phase index",
-))
-register(FeatureGroup(
-    "approach",
-    lambda m, s: _get(m, "approach"),
-    frozenset({VEHICLES}),
-    28.0,
-    "moving vehicles within 200 m of the stop line (camera, radar or probe data)",
-))
-register(FeatureGroup(
-    "wait",
-    lambda m, s: _get(m, "wait"),
-    frozenset({VEHICLES}),
-    28.0,
-    "accumulated waiting time of stopped vehicles within 200 m (camera tracking)",
-))
-register(FeatureGroup(
-    "queue",
-    lambda m, s: _get(m, "queue"),
-    frozenset({VEHICLES}),
-    28.0,
-    "stopped (waiting) vehicles within 200 m (camera, radar or a chain of loops)",
-))
-register(FeatureGroup(
-    "speed",
-    lambda m, s: _get(m, "speed"),
-    frozenset({VEHICLES, SPEED}),
-    20.0 * 28.0,
-    "sum of the speeds of vehicles within 200 m (radar or camera)",
-))
-register(FeatureGroup(
-    "occupancy",
-    lambda m, s: _get(m, "occupancy"),
-    frozenset({OCCUPANCY}),
-    1.0,
-    "share of the lane's length covered by vehicles (SUMO's lane occupancy, 0..1; "
-    "a long loop detector or a camera)",
-))
+register(
+    FeatureGroup(
+        "phase",
+        lambda m, s: s.lane_green[m.phase].astype(np.float64),
+        frozenset(),
+        1.0,
+        "the controller's own state: which lanes have green (no sensor)",
+    )
+)
+register(
+    FeatureGroup(
+        "drq_phase",
+        lambda m, s: (np.arange(len(s.lanes)) == m.phase).astype(np.float64),
+        frozenset(),
+        1.0,
+        "RESCO's drq phase quirk: 1 on the lane whose index is the phase index",
+    )
+)
+register(
+    FeatureGroup(
+        "approach",
+        lambda m, s: _get(m, "approach"),
+        frozenset({VEHICLES}),
+        28.0,
+        "moving vehicles within 200 m of the stop line (camera, radar or probe data)",
+    )
+)
+register(
+    FeatureGroup(
+        "wait",
+        lambda m, s: _get(m, "wait"),
+        frozenset({VEHICLES}),
+        28.0,
+        "accumulated waiting time of stopped vehicles within 200 m (camera tracking)",
+    )
+)
+register(
+    FeatureGroup(
+        "queue",
+        lambda m, s: _get(m, "queue"),
+        frozenset({VEHICLES}),
+        28.0,
+        "stopped (waiting) vehicles within 200 m (camera, radar or a chain of loops)",
+    )
+)
+register(
+    FeatureGroup(
+        "speed",
+        lambda m, s: _get(m, "speed"),
+        frozenset({VEHICLES, SPEED}),
+        20.0 * 28.0,
+        "sum of the speeds of vehicles within 200 m (radar or camera)",
+    )
+)
+register(
+    FeatureGroup(
+        "occupancy",
+        lambda m, s: _get(m, "occupancy"),
+        frozenset({OCCUPANCY}),
+        1.0,
+        "share of the lane's length covered by vehicles (SUMO's lane occupancy, 0..1; "
+        "a long loop detector or a camera)",
+    )
+)
 
 RESCO_GROUPS = ("phase", "approach", "wait", "queue", "speed")
 PRESETS: dict[str, tuple[tuple[str, ...], str]] = {
@@ -184,7 +198,10 @@ def resolve(
         if features in PRESETS:
             names, default_scale = PRESETS[features]
         else:
-            names, default_scale = tuple(p.strip() for p in features.split("+")), "drq_norm"
+            names, default_scale = (
+                tuple(p.strip() for p in features.split("+")),
+                "drq_norm",
+            )
     else:
         names, default_scale = tuple(features), "drq_norm"
     chosen = scale or default_scale
@@ -194,7 +211,11 @@ def resolve(
     for name in names:
         if name not in GROUPS:
             raise UnknownNameError(
-                unknown("feature group", name, [*GROUPS, *(f"{p} (preset)" for p in PRESETS)])
+                unknown(
+                    "feature group",
+                    name,
+                    [*GROUPS, *(f"{p} (preset)" for p in PRESETS)],
+                )
             )
         groups.append(GROUPS[name])
     if not groups:
@@ -232,7 +253,8 @@ class Tracker:
         n = len(lanes)
         if OCCUPANCY in needs:
             m.occupancy = np.array(
-                [conn.lane.getLastStepOccupancy(lane) for lane in lanes], dtype=np.float64
+                [conn.lane.getLastStepOccupancy(lane) for lane in lanes],
+                dtype=np.float64,
             )
         if VEHICLES not in needs:
             return m

@@ -43,11 +43,13 @@ def register(reward: Reward) -> Reward:
 
 
 register(Reward("wait", lambda m: -_total_wait(m), frozenset({VEHICLES})))
-register(Reward(
-    "wait_norm",
-    lambda m: float(np.clip(-_total_wait(m) / 224.0, -4.0, 4.0)),
-    frozenset({VEHICLES}),
-))
+register(
+    Reward(
+        "wait_norm",
+        lambda m: float(np.clip(-_total_wait(m) / 224.0, -4.0, 4.0)),
+        frozenset({VEHICLES}),
+    )
+)
 
 
 def resolve(name: str) -> Reward:

@@ -2,8 +2,8 @@
 
 Following RESCO, the actions of a signal are the phases of its program that contain no
 ``y`` and at least one ``g``/``G``. On a change from green i to green j, every link that
-is green in i and red (``r``/``s``) in j shows ``y`` for the yellow time; the others keep
-their state from i.
+is green in i and red (``r``/``s``) in j shows ``y`` for the yellow time; the others
+keep their state from i.
 """
 
 from __future__ import annotations
@@ -40,6 +40,7 @@ class Signal:
             or in controlled-link order for signals without lane sets.
         links: per lane, the (link index, outgoing lane) pairs controlled from it.
         lane_green: (n_greens x n_lanes) whether a lane has a green link in phase i.
+        movements: every controlled link as (link index, inbound lane, outbound lane).
     """
 
     id: str
@@ -47,6 +48,7 @@ class Signal:
     lanes: tuple[str, ...]
     links: tuple[tuple[tuple[int, str], ...], ...]
     lane_green: np.ndarray
+    movements: tuple[tuple[int, str, str], ...] = ()
 
     @property
     def n_actions(self) -> int:
@@ -80,9 +82,11 @@ def build_signal(
         raise SignalError(f"signal {tl_id!r} has no green phase to choose from")
     controlled = conn.trafficlight.getControlledLinks(tl_id)
     by_lane: dict[str, list[tuple[int, str]]] = {}
+    movements = []
     for index, link_group in enumerate(controlled):
         for link in link_group:
             by_lane.setdefault(link[0], []).append((index, link[1]))
+            movements.append((index, link[0], link[1]))
     if lane_sets:
         lanes = list(dict.fromkeys(lane for ls in lane_sets.values() for lane in ls))
         known = set(conn.lane.getIDList())
@@ -101,4 +105,4 @@ def build_signal(
         ],
         dtype=bool,
     ).reshape(len(greens), len(lanes))
-    return Signal(tl_id, greens, tuple(lanes), links, lane_green)
+    return Signal(tl_id, greens, tuple(lanes), links, lane_green, tuple(movements))

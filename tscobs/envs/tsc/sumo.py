@@ -33,7 +33,9 @@ class SumoNotFoundError(TscobsError, ImportError):
 def backend(name: str = "libsumo") -> ModuleType:
     """Import the SUMO binding ``name`` (``libsumo`` or ``traci``)."""
     if name not in BACKENDS:
-        raise TscobsError(f"unknown SUMO backend {name!r}; valid: {', '.join(BACKENDS)}")
+        raise TscobsError(
+            f"unknown SUMO backend {name!r}; valid: {', '.join(BACKENDS)}"
+        )
     try:
         return importlib.import_module(name)
     except ImportError:
@@ -41,7 +43,7 @@ def backend(name: str = "libsumo") -> ModuleType:
 
 
 def sumo_home() -> Path:
-    """The SUMO installation folder: ``SUMO_HOME`` if set, else the eclipse-sumo wheel."""
+    """The SUMO folder: ``SUMO_HOME`` if set, else the eclipse-sumo wheel's."""
     env = os.environ.get("SUMO_HOME")
     if env and Path(env).is_dir():
         return Path(env)
@@ -49,7 +51,8 @@ def sumo_home() -> Path:
         sumo = importlib.import_module("sumo")
     except ImportError:
         raise SumoNotFoundError(f"SUMO is not installed: {INSTALL}") from None
-    return Path(getattr(sumo, "SUMO_HOME", Path(sumo.__file__).parent))
+    home = getattr(sumo, "SUMO_HOME", None)
+    return Path(home) if home else Path(str(sumo.__file__)).parent
 
 
 def binary(name: str = "sumo") -> str:
