@@ -217,6 +217,19 @@ BAD = [
     (["search", "gridworld", "--start", "every", "--start", "x"], "cannot be combined"),
     (["search", "gridworld", "--alpha", "1"], "'--alpha'"),
     (["search", "gridworld", "--start", "010101"], "bit string '010101' has 6 digits"),
+    (
+        ["evaluate", "gridworld", "-m", "x", "--seed", "-1"],
+        "'--seed': -1 is not in the range",
+    ),
+    (
+        ["compare", "gridworld", "x", "y", "--policies", "6"],
+        "at least 2 policies in each tail",
+    ),
+    (
+        ["evaluate", "gridworld", "-m", "x", "--test", "welch"],
+        "No such option '--test'",
+    ),
+    (["compare", "gridworld", "x", "y", "--csv", "/proc/tscobs.csv"], "cannot write"),
 ]
 
 
@@ -266,6 +279,45 @@ def test_bad_input_writes_nothing(capsys, tmp_path):
     )
     assert code == 2 and "does not exist" in err
     assert list(tmp_path.iterdir()) == []
+    # A failure after the work (an output that cannot be written) leaves no plot.
+    code, _, err = run(
+        capsys,
+        "compare",
+        "gridworld",
+        "x",
+        "y",
+        "--policies",
+        "20",
+        "--rollouts",
+        "1",
+        "-q",
+        "--plot",
+        str(plot),
+        "--csv",
+        "/proc/tscobs-test.csv",
+    )
+    assert code == 2 and "cannot write" in err and err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_outputs_respect_the_umask(capsys, tmp_path):
+    csv = tmp_path / "t.csv"
+    code, _, _ = run(
+        capsys,
+        "compare",
+        "gridworld",
+        "x",
+        "y",
+        "--policies",
+        "20",
+        "--rollouts",
+        "1",
+        "-q",
+        "--csv",
+        str(csv),
+    )
+    assert code == 0
+    assert csv.stat().st_mode & 0o044  # readable by others, unlike a bare mkstemp file
 
 
 def test_console_script_exit_code_and_stderr():

@@ -43,6 +43,31 @@ def test_policy_k_is_policy_k_in_any_budget(gridworld):
     np.testing.assert_array_equal(small, large[:30])
 
 
+def test_plain_loop_is_the_same_whatever_the_batch_size():
+    single = GymProblem(
+        functools.partial(GridWorldEnv),
+        GROUPS,
+        policy="mlp",
+        policy_options={"hidden": 4},
+    )
+    ref = tscobs.evaluate(single, "all", 23, 2, seed=3, batch_size=23).returns
+    np.testing.assert_array_equal(
+        tscobs.evaluate(single, "all", 23, 2, seed=3, batch_size=5).returns, ref
+    )
+
+
+def test_mlp_common_random_numbers_share_first_layer_rows():
+    problem = tscobs.make_problem("gridworld", {"policy": "mlp", "hidden": "6"})
+    family = problem.policy
+    assert family.options() == {"hidden": 6}
+    full = family.sample(1, [2], problem.n_inputs, problem.n_actions)
+    y_only = family.restrict(full, problem.observed("y"))
+    both = family.restrict(full, problem.observed("y+t"))
+    np.testing.assert_array_equal(y_only["W1"][0, 0], both["W1"][0, 0])  # y's row
+    np.testing.assert_array_equal(y_only["W1"][0, -1], both["W1"][0, -1])  # bias
+    np.testing.assert_array_equal(y_only["W2"], both["W2"])
+
+
 def test_batched_and_single_env_give_the_same_returns():
     batched = tscobs.make_problem("gridworld")
     single = GymProblem(functools.partial(GridWorldEnv), GROUPS, policy="sign")
@@ -123,6 +148,8 @@ def test_problem_pickles_and_gives_the_same_numbers(gridworld):
         ({"n_rollouts": -1}, "number of rollouts"),
         ({"tail": 0.0}, "tail must be in"),
         ({"tail": 1.2}, "tail must be in"),
+        ({"n_policies": 10.0}, "number of policies must be a positive integer"),
+        ({"seed": -1}, "seed must be a non-negative integer"),
     ],
 )
 def test_bad_budgets(gridworld, kwargs, match):
@@ -137,6 +164,17 @@ def test_progress_reports_every_rollout(gridworld):
         gridworld, "x", 250, 3, seed=0, batch_size=100, progress=seen.append
     )
     assert seen == [300, 300, 150]
+
+
+def test_welch_needs_two_policies_per_tail_and_says_so_before_work(gridworld):
+    with pytest.raises(TscobsError, match="at least 2 policies in each tail"):
+        tscobs.compare(gridworld, ["x", "y"], n_policies=6, n_rollouts=1)
+    with pytest.raises(TscobsError, match="at least 2 policies in each tail"):
+        tscobs.hill_climb(gridworld, "all", n_policies=6, n_rollouts=1)
+    # Other tests can work with a tail of one.
+    tscobs.compare(
+        gridworld, ["x", "y"], n_policies=6, n_rollouts=1, test="mannwhitney"
+    )
 
 
 def test_compare_needs_two_masks(gridworld):

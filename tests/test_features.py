@@ -103,6 +103,8 @@ def test_mask_of_another_space_is_refused(space):
         (["x", "x"], "duplicate group names: x"),
         (["all"], "reserved"),
         (["every"], "reserved"),
+        (["All", "b"], "reserved"),
+        (["NONE"], "reserved"),
         (["1x"], "invalid group name"),
         (["a+b"], "invalid group name"),
     ],

@@ -156,3 +156,35 @@ def test_compare_tails_bad_names():
         stats.compare_tails(np.zeros(5), np.zeros(5), test="ttest")
     with pytest.raises(UnknownNameError, match="unknown alternative"):
         stats.compare_tails(np.zeros(5), np.zeros(5), alternative="bigger")
+
+
+def test_bootstrap_ci_hand_computed_for_constant_samples():
+    # Every resample of a constant sample is the same: the interval is a point.
+    assert stats.bootstrap_ci(np.full(5, 3.0), np.full(4, 1.0), 0.5) == (2.0, 2.0)
+
+
+def test_bootstrap_ci_agrees_with_scipy():
+    rng = np.random.default_rng(8)
+    a, b = rng.normal(1.0, 1.0, 300), rng.normal(0.0, 1.0, 300)
+
+    def statistic(x, y, axis):
+        kx, ky = (
+            stats.tail_size(x.shape[axis], 0.15),
+            stats.tail_size(y.shape[axis], 0.15),
+        )
+        return -np.sort(-x, axis=axis)[..., :kx].mean(axis=axis) + np.sort(
+            -y, axis=axis
+        )[..., :ky].mean(axis=axis)
+
+    ref = sps.bootstrap(
+        (a, b),
+        statistic,
+        method="percentile",
+        n_resamples=4000,
+        random_state=0,
+        vectorized=True,
+    ).confidence_interval
+    low, high = stats.bootstrap_ci(a, b, 0.15, n_resamples=4000, seed=0)
+    # Different random streams: the ends agree to Monte Carlo error.
+    assert low == pytest.approx(ref.low, abs=0.06)
+    assert high == pytest.approx(ref.high, abs=0.06)

@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import sys
-import tempfile
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -24,6 +22,7 @@ from tscobs import stats
 from tscobs.errors import TscobsError
 from tscobs.evaluate import Evaluation, Progress, compare, evaluate
 from tscobs.features import Mask
+from tscobs.outputs import Outputs, check_writable
 from tscobs.problems.base import Problem
 from tscobs.problems.registry import PROBLEMS, make_problem, problem_options
 from tscobs.search import STRATEGIES, SearchResult, hill_climb
@@ -51,7 +50,7 @@ def _budget_options(func: F) -> F:
         ),
         click.option(
             "--seed",
-            type=int,
+            type=click.IntRange(min=0),
             default=0,
             show_default=True,
             help="Experiment seed: the same seed gives the same numbers.",
@@ -62,13 +61,6 @@ def _budget_options(func: F) -> F:
             default=0.15,
             show_default=True,
             help="Fraction of the best policies kept (the right tail), in (0, 1].",
-        ),
-        click.option(
-            "--test",
-            type=click.Choice(stats.TESTS),
-            default="welch",
-            show_default=True,
-            help="Test comparing two tails.",
         ),
         click.option(
             "-o",
@@ -96,6 +88,15 @@ def _budget_options(func: F) -> F:
     for decorator in reversed(decorators):
         func = decorator(func)
     return func
+
+
+_test_option = click.option(
+    "--test",
+    type=click.Choice(stats.TESTS),
+    default="welch",
+    show_default=True,
+    help="Test comparing two tails.",
+)
 
 
 def _alpha_option(help_text: str) -> Callable[[F], F]:
@@ -156,26 +157,14 @@ def _progress(
 
 
 def _check_output(path: str | None) -> None:
-    if path is None:
-        return
-    parent = Path(path).parent
-    if not parent.is_dir():
-        raise TscobsError(
-            f"cannot write {path!r}: folder {str(parent)!r} does not exist"
-        )
+    if path is not None:
+        check_writable(path)
 
 
 def _write_csv(frame: pd.DataFrame, path: str) -> None:
-    """Write a CSV whole or not at all (a temporary file renamed into place)."""
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(suffix=".csv", dir=target.parent)
-    os.close(fd)
-    try:
-        frame.to_csv(tmp, index=False)
-        os.replace(tmp, target)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    """Write a CSV whole or not at all."""
+    with Outputs() as out:
+        frame.to_csv(out.temp(path), index=False)
 
 
 def _fmt(value: float | None, digits: int = 3) -> str:
@@ -283,7 +272,6 @@ def evaluate_command(
     n_rollouts: int | None,
     seed: int,
     tail: float,
-    test: str,
     options: tuple[str, ...],
     batch_size: int,
     as_json: bool,
@@ -358,6 +346,7 @@ def _returns_frame(ev: Evaluation) -> pd.DataFrame:
 @click.argument("problem_name", metavar="PROBLEM")
 @click.argument("masks", nargs=-1, required=True)
 @_budget_options
+@_test_option
 @_alpha_option("Significance level: rows with p < alpha are marked significant.")
 @click.option(
     "--plot",
@@ -417,17 +406,19 @@ def compare_command(
     frame["significant"] = [
         None if r.p_value is None else bool(r.p_value < alpha) for r in result.rows
     ]
-    if plot_path:
-        from tscobs.plots import plot_tails
+    with Outputs() as out:
+        # Both files appear together or neither does.
+        if plot_path:
+            from tscobs.plots import plot_tails
 
-        plot_tails(
-            [r.evaluation for r in result.rows],
-            plot_path,
-            title=f"{problem.name}: right tails ({tail:.0%} of {n_policies} "
-            f"policies, {n_rollouts} rollouts, seed {seed})",
-        )
-    if csv_path:
-        _write_csv(frame, csv_path)
+            plot_tails(
+                [r.evaluation for r in result.rows],
+                out.temp(plot_path),
+                title=f"{problem.name}: right tails ({tail:.0%} of {n_policies} "
+                f"policies, {n_rollouts} rollouts, seed {seed})",
+            )
+        if csv_path:
+            frame.to_csv(out.temp(csv_path), index=False)
     if as_json:
         _json(
             {
@@ -487,6 +478,7 @@ def compare_command(
     "(one climb from each mask).",
 )
 @_alpha_option("Significance level of a move.")
+@_test_option
 @click.option(
     "--strategy",
     type=click.Choice(STRATEGIES),

@@ -116,18 +116,43 @@ class Evaluation:
         }
 
 
-def check_budget(n_policies: int, n_rollouts: int, tail: float) -> None:
-    """Raise a :class:`TscobsError` for non-positive counts or a tail outside (0, 1]."""
-    if isinstance(n_policies, bool) or int(n_policies) != n_policies or n_policies < 1:
+def _positive_int(value: object) -> bool:
+    return (
+        isinstance(value, (int, np.integer))
+        and not isinstance(value, bool)
+        and bool(value >= 1)
+    )
+
+
+def check_budget(
+    n_policies: int,
+    n_rollouts: int,
+    tail: float,
+    seed: int = 0,
+    test: str | None = None,
+) -> None:
+    """Raise a :class:`TscobsError` for a budget that cannot work, before any work.
+
+    Counts must be positive integers, the tail in (0, 1], the seed a non-negative
+    integer, and for the Welch test each tail must hold at least 2 policies.
+    """
+    if not _positive_int(n_policies):
         raise TscobsError(
-            f"the number of policies must be a positive integer, got {n_policies}"
+            f"the number of policies must be a positive integer, got {n_policies!r}"
         )
-    if isinstance(n_rollouts, bool) or int(n_rollouts) != n_rollouts or n_rollouts < 1:
+    if not _positive_int(n_rollouts):
         raise TscobsError(
-            f"the number of rollouts must be a positive integer, got {n_rollouts}"
+            f"the number of rollouts must be a positive integer, got {n_rollouts!r}"
         )
     if not 0.0 < float(tail) <= 1.0:
         raise TscobsError(f"tail must be in (0, 1], got {tail}")
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise TscobsError(f"the seed must be a non-negative integer, got {seed!r}")
+    if test == "welch" and stats.tail_size(int(n_policies), float(tail)) < 2:
+        raise TscobsError(
+            f"the Welch test needs at least 2 policies in each tail; {n_policies} "
+            f"policies with tail {tail} give 1: raise --policies or --tail"
+        )
 
 
 def tasks(
@@ -166,7 +191,7 @@ def evaluate(
     Returns:
         The :class:`Evaluation` of the mask.
     """
-    check_budget(n_policies, n_rollouts, tail)
+    check_budget(n_policies, n_rollouts, tail, seed)
     if batch_size < 1:
         raise TscobsError(f"batch_size must be at least 1, got {batch_size}")
     m = problem.space.mask(mask)
@@ -282,7 +307,7 @@ def compare(
     if len(masks) < 2:
         raise InvalidMaskError(f"compare needs at least two masks, got {len(masks)}")
     stats.check_test(test)
-    check_budget(n_policies, n_rollouts, tail)
+    check_budget(n_policies, n_rollouts, tail, seed, test)
     parsed = [problem.space.mask(m) for m in masks]
     done: dict[Mask, Evaluation] = {}
     for m in parsed:

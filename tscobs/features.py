@@ -28,7 +28,7 @@ class FeatureSpace:
     Args:
         groups: the group names, in the order used for bit strings and printing. Names
             are identifiers (letters, digits, ``_``; not starting with a digit), unique,
-            and not ``none``, ``all`` or ``every``.
+            and not ``none``, ``all`` or ``every`` in any case.
 
     Example:
         >>> space = FeatureSpace(["x", "y", "t"])
@@ -50,7 +50,7 @@ class FeatureSpace:
                     f"invalid group name {name!r}: use letters, digits and '_', "
                     "not starting with a digit"
                 )
-            if name in _RESERVED:
+            if name.lower() in _RESERVED:
                 raise InvalidMaskError(f"{name!r} is reserved and cannot name a group")
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:

@@ -7,7 +7,6 @@ when a figure is drawn.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -16,6 +15,7 @@ import numpy as np
 
 from tscobs.errors import TscobsError
 from tscobs.evaluate import Evaluation
+from tscobs.outputs import Outputs
 
 __all__ = ["FORMATS", "check_plot_path", "plot_tails"]
 
@@ -115,13 +115,9 @@ def plot_tails(
         fontsize="medium",
     )
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(suffix=target.suffix, dir=target.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp)
-        os.replace(tmp, target)
+        with Outputs() as out:
+            fig.savefig(out.temp(target), format=target.suffix.lstrip(".").lower())
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     return target

@@ -209,8 +209,8 @@ def hill_climb(
     Returns:
         A :class:`SearchResult`.
     """
-    check_budget(n_policies, n_rollouts, tail)
     stats.check_test(test)
+    check_budget(n_policies, n_rollouts, tail, seed, test)
     if not 0.0 < alpha < 1.0:
         raise TscobsError(f"alpha must be in (0, 1), got {alpha}")
     if strategy not in STRATEGIES:

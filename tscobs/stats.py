@@ -14,6 +14,12 @@ reach. Two masks are compared on their tails with
 
 Alternatives follow SciPy: ``greater`` (the default) tests whether the first sample's
 tail is greater than the second's.
+
+All three tests, and the bootstrap interval, treat the two samples as independent.
+Under common random numbers they are not: policy k has the same weights for the shared
+groups under both masks, so the samples are positively correlated. That makes the
+tests conservative (a real difference is harder to call significant, a false one no
+easier), which is the safe side for a search that must justify every move.
 """
 
 from __future__ import annotations

@@ -98,6 +98,13 @@ def test_batched_equals_single_step_for_step():
     assert done_s.all()
 
 
+def test_stepping_an_ended_episode_is_refused():
+    env = place(GridWorldEnv(), agent=(4, 4), goal=(4, 5))
+    env.step(UP)
+    with pytest.raises(RuntimeError, match="episode has ended"):
+        env.step(UP)
+
+
 def test_render_ansi_shows_agent_and_goal():
     env = place(GridWorldEnv(size=3, render_mode="ansi"), agent=(0, 0), goal=(2, 2))
     assert env.render() == "..G\n...\nA..\nsteps left: 20\n"

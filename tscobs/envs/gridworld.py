@@ -106,6 +106,8 @@ class GridWorldEnv(gym.Env[np.ndarray, np.int64]):
         """Move, count down, pay +10 at the goal or -10 at the time limit."""
         if not self.action_space.contains(np.int64(action)):
             raise ValueError(f"invalid action {action!r}; valid: 0, 1, 2, 3")
+        if self._left <= 0 or np.array_equal(self._agent, self._goal):
+            raise RuntimeError("the episode has ended: call reset()")
         self._agent = np.clip(self._agent + _MOVES[int(action)], 0, self.size - 1)
         self._left -= 1
         if np.array_equal(self._agent, self._goal):

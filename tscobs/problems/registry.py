@@ -18,25 +18,37 @@ from tscobs.problems.base import GymProblem, Problem
 __all__ = ["PROBLEMS", "ProblemSpec", "make_problem", "problem_options"]
 
 
-def gridworld(size: int = 10, horizon: int = 20, policy: str = "sign") -> GymProblem:
-    """The grid world of the method's Section 3.2 (groups x, y, t; sign policies)."""
+def _policy_options(policy: str, hidden: int) -> dict[str, Any]:
+    return {"hidden": hidden} if policy == "mlp" else {}
+
+
+def gridworld(
+    size: int = 10, horizon: int = 20, policy: str = "sign", hidden: int = 16
+) -> GymProblem:
+    """The grid world of the method's Section 3.2 (groups x, y, t; sign policies).
+
+    ``hidden`` is the hidden width of ``mlp`` policies.
+    """
     from tscobs.envs.gridworld import GROUPS, BatchedGridWorld, GridWorldEnv
 
     return GymProblem(
         functools.partial(GridWorldEnv, size=size, horizon=horizon),
         GROUPS,
         policy=policy,
+        policy_options=_policy_options(policy, hidden),
         batched_env_fn=functools.partial(BatchedGridWorld, size=size, horizon=horizon),
         name="gridworld",
         config={"size": size, "horizon": horizon},
     )
 
 
-def planted(length: int = 20, noise: float = 3.0, policy: str = "linear") -> GymProblem:
+def planted(
+    length: int = 20, noise: float = 3.0, policy: str = "linear", hidden: int = 16
+) -> GymProblem:
     """A check problem: informative groups a, b and noise groups noise1, noise2."""
     from tscobs.testing.planted import planted_problem
 
-    return planted_problem(length=length, noise=noise, policy=policy)
+    return planted_problem(length=length, noise=noise, policy=policy, hidden=hidden)
 
 
 @dataclass(frozen=True)

@@ -118,13 +118,18 @@ class BatchedPlanted:
 
 
 def planted_problem(
-    length: int = 20, noise: float = 3.0, policy: str = "linear", batched: bool = True
+    length: int = 20,
+    noise: float = 3.0,
+    policy: str = "linear",
+    batched: bool = True,
+    hidden: int = 16,
 ) -> GymProblem:
     """The planted problem as a :class:`GymProblem` (batched by default)."""
     return GymProblem(
         functools.partial(PlantedEnv, length=length, noise=noise),
         GROUPS,
         policy=policy,
+        policy_options={"hidden": hidden} if policy == "mlp" else None,
         batched_env_fn=(
             functools.partial(BatchedPlanted, length=length, noise=noise)
             if batched
