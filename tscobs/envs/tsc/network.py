@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from functools import cache
 from importlib import resources
@@ -73,7 +74,12 @@ class Scenario:
         return -(-(self.end_time - self.start_time) // self.step_length)
 
     def check_files(self) -> None:
-        """Raise :class:`ScenarioError` if a net or route file is missing or not XML."""
+        """Raise :class:`ScenarioError` unless every file exists and is well-formed XML.
+
+        libsumo can bring the whole process down on a malformed file, so the files
+        are parsed here first (once per scenario).
+        """
+        roots = {"net": ("net",), "route": ("routes", "additional")}
         for path, kind in [(self.net, "net"), *((r, "route") for r in self.routes)]:
             if not path.is_file():
                 raise ScenarioError(f"{kind} file {str(path)!r} does not exist")
@@ -81,6 +87,7 @@ class Scenario:
                 head = f.read(512).lstrip()
             if not head.startswith(b"<"):
                 raise ScenarioError(f"{kind} file {str(path)!r} is not an XML file")
+            _check_xml(path, kind, roots[kind])
 
     def config(self) -> dict[str, Any]:
         """The scenario's settings, for reports and fingerprints."""
@@ -93,6 +100,31 @@ class Scenario:
             "start_time": self.start_time,
             "end_time": self.end_time,
         }
+
+
+_checked: dict[tuple[str, str, float, int], None] = {}
+
+
+def _check_xml(path: Path, kind: str, roots: tuple[str, ...]) -> None:
+    stat = path.stat()
+    key = (kind, str(path.resolve()), stat.st_mtime, stat.st_size)
+    if key in _checked:
+        return
+    try:
+        events = ET.iterparse(path, events=("start",))
+        _, root = next(events)
+        if root.tag not in roots:
+            raise ScenarioError(
+                f"{kind} file {str(path)!r} has root <{root.tag}>, expected "
+                f"<{'> or <'.join(roots)}>"
+            )
+        for _ in events:
+            pass
+    except ET.ParseError as error:
+        raise ScenarioError(
+            f"{kind} file {str(path)!r} is malformed XML: {error}"
+        ) from None
+    _checked[key] = None
 
 
 def data_root() -> Path:

@@ -88,11 +88,19 @@ def start(backend_name: str, args: list[str], gui: bool = False) -> tuple[Any, s
     """
     module = backend(backend_name)
     cmd = [binary("sumo-gui" if gui else "sumo"), *args]
-    if backend_name == "libsumo":
-        if gui:
-            raise TscobsError("the GUI needs the traci backend (backend='traci')")
-        module.start(cmd)
-        return module, "libsumo"
-    label = f"tscobs-{os.getpid()}-{next(_labels)}"
-    module.start(cmd, label=label)
-    return module.getConnection(label), label
+    try:
+        if backend_name == "libsumo":
+            if gui:
+                raise TscobsError("the GUI needs the traci backend (backend='traci')")
+            module.start(cmd)
+            return module, "libsumo"
+        label = f"tscobs-{os.getpid()}-{next(_labels)}"
+        module.start(cmd, label=label)
+        return module.getConnection(label), label
+    except TscobsError:
+        raise
+    except Exception as error:  # libsumo and traci raise their own exception types
+        message = str(error).strip().splitlines()
+        raise TscobsError(
+            f"SUMO could not load the scenario: {message[-1] if message else error}"
+        ) from None
