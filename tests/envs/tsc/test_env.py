@@ -1,3 +1,6 @@
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from pettingzoo.test import parallel_api_test, parallel_seed_test
@@ -322,3 +325,39 @@ def test_actions_are_checked(make, single):
         env.step({"A0": 2})
     with pytest.raises(TscobsError, match="no action given for signal 'A0'"):
         env.step({})
+
+
+def test_traci_backend_gives_the_same_episode(make, grid):
+    policy = lambda env: {  # noqa: E731
+        a: (env._time // 20) % env.action_space(a).n for a in env.agents
+    }
+    lib = run(make(net=grid.net, routes=grid.routes, end_time=200), policy, seed=2)
+    traci = run(
+        make(net=grid.net, routes=grid.routes, end_time=200, backend="traci"),
+        policy,
+        seed=2,
+    )
+    assert lib[1] == traci[1]
+    assert lib[2] == traci[2]
+
+
+def test_missing_sumo_says_what_to_install(monkeypatch):
+    from tscobs.envs.tsc import sumo
+
+    # None in sys.modules makes the import fail as if the wheel were not installed.
+    monkeypatch.setitem(sys.modules, "libsumo", None)
+    with pytest.raises(sumo.SumoNotFoundError, match=r"pip install 'tscobs\[sumo\]'"):
+        sumo.backend("libsumo")
+    with pytest.raises(TscobsError, match="unknown SUMO backend 'sumo-gui'"):
+        sumo.backend("sumo-gui")
+
+
+def test_nothing_is_started_at_import():
+    code = (
+        "import sys, tscobs, tscobs.envs.tsc; "
+        "print('libsumo' in sys.modules, 'traci' in sys.modules)"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
+    assert done.stdout.split() == ["False", "False"]
