@@ -107,8 +107,9 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self._needs = frozenset().union(
             *(g.needs for g in self.groups), self.reward_fn.needs, {VEHICLES}
         )
-        self._norms = np.array(
-            [g.norm if self.scale == "drq_norm" else 1.0 for g in self.groups]
+        self._inv_norms = np.array(
+            [1.0 / g.norm if self.scale == "drq_norm" else 1.0 for g in self.groups],
+            dtype=np.float32,
         )
         self._conn: Any = None
         self.measurements: dict[str, Measurement] = {}
@@ -301,9 +302,11 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
 
     def _observe(self, agent: str, m: Measurement) -> np.ndarray:
         signal = self.signals[agent]
-        columns = [g.compute(m, signal) for g in self.groups]
-        values = np.stack(columns, axis=1) / self._norms
-        return values.reshape(-1).astype(np.float32)
+        out = np.empty((len(signal.lanes), len(self.groups)), dtype=np.float32)
+        for j, group in enumerate(self.groups):
+            out[:, j] = group.compute(m, signal)
+        out *= self._inv_norms
+        return out.reshape(-1)
 
     def step(
         self, actions: dict[str, int]

@@ -259,10 +259,12 @@ class Tracker:
         if VEHICLES not in needs:
             return m
         want_speed = SPEED in needs
-        approach = np.zeros(n)
-        queue = np.zeros(n)
-        wait = np.zeros(n)
-        speed = np.zeros(n)
+        # Plain lists in the per-vehicle loop: item updates on numpy arrays cost
+        # several times more, and this loop is the env's hot path.
+        approach = [0.0] * n
+        queue = [0.0] * n
+        wait = [0.0] * n
+        speed = [0.0] * n
         counters = self.counters
         seen: set[str] = set()
         get_ids = conn.lane.getLastStepVehicleIDs
@@ -276,24 +278,27 @@ class Tracker:
                 if not ahead or ahead[0][2] > limit:
                     continue
                 seen.add(vehicle)
-                if vehicle in counters:
-                    counters[vehicle] += step_length
+                c = counters.get(vehicle)
+                if c is not None:
+                    c += step_length
+                    counters[vehicle] = c
                 else:
                     w = waiting(vehicle)
                     if w > 0:
-                        counters[vehicle] = w
-                c = counters.get(vehicle, 0.0)
-                if c > 0:
-                    queue[i] += 1
+                        counters[vehicle] = c = w
+                if c:
+                    queue[i] += 1.0
                     wait[i] += c
                 else:
-                    approach[i] += 1
+                    approach[i] += 1.0
                 if want_speed:
                     speed[i] += get_speed(vehicle)
         for gone in self.seen - seen:
             counters.pop(gone, None)
         self.seen = seen
-        m.approach, m.queue, m.wait = approach, queue, wait
+        m.approach = np.array(approach)
+        m.queue = np.array(queue)
+        m.wait = np.array(wait)
         if want_speed:
-            m.speed = speed
+            m.speed = np.array(speed)
         return m
