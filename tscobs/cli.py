@@ -63,6 +63,12 @@ def _budget_options(func: F) -> F:
             help="Fraction of the best policies kept (the right tail), in (0, 1].",
         ),
         click.option(
+            "--variant",
+            metavar="NAME",
+            help="The problem's variant, e.g. paddle --variant hard "
+            "(= -o variant=NAME).",
+        ),
+        click.option(
             "-o",
             "--option",
             "options",
@@ -120,9 +126,16 @@ def _parse_options(options: Sequence[str]) -> dict[str, str]:
 
 
 def _setup(
-    name: str, options: Sequence[str], n_policies: int | None, n_rollouts: int | None
+    name: str,
+    options: Sequence[str],
+    n_policies: int | None,
+    n_rollouts: int | None,
+    variant: str | None = None,
 ) -> tuple[Problem, int, int]:
-    problem = make_problem(name, _parse_options(options))
+    parsed = _parse_options(options)
+    if variant is not None:
+        parsed["variant"] = variant
+    problem = make_problem(name, parsed)
     spec = PROBLEMS[name]
     return (
         problem,
@@ -276,6 +289,7 @@ def evaluate_command(
     batch_size: int,
     as_json: bool,
     quiet: bool,
+    variant: str | None,
     csv_path: str | None,
 ) -> None:
     """Evaluate one mask: random-policy returns and their right tail.
@@ -283,7 +297,7 @@ def evaluate_command(
     Example: tscobs evaluate gridworld --mask x+y --policies 1000 --rollouts 10 --seed 0
     """
     problem, n_policies, n_rollouts = _setup(
-        problem_name, options, n_policies, n_rollouts
+        problem_name, options, n_policies, n_rollouts, variant
     )
     m = problem.space.mask(mask)
     _check_output(csv_path)
@@ -369,6 +383,7 @@ def compare_command(
     batch_size: int,
     as_json: bool,
     quiet: bool,
+    variant: str | None,
     alpha: float,
     plot_path: str | None,
     csv_path: str | None,
@@ -379,7 +394,7 @@ def compare_command(
     mask's" under --test. Example: tscobs compare gridworld x+y x y none x+y+t
     """
     problem, n_policies, n_rollouts = _setup(
-        problem_name, options, n_policies, n_rollouts
+        problem_name, options, n_policies, n_rollouts, variant
     )
     parsed = [problem.space.mask(m) for m in masks]
     if len(parsed) < 2:
@@ -491,7 +506,13 @@ def compare_command(
     "--csv",
     "csv_path",
     type=click.Path(dir_okay=False),
-    help="Write the path of every climb as CSV.",
+    help="Write the returned masks (mask, bits, starts, tail mean) as CSV.",
+)
+@click.option(
+    "--paths-csv",
+    "paths_csv",
+    type=click.Path(dir_okay=False),
+    help="Write every climb's path (climb, step, mask, tail mean, p-value) as CSV.",
 )
 def search_command(
     problem_name: str,
@@ -507,14 +528,16 @@ def search_command(
     batch_size: int,
     as_json: bool,
     quiet: bool,
+    variant: str | None,
     csv_path: str | None,
+    paths_csv: str | None,
 ) -> None:
     """Hill Climbing over masks: move to a significantly better neighbour until none is.
 
     Example: tscobs search gridworld --start all ; tscobs search gridworld --start every
     """
     problem, n_policies, n_rollouts = _setup(
-        problem_name, options, n_policies, n_rollouts
+        problem_name, options, n_policies, n_rollouts, variant
     )
     start: Any
     if any(s.strip().lower() == "every" for s in starts):
@@ -524,6 +547,7 @@ def search_command(
     else:
         start = [problem.space.mask(s) for s in starts]
     _check_output(csv_path)
+    _check_output(paths_csv)
     with _progress(None, quiet) as progress:
         result = hill_climb(
             problem,
@@ -538,8 +562,11 @@ def search_command(
             batch_size=batch_size,
             progress=progress,
         )
-    if csv_path:
-        _write_csv(result.path_frame(), csv_path)
+    with Outputs() as out:
+        if csv_path:
+            result.summary_frame().to_csv(out.temp(csv_path), index=False)
+        if paths_csv:
+            result.path_frame().to_csv(out.temp(paths_csv), index=False)
     if as_json:
         _json(_search_json(problem, result))
         return

@@ -143,6 +143,24 @@ class SearchResult:
             records.append(record)
         return pd.DataFrame.from_records(records)
 
+    def summary_frame(self) -> pd.DataFrame:
+        """The returned masks (Table 2 style): mask, bits, starts, tail mean.
+
+        The column ``mean_evaluated`` repeats the average number of distinct masks
+        each start needed.
+        """
+        records = [
+            {
+                "mask": str(mask),
+                "bits": mask.bitstring,
+                "starts": count,
+                "tail_mean": self.evaluations[mask].tail_mean,
+                "mean_evaluated": self.mean_evaluated,
+            }
+            for mask, count in self.counts.items()
+        ]
+        return pd.DataFrame.from_records(records)
+
     def path_frame(self) -> pd.DataFrame:
         """One row per step of every climb: climb, step, mask, tail mean, p-value."""
         records = [

@@ -51,6 +51,30 @@ def planted(
     return planted_problem(length=length, noise=noise, policy=policy, hidden=hidden)
 
 
+def paddle(
+    variant: str = "baseline",
+    max_steps: int = 1000,
+    policy: str = "mlp",
+    hidden: int = 16,
+) -> GymProblem:
+    """Paddle, a single-player Pong (5 groups; two-layer MLP policies)."""
+    from tscobs.envs.paddle import GROUPS, BatchedPaddle, PaddleEnv, settings
+
+    settings(variant)  # an unknown variant fails here, naming the valid ones
+    return GymProblem(
+        functools.partial(PaddleEnv, variant=variant, max_steps=max_steps),
+        GROUPS,
+        policy=policy,
+        policy_options=_policy_options(policy, hidden),
+        batched_env_fn=functools.partial(
+            BatchedPaddle, variant=variant, max_steps=max_steps
+        ),
+        max_steps=max_steps,
+        name="paddle" if variant == "baseline" else f"paddle-{variant}",
+        config={"variant": variant, "max_steps": max_steps},
+    )
+
+
 @dataclass(frozen=True)
 class ProblemSpec:
     """A named problem: its factory and the budget its experiments use by default.
@@ -71,6 +95,9 @@ class ProblemSpec:
 PROBLEMS: dict[str, ProblemSpec] = {
     "gridworld": ProblemSpec(
         gridworld, "10x10 grid world of Section 3.2 (x, y, t)", 1000, 10
+    ),
+    "paddle": ProblemSpec(
+        paddle, "single-player Pong, 5 groups (variant=baseline|hard)", 500, 5
     ),
     "planted": ProblemSpec(
         planted, "two informative groups (a, b) and two noise groups", 1000, 2

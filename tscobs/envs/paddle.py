@@ -1,0 +1,244 @@
+"""Paddle, a single-player Pong: the method's second experiment, single and batched.
+
+A 600 x 600 field centred on (0, 0). The paddle sits at y = -275, is 100 px wide and
+moves ``paddle_speed`` px left or right per action (0 left, 1 stay, 2 right), its centre
+bounded to |x| <= 225. The ball starts at y = 100 and moves ``ball_speed`` px per step
+on each axis; it bounces off the side walls (|x| > 290) and the top (y > 290). It is hit
+when it is moving down, |y + 250| < ``hit_window`` and it is within 55 px of the
+paddle's x: its vertical motion reverses and the step pays +3. It is missed when
+y < -290: -3 and the episode ends. Each move (left or right) costs -0.1.
+
+Variants:
+
+* ``baseline``: ball 3 px per axis per step, paddle 20 px per move, hit window 2 px
+  (the description of the method's paper).
+* ``hard``: everything that moves is **2x** faster: ball 6 px, paddle 40 px, and the hit
+  window 4 px (scaled with the ball's speed, so that a falling ball still passes through
+  it exactly once: with 6 px steps a 2 px window would be skipped).
+
+The start is random and seeded: the ball's x is an integer in [-280, 280] and its two
+directions are random signs; the paddle starts at x = 0. An episode is cut (truncated)
+after ``max_steps`` steps, 1000 by default (about three full up-and-down cycles of the
+ball at baseline speed). Observation groups: ``paddle_x``, ``ball_x``, ``ball_y``
+(scaled by 0.01), ``ball_dx``, ``ball_dy`` (raw px per step).
+
+The start is a counter-based hash of the reset seed, so :class:`BatchedPaddle` replays
+:class:`PaddleEnv` exactly from the same seeds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from tscobs.seeding import splitmix64
+
+__all__ = ["GROUPS", "VARIANTS", "BatchedPaddle", "PaddleEnv", "Settings", "settings"]
+
+GROUPS: dict[str, list[int]] = {
+    "paddle_x": [0],
+    "ball_x": [1],
+    "ball_y": [2],
+    "ball_dx": [3],
+    "ball_dy": [4],
+}
+"""The feature groups, in the order used for bit strings (``00111``)."""
+
+PADDLE_Y = -275.0
+HIT_Y = -250.0
+HIT_REACH = 55.0
+PADDLE_BOUND = 225.0
+WALL = 290.0
+START_Y = 100.0
+HIT_REWARD = 3.0
+MISS_REWARD = -3.0
+MOVE_COST = -0.1
+SCALE = 0.01
+LEFT, STAY, RIGHT = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The speeds of a variant (px per step) and its hit window (px)."""
+
+    ball_speed: float
+    paddle_speed: float
+    hit_window: float
+
+
+VARIANTS: dict[str, Settings] = {
+    "baseline": Settings(3.0, 20.0, 2.0),
+    "hard": Settings(6.0, 40.0, 4.0),
+}
+"""The variants: ``hard`` is the baseline with every speed (and the window) doubled."""
+
+
+def settings(variant: str) -> Settings:
+    """The settings of a variant; raises ValueError naming the valid ones."""
+    try:
+        return VARIANTS[variant]
+    except KeyError:
+        raise ValueError(
+            f"unknown Paddle variant {variant!r}; valid: {', '.join(VARIANTS)}"
+        ) from None
+
+
+def starts(seeds: np.ndarray, speed: float) -> tuple[np.ndarray, ...]:
+    """Ball x, dx and dy at the start of the episodes reset with ``seeds``."""
+    h = splitmix64(np.asarray(seeds, dtype=np.int64).astype(np.uint64))
+    x = (h % np.uint64(561)).astype(np.float64) - 280.0
+    dx = np.where((h >> np.uint64(40)) & np.uint64(1), speed, -speed)
+    dy = np.where((h >> np.uint64(41)) & np.uint64(1), speed, -speed)
+    return x, dx, dy
+
+
+def _check(max_steps: int) -> None:
+    if max_steps < 1:
+        raise ValueError(f"max_steps must be at least 1, got {max_steps}")
+
+
+class PaddleEnv(gym.Env[np.ndarray, np.int64]):
+    """Paddle as a Gymnasium env.
+
+    Args:
+        variant: ``baseline`` or ``hard``.
+        max_steps: steps after which an episode is truncated.
+    """
+
+    def __init__(self, variant: str = "baseline", max_steps: int = 1000) -> None:
+        _check(max_steps)
+        self.variant = variant
+        self.settings = settings(variant)
+        self.max_steps = max_steps
+        v = self.settings.ball_speed
+        high = np.array(
+            [2.25, 2.9 + v * SCALE, 2.9 + v * SCALE, v, v], dtype=np.float32
+        )
+        low = -high.copy()
+        low[2] = (-WALL - v) * SCALE
+        self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
+        self.action_space = gym.spaces.Discrete(3)
+        self._state = np.zeros(5)
+        self._t = 0
+        self._over = True
+
+    def _obs(self) -> np.ndarray:
+        px, bx, by, dx, dy = self._state
+        return np.array([px * SCALE, bx * SCALE, by * SCALE, dx, dy], dtype=np.float32)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode; the ball's start is a function of ``seed`` when given."""
+        super().reset(seed=seed)
+        key = seed if seed is not None else int(self.np_random.integers(2**62))
+        x, dx, dy = starts(np.array([key]), self.settings.ball_speed)
+        self._state = np.array([0.0, x[0], START_Y, dx[0], dy[0]])
+        self._t = 0
+        self._over = False
+        return self._obs(), {}
+
+    def step(
+        self, action: np.int64 | int
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Move the paddle, then the ball; pay for moves, hits and the miss."""
+        if not self.action_space.contains(np.int64(action)):
+            raise ValueError(
+                f"invalid action {action!r}; valid: 0 left, 1 stay, 2 right"
+            )
+        if self._over:
+            raise RuntimeError("the episode has ended: call reset()")
+        s = self.settings
+        px, bx, by, dx, dy = (float(v) for v in self._state)
+        a = int(action)
+        reward = 0.0
+        if a != STAY:
+            px = min(max(px + (a - 1) * s.paddle_speed, -PADDLE_BOUND), PADDLE_BOUND)
+            reward += MOVE_COST
+        bx, by = bx + dx, by + dy
+        if abs(bx) > WALL:
+            dx = -dx
+        if by > WALL:
+            dy = -dy
+        if dy < 0 and abs(by - HIT_Y) < s.hit_window and abs(bx - px) <= HIT_REACH:
+            dy = -dy
+            reward += HIT_REWARD
+        terminated = by < -WALL
+        if terminated:
+            reward += MISS_REWARD
+        self._t += 1
+        truncated = not terminated and self._t >= self.max_steps
+        self._over = terminated or truncated
+        self._state = np.array([px, bx, by, dx, dy])
+        return self._obs(), reward, terminated, truncated, {}
+
+
+class BatchedPaddle:
+    """Many Paddle episodes stepped at once in numpy.
+
+    Episode i reset with ``seeds[i]`` follows :class:`PaddleEnv` reset with the same
+    seed step for step; ended episodes ignore their actions and earn 0.
+
+    Args:
+        variant: ``baseline`` or ``hard``.
+        max_steps: steps after which an episode is truncated.
+    """
+
+    def __init__(self, variant: str = "baseline", max_steps: int = 1000) -> None:
+        _check(max_steps)
+        self.variant = variant
+        self.settings = settings(variant)
+        self.max_steps = max_steps
+        self._s = np.zeros((0, 5))
+        self._t = 0
+        self.done = np.zeros(0, dtype=bool)
+
+    def _obs(self) -> np.ndarray:
+        obs = self._s.astype(np.float32)
+        obs[:, :3] = (self._s[:, :3] * SCALE).astype(np.float32)
+        return obs
+
+    def reset(self, seeds: np.ndarray) -> np.ndarray:
+        """Start one episode per seed; returns (n x 5) observations."""
+        x, dx, dy = starts(seeds, self.settings.ball_speed)
+        n = len(x)
+        self._s = np.stack([np.zeros(n), x, np.full(n, START_Y), dx, dy], axis=1)
+        self._t = 0
+        self.done = np.zeros(n, dtype=bool)
+        return self._obs()
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Step every running episode; returns observations, rewards, done flags."""
+        s = self.settings
+        run = ~self.done
+        a = np.asarray(actions, dtype=np.int64)
+        px, bx, by, dx, dy = (self._s[:, i].copy() for i in range(5))
+        moving = run & (a != STAY)
+        px = np.where(
+            moving,
+            np.clip(px + (a - 1) * s.paddle_speed, -PADDLE_BOUND, PADDLE_BOUND),
+            px,
+        )
+        reward = np.where(moving, MOVE_COST, 0.0)
+        bx = np.where(run, bx + dx, bx)
+        by = np.where(run, by + dy, by)
+        dx = np.where(run & (np.abs(bx) > WALL), -dx, dx)
+        dy = np.where(run & (by > WALL), -dy, dy)
+        hit = (
+            run
+            & (dy < 0)
+            & (np.abs(by - HIT_Y) < s.hit_window)
+            & (np.abs(bx - px) <= HIT_REACH)
+        )
+        dy = np.where(hit, -dy, dy)
+        reward = reward + HIT_REWARD * hit
+        missed = run & (by < -WALL)
+        reward = reward + MISS_REWARD * missed
+        self._t += 1
+        timed_out = run & ~missed & (self._t >= self.max_steps)
+        self.done = self.done | missed | timed_out
+        self._s = np.stack([px, bx, by, dx, dy], axis=1)
+        return self._obs(), reward, self.done.copy()
