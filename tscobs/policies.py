@@ -131,7 +131,8 @@ def _scores(weights: np.ndarray, obs: np.ndarray) -> np.ndarray:
     results do not depend on how policies are batched.
     """
     x = np.asarray(obs, dtype=np.float64)
-    return np.einsum("nd,ndm->nm", x, weights[:, :-1, :]) + weights[:, -1, :]
+    # A stack of (1 x d) @ (d x m) products: each row on its own, whatever n is.
+    return np.matmul(x[:, None, :], weights[:, :-1, :])[:, 0, :] + weights[:, -1, :]
 
 
 class Linear(PolicyFamily):

@@ -213,32 +213,35 @@ class BatchedPaddle:
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Step every running episode; returns observations, rewards, done flags."""
         s = self.settings
-        run = ~self.done
-        a = np.asarray(actions, dtype=np.int64)
-        px, bx, by, dx, dy = (self._s[:, i].copy() for i in range(5))
-        moving = run & (a != STAY)
-        px = np.where(
-            moving,
-            np.clip(px + (a - 1) * s.paddle_speed, -PADDLE_BOUND, PADDLE_BOUND),
-            px,
-        )
-        reward = np.where(moving, MOVE_COST, 0.0)
-        bx = np.where(run, bx + dx, bx)
-        by = np.where(run, by + dy, by)
-        dx = np.where(run & (np.abs(bx) > WALL), -dx, dx)
-        dy = np.where(run & (by > WALL), -dy, dy)
-        hit = (
-            run
-            & (dy < 0)
-            & (np.abs(by - HIT_Y) < s.hit_window)
-            & (np.abs(bx - px) <= HIT_REACH)
-        )
-        dy = np.where(hit, -dy, dy)
-        reward = reward + HIT_REWARD * hit
-        missed = run & (by < -WALL)
-        reward = reward + MISS_REWARD * missed
+        idx = np.flatnonzero(~self.done)
+        reward = np.zeros(len(self.done))
         self._t += 1
-        timed_out = run & ~missed & (self._t >= self.max_steps)
-        self.done = self.done | missed | timed_out
-        self._s = np.stack([px, bx, by, dx, dy], axis=1)
+        if len(idx):
+            a = np.asarray(actions, dtype=np.int64)[idx]
+            state = self._s[idx]
+            px, bx, by, dx, dy = (state[:, i] for i in range(5))
+            moving = a != STAY
+            px = np.where(
+                moving,
+                np.clip(px + (a - 1) * s.paddle_speed, -PADDLE_BOUND, PADDLE_BOUND),
+                px,
+            )
+            r = np.where(moving, MOVE_COST, 0.0)
+            bx = bx + dx
+            by = by + dy
+            dx = np.where(np.abs(bx) > WALL, -dx, dx)
+            dy = np.where(by > WALL, -dy, dy)
+            hit = (
+                (dy < 0)
+                & (np.abs(by - HIT_Y) < s.hit_window)
+                & (np.abs(bx - px) <= HIT_REACH)
+            )
+            dy = np.where(hit, -dy, dy)
+            r = r + HIT_REWARD * hit
+            missed = by < -WALL
+            r = r + MISS_REWARD * missed
+            reward[idx] = r
+            self._s[idx] = np.stack([px, bx, by, dx, dy], axis=1)
+            ended = missed | (self._t >= self.max_steps)
+            self.done[idx[ended]] = True
         return self._obs(), reward, self.done.copy()

@@ -249,13 +249,24 @@ class GymProblem:
         # Episode order is policy-major, matching seeds.ravel().
         per_episode = repeat(params, n_rollouts)
         obs = env.reset(seeds.ravel())
-        total = np.zeros(n_policies * n_rollouts)
+        n = n_policies * n_rollouts
+        total = np.zeros(n)
+        actions = np.zeros(n, dtype=np.int64)
+        running = np.arange(n)
+        params = per_episode
         for _ in range(self.max_steps):
-            actions = self.policy.act(per_episode, obs[:, keep])
+            # Act only for the episodes still running (ended ones ignore actions).
+            actions[running] = self.policy.act(params, obs[running][:, keep])
             obs, rewards, done = env.step(actions)
             total += rewards
             if done.all():
                 break
+            still = ~done[running]
+            # Re-index the parameters only when half the rows have ended since the
+            # last time: a few copies per task instead of one per step.
+            if 2 * int(still.sum()) <= len(running):
+                running = running[still]
+                params = {k: v[still] for k, v in params.items()}
         return total.reshape(n_policies, n_rollouts)
 
     def _run_single(
