@@ -148,7 +148,7 @@ def test_search_every_table(capsys, tmp_path):
         "--rollouts",
         "5",
         "-q",
-        "--csv",
+        "--paths-csv",
         str(csv),
     )
     assert code == 0
@@ -190,7 +190,7 @@ def test_problems_lists_groups(capsys):
 BAD = [
     (
         ["evaluate", "nope", "-m", "x"],
-        "unknown problem 'nope'; valid: gridworld, planted",
+        "unknown problem 'nope'; valid: gridworld, paddle, planted",
     ),
     (
         ["evaluate", "gridworld", "-m", "x+z"],
@@ -350,3 +350,49 @@ def test_same_seed_same_output(capsys):
     first = run(capsys, *args)[1]
     assert run(capsys, *args)[1] == first
     assert np.isfinite(json.loads(first)["rows"][1]["p_value"])
+
+
+def test_paddle_every_start_table_two(capsys, tmp_path):
+    table, paths = tmp_path / "table2.csv", tmp_path / "paths.csv"
+    args = [
+        "search",
+        "paddle",
+        "--start",
+        "every",
+        "--policies",
+        "60",
+        "--rollouts",
+        "2",
+        "-o",
+        "max_steps=300",
+        "-q",
+        "--csv",
+        str(table),
+        "--paths-csv",
+        str(paths),
+    ]
+    code, out, _ = run(capsys, *args, "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert len(data["climbs"]) == 32
+    assert sum(c["count"] for c in data["counts"]) == 32
+    assert all(len(c["bits"]) == 5 for c in data["counts"])
+    frame = pd.read_csv(table, dtype={"bits": str})
+    assert list(frame.columns) == [
+        "mask",
+        "bits",
+        "starts",
+        "tail_mean",
+        "mean_evaluated",
+    ]
+    assert frame["starts"].sum() == 32
+    assert frame["mean_evaluated"].iloc[0] == pytest.approx(data["mean_evaluated"])
+    assert set(pd.read_csv(paths)["climb"]) == set(range(32))
+    code, out, _ = run(capsys, *args[:-4], "--variant", "hard")
+    assert code == 0
+    assert "paddle-hard" in out and "32 starts" in out
+
+
+def test_variant_on_a_problem_without_variants(capsys):
+    code, _, err = run(capsys, "evaluate", "gridworld", "-m", "x", "--variant", "hard")
+    assert code == 2 and "problem gridworld has no option 'variant'" in err
