@@ -53,3 +53,11 @@ class LandscapeProblem:
 @pytest.fixture
 def landscape() -> type[LandscapeProblem]:
     return LandscapeProblem
+
+
+@pytest.fixture(autouse=True)
+def _isolated_runs(tmp_path_factory, monkeypatch):
+    """CLI runs in tests use a store of their own and run serially unless told."""
+    store = tmp_path_factory.mktemp("store") / "store.sqlite"
+    monkeypatch.setenv("TSCOBS_DB", str(store))
+    monkeypatch.setenv("TSCOBS_EXECUTOR", "serial")

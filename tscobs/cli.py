@@ -90,6 +90,36 @@ def _budget_options(func: F) -> F:
             help="Print one JSON object instead of a table.",
         ),
         click.option("--quiet", "-q", is_flag=True, help="No progress bar."),
+        click.option(
+            "--executor",
+            type=click.Choice(["serial", "process", "ray"]),
+            default="process",
+            show_default=True,
+            envvar="TSCOBS_EXECUTOR",
+            help="Where rollouts run: here, local worker processes, or Ray "
+            "(env TSCOBS_EXECUTOR).",
+        ),
+        click.option(
+            "--workers",
+            type=click.IntRange(min=1),
+            help="Worker processes (process) or CPUs of a local Ray cluster "
+            "[default: the number of cores].",
+        ),
+        click.option(
+            "--address",
+            help="The Ray cluster's address (with --executor ray) [default: start a "
+            "local cluster].",
+        ),
+        click.option(
+            "--db",
+            type=click.Path(dir_okay=False),
+            help="The result store (SQLite): stored rollouts are reused, so an "
+            "interrupted run resumes [default: $TSCOBS_DB, else "
+            "~/.cache/tscobs/results.sqlite].",
+        ),
+        click.option(
+            "--no-store", is_flag=True, help="Neither read nor write the result store."
+        ),
     ]
     for decorator in reversed(decorators):
         func = decorator(func)
@@ -142,6 +172,33 @@ def _setup(
         n_policies if n_policies is not None else spec.n_policies,
         n_rollouts if n_rollouts is not None else spec.n_rollouts,
     )
+
+
+@contextmanager
+def _runtime(run: dict[str, Any]) -> Iterator[tuple[Any, Any]]:
+    """The executor and the store that the run options ask for, closed afterwards."""
+    from tscobs.executors import make_executor
+    from tscobs.store import Store
+
+    if run.get("address") and run.get("executor") != "ray":
+        raise TscobsError("--address needs --executor ray")
+    db = None if run.get("no_store") else Store(run.get("db"))
+    try:
+        runner = make_executor(
+            run.get("executor", "process"),
+            workers=run.get("workers"),
+            address=run.get("address"),
+        )
+    except BaseException:
+        if db is not None:
+            db.close()
+        raise
+    try:
+        yield runner, db
+    finally:
+        runner.close()
+        if db is not None:
+            db.close()
 
 
 @contextmanager
@@ -291,6 +348,7 @@ def evaluate_command(
     quiet: bool,
     variant: str | None,
     csv_path: str | None,
+    **run: Any,
 ) -> None:
     """Evaluate one mask: random-policy returns and their right tail.
 
@@ -301,7 +359,10 @@ def evaluate_command(
     )
     m = problem.space.mask(mask)
     _check_output(csv_path)
-    with _progress(n_policies * n_rollouts, quiet) as progress:
+    with (
+        _runtime(run) as (runner, db),
+        _progress(n_policies * n_rollouts, quiet) as progress,
+    ):
         ev = evaluate(
             problem,
             m,
@@ -311,6 +372,8 @@ def evaluate_command(
             tail,
             batch_size=batch_size,
             progress=progress,
+            executor=runner,
+            store=db,
         )
     if csv_path:
         _write_csv(_returns_frame(ev), csv_path)
@@ -387,6 +450,7 @@ def compare_command(
     alpha: float,
     plot_path: str | None,
     csv_path: str | None,
+    **run: Any,
 ) -> None:
     """Compare masks on the same policies and seeds; test the first against each other.
 
@@ -405,7 +469,7 @@ def compare_command(
         check_plot_path(plot_path)
     _check_output(csv_path)
     total = len(set(parsed)) * n_policies * n_rollouts
-    with _progress(total, quiet) as progress:
+    with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
         result = compare(
             problem,
             parsed,
@@ -416,6 +480,8 @@ def compare_command(
             test=test,
             batch_size=batch_size,
             progress=progress,
+            executor=runner,
+            store=db,
         )
     frame = result.to_frame()
     frame["significant"] = [
@@ -531,6 +597,7 @@ def search_command(
     variant: str | None,
     csv_path: str | None,
     paths_csv: str | None,
+    **run: Any,
 ) -> None:
     """Hill Climbing over masks: move to a significantly better neighbour until none is.
 
@@ -548,7 +615,7 @@ def search_command(
         start = [problem.space.mask(s) for s in starts]
     _check_output(csv_path)
     _check_output(paths_csv)
-    with _progress(None, quiet) as progress:
+    with _runtime(run) as (runner, db), _progress(None, quiet) as progress:
         result = hill_climb(
             problem,
             start,
@@ -561,6 +628,8 @@ def search_command(
             strategy=strategy,  # type: ignore[arg-type]
             batch_size=batch_size,
             progress=progress,
+            executor=runner,
+            store=db,
         )
     with Outputs() as out:
         if csv_path:
@@ -674,6 +743,58 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
         "evaluations": [ev.summary() for ev in result.evaluations.values()],
         "rows": rows,
     }
+
+
+@cli.command("export")
+@click.option(
+    "--db",
+    type=click.Path(dir_okay=False),
+    help="The result store [default: $TSCOBS_DB, else ~/.cache/tscobs/results.sqlite].",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["csv", "parquet"]),
+    default="csv",
+    show_default=True,
+    help="The table format (parquet needs pyarrow).",
+)
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    default=".",
+    show_default=True,
+    help="The folder for rollouts.EXT and searches.EXT.",
+)
+def export_command(db: str | None, fmt: str, out_dir: str) -> None:
+    """Write the store's rollouts and searches as tables (CSV or Parquet)."""
+    from tscobs.store import Store, default_path
+
+    path = Path(db) if db else default_path()
+    if not path.is_file():
+        raise TscobsError(f"no result store at {str(path)!r}")
+    if fmt == "parquet":
+        try:
+            import pyarrow  # noqa: F401
+        except ImportError:
+            raise TscobsError(
+                "Parquet export needs pyarrow: pip install pyarrow"
+            ) from None
+    folder = Path(out_dir)
+    if not folder.is_dir():
+        raise TscobsError(f"folder {out_dir!r} does not exist")
+    with Store(path) as store:
+        tables = store.tables()
+    with Outputs() as out:
+        for name, frame in tables.items():
+            target = out.temp(folder / f"{name}.{fmt}")
+            if fmt == "csv":
+                frame.to_csv(target, index=False)
+            else:
+                frame.to_parquet(target, index=False)
+    for name, frame in tables.items():
+        click.echo(f"{folder / f'{name}.{fmt}'}: {len(frame)} rows")
 
 
 # -- traffic: networks and baseline controllers -------------------------------------

@@ -10,6 +10,7 @@ on the same policies and seeds and tests each against the first.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,6 +21,7 @@ from tscobs import stats
 from tscobs.errors import InvalidMaskError, TscobsError
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
+from tscobs.tasks import Task
 
 __all__ = [
     "Comparison",
@@ -38,21 +40,6 @@ Progress = Callable[[int], None]
 
 DEFAULT_BATCH = 100
 """Policies per task unless told otherwise."""
-
-
-@dataclass(frozen=True)
-class Task:
-    """One unit of work: every rollout index of a few policy indices under a mask."""
-
-    mask: Mask
-    policies: tuple[int, ...]
-    rollouts: tuple[int, ...]
-    seed: int
-
-    @property
-    def size(self) -> int:
-        """The number of rollouts in the task."""
-        return len(self.policies) * len(self.rollouts)
 
 
 @dataclass(frozen=True)
@@ -124,6 +111,21 @@ def _positive_int(value: object) -> bool:
     )
 
 
+@contextmanager
+def _opened(store: Any) -> Iterator[Any]:
+    """A Store for a path (closed afterwards), or the store or ``None`` as given."""
+    from tscobs.store import Store
+
+    if store is None or isinstance(store, Store):
+        yield store
+        return
+    db = Store(store)
+    try:
+        yield db
+    finally:
+        db.close()
+
+
 def check_budget(
     n_policies: int,
     n_rollouts: int,
@@ -156,13 +158,20 @@ def check_budget(
 
 
 def tasks(
-    mask: Mask, n_policies: int, n_rollouts: int, seed: int, batch_size: int
+    mask: Mask,
+    n_policies: int | Sequence[int],
+    n_rollouts: int,
+    seed: int,
+    batch_size: int,
 ) -> Iterator[Task]:
-    """Cut an evaluation into tasks of ``batch_size`` policies (all their rollouts)."""
+    """Cut an evaluation into tasks of ``batch_size`` policies (all their rollouts).
+
+    ``n_policies`` is a count (policies 0 .. n-1) or the policy indices themselves.
+    """
     rollouts = tuple(range(n_rollouts))
-    for start in range(0, n_policies, batch_size):
-        stop = min(start + batch_size, n_policies)
-        yield Task(mask, tuple(range(start, stop)), rollouts, seed)
+    indices = range(n_policies) if isinstance(n_policies, int) else list(n_policies)
+    for start in range(0, len(indices), batch_size):
+        yield Task(mask, tuple(indices[start : start + batch_size]), rollouts, seed)
 
 
 def evaluate(
@@ -175,6 +184,8 @@ def evaluate(
     *,
     batch_size: int = DEFAULT_BATCH,
     progress: Progress | None = None,
+    executor: Any = None,
+    store: Any = None,
 ) -> Evaluation:
     """Roll out ``n_policies`` random policies ``n_rollouts`` times each under ``mask``.
 
@@ -186,27 +197,64 @@ def evaluate(
         seed: the experiment seed; with it, the numbers are the same on every run.
         tail: the right-tail fraction kept, in (0, 1].
         batch_size: policies per task; does not change the numbers.
-        progress: called with the number of rollouts finished after each task.
+        progress: called with the number of rollouts finished (or found stored).
+        executor: where tasks run: ``None``/``"serial"`` (here), ``"process"``,
+            ``"ray"``, a :class:`concurrent.futures.Executor`, or a runner from
+            :func:`tscobs.executors.make_executor` (kept open for the caller).
+        store: a :class:`tscobs.store.Store` (or a path to one): stored rollouts are
+            reused, new ones saved task by task.
 
     Returns:
         The :class:`Evaluation` of the mask.
     """
+    from tscobs.executors import make_executor
+    from tscobs.store import Store, fingerprint
+
     check_budget(n_policies, n_rollouts, tail, seed)
     if batch_size < 1:
         raise TscobsError(f"batch_size must be at least 1, got {batch_size}")
     m = problem.space.mask(mask)
-    returns = np.empty((n_policies, n_rollouts))
+    own_store = store is not None and not isinstance(store, Store)
+    db = Store(store) if own_store else store
+    fp = ""
     metrics: dict[str, np.ndarray] = {}
-    for task in tasks(m, n_policies, n_rollouts, seed, batch_size):
-        result = problem.rollout(task.mask, task.policies, task.rollouts, task.seed)
-        rows = slice(task.policies[0], task.policies[-1] + 1)
-        returns[rows] = result.returns
-        for name, values in result.metrics.items():
-            metrics.setdefault(name, np.full((n_policies, n_rollouts), np.nan))[
-                rows
-            ] = values
-        if progress is not None:
-            progress(task.size)
+    if db is not None:
+        fp = fingerprint(problem.config(), seed)
+        db.register(fp, problem.name, problem.config())
+        returns, metrics = db.load(fp, m.bitstring, n_policies, n_rollouts)
+        todo = [int(k) for k in np.flatnonzero(np.isnan(returns).any(axis=1))]
+        if progress is not None and len(todo) < n_policies:
+            progress((n_policies - len(todo)) * n_rollouts)
+    else:
+        returns = np.full((n_policies, n_rollouts), np.nan)
+        todo = list(range(n_policies))
+    own_runner = not (hasattr(executor, "run") and hasattr(executor, "close"))
+    runner = make_executor(executor) if own_runner else executor
+    try:
+        work = list(tasks(m, todo, n_rollouts, seed, batch_size))
+        for task, result in runner.run(problem, work):
+            rows = np.array(task.policies)
+            returns[rows] = result.returns
+            for name, values in result.metrics.items():
+                metrics.setdefault(name, np.full((n_policies, n_rollouts), np.nan))[
+                    rows
+                ] = values
+            if db is not None:
+                db.save(
+                    fp,
+                    m.bitstring,
+                    task.policies,
+                    task.rollouts,
+                    result.returns,
+                    result.metrics,
+                )
+            if progress is not None:
+                progress(task.size)
+    finally:
+        if own_runner:
+            runner.close()
+        if own_store and db is not None:
+            db.close()
     return Evaluation(mask=m, returns=returns, seed=seed, tail=tail, metrics=metrics)
 
 
@@ -287,6 +335,8 @@ def compare(
     confidence: float = 0.95,
     batch_size: int = DEFAULT_BATCH,
     progress: Progress | None = None,
+    executor: Any = None,
+    store: Any = None,
 ) -> Comparison:
     """Evaluate masks on the same policies and seeds; test the first against each other.
 
@@ -303,25 +353,38 @@ def compare(
         confidence: level of the bootstrap interval of each tail-mean difference.
         batch_size: policies per task.
         progress: called with the number of rollouts finished after each task.
+        executor: where tasks run (see :func:`evaluate`); one pool serves every mask.
+        store: a result store or its path (see :func:`evaluate`).
     """
+    from tscobs.executors import make_executor
+
     if len(masks) < 2:
         raise InvalidMaskError(f"compare needs at least two masks, got {len(masks)}")
     stats.check_test(test)
     check_budget(n_policies, n_rollouts, tail, seed, test)
     parsed = [problem.space.mask(m) for m in masks]
     done: dict[Mask, Evaluation] = {}
-    for m in parsed:
-        if m not in done:
-            done[m] = evaluate(
-                problem,
-                m,
-                n_policies,
-                n_rollouts,
-                seed,
-                tail,
-                batch_size=batch_size,
-                progress=progress,
-            )
+    own_runner = not (hasattr(executor, "run") and hasattr(executor, "close"))
+    runner = make_executor(executor) if own_runner else executor
+    try:
+        with _opened(store) as db:
+            for m in parsed:
+                if m not in done:
+                    done[m] = evaluate(
+                        problem,
+                        m,
+                        n_policies,
+                        n_rollouts,
+                        seed,
+                        tail,
+                        batch_size=batch_size,
+                        progress=progress,
+                        executor=runner,
+                        store=db,
+                    )
+    finally:
+        if own_runner:
+            runner.close()
     evaluations = [done[m] for m in parsed]
     first = evaluations[0]
     rows = [ComparisonRow(first, None)]

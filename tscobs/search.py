@@ -19,9 +19,18 @@ import pandas as pd
 
 from tscobs import stats
 from tscobs.errors import TscobsError, UnknownNameError, unknown
-from tscobs.evaluate import DEFAULT_BATCH, Evaluation, Progress, check_budget, evaluate
+from tscobs.evaluate import (
+    DEFAULT_BATCH,
+    Evaluation,
+    Progress,
+    _opened,
+    check_budget,
+    evaluate,
+)
+from tscobs.executors import make_executor
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
+from tscobs.store import fingerprint
 
 __all__ = ["STRATEGIES", "Climb", "SearchResult", "Step", "Trial", "hill_climb"]
 
@@ -204,6 +213,8 @@ def hill_climb(
     strategy: Strategy = "best",
     batch_size: int = DEFAULT_BATCH,
     progress: Progress | None = None,
+    executor: Any = None,
+    store: Any = None,
 ) -> SearchResult:
     """Hill Climbing over the problem's masks.
 
@@ -223,6 +234,11 @@ def hill_climb(
             significant one.
         batch_size: policies per task.
         progress: called with the number of rollouts finished after each task.
+        executor: where tasks run (see :func:`tscobs.evaluate`); one pool serves
+            the whole search.
+        store: a result store or its path: masks already stored are read, not
+            rolled out again, so an interrupted search resumes; the finished search
+            is recorded there too.
 
     Returns:
         A :class:`SearchResult`.
@@ -234,6 +250,64 @@ def hill_climb(
     if strategy not in STRATEGIES:
         raise UnknownNameError(unknown("strategy", strategy, STRATEGIES))
     starts = _starts(problem, start)
+    own_runner = not (hasattr(executor, "run") and hasattr(executor, "close"))
+    runner = make_executor(executor) if own_runner else executor
+    try:
+        with _opened(store) as db:
+            result = _climb_all(
+                problem,
+                starts,
+                n_policies,
+                n_rollouts,
+                seed,
+                tail,
+                alpha,
+                test,
+                strategy,
+                batch_size,
+                progress,
+                runner,
+                db,
+            )
+            if db is not None:
+                db.save_search(
+                    fingerprint(problem.config(), seed),
+                    result.settings,
+                    _summary(result),
+                )
+    finally:
+        if own_runner:
+            runner.close()
+    return result
+
+
+def _summary(result: SearchResult) -> dict[str, Any]:
+    return {
+        "best": str(result.best),
+        "counts": {str(m): c for m, c in result.counts.items()},
+        "n_evaluated": result.n_evaluated,
+        "paths": [
+            [(str(s.mask), s.tail_mean, s.p_value) for s in c.path]
+            for c in result.climbs
+        ],
+    }
+
+
+def _climb_all(
+    problem: Problem,
+    starts: list[Mask],
+    n_policies: int,
+    n_rollouts: int,
+    seed: int,
+    tail: float,
+    alpha: float,
+    test: str,
+    strategy: str,
+    batch_size: int,
+    progress: Progress | None,
+    runner: Any,
+    db: Any,
+) -> SearchResult:
     evaluations: dict[Mask, Evaluation] = {}
     tested: dict[tuple[Mask, Mask], float] = {}
 
@@ -248,6 +322,8 @@ def hill_climb(
                 tail,
                 batch_size=batch_size,
                 progress=progress,
+                executor=runner,
+                store=db,
             )
         return evaluations[mask]
 

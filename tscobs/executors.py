@@ -1,0 +1,367 @@
+"""Where tasks run: here, in local worker processes, on Ray, or on any Executor.
+
+Every task's numbers depend only on the task (:mod:`tscobs.seeding`), so the results are
+identical whatever runs them and however many workers there are. Workers keep their
+problem, and so its environment (a SUMO simulation, say), alive between tasks.
+
+* ``serial``: in this process, one task after another.
+* ``process``: a pool of local worker processes (``workers``, default: the number of
+  cores), started with the ``spawn`` method (safe with SUMO and threads), each holding
+  one copy of the problem for all its tasks.
+* ``ray``: Ray tasks on an existing cluster (``address``) or a local one; Ray is the
+  ``ray`` extra.
+* any :class:`concurrent.futures.Executor` (e.g. Dask's ``Client.get_executor()``).
+
+A task that fails, or whose worker dies, is retried up to ``retries`` times; a task
+that fails every time raises :class:`TaskFailedError`, naming mask, policies and seed.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import contextlib
+import multiprocessing
+import os
+import pickle
+import threading
+from collections.abc import Iterator, Sequence
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, Protocol
+
+from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.problems.base import Problem, Rollouts
+from tscobs.tasks import Task
+
+__all__ = [
+    "EXECUTORS",
+    "External",
+    "Processes",
+    "RayExecutor",
+    "Runner",
+    "Serial",
+    "TaskFailedError",
+    "make_executor",
+]
+
+EXECUTORS = ("serial", "process", "ray")
+DEFAULT_RETRIES = 3
+
+
+class TaskFailedError(TscobsError, RuntimeError):
+    """A task failed on every try."""
+
+    def __init__(self, task: Task, tries: int, cause: BaseException | str) -> None:
+        policies = task.policies
+        span = (
+            f"{policies[0]}..{policies[-1]}" if len(policies) > 1 else str(policies[0])
+        )
+        super().__init__(
+            f"task failed {tries} times: mask {task.mask} ({task.mask.bitstring}), "
+            f"policies {span}, seed {task.seed}: {cause}"
+        )
+        self.task = task
+
+
+class Runner(Protocol):
+    """Runs tasks of one problem; yields (task, result) as they finish."""
+
+    def run(
+        self, problem: Problem, tasks: Sequence[Task]
+    ) -> Iterator[tuple[Task, Rollouts]]:
+        """Run every task, yielding each result as soon as it is ready."""
+        ...
+
+    def close(self) -> None:
+        """Release the workers."""
+        ...
+
+
+def _execute(problem: Problem, task: Task) -> Rollouts:
+    return problem.rollout(task.mask, task.policies, task.rollouts, task.seed)
+
+
+class Serial:
+    """Run tasks in this process, one after another (retrying a failing task)."""
+
+    def __init__(self, retries: int = DEFAULT_RETRIES) -> None:
+        self.retries = retries
+
+    def run(
+        self, problem: Problem, tasks: Sequence[Task]
+    ) -> Iterator[tuple[Task, Rollouts]]:
+        """Run the tasks in order."""
+        for task in tasks:
+            for attempt in range(1, self.retries + 2):
+                try:
+                    result = _execute(problem, task)
+                    break
+                except TscobsError:
+                    raise
+                except Exception as error:  # a crash in the env: try again
+                    if attempt > self.retries:
+                        raise TaskFailedError(task, attempt, error) from error
+            yield task, result
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+# -- worker side -------------------------------------------------------------------
+
+_WORKER: dict[str, Problem] = {}
+
+
+def _init_worker(key: str, payload: bytes) -> None:
+    _WORKER.clear()
+    _WORKER[key] = pickle.loads(payload)
+
+
+def _run_in_worker(key: str, task: Task) -> Rollouts:
+    return _execute(_WORKER[key], task)
+
+
+_THREAD = threading.local()
+
+
+def _run_with(key: str, payload: bytes, task: Task) -> Rollouts:
+    """For executors without initialisers: keep the problem per worker, by key.
+
+    The copy is per thread: problems hold stateful envs, and a thread pool (or a
+    Dask worker with several threads) runs tasks side by side in one process.
+    """
+    cache: dict[str, Problem] = getattr(_THREAD, "problems", {})
+    problem = cache.get(key)
+    if problem is None:
+        cache = {key: pickle.loads(payload)}
+        _THREAD.problems = cache
+        problem = cache[key]
+    return _execute(problem, task)
+
+
+def _key(problem: Problem) -> tuple[str, bytes]:
+    payload = pickle.dumps(problem)
+    import hashlib
+
+    return hashlib.sha256(payload).hexdigest()[:24], payload
+
+
+def _drive(
+    submit: Any,
+    tasks: Sequence[Task],
+    retries: int,
+    on_broken: Any = None,
+) -> Iterator[tuple[Task, Rollouts]]:
+    """Submit tasks, yield results as they complete, resubmit failures (bounded)."""
+    tries = {i: 0 for i in range(len(tasks))}
+    pending = {submit(tasks[i]): i for i in tries}
+    while pending:
+        done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+        broken = False
+        failed: list[tuple[int, BaseException]] = []
+        for future in done:
+            i = pending.pop(future)
+            try:
+                yield tasks[i], future.result()
+            except TscobsError:
+                raise
+            except BrokenProcessPool as lost:
+                broken = True
+                failed.append((i, lost))
+            except Exception as crash:
+                failed.append((i, crash))
+        if broken and on_broken is not None:
+            # Every task still in the broken pool is lost with it.
+            for future in list(pending):
+                failed.append((pending.pop(future), BrokenProcessPool("worker died")))
+            on_broken()
+        for i, error in failed:
+            tries[i] += 1
+            if tries[i] > retries:
+                for future in pending:
+                    future.cancel()
+                reason = (
+                    "its worker died" if isinstance(error, BrokenProcessPool) else error
+                )
+                raise TaskFailedError(tasks[i], tries[i], reason)
+            pending[submit(tasks[i])] = i
+
+
+class Processes:
+    """A pool of local worker processes, each keeping the problem alive.
+
+    Args:
+        workers: worker processes (default: the number of cores).
+        retries: tries after the first for a failing task or one whose worker died.
+    """
+
+    def __init__(
+        self, workers: int | None = None, retries: int = DEFAULT_RETRIES
+    ) -> None:
+        self.workers = int(workers or os.cpu_count() or 1)
+        if self.workers < 1:
+            raise TscobsError(f"workers must be at least 1, got {workers}")
+        self.retries = retries
+        self._pool: cf.ProcessPoolExecutor | None = None
+        self._key: str | None = None
+        self._payload = b""
+
+    def _start(self) -> cf.ProcessPoolExecutor:
+        if self._pool is None:
+            self._pool = cf.ProcessPoolExecutor(
+                self.workers,
+                mp_context=multiprocessing.get_context("spawn"),
+                initializer=_init_worker,
+                initargs=(self._key or "", self._payload),
+            )
+        return self._pool
+
+    def _restart(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+        self._pool = None
+
+    def run(
+        self, problem: Problem, tasks: Sequence[Task]
+    ) -> Iterator[tuple[Task, Rollouts]]:
+        """Run the tasks on the pool (started on first use, kept for later calls)."""
+        key, payload = _key(problem)
+        if key != self._key:
+            self._restart()
+            self._key, self._payload = key, payload
+
+        def submit(task: Task) -> cf.Future[Rollouts]:
+            return self._start().submit(_run_in_worker, key, task)
+
+        yield from _drive(submit, tasks, self.retries, on_broken=self._restart)
+
+    def close(self) -> None:
+        """Stop the workers."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+        self._pool = None
+
+    def __del__(self) -> None:
+        with contextlib.suppress(Exception):  # never raise from a finaliser
+            self._restart()
+
+
+class External:
+    """Any :class:`concurrent.futures.Executor`: thread pools, Dask, loky, ...
+
+    Each worker keeps the last problem it was sent (keyed by its pickle), so its env
+    lives on between tasks.
+
+    Args:
+        executor: the executor; it stays the caller's to shut down.
+        retries: tries after the first for a failing task.
+    """
+
+    def __init__(self, executor: cf.Executor, retries: int = DEFAULT_RETRIES) -> None:
+        self.executor = executor
+        self.retries = retries
+
+    def run(
+        self, problem: Problem, tasks: Sequence[Task]
+    ) -> Iterator[tuple[Task, Rollouts]]:
+        """Submit every task to the executor."""
+        key, payload = _key(problem)
+
+        def submit(task: Task) -> cf.Future[Rollouts]:
+            return self.executor.submit(_run_with, key, payload, task)
+
+        yield from _drive(submit, tasks, self.retries)
+
+    def close(self) -> None:
+        """The executor belongs to the caller: nothing to release."""
+
+
+class RayExecutor:
+    """Ray tasks on a cluster (``address``) or on a local one started here.
+
+    Args:
+        address: a Ray cluster's address (``ray start --head`` prints it), or ``None``
+            for a local cluster.
+        num_cpus: CPUs of a local cluster (default: all).
+        retries: tries after the first for a failing task or a lost worker.
+    """
+
+    def __init__(
+        self,
+        address: str | None = None,
+        num_cpus: int | None = None,
+        retries: int = DEFAULT_RETRIES,
+    ) -> None:
+        try:
+            import ray
+        except ImportError:
+            raise TscobsError(
+                "the ray executor needs Ray: pip install 'tscobs[ray]'"
+            ) from None
+        self._ray = ray
+        self.retries = retries
+        self._started = False
+        if not ray.is_initialized():
+            kwargs: dict[str, Any] = {
+                "include_dashboard": False,
+                "log_to_driver": False,
+            }
+            if address is not None:
+                kwargs["address"] = address
+            elif num_cpus is not None:
+                kwargs["num_cpus"] = num_cpus
+            try:
+                ray.init(**kwargs)
+            except (ConnectionError, RuntimeError, ValueError) as error:
+                raise TscobsError(
+                    f"cannot reach a Ray cluster at {address}: {error}"
+                ) from None
+            self._started = True
+        self._remote = ray.remote(max_retries=0)(_run_with)
+
+    def run(
+        self, problem: Problem, tasks: Sequence[Task]
+    ) -> Iterator[tuple[Task, Rollouts]]:
+        """Submit every task as a Ray task."""
+        ray = self._ray
+        key, payload = _key(problem)
+        ref = ray.put(payload)
+
+        def submit(task: Task) -> cf.Future[Rollouts]:
+            future: cf.Future[Rollouts] = self._remote.remote(key, ref, task).future()
+            return future
+
+        try:
+            yield from _drive(submit, tasks, self.retries)
+        except TaskFailedError:
+            raise
+        except ray.exceptions.RayError as error:
+            raise TscobsError(f"Ray failed: {error}") from None
+
+    def close(self) -> None:
+        """Shut down a local cluster this executor started."""
+        if self._started and self._ray.is_initialized():
+            self._ray.shutdown()
+        self._started = False
+
+
+def make_executor(
+    spec: str | cf.Executor | Runner | None,
+    *,
+    workers: int | None = None,
+    address: str | None = None,
+    retries: int = DEFAULT_RETRIES,
+) -> Runner:
+    """A runner from a name (``serial``, ``process``, ``ray``) or an Executor."""
+    if spec is None or spec == "serial":
+        return Serial(retries)
+    if isinstance(spec, str):
+        if spec == "process":
+            return Processes(workers, retries)
+        if spec == "ray":
+            return RayExecutor(address, workers, retries)
+        raise UnknownNameError(unknown("executor", spec, EXECUTORS))
+    if isinstance(spec, cf.Executor):
+        return External(spec, retries)
+    if hasattr(spec, "run") and hasattr(spec, "close"):
+        return spec
+    raise TscobsError(f"cannot run tasks on {spec!r}: give a name or an Executor")

@@ -1,0 +1,24 @@
+"""The unit of work: every rollout index of a few policy indices under one mask."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from tscobs.features import Mask
+
+__all__ = ["Task"]
+
+
+@dataclass(frozen=True)
+class Task:
+    """One unit of work: every rollout index of a few policy indices under a mask."""
+
+    mask: Mask
+    policies: tuple[int, ...]
+    rollouts: tuple[int, ...]
+    seed: int
+
+    @property
+    def size(self) -> int:
+        """The number of rollouts in the task."""
+        return len(self.policies) * len(self.rollouts)

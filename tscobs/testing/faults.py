@@ -1,0 +1,92 @@
+"""Fault injection for the executors' tests: problems that crash or fail on purpose.
+
+:class:`Flaky` wraps a problem and, for the tasks it is told to, kills the worker
+process (``os._exit``) or raises, a given number of times across all processes (the
+count lives in marker files, so a retried task in a fresh worker sees it). It lets a
+test check that a dead worker's tasks are retried and a search still finishes with
+the same numbers.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from tscobs.features import FeatureSpace, Mask
+from tscobs.problems.base import Problem, Rollouts
+
+__all__ = ["Flaky"]
+
+
+class Flaky:
+    """A problem that fails on chosen tasks, then behaves.
+
+    Args:
+        inner: the problem to wrap (its numbers are returned unchanged).
+        folder: where the failure counts are kept (shared by every process).
+        policy: fail on tasks holding this policy index.
+        failures: how many times to fail before behaving (``-1``: always).
+        mode: ``exit`` kills the process; ``raise`` raises a RuntimeError.
+        after: let this many tasks (in all processes) pass before failing.
+    """
+
+    def __init__(
+        self,
+        inner: Problem,
+        folder: str | os.PathLike[str],
+        policy: int = 0,
+        failures: int = 1,
+        mode: str = "exit",
+        after: int = 0,
+    ) -> None:
+        self.inner = inner
+        self.folder = Path(folder)
+        self.policy = policy
+        self.failures = failures
+        self.mode = mode
+        self.after = after
+
+    @property
+    def name(self) -> str:
+        """The wrapped problem's name."""
+        return self.inner.name
+
+    @property
+    def space(self) -> FeatureSpace:
+        """The wrapped problem's space."""
+        return self.inner.space
+
+    def config(self) -> dict[str, Any]:
+        """The wrapped problem's configuration (faults do not change the numbers)."""
+        return self.inner.config()
+
+    def _count(self, name: str) -> int:
+        return len(list(self.folder.glob(f"{name}-*")))
+
+    def _mark(self, name: str) -> None:
+        self.folder.mkdir(parents=True, exist_ok=True)
+        (self.folder / f"{name}-{os.getpid()}-{os.urandom(4).hex()}").touch()
+
+    @property
+    def calls(self) -> int:
+        """How many tasks have completed, in all processes."""
+        return self._count("done")
+
+    def rollout(
+        self, mask: Mask, policies: Sequence[int], rollouts: Sequence[int], seed: int
+    ) -> Rollouts:
+        """Fail as configured, else roll out the wrapped problem."""
+        if (
+            self.policy in policies
+            and self._count("done") >= self.after
+            and (self.failures < 0 or self._count("fail") < self.failures)
+        ):
+            self._mark("fail")
+            if self.mode == "exit":
+                os._exit(13)
+            raise RuntimeError(f"injected failure on policy {self.policy}")
+        result = self.inner.rollout(mask, policies, rollouts, seed)
+        self._mark("done")
+        return result
