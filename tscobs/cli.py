@@ -775,12 +775,10 @@ def export_command(db: str | None, fmt: str, out_dir: str) -> None:
     if not path.is_file():
         raise TscobsError(f"no result store at {str(path)!r}")
     if fmt == "parquet":
-        try:
-            import pyarrow  # noqa: F401
-        except ImportError:
-            raise TscobsError(
-                "Parquet export needs pyarrow: pip install pyarrow"
-            ) from None
+        import importlib.util
+
+        if importlib.util.find_spec("pyarrow") is None:
+            raise TscobsError("Parquet export needs pyarrow: pip install pyarrow")
     folder = Path(out_dir)
     if not folder.is_dir():
         raise TscobsError(f"folder {out_dir!r} does not exist")
