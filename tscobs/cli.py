@@ -24,7 +24,12 @@ from tscobs.evaluate import Evaluation, Progress, compare, evaluate
 from tscobs.features import Mask
 from tscobs.outputs import Outputs, check_writable
 from tscobs.problems.base import Problem
-from tscobs.problems.registry import PROBLEMS, make_problem, problem_options
+from tscobs.problems.registry import (
+    make_problem,
+    problem_names,
+    problem_options,
+    spec,
+)
 from tscobs.search import STRATEGIES, SearchResult, hill_climb
 
 __all__ = ["cli", "main"]
@@ -166,11 +171,11 @@ def _setup(
     if variant is not None:
         parsed["variant"] = variant
     problem = make_problem(name, parsed)
-    spec = PROBLEMS[name]
+    defaults = spec(name)
     return (
         problem,
-        n_policies if n_policies is not None else spec.n_policies,
-        n_rollouts if n_rollouts is not None else spec.n_rollouts,
+        n_policies if n_policies is not None else defaults.n_policies,
+        n_rollouts if n_rollouts is not None else defaults.n_rollouts,
     )
 
 
@@ -293,16 +298,17 @@ def cli() -> None:
 def problems_command(as_json: bool) -> None:
     """List the named problems, their feature groups and options."""
     rows: list[dict[str, Any]] = []
-    for name, spec in PROBLEMS.items():
+    for name in problem_names():
+        about = spec(name)
         problem = make_problem(name)
         rows.append(
             {
                 "name": name,
-                "description": spec.description,
+                "description": about.description,
                 "groups": list(problem.space.groups),
                 "options": problem_options(name),
-                "n_policies": spec.n_policies,
-                "n_rollouts": spec.n_rollouts,
+                "n_policies": about.n_policies,
+                "n_rollouts": about.n_rollouts,
             }
         )
     if as_json:

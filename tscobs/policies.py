@@ -29,6 +29,7 @@ __all__ = [
     "Params",
     "PolicyFamily",
     "Sign",
+    "Softmax",
     "make_policy",
 ]
 
@@ -46,18 +47,23 @@ class PolicyFamily(ABC):
 
     name: ClassVar[str]
     input_key: ClassVar[str]
+    stochastic: ClassVar[bool] = False
+    """Whether :meth:`act` draws random numbers (from the generator it is given)."""
 
     @abstractmethod
     def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
         """Draw one policy's parameters (no batch axis) for the full input space."""
 
     @abstractmethod
-    def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
+    def act(
+        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
+    ) -> np.ndarray:
         """Choose actions.
 
         Args:
             params: a batch of n policies (restricted to the observed inputs).
             obs: (n x n_observed) observations, row i for policy i.
+            rng: the random numbers of a stochastic family (ignored by the others).
 
         Returns:
             (n,) integer actions.
@@ -136,15 +142,31 @@ def _scores(weights: np.ndarray, obs: np.ndarray) -> np.ndarray:
 
 
 class Linear(PolicyFamily):
-    """``argmax(W . [s; 1])`` with every weight drawn from U[-1, 1]."""
+    """``argmax(W . [s; 1])`` with every weight drawn from U[-1, 1].
+
+    Args:
+        bias: scale of the bias row (its U[-1, 1] draws are multiplied by it; the
+            other rows are unchanged, so policy k stays policy k).
+    """
 
     name = "linear"
     input_key = "W"
 
-    def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
-        return {"W": rng.uniform(-1.0, 1.0, size=(n_inputs + 1, n_actions))}
+    def __init__(self, bias: float = 1.0) -> None:
+        self.bias = float(bias)
 
-    def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
+    def options(self) -> dict[str, Any]:
+        """The bias scale, when it is not 1."""
+        return {} if self.bias == 1.0 else {"bias": self.bias}
+
+    def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
+        w = rng.uniform(-1.0, 1.0, size=(n_inputs + 1, n_actions))
+        w[-1] *= self.bias
+        return {"W": w}
+
+    def act(
+        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
+    ) -> np.ndarray:
         """Return the action with the highest linear score (the first on a tie)."""
         return np.argmax(_scores(params["W"], obs), axis=1)
 
@@ -171,7 +193,9 @@ class Sign(PolicyFamily):
     def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
         return {"W": rng.uniform(-1.0, 1.0, size=(n_inputs + 1, 2))}
 
-    def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
+    def act(
+        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
+    ) -> np.ndarray:
         """Return ``2 * (f1 > 0) + (f2 > 0)``."""
         f = _scores(params["W"], obs)
         return 2 * (f[:, 0] > 0).astype(np.int64) + (f[:, 1] > 0).astype(np.int64)
@@ -202,14 +226,58 @@ class MLP(PolicyFamily):
             "W2": rng.uniform(-1.0, 1.0, size=(self.hidden + 1, n_actions)),
         }
 
-    def act(self, params: Params, obs: np.ndarray) -> np.ndarray:
+    def act(
+        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
+    ) -> np.ndarray:
         """Return the action with the highest output of the network."""
         hidden = np.tanh(_scores(params["W1"], obs))
         return np.argmax(_scores(params["W2"], hidden), axis=1)
 
 
+class Softmax(Linear):
+    """Linear scores ``W . [s; 1]`` (the weights of ``linear``), actions sampled.
+
+    The action is drawn from ``softmax(scores / temperature)``; the random numbers come
+    from the generator the caller passes (seeded per policy and rollout, drawn step by
+    step), so an episode replays exactly.
+
+    Args:
+        temperature: divides the scores; large values approach uniform choice, small
+            ones the argmax of ``linear``.
+        bias: scale of the bias row, as for ``linear``.
+    """
+
+    name = "softmax"
+    stochastic = True
+
+    def __init__(self, temperature: float = 1.0, bias: float = 1.0) -> None:
+        super().__init__(bias)
+        if not float(temperature) > 0.0:
+            raise ProblemError(
+                f"softmax temperature must be positive, got {temperature}"
+            )
+        self.temperature = float(temperature)
+
+    def options(self) -> dict[str, Any]:
+        """The temperature (and the bias scale when it is not 1)."""
+        return {"temperature": self.temperature, **super().options()}
+
+    def act(
+        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
+    ) -> np.ndarray:
+        """Sample one action per row from the softmax of the scaled scores."""
+        if rng is None:
+            raise ProblemError("softmax policies need a random generator to act")
+        z = _scores(params["W"], obs) / self.temperature
+        z -= z.max(axis=1, keepdims=True)
+        p = np.exp(z)
+        p /= p.sum(axis=1, keepdims=True)
+        u = rng.random(len(p))[:, None]
+        return np.minimum((np.cumsum(p, axis=1) < u).sum(axis=1), p.shape[1] - 1)
+
+
 POLICY_FAMILIES: dict[str, type[PolicyFamily]] = {
-    family.name: family for family in (Linear, Sign, MLP)
+    family.name: family for family in (Linear, Sign, MLP, Softmax)
 }
 """The policy families known by name."""
 

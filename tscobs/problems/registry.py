@@ -15,7 +15,14 @@ from typing import Any
 from tscobs.errors import ProblemError, UnknownNameError, unknown
 from tscobs.problems.base import GymProblem, Problem
 
-__all__ = ["PROBLEMS", "ProblemSpec", "make_problem", "problem_options"]
+__all__ = [
+    "PROBLEMS",
+    "ProblemSpec",
+    "make_problem",
+    "problem_names",
+    "problem_options",
+    "spec",
+]
 
 
 def _policy_options(policy: str, hidden: int) -> dict[str, Any]:
@@ -106,6 +113,63 @@ PROBLEMS: dict[str, ProblemSpec] = {
 """Every named problem."""
 
 
+TRAFFIC_POLICY_OPTIONS = {
+    "linear": ("bias",),
+    "softmax": ("temperature", "bias"),
+    "mlp": ("hidden",),
+}
+
+
+def traffic(
+    map: str = "ingolstadt7",
+    groups: str = "phase+approach+wait+queue+speed",
+    controlled: str = "",
+    policy: str = "linear",
+    hidden: int = 16,
+    temperature: float = 1.0,
+    bias: float = 1.0,
+    end_time: int = 0,
+    max_green: int = 0,
+    scale: str = "drq_norm",
+) -> Problem:
+    """A RESCO map as a search problem (one random policy per controlled signal).
+
+    ``controlled`` is a comma-separated list of signal ids ("" for the map's RESCO
+    lights); ``end_time`` 0 keeps the map's end; ``max_green`` 0 means no limit.
+    """
+    from tscobs.problems.traffic import TrafficProblem
+
+    values = {"hidden": hidden, "temperature": temperature, "bias": bias}
+    options = {k: values[k] for k in TRAFFIC_POLICY_OPTIONS.get(policy, ())}
+    ids = [c.strip() for c in controlled.split(",") if c.strip()]
+    return TrafficProblem(
+        map,
+        [g.strip() for g in groups.split("+") if g.strip()],
+        ids or None,
+        policy,
+        policy_options=options,
+        end_time=end_time or None,
+        max_green=max_green or None,
+        scale=scale,
+    )
+
+
+def _traffic_spec(name: str) -> ProblemSpec:
+    return ProblemSpec(
+        functools.partial(traffic, name),
+        f"RESCO map {name} (SUMO; groups phase, approach, wait, queue, speed)",
+        500,
+        1,
+    )
+
+
+def problem_names() -> list[str]:
+    """Every named problem: the secondary ones and the RESCO maps."""
+    from tscobs.envs.tsc.network import maps
+
+    return [*PROBLEMS, *maps()]
+
+
 def problem_options(name: str) -> dict[str, Any]:
     """The options of problem ``name`` and their defaults."""
     spec = _spec(name)
@@ -117,10 +181,18 @@ def problem_options(name: str) -> dict[str, Any]:
 
 
 def _spec(name: str) -> ProblemSpec:
-    try:
+    if name in PROBLEMS:
         return PROBLEMS[name]
-    except KeyError:
-        raise UnknownNameError(unknown("problem", name, sorted(PROBLEMS))) from None
+    from tscobs.envs.tsc.network import maps
+
+    if name in maps():
+        return _traffic_spec(name)
+    raise UnknownNameError(unknown("problem", name, problem_names()))
+
+
+def spec(name: str) -> ProblemSpec:
+    """The named problem's factory, description and default budget."""
+    return _spec(name)
 
 
 _KINDS = {int: "an integer", float: "a number", bool: "true or false"}

@@ -9,6 +9,7 @@ needed: the ``eclipse-sumo`` wheel ships the binaries and tools.
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import itertools
 import os
@@ -37,28 +38,50 @@ def backend(name: str = "libsumo") -> ModuleType:
             f"unknown SUMO backend {name!r}; valid: {', '.join(BACKENDS)}"
         )
     try:
-        return importlib.import_module(name)
+        # libsumo prints version warnings (e.g. about pyarrow) on import: keep them
+        # off stdout, which carries our tables and JSON.
+        with contextlib.redirect_stdout(sys.stderr):
+            return importlib.import_module(name)
     except ImportError:
         raise SumoNotFoundError(f"SUMO's {name} module is missing: {INSTALL}") from None
 
 
-def sumo_home() -> Path:
-    """The SUMO folder: ``SUMO_HOME`` if set, else the eclipse-sumo wheel's."""
+def _homes() -> list[Path]:
+    """Folders that may hold SUMO's bin/ and tools/, in order of preference.
+
+    ``SUMO_HOME`` first when it holds them. libsumo sets it, on import, to the
+    ``sumo_data`` package, which has the data files but no programs or tools, so the
+    eclipse-sumo wheel's folder comes after it.
+    """
+    homes = []
     env = os.environ.get("SUMO_HOME")
     if env and Path(env).is_dir():
-        return Path(env)
+        homes.append(Path(env))
     try:
         sumo = importlib.import_module("sumo")
     except ImportError:
-        raise SumoNotFoundError(f"SUMO is not installed: {INSTALL}") from None
-    home = getattr(sumo, "SUMO_HOME", None)
-    return Path(home) if home else Path(str(sumo.__file__)).parent
+        sumo = None
+    if sumo is not None:
+        home = getattr(sumo, "SUMO_HOME", None)
+        homes.append(Path(home) if home else Path(str(sumo.__file__)).parent)
+    return homes
+
+
+def sumo_home() -> Path:
+    """The SUMO folder with programs and tools: ``SUMO_HOME``, else eclipse-sumo's."""
+    homes = _homes()
+    for home in homes:
+        if (home / "bin").is_dir() or (home / "tools").is_dir():
+            return home
+    if homes:
+        return homes[0]
+    raise SumoNotFoundError(f"SUMO is not installed: {INSTALL}")
 
 
 def binary(name: str = "sumo") -> str:
     """The path of a SUMO program (``sumo``, ``sumo-gui``, ``netgenerate``, ...)."""
     candidates = [
-        sumo_home() / "bin" / name,
+        *(home / "bin" / name for home in _homes()),
         Path(sys.executable).parent / name,
     ]
     for path in candidates:
@@ -72,10 +95,11 @@ def binary(name: str = "sumo") -> str:
 
 def tool(*parts: str) -> Path:
     """The path of a script under SUMO's ``tools`` folder, e.g. ``randomTrips.py``."""
-    path = sumo_home().joinpath("tools", *parts)
-    if not path.is_file():
-        raise SumoNotFoundError(f"SUMO tool {'/'.join(parts)} not found: {INSTALL}")
-    return path
+    for home in _homes():
+        path = home.joinpath("tools", *parts)
+        if path.is_file():
+            return path
+    raise SumoNotFoundError(f"SUMO tool {'/'.join(parts)} not found: {INSTALL}")
 
 
 _labels = itertools.count()

@@ -1,0 +1,104 @@
+import numpy as np
+import pytest
+
+import tscobs
+from tscobs.envs.tsc.network import custom
+from tscobs.problems.traffic import TrafficProblem
+
+pytestmark = pytest.mark.sumo
+
+
+@pytest.fixture(scope="module")
+def ingolstadt7():
+    problem = tscobs.make_problem("ingolstadt7", {"end_time": "57700"})
+    yield problem
+    problem.env.close()
+
+
+def test_per_agent_shapes_for_heterogeneous_intersections(ingolstadt7):
+    env = ingolstadt7.env
+    full = ingolstadt7.shapes("all")
+    part = ingolstadt7.shapes("phase+wait+queue")
+    assert len(full) == 7
+    for agent in env.possible_agents:
+        lanes = len(env.signals[agent].lanes)
+        assert full[agent] == (5 * lanes, env.signals[agent].n_actions)
+        assert part[agent] == (3 * lanes, env.signals[agent].n_actions)
+    assert len({shape for shape in full.values()}) > 3  # intersections differ
+    params = ingolstadt7.policy_params("phase+wait+queue", 0, seed=0)
+    for agent, (n_inputs, n_actions) in part.items():
+        assert params[agent]["W"].shape == (n_inputs + 1, n_actions)
+
+
+def test_common_random_numbers_across_masks(ingolstadt7):
+    env = ingolstadt7.env
+    agent = env.possible_agents[3]
+    small = ingolstadt7.policy_params("wait+queue", 7, seed=3)[agent]["W"]
+    large = ingolstadt7.policy_params("phase+wait+queue+speed", 7, seed=3)[agent]["W"]
+    layout = env.layout(agent)
+    rows_small = sorted(layout["wait"] + layout["queue"])
+    rows_large = sorted(
+        layout["phase"] + layout["wait"] + layout["queue"] + layout["speed"]
+    )
+    for pos, row in enumerate(rows_small):
+        np.testing.assert_array_equal(small[pos], large[rows_large.index(row)])
+    np.testing.assert_array_equal(small[-1], large[-1])  # bias
+    other_agent = ingolstadt7.policy_params("wait+queue", 7, seed=3)
+    assert not np.array_equal(other_agent[env.possible_agents[0]]["W"][:3], small[:3])
+
+
+def test_returns_are_the_summed_wait_and_come_with_metrics(ingolstadt7):
+    ev = tscobs.evaluate(ingolstadt7, "phase+wait+queue", 3, 1, seed=0)
+    assert ev.returns.shape == (3, 1) and (ev.returns < 0).all()
+    assert set(ev.metrics) >= {"delay", "waiting_time", "trip_time", "queue", "trips"}
+    assert np.isfinite(ev.metrics["delay"]).all()
+    again = tscobs.evaluate(ingolstadt7, "phase+wait+queue", 3, 1, seed=0, batch_size=1)
+    np.testing.assert_array_equal(again.returns, ev.returns)
+
+
+def test_softmax_policies_replay_exactly(ingolstadt7):
+    problem = TrafficProblem(
+        "ingolstadt7",
+        policy="softmax",
+        end_time=57700,
+        policy_options={"temperature": 5.0},
+    )
+    try:
+        a = tscobs.evaluate(problem, "all", 2, 1, seed=4).returns
+        b = tscobs.evaluate(problem, "all", 2, 1, seed=4).returns
+        np.testing.assert_array_equal(a, b)
+        assert problem.config()["policy_options"] == {"temperature": 5.0}
+    finally:
+        problem.env.close()
+
+
+def test_end_to_end_search_on_a_generated_network(grid):
+    sc = custom(grid.net, grid.routes, end_time=300)
+    problem = TrafficProblem(sc, groups=("phase", "queue", "speed"))
+    try:
+        result = tscobs.hill_climb(
+            problem, "all", n_policies=12, n_rollouts=1, seed=0, tail=0.25, store=None
+        )
+        assert result.best in problem.space.masks()
+        assert result.n_evaluated >= 4
+        assert len(problem.env.possible_agents) == 4
+    finally:
+        problem.env.close()
+
+
+def test_traffic_problem_runs_in_worker_processes(grid):
+    from tscobs.executors import Processes
+
+    sc = custom(grid.net, grid.routes, end_time=200)
+    problem = TrafficProblem(sc, groups=("phase", "queue"))
+    serial = tscobs.evaluate(problem, "all", 4, 1, seed=1, batch_size=2)
+    problem.env.close()
+    runner = Processes(workers=2)
+    try:
+        parallel = tscobs.evaluate(
+            problem, "all", 4, 1, seed=1, batch_size=2, executor=runner
+        )
+    finally:
+        runner.close()
+    np.testing.assert_array_equal(serial.returns, parallel.returns)
+    np.testing.assert_array_equal(serial.metrics["delay"], parallel.metrics["delay"])

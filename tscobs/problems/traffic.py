@@ -1,0 +1,208 @@
+"""The traffic Problem: one random policy per controlled intersection, on the SUMO env.
+
+Each controlled signal gets its own random policy, sized to its own masked observation
+(its lanes times the selected groups) and its own number of green phases. Policy k of
+agent i is drawn from the experiment seed keyed by (k, i), for the agent's *full*
+observation, and the rows of excluded groups are dropped: policy k has the same weights
+for a group under every mask (common random numbers). Rollout r of policy k runs SUMO
+with the seed keyed by (k, r). A rollout's return is the episode's summed reward over
+all agents (minus the total wait, for RESCO's ``wait`` reward); the episode's metrics
+(average delay, waiting time per vehicle, trip time, queue, trips) come with it.
+
+The env lives in the process that rolls out (libsumo runs one simulation per process)
+and is kept between tasks; it is made on first use.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from tscobs import seeding
+from tscobs.errors import ProblemError
+from tscobs.features import FeatureSpace, Mask
+from tscobs.policies import PolicyFamily, make_policy
+from tscobs.problems.base import Rollouts
+
+__all__ = ["METRICS", "TrafficProblem"]
+
+METRICS = ("delay", "waiting_time", "trip_time", "queue", "trips")
+"""The episode metrics stored with each rollout."""
+
+
+class TrafficProblem:
+    """Random-policy rollouts on the traffic env.
+
+    Args:
+        map: a RESCO map name or a :class:`~tscobs.envs.tsc.network.Scenario`.
+        groups: the feature groups to search over (default: RESCO's five).
+        controlled: the signals to control (default: the map's RESCO lights).
+        policy: ``linear``, ``mlp`` or ``softmax`` (or a PolicyFamily).
+        policy_options: options of a family given by name (``hidden``,
+            ``temperature``, ``bias``).
+        end_time: end episodes at this simulation second (a shorter horizon).
+        max_green: force a change after a green has been held this many seconds.
+        scale: feature scaling, ``drq_norm`` (default) or ``raw``.
+        reward: the env's reward (``wait`` or ``wait_norm``).
+        name: a short name for reports (default: the map's).
+    """
+
+    def __init__(
+        self,
+        map: Any = "ingolstadt7",
+        groups: Sequence[str] = ("phase", "approach", "wait", "queue", "speed"),
+        controlled: Sequence[str] | None = None,
+        policy: str | PolicyFamily = "linear",
+        *,
+        policy_options: dict[str, Any] | None = None,
+        end_time: int | None = None,
+        max_green: int | None = None,
+        scale: str | None = None,
+        reward: str = "wait",
+        name: str | None = None,
+    ) -> None:
+        from tscobs.envs.tsc.network import Scenario, scenario
+        from tscobs.envs.tsc.observations import resolve
+
+        self.map = map
+        self.groups = tuple(groups)
+        resolve(list(self.groups), scale)  # unknown groups fail here, listing the valid
+        self._space = FeatureSpace(list(self.groups))
+        self.controlled = tuple(controlled) if controlled is not None else None
+        self.policy = make_policy(policy, **dict(policy_options or {}))
+        self.end_time = end_time
+        self.max_green = max_green
+        self.scale = scale
+        self.reward = reward
+        sc = map if isinstance(map, Scenario) else scenario(map, end_time=end_time)
+        self._scenario_config = sc.config()
+        self._name = name or sc.name
+        self._env: Any = None
+
+    @property
+    def name(self) -> str:
+        """The problem's name (the map's, by default)."""
+        return self._name
+
+    @property
+    def space(self) -> FeatureSpace:
+        """The feature groups masks select from."""
+        return self._space
+
+    def config(self) -> dict[str, Any]:
+        """Everything that determines the returns besides mask and seeds."""
+        return {
+            "problem": "traffic",
+            **self._scenario_config,
+            "controlled": list(self.controlled)
+            if self.controlled is not None
+            else None,
+            "groups": list(self.groups),
+            "policy": self.policy.name,
+            "policy_options": self.policy.options(),
+            "max_green": self.max_green,
+            "scale": self.scale,
+            "reward": self.reward,
+        }
+
+    def __getstate__(self) -> dict[str, Any]:
+        # The env (and its SUMO) is rebuilt in the process that unpickles the problem.
+        state = self.__dict__.copy()
+        state["_env"] = None
+        return state
+
+    @property
+    def env(self) -> Any:
+        """The env, made on first use (all groups of the space observed)."""
+        if self._env is None:
+            from tscobs.envs.tsc.env import TrafficSignalEnv
+
+            self._env = TrafficSignalEnv(
+                self.map,
+                self.controlled,
+                list(self.groups),
+                scale=self.scale,
+                reward=self.reward,
+                end_time=self.end_time,
+                max_green=self.max_green,
+            )
+        return self._env
+
+    def agents(self) -> list[str]:
+        """The controlled signals, in order."""
+        return list(self.env.possible_agents)
+
+    def shapes(self, mask: Mask | str) -> dict[str, tuple[int, int]]:
+        """Per agent: (observed inputs under ``mask``, actions)."""
+        m = self._space.mask(mask)
+        env = self.env
+        return {
+            a: (len(self._observed(a, m)), int(env.action_space(a).n))
+            for a in env.possible_agents
+        }
+
+    def _observed(self, agent: str, mask: Mask) -> np.ndarray:
+        layout = self.env.layout(agent)
+        return np.array(
+            sorted(i for g in mask.groups for i in layout[g]), dtype=np.intp
+        )
+
+    def policy_params(
+        self, mask: Mask | str, policy: int, seed: int
+    ) -> dict[str, dict[str, np.ndarray]]:
+        """Policy ``policy``'s parameters per agent under ``mask`` (no batch axis)."""
+        m = self._space.mask(mask)
+        env = self.env
+        out = {}
+        for i, agent in enumerate(env.possible_agents):
+            n_inputs = int(np.prod(env.observation_space(agent).shape))
+            full = self.policy.sample(
+                seed, [policy], n_inputs, int(env.action_space(agent).n), key=(i,)
+            )
+            restricted = self.policy.restrict(full, self._observed(agent, m))
+            out[agent] = {k: v[0] for k, v in restricted.items()}
+        return out
+
+    def rollout(
+        self, mask: Mask, policies: Sequence[int], rollouts: Sequence[int], seed: int
+    ) -> Rollouts:
+        """Roll out each policy once per rollout index (one SUMO episode each)."""
+        if mask.space != self._space:
+            raise ProblemError(f"mask {mask} is not a mask of {self._space!r}")
+        env = self.env
+        agents = list(env.possible_agents)
+        keep = {a: self._observed(a, mask) for a in agents}
+        seeds = seeding.env_seeds(seed, policies, rollouts)
+        returns = np.zeros(seeds.shape)
+        metrics = {name: np.full(seeds.shape, np.nan) for name in METRICS}
+        for i, k in enumerate(policies):
+            params = self.policy_params(mask, int(k), seed)
+            batched = {a: {n: v[None] for n, v in params[a].items()} for a in agents}
+            for j, r in enumerate(rollouts):
+                rng = (
+                    seeding.rng(seed, seeding.ACTIONS, int(k), int(r))
+                    if self.policy.stochastic
+                    else None
+                )
+                obs, _ = env.reset(seed=int(seeds[i, j]))
+                total = 0.0
+                infos: dict[str, dict[str, Any]] = {}
+                while env.agents:
+                    actions = {
+                        a: int(
+                            self.policy.act(
+                                batched[a], obs[a][keep[a]].reshape(1, -1), rng
+                            )[0]
+                        )
+                        for a in env.agents
+                    }
+                    obs, rewards, _, _, infos = env.step(actions)
+                    total += float(sum(rewards.values()))
+                returns[i, j] = total
+                episode = next(iter(infos.values()), {}).get("metrics", {})
+                for name in METRICS:
+                    if name in episode:
+                        metrics[name][i, j] = episode[name]
+        return Rollouts(returns=returns, metrics=metrics)
