@@ -396,3 +396,71 @@ def test_paddle_every_start_table_two(capsys, tmp_path):
 def test_variant_on_a_problem_without_variants(capsys):
     code, _, err = run(capsys, "evaluate", "gridworld", "-m", "x", "--variant", "hard")
     assert code == 2 and "problem gridworld has no option 'variant'" in err
+
+
+def test_config_file_and_flags_that_override_it(capsys, tmp_path):
+    config = tmp_path / "grid.yaml"
+    config.write_text(
+        "problem: gridworld\noptions:\n  size: 6\n  horizon: 12\npolicies: 120\n"
+        "rollouts: 2\ntail: 0.2\nstart: all\n"
+    )
+    code, out, _ = run(capsys, "search", "--config", str(config), "--json", "-q")
+    assert code == 0
+    data = json.loads(out)
+    assert data["settings"]["n_policies"] == 120 and data["settings"]["tail"] == 0.2
+    problem = tscobs.make_problem("gridworld", {"size": "6", "horizon": "12"})
+    ev = tscobs.evaluate(problem, "all", 120, 2, 0, tail=0.2)
+    assert data["climbs"][0]["path"][0]["tail_mean"] == pytest.approx(ev.tail_mean)
+    # A flag wins over the file; an -o flag wins for its own key only.
+    code, out, _ = run(
+        capsys,
+        "search",
+        "--config",
+        str(config),
+        "--policies",
+        "60",
+        "-o",
+        "horizon=8",
+        "--json",
+        "-q",
+    )
+    data = json.loads(out)
+    assert data["settings"]["n_policies"] == 60
+    problem = tscobs.make_problem("gridworld", {"size": "6", "horizon": "8"})
+    ev = tscobs.evaluate(problem, "all", 60, 2, 0, tail=0.2)
+    assert data["climbs"][0]["path"][0]["tail_mean"] == pytest.approx(ev.tail_mean)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("problem: gridworld\nspeed: 3\n", "unknown setting 'speed'"),
+        ("problem: [gridworld\n", "is not valid YAML"),
+        ("- a\n- b\n", "must hold a mapping"),
+        ("policies: 10\n", "give a PROBLEM"),
+    ],
+)
+def test_bad_config_files(capsys, tmp_path, text, message):
+    config = tmp_path / "bad.yaml"
+    config.write_text(text)
+    code, out, err = run(capsys, "search", "--config", str(config))
+    assert code == 2 and out == "" and message in err and err.count("\n") == 1
+
+
+def test_shipped_configs_parse(capsys):
+    from pathlib import Path
+
+    import yaml
+
+    root = Path(__file__).resolve().parents[1] / "configs"
+    for path in sorted(root.glob("*.yaml")):
+        data = yaml.safe_load(path.read_text())
+        assert data["problem"] == "ingolstadt7"
+        assert {"policies", "rollouts", "tail", "alpha", "seed"} <= set(data)
+    full = yaml.safe_load((root / "resco_ingolstadt7.yaml").read_text())
+    assert (full["policies"], full["rollouts"], full["tail"], full["alpha"]) == (
+        500,
+        1,
+        0.15,
+        0.05,
+    )

@@ -74,6 +74,11 @@ def _budget_options(func: F) -> F:
             "(= -o variant=NAME).",
         ),
         click.option(
+            "--controlled",
+            metavar="ID,ID,...",
+            help="Traffic problems: the signals to control (= -o controlled=...).",
+        ),
+        click.option(
             "-o",
             "--option",
             "options",
@@ -150,6 +155,84 @@ def _alpha_option(help_text: str) -> Callable[[F], F]:
     )
 
 
+CONFIG_KEYS = {
+    "problem": "problem_name",
+    "options": "options",
+    "controlled": "controlled",
+    "variant": "variant",
+    "policies": "n_policies",
+    "rollouts": "n_rollouts",
+    "seed": "seed",
+    "tail": "tail",
+    "alpha": "alpha",
+    "test": "test",
+    "start": "starts",
+    "strategy": "strategy",
+    "batch_size": "batch_size",
+    "executor": "executor",
+    "workers": "workers",
+    "db": "db",
+}
+"""Config-file keys -> the command's parameters."""
+
+
+def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) -> None:
+    """Read a YAML config into the command's defaults: flags given still win."""
+    if value is None:
+        return
+    import yaml
+
+    path = Path(value)
+    if not path.is_file():
+        raise click.BadParameter(f"{value!r} does not exist", ctx, param)
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as error:
+        first = str(error).strip().splitlines()[0]
+        raise click.BadParameter(
+            f"{value!r} is not valid YAML: {first}", ctx, param
+        ) from None
+    if not isinstance(data, dict):
+        raise click.BadParameter(
+            f"{value!r} must hold a mapping of settings", ctx, param
+        )
+    names = {p.name for p in ctx.command.params}
+    defaults: dict[str, Any] = {}
+    for key, item in data.items():
+        target = CONFIG_KEYS.get(str(key))
+        if target is None or target not in names:
+            valid = sorted(k for k, t in CONFIG_KEYS.items() if t in names)
+            raise click.BadParameter(
+                f"unknown setting {key!r} in {value!r}; valid: {', '.join(valid)}",
+                ctx,
+                param,
+            )
+        if target == "options":
+            if not isinstance(item, dict):
+                raise click.BadParameter(
+                    f"'options' in {value!r} must be a mapping", ctx, param
+                )
+            # Merged with -o flags in _setup (a flag wins for its own key).
+            ctx.meta["config_options"] = tuple(f"{k}={v}" for k, v in item.items())
+            continue
+        if target == "starts":
+            item = tuple(item) if isinstance(item, list) else (str(item),)
+        elif target == "controlled" and isinstance(item, list):
+            item = ",".join(str(i) for i in item)
+        defaults[target] = item
+    ctx.default_map = {**(ctx.default_map or {}), **defaults}
+
+
+_config_option = click.option(
+    "--config",
+    type=click.Path(dir_okay=False),
+    callback=_load_config,
+    is_eager=True,
+    expose_value=False,
+    help="A YAML file of settings (see configs/); flags given here override it.",
+)
+
+
 def _parse_options(options: Sequence[str]) -> dict[str, str]:
     parsed: dict[str, str] = {}
     for item in options:
@@ -166,10 +249,17 @@ def _setup(
     n_policies: int | None,
     n_rollouts: int | None,
     variant: str | None = None,
+    controlled: str | None = None,
 ) -> tuple[Problem, int, int]:
-    parsed = _parse_options(options)
+    if not name:
+        raise TscobsError("give a PROBLEM (or a --config file that names one)")
+    ctx = click.get_current_context(silent=True)
+    from_config = ctx.meta.get("config_options", ()) if ctx is not None else ()
+    parsed = _parse_options((*from_config, *options))
     if variant is not None:
         parsed["variant"] = variant
+    if controlled is not None:
+        parsed["controlled"] = controlled
     problem = make_problem(name, parsed)
     defaults = spec(name)
     return (
@@ -361,7 +451,7 @@ def evaluate_command(
     Example: tscobs evaluate gridworld --mask x+y --policies 1000 --rollouts 10 --seed 0
     """
     problem, n_policies, n_rollouts = _setup(
-        problem_name, options, n_policies, n_rollouts, variant
+        problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
     m = problem.space.mask(mask)
     _check_output(csv_path)
@@ -427,6 +517,7 @@ def _returns_frame(ev: Evaluation) -> pd.DataFrame:
 
 @cli.command("compare")
 @click.argument("problem_name", metavar="PROBLEM")
+@_config_option
 @click.argument("masks", nargs=-1, required=True)
 @_budget_options
 @_test_option
@@ -464,7 +555,7 @@ def compare_command(
     mask's" under --test. Example: tscobs compare gridworld x+y x y none x+y+t
     """
     problem, n_policies, n_rollouts = _setup(
-        problem_name, options, n_policies, n_rollouts, variant
+        problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
     parsed = [problem.space.mask(m) for m in masks]
     if len(parsed) < 2:
@@ -554,7 +645,8 @@ def compare_command(
 
 
 @cli.command("search")
-@click.argument("problem_name", metavar="PROBLEM")
+@click.argument("problem_name", metavar="PROBLEM", required=False)
+@_config_option
 @click.option(
     "--start",
     "starts",
@@ -610,7 +702,7 @@ def search_command(
     Example: tscobs search gridworld --start all ; tscobs search gridworld --start every
     """
     problem, n_policies, n_rollouts = _setup(
-        problem_name, options, n_policies, n_rollouts, variant
+        problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
     start: Any
     if any(s.strip().lower() == "every" for s in starts):
