@@ -42,15 +42,22 @@ def main() -> None:
     rows = []
     for label, options, max_green in SETTINGS:
         family = label.split(",")[0].split(" ")[0]
-        problem = TrafficProblem("ingolstadt7", policy=family, policy_options=options,
-                                 end_time=args.end, max_green=max_green)
+        problem = TrafficProblem(
+            "ingolstadt7",
+            policy=family,
+            policy_options=options,
+            end_time=args.end,
+            max_green=max_green,
+        )
         t0 = time.perf_counter()
-        rollouts = problem.rollout(problem.space.all(), range(args.policies), [0],
-                                   args.seed)
+        rollouts = problem.rollout(
+            problem.space.all(), range(args.policies), [0], args.seed
+        )
         seconds = (time.perf_counter() - t0) / args.policies
         problem.env.close()
-        rows.append((label, rollouts.returns[:, 0], rollouts.metrics["delay"][:, 0],
-                     seconds))
+        rows.append(
+            (label, rollouts.returns[:, 0], rollouts.metrics["delay"][:, 0], seconds)
+        )
     for controller in ("random", "fixed"):
         returns, delays = [], []
         t0 = time.perf_counter()
@@ -59,19 +66,37 @@ def main() -> None:
             returns.append(result["return"])
             delays.append(result["delay"])
         seconds = (time.perf_counter() - t0) / len(returns)
-        rows.append((f"controller: {controller}", np.array(returns), np.array(delays),
-                     seconds))
+        rows.append(
+            (f"controller: {controller}", np.array(returns), np.array(delays), seconds)
+        )
     if args.json:
-        print(json.dumps([{"setting": r[0], "returns": r[1].tolist(),
-                           "delays": r[2].tolist(), "seconds": r[3]} for r in rows]))
+        print(
+            json.dumps(
+                [
+                    {
+                        "setting": r[0],
+                        "returns": r[1].tolist(),
+                        "delays": r[2].tolist(),
+                        "seconds": r[3],
+                    }
+                    for r in rows
+                ]
+            )
+        )
         return
-    print(f"ingolstadt7, {args.end - 57600} s horizon, {args.policies} policies "
-          "(controllers: 5 seeds)")
-    print(f"{'setting':<26} {'median return':>14} {'best return':>12} "
-          f"{'median delay':>13} {'best delay':>11} {'s/episode':>10}")
+    print(
+        f"ingolstadt7, {args.end - 57600} s horizon, {args.policies} policies "
+        "(controllers: 5 seeds)"
+    )
+    print(
+        f"{'setting':<26} {'median return':>14} {'best return':>12} "
+        f"{'median delay':>13} {'best delay':>11} {'s/episode':>10}"
+    )
     for label, returns, delays, seconds in rows:
-        print(f"{label:<26} {np.median(returns):14.0f} {returns.max():12.0f} "
-              f"{np.median(delays):13.1f} {delays.min():11.1f} {seconds:10.2f}")
+        print(
+            f"{label:<26} {np.median(returns):14.0f} {returns.max():12.0f} "
+            f"{np.median(delays):13.1f} {delays.min():11.1f} {seconds:10.2f}"
+        )
 
 
 if __name__ == "__main__":
