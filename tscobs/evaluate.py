@@ -207,30 +207,26 @@ def evaluate(
     Returns:
         The :class:`Evaluation` of the mask.
     """
-    from tscobs.executors import make_executor
-    from tscobs.store import Store, fingerprint
+    from tscobs.executors import running
+    from tscobs.store import fingerprint
 
     check_budget(n_policies, n_rollouts, tail, seed)
     if batch_size < 1:
         raise TscobsError(f"batch_size must be at least 1, got {batch_size}")
     m = problem.space.mask(mask)
-    own_store = store is not None and not isinstance(store, Store)
-    db = Store(store) if own_store else store
-    fp = ""
-    metrics: dict[str, np.ndarray] = {}
-    if db is not None:
-        fp = fingerprint(problem.config(), seed)
-        db.register(fp, problem.name, problem.config())
-        returns, metrics = db.load(fp, m.bitstring, n_policies, n_rollouts)
-        todo = [int(k) for k in np.flatnonzero(np.isnan(returns).any(axis=1))]
-        if progress is not None and len(todo) < n_policies:
-            progress((n_policies - len(todo)) * n_rollouts)
-    else:
-        returns = np.full((n_policies, n_rollouts), np.nan)
-        todo = list(range(n_policies))
-    own_runner = not (hasattr(executor, "run") and hasattr(executor, "close"))
-    runner = make_executor(executor) if own_runner else executor
-    try:
+    with _opened(store) as db, running(executor) as runner:
+        fp = ""
+        metrics: dict[str, np.ndarray] = {}
+        if db is not None:
+            fp = fingerprint(problem.config(), seed)
+            db.register(fp, problem.name, problem.config())
+            returns, metrics = db.load(fp, m.bitstring, n_policies, n_rollouts)
+            todo = [int(k) for k in np.flatnonzero(np.isnan(returns).any(axis=1))]
+            if progress is not None and len(todo) < n_policies:
+                progress((n_policies - len(todo)) * n_rollouts)
+        else:
+            returns = np.full((n_policies, n_rollouts), np.nan)
+            todo = list(range(n_policies))
         work = list(tasks(m, todo, n_rollouts, seed, batch_size))
         for task, result in runner.run(problem, work):
             rows = np.array(task.policies)
@@ -250,11 +246,6 @@ def evaluate(
                 )
             if progress is not None:
                 progress(task.size)
-    finally:
-        if own_runner:
-            runner.close()
-        if own_store and db is not None:
-            db.close()
     return Evaluation(mask=m, returns=returns, seed=seed, tail=tail, metrics=metrics)
 
 
@@ -356,7 +347,7 @@ def compare(
         executor: where tasks run (see :func:`evaluate`); one pool serves every mask.
         store: a result store or its path (see :func:`evaluate`).
     """
-    from tscobs.executors import make_executor
+    from tscobs.executors import running
 
     if len(masks) < 2:
         raise InvalidMaskError(f"compare needs at least two masks, got {len(masks)}")
@@ -364,27 +355,21 @@ def compare(
     check_budget(n_policies, n_rollouts, tail, seed, test)
     parsed = [problem.space.mask(m) for m in masks]
     done: dict[Mask, Evaluation] = {}
-    own_runner = not (hasattr(executor, "run") and hasattr(executor, "close"))
-    runner = make_executor(executor) if own_runner else executor
-    try:
-        with _opened(store) as db:
-            for m in parsed:
-                if m not in done:
-                    done[m] = evaluate(
-                        problem,
-                        m,
-                        n_policies,
-                        n_rollouts,
-                        seed,
-                        tail,
-                        batch_size=batch_size,
-                        progress=progress,
-                        executor=runner,
-                        store=db,
-                    )
-    finally:
-        if own_runner:
-            runner.close()
+    with running(executor) as runner, _opened(store) as db:
+        for m in parsed:
+            if m not in done:
+                done[m] = evaluate(
+                    problem,
+                    m,
+                    n_policies,
+                    n_rollouts,
+                    seed,
+                    tail,
+                    batch_size=batch_size,
+                    progress=progress,
+                    executor=runner,
+                    store=db,
+                )
     evaluations = [done[m] for m in parsed]
     first = evaluations[0]
     rows = [ComparisonRow(first, None)]

@@ -41,6 +41,7 @@ __all__ = [
     "Serial",
     "TaskFailedError",
     "make_executor",
+    "running",
 ]
 
 EXECUTORS = ("serial", "process", "ray")
@@ -342,6 +343,19 @@ class RayExecutor:
         if self._started and self._ray.is_initialized():
             self._ray.shutdown()
         self._started = False
+
+
+@contextlib.contextmanager
+def running(spec: Any) -> Iterator[Runner]:
+    """A runner for ``spec``: one made here is closed afterwards, a given one is not."""
+    if hasattr(spec, "run") and hasattr(spec, "close"):
+        yield spec
+        return
+    runner = make_executor(spec)
+    try:
+        yield runner
+    finally:
+        runner.close()
 
 
 def make_executor(

@@ -27,7 +27,7 @@ from tscobs.evaluate import (
     check_budget,
     evaluate,
 )
-from tscobs.executors import make_executor
+from tscobs.executors import running
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
 from tscobs.store import fingerprint
@@ -250,34 +250,26 @@ def hill_climb(
     if strategy not in STRATEGIES:
         raise UnknownNameError(unknown("strategy", strategy, STRATEGIES))
     starts = _starts(problem, start)
-    own_runner = not (hasattr(executor, "run") and hasattr(executor, "close"))
-    runner = make_executor(executor) if own_runner else executor
-    try:
-        with _opened(store) as db:
-            result = _climb_all(
-                problem,
-                starts,
-                n_policies,
-                n_rollouts,
-                seed,
-                tail,
-                alpha,
-                test,
-                strategy,
-                batch_size,
-                progress,
-                runner,
-                db,
+    with running(executor) as runner, _opened(store) as db:
+        result = _climb_all(
+            problem,
+            starts,
+            n_policies,
+            n_rollouts,
+            seed,
+            tail,
+            alpha,
+            test,
+            strategy,
+            batch_size,
+            progress,
+            runner,
+            db,
+        )
+        if db is not None:
+            db.save_search(
+                fingerprint(problem.config(), seed), result.settings, _summary(result)
             )
-            if db is not None:
-                db.save_search(
-                    fingerprint(problem.config(), seed),
-                    result.settings,
-                    _summary(result),
-                )
-    finally:
-        if own_runner:
-            runner.close()
     return result
 
 
