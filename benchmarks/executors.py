@@ -39,11 +39,65 @@ def timed(problem, runner, n_policies, n_rollouts, repeats):  # type: ignore[no-
     return statistics.median(times)
 
 
+def traffic(n: int, no_ray: bool) -> None:
+    """ingolstadt7 rollouts per second: each task is seconds of SUMO."""
+    from tscobs.problems.traffic import TrafficProblem
+
+    problem = TrafficProblem(
+        "ingolstadt7",
+        policy="softmax",
+        end_time=58200,
+        policy_options={"temperature": 10.0},
+    )
+    mask = problem.space.all()
+    results = {}
+    runners = {
+        "serial": lambda: Serial(),
+        "process x1": lambda: Processes(1),
+        "process x2": lambda: Processes(2),
+    }
+    if not no_ray:
+        runners["ray local x2"] = lambda: make_executor("ray", workers=2)
+    reference = None
+    for name, make in runners.items():
+        runner = make()
+        tscobs.evaluate(problem, mask, 2, 1, 1, executor=runner, batch_size=1)  # warm
+        t0 = time.perf_counter()
+        ev = tscobs.evaluate(problem, mask, n, 1, 0, executor=runner, batch_size=1)
+        results[name] = time.perf_counter() - t0
+        runner.close()
+        if reference is None:
+            reference = ev.returns
+        assert (ev.returns == reference).all(), f"{name} gave other numbers"
+    if problem._env is not None:
+        problem.env.close()
+    print(
+        f"ingolstadt7, softmax T=10, 600 s horizon: {n} episodes, one per task "
+        "(the same returns from every executor)"
+    )
+    one = results["process x1"]
+    for name, seconds in results.items():
+        print(
+            f"  {name:<14} {seconds:7.2f} s  {n / seconds:6.2f} rollouts/s  "
+            f"{one / seconds:5.2f}x process x1"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-ray", action="store_true")
+    parser.add_argument(
+        "--traffic",
+        type=int,
+        metavar="N",
+        help="also time N ingolstadt7 episodes (softmax T=10 policies, 10-minute "
+        "horizon) on 1 and 2 workers and on Ray",
+    )
     args = parser.parse_args()
+    if args.traffic:
+        traffic(args.traffic, args.no_ray)
+        return
     plain = GymProblem(
         functools.partial(GridWorldEnv), GROUPS, policy="sign", name="gridworld-plain"
     )
