@@ -37,10 +37,18 @@ def main() -> None:
     parser.add_argument("--end", type=int, default=58200)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--json", action="store_true")
+    parser.add_argument(
+        "--only",
+        nargs="+",
+        metavar="SETTING",
+        help="run only the settings whose label starts with one of these",
+    )
     args = parser.parse_args()
     seeds = seeding.env_seeds(args.seed, range(args.policies), [0])[:, 0]
     rows = []
     for label, options, max_green in SETTINGS:
+        if args.only and not any(label.startswith(o) for o in args.only):
+            continue
         family = label.split(",")[0].split(" ")[0]
         problem = TrafficProblem(
             "ingolstadt7",

@@ -455,7 +455,7 @@ def test_shipped_configs_parse(capsys):
     root = Path(__file__).resolve().parents[1] / "configs"
     for path in sorted(root.glob("*.yaml")):
         data = yaml.safe_load(path.read_text())
-        assert data["problem"] == "ingolstadt7"
+        assert data["problem"] == "ingolstadt7", path
         assert {"policies", "rollouts", "tail", "alpha", "seed"} <= set(data)
     full = yaml.safe_load((root / "resco_ingolstadt7.yaml").read_text())
     assert (full["policies"], full["rollouts"], full["tail"], full["alpha"]) == (
