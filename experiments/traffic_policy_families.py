@@ -26,7 +26,10 @@ SETTINGS = [
     ("linear, max-green 60 s", {}, 60),
     ("softmax T=1", {"temperature": 1.0}, None),
     ("softmax T=10", {"temperature": 10.0}, None),
+    ("softmax T=30", {"temperature": 30.0}, None),
+    ("softmax T=50", {"temperature": 50.0}, None),
     ("softmax T=100", {"temperature": 100.0}, None),
+    ("linear, max-green 20 s", {}, 20),
     ("mlp (16)", {"hidden": 16}, None),
 ]
 

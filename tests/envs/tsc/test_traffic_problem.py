@@ -102,3 +102,61 @@ def test_traffic_problem_runs_in_worker_processes(grid):
         runner.close()
     np.testing.assert_array_equal(serial.returns, parallel.returns)
     np.testing.assert_array_equal(serial.metrics["delay"], parallel.metrics["delay"])
+
+
+def test_cli_controlled_subset_of_ingolstadt21(capsys):
+    import json
+
+    from tscobs.cli import main
+
+    two = "1863241632,2330725114"
+    code = main(
+        [
+            "evaluate",
+            "ingolstadt21",
+            "-m",
+            "phase+queue",
+            "--controlled",
+            two,
+            "--policies",
+            "2",
+            "--rollouts",
+            "1",
+            "-o",
+            "end_time=57630",
+            "--no-store",
+            "--json",
+            "-q",
+        ]
+    )
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["mask"] == "phase+queue" and data["n_policies"] == 2
+    problem = tscobs.make_problem(
+        "ingolstadt21", {"controlled": two, "end_time": "57630"}
+    )
+    try:
+        assert problem.agents() == two.split(",")
+        ev = tscobs.evaluate(problem, "phase+queue", 2, 1, 0)
+        assert data["tail_mean"] == pytest.approx(ev.tail_mean)
+    finally:
+        problem.env.close()
+    code = main(
+        [
+            "evaluate",
+            "ingolstadt21",
+            "-m",
+            "phase",
+            "--controlled",
+            "nowhere",
+            "--policies",
+            "2",
+            "--rollouts",
+            "1",
+            "--no-store",
+            "-q",
+        ]
+    )
+    err = capsys.readouterr().err
+    assert code == 2 and "unknown signal 'nowhere' on ingolstadt21" in err
