@@ -3,6 +3,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from tscobs.envs.gridworld import BatchedGridWorld, GridWorldEnv, start_cells
+from tscobs.testing.batched import check_batched_env
 
 UP, LEFT, RIGHT, DOWN = 0, 1, 2, 3
 
@@ -76,26 +77,7 @@ def test_batched_equals_single_step_for_step():
     seeds = np.arange(300) * 7919 + 11
     rng = np.random.default_rng(0)
     actions = rng.integers(0, 4, size=(25, len(seeds)))
-    batched = BatchedGridWorld()
-    obs_b = batched.reset(seeds)
-    singles = [GridWorldEnv() for _ in seeds]
-    obs_s = np.stack(
-        [env.reset(seed=int(s))[0] for env, s in zip(singles, seeds, strict=True)]
-    )
-    np.testing.assert_array_equal(obs_b, obs_s)
-    done_s = np.zeros(len(seeds), dtype=bool)
-    for t in range(25):
-        obs_b, rew_b, done_b = batched.step(actions[t])
-        for i, env in enumerate(singles):
-            if done_s[i]:
-                assert rew_b[i] == 0.0
-                continue
-            o, r, term, trunc, _ = env.step(int(actions[t, i]))
-            np.testing.assert_array_equal(obs_b[i], o)
-            assert rew_b[i] == r
-            done_s[i] = term or trunc
-        np.testing.assert_array_equal(done_b, done_s)
-    assert done_s.all()
+    check_batched_env(GridWorldEnv, BatchedGridWorld(), seeds, actions)
 
 
 def test_stepping_an_ended_episode_is_refused():

@@ -12,6 +12,7 @@ from tscobs.envs.paddle import (
     BatchedPaddle,
     PaddleEnv,
 )
+from tscobs.testing.batched import check_batched_env
 
 
 def place(env, paddle_x=0.0, ball=(0.0, 100.0), direction=(3.0, -3.0)):
@@ -123,26 +124,12 @@ def test_batched_equals_single_step_for_step(variant):
     seeds = np.arange(64) * 104729 + 3
     rng = np.random.default_rng(1)
     actions = rng.integers(0, 3, size=(400, len(seeds)))
-    batched = BatchedPaddle(variant, max_steps=300)
-    obs_b = batched.reset(seeds)
-    singles = [PaddleEnv(variant, max_steps=300) for _ in seeds]
-    obs_s = np.stack(
-        [e.reset(seed=int(s))[0] for e, s in zip(singles, seeds, strict=True)]
+    check_batched_env(
+        lambda: PaddleEnv(variant, max_steps=300),
+        BatchedPaddle(variant, max_steps=300),
+        seeds,
+        actions,
     )
-    np.testing.assert_array_equal(obs_b, obs_s)
-    done = np.zeros(len(seeds), dtype=bool)
-    for t in range(400):
-        obs_b, rew_b, done_b = batched.step(actions[t])
-        for i, env in enumerate(singles):
-            if done[i]:
-                assert rew_b[i] == 0.0
-                continue
-            o, r, term, trunc, _ = env.step(int(actions[t, i]))
-            np.testing.assert_array_equal(obs_b[i], o)
-            assert rew_b[i] == r
-            done[i] = term or trunc
-        np.testing.assert_array_equal(done_b, done)
-    assert done.all()
 
 
 def test_paddle_problem_batched_matches_plain_loop():
