@@ -17,7 +17,8 @@ def run(capsys, *args):
 
 
 @pytest.mark.parametrize(
-    "command", [[], ["evaluate"], ["compare"], ["search"], ["problems"]]
+    "command",
+    [[], ["evaluate"], ["compare"], ["search"], ["problems"], ["train"], ["curves"]],
 )
 def test_help_on_every_command(capsys, command):
     code, out, _ = run(capsys, *command, "--help")

@@ -188,3 +188,18 @@ def test_bootstrap_ci_agrees_with_scipy():
     # Different random streams: the ends agree to Monte Carlo error.
     assert low == pytest.approx(ref.low, abs=0.06)
     assert high == pytest.approx(ref.high, abs=0.06)
+
+
+def test_t_interval_against_hand_values():
+    samples = np.array([[1.0, 2.0], [3.0, 4.0], [5.0, 9.0]])
+    mean, low, high = stats.t_interval(samples)
+    np.testing.assert_allclose(mean, [3.0, 5.0])
+    # column 0: sd 2, se 2/sqrt(3), t(0.975, 2 df) = 4.302652729911275
+    half0 = 4.302652729911275 * 2.0 / np.sqrt(3.0)
+    half1 = 4.302652729911275 * np.sqrt(13.0) / np.sqrt(3.0)
+    np.testing.assert_allclose(high - mean, [half0, half1])
+    np.testing.assert_allclose(mean - low, [half0, half1])
+    # A seed that has not reached a point yet is left out; one value has no interval.
+    ragged = np.array([[1.0, 2.0], [3.0, np.nan]])
+    mean, low, _ = stats.t_interval(ragged)
+    assert mean.tolist() == [2.0, 2.0] and np.isnan(low[1])

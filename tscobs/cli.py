@@ -843,6 +843,396 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
     }
 
 
+TRAIN_METRICS = {
+    "return": "return",
+    "delay": "average delay (s)",
+    "waiting_time": "waiting time per vehicle (s)",
+    "trip_time": "average trip time (s)",
+    "queue": "average queue (vehicles)",
+    "steps": "steps",
+    "loss": "loss",
+}
+"""Episode-log columns the training commands summarise, with their labels."""
+
+
+def _episode_line(seed: int, row: dict[str, Any], episodes: int) -> str:
+    parts = [f"seed {seed}: episode {row['episode']}/{episodes}"]
+    parts.append(f"return {_fmt(row['return'], 2)}")
+    for key in ("delay", "waiting_time"):
+        if key in row:
+            parts.append(f"{key} {_fmt(row[key], 1)} s")
+    if "epsilon" in row:
+        parts.append(f"epsilon {_fmt(row['epsilon'], 2)}")
+    return ", ".join(parts) + f" ({row['seconds']:.1f} s)"
+
+
+def _parse_settings(items: Sequence[str]) -> dict[str, str]:
+    parsed: dict[str, str] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise click.BadParameter(f"{item!r} is not KEY=VALUE", param_hint="'--set'")
+        parsed[key.strip()] = value.strip()
+    return parsed
+
+
+@cli.command("train")
+@click.argument("problem_name", metavar="PROBLEM")
+@click.option(
+    "--mask", "-m", required=True, help="The observed groups, e.g. phase+wait+queue."
+)
+@click.option(
+    "--algo",
+    type=click.Choice(["dqn", "ppo"]),
+    default="dqn",
+    show_default=True,
+    help="dqn: double DQN (RESCO's IDQN); ppo: PPO (RESCO's IPPO).",
+)
+@click.option(
+    "--episodes",
+    type=click.IntRange(min=1),
+    default=100,
+    show_default=True,
+    help="Training episodes per seed.",
+)
+@click.option(
+    "--seeds",
+    "n_seeds",
+    type=click.IntRange(min=1),
+    default=1,
+    show_default=True,
+    help="Independent runs: seeds --seed, --seed+1, ...",
+)
+@click.option(
+    "--seed",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="The first run's seed.",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    help="Seeds trained at once, one process each [default: seeds or cores, "
+    "whichever is fewer].",
+)
+@click.option(
+    "--run-dir",
+    type=click.Path(file_okay=False),
+    help="Where logs, checkpoints and models go; running the same command again "
+    "resumes it [default: runs/train/PROBLEM-BITS-ALGO].",
+)
+@click.option(
+    "--set",
+    "sets",
+    multiple=True,
+    metavar="KEY=VALUE",
+    help="An algorithm setting, e.g. --set lr=5e-4 --set hidden=128,128 "
+    "(see docs/training.md).",
+)
+@click.option(
+    "--reward",
+    type=click.Choice(["wait", "wait_norm"]),
+    help="Traffic problems: the reward learned from [default: wait_norm, RESCO's].",
+)
+@click.option(
+    "--variant",
+    metavar="NAME",
+    help="The problem's variant, e.g. paddle --variant hard (= -o variant=NAME).",
+)
+@click.option(
+    "--controlled",
+    metavar="ID,ID,...",
+    help="Traffic problems: the signals to control (= -o controlled=...).",
+)
+@click.option(
+    "-o",
+    "--option",
+    "options",
+    multiple=True,
+    metavar="KEY=VALUE",
+    help="A problem option, e.g. -o end_time=30600 (see `tscobs problems`).",
+)
+@click.option(
+    "--checkpoint-seconds",
+    type=click.FloatRange(min=0.0),
+    default=30.0,
+    show_default=True,
+    help="Least time between checkpoints (one is always written at the end).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@click.option("--quiet", "-q", is_flag=True, help="No line per episode.")
+def train_command(
+    problem_name: str,
+    mask: str,
+    algo: str,
+    episodes: int,
+    n_seeds: int,
+    seed: int,
+    workers: int | None,
+    run_dir: str | None,
+    sets: tuple[str, ...],
+    reward: str | None,
+    variant: str | None,
+    controlled: str | None,
+    options: tuple[str, ...],
+    checkpoint_seconds: float,
+    as_json: bool,
+    quiet: bool,
+) -> None:
+    """Train DQN or PPO agents on a mask (one per intersection on traffic).
+
+    Each seed's per-episode return and metrics go to RUN_DIR/seed-N/log.csv, with the
+    resolved settings in RUN_DIR/settings.json; see `tscobs curves` for plots.
+
+    Example: tscobs train ingolstadt7 --mask phase+wait+queue --algo dqn --seeds 5
+    """
+    import os
+
+    from tscobs.train import make_settings, run_seeds
+
+    problem, _, _ = _setup(problem_name, options, None, None, variant, controlled)
+    m = problem.space.mask(mask)
+    settings = make_settings(algo, _parse_settings(sets))
+    from tscobs.problems.traffic import TrafficProblem
+
+    if reward is not None and not isinstance(problem, TrafficProblem):
+        raise TscobsError(
+            f"--reward is for traffic problems; {problem_name} has its env's own reward"
+        )
+    directory = Path(run_dir or f"runs/train/{problem.name}-{m.bitstring}-{algo}")
+    if directory.exists() and not directory.is_dir():
+        raise TscobsError(f"cannot use {str(directory)!r} as a run directory: a file")
+    seeds = list(range(seed, seed + n_seeds))
+    n_workers = workers or min(n_seeds, os.cpu_count() or 1)
+    parsed = _parse_options(options)
+    if variant is not None:
+        parsed["variant"] = variant
+    if controlled is not None:
+        parsed["controlled"] = controlled
+
+    def progress(s: int, row: dict[str, Any]) -> None:
+        if not quiet:
+            click.echo(_episode_line(s, row, episodes), err=True)
+
+    import torch
+
+    torch.set_num_threads(1)
+    logs = run_seeds(
+        problem,
+        m,
+        algo,
+        directory=directory,
+        seeds=seeds,
+        episodes=episodes,
+        settings=settings,
+        reward=reward,
+        workers=n_workers,
+        problem_name=problem_name,
+        options=parsed,
+        checkpoint_seconds=checkpoint_seconds,
+        progress=progress,
+    )
+    frame = pd.concat(
+        [log.assign(seed=s) for s, log in logs.items()], ignore_index=True
+    )
+    summary = _curve_summary(frame, min(10, episodes))
+    if as_json:
+        _json(
+            {
+                "problem": problem.name,
+                "mask": _mask_json(m),
+                "algo": algo,
+                "episodes": episodes,
+                "seeds": seeds,
+                "run_dir": str(directory),
+                "summary": summary,
+            }
+        )
+        return
+    click.echo(
+        f"{problem.name}: {algo} on {m} [{m.bitstring}], {episodes} episodes x "
+        f"{len(seeds)} seeds"
+    )
+    _print_curve_summary(summary, min(10, episodes))
+    click.echo(f"logs, checkpoints and models in {directory}")
+
+
+def _curve_summary(frame: pd.DataFrame, last: int) -> dict[str, dict[str, float]]:
+    """Per metric: mean and 95% CI over seeds of each seed's last episodes' mean."""
+    from tscobs.stats import t_interval
+
+    out: dict[str, dict[str, float]] = {}
+    final = frame[
+        frame["episode"] > frame.groupby("seed")["episode"].transform("max") - last
+    ]
+    for key in TRAIN_METRICS:
+        if key not in frame or frame[key].isna().all():
+            continue
+        per_seed = final.groupby("seed")[key].mean().to_numpy()
+        mean, low, high = t_interval(per_seed.reshape(-1, 1))
+        first = frame[frame["episode"] == 1][key].mean()
+        out[key] = {
+            "first_episode": float(first),
+            "last_mean": float(mean[0]),
+            "ci_low": float(low[0]),
+            "ci_high": float(high[0]),
+        }
+    return out
+
+
+def _print_curve_summary(summary: dict[str, dict[str, float]], last: int) -> None:
+    rows = [
+        [
+            TRAIN_METRICS[key],
+            _fmt(v["first_episode"], 2),
+            _fmt(v["last_mean"], 2),
+            f"[{_fmt(v['ci_low'], 2)}, {_fmt(v['ci_high'], 2)}]",
+        ]
+        for key, v in summary.items()
+    ]
+    click.echo(
+        _table(
+            ["metric", "episode 1", f"last {last} episodes", "95% CI over seeds"], rows
+        )
+    )
+
+
+@cli.command("curves")
+@click.argument("run_dirs", nargs=-1, required=True, type=click.Path(file_okay=False))
+@click.option(
+    "--metric",
+    type=click.Choice(list(TRAIN_METRICS)),
+    help="The curve to summarise and plot [default: waiting_time where the runs "
+    "have it, else return].",
+)
+@click.option(
+    "--label",
+    "labels",
+    multiple=True,
+    help="A name per run directory, in order [default: mask (algo)].",
+)
+@click.option(
+    "--last",
+    type=click.IntRange(min=1),
+    default=10,
+    show_default=True,
+    help="Summarise the mean of each seed's last N episodes.",
+)
+@click.option(
+    "--plot",
+    "plot_path",
+    type=click.Path(dir_okay=False),
+    help="Draw mean curves with 95% confidence bands over seeds (.png, .pdf, .svg).",
+)
+@click.option(
+    "--csv",
+    "csv_path",
+    type=click.Path(dir_okay=False),
+    help="Write every run's episode logs as one CSV (with run and seed columns).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+def curves_command(
+    run_dirs: tuple[str, ...],
+    metric: str | None,
+    labels: tuple[str, ...],
+    last: int,
+    plot_path: str | None,
+    csv_path: str | None,
+    as_json: bool,
+) -> None:
+    """Compare training runs: a summary table, and curves with confidence bands.
+
+    Example: tscobs curves runs/train/ingolstadt7-11111-dqn
+    runs/train/ingolstadt7-10110-dqn --plot fig5c.png
+    """
+    from tscobs.plots import check_plot_path, plot_curves
+    from tscobs.stats import t_interval
+
+    if labels and len(labels) != len(run_dirs):
+        raise TscobsError(
+            f"give one --label per run directory ({len(run_dirs)}), got {len(labels)}"
+        )
+    if plot_path:
+        check_plot_path(plot_path)
+    _check_output(csv_path)
+    frames: dict[str, pd.DataFrame] = {}
+    for i, directory in enumerate(run_dirs):
+        frame = _load_training_logs(directory)
+        info = json.loads((Path(directory) / "settings.json").read_text())
+        label = labels[i] if labels else f"{info.get('mask')} ({info.get('algo')})"
+        if label in frames:
+            label = f"{label} [{directory}]"
+        frames[label] = frame
+    if metric is None:
+        metric = (
+            "waiting_time"
+            if all("waiting_time" in f for f in frames.values())
+            else "return"
+        )
+    missing = [label for label, f in frames.items() if metric not in f]
+    if missing:
+        raise TscobsError(f"run {missing[0]!r} has no {metric!r} in its logs")
+    rows = []
+    report: dict[str, Any] = {}
+    curves: dict[str, Any] = {}
+    for label, frame in frames.items():
+        table = frame.pivot(index="seed", columns="episode", values=metric)
+        curves[label] = table.to_numpy(dtype=float)
+        n_done = int(frame.groupby("seed")["episode"].max().min())
+        final = table.loc[:, max(1, n_done - last + 1) : n_done].mean(axis=1)
+        mean, low, high = t_interval(final.to_numpy().reshape(-1, 1))
+        report[label] = {
+            "seeds": int(table.shape[0]),
+            "episodes": n_done,
+            "first_episode": float(table[1].mean()) if 1 in table else math.nan,
+            "last_mean": float(mean[0]),
+            "ci_low": float(low[0]),
+            "ci_high": float(high[0]),
+        }
+        rows.append(
+            [
+                label,
+                str(table.shape[0]),
+                str(n_done),
+                _fmt(report[label]["first_episode"], 2),
+                _fmt(float(mean[0]), 2),
+                f"[{_fmt(float(low[0]), 2)}, {_fmt(float(high[0]), 2)}]",
+            ]
+        )
+    with Outputs() as out:
+        if csv_path:
+            pd.concat(
+                [f.assign(run=label) for label, f in frames.items()], ignore_index=True
+            ).to_csv(out.temp(csv_path), index=False)
+    if plot_path:
+        plot_curves(curves, plot_path, ylabel=TRAIN_METRICS[metric])
+    if as_json:
+        _json({"metric": metric, "last": last, "runs": report})
+        return
+    click.echo(
+        _table(
+            [
+                "run",
+                "seeds",
+                "episodes",
+                f"{metric}: episode 1",
+                f"last {last}",
+                "95% CI over seeds",
+            ],
+            rows,
+        )
+    )
+    if plot_path:
+        click.echo(f"figure written to {plot_path}")
+
+
+def _load_training_logs(directory: str) -> pd.DataFrame:
+    from tscobs.train.logs import load_logs
+
+    return load_logs(directory)
+
+
 @cli.command("export")
 @click.option(
     "--db",

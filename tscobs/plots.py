@@ -1,4 +1,4 @@
-"""Figures from evaluations: the right-tail histograms of the method's Fig. 3.
+"""Figures: the right-tail histograms of the method's Fig. 3, and training curves.
 
 matplotlib is the ``plot`` extra (``pip install 'tscobs[plot]'``); it is imported only
 when a figure is drawn.
@@ -7,7 +7,7 @@ when a figure is drawn.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -17,7 +17,7 @@ from tscobs.errors import TscobsError
 from tscobs.evaluate import Evaluation
 from tscobs.outputs import Outputs
 
-__all__ = ["FORMATS", "check_plot_path", "plot_tails"]
+__all__ = ["FORMATS", "check_plot_path", "plot_curves", "plot_tails"]
 
 FORMATS = ("png", "pdf", "svg")
 """File types a figure can be written as (by the path's suffix)."""
@@ -114,6 +114,56 @@ def plot_tails(
         f"{first.n_rollouts} rollouts, seed {first.seed})",
         fontsize="medium",
     )
+    fig.tight_layout()
+    try:
+        with Outputs() as out:
+            fig.savefig(out.temp(target), format=target.suffix.lstrip(".").lower())
+    finally:
+        plt.close(fig)
+    return target
+
+
+def plot_curves(
+    curves: Mapping[str, np.ndarray],
+    path: str | os.PathLike[str],
+    *,
+    ylabel: str,
+    title: str | None = None,
+    confidence: float = 0.95,
+) -> Path:
+    """Training curves: per label, the mean over seeds and a confidence band.
+
+    Args:
+        curves: label -> values (n_seeds x n_episodes); NaN where a seed has no such
+            episode yet.
+        path: where to write the figure (``.png``, ``.pdf`` or ``.svg``).
+        ylabel: the quantity plotted.
+        title: the figure's title.
+        confidence: the band's coverage (Student-t over seeds; none for one seed).
+
+    Returns:
+        The path written.
+    """
+    from tscobs.stats import t_interval
+
+    target = check_plot_path(path)
+    if not curves:
+        raise TscobsError("nothing to plot: no curves given")
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7.0, 4.2), dpi=120)
+    for label, values in curves.items():
+        mean, low, high = t_interval(np.atleast_2d(values), confidence)
+        episodes = np.arange(1, len(mean) + 1)
+        n = np.atleast_2d(values).shape[0]
+        (line,) = ax.plot(episodes, mean, label=f"{label} ({n} seeds)", linewidth=1.4)
+        if n >= 2:
+            ax.fill_between(episodes, low, high, color=line.get_color(), alpha=0.2)
+    ax.set_xlabel("episode")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
+    if title:
+        ax.set_title(title, fontsize="medium")
     fig.tight_layout()
     try:
         with Outputs() as out:

@@ -17,7 +17,16 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["ACTIONS", "ENV", "POLICY", "env_seed", "env_seeds", "rng", "splitmix64"]
+__all__ = [
+    "ACTIONS",
+    "ENV",
+    "POLICY",
+    "TRAIN",
+    "env_seed",
+    "env_seeds",
+    "rng",
+    "splitmix64",
+]
 
 POLICY = 0
 """Stream of the random policies' weights, keyed by (policy index, *extra key)."""
@@ -25,6 +34,8 @@ ENV = 1
 """Stream of the environment seeds, keyed by (policy index, rollout index)."""
 ACTIONS = 2
 """Stream of stochastic policies' action noise, keyed by (policy, rollout, ...)."""
+TRAIN = 3
+"""Stream of training runs (tscobs.train), keyed by (purpose, ...)."""
 
 
 def rng(seed: int, stream: int, *key: int) -> np.random.Generator:

@@ -45,6 +45,7 @@ __all__ = [
     "mann_whitney",
     "permutation_test",
     "right_tail",
+    "t_interval",
     "tail_mean",
     "tail_size",
     "welch",
@@ -395,3 +396,33 @@ def compare_tails(
         confidence=confidence,
         n_tail=(len(ta), len(tb)),
     )
+
+
+def t_interval(
+    samples: np.ndarray, confidence: float = 0.95
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean and Student-t confidence interval of each column (e.g. seeds x episodes).
+
+    Args:
+        samples: (n_runs x n_points); NaN entries (a run without that point) are
+            left out of their column.
+        confidence: the interval's coverage, in (0, 1).
+
+    Returns:
+        (mean, low, high), each (n_points,). A column with fewer than two values
+        has a NaN interval.
+    """
+    if not 0.0 < confidence < 1.0:
+        raise TscobsError(f"confidence must be in (0, 1), got {confidence}")
+    x = np.asarray(samples, dtype=np.float64)
+    if x.ndim != 2:
+        raise TscobsError(f"samples must be 2-d (runs x points), got shape {x.shape}")
+    n = np.sum(~np.isnan(x), axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.where(n > 0, np.nansum(x, axis=0) / np.maximum(n, 1), np.nan)
+        dev = np.where(np.isnan(x), 0.0, x - mean)
+        var = np.sum(dev**2, axis=0) / (n - 1)
+        df = np.maximum(n - 1, 1)
+        half = sps.t.ppf(0.5 + confidence / 2.0, df) * np.sqrt(var / n)
+    half = np.where(n >= 2, half, np.nan)
+    return mean, mean - half, mean + half

@@ -1,0 +1,117 @@
+"""Run directories: logs, checkpoints, exact resume, seeds in parallel processes."""
+
+import json
+
+import pandas as pd
+import pytest
+
+from tscobs.errors import TscobsError
+from tscobs.problems.registry import make_problem
+from tscobs.train import load_logs, make_settings, run_seeds, train
+
+PPO_SMALL = {"update_every": "32", "minibatch": "8", "lr": "3e-3"}
+
+
+@pytest.fixture(scope="module")
+def grid():
+    return make_problem("gridworld")
+
+
+class StopError(Exception):
+    pass
+
+
+def _stop_after(n):
+    def progress(row):
+        if row["episode"] == n:
+            raise StopError
+
+    return progress
+
+
+@pytest.mark.parametrize("algo", ["dqn", "ppo"])
+def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path, algo):
+    settings = make_settings(algo, PPO_SMALL if algo == "ppo" else {})
+    whole = train(grid, "x+y", algo, episodes=30, seed=1, settings=settings)
+    folder = tmp_path / "run"
+    with pytest.raises(StopError):
+        train(
+            grid,
+            "x+y",
+            algo,
+            episodes=30,
+            seed=1,
+            settings=settings,
+            directory=folder,
+            checkpoint_seconds=0,
+            progress=_stop_after(13),
+        )
+    assert len(pd.read_csv(folder / "log.csv")) == 13
+    assert not (folder / "model.pt").exists()
+    episodes = []
+    resumed = train(
+        grid,
+        "x+y",
+        algo,
+        episodes=30,
+        seed=1,
+        settings=settings,
+        directory=folder,
+        progress=lambda row: episodes.append(row["episode"]),
+    )
+    assert episodes == list(range(14, 31))  # only the missing episodes ran
+    cols = [c for c in whole.columns if c != "seconds"]
+    pd.testing.assert_frame_equal(resumed[cols], whole[cols])
+    pd.testing.assert_frame_equal(
+        pd.read_csv(folder / "log.csv")[cols], whole[cols], check_dtype=False
+    )
+    assert (folder / "model.pt").is_file()
+
+
+def test_a_checkpoint_of_another_run_is_refused(grid, tmp_path):
+    train(grid, "x+y", "dqn", episodes=2, seed=0, directory=tmp_path)
+    with pytest.raises(TscobsError, match="holds a run with other settings"):
+        train(grid, "x", "dqn", episodes=2, seed=0, directory=tmp_path)
+
+
+def test_seeds_in_worker_processes_match_seeds_run_here(grid, tmp_path):
+    here = run_seeds(
+        grid, "x+y", "dqn", directory=tmp_path / "a", seeds=[0, 1], episodes=8
+    )
+    there = run_seeds(
+        grid,
+        "x+y",
+        "dqn",
+        directory=tmp_path / "b",
+        seeds=[0, 1],
+        episodes=8,
+        workers=2,
+    )
+    for seed in (0, 1):
+        cols = [c for c in here[seed].columns if c != "seconds"]
+        pd.testing.assert_frame_equal(here[seed][cols], there[seed][cols])
+    logs = load_logs(tmp_path / "b")
+    assert sorted(logs["seed"].unique()) == [0, 1] and len(logs) == 16
+    settings = json.loads((tmp_path / "b" / "settings.json").read_text())
+    assert settings["mask"] == "x+y" and settings["seeds"] == [0, 1]
+    assert settings["settings"]["target_update"] == 500
+
+
+def test_a_run_directory_keeps_one_study(grid, tmp_path):
+    run_seeds(grid, "x+y", "dqn", directory=tmp_path / "r", seeds=[0], episodes=2)
+    # More seeds of the same study are welcome.
+    run_seeds(grid, "x+y", "dqn", directory=tmp_path / "r", seeds=[1], episodes=2)
+    assert json.loads((tmp_path / "r" / "settings.json").read_text())["seeds"] == [0, 1]
+    with pytest.raises(TscobsError, match="holds another training study \\(episodes"):
+        run_seeds(grid, "x+y", "dqn", directory=tmp_path / "r", seeds=[0], episodes=3)
+    with pytest.raises(TscobsError, match="holds another training study \\(mask"):
+        run_seeds(grid, "x", "dqn", directory=tmp_path / "r", seeds=[0], episodes=2)
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "notes.txt").write_text("mine")
+    with pytest.raises(TscobsError, match="is not empty and holds no tscobs"):
+        run_seeds(grid, "x+y", "dqn", directory=tmp_path / "other", episodes=2)
+
+
+def test_load_logs_refuses_a_folder_without_a_run(tmp_path):
+    with pytest.raises(TscobsError, match="holds no tscobs training run"):
+        load_logs(tmp_path)

@@ -1,0 +1,32 @@
+"""Reading training runs' episode logs (no torch needed)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pandas as pd
+
+from tscobs.errors import TscobsError
+
+__all__ = ["load_logs"]
+
+
+def load_logs(directory: str | os.PathLike[str]) -> pd.DataFrame:
+    """Every seed's episode log of a run directory, with a ``seed`` column first.
+
+    Raises:
+        TscobsError: the directory holds no training run.
+    """
+    folder = Path(directory)
+    logs = sorted(
+        folder.glob("seed-*/log.csv"), key=lambda p: int(p.parent.name.split("-")[1])
+    )
+    if not (folder / "settings.json").is_file() or not logs:
+        raise TscobsError(f"{str(folder)!r} holds no tscobs training run (no logs)")
+    frames = []
+    for path in logs:
+        frame = pd.read_csv(path)
+        frame.insert(0, "seed", int(path.parent.name.split("-", 1)[1]))
+        frames.append(frame)
+    return pd.concat(frames, ignore_index=True)

@@ -1,0 +1,530 @@
+"""Training runs: episodes, logs, checkpoints, resume, and seeds in parallel processes.
+
+A run directory holds one training study, the same problem, mask, algorithm and
+settings for one or more seeds::
+
+    RUN_DIR/settings.json        the resolved settings (every default written out)
+    RUN_DIR/seed-0/log.csv       one row per episode: return, steps, seconds, loss, ...
+                                 and the env's episode metrics (delay, waiting_time ...)
+    RUN_DIR/seed-0/checkpoint.pt the learner's whole state (networks, optimiser, replay
+                                 buffer, random generators), written every
+                                 ``checkpoint_seconds`` and at the end
+    RUN_DIR/seed-0/model.pt      the trained networks, at the end
+
+Running the same study again resumes each seed from its checkpoint, and because the
+checkpoint holds every random generator's state the resumed run gives exactly the
+numbers an uninterrupted one would. Seed ``s`` draws its initial weights, exploration
+and episode seeds from the experiment seed ``s`` (:mod:`tscobs.seeding`, stream TRAIN).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import queue as queue_mod
+import tempfile
+import time
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+import torch
+
+from tscobs import seeding
+from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.features import Mask
+from tscobs.train.dqn import DQN, DQNSettings
+from tscobs.train.envs import training_env
+from tscobs.train.nets import pad
+from tscobs.train.ppo import PPO, PPOSettings
+
+__all__ = [
+    "ALGORITHMS",
+    "Settings",
+    "episode_seed",
+    "make_settings",
+    "run_seeds",
+    "train",
+]
+
+Settings = DQNSettings | PPOSettings
+
+ALGORITHMS: dict[str, tuple[type[Any], type[Any]]] = {
+    "dqn": (DQN, DQNSettings),
+    "ppo": (PPO, PPOSettings),
+}
+"""Algorithm name -> (learner class, settings class)."""
+
+CHECKPOINT_FORMAT = 1
+
+Progress = Callable[[dict[str, Any]], None]
+
+
+def make_settings(algo: str, values: Mapping[str, Any] | None = None) -> Settings:
+    """The algorithm's settings: its defaults with ``values`` (strings are converted).
+
+    Raises:
+        UnknownNameError: an unknown algorithm or setting (listing the valid ones).
+        TscobsError: a value of the wrong kind, or one the algorithm refuses.
+    """
+    if algo not in ALGORITHMS:
+        raise UnknownNameError(unknown("algorithm", algo, list(ALGORITHMS)))
+    cls = ALGORITHMS[algo][1]
+    defaults = {f.name: f.default for f in dataclasses.fields(cls)}
+    kwargs: dict[str, Any] = {}
+    for key, value in (values or {}).items():
+        if key not in defaults:
+            raise UnknownNameError(
+                f"{algo} has no setting {key!r}; valid: {', '.join(defaults)}"
+            )
+        kwargs[key] = _coerce(algo, key, value, defaults[key])
+    try:
+        return cls(**kwargs)
+    except ValueError as error:
+        raise TscobsError(str(error)) from None
+
+
+def _coerce(algo: str, key: str, value: Any, default: Any) -> Any:
+    try:
+        if isinstance(default, tuple):
+            items = value.split(",") if isinstance(value, str) else list(value)
+            return tuple(int(str(v).strip()) for v in items if str(v).strip())
+        if isinstance(default, bool):
+            if isinstance(value, str):
+                lowered = value.lower()
+                if lowered not in ("true", "false", "1", "0", "yes", "no"):
+                    raise ValueError(value)
+                return lowered in ("true", "1", "yes")
+            return bool(value)
+        if isinstance(default, int):
+            number = float(value)
+            if not number.is_integer():
+                raise ValueError(value)
+            return int(number)
+        return float(value)
+    except (TypeError, ValueError):
+        kind = {
+            tuple: "integers joined by commas",
+            bool: "true or false",
+            int: "an integer",
+        }
+        raise TscobsError(
+            f"{algo} setting {key}={value!r} must be "
+            f"{kind.get(type(default), 'a number')}"
+        ) from None
+
+
+def _generators(seed: int) -> tuple[np.random.Generator, torch.Generator]:
+    rng = seeding.rng(seed, seeding.TRAIN, 0)
+    generator = torch.Generator()
+    state = np.random.SeedSequence(seed, spawn_key=(seeding.TRAIN, 1)).generate_state(
+        1, np.uint64
+    )
+    generator.manual_seed(int(state[0] >> np.uint64(1)))
+    return rng, generator
+
+
+def episode_seed(seed: int, episode: int) -> int:
+    """The env seed of training episode ``episode`` (0-based) of run seed ``seed``."""
+    state = np.random.SeedSequence(
+        seed, spawn_key=(seeding.TRAIN, 2, int(episode))
+    ).generate_state(1, np.uint32)
+    return int(state[0] >> np.uint32(1))
+
+
+def _save(obj: Any, path: Path) -> None:
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    os.close(fd)
+    try:
+        torch.save(obj, name)
+        os.replace(name, path)
+    except BaseException:
+        Path(name).unlink(missing_ok=True)
+        raise
+
+
+def _write_log(rows: list[dict[str, Any]], path: Path) -> None:
+    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".csv", dir=path.parent)
+    os.close(fd)
+    try:
+        pd.DataFrame(rows).to_csv(name, index=False)
+        os.replace(name, path)
+    except BaseException:
+        Path(name).unlink(missing_ok=True)
+        raise
+
+
+def train(
+    problem: Any,
+    mask: Mask | str,
+    algo: str = "dqn",
+    *,
+    episodes: int = 100,
+    seed: int = 0,
+    settings: Settings | None = None,
+    reward: str | None = None,
+    directory: str | os.PathLike[str] | None = None,
+    checkpoint_seconds: float = 30.0,
+    progress: Progress | None = None,
+) -> pd.DataFrame:
+    """Train one learner per agent of ``problem``'s env under ``mask``.
+
+    Args:
+        problem: a Gymnasium or traffic problem (:func:`~tscobs.train.training_env`).
+        mask: the observed feature groups.
+        algo: ``dqn`` or ``ppo``.
+        episodes: training episodes.
+        seed: the run's seed (initial weights, exploration, env seeds).
+        settings: the algorithm's settings (default: RESCO's, :func:`make_settings`).
+        reward: for traffic, the env's reward (default ``wait_norm``).
+        directory: where the log, checkpoints and model go; a directory with a
+            checkpoint of the same run is resumed from it. ``None``: nothing is saved.
+        checkpoint_seconds: the least time between checkpoints (one is always
+            written at the end).
+        progress: called with each finished episode's row.
+
+    Returns:
+        One row per episode (1-based ``episode``): ``return`` (summed over agents),
+        ``steps``, ``seconds``, the learner's ``loss`` (and DQN's ``epsilon``), and the
+        env's episode metrics.
+    """
+    if algo not in ALGORITHMS:
+        raise UnknownNameError(unknown("algorithm", algo, list(ALGORITHMS)))
+    learner_cls, settings_cls = ALGORITHMS[algo]
+    settings = settings if settings is not None else settings_cls()
+    if not isinstance(settings, settings_cls):
+        raise TscobsError(f"{algo} needs {settings_cls.__name__}, got {settings!r}")
+    if episodes < 1:
+        raise TscobsError(f"episodes must be at least 1, got {episodes}")
+    m = problem.space.mask(mask)
+    identity = {
+        "algo": algo,
+        "mask": m.bitstring,
+        "episodes": int(episodes),
+        "seed": int(seed),
+        "reward": reward,
+        "settings": dataclasses.asdict(settings),
+    }
+    folder = Path(directory) if directory is not None else None
+    checkpoint = None
+    if folder is not None:
+        folder.mkdir(parents=True, exist_ok=True)
+        path = folder / "checkpoint.pt"
+        if path.is_file():
+            try:
+                checkpoint = torch.load(path, weights_only=False)
+            except Exception as error:
+                raise TscobsError(
+                    f"cannot read checkpoint {str(path)!r} ({type(error).__name__}); "
+                    "remove it to start this seed again"
+                ) from None
+            if checkpoint.get("identity") != identity:
+                raise TscobsError(
+                    f"{str(folder)!r} holds a run with other settings; use another "
+                    "run directory"
+                )
+    env = training_env(problem, m, reward)
+    try:
+        rng, generator = _generators(int(seed))
+        learner = learner_cls(
+            env.n_inputs, env.n_actions, settings, episodes, rng, generator
+        )
+        rows: list[dict[str, Any]] = []
+        if checkpoint is not None:
+            learner.load(checkpoint["learner"])
+            rows = list(checkpoint["rows"])
+        width = learner.width
+        last_save = time.monotonic()
+        for episode in range(len(rows), episodes):
+            started = time.perf_counter()
+            learner.start_episode(episode)
+            obs = pad(env.reset(episode_seed(int(seed), episode)), width)
+            total = 0.0
+            steps = 0
+            while True:
+                actions = learner.act(obs)
+                step = env.step([int(a) for a in actions])
+                next_obs = pad(step.obs, width)
+                rewards = np.asarray(step.rewards, dtype=np.float32)
+                learner.observe(
+                    obs, actions, rewards, next_obs, step.terminal, step.done
+                )
+                total += float(rewards.sum())
+                steps += 1
+                obs = next_obs
+                if step.done:
+                    break
+            row = {
+                "episode": episode + 1,
+                "return": total,
+                "steps": steps,
+                **learner.episode_stats(),
+                **{k: float(v) for k, v in step.metrics.items()},
+                "seconds": time.perf_counter() - started,
+            }
+            rows.append(row)
+            if folder is not None:
+                last = episode + 1 == episodes
+                if last or time.monotonic() - last_save >= checkpoint_seconds:
+                    _save(
+                        {
+                            "format": CHECKPOINT_FORMAT,
+                            "identity": identity,
+                            "rows": rows,
+                            "learner": learner.state(),
+                        },
+                        folder / "checkpoint.pt",
+                    )
+                    last_save = time.monotonic()
+                _write_log(rows, folder / "log.csv")
+            if progress is not None:
+                progress(row)
+        if folder is not None:
+            _save(
+                {
+                    "identity": identity,
+                    "agents": env.agents,
+                    "n_inputs": env.n_inputs,
+                    "n_actions": env.n_actions,
+                    "networks": learner.policy_state(),
+                },
+                folder / "model.pt",
+            )
+            _write_log(rows, folder / "log.csv")
+    finally:
+        env.close()
+    return pd.DataFrame(rows)
+
+
+# -- several seeds -------------------------------------------------------------------
+
+
+def _describe(
+    problem_name: str,
+    options: Mapping[str, Any],
+    problem: Any,
+    mask: Mask,
+    algo: str,
+    episodes: int,
+    settings: Settings,
+    reward: str | None,
+) -> dict[str, Any]:
+    return {
+        "problem": problem_name,
+        "options": dict(options),
+        "config": json.loads(json.dumps(problem.config(), default=str)),
+        "mask": str(mask),
+        "bits": mask.bitstring,
+        "algo": algo,
+        "episodes": int(episodes),
+        "reward": reward,
+        "settings": json.loads(json.dumps(dataclasses.asdict(settings))),
+    }
+
+
+def _seed_worker(
+    messages: Any,
+    problem: Any,
+    mask: Mask,
+    algo: str,
+    episodes: int,
+    seed: int,
+    settings: Settings,
+    reward: str | None,
+    directory: str,
+    checkpoint_seconds: float,
+) -> None:
+    torch.set_num_threads(1)
+    try:
+        train(
+            problem,
+            mask,
+            algo,
+            episodes=episodes,
+            seed=seed,
+            settings=settings,
+            reward=reward,
+            directory=directory,
+            checkpoint_seconds=checkpoint_seconds,
+            progress=lambda row: messages.put(("episode", seed, row)),
+        )
+    except TscobsError as error:
+        messages.put(("error", seed, str(error)))
+    except BaseException as error:  # reported to the parent, which stops the run
+        messages.put(("error", seed, f"{type(error).__name__}: {error}"))
+    else:
+        messages.put(("done", seed, None))
+
+
+def run_seeds(
+    problem: Any,
+    mask: Mask | str,
+    algo: str = "dqn",
+    *,
+    directory: str | os.PathLike[str],
+    seeds: Sequence[int] = (0,),
+    episodes: int = 100,
+    settings: Settings | None = None,
+    reward: str | None = None,
+    workers: int = 1,
+    problem_name: str | None = None,
+    options: Mapping[str, Any] | None = None,
+    checkpoint_seconds: float = 30.0,
+    progress: Callable[[int, dict[str, Any]], None] | None = None,
+) -> dict[int, pd.DataFrame]:
+    """Train one run per seed under ``directory``, ``workers`` processes at a time.
+
+    ``directory/settings.json`` records the study; a directory that holds another
+    study (other problem, options, mask, algorithm, episodes, reward or settings) is
+    refused, and seeds already trained or part way are resumed.
+
+    Returns:
+        seed -> its episode log.
+    """
+    m = problem.space.mask(mask)
+    settings = settings if settings is not None else make_settings(algo)
+    if not seeds:
+        raise TscobsError("give at least one seed")
+    if len(set(seeds)) != len(seeds):
+        raise TscobsError(f"a seed is listed twice in {list(seeds)}")
+    folder = Path(directory)
+    described = _describe(
+        problem_name or problem.name,
+        options or {},
+        problem,
+        m,
+        algo,
+        episodes,
+        settings,
+        reward,
+    )
+    settings_path = folder / "settings.json"
+    if settings_path.is_file():
+        try:
+            existing = json.loads(settings_path.read_text())
+        except (OSError, ValueError):
+            raise TscobsError(
+                f"{str(settings_path)!r} is not a tscobs run's settings file"
+            ) from None
+        for key, value in described.items():
+            if existing.get(key) != value:
+                raise TscobsError(
+                    f"{str(folder)!r} holds another training study ({key} is "
+                    f"{existing.get(key)!r}, not {value!r}); use another run directory"
+                )
+        known = [int(s) for s in existing.get("seeds", [])]
+    else:
+        if folder.exists() and any(folder.iterdir()):
+            raise TscobsError(
+                f"{str(folder)!r} is not empty and holds no tscobs training run; use "
+                "another run directory"
+            )
+        known = []
+    folder.mkdir(parents=True, exist_ok=True)
+    all_seeds = sorted({*known, *(int(s) for s in seeds)})
+    settings_path.write_text(json.dumps({**described, "seeds": all_seeds}, indent=2))
+
+    def report(seed: int) -> Progress | None:
+        if progress is None:
+            return None
+        return lambda row: progress(seed, row)
+
+    if workers <= 1 or len(seeds) == 1:
+        for seed in seeds:
+            train(
+                problem,
+                m,
+                algo,
+                episodes=episodes,
+                seed=int(seed),
+                settings=settings,
+                reward=reward,
+                directory=folder / f"seed-{int(seed)}",
+                checkpoint_seconds=checkpoint_seconds,
+                progress=report(int(seed)),
+            )
+    else:
+        _run_parallel(
+            problem,
+            m,
+            algo,
+            [int(s) for s in seeds],
+            episodes,
+            settings,
+            reward,
+            folder,
+            workers,
+            checkpoint_seconds,
+            progress,
+        )
+    return {int(s): pd.read_csv(folder / f"seed-{int(s)}" / "log.csv") for s in seeds}
+
+
+def _run_parallel(
+    problem: Any,
+    mask: Mask,
+    algo: str,
+    seeds: list[int],
+    episodes: int,
+    settings: Settings,
+    reward: str | None,
+    folder: Path,
+    workers: int,
+    checkpoint_seconds: float,
+    progress: Callable[[int, dict[str, Any]], None] | None,
+) -> None:
+    import multiprocessing
+
+    context = multiprocessing.get_context("spawn")
+    messages = context.Queue()
+    waiting = list(seeds)
+    running: dict[int, Any] = {}
+    failure: str | None = None
+    try:
+        while (waiting or running) and failure is None:
+            while waiting and len(running) < workers:
+                seed = waiting.pop(0)
+                process = context.Process(
+                    target=_seed_worker,
+                    args=(
+                        messages,
+                        problem,
+                        mask,
+                        algo,
+                        episodes,
+                        seed,
+                        settings,
+                        reward,
+                        str(folder / f"seed-{seed}"),
+                        checkpoint_seconds,
+                    ),
+                    daemon=True,
+                )
+                process.start()
+                running[seed] = process
+            try:
+                kind, seed, payload = messages.get(timeout=1.0)
+            except queue_mod.Empty:
+                for seed, process in list(running.items()):
+                    if not process.is_alive():
+                        failure = (
+                            f"training seed {seed} stopped with exit code "
+                            f"{process.exitcode}"
+                        )
+                continue
+            if kind == "episode" and progress is not None:
+                progress(seed, payload)
+            elif kind == "error":
+                failure = f"training seed {seed}: {payload}"
+            elif kind == "done":
+                running.pop(seed).join()
+    finally:
+        for process in running.values():
+            if process.is_alive():
+                process.terminate()
+            process.join()
+    if failure is not None:
+        raise TscobsError(failure)
