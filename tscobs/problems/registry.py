@@ -131,11 +131,14 @@ def traffic(
     end_time: int = 0,
     max_green: int = 0,
     scale: str = "drq_norm",
+    cells: int = 20,
+    cell_length: float = 10.0,
 ) -> Problem:
     """A RESCO map as a search problem (one random policy per controlled signal).
 
     ``controlled`` is a comma-separated list of signal ids ("" for the map's RESCO
-    lights); ``end_time`` 0 keeps the map's end; ``max_green`` 0 means no limit.
+    lights); ``end_time`` 0 keeps the map's end; ``max_green`` 0 means no limit;
+    ``cells`` and ``cell_length`` shape the cell groups (``position``, ``spatial``).
     """
     from tscobs.problems.traffic import TrafficProblem
 
@@ -151,6 +154,8 @@ def traffic(
         end_time=end_time or None,
         max_green=max_green or None,
         scale=scale,
+        cells=cells,
+        cell_length=cell_length,
     )
 
 

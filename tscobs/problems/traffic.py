@@ -47,6 +47,8 @@ class TrafficProblem:
         scale: feature scaling, ``drq_norm`` (default) or ``raw``.
         reward: the env's reward (``wait`` or ``wait_norm``).
         name: a short name for reports (default: the map's).
+        cells: cells per lane of the cell groups (``position``, ``spatial``).
+        cell_length: metres per cell of the cell groups.
     """
 
     def __init__(
@@ -62,13 +64,30 @@ class TrafficProblem:
         scale: str | None = None,
         reward: str = "wait",
         name: str | None = None,
+        cells: int | None = None,
+        cell_length: float | None = None,
     ) -> None:
         from tscobs.envs.tsc.network import Scenario, scenario
-        from tscobs.envs.tsc.observations import resolve
+        from tscobs.envs.tsc.observations import (
+            DEFAULT_CELL_LENGTH,
+            DEFAULT_CELLS,
+            resolve,
+        )
 
         self.map = map
         self.groups = tuple(groups)
-        resolve(list(self.groups), scale)  # unknown groups fail here, listing the valid
+        # Unknown groups fail here, listing the valid ones.
+        resolved, _ = resolve(list(self.groups), scale)
+        self.uses_cells = any(g.per_cell for g in resolved)
+        self.cells = int(cells) if cells is not None else DEFAULT_CELLS
+        self.cell_length = (
+            float(cell_length) if cell_length is not None else DEFAULT_CELL_LENGTH
+        )
+        if self.cells < 1 or self.cell_length <= 0:
+            raise ProblemError(
+                f"cells must be at least 1 and cell_length positive, got "
+                f"cells={self.cells}, cell_length={self.cell_length}"
+            )
         self._space = FeatureSpace(list(self.groups))
         self.controlled = tuple(controlled) if controlled is not None else None
         self.policy = make_policy(policy, **dict(policy_options or {}))
@@ -105,6 +124,13 @@ class TrafficProblem:
             "max_green": self.max_green,
             "scale": self.scale,
             "reward": self.reward,
+            # Only where a cell group is searched, so that stores of the other
+            # studies keep their fingerprints.
+            **(
+                {"cells": self.cells, "cell_length": self.cell_length}
+                if self.uses_cells
+                else {}
+            ),
         }
 
     def __getstate__(self) -> dict[str, Any]:
@@ -127,6 +153,8 @@ class TrafficProblem:
                 reward=self.reward,
                 end_time=self.end_time,
                 max_green=self.max_green,
+                cells=self.cells,
+                cell_length=self.cell_length,
             )
         return self._env
 

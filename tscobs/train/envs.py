@@ -186,6 +186,8 @@ def training_env(problem: Any, mask: Mask, reward: str | None = None) -> Trainin
             reward=reward or "wait_norm",
             end_time=problem.end_time,
             max_green=problem.max_green,
+            cells=problem.cells,
+            cell_length=problem.cell_length,
         )
         return TrafficTrainingEnv(env)
     raise ProblemError(

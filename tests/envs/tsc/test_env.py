@@ -361,3 +361,74 @@ def test_nothing_is_started_at_import():
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     )
     assert done.stdout.split() == ["False", "False"]
+
+
+def _cells_by_hand(conn, lanes, cells, cell_length):
+    """Vehicles per cell and their speeds, from SUMO's own lane positions."""
+    count = np.zeros((len(lanes), cells))
+    speed = np.zeros((len(lanes), cells))
+    for i, lane in enumerate(lanes):
+        length = conn.lane.getLength(lane)
+        for v in conn.lane.getLastStepVehicleIDs(lane):
+            to_line = length - conn.vehicle.getLanePosition(v)
+            k = int(to_line // cell_length)
+            if k < cells:
+                count[i, k] += 1
+                speed[i, k] += conn.vehicle.getSpeed(v)
+    return count, speed
+
+
+def test_position_and_spatial_cells_against_libsumo(make, planted):
+    net, routes = planted
+    cells, cell_length = 8, 7.5
+    env = make(
+        net=net,
+        routes=routes,
+        end_time=120,
+        features="phase+position+spatial",
+        scale="raw",
+        cells=cells,
+        cell_length=cell_length,
+    )
+    env.reset(seed=0)
+    signal = env.signals["A0"]
+    n_lanes = len(signal.lanes)
+    assert env.observation_space("A0").shape == (n_lanes * (1 + cells + 2 * cells),)
+    layout = env.layout("A0")
+    assert len(layout["position"]) == n_lanes * cells
+    assert layout["spatial"][:3] == [1 + cells, 2 + cells, 3 + cells]
+    conn = env.sumo
+    seen_moving = seen_stopped = False
+    for _ in range(4):
+        obs, *_ = env.step({"A0": 0})  # the west stays red: cars drive in, then stop
+        o = obs["A0"]
+        position = o[layout["position"]].reshape(n_lanes, cells)
+        spatial = o[layout["spatial"]].reshape(n_lanes, 2 * cells)
+        count, speed = _cells_by_hand(conn, signal.lanes, cells, cell_length)
+        np.testing.assert_array_equal(position, count)
+        np.testing.assert_array_equal(spatial[:, :cells], (count > 0).astype(float))
+        mean = np.divide(speed, count, out=np.zeros_like(speed), where=count > 0)
+        np.testing.assert_allclose(spatial[:, cells:], mean, rtol=1e-5, atol=1e-6)
+        seen_moving |= bool((mean > 1).any())
+        seen_stopped |= bool(position[:, 0].sum() >= 1 and mean[:, 0].max() < 0.1)
+    assert position.sum() == 3  # all three cars within the 60 m of cells
+    assert seen_moving and seen_stopped
+
+
+def test_spatial_speed_is_scaled_under_drq_norm(make, planted):
+    net, routes = planted
+    kwargs = dict(net=net, routes=routes, end_time=30, features="spatial")
+    raw = make(**kwargs, scale="raw")
+    r = run(raw, hold(0))[0][1]["A0"].reshape(-1, 40)  # 10 s: cars driving in
+    raw.close()
+    norm = make(**kwargs, scale="drq_norm")
+    n = run(norm, hold(0))[0][1]["A0"].reshape(-1, 40)
+    np.testing.assert_array_equal(n[:, :20], r[:, :20])
+    np.testing.assert_allclose(n[:, 20:], r[:, 20:] / 20, rtol=1e-6)
+    assert r[:, 20:].max() > 1  # speeds were seen
+
+
+def test_bad_cell_settings_are_refused(make, planted):
+    net, routes = planted
+    with pytest.raises(TscobsError, match="cells must be at least 1"):
+        make(net=net, routes=routes, end_time=30, features="position", cells=0)

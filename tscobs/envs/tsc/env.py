@@ -57,6 +57,8 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         backend: ``libsumo`` (default, in-process) or ``traci`` (a subprocess).
         gui: show ``sumo-gui`` (needs ``backend="traci"``).
         distance: detection distance to the next signal, metres (RESCO: 200).
+        cells: cells per lane of the cell groups (``position``, ``spatial``).
+        cell_length: metres per cell of the cell groups.
         tripinfo: collect the episode metrics from SUMO's tripinfo output.
         sumo_args: extra SUMO command-line arguments.
     """
@@ -78,6 +80,8 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         backend: str = "libsumo",
         gui: bool = False,
         distance: float = observations.DETECTION_DISTANCE,
+        cells: int = observations.DEFAULT_CELLS,
+        cell_length: float = observations.DEFAULT_CELL_LENGTH,
         tripinfo: bool = True,
         sumo_args: Sequence[str] = (),
     ) -> None:
@@ -101,16 +105,26 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self.backend = backend
         self.gui = gui
         self.distance = float(distance)
+        if int(cells) < 1 or float(cell_length) <= 0:
+            raise TscobsError(
+                "cells must be at least 1 and cell_length positive, got "
+                f"cells={cells}, cell_length={cell_length}"
+            )
+        self.cells = int(cells)
+        self.cell_length = float(cell_length)
+        self._widths = [g.width(self.cells) for g in self.groups]
+        self._starts = [int(x) for x in np.cumsum([0, *self._widths[:-1]])]
+        self._per_lane = int(sum(self._widths))
         self.collect_tripinfo = tripinfo
         self.sumo_args = list(sumo_args)
         self._next_seed = int(seed)
         self._needs = frozenset().union(
             *(g.needs for g in self.groups), self.reward_fn.needs, {VEHICLES}
         )
-        self._inv_norms = np.array(
-            [1.0 / g.norm if self.scale == "drq_norm" else 1.0 for g in self.groups],
-            dtype=np.float32,
-        )
+        norms = np.concatenate([g.norms(self.cells) for g in self.groups])
+        self._inv_norms = (
+            1.0 / norms if self.scale == "drq_norm" else np.ones_like(norms)
+        ).astype(np.float32)
         self._conn: Any = None
         self.measurements: dict[str, Measurement] = {}
         """The last decision step's reads, per agent (for controllers and metrics)."""
@@ -145,13 +159,14 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self.possible_agents = list(wanted)
         self.agents: list[str] = []
         self._trackers = {
-            tl: Tracker(s, self.distance) for tl, s in self.signals.items()
+            tl: Tracker(s, self.distance, self.cells, self.cell_length)
+            for tl, s in self.signals.items()
         }
         self._obs_spaces = {
             tl: spaces.Box(
                 low=0.0,
                 high=np.inf,
-                shape=(len(s.lanes) * len(self.groups),),
+                shape=(len(s.lanes) * self._per_lane,),
                 dtype=np.float32,
             )
             for tl, s in self.signals.items()
@@ -189,11 +204,17 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
 
     def layout(self, agent: str) -> dict[str, list[int]]:
         """Group name -> the indices of its entries in the agent's flat observation."""
-        n_groups = len(self.groups)
+        per_lane = self._per_lane
         n_lanes = len(self.signals[agent].lanes)
         return {
-            g.name: [lane * n_groups + j for lane in range(n_lanes)]
-            for j, g in enumerate(self.groups)
+            g.name: [
+                lane * per_lane + start + k
+                for lane in range(n_lanes)
+                for k in range(width)
+            ]
+            for g, start, width in zip(
+                self.groups, self._starts, self._widths, strict=True
+            )
         }
 
     # -- simulation --------------------------------------------------------------
@@ -302,9 +323,14 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
 
     def _observe(self, agent: str, m: Measurement) -> np.ndarray:
         signal = self.signals[agent]
-        out = np.empty((len(signal.lanes), len(self.groups)), dtype=np.float32)
-        for j, group in enumerate(self.groups):
-            out[:, j] = group.compute(m, signal)
+        n_lanes = len(signal.lanes)
+        out = np.empty((n_lanes, self._per_lane), dtype=np.float32)
+        for group, start, width in zip(
+            self.groups, self._starts, self._widths, strict=True
+        ):
+            out[:, start : start + width] = group.compute(m, signal).reshape(
+                n_lanes, width
+            )
         out *= self._inv_norms
         return out.reshape(-1)
 

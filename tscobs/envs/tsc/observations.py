@@ -1,8 +1,10 @@
 """Per-lane feature groups: a registry, RESCO's definitions, and the reads they need.
 
-Every group gives one number per observed lane of a signal. An agent's observation is
-the flat concatenation, lane by lane, of the selected groups: for lanes l1, l2 and
-groups (phase, queue) it is ``[phase(l1), queue(l1), phase(l2), queue(l2)]``.
+Most groups give one number per observed lane of a signal; the cell groups
+(``position``, ``spatial``) give one or two numbers per cell of the lane. An agent's
+observation is the flat concatenation, lane by lane, of the selected groups: for lanes
+l1, l2 and groups (phase, queue) it is ``[phase(l1), queue(l1), phase(l2), queue(l2)]``;
+:meth:`TrafficSignalEnv.layout` gives each group's indices.
 
 RESCO's definitions (``Signal.observe`` and ``states.drq`` in its sources):
 
@@ -21,6 +23,16 @@ instead sets 1 on the lane whose *index in the lane list* equals the current pha
 (a quirk: it is not a one-hot of the phase and it says nothing about the lane); that
 quirk is the group ``drq_phase``, used by the ``drq`` and ``drq_norm`` presets that
 reproduce RESCO's state exactly.
+
+The cell groups cut the lane's last ``cells * cell_length`` metres before the stop line
+into cells (by default 20 cells of 10 m, the 200 m detection range), cell 0 nearest the
+line, and place each observed vehicle by its front's distance to the line:
+
+* ``position``: vehicles per cell (the DTSE-style discretised positions of the
+  literature's "position" features);
+* ``spatial``: an image-like lane x cell matrix of presence (0/1 per cell) and the mean
+  speed in the cell (m/s; divided by 20 under ``drq_norm``), flattened per lane as
+  ``[presence(c0..), speed(c0..)]``.
 
 A new group is a new :class:`FeatureGroup` passed to :func:`register`; the env needs no
 change.
@@ -54,6 +66,12 @@ DETECTION_DISTANCE = 200.0
 VEHICLES = "vehicles"
 SPEED = "speed"
 OCCUPANCY = "occupancy"
+CELLS = "cells"
+
+DEFAULT_CELLS = 20
+"""Cells per lane of the cell groups."""
+DEFAULT_CELL_LENGTH = 10.0
+"""Metres per cell of the cell groups."""
 
 
 @dataclass
@@ -70,6 +88,10 @@ class Measurement:
     wait: np.ndarray | None = None
     speed: np.ndarray | None = None
     occupancy: np.ndarray | None = None
+    cells: np.ndarray | None = None
+    """(n_lanes x n_cells) observed vehicles per cell."""
+    cell_speed: np.ndarray | None = None
+    """(n_lanes x n_cells) summed speed of the vehicles per cell (m/s)."""
     extra: dict[str, Any] = field(default_factory=dict)
 
 
@@ -79,18 +101,36 @@ class FeatureGroup:
 
     Attributes:
         name: the group's name (a mask token).
-        compute: (measurement, signal) -> (n_lanes,) raw values.
+        compute: (measurement, signal) -> raw values, (n_lanes,) for a group of one
+            value per lane, else (n_lanes x width).
         needs: the reads it needs: ``vehicles`` (observed vehicles and their waiting
-            counters), ``speed``, ``occupancy``.
-        norm: the ``drq_norm`` divisor (1 for none).
+            counters), ``speed``, ``occupancy``, ``cells`` (vehicles per cell).
+        norm: the ``drq_norm`` divisor (1 for none); for a cell group, one divisor
+            per channel.
         sensor: what a real sensor would have to measure to provide it.
+        per_cell: 0 for one value per lane, else the channels per cell (the group
+            gives ``per_cell * cells`` values per lane).
     """
 
     name: str
     compute: Callable[[Measurement, Signal], np.ndarray]
     needs: frozenset[str]
-    norm: float
+    norm: float | tuple[float, ...]
     sensor: str
+    per_cell: int = 0
+
+    def width(self, cells: int = DEFAULT_CELLS) -> int:
+        """Values per lane."""
+        return self.per_cell * cells if self.per_cell else 1
+
+    def norms(self, cells: int = DEFAULT_CELLS) -> np.ndarray:
+        """The ``drq_norm`` divisor of each of the group's values in a lane."""
+        channels = self.norm if isinstance(self.norm, tuple) else (self.norm,)
+        if self.per_cell:
+            if len(channels) == 1:
+                channels = channels * self.per_cell
+            return np.repeat(np.asarray(channels, dtype=np.float64), cells)
+        return np.asarray(channels[:1], dtype=np.float64)
 
 
 def _get(m: Measurement, attr: str) -> np.ndarray:
@@ -174,6 +214,37 @@ register(
     )
 )
 
+
+def _spatial(m: Measurement, s: Signal) -> np.ndarray:
+    count = _get(m, "cells")
+    total = _get(m, "cell_speed")
+    mean = np.divide(total, count, out=np.zeros_like(total), where=count > 0)
+    return np.concatenate([(count > 0).astype(np.float64), mean], axis=1)
+
+
+register(
+    FeatureGroup(
+        "position",
+        lambda m, s: _get(m, "cells"),
+        frozenset({VEHICLES, CELLS}),
+        1.0,
+        "each vehicle's position along the lane, per cell from the stop line "
+        "(a camera or radar that tracks vehicles, or connected-vehicle data)",
+        per_cell=1,
+    )
+)
+register(
+    FeatureGroup(
+        "spatial",
+        _spatial,
+        frozenset({VEHICLES, CELLS, SPEED}),
+        (1.0, 20.0),
+        "an image of the approach: presence and speed per cell (a camera or radar "
+        "that tracks each vehicle's position and speed)",
+        per_cell=2,
+    )
+)
+
 RESCO_GROUPS = ("phase", "approach", "wait", "queue", "speed")
 PRESETS: dict[str, tuple[tuple[str, ...], str]] = {
     "resco": (RESCO_GROUPS, "drq_norm"),
@@ -231,11 +302,21 @@ class Tracker:
     Args:
         signal: the signal.
         distance: detection distance to the next traffic light, metres.
+        cells: cells per lane of the cell groups.
+        cell_length: metres per cell.
     """
 
-    def __init__(self, signal: Signal, distance: float = DETECTION_DISTANCE) -> None:
+    def __init__(
+        self,
+        signal: Signal,
+        distance: float = DETECTION_DISTANCE,
+        cells: int = DEFAULT_CELLS,
+        cell_length: float = DEFAULT_CELL_LENGTH,
+    ) -> None:
         self.signal = signal
         self.distance = distance
+        self.cells = int(cells)
+        self.cell_length = float(cell_length)
         self.counters: dict[str, float] = {}
         self.seen: set[str] = set()
 
@@ -259,6 +340,10 @@ class Tracker:
         if VEHICLES not in needs:
             return m
         want_speed = SPEED in needs
+        want_cells = CELLS in needs
+        n_cells, cell_length = self.cells, self.cell_length
+        cell_count = [[0.0] * n_cells for _ in range(n)] if want_cells else []
+        cell_speed = [[0.0] * n_cells for _ in range(n)] if want_cells else []
         # Plain lists in the per-vehicle loop: item updates on numpy arrays cost
         # several times more, and this loop is the env's hot path.
         approach = [0.0] * n
@@ -292,7 +377,14 @@ class Tracker:
                 else:
                     approach[i] += 1.0
                 if want_speed:
-                    speed[i] += get_speed(vehicle)
+                    v = get_speed(vehicle)
+                    speed[i] += v
+                if want_cells:
+                    k = max(0, int(ahead[0][2] // cell_length))
+                    if k < n_cells:
+                        cell_count[i][k] += 1.0
+                        if want_speed:
+                            cell_speed[i][k] += v
         for gone in self.seen - seen:
             counters.pop(gone, None)
         self.seen = seen
@@ -301,4 +393,7 @@ class Tracker:
         m.wait = np.array(wait)
         if want_speed:
             m.speed = np.array(speed)
+        if want_cells:
+            m.cells = np.array(cell_count).reshape(n, n_cells)
+            m.cell_speed = np.array(cell_speed).reshape(n, n_cells)
         return m
