@@ -18,7 +18,16 @@ def run(capsys, *args):
 
 @pytest.mark.parametrize(
     "command",
-    [[], ["evaluate"], ["compare"], ["search"], ["problems"], ["train"], ["curves"]],
+    [
+        [],
+        ["evaluate"],
+        ["compare"],
+        ["search"],
+        ["problems"],
+        ["train"],
+        ["curves"],
+        ["literature"],
+    ],
 )
 def test_help_on_every_command(capsys, command):
     code, out, _ = run(capsys, *command, "--help")
@@ -465,3 +474,67 @@ def test_shipped_configs_parse(capsys):
         0.15,
         0.05,
     )
+
+
+PLANTED_COSTS = """
+sensors:
+  sa: {cost: 1, provides: [a]}
+  sb: {cost: 2, provides: [b]}
+  sn: {cost: 5, provides: [noise1, noise2]}
+"""
+
+
+def test_search_cheapest_objective(capsys, tmp_path):
+    costs = tmp_path / "costs.yaml"
+    costs.write_text(PLANTED_COSTS)
+    base = ["search", "planted", "--start", "a+b", "--policies", "300", "--no-store"]
+    base += ["--objective", "cheapest", "--costs", str(costs)]
+    code, out, err = run(capsys, *base)
+    assert code == 0, err
+    assert "search's mask: a+b [1100] cost 3" in out
+    assert "cheapest mask: a+b [1100] cost 3" in out  # dropping a or b costs return
+    code, out, _ = run(capsys, *base, "--margin", "100", "--json")
+    report = json.loads(out)["objective"]
+    assert report["best"]["bits"] == "1100" and report["cheapest"]["bits"] == "1000"
+    assert report["cheapest"]["cost"] == 1.0 and "+ 100" in report["rule"]
+    rows = {m["bits"]: m for m in report["masks"]}
+    assert rows["0100"]["adequate"] and rows["0100"]["cost"] == 2.0
+
+
+def test_search_cheapest_needs_a_cost_for_every_group(capsys, tmp_path):
+    costs = tmp_path / "costs.yaml"
+    costs.write_text("sensors:\n  sa: {cost: 1, provides: [a]}\n")
+    code, out, err = run(
+        capsys, "search", "planted", "--objective", "cheapest", "--costs", str(costs)
+    )
+    assert code == 2 and out == ""
+    assert "no sensor provides feature group 'b'" in err and err.count("\n") == 1
+
+
+@pytest.mark.sumo
+def test_literature_ranks_the_catalogue_on_sumo(capsys, tmp_path):
+    csv = tmp_path / "lit.csv"
+    code, out, err = run(
+        capsys,
+        "literature",
+        "ingolstadt7",
+        "--policies",
+        "4",
+        "--tail",
+        "0.5",
+        "-o",
+        "end_time=57700",
+        "--csv",
+        str(csv),
+        "--no-store",
+    )
+    assert code == 0, err
+    frame = pd.read_csv(csv)
+    assert len(frame) == 12  # 13 entries, C and K share a mask
+    assert frame["tail_mean"].is_monotonic_decreasing
+    assert set(frame["keys"]) >= {"C,K", "RESCO", "paper", "D"}
+    assert "p vs best" in out and "cost" in out
+    code, _, err = run(capsys, "literature", "ingolstadt7", "-o", "groups=phase")
+    assert code == 2 and "sets the groups itself" in err
+    code, _, err = run(capsys, "literature", "gridworld")
+    assert code == 2 and "needs a traffic map" in err

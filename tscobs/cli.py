@@ -172,6 +172,9 @@ CONFIG_KEYS = {
     "executor": "executor",
     "workers": "workers",
     "db": "db",
+    "objective": "objective",
+    "costs": "costs_path",
+    "margin": "margin",
 }
 """Config-file keys -> the command's parameters."""
 
@@ -222,6 +225,14 @@ def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) 
         defaults[target] = item
     ctx.default_map = {**(ctx.default_map or {}), **defaults}
 
+
+_costs_option = click.option(
+    "--costs",
+    "costs_path",
+    type=click.Path(dir_okay=False),
+    help="Sensor costs (YAML: sensors with cost and provides, free groups) "
+    "[default: loop 1, radar 3, camera 4 per approach; see tscobs/costs.py].",
+)
 
 _config_option = click.option(
     "--config",
@@ -678,6 +689,24 @@ def compare_command(
     type=click.Path(dir_okay=False),
     help="Write every climb's path (climb, step, mask, tail mean, p-value) as CSV.",
 )
+@click.option(
+    "--objective",
+    type=click.Choice(["best", "cheapest"]),
+    default="best",
+    show_default=True,
+    help="cheapest: also report the cheapest evaluated mask whose tail is not "
+    "significantly worse than the search's mask (--test, --alpha, --margin; sensor "
+    "costs from --costs).",
+)
+@_costs_option
+@click.option(
+    "--margin",
+    type=click.FloatRange(min=0.0),
+    default=0.0,
+    show_default=True,
+    help="With --objective cheapest: return units the best may exceed a mask by and "
+    "the mask still count as not worse.",
+)
 def search_command(
     problem_name: str,
     starts: tuple[str, ...],
@@ -695,15 +724,23 @@ def search_command(
     variant: str | None,
     csv_path: str | None,
     paths_csv: str | None,
+    objective: str,
+    costs_path: str | None,
+    margin: float,
     **run: Any,
 ) -> None:
     """Hill Climbing over masks: move to a significantly better neighbour until none is.
 
     Example: tscobs search gridworld --start all ; tscobs search gridworld --start every
+    ; tscobs search ingolstadt7 --objective cheapest
     """
     problem, n_policies, n_rollouts = _setup(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
+    sensor_costs = None
+    if objective == "cheapest" or costs_path:
+        sensor_costs = _sensor_costs(costs_path)
+        sensor_costs.check(problem.space)
     start: Any
     if any(s.strip().lower() == "every" for s in starts):
         if len(starts) > 1:
@@ -734,8 +771,24 @@ def search_command(
             result.summary_frame().to_csv(out.temp(csv_path), index=False)
         if paths_csv:
             result.path_frame().to_csv(out.temp(paths_csv), index=False)
+    choice = None
+    if objective == "cheapest":
+        from tscobs.costs import cheapest_adequate
+
+        assert sensor_costs is not None
+        choice = cheapest_adequate(
+            result.evaluations,
+            sensor_costs,
+            test=test,
+            alpha=alpha,
+            margin=margin,
+            best=result.best,
+        )
     if as_json:
-        _json(_search_json(problem, result))
+        report = _search_json(problem, result)
+        if choice is not None:
+            report["objective"] = _choice_json(choice, result)
+        _json(report)
         return
     click.echo(
         _header(problem, n_policies, n_rollouts, seed, tail)
@@ -745,6 +798,65 @@ def search_command(
         _print_climb(result)
     else:
         _print_multistart(result)
+    if choice is not None:
+        _print_choice(choice, result)
+
+
+def _sensor_costs(path: str | None) -> Any:
+    from tscobs.costs import DEFAULT_SENSORS, load_costs
+
+    return load_costs(path) if path else DEFAULT_SENSORS
+
+
+def _choice_json(choice: Any, result: SearchResult) -> dict[str, Any]:
+    return {
+        "objective": "cheapest",
+        "rule": _choice_rule(choice),
+        "best": {
+            **_mask_json(choice.best),
+            "cost": choice.costs[choice.best],
+            "tail_mean": result.evaluations[choice.best].tail_mean,
+        },
+        "cheapest": {
+            **_mask_json(choice.cheapest),
+            "cost": choice.costs[choice.cheapest],
+            "tail_mean": result.evaluations[choice.cheapest].tail_mean,
+            "p_value": choice.p_values[choice.cheapest],
+        },
+        "masks": [
+            {
+                **_mask_json(m),
+                "cost": choice.costs[m],
+                "tail_mean": result.evaluations[m].tail_mean,
+                "p_value": choice.p_values[m],
+                "adequate": choice.adequate(m),
+            }
+            for m in result.evaluations
+        ],
+    }
+
+
+def _choice_rule(choice: Any) -> str:
+    return (
+        f"not significantly worse than the search's mask: one-sided {choice.test} "
+        f"test of 'its tail > mask tail + {choice.margin:g}' not rejected at alpha "
+        f"{choice.alpha:g}"
+    )
+
+
+def _print_choice(choice: Any, result: SearchResult) -> None:
+    best, cheap = choice.best, choice.cheapest
+    click.echo(
+        f"search's mask: {best} [{best.bitstring}] cost {choice.costs[best]:g}, "
+        f"tail mean {_fmt(result.evaluations[best].tail_mean)}"
+    )
+    p = choice.p_values[cheap]
+    click.echo(
+        f"cheapest mask: {cheap} [{cheap.bitstring}] cost {choice.costs[cheap]:g}, "
+        f"tail mean {_fmt(result.evaluations[cheap].tail_mean)}"
+        + (f", p = {_fmt(p, 4)} against it" if p is not None else " (the same)")
+    )
+    click.echo(f"  rule: {_choice_rule(choice)}; among {len(choice.costs)} masks")
 
 
 def _print_climb(result: SearchResult) -> None:
@@ -792,6 +904,167 @@ def _print_multistart(result: SearchResult) -> None:
 
 def _mask_json(mask: Mask) -> dict[str, str]:
     return {"mask": str(mask), "bits": mask.bitstring}
+
+
+LITERATURE_COLUMNS = [
+    "rank",
+    "ref",
+    "mask",
+    "groups",
+    "tail mean",
+    "95% CI",
+    "p vs best",
+    "sig",
+    "cost",
+]
+
+
+@cli.command("literature")
+@click.argument("map_name", metavar="MAP")
+@_budget_options
+@_test_option
+@_alpha_option("Significance level: rows with p < alpha are marked significant.")
+@_costs_option
+@click.option(
+    "--plot",
+    "plot_path",
+    type=click.Path(dir_okay=False),
+    help="Draw the right tails of the masks, best first (.png, .pdf, .svg).",
+)
+@click.option(
+    "--csv",
+    "csv_path",
+    type=click.Path(dir_okay=False),
+    help="Write the ranking as CSV.",
+)
+def literature_command(
+    map_name: str,
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    test: str,
+    alpha: float,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    variant: str | None,
+    costs_path: str | None,
+    plot_path: str | None,
+    csv_path: str | None,
+    **run: Any,
+) -> None:
+    """Rank the literature's observation spaces (Table 1 (A)-(K), RESCO, the paper's).
+
+    Every space is evaluated under the same random policies and seeds; the p-value of
+    each row is that of "the best space's tail is greater than this one's".
+    Example: tscobs literature ingolstadt7 --policies 100 -o end_time=58200
+    """
+    from tscobs.envs.tsc.network import maps
+    from tscobs.literature import CATALOGUE, GROUPS, rank
+    from tscobs.problems.traffic import TrafficProblem
+
+    if map_name not in maps():
+        raise TscobsError(
+            f"tscobs literature needs a traffic map, not {map_name!r}; valid: "
+            + ", ".join(maps())
+        )
+    if any(o.partition("=")[0].strip() == "groups" for o in options):
+        raise TscobsError(
+            "tscobs literature sets the groups itself (" + "+".join(GROUPS) + ")"
+        )
+    problem, n_policies, n_rollouts = _setup(
+        map_name,
+        (*options, "groups=" + "+".join(GROUPS)),
+        n_policies,
+        n_rollouts,
+        variant,
+        run.pop("controlled"),
+    )
+    assert isinstance(problem, TrafficProblem)
+    sensor_costs = _sensor_costs(costs_path)
+    sensor_costs.check(problem.space)
+    if plot_path:
+        from tscobs.plots import check_plot_path
+
+        check_plot_path(plot_path)
+    _check_output(csv_path)
+    n_masks = len({problem.space.mask(e.spec) for e in CATALOGUE})
+    total = n_masks * n_policies * n_rollouts
+    with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
+        ranking = rank(
+            problem,
+            CATALOGUE,
+            n_policies,
+            n_rollouts,
+            seed,
+            tail,
+            test=test,
+            costs=sensor_costs,
+            batch_size=batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+        )
+    frame = ranking.to_frame()
+    frame["significant"] = [
+        None if r.p_value is None else bool(r.p_value < alpha) for r in ranking.rows
+    ]
+    with Outputs() as out:
+        if plot_path:
+            from tscobs.plots import plot_tails
+
+            plot_tails(
+                [ranking.evaluations[r.mask] for r in ranking.rows],
+                out.temp(plot_path),
+                title=f"{problem.name}: the literature's observation spaces "
+                f"({tail:.0%} of {n_policies} policies, seed {seed})",
+            )
+        if csv_path:
+            frame.to_csv(out.temp(csv_path), index=False)
+    if as_json:
+        _json(
+            {
+                "command": "literature",
+                "problem": problem.name,
+                "test": test,
+                "alpha": alpha,
+                "n_policies": n_policies,
+                "n_rollouts": n_rollouts,
+                "seed": seed,
+                "tail": tail,
+                "rows": frame.astype(object)
+                .where(frame.notna(), None)
+                .to_dict("records"),
+            }
+        )
+        return
+    click.echo(
+        _header(problem, n_policies, n_rollouts, seed, tail)
+        + f"; {test} test, H1: the best has the greater tail (* p < {alpha:g})"
+    )
+    click.echo(
+        _table(
+            LITERATURE_COLUMNS,
+            [
+                [
+                    str(i + 1),
+                    ",".join(r.keys),
+                    str(r.mask),
+                    str(r.n_groups),
+                    _fmt(r.tail_mean),
+                    f"[{_fmt(r.ci_low)}, {_fmt(r.ci_high)}]",
+                    _fmt(r.p_value, 4),
+                    "*" if r.p_value is not None and r.p_value < alpha else "",
+                    "-" if r.cost is None else f"{r.cost:g}",
+                ]
+                for i, r in enumerate(ranking.rows)
+            ],
+        )
+    )
+    if plot_path:
+        click.echo(f"figure written to {plot_path}")
 
 
 def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:

@@ -47,6 +47,7 @@ __all__ = [
     "right_tail",
     "t_interval",
     "tail_mean",
+    "tail_mean_ci",
     "tail_size",
     "welch",
 ]
@@ -426,3 +427,37 @@ def t_interval(
         half = sps.t.ppf(0.5 + confidence / 2.0, df) * np.sqrt(var / n)
     half = np.where(n >= 2, half, np.nan)
     return mean, mean - half, mean + half
+
+
+def tail_mean_ci(
+    means: np.ndarray,
+    tail: float,
+    *,
+    confidence: float = 0.95,
+    n_resamples: int = 2_000,
+    seed: int = 0,
+) -> tuple[float, float]:
+    """Percentile bootstrap interval of one sample's tail mean.
+
+    Args:
+        means: (n_policies,) per-policy mean returns.
+        tail: the tail fraction, in (0, 1].
+        confidence: the interval's level, in (0, 1).
+        n_resamples: bootstrap resamples.
+        seed: seed of the resampling.
+    """
+    if not 0.0 < confidence < 1.0:
+        raise StatsError(f"confidence must be in (0, 1), got {confidence}")
+    x = np.asarray(means, dtype=np.float64).reshape(-1)
+    k = tail_size(len(x), tail)
+    generator = np.random.default_rng(seed)
+    values = np.empty(n_resamples)
+    chunk = max(1, 2_000_000 // max(len(x), 1))
+    for start in range(0, n_resamples, chunk):
+        m = min(chunk, n_resamples - start)
+        values[start : start + m] = _row_tail_means(
+            x[generator.integers(0, len(x), size=(m, len(x)))], k
+        )
+    half = (1.0 - confidence) / 2.0
+    low, high = np.quantile(values, [half, 1.0 - half])
+    return float(low), float(high)

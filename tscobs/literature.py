@@ -1,0 +1,257 @@
+"""The literature's observation spaces for traffic signal control, side by side.
+
+The reference groups (A)-(K) of the method's Table 1 are masks over the traffic env's
+feature groups, here with the two the study itself is about: RESCO's five groups and
+the search's choice of the paper (phase + wait + queue). :func:`rank` evaluates them all
+under the same random policies and seeds (common random numbers: policy k has the same
+weights for a group under every mask) and ranks them by their right tail.
+
+Table 1's categories map to the env's groups (:mod:`tscobs.envs.tsc.observations`):
+phase -> ``phase``; occupancy -> ``occupancy`` (the share of the lane covered by
+vehicles); waiting time -> ``wait``; position -> ``position`` (vehicles per cell from
+the stop line); speed -> ``speed``; spatial -> ``spatial`` (presence and speed per
+cell). (C) and (K) are both occupancy alone: they are evaluated once.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import pandas as pd
+
+from tscobs import stats
+from tscobs.errors import TscobsError
+from tscobs.evaluate import Evaluation, Progress, evaluate
+from tscobs.features import Mask
+
+__all__ = ["CATALOGUE", "GROUPS", "Entry", "RankRow", "Ranking", "rank"]
+
+GROUPS = (
+    "phase",
+    "approach",
+    "wait",
+    "queue",
+    "speed",
+    "occupancy",
+    "position",
+    "spatial",
+)
+"""The feature space the catalogue's masks live in."""
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One observation space of the literature.
+
+    Attributes:
+        key: its label, ``A`` .. ``K`` for Table 1's reference groups.
+        groups: the feature groups it observes.
+        source: where it comes from.
+    """
+
+    key: str
+    groups: tuple[str, ...]
+    source: str
+
+    @property
+    def spec(self) -> str:
+        """The mask as ``group+group``."""
+        return "+".join(self.groups)
+
+
+CATALOGUE: tuple[Entry, ...] = (
+    Entry("A", ("occupancy", "wait"), "Table 1 (A): occupancy + waiting time"),
+    Entry("B", ("phase", "occupancy"), "Table 1 (B): phase + occupancy"),
+    Entry("C", ("occupancy",), "Table 1 (C): occupancy"),
+    Entry(
+        "D",
+        ("phase", "occupancy", "position", "speed", "spatial"),
+        "Table 1 (D): phase + occupancy + position + speed + spatial",
+    ),
+    Entry(
+        "E",
+        ("occupancy", "position", "speed", "spatial"),
+        "Table 1 (E): occupancy + position + speed + spatial",
+    ),
+    Entry("F", ("occupancy", "speed"), "Table 1 (F): occupancy + speed"),
+    Entry("G", ("phase", "position", "speed"), "Table 1 (G): phase + position + speed"),
+    Entry("H", ("occupancy", "spatial"), "Table 1 (H): occupancy + spatial"),
+    Entry("I", ("wait",), "Table 1 (I): waiting time"),
+    Entry(
+        "J",
+        ("position", "speed", "spatial"),
+        "Table 1 (J): position + speed + spatial",
+    ),
+    Entry("K", ("occupancy",), "Table 1 (K): occupancy"),
+    Entry(
+        "RESCO",
+        ("phase", "approach", "wait", "queue", "speed"),
+        "RESCO's state (drq): its five groups",
+    ),
+    Entry(
+        "paper",
+        ("phase", "wait", "queue"),
+        "the method's choice on ingolstadt7: phase + waiting time + queue",
+    ),
+)
+"""Table 1's reference groups (A)-(K), RESCO's state and the paper's choice."""
+
+
+@dataclass(frozen=True)
+class RankRow:
+    """One row of the ranking.
+
+    Attributes:
+        keys: the catalogue entries with this mask (``("C", "K")`` for occupancy).
+        mask: the mask.
+        tail_mean: its right tail's mean.
+        ci_low, ci_high: bootstrap interval of the tail mean.
+        p_value: of "the best mask's tail is greater than this one's" (``None`` for
+            the best).
+        cost: its sensor cost, when costs were given.
+    """
+
+    keys: tuple[str, ...]
+    mask: Mask
+    tail_mean: float
+    ci_low: float
+    ci_high: float
+    p_value: float | None
+    cost: float | None
+
+    @property
+    def n_groups(self) -> int:
+        """The number of feature groups observed."""
+        return len(self.mask)
+
+
+@dataclass(frozen=True)
+class Ranking:
+    """The catalogue ranked by tail mean, best first.
+
+    Attributes:
+        rows: the ranking.
+        evaluations: mask -> its evaluation.
+        test: the test of each row against the best.
+        confidence: level of the tail-mean intervals.
+    """
+
+    rows: tuple[RankRow, ...]
+    evaluations: dict[Mask, Evaluation]
+    test: str
+    confidence: float
+
+    @property
+    def best(self) -> RankRow:
+        """The row with the greatest tail mean."""
+        return self.rows[0]
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per mask: rank, keys, mask, bits, groups, tail mean, CI, p, cost."""
+        return pd.DataFrame(
+            [
+                {
+                    "rank": i + 1,
+                    "keys": ",".join(r.keys),
+                    "mask": str(r.mask),
+                    "bits": r.mask.bitstring,
+                    "n_groups": r.n_groups,
+                    "tail_mean": r.tail_mean,
+                    "ci_low": r.ci_low,
+                    "ci_high": r.ci_high,
+                    "p_value": r.p_value,
+                    "cost": r.cost,
+                }
+                for i, r in enumerate(self.rows)
+            ]
+        )
+
+
+def rank(
+    problem: Any,
+    entries: Sequence[Entry] = CATALOGUE,
+    n_policies: int = 500,
+    n_rollouts: int = 1,
+    seed: int = 0,
+    tail: float = 0.15,
+    *,
+    test: str = "welch",
+    confidence: float = 0.95,
+    costs: Any = None,
+    batch_size: int = 10,
+    progress: Progress | None = None,
+    executor: Any = None,
+    store: Any = None,
+) -> Ranking:
+    """Evaluate the catalogue's masks on the same policies and seeds, and rank them.
+
+    Args:
+        problem: a traffic problem whose groups include every entry's groups
+            (e.g. ``make_problem("ingolstadt7", {"groups": "+".join(GROUPS)})``).
+        entries: the observation spaces to rank.
+        n_policies: random policies per mask.
+        n_rollouts: episodes per policy.
+        seed: the experiment seed.
+        tail: the right-tail fraction.
+        test: the test of each mask against the best.
+        confidence: level of the tail-mean bootstrap intervals.
+        costs: a :class:`~tscobs.costs.SensorCosts` for a cost column.
+        batch_size: policies per task.
+        progress: called with the number of rollouts finished.
+        executor: where tasks run (as for :func:`evaluate`).
+        store: the result store (as for :func:`evaluate`).
+    """
+    stats.check_test(test)
+    if not entries:
+        raise TscobsError("no observation space to rank")
+    missing = sorted({g for e in entries for g in e.groups} - set(problem.space.groups))
+    if missing:
+        raise TscobsError(
+            f"problem {problem.name} has no feature group {missing[0]!r}; the "
+            f"catalogue needs groups {'+'.join(GROUPS)}"
+        )
+    keys: dict[Mask, list[str]] = {}
+    for entry in entries:
+        keys.setdefault(problem.space.mask(entry.spec), []).append(entry.key)
+    evaluations = {
+        m: evaluate(
+            problem,
+            m,
+            n_policies,
+            n_rollouts,
+            seed,
+            tail,
+            batch_size=batch_size,
+            progress=progress,
+            executor=executor,
+            store=store,
+        )
+        for m in keys
+    }
+    order = sorted(keys, key=lambda m: -evaluations[m].tail_mean)
+    best = evaluations[order[0]]
+    rows = []
+    for i, m in enumerate(order):
+        ev = evaluations[m]
+        low, high = stats.tail_mean_ci(
+            ev.policy_means, tail, confidence=confidence, seed=seed
+        )
+        p = (
+            None
+            if i == 0
+            else float(
+                stats.compare_tails(
+                    best.policy_means,
+                    ev.policy_means,
+                    tail,
+                    test=test,
+                    n_bootstrap=0,
+                    seed=seed,
+                ).p_value
+            )
+        )
+        cost = float(costs.cost(m)) if costs is not None else None
+        rows.append(RankRow(tuple(keys[m]), m, ev.tail_mean, low, high, p, cost))
+    return Ranking(tuple(rows), evaluations, test, confidence)
