@@ -229,7 +229,7 @@ register(
         frozenset({VEHICLES, CELLS}),
         1.0,
         "each vehicle's position along the lane, per cell from the stop line "
-        "(a camera or radar that tracks vehicles, or connected-vehicle data)",
+        "(a camera that tracks vehicles, or connected-vehicle data)",
         per_cell=1,
     )
 )
@@ -239,8 +239,8 @@ register(
         _spatial,
         frozenset({VEHICLES, CELLS, SPEED}),
         (1.0, 20.0),
-        "an image of the approach: presence and speed per cell (a camera or radar "
-        "that tracks each vehicle's position and speed)",
+        "an image of the approach: presence and speed per cell (a camera that "
+        "tracks each vehicle's position and speed)",
         per_cell=2,
     )
 )
