@@ -591,23 +591,15 @@ def compare_command(
             executor=runner,
             store=db,
         )
-    frame = result.to_frame()
-    frame["significant"] = [
-        None if r.p_value is None else bool(r.p_value < alpha) for r in result.rows
-    ]
-    with Outputs() as out:
-        # Both files appear together or neither does.
-        if plot_path:
-            from tscobs.plots import plot_tails
-
-            plot_tails(
-                [r.evaluation for r in result.rows],
-                out.temp(plot_path),
-                title=f"{problem.name}: right tails ({tail:.0%} of {n_policies} "
-                f"policies, {n_rollouts} rollouts, seed {seed})",
-            )
-        if csv_path:
-            frame.to_csv(out.temp(csv_path), index=False)
+    frame = _marked(result.to_frame(), [r.p_value for r in result.rows], alpha)
+    _write_tails(
+        [r.evaluation for r in result.rows],
+        frame,
+        plot_path,
+        csv_path,
+        f"{problem.name}: right tails ({tail:.0%} of {n_policies} "
+        f"policies, {n_rollouts} rollouts, seed {seed})",
+    )
     if as_json:
         _json(
             {
@@ -653,6 +645,31 @@ def compare_command(
     )
     if plot_path:
         click.echo(f"figure written to {plot_path}")
+
+
+def _marked(
+    frame: pd.DataFrame, p_values: Sequence[float | None], alpha: float
+) -> pd.DataFrame:
+    """The table with a ``significant`` column (``None`` for the reference row)."""
+    frame["significant"] = [None if p is None else bool(p < alpha) for p in p_values]
+    return frame
+
+
+def _write_tails(
+    evaluations: Sequence[Evaluation],
+    frame: pd.DataFrame,
+    plot_path: str | None,
+    csv_path: str | None,
+    title: str,
+) -> None:
+    """The tails' figure and the table's CSV: both appear together or neither does."""
+    with Outputs() as out:
+        if plot_path:
+            from tscobs.plots import plot_tails
+
+            plot_tails(evaluations, out.temp(plot_path), title=title)
+        if csv_path:
+            frame.to_csv(out.temp(csv_path), index=False)
 
 
 @cli.command("search")
@@ -1007,22 +1024,15 @@ def literature_command(
             executor=runner,
             store=db,
         )
-    frame = ranking.to_frame()
-    frame["significant"] = [
-        None if r.p_value is None else bool(r.p_value < alpha) for r in ranking.rows
-    ]
-    with Outputs() as out:
-        if plot_path:
-            from tscobs.plots import plot_tails
-
-            plot_tails(
-                [ranking.evaluations[r.mask] for r in ranking.rows],
-                out.temp(plot_path),
-                title=f"{problem.name}: the literature's observation spaces "
-                f"({tail:.0%} of {n_policies} policies, seed {seed})",
-            )
-        if csv_path:
-            frame.to_csv(out.temp(csv_path), index=False)
+    frame = _marked(ranking.to_frame(), [r.p_value for r in ranking.rows], alpha)
+    _write_tails(
+        [ranking.evaluations[r.mask] for r in ranking.rows],
+        frame,
+        plot_path,
+        csv_path,
+        f"{problem.name}: the literature's observation spaces "
+        f"({tail:.0%} of {n_policies} policies, seed {seed})",
+    )
     if as_json:
         _json(
             {

@@ -36,6 +36,17 @@ def _pyplot() -> Any:
     return plt
 
 
+def _save(plt: Any, fig: Any, target: Path) -> Path:
+    """Write the figure whole or not at all, and close it."""
+    fig.tight_layout()
+    try:
+        with Outputs() as out:
+            fig.savefig(out.temp(target), format=target.suffix.lstrip(".").lower())
+    finally:
+        plt.close(fig)
+    return target
+
+
 def check_plot_path(path: str | os.PathLike[str]) -> Path:
     """Check before any work that a figure can be written at ``path``."""
     p = Path(path)
@@ -114,13 +125,7 @@ def plot_tails(
         f"{first.n_rollouts} rollouts, seed {first.seed})",
         fontsize="medium",
     )
-    fig.tight_layout()
-    try:
-        with Outputs() as out:
-            fig.savefig(out.temp(target), format=target.suffix.lstrip(".").lower())
-    finally:
-        plt.close(fig)
-    return target
+    return _save(plt, fig, target)
 
 
 def plot_curves(
@@ -164,10 +169,4 @@ def plot_curves(
     ax.grid(alpha=0.3)
     if title:
         ax.set_title(title, fontsize="medium")
-    fig.tight_layout()
-    try:
-        with Outputs() as out:
-            fig.savefig(out.temp(target), format=target.suffix.lstrip(".").lower())
-    finally:
-        plt.close(fig)
-    return target
+    return _save(plt, fig, target)

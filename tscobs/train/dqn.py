@@ -28,7 +28,7 @@ import numpy as np
 import torch
 from torch.nn import functional as F  # noqa: N812
 
-from tscobs.train.nets import StackedMLP
+from tscobs.train.nets import StackedMLP, check_settings
 
 __all__ = ["DQN", "DQNSettings"]
 
@@ -77,9 +77,7 @@ class DQNSettings:
             "update_every": self.update_every >= 1,
             "hidden": all(h >= 1 for h in self.hidden),
         }
-        bad = [name for name, ok in checks.items() if not ok]
-        if bad:
-            raise ValueError(f"invalid DQN setting {bad[0]}={getattr(self, bad[0])!r}")
+        check_settings("DQN", self, checks)
 
 
 class DQN:

@@ -23,7 +23,7 @@ import numpy as np
 import torch
 from torch import nn
 
-__all__ = ["StackedMLP", "pad"]
+__all__ = ["StackedMLP", "check_settings", "pad"]
 
 _ACTIVATIONS = {"relu": torch.relu, "tanh": torch.tanh}
 
@@ -118,3 +118,11 @@ def pad(rows: Sequence[np.ndarray], width: int) -> np.ndarray:
     for i, row in enumerate(rows):
         out[i, : len(row)] = row
     return out
+
+
+def check_settings(kind: str, settings: object, checks: dict[str, bool]) -> None:
+    """Raise ``ValueError`` naming the first setting whose check failed."""
+    bad = [name for name, ok in checks.items() if not ok]
+    if bad:
+        value = getattr(settings, bad[0])
+        raise ValueError(f"invalid {kind} setting {bad[0]}={value!r}")

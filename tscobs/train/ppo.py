@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import torch
 
-from tscobs.train.nets import StackedMLP
+from tscobs.train.nets import StackedMLP, check_settings
 
 __all__ = ["PPO", "PPOSettings"]
 
@@ -65,9 +65,7 @@ class PPOSettings:
             "value_coef": self.value_coef >= 0,
             "hidden": all(h >= 1 for h in self.hidden),
         }
-        bad = [name for name, ok in checks.items() if not ok]
-        if bad:
-            raise ValueError(f"invalid PPO setting {bad[0]}={getattr(self, bad[0])!r}")
+        check_settings("PPO", self, checks)
 
 
 class PPO:
