@@ -1341,27 +1341,49 @@ def train_command(
     click.echo(f"logs, checkpoints and models in {directory}")
 
 
-def _curve_summary(frame: pd.DataFrame, last: int) -> dict[str, dict[str, float]]:
-    """Per metric: mean and 95% CI over seeds of each seed's last episodes' mean."""
+BETTER = {
+    "return": max,
+    "delay": min,
+    "waiting_time": min,
+    "trip_time": min,
+    "queue": min,
+}
+"""How a metric's best episode is chosen (none for steps and loss)."""
+
+
+def _run_summary(frame: pd.DataFrame, metric: str, last: int) -> dict[str, Any]:
+    """One run's metric over seeds: episode 1, each seed's last episodes and best.
+
+    ``last_mean`` is the mean over seeds of each seed's mean over its last ``last``
+    episodes (with a 95% t-interval over seeds); ``best`` the mean over seeds of each
+    seed's best episode (the smallest delay, the greatest return).
+    """
     from tscobs.stats import t_interval
 
-    out: dict[str, dict[str, float]] = {}
-    final = frame[
-        frame["episode"] > frame.groupby("seed")["episode"].transform("max") - last
-    ]
-    for key in TRAIN_METRICS:
-        if key not in frame or frame[key].isna().all():
-            continue
-        per_seed = final.groupby("seed")[key].mean().to_numpy()
-        mean, low, high = t_interval(per_seed.reshape(-1, 1))
-        first = frame[frame["episode"] == 1][key].mean()
-        out[key] = {
-            "first_episode": float(first),
-            "last_mean": float(mean[0]),
-            "ci_low": float(low[0]),
-            "ci_high": float(high[0]),
-        }
-    return out
+    table = frame.pivot(index="seed", columns="episode", values=metric)
+    n_done = int(frame.groupby("seed")["episode"].max().min())
+    final = table.loc[:, max(1, n_done - last + 1) : n_done].mean(axis=1)
+    mean, low, high = t_interval(final.to_numpy().reshape(-1, 1))
+    pick = BETTER.get(metric)
+    best = float(table.agg(pick, axis=1).mean()) if pick is not None else float("nan")
+    return {
+        "seeds": int(table.shape[0]),
+        "episodes": n_done,
+        "first_episode": float(table[1].mean()) if 1 in table else float("nan"),
+        "last_mean": float(mean[0]),
+        "ci_low": float(low[0]),
+        "ci_high": float(high[0]),
+        "best": best,
+    }
+
+
+def _curve_summary(frame: pd.DataFrame, last: int) -> dict[str, dict[str, Any]]:
+    """Per logged metric, the run's summary (:func:`_run_summary`)."""
+    return {
+        key: _run_summary(frame, key, last)
+        for key in TRAIN_METRICS
+        if key in frame and not frame[key].isna().all()
+    }
 
 
 def _print_curve_summary(summary: dict[str, dict[str, float]], last: int) -> None:
@@ -1371,12 +1393,20 @@ def _print_curve_summary(summary: dict[str, dict[str, float]], last: int) -> Non
             _fmt(v["first_episode"], 2),
             _fmt(v["last_mean"], 2),
             f"[{_fmt(v['ci_low'], 2)}, {_fmt(v['ci_high'], 2)}]",
+            _fmt(v["best"], 2),
         ]
         for key, v in summary.items()
     ]
     click.echo(
         _table(
-            ["metric", "episode 1", f"last {last} episodes", "95% CI over seeds"], rows
+            [
+                "metric",
+                "episode 1",
+                f"last {last} episodes",
+                "95% CI over seeds",
+                "best episode",
+            ],
+            rows,
         )
     )
 
@@ -1430,7 +1460,6 @@ def curves_command(
     runs/train/ingolstadt7-10110-dqn --plot fig5c.png
     """
     from tscobs.plots import check_plot_path, plot_curves
-    from tscobs.stats import t_interval
 
     if labels and len(labels) != len(run_dirs):
         raise TscobsError(
@@ -1462,25 +1491,16 @@ def curves_command(
     for label, frame in frames.items():
         table = frame.pivot(index="seed", columns="episode", values=metric)
         curves[label] = table.to_numpy(dtype=float)
-        n_done = int(frame.groupby("seed")["episode"].max().min())
-        final = table.loc[:, max(1, n_done - last + 1) : n_done].mean(axis=1)
-        mean, low, high = t_interval(final.to_numpy().reshape(-1, 1))
-        report[label] = {
-            "seeds": int(table.shape[0]),
-            "episodes": n_done,
-            "first_episode": float(table[1].mean()) if 1 in table else math.nan,
-            "last_mean": float(mean[0]),
-            "ci_low": float(low[0]),
-            "ci_high": float(high[0]),
-        }
+        report[label] = r = _run_summary(frame, metric, last)
         rows.append(
             [
                 label,
-                str(table.shape[0]),
-                str(n_done),
-                _fmt(report[label]["first_episode"], 2),
-                _fmt(float(mean[0]), 2),
-                f"[{_fmt(float(low[0]), 2)}, {_fmt(float(high[0]), 2)}]",
+                str(r["seeds"]),
+                str(r["episodes"]),
+                _fmt(r["first_episode"], 2),
+                _fmt(r["last_mean"], 2),
+                f"[{_fmt(r['ci_low'], 2)}, {_fmt(r['ci_high'], 2)}]",
+                _fmt(r["best"], 2),
             ]
         )
     with Outputs() as out:
@@ -1502,6 +1522,7 @@ def curves_command(
                 f"{metric}: episode 1",
                 f"last {last}",
                 "95% CI over seeds",
+                "best episode",
             ],
             rows,
         )

@@ -76,6 +76,9 @@ def test_curves_table_plot_and_csv(capsys, tmp_path):
     report = json.loads(out)["runs"]["t (dqn)"]
     expected = frame[(frame["run"] == "t (dqn)") & (frame["episode"] == 1)]["return"]
     assert report["seeds"] == 2 and report["first_episode"] == expected.mean()
+    t_runs = frame[frame["run"] == "t (dqn)"]
+    best = t_runs.groupby("seed")["return"].max().mean()  # greater return is better
+    assert report["best"] == pytest.approx(best)
 
 
 BAD = [
