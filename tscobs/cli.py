@@ -244,12 +244,15 @@ _config_option = click.option(
 )
 
 
-def _parse_options(options: Sequence[str]) -> dict[str, str]:
+def _parse_options(options: Sequence[str], flag: str = "-o") -> dict[str, str]:
+    """KEY=VALUE items (of ``flag``) as a mapping; a malformed item is a usage error."""
     parsed: dict[str, str] = {}
     for item in options:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
-            raise click.BadParameter(f"{item!r} is not KEY=VALUE", param_hint="'-o'")
+            raise click.BadParameter(
+                f"{item!r} is not KEY=VALUE", param_hint=f"'{flag}'"
+            )
         parsed[key.strip()] = value.strip()
     return parsed
 
@@ -1149,16 +1152,6 @@ def _episode_line(seed: int, row: dict[str, Any], episodes: int) -> str:
     return ", ".join(parts) + f" ({row['seconds']:.1f} s)"
 
 
-def _parse_settings(items: Sequence[str]) -> dict[str, str]:
-    parsed: dict[str, str] = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or not key.strip():
-            raise click.BadParameter(f"{item!r} is not KEY=VALUE", param_hint="'--set'")
-        parsed[key.strip()] = value.strip()
-    return parsed
-
-
 @cli.command("train")
 @click.argument("problem_name", metavar="PROBLEM")
 @click.option(
@@ -1276,7 +1269,7 @@ def train_command(
 
     problem, _, _ = _setup(problem_name, options, None, None, variant, controlled)
     m = problem.space.mask(mask)
-    settings = make_settings(algo, _parse_settings(sets))
+    settings = make_settings(algo, _parse_options(sets, "--set"))
     from tscobs.problems.traffic import TrafficProblem
 
     if reward is not None and not isinstance(problem, TrafficProblem):

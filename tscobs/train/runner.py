@@ -23,7 +23,6 @@ import dataclasses
 import json
 import os
 import queue as queue_mod
-import tempfile
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -36,6 +35,7 @@ import torch
 from tscobs import seeding
 from tscobs.errors import TscobsError, UnknownNameError, unknown
 from tscobs.features import Mask
+from tscobs.outputs import Outputs
 from tscobs.train.dqn import DQN, DQNSettings
 from tscobs.train.envs import training_env
 from tscobs.train.nets import pad
@@ -136,25 +136,15 @@ def episode_seed(seed: int, episode: int) -> int:
 
 
 def _save(obj: Any, path: Path) -> None:
-    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    os.close(fd)
-    try:
-        torch.save(obj, name)
-        os.replace(name, path)
-    except BaseException:
-        Path(name).unlink(missing_ok=True)
-        raise
+    """torch.save, whole or not at all."""
+    with Outputs() as out:
+        torch.save(obj, out.temp(path))
 
 
 def _write_log(rows: list[dict[str, Any]], path: Path) -> None:
-    fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".csv", dir=path.parent)
-    os.close(fd)
-    try:
-        pd.DataFrame(rows).to_csv(name, index=False)
-        os.replace(name, path)
-    except BaseException:
-        Path(name).unlink(missing_ok=True)
-        raise
+    """The episode log as CSV, whole or not at all."""
+    with Outputs() as out:
+        pd.DataFrame(rows).to_csv(out.temp(path), index=False)
 
 
 def train(
