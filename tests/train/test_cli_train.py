@@ -112,3 +112,12 @@ def test_a_run_directory_of_another_study_is_refused(capsys, tmp_path):
     assert run(capsys, *base, "-m", "x")[0] == 0
     code, _, err = run(capsys, *base, "-m", "y")
     assert code == 2 and "holds another training study (mask is 'x', not 'y')" in err
+
+
+@pytest.mark.parametrize(("flag", "item"), [("--set", "lr"), ("-o", "size")])
+def test_a_malformed_key_value_names_its_flag(capsys, tmp_path, flag, item):
+    target = tmp_path / "never"
+    args = ["train", "gridworld", "-m", "x", flag, item, "--run-dir", str(target)]
+    code, _, err = run(capsys, *args)
+    assert code == 2 and f"'{flag}'" in err and f"{item!r} is not KEY=VALUE" in err
+    assert not target.exists()

@@ -1,6 +1,8 @@
 """Run directories: logs, checkpoints, exact resume, seeds in parallel processes."""
 
 import json
+import os
+import stat
 
 import pandas as pd
 import pytest
@@ -115,3 +117,16 @@ def test_a_run_directory_keeps_one_study(grid, tmp_path):
 def test_load_logs_refuses_a_folder_without_a_run(tmp_path):
     with pytest.raises(TscobsError, match="holds no tscobs training run"):
         load_logs(tmp_path)
+
+
+def test_run_files_are_whole_with_umask_modes_and_no_temporaries(grid, tmp_path):
+    folder = tmp_path / "run"
+    old = os.umask(0o027)
+    try:
+        train(grid, "x", "dqn", episodes=3, directory=folder, checkpoint_seconds=0)
+    finally:
+        os.umask(old)
+    names = sorted(p.name for p in folder.iterdir())
+    assert names == ["checkpoint.pt", "log.csv", "model.pt"]  # no temporaries left
+    for name in names:
+        assert stat.S_IMODE((folder / name).stat().st_mode) == 0o640, name
