@@ -130,3 +130,32 @@ def test_run_files_are_whole_with_umask_modes_and_no_temporaries(grid, tmp_path)
     assert names == ["checkpoint.pt", "log.csv", "model.pt"]  # no temporaries left
     for name in names:
         assert stat.S_IMODE((folder / name).stat().st_mode) == 0o640, name
+
+
+def test_a_committed_log_without_checkpoint_is_kept(grid, tmp_path):
+    # Committed studies hold logs but no checkpoints: a finished seed is not trained
+    # again, and a part-way one is refused rather than overwritten.
+    folder = tmp_path / "run"
+    first = run_seeds(grid, "x+y", "dqn", directory=folder, seeds=[0, 1], episodes=4)
+    for seed in (0, 1):
+        (folder / f"seed-{seed}" / "checkpoint.pt").unlink()
+    log0 = (folder / "seed-0" / "log.csv").read_bytes()
+    pd.read_csv(folder / "seed-1" / "log.csv").head(2).to_csv(
+        folder / "seed-1" / "log.csv", index=False
+    )
+    episodes = []
+    again = train(
+        grid,
+        "x+y",
+        "dqn",
+        episodes=4,
+        seed=0,
+        directory=folder / "seed-0",
+        progress=lambda row: episodes.append(row["episode"]),
+    )
+    assert episodes == []
+    assert (folder / "seed-0" / "log.csv").read_bytes() == log0
+    assert list(again["return"]) == list(first[0]["return"])
+    with pytest.raises(TscobsError, match="holds 2 of 4 episodes and no checkpoint"):
+        run_seeds(grid, "x+y", "dqn", directory=folder, seeds=[1], episodes=4)
+    assert len(pd.read_csv(folder / "seed-1" / "log.csv")) == 2

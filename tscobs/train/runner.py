@@ -147,6 +147,29 @@ def _write_log(rows: list[dict[str, Any]], path: Path) -> None:
         pd.DataFrame(rows).to_csv(out.temp(path), index=False)
 
 
+def _finished_log(path: Path, episodes: int) -> pd.DataFrame | None:
+    """A seed's log without a checkpoint: finished (returned) or refused.
+
+    Committed studies keep their logs but not their checkpoints. A log of all
+    ``episodes`` episodes is a finished seed and is never trained again; a shorter
+    one cannot be resumed, and starting over would overwrite it, so it is refused.
+    """
+    if not path.is_file():
+        return None
+    try:
+        log = pd.read_csv(path)
+    except (OSError, ValueError, pd.errors.ParserError):
+        log = None
+    done = 0 if log is None or "episode" not in log else len(log)
+    if log is not None and done == episodes:
+        return log
+    raise TscobsError(
+        f"{str(path)!r} holds {done} of {episodes} episodes and no checkpoint to "
+        "resume from; remove that seed's folder to train it again, or use another "
+        "run directory (--run-dir)"
+    )
+
+
 def train(
     problem: Any,
     mask: Mask | str,
@@ -214,8 +237,12 @@ def train(
             if checkpoint.get("identity") != identity:
                 raise TscobsError(
                     f"{str(folder)!r} holds a run with other settings; use another "
-                    "run directory"
+                    "run directory (--run-dir)"
                 )
+        else:
+            finished = _finished_log(folder / "log.csv", episodes)
+            if finished is not None:
+                return finished
     env = training_env(problem, m, reward)
     try:
         rng, generator = _generators(int(seed))

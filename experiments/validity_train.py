@@ -1,0 +1,57 @@
+"""Train the validity study's ground truth: every mask, per learner, over several seeds.
+
+Usage: python experiments/validity_train.py STUDY   (STUDY: see STUDIES below)
+
+Resumable: finished seeds are skipped and part-way seeds resume from their checkpoints,
+so the same command continues a stopped study. Run it niced in the background, e.g.
+``nohup nice -n 10 python experiments/validity_train.py ingolstadt7 &``. Its runs are
+ordinary ``tscobs train`` run directories under runs/validity/STUDY/ALGO-BITS.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import torch
+
+from tscobs.problems.registry import make_problem
+from tscobs.validity import train_study
+
+STUDIES = {
+    # name: (problem, options, learners, seeds, episodes)
+    "ingolstadt7": ("ingolstadt7", {}, ("dqn", "ppo"), (0, 1), 100),
+    "paddle": ("paddle", {"variant": "baseline"}, ("dqn",), (0, 1, 2), 300),
+    "paddle-hard": ("paddle", {"variant": "hard"}, ("dqn",), (0, 1, 2), 300),
+    "gridworld": ("gridworld", {}, ("dqn", "ppo"), (0, 1, 2, 3, 4), 300),
+}
+
+
+def main(name: str) -> None:
+    problem_name, options, algos, seeds, episodes = STUDIES[name]
+    problem = make_problem(problem_name, options)
+    torch.set_num_threads(1)
+    started = time.monotonic()
+
+    def on_run(algo: str, mask: object) -> None:
+        print(
+            f"[{time.monotonic() - started:8.0f} s] {name}: {algo} on {mask}",
+            flush=True,
+        )
+
+    train_study(
+        problem,
+        problem.space.masks(),
+        algos,
+        f"runs/validity/{name}",
+        seeds=seeds,
+        episodes=episodes,
+        problem_name=problem_name,
+        options=options,
+        on_run=on_run,
+    )
+    print(f"[{time.monotonic() - started:8.0f} s] {name}: complete", flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
