@@ -13,7 +13,10 @@ policies: 500
 rollouts: 1
 tail: 0.15
 alpha: 0.05
-test: welch
+# The calibrated paired test with Holm's correction over each step's neighbours
+# (docs/statistics.md); the paper's rule is test: welch with correction: none.
+test: paired
+correction: holm
 seed: 0
 start: all
 strategy: best

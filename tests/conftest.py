@@ -17,13 +17,18 @@ class LandscapeProblem:
     """A problem whose masks have known scores: returns ~ N(score(mask), 1) per policy.
 
     Policy k's return under a mask is score(mask) + a standard normal draw keyed by
-    (seed, k, r), so the landscape of tail means is known in advance. It counts how
-    often each mask is rolled out, to check that a search never evaluates one twice.
+    (seed, k, r), so the landscape of tail means is known in advance; with ``rho`` < 1
+    the draw is mixed with one of the mask's own, so masks correlate at ``rho``. It
+    counts how often each mask is rolled out, to check that a search never evaluates
+    one twice.
     """
 
-    def __init__(self, groups: Sequence[str], scores: dict[str, float]) -> None:
+    def __init__(
+        self, groups: Sequence[str], scores: dict[str, float], rho: float = 1.0
+    ) -> None:
         self._space = FeatureSpace(groups)
         self.scores = {self._space.mask(k): v for k, v in scores.items()}
+        self.rho = float(rho)
         self.calls: dict[Mask, int] = {}
 
     @property
@@ -35,7 +40,7 @@ class LandscapeProblem:
         return self._space
 
     def config(self) -> dict[str, Any]:
-        return {"scores": {str(k): v for k, v in self.scores.items()}}
+        return {"scores": {str(k): v for k, v in self.scores.items()}, "rho": self.rho}
 
     def rollout(
         self, mask: Mask, policies: Sequence[int], rollouts: Sequence[int], seed: int
@@ -47,6 +52,20 @@ class LandscapeProblem:
                 for k in policies
             ]
         )
+        if self.rho < 1.0:
+            # Per-policy noise shared across masks with correlation rho.
+            own = np.array(
+                [
+                    [
+                        seeding.rng(
+                            seed, 10, int(mask.bitstring, 2), k, r
+                        ).standard_normal()
+                        for r in rollouts
+                    ]
+                    for k in policies
+                ]
+            )
+            noise = self.rho * noise + np.sqrt(1.0 - self.rho**2) * own
         return Rollouts(returns=self.scores.get(mask, 0.0) + noise)
 
 

@@ -232,9 +232,16 @@ BAD = [
         "'--seed': -1 is not in the range",
     ),
     (
-        ["compare", "gridworld", "x", "y", "--policies", "6"],
+        ["compare", "gridworld", "x", "y", "--policies", "6", "--test", "welch"],
         "at least 2 policies in each tail",
     ),
+    (
+        ["search", "gridworld", "--policies", "20"],
+        "paired test needs at least 5 policies in each tail; 20 policies with tail "
+        "0.15 give 3: use at least 34 policies",
+    ),
+    (["search", "gridworld", "--correction", "sidak"], "'--correction'"),
+    (["compare", "gridworld", "x", "y", "--test", "paired-t"], "'--test'"),
     (
         ["evaluate", "gridworld", "-m", "x", "--test", "welch"],
         "No such option '--test'",
@@ -250,6 +257,22 @@ def test_bad_input_is_one_line_and_exit_2(capsys, args, message):
     assert out == ""
     assert err.count("\n") == 1 and message in err
     assert "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["search", "gridworld", "--policies", "20"],
+        ["compare", "gridworld", "x", "y", "--policies", "1"],
+        ["search", "gridworld", "--tail", "0.001"],
+        ["search", "gridworld", "--correction", "sidak"],
+    ],
+)
+def test_a_refused_budget_or_test_creates_no_store(capsys, tmp_path, args):
+    db = tmp_path / "new.sqlite"
+    code, _, _ = run(capsys, *args, "--db", str(db))
+    assert code == 2
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_bad_input_writes_nothing(capsys, tmp_path):
@@ -297,7 +320,7 @@ def test_bad_input_writes_nothing(capsys, tmp_path):
         "x",
         "y",
         "--policies",
-        "20",
+        "40",
         "--rollouts",
         "1",
         "-q",
@@ -319,7 +342,7 @@ def test_outputs_respect_the_umask(capsys, tmp_path):
         "x",
         "y",
         "--policies",
-        "20",
+        "40",
         "--rollouts",
         "1",
         "-q",
@@ -522,6 +545,8 @@ def test_literature_ranks_the_catalogue_on_sumo(capsys, tmp_path):
         "4",
         "--tail",
         "0.5",
+        "--test",
+        "welch",
         "-o",
         "end_time=57700",
         "--csv",

@@ -166,11 +166,15 @@ def test_progress_reports_every_rollout(gridworld):
     assert seen == [300, 300, 150]
 
 
-def test_welch_needs_two_policies_per_tail_and_says_so_before_work(gridworld):
-    with pytest.raises(TscobsError, match="at least 2 policies in each tail"):
+def test_a_tail_too_small_for_the_test_says_so_before_work(gridworld):
+    paired = "paired test needs at least 5 policies in each tail; 6 policies with "
+    paired += "tail 0.15 give 1: use at least 34 policies or a tail of at least 0.84"
+    with pytest.raises(TscobsError, match=paired):
         tscobs.compare(gridworld, ["x", "y"], n_policies=6, n_rollouts=1)
-    with pytest.raises(TscobsError, match="at least 2 policies in each tail"):
+    with pytest.raises(TscobsError, match=paired):
         tscobs.hill_climb(gridworld, "all", n_policies=6, n_rollouts=1)
+    with pytest.raises(TscobsError, match="at least 2 policies in each tail"):
+        tscobs.compare(gridworld, ["x", "y"], n_policies=6, n_rollouts=1, test="welch")
     # Other tests can work with a tail of one.
     tscobs.compare(
         gridworld, ["x", "y"], n_policies=6, n_rollouts=1, test="mannwhitney"

@@ -37,11 +37,15 @@ def test_first_strategy_takes_the_first_significant_neighbour(landscape):
 
 
 def test_an_insignificant_gain_is_not_a_move(landscape):
-    problem = landscape(["a", "b"], {"a+b": 0.0, "a": 0.01, "b": 0.0, "none": 0.0})
+    # Independent noise per mask: a gain of 0.01 is lost in it.
+    problem = landscape(
+        ["a", "b"], {"a+b": 0.0, "a": 0.01, "b": 0.0, "none": 0.0}, rho=0.0
+    )
     result = tscobs.hill_climb(problem, "all", **BUDGET)
     assert str(result.best) == "a+b" and len(result.path) == 1
-    assert result.path[0].trials[1].tail_mean > result.path[0].tail_mean
-    assert result.path[0].trials[1].p_value > 0.05
+    # b's tail is higher by chance, but not significantly.
+    assert result.path[0].trials[0].tail_mean > result.path[0].tail_mean
+    assert result.path[0].trials[0].p_value > 0.05
 
 
 def test_every_start_shares_evaluations(landscape):

@@ -1,4 +1,5 @@
 import math
+import re
 
 import numpy as np
 import pytest
@@ -151,7 +152,8 @@ def test_compare_tails_uses_the_tails():
 def test_compare_tails_bad_names():
     with pytest.raises(
         UnknownNameError,
-        match="unknown test 'ttest'; valid: welch, mannwhitney, permutation",
+        match="unknown test 'ttest'; valid: paired, paired-bootstrap, welch, "
+        "mannwhitney, permutation",
     ):
         stats.compare_tails(np.zeros(5), np.zeros(5), test="ttest")
     with pytest.raises(UnknownNameError, match="unknown alternative"):
@@ -203,3 +205,78 @@ def test_t_interval_against_hand_values():
     ragged = np.array([[1.0, 2.0], [3.0, np.nan]])
     mean, low, _ = stats.t_interval(ragged)
     assert mean.tolist() == [2.0, 2.0] and np.isnan(low[1])
+
+
+def test_tail_influence_hand_computed():
+    # n = 10, tail 0.3: k = 3, q = 7; 8 and 9 get 7 + (x - 7) * 10 / 3.
+    psi = stats.tail_influence(np.arange(10.0), 0.3)
+    np.testing.assert_allclose(psi, [7.0] * 8 + [7 + 10 / 3, 7 + 20 / 3])
+    assert psi.mean() == pytest.approx(stats.tail_mean(np.arange(10.0), 0.3))
+
+
+def test_paired_test_hand_computed():
+    a = np.array([5.0, 1.0, 4.0, 2.0, 3.0, 9.0, 0.0, 6.0, 8.0, 7.0])
+    b = a - np.array([0.0, 0, 0, 0, 0, 1, 0, 0, 0.5, 0])
+    # tail 0.5: k = 5. q_a = 5, q_b = 5; psi = 5 + 2 (x - 5)+.
+    d = stats.tail_influence(a, 0.5) - stats.tail_influence(b, 0.5)
+    np.testing.assert_allclose(d, [0, 0, 0, 0, 0, 2, 0, 0, 1, 0])
+    result, (low, high) = stats.paired_tail_test(a, b, 0.5)
+    se = np.std([0, 0, 0, 0, 0, 2, 0, 0, 1, 0], ddof=1) / np.sqrt(10)
+    assert result.statistic == pytest.approx(0.3 / se)
+    assert result.df == 4.0
+    assert result.p_value == pytest.approx(sps.t.sf(0.3 / se, 4))
+    half = sps.t.ppf(0.975, 4) * se
+    assert (low, high) == pytest.approx((0.3 - half, 0.3 + half))
+    assert stats.tail_mean(a, 0.5) - stats.tail_mean(b, 0.5) == pytest.approx(0.3)
+
+
+def test_paired_test_with_no_difference_and_a_constant_one():
+    a = np.arange(20.0)
+    same, ci = stats.paired_tail_test(a, a.copy(), 0.25)
+    assert (same.p_value, ci) == (1.0, (0.0, 0.0))
+    up, _ = stats.paired_tail_test(a + 1.0, a, 0.25)
+    assert up.p_value == 0.0
+    assert stats.paired_tail_test(a + 1.0, a, 0.25, alternative="less")[0].p_value == 1
+
+
+def test_paired_tests_need_the_same_policies():
+    with pytest.raises(stats.StatsError, match=r"pairs policies by index.*500 and 200"):
+        stats.compare_tails(np.zeros(500), np.zeros(200), test="paired")
+    with pytest.raises(stats.StatsError, match="pairs policies by index"):
+        stats.compare_tails(np.zeros(50), np.zeros(40), test="paired-bootstrap")
+
+
+def test_check_test_budget_says_what_would_do():
+    with pytest.raises(
+        stats.StatsError,
+        match=re.escape(
+            "paired test needs at least 5 policies in each tail; 20 policies with "
+            "tail 0.15 give 3: use at least 34 policies or a tail of at least 0.25"
+        ),
+    ):
+        stats.check_test_budget(20, 0.15, "paired")
+    stats.check_test_budget(34, 0.15, "paired")
+    stats.check_test_budget(20, 0.15, "welch")
+
+
+def test_paired_bootstrap_is_seeded_and_finds_a_paired_shift():
+    rng = np.random.default_rng(2)
+    b = rng.normal(size=300)
+    a = b + 0.2 + 0.05 * rng.normal(size=300)
+    first = stats.compare_tails(a, b, 0.15, test="paired-bootstrap", seed=3)
+    again = stats.compare_tails(a, b, 0.15, test="paired-bootstrap", seed=3)
+    assert first == again
+    assert first.p_value < 0.01 and first.ci_low < first.difference < first.ci_high
+    null = stats.compare_tails(b, b.copy(), 0.15, test="paired-bootstrap")
+    assert null.p_value == 1.0
+
+
+def test_holm_and_bonferroni_hand_computed():
+    p = [0.01, 0.04, 0.03, 0.5]
+    # Holm: sorted 0.01, 0.03, 0.04, 0.5 times 4, 3, 2, 1, made monotone.
+    assert stats.adjust(p, "holm") == pytest.approx([0.04, 0.09, 0.09, 0.5])
+    assert stats.adjust(p, "bonferroni") == pytest.approx([0.04, 0.16, 0.12, 1.0])
+    assert stats.adjust(p, "none") == p
+    assert stats.adjust([], "holm") == []
+    with pytest.raises(UnknownNameError, match="unknown correction 'sidak'"):
+        stats.adjust(p, "sidak")

@@ -20,7 +20,8 @@ import pandas as pd
 
 from tscobs import stats
 from tscobs.errors import TscobsError
-from tscobs.evaluate import Evaluation, Progress, compare, evaluate
+from tscobs.evaluate import Evaluation, Progress, check_budget, compare, evaluate
+from tscobs.executors import EXECUTORS
 from tscobs.features import Mask
 from tscobs.outputs import Outputs, check_writable
 from tscobs.problems.base import Problem
@@ -102,12 +103,12 @@ def _budget_options(func: F) -> F:
         click.option("--quiet", "-q", is_flag=True, help="No progress bar."),
         click.option(
             "--executor",
-            type=click.Choice(["serial", "process", "ray"]),
+            type=click.Choice(list(EXECUTORS)),
             default="process",
             show_default=True,
             envvar="TSCOBS_EXECUTOR",
-            help="Where rollouts run: here, local worker processes, or Ray "
-            "(env TSCOBS_EXECUTOR).",
+            help="Where rollouts run: here, local worker processes, or Ray; stored: "
+            "nowhere, replay from the store only (env TSCOBS_EXECUTOR).",
         ),
         click.option(
             "--workers",
@@ -139,9 +140,11 @@ def _budget_options(func: F) -> F:
 _test_option = click.option(
     "--test",
     type=click.Choice(stats.TESTS),
-    default="welch",
+    default=stats.DEFAULT_TEST,
     show_default=True,
-    help="Test comparing two tails.",
+    help="Test comparing two tails: paired (policies paired by index, calibrated), "
+    "paired-bootstrap, welch (the paper's; liberal), mannwhitney, permutation "
+    "(pooled); see docs/statistics.md.",
 )
 
 
@@ -166,6 +169,7 @@ CONFIG_KEYS = {
     "tail": "tail",
     "alpha": "alpha",
     "test": "test",
+    "correction": "correction",
     "start": "starts",
     "strategy": "strategy",
     "batch_size": "batch_size",
@@ -203,13 +207,16 @@ def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) 
     defaults: dict[str, Any] = {}
     for key, item in data.items():
         target = CONFIG_KEYS.get(str(key))
-        if target is None or target not in names:
-            valid = sorted(k for k, t in CONFIG_KEYS.items() if t in names)
+        if target is None:
             raise click.BadParameter(
-                f"unknown setting {key!r} in {value!r}; valid: {', '.join(valid)}",
+                f"unknown setting {key!r} in {value!r}; valid: "
+                f"{', '.join(sorted(CONFIG_KEYS))}",
                 ctx,
                 param,
             )
+        if target not in names:
+            # A study's file serves every command: each takes the settings it has.
+            continue
         if target == "options":
             if not isinstance(item, dict):
                 raise click.BadParameter(
@@ -257,6 +264,20 @@ def _parse_options(options: Sequence[str], flag: str = "-o") -> dict[str, str]:
     return parsed
 
 
+def _problem_options(
+    options: Sequence[str], variant: str | None, controlled: str | None
+) -> dict[str, str]:
+    """The problem options of a command: its --config file's, then -o, then flags."""
+    ctx = click.get_current_context(silent=True)
+    from_config = ctx.meta.get("config_options", ()) if ctx is not None else ()
+    parsed = _parse_options((*from_config, *options))
+    if variant is not None:
+        parsed["variant"] = variant
+    if controlled is not None:
+        parsed["controlled"] = controlled
+    return parsed
+
+
 def _setup(
     name: str,
     options: Sequence[str],
@@ -267,14 +288,7 @@ def _setup(
 ) -> tuple[Problem, int, int]:
     if not name:
         raise TscobsError("give a PROBLEM (or a --config file that names one)")
-    ctx = click.get_current_context(silent=True)
-    from_config = ctx.meta.get("config_options", ()) if ctx is not None else ()
-    parsed = _parse_options((*from_config, *options))
-    if variant is not None:
-        parsed["variant"] = variant
-    if controlled is not None:
-        parsed["controlled"] = controlled
-    problem = make_problem(name, parsed)
+    problem = make_problem(name, _problem_options(options, variant, controlled))
     defaults = spec(name)
     return (
         problem,
@@ -437,6 +451,7 @@ def problems_command(as_json: bool) -> None:
 
 @cli.command("evaluate")
 @click.argument("problem_name", metavar="PROBLEM")
+@_config_option
 @click.option("--mask", "-m", required=True, help="The mask, e.g. x+y, 110, all.")
 @_budget_options
 @click.option(
@@ -468,6 +483,7 @@ def evaluate_command(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
     m = problem.space.mask(mask)
+    check_budget(n_policies, n_rollouts, tail, seed)
     _check_output(csv_path)
     with (
         _runtime(run) as (runner, db),
@@ -579,6 +595,7 @@ def compare_command(
 
         check_plot_path(plot_path)
     _check_output(csv_path)
+    check_budget(n_policies, n_rollouts, tail, seed, test)
     total = len(set(parsed)) * n_policies * n_rollouts
     with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
         result = compare(
@@ -650,6 +667,145 @@ def compare_command(
         click.echo(f"figure written to {plot_path}")
 
 
+@cli.command("power")
+@click.argument("problem_name", metavar="PROBLEM")
+@_config_option
+@click.argument("masks", nargs=2)
+@_budget_options
+@_alpha_option("The paired test's level (one-sided).")
+@click.option(
+    "--power",
+    "target",
+    type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
+    default=0.8,
+    show_default=True,
+    help="The power wanted.",
+)
+@click.option(
+    "--effect",
+    "effects",
+    type=click.FloatRange(min=0.0, min_open=True),
+    multiple=True,
+    help="A tail-mean difference to size for, in return units (repeatable) "
+    "[default: the observed one, and 1 %, 2 % and 5 % of the first mask's tail].",
+)
+def power_command(
+    problem_name: str,
+    masks: tuple[str, str],
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    variant: str | None,
+    alpha: float,
+    target: float,
+    effects: tuple[float, ...],
+    **run: Any,
+) -> None:
+    """Size a budget: policies the paired test needs, from a pilot of two masks.
+
+    Evaluates the two masks on the same policies (from the store where they are
+    there: --executor stored never computes), measures the spread of the paired
+    differences and the masks' correlation, and prints the policies needed for each
+    effect at --power. Example: tscobs power ingolstadt7 11111 11011 --config
+    configs/resco_ingolstadt7_softmax50.yaml --db runs/ingolstadt7_softmax50.sqlite
+    --executor stored
+    """
+    from tscobs.power import measure, paired_power, policies_needed
+
+    problem, n_policies, n_rollouts = _setup(
+        problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
+    )
+    parsed = [problem.space.mask(m) for m in masks]
+    check_budget(n_policies, n_rollouts, tail, seed, "paired")
+    total = len(set(parsed)) * n_policies * n_rollouts
+    with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
+        evs = [
+            evaluate(
+                problem,
+                m,
+                n_policies,
+                n_rollouts,
+                seed,
+                tail,
+                batch_size=batch_size,
+                progress=progress,
+                executor=runner,
+                store=db,
+            )
+            for m in parsed
+        ]
+    pilot = measure(evs[0].policy_means, evs[1].policy_means, tail)
+    scale = abs(evs[0].tail_mean)
+    sizes = list(effects) or [
+        *([abs(pilot.difference)] if pilot.difference != 0 else []),
+        *(f * scale for f in (0.01, 0.02, 0.05) if scale > 0),
+    ]
+    rows = []
+    for effect in sizes:
+        try:
+            needed: int | None = policies_needed(effect, pilot.sd, tail, alpha, target)
+        except TscobsError:
+            needed = None
+        rows.append(
+            {
+                "effect": effect,
+                "relative": effect / scale if scale else None,
+                "power_now": paired_power(n_policies, effect, pilot.sd, tail, alpha),
+                "policies_needed": needed,
+            }
+        )
+    report = {
+        "command": "power",
+        "problem": problem.name,
+        "masks": [_mask_json(m) for m in parsed],
+        "n_policies": n_policies,
+        "n_rollouts": n_rollouts,
+        "seed": seed,
+        "tail": tail,
+        "alpha": alpha,
+        "power": target,
+        "difference": pilot.difference,
+        "sd": pilot.sd,
+        "rho": pilot.rho,
+        "spearman": pilot.spearman,
+        "rows": rows,
+    }
+    if as_json:
+        _json(report)
+        return
+    a, b = parsed
+    click.echo(
+        _header(problem, n_policies, n_rollouts, seed, tail)
+        + f"; paired test, alpha {alpha:g} (one-sided), power {target:g}"
+    )
+    click.echo(
+        f"pilot: {a} [{a.bitstring}] - {b} [{b.bitstring}]: tail-mean difference "
+        f"{_fmt(pilot.difference)}; paired sd {_fmt(pilot.sd)}; correlation "
+        f"{_fmt(pilot.rho, 3)} (Spearman of the means {_fmt(pilot.spearman, 3)})"
+    )
+    click.echo(
+        _table(
+            ["effect", "of tail", f"power at {n_policies}", "policies needed"],
+            [
+                [
+                    _fmt(r["effect"]),
+                    "-" if r["relative"] is None else f"{r['relative']:.1%}",
+                    f"{r['power_now']:.2f}",
+                    "> 10,000,000"
+                    if r["policies_needed"] is None
+                    else f"{r['policies_needed']:,}",
+                ]
+                for r in rows
+            ],
+        )
+    )
+
+
 def _marked(
     frame: pd.DataFrame, p_values: Sequence[float | None], alpha: float
 ) -> pd.DataFrame:
@@ -689,6 +845,14 @@ def _write_tails(
 )
 @_alpha_option("Significance level of a move.")
 @_test_option
+@click.option(
+    "--correction",
+    type=click.Choice(stats.CORRECTIONS),
+    default="holm",
+    show_default=True,
+    help="Multiple-comparison correction over the neighbours one step tests "
+    "(holm: Holm's step-down; bonferroni; none).",
+)
 @click.option(
     "--strategy",
     type=click.Choice(STRATEGIES),
@@ -737,6 +901,7 @@ def search_command(
     seed: int,
     tail: float,
     test: str,
+    correction: str,
     options: tuple[str, ...],
     batch_size: int,
     as_json: bool,
@@ -770,6 +935,7 @@ def search_command(
         start = [problem.space.mask(s) for s in starts]
     _check_output(csv_path)
     _check_output(paths_csv)
+    check_budget(n_policies, n_rollouts, tail, seed, test)
     with _runtime(run) as (runner, db), _progress(None, quiet) as progress:
         result = hill_climb(
             problem,
@@ -780,6 +946,7 @@ def search_command(
             tail=tail,
             alpha=alpha,
             test=test,
+            correction=correction,
             strategy=strategy,  # type: ignore[arg-type]
             batch_size=batch_size,
             progress=progress,
@@ -812,7 +979,8 @@ def search_command(
         return
     click.echo(
         _header(problem, n_policies, n_rollouts, seed, tail)
-        + f"; {test} test, alpha {alpha:g}, strategy {strategy}"
+        + f"; {test} test, {correction} correction, alpha {alpha:g}, "
+        f"strategy {strategy}"
     )
     if len(result.climbs) == 1:
         _print_climb(result)
@@ -882,7 +1050,8 @@ def _print_choice(choice: Any, result: SearchResult) -> None:
 def _print_climb(result: SearchResult) -> None:
     for i, step in enumerate(result.path):
         moved = (
-            f" (moved in, p = {_fmt(step.p_value, 4)})"
+            f" (moved in, p = {_fmt(step.p_value, 4)}, adjusted "
+            f"{_fmt(step.p_adjusted, 4)})"
             if step.p_value is not None
             else " (start)"
         )
@@ -895,7 +1064,8 @@ def _print_climb(result: SearchResult) -> None:
             mark = "  <- move" if trial.mask == nxt else ""
             click.echo(
                 f"    {trial.mask!s:<24} tail mean {_fmt(trial.tail_mean):>8}"
-                f"  p = {_fmt(trial.p_value, 4)}{mark}"
+                f"  p = {_fmt(trial.p_value, 4)}  adjusted "
+                f"{_fmt(trial.p_adjusted, 4)}{mark}"
             )
     ev = result.evaluations[result.best]
     click.echo(
@@ -916,8 +1086,9 @@ def _print_multistart(result: SearchResult) -> None:
     ]
     click.echo(_table(["returned mask", "bits", "starts", "tail mean"], rows))
     click.echo(
-        f"{len(result.climbs)} starts; {result.mean_evaluated:.2f} distinct masks "
-        f"evaluated per start on average; {result.n_evaluated} in all"
+        f"{len(result.climbs)} starts, {result.n_moved} of them moved; "
+        f"{result.mean_evaluated:.2f} distinct masks evaluated per start on "
+        f"average; {result.n_evaluated} in all"
     )
     click.echo(f"best (most often returned): {result.best} [{result.best.bitstring}]")
 
@@ -941,6 +1112,7 @@ LITERATURE_COLUMNS = [
 
 @cli.command("literature")
 @click.argument("map_name", metavar="MAP")
+@_config_option
 @_budget_options
 @_test_option
 @_alpha_option("Significance level: rows with p < alpha are marked significant.")
@@ -1011,6 +1183,7 @@ def literature_command(
         check_plot_path(plot_path)
     _check_output(csv_path)
     n_masks = len({problem.space.mask(e.spec) for e in CATALOGUE})
+    check_budget(n_policies, n_rollouts, tail, seed, test)
     total = n_masks * n_policies * n_rollouts
     with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
         ranking = rank(
@@ -1094,6 +1267,7 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
                         **_mask_json(trial.mask),
                         "tail_mean": trial.tail_mean,
                         "p_value": trial.p_value,
+                        "p_adjusted": trial.p_adjusted,
                         "moved": trial.mask == nxt,
                     }
                 )
@@ -1104,6 +1278,7 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
         **{"best": str(result.best), "best_bits": result.best.bitstring},
         "n_evaluated": result.n_evaluated,
         "mean_evaluated": result.mean_evaluated,
+        "n_moved": result.n_moved,
         "counts": [
             {**_mask_json(m), "count": c, "tail_mean": result.evaluations[m].tail_mean}
             for m, c in result.counts.items()
@@ -1113,11 +1288,13 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
                 "start": str(c.start),
                 "best": str(c.best),
                 "n_evaluated": c.n_evaluated,
+                "moved": c.moved,
                 "path": [
                     {
                         **_mask_json(s.mask),
                         "tail_mean": s.tail_mean,
                         "p_value": s.p_value,
+                        "p_adjusted": s.p_adjusted,
                     }
                     for s in c.path
                 ],
@@ -1154,6 +1331,7 @@ def _episode_line(seed: int, row: dict[str, Any], episodes: int) -> str:
 
 @cli.command("train")
 @click.argument("problem_name", metavar="PROBLEM")
+@_config_option
 @click.option(
     "--mask", "-m", required=True, help="The observed groups, e.g. phase+wait+queue."
 )
@@ -1281,11 +1459,7 @@ def train_command(
         raise TscobsError(f"cannot use {str(directory)!r} as a run directory: a file")
     seeds = list(range(seed, seed + n_seeds))
     n_workers = workers or min(n_seeds, os.cpu_count() or 1)
-    parsed = _parse_options(options)
-    if variant is not None:
-        parsed["variant"] = variant
-    if controlled is not None:
-        parsed["controlled"] = controlled
+    parsed = _problem_options(options, variant, controlled)
 
     def progress(s: int, row: dict[str, Any]) -> None:
         if not quiet:

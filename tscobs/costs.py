@@ -20,10 +20,11 @@ tracking 4. Give your own in a YAML file (``--costs FILE``)::
                                    position, spatial]}
 
 :func:`cheapest_adequate` picks, among evaluated masks, the cheapest whose right tail is
-*not significantly worse* than the best one's: the one-sided test (Welch by default) of
-"the best mask's tail is greater than this mask's tail plus ``margin``" does not reject
-at ``alpha``. A margin > 0 tolerates a loss of that many return units; with few
-policies, failing to reject is weak evidence of equality, so read it with the budget.
+*not significantly worse* than the best one's: the one-sided test (the paired test by
+default) of "the best mask's tail is greater than this mask's tail plus ``margin``"
+does not reject at ``alpha``. A margin > 0 tolerates a loss of that many return
+units; with few policies, failing to reject is weak evidence of equality, so read it
+with the budget.
 """
 
 from __future__ import annotations
@@ -222,7 +223,7 @@ def cheapest_adequate(
     evaluations: Mapping[Mask, Any],
     costs: SensorCosts,
     *,
-    test: str = "welch",
+    test: str = stats.DEFAULT_TEST,
     alpha: float = 0.05,
     margin: float = 0.0,
     best: Mask | None = None,
@@ -233,7 +234,7 @@ def cheapest_adequate(
         evaluations: mask -> its :class:`~tscobs.evaluate.Evaluation` (policy means
             and tail fraction are read from it).
         costs: the sensor costs.
-        test: ``welch``, ``mannwhitney`` or ``permutation``.
+        test: one of :data:`tscobs.stats.TESTS` (default ``paired``).
         alpha: significance level.
         margin: return units the best may exceed a mask by and still count as equal.
         best: the reference mask (a search's result); default: the evaluated mask

@@ -136,7 +136,8 @@ def check_budget(
     """Raise a :class:`TscobsError` for a budget that cannot work, before any work.
 
     Counts must be positive integers, the tail in (0, 1], the seed a non-negative
-    integer, and for the Welch test each tail must hold at least 2 policies.
+    integer, and the tail large enough for ``test``
+    (:func:`tscobs.stats.check_test_budget`).
     """
     if not _positive_int(n_policies):
         raise TscobsError(
@@ -150,11 +151,8 @@ def check_budget(
         raise TscobsError(f"tail must be in (0, 1], got {tail}")
     if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
         raise TscobsError(f"the seed must be a non-negative integer, got {seed!r}")
-    if test == "welch" and stats.tail_size(int(n_policies), float(tail)) < 2:
-        raise TscobsError(
-            f"the Welch test needs at least 2 policies in each tail; {n_policies} "
-            f"policies with tail {tail} give 1: raise --policies or --tail"
-        )
+    if test is not None:
+        stats.check_test_budget(int(n_policies), float(tail), test)
 
 
 def tasks(
@@ -321,7 +319,7 @@ def compare(
     seed: int = 0,
     tail: float = 0.15,
     *,
-    test: str = "welch",
+    test: str = stats.DEFAULT_TEST,
     alternative: stats.Alternative = "greater",
     confidence: float = 0.95,
     batch_size: int = DEFAULT_BATCH,
@@ -338,10 +336,10 @@ def compare(
         n_rollouts: episodes per policy.
         seed: the experiment seed.
         tail: the right-tail fraction.
-        test: ``welch`` (default), ``mannwhitney`` or ``permutation``.
+        test: one of :data:`tscobs.stats.TESTS` (default ``paired``).
         alternative: about the reference's tail; ``greater`` asks whether the first
             mask's tail beats each other mask's.
-        confidence: level of the bootstrap interval of each tail-mean difference.
+        confidence: level of the interval of each tail-mean difference.
         batch_size: policies per task.
         progress: called with the number of rollouts finished after each task.
         executor: where tasks run (see :func:`evaluate`); one pool serves every mask.

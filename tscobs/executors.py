@@ -10,7 +10,9 @@ problem, and so its environment (a SUMO simulation, say), alive between tasks.
   one copy of the problem for all its tasks.
 * ``ray``: Ray tasks on an existing cluster (``address``) or a local one; Ray is the
   ``ray`` extra.
-* any :class:`concurrent.futures.Executor` (e.g. Dask's ``Client.get_executor()``).
+* any :class:`concurrent.futures.Executor` (e.g. Dask's ``Client.get_executor()``);
+* ``stored``: nothing runs; a task raises :class:`NotStoredError`. For replaying a
+  search or a comparison from its result store with a guarantee of no new rollouts.
 
 A task that fails, or whose worker dies, is retried up to ``retries`` times; a task
 that fails every time raises :class:`TaskFailedError`, naming mask, policies and seed.
@@ -35,16 +37,18 @@ from tscobs.tasks import Task
 __all__ = [
     "EXECUTORS",
     "External",
+    "NotStoredError",
     "Processes",
     "RayExecutor",
     "Runner",
     "Serial",
+    "StoredOnly",
     "TaskFailedError",
     "make_executor",
     "running",
 ]
 
-EXECUTORS = ("serial", "process", "ray")
+EXECUTORS = ("serial", "process", "ray", "stored")
 DEFAULT_RETRIES = 3
 
 
@@ -61,6 +65,10 @@ class TaskFailedError(TscobsError, RuntimeError):
             f"policies {span}, seed {task.seed}: {cause}"
         )
         self.task = task
+
+
+class NotStoredError(TscobsError, LookupError):
+    """A replay needed rollouts that its store does not hold."""
 
 
 class Runner(Protocol):
@@ -102,6 +110,25 @@ class Serial:
                     if attempt > self.retries:
                         raise TaskFailedError(task, attempt, error) from error
             yield task, result
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+class StoredOnly:
+    """Run nothing: every task is refused, so results come from the store alone."""
+
+    def run(
+        self, problem: Problem, tasks: Sequence[Task]
+    ) -> Iterator[tuple[Task, Rollouts]]:
+        """Refuse the first task (if there is one)."""
+        for task in tasks:
+            raise NotStoredError(
+                f"the store does not hold mask {task.mask} ({task.mask.bitstring}) "
+                f"at this budget (policies from {task.policies[0]}, seed "
+                f"{task.seed}); run without --executor stored to compute it"
+            )
+        yield from ()
 
     def close(self) -> None:
         """Nothing to release."""
@@ -368,6 +395,8 @@ def make_executor(
     """A runner from a name (``serial``, ``process``, ``ray``) or an Executor."""
     if spec is None or spec == "serial":
         return Serial(retries)
+    if spec == "stored":
+        return StoredOnly()
     if isinstance(spec, str):
         if spec == "process":
             return Processes(workers, retries)

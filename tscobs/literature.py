@@ -23,7 +23,7 @@ import pandas as pd
 
 from tscobs import stats
 from tscobs.errors import TscobsError
-from tscobs.evaluate import Evaluation, Progress, evaluate
+from tscobs.evaluate import Evaluation, Progress, check_budget, evaluate
 from tscobs.features import Mask
 
 __all__ = ["CATALOGUE", "GROUPS", "Entry", "RankRow", "Ranking", "rank"]
@@ -177,7 +177,7 @@ def rank(
     seed: int = 0,
     tail: float = 0.15,
     *,
-    test: str = "welch",
+    test: str = stats.DEFAULT_TEST,
     confidence: float = 0.95,
     costs: Any = None,
     batch_size: int = 10,
@@ -204,6 +204,7 @@ def rank(
         store: the result store (as for :func:`evaluate`).
     """
     stats.check_test(test)
+    check_budget(n_policies, n_rollouts, tail, seed, test)
     if not entries:
         raise TscobsError("no observation space to rank")
     missing = sorted({g for e in entries for g in e.groups} - set(problem.space.groups))

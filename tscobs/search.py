@@ -2,8 +2,11 @@
 
 From the current mask the climb evaluates every neighbour (one group flipped) that has
 not been the current mask before, tests each neighbour's right tail against the current
-one's, and moves to the best neighbour that is significantly better (p < alpha); it
-stops when none is. A mask is evaluated at most once per :func:`hill_climb` call,
+one's (the paired test by default), corrects the step's p-values for the number of
+neighbours tested (Holm's step-down by default), and moves to the best neighbour that
+is significantly better (adjusted p < alpha); it stops when none is. The correction
+keeps the chance that a step makes a false move at alpha, however many neighbours it
+tests. A mask is evaluated at most once per :func:`hill_climb` call,
 however many climbs and steps reach it: all climbs of a multi-start search share the
 evaluations.
 """
@@ -47,11 +50,14 @@ class Trial:
         mask: the neighbour.
         tail_mean: its tail mean.
         p_value: p-value of "the neighbour's tail is greater than the current one's".
+        p_adjusted: ``p_value`` corrected for the step's comparisons; a move needs
+            it below alpha.
     """
 
     mask: Mask
     tail_mean: float
     p_value: float
+    p_adjusted: float
 
 
 @dataclass(frozen=True)
@@ -64,12 +70,14 @@ class Step:
         p_value: the p-value of the move into this mask from the previous step
             (``None`` at the start).
         trials: the neighbours tested from this mask, in the order tested.
+        p_adjusted: the move's corrected p-value (``None`` at the start).
     """
 
     mask: Mask
     tail_mean: float
     p_value: float | None
     trials: tuple[Trial, ...]
+    p_adjusted: float | None = None
 
 
 @dataclass(frozen=True)
@@ -90,6 +98,11 @@ class Climb:
     def best(self) -> Mask:
         """The mask the climb returned."""
         return self.path[-1].mask
+
+    @property
+    def moved(self) -> bool:
+        """Whether the climb left its start."""
+        return len(self.path) > 1
 
 
 @dataclass(frozen=True)
@@ -133,6 +146,11 @@ class SearchResult:
     def n_evaluated(self) -> int:
         """Distinct masks evaluated over all climbs."""
         return len(self.evaluations)
+
+    @property
+    def n_moved(self) -> int:
+        """How many climbs left their start."""
+        return sum(c.moved for c in self.climbs)
 
     @property
     def mean_evaluated(self) -> float:
@@ -181,6 +199,7 @@ class SearchResult:
                 "bits": step.mask.bitstring,
                 "tail_mean": step.tail_mean,
                 "p_value": step.p_value,
+                "p_adjusted": step.p_adjusted,
             }
             for i, climb in enumerate(self.climbs)
             for j, step in enumerate(climb.path)
@@ -209,7 +228,8 @@ def hill_climb(
     seed: int = 0,
     tail: float = 0.15,
     alpha: float = 0.05,
-    test: str = "welch",
+    test: str = stats.DEFAULT_TEST,
+    correction: str = "holm",
     strategy: Strategy = "best",
     batch_size: int = DEFAULT_BATCH,
     progress: Progress | None = None,
@@ -227,11 +247,15 @@ def hill_climb(
         seed: the experiment seed (the same for every mask: common random numbers).
         tail: the right-tail fraction, in (0, 1].
         alpha: significance level of a move, in (0, 1).
-        test: ``welch`` (default), ``mannwhitney`` or ``permutation``.
+        test: one of :data:`tscobs.stats.TESTS` (default ``paired``).
+        correction: the step's multiple-comparison correction, ``holm`` (default),
+            ``bonferroni`` or ``none`` (:func:`tscobs.stats.adjust`).
         strategy: ``best`` evaluates every untried neighbour and moves to the best
-            significant one (highest tail mean; ties: lower p-value, then bit order);
-            ``first`` tests neighbours in space order and moves to the first
-            significant one.
+            significant one after the correction (highest tail mean; ties: lower
+            p-value, then bit order); ``first`` tests neighbours in space order and
+            moves to the first significant one, each judged at alpha / m for the m
+            untried neighbours (Bonferroni, the only correction that can judge a
+            neighbour before the others are tested; ``none`` uses alpha).
         batch_size: policies per task.
         progress: called with the number of rollouts finished after each task.
         executor: where tasks run (see :func:`tscobs.evaluate`); one pool serves
@@ -244,6 +268,7 @@ def hill_climb(
         A :class:`SearchResult`.
     """
     stats.check_test(test)
+    stats.check_correction(correction)
     check_budget(n_policies, n_rollouts, tail, seed, test)
     if not 0.0 < alpha < 1.0:
         raise TscobsError(f"alpha must be in (0, 1), got {alpha}")
@@ -260,6 +285,7 @@ def hill_climb(
             tail,
             alpha,
             test,
+            correction,
             strategy,
             batch_size,
             progress,
@@ -278,8 +304,9 @@ def _summary(result: SearchResult) -> dict[str, Any]:
         "best": str(result.best),
         "counts": {str(m): c for m, c in result.counts.items()},
         "n_evaluated": result.n_evaluated,
+        "n_moved": result.n_moved,
         "paths": [
-            [(str(s.mask), s.tail_mean, s.p_value) for s in c.path]
+            [(str(s.mask), s.tail_mean, s.p_value, s.p_adjusted) for s in c.path]
             for c in result.climbs
         ],
     }
@@ -294,6 +321,7 @@ def _climb_all(
     tail: float,
     alpha: float,
     test: str,
+    correction: str,
     strategy: str,
     batch_size: int,
     progress: Progress | None,
@@ -339,32 +367,52 @@ def _climb_all(
         used = {first}
         visited = {first}
         current = first
-        p_in: float | None = None
+        moved_in: Trial | None = None
         path: list[Step] = []
         while True:
-            trials: list[Trial] = []
+            untried = [n for n in current.neighbours() if n not in visited]
+            tested_here: list[tuple[Mask, float]] = []
             chosen: Trial | None = None
-            for neighbour in current.neighbours():
-                if neighbour in visited:
-                    continue
-                used.add(neighbour)
-                trial = Trial(
-                    neighbour, get(neighbour).tail_mean, p_better(neighbour, current)
-                )
-                trials.append(trial)
-                if strategy == "first" and trial.p_value < alpha:
-                    chosen = trial
-                    break
-            if strategy == "best":
-                significant = [t for t in trials if t.p_value < alpha]
-                if significant:
-                    chosen = min(
+            if strategy == "first":
+                level = alpha / len(untried) if correction != "none" else alpha
+                for neighbour in untried:
+                    p = p_better(neighbour, current)
+                    tested_here.append((neighbour, p))
+                    if p < level:
+                        break
+            else:
+                tested_here = [(n, p_better(n, current)) for n in untried]
+            if strategy == "first" and correction != "none":
+                # Judged against alpha / m as found: Bonferroni over the m untried.
+                adjusted = [min(1.0, len(untried) * p) for _, p in tested_here]
+            else:
+                adjusted = stats.adjust([p for _, p in tested_here], correction)
+            used.update(n for n, _ in tested_here)
+            trials = [
+                Trial(n, get(n).tail_mean, p, a)
+                for (n, p), a in zip(tested_here, adjusted, strict=True)
+            ]
+            significant = [t for t in trials if t.p_adjusted < alpha]
+            if significant:
+                chosen = (
+                    significant[0]
+                    if strategy == "first"
+                    else min(
                         significant, key=lambda t: (-t.tail_mean, t.p_value, t.mask)
                     )
-            path.append(Step(current, get(current).tail_mean, p_in, tuple(trials)))
+                )
+            path.append(
+                Step(
+                    current,
+                    get(current).tail_mean,
+                    None if moved_in is None else moved_in.p_value,
+                    tuple(trials),
+                    None if moved_in is None else moved_in.p_adjusted,
+                )
+            )
             if chosen is None:
                 break
-            current, p_in = chosen.mask, chosen.p_value
+            current, moved_in = chosen.mask, chosen
             visited.add(current)
         climbs.append(Climb(first, tuple(path), len(used)))
     settings = {
@@ -375,6 +423,7 @@ def _climb_all(
         "tail": tail,
         "alpha": alpha,
         "test": test,
+        "correction": correction,
         "strategy": strategy,
         "starts": [str(s) for s in starts],
     }

@@ -2,30 +2,42 @@
 
 The method judges a mask by the *right tail* of its policies' mean returns: the best
 ``tail`` fraction of the random policies, which stands for what a trained agent could
-reach. Two masks are compared on their tails with
+reach. Two masks are compared on their tails with one of :data:`TESTS`:
 
-* ``welch``: Welch's unequal-variance t-test on the two tails (the paper's choice);
-* ``mannwhitney``: the Mann-Whitney U test on the two tails;
-* ``permutation``: a permutation test of the difference of tail means that permutes the
-  *full* samples of per-policy means between the masks and recomputes both tails each
-  time. Tails are order statistics, not independent draws, so the t-test's p-value is
-  only approximate; the permutation test is exact under exchangeability of the
-  policies' means between the masks.
+* ``paired`` (the default): a paired t-test of the tail-mean difference over the
+  policy indices that both masks share. Each policy gets the influence value of the
+  upper-tail mean, ``psi_i = q + max(x_i - q, 0) * n / k`` (q the k-th largest of
+  the n per-policy means), whose mean is exactly the tail mean; the test is a
+  one-sample t-test on ``psi_i(A) - psi_i(B)`` with ``k - 1`` degrees of freedom
+  (only the policies in a tail carry the variance). It uses the pairing that common
+  random numbers create, and it is calibrated (docs/statistics.md has the
+  derivation and the simulations);
+* ``paired-bootstrap``: a paired bootstrap of the tail-mean difference (policy
+  indices resampled jointly, SciPy's BCa interval, p-value from the shifted
+  bootstrap distribution);
+* ``welch``: Welch's t-test on the two tails (the paper's choice, kept for
+  reproducing it). Tails are order statistics, not independent draws, so it is
+  liberal: 6-17 % false positives at alpha 0.05 (docs/statistics.md);
+* ``mannwhitney``: the Mann-Whitney U test on the two tails (also liberal);
+* ``permutation``: a permutation test of the difference of tail means that permutes
+  the *full* samples between the masks and recomputes both tails each time (SciPy's
+  ``permutation_test``); exact under exchangeability, but it ignores the pairing.
+
+The unpaired tests treat the two samples as independent. Under common random numbers
+they are not (policy k has the same weights for the shared groups under both masks),
+and that does not make them safe: the pairing hides real differences from them, while
+Welch's and Mann-Whitney's own liberality stays (Welch still over-rejects at a
+per-policy correlation of 0.5).
 
 Alternatives follow SciPy: ``greater`` (the default) tests whether the first sample's
-tail is greater than the second's.
-
-All three tests, and the bootstrap interval, treat the two samples as independent.
-Under common random numbers they are not: policy k has the same weights for the shared
-groups under both masks, so the samples are positively correlated. That makes the
-tests conservative (a real difference is harder to call significant, a false one no
-easier), which is the safe side for a search that must justify every move.
+tail is greater than the second's. :func:`adjust` corrects the p-values of the
+comparisons one search step makes (Holm's step-down by default).
 """
 
 from __future__ import annotations
 
-import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -35,17 +47,28 @@ from scipy import stats as sps
 from tscobs.errors import TscobsError, UnknownNameError, unknown
 
 __all__ = [
+    "CORRECTIONS",
+    "DEFAULT_TEST",
+    "MIN_PAIRED_TAIL",
+    "PAIRED_TESTS",
     "TESTS",
     "Alternative",
+    "StatsError",
     "TailComparison",
     "TestResult",
+    "adjust",
     "bootstrap_ci",
+    "check_correction",
     "check_test",
+    "check_test_budget",
     "compare_tails",
     "mann_whitney",
+    "paired_bootstrap",
+    "paired_tail_test",
     "permutation_test",
     "right_tail",
     "t_interval",
+    "tail_influence",
     "tail_mean",
     "tail_mean_ci",
     "tail_size",
@@ -54,8 +77,16 @@ __all__ = [
 
 Alternative = Literal["greater", "less", "two-sided"]
 _ALTERNATIVES = ("greater", "less", "two-sided")
-TESTS = ("welch", "mannwhitney", "permutation")
+TESTS = ("paired", "paired-bootstrap", "welch", "mannwhitney", "permutation")
 """The names of the tail tests."""
+DEFAULT_TEST = "paired"
+"""The test used unless another is asked for."""
+PAIRED_TESTS = ("paired", "paired-bootstrap")
+"""The tests that pair policies by index (both masks need the same policies)."""
+MIN_PAIRED_TAIL = 5
+"""The fewest policies a tail may hold for the paired tests."""
+CORRECTIONS = ("holm", "bonferroni", "none")
+"""Multiple-comparison corrections for one search step's p-values."""
 
 
 class StatsError(TscobsError, ValueError):
@@ -64,7 +95,7 @@ class StatsError(TscobsError, ValueError):
 
 @dataclass(frozen=True)
 class TestResult:
-    """A test's statistic and p-value (``df`` for the t-test, else ``None``)."""
+    """A test's statistic and p-value (``df`` for the t-tests, else ``None``)."""
 
     statistic: float
     p_value: float
@@ -81,7 +112,8 @@ class TailComparison:
         statistic: the test statistic.
         p_value: the p-value.
         difference: tail mean of the first minus tail mean of the second.
-        ci_low: lower end of the bootstrap confidence interval of ``difference``.
+        ci_low: lower end of the confidence interval of ``difference`` (the paired
+            t-interval for ``paired``, a bootstrap interval otherwise).
         ci_high: upper end of that interval.
         confidence: the interval's confidence level.
         n_tail: the tail sizes (first, second).
@@ -104,6 +136,12 @@ def check_test(test: str) -> None:
         raise UnknownNameError(unknown("test", test, TESTS))
 
 
+def check_correction(correction: str) -> None:
+    """Raise an UnknownNameError unless ``correction`` is in :data:`CORRECTIONS`."""
+    if correction not in CORRECTIONS:
+        raise UnknownNameError(unknown("correction", correction, CORRECTIONS))
+
+
 def _check_alternative(alternative: str) -> None:
     if alternative not in _ALTERNATIVES:
         raise UnknownNameError(unknown("alternative", alternative, _ALTERNATIVES))
@@ -123,6 +161,27 @@ def tail_size(n: int, tail: float) -> int:
     return max(1, math.ceil(tail * n - 1e-9))
 
 
+def check_test_budget(n_policies: int, tail: float, test: str) -> None:
+    """Raise a :class:`StatsError` when ``test`` cannot judge tails of this size.
+
+    The paired tests need :data:`MIN_PAIRED_TAIL` policies in the tail, the Welch
+    test 2; the message says how many policies (or what tail) would do.
+    """
+    need = MIN_PAIRED_TAIL if test in PAIRED_TESTS else 2 if test == "welch" else 1
+    k = tail_size(int(n_policies), float(tail))
+    if k >= need:
+        return
+    policies = math.ceil((need - 1e-9) / float(tail))
+    fraction = math.ceil(100 * need / int(n_policies)) / 100
+    hint = f"use at least {policies} policies" + (
+        f" or a tail of at least {fraction:.2g}" if fraction <= 1 else ""
+    )
+    raise StatsError(
+        f"the {test} test needs at least {need} policies in each tail; "
+        f"{n_policies} policies with tail {tail} give {k}: {hint}"
+    )
+
+
 def right_tail(values: np.ndarray, tail: float) -> np.ndarray:
     """The largest ``tail_size(len(values), tail)`` values, in descending order.
 
@@ -140,12 +199,40 @@ def tail_mean(values: np.ndarray, tail: float) -> float:
     return float(np.mean(right_tail(values, tail)))
 
 
-def _row_tail_means(x: np.ndarray, k: int) -> np.ndarray:
-    """Mean of the k largest entries of each row: (m x n) -> (m,)."""
-    if k == x.shape[1]:
-        return np.asarray(x.mean(axis=1))
-    top = -np.partition(-x, k - 1, axis=1)[:, :k]
-    return np.asarray(top.mean(axis=1))
+def _tail_means(x: np.ndarray, k: int, axis: int = -1) -> np.ndarray:
+    """Mean of the k largest entries along ``axis``."""
+    x = np.moveaxis(np.asarray(x, dtype=np.float64), axis, -1)
+    if k == x.shape[-1]:
+        return np.asarray(x.mean(axis=-1))
+    top = -np.partition(-x, k - 1, axis=-1)[..., :k]
+    return np.asarray(top.mean(axis=-1))
+
+
+def tail_influence(values: np.ndarray, tail: float) -> np.ndarray:
+    """Each value's influence value for the upper-tail mean.
+
+    With q the k-th largest of the n values (k = :func:`tail_size`), value i gets
+    ``q + max(x_i - q, 0) * n / k``. Their mean is exactly the tail mean, and their
+    spread is that of the tail mean's influence function (the upper superquantile's),
+    so a t-statistic over them is the delta-method test of the tail mean.
+    """
+    x = np.asarray(values, dtype=np.float64).reshape(-1)
+    n = len(x)
+    k = tail_size(n, tail)
+    q = float(-np.partition(-x, k - 1)[k - 1])
+    return np.asarray(q + np.maximum(x - q, 0.0) * (n / k))
+
+
+def _paired(a: np.ndarray, b: np.ndarray, test: str) -> tuple[np.ndarray, np.ndarray]:
+    x = np.asarray(a, dtype=np.float64).reshape(-1)
+    y = np.asarray(b, dtype=np.float64).reshape(-1)
+    if len(x) != len(y):
+        raise StatsError(
+            f"the {test} test pairs policies by index, so both masks need the same "
+            f"policies; got {len(x)} and {len(y)} (evaluate both with the same "
+            "--policies, or use --test permutation)"
+        )
+    return x, y
 
 
 def _p_from_sides(greater: float, less: float, alternative: str) -> float:
@@ -156,10 +243,110 @@ def _p_from_sides(greater: float, less: float, alternative: str) -> float:
     return min(1.0, 2.0 * min(greater, less))
 
 
+def paired_tail_test(
+    a_means: np.ndarray,
+    b_means: np.ndarray,
+    tail: float,
+    *,
+    alternative: Alternative = "greater",
+    confidence: float = 0.95,
+) -> tuple[TestResult, tuple[float, float]]:
+    """The paired influence-value t-test of tail_mean(a) - tail_mean(b).
+
+    Args:
+        a_means: (n,) per-policy mean returns under the first mask, in policy order.
+        b_means: (n,) the same policies' means under the second mask.
+        tail: the tail fraction, in (0, 1].
+        alternative: ``greater`` tests tail_mean(a) > tail_mean(b).
+        confidence: level of the two-sided t-interval of the difference.
+
+    Returns:
+        (t, p-value, df = k - 1) and the t-interval of the difference. Identical
+        influence values (no difference at all) give t = 0, p = 1 and a zero-width
+        interval.
+    """
+    _check_alternative(alternative)
+    x, y = _paired(a_means, b_means, "paired")
+    n = len(x)
+    k = tail_size(n, tail)
+    if k < 2:
+        raise StatsError(
+            f"the paired test needs at least 2 policies in the tail, got {k}"
+        )
+    d = tail_influence(x, tail) - tail_influence(y, tail)
+    diff = float(d.mean())
+    df = float(k - 1)
+    se = float(d.std(ddof=1)) / math.sqrt(n)
+    if se == 0.0:
+        if diff == 0.0:
+            return TestResult(0.0, 1.0, df), (0.0, 0.0)
+        up = 0.0 if diff > 0 else 1.0
+        p = _p_from_sides(up, 1.0 - up, alternative)
+        return TestResult(math.copysign(math.inf, diff), p, df), (diff, diff)
+    t = diff / se
+    p = _p_from_sides(float(sps.t.sf(t, df)), float(sps.t.cdf(t, df)), alternative)
+    half = float(sps.t.ppf(0.5 + confidence / 2.0, df)) * se
+    return TestResult(t, p, df), (diff - half, diff + half)
+
+
+def paired_bootstrap(
+    a_means: np.ndarray,
+    b_means: np.ndarray,
+    tail: float,
+    *,
+    alternative: Alternative = "greater",
+    confidence: float = 0.95,
+    n_resamples: int = 2_000,
+    seed: int = 0,
+) -> tuple[TestResult, tuple[float, float]]:
+    """A paired bootstrap of tail_mean(a) - tail_mean(b) (SciPy's, BCa interval).
+
+    Policy indices are resampled jointly. The p-value is the share of bootstrap
+    differences, shifted to a null mean, at least as extreme as the observed one:
+    ``(1 + #{d* - d >= d}) / (1 + B)`` for ``greater``.
+
+    Returns:
+        (the observed difference, p-value) and the BCa interval.
+    """
+    _check_alternative(alternative)
+    x, y = _paired(a_means, b_means, "paired-bootstrap")
+    k = tail_size(len(x), tail)
+
+    def statistic(u: np.ndarray, v: np.ndarray, axis: int = -1) -> np.ndarray:
+        return _tail_means(u, k, axis) - _tail_means(v, k, axis)
+
+    observed = float(statistic(x, y))
+    if np.ptp(x - y) == 0.0:
+        # x = y + c: every resample's difference is c.
+        up = 1.0 if observed == 0.0 else 0.0 if observed > 0 else 1.0
+        down = 1.0 if observed == 0.0 else 1.0 - up
+        p = _p_from_sides(up, down, alternative)
+        return TestResult(observed, p), (observed, observed)
+    result = sps.bootstrap(
+        (x, y),
+        statistic,
+        paired=True,
+        vectorized=True,
+        n_resamples=n_resamples,
+        confidence_level=confidence,
+        method="BCa",
+        rng=np.random.default_rng(seed),
+    )
+    null = np.asarray(result.bootstrap_distribution) - observed
+    slack = 1e-9 * max(1.0, abs(observed))
+    greater = (1 + int(np.sum(null >= observed - slack))) / (1 + len(null))
+    less = (1 + int(np.sum(null <= observed + slack))) / (1 + len(null))
+    low, high = result.confidence_interval
+    return TestResult(observed, _p_from_sides(greater, less, alternative)), (
+        float(low),
+        float(high),
+    )
+
+
 def welch(
     a: np.ndarray, b: np.ndarray, alternative: Alternative = "greater"
 ) -> TestResult:
-    """Welch's t-test of mean(a) against mean(b).
+    """Welch's t-test of mean(a) against mean(b) (SciPy's ``ttest_ind``).
 
     Args:
         a: (n_a,) first sample, e.g. a right tail; at least 2 values.
@@ -179,10 +366,8 @@ def welch(
             f"the Welch test needs at least 2 values in each tail, got {len(x)} and "
             f"{len(y)}; raise the number of policies or the tail fraction"
         )
-    va, vb = x.var(ddof=1) / len(x), y.var(ddof=1) / len(y)
-    diff = float(x.mean() - y.mean())
-    se2 = va + vb
-    if se2 == 0.0:
+    if x.var() == 0.0 and y.var() == 0.0:
+        diff = float(x.mean() - y.mean())
         if diff == 0.0:
             return TestResult(0.0, 1.0, math.nan)
         up = 0.0 if diff > 0 else 1.0
@@ -191,13 +376,8 @@ def welch(
             _p_from_sides(up, 1 - up, alternative),
             math.nan,
         )
-    t = diff / math.sqrt(se2)
-    df = se2**2 / (va**2 / (len(x) - 1) + vb**2 / (len(y) - 1))
-    greater = float(sps.t.sf(t, df))
-    less = float(sps.t.cdf(t, df))
-    if alternative == "two-sided":
-        return TestResult(t, float(2.0 * sps.t.sf(abs(t), df)), df)
-    return TestResult(t, _p_from_sides(greater, less, alternative), df)
+    result = sps.ttest_ind(x, y, equal_var=False, alternative=alternative)
+    return TestResult(float(result.statistic), float(result.pvalue), float(result.df))
 
 
 def mann_whitney(
@@ -214,11 +394,10 @@ def mann_whitney(
     y = np.asarray(b, dtype=np.float64).reshape(-1)
     if len(x) < 1 or len(y) < 1:
         raise StatsError("the Mann-Whitney test needs at least one value in each tail")
-    u = float(np.sum(x[:, None] > y[None, :]) + 0.5 * np.sum(x[:, None] == y[None, :]))
     if np.all(np.concatenate([x, y]) == x[0]):
-        return TestResult(u, 1.0)
+        return TestResult(0.5 * len(x) * len(y), 1.0)
     result = sps.mannwhitneyu(x, y, alternative=alternative)
-    return TestResult(u, float(result.pvalue))
+    return TestResult(float(result.statistic), float(result.pvalue))
 
 
 def permutation_test(
@@ -230,14 +409,13 @@ def permutation_test(
     n_resamples: int = 10_000,
     seed: int = 0,
 ) -> TestResult:
-    """Permutation test of tail_mean(a) - tail_mean(b).
+    """Pooled permutation test of tail_mean(a) - tail_mean(b) (SciPy's).
 
     The pooled per-policy means are split at random into samples of the original sizes
-    and both tail means recomputed; the one-sided p-value is the share of splits whose
-    difference is at least as extreme as the observed one, the two-sided one twice the
-    smaller one-sided p-value (as in SciPy). When there are no more distinct splits
-    than ``n_resamples`` they are all enumerated (an exact test); otherwise the Monte
-    Carlo p-value is ``(1 + hits) / (1 + n_resamples)``.
+    and both tail means recomputed. SciPy enumerates every split when there are no
+    more than ``n_resamples`` (an exact test), and otherwise gives the Monte Carlo
+    p-value ``(1 + hits) / (1 + n_resamples)``; two-sided is twice the smaller
+    one-sided p-value.
 
     Args:
         a_means: (n_a,) per-policy mean returns under the first mask (the full sample,
@@ -252,46 +430,20 @@ def permutation_test(
     x = np.asarray(a_means, dtype=np.float64).reshape(-1)
     y = np.asarray(b_means, dtype=np.float64).reshape(-1)
     ka, kb = tail_size(len(x), tail), tail_size(len(y), tail)
-    observed = float(_row_tail_means(x[None], ka)[0] - _row_tail_means(y[None], kb)[0])
-    pooled = np.concatenate([x, y])
-    n, na = len(pooled), len(x)
-    # Float sums of the same values in another order differ in the last bits.
-    slack = 1e-9 * max(1.0, abs(observed))
 
-    def count(diffs: np.ndarray) -> tuple[int, int]:
-        return (
-            int(np.sum(diffs >= observed - slack)),
-            int(np.sum(diffs <= observed + slack)),
-        )
+    def statistic(u: np.ndarray, v: np.ndarray, axis: int = -1) -> np.ndarray:
+        return _tail_means(u, ka, axis) - _tail_means(v, kb, axis)
 
-    hits = np.zeros(2, dtype=np.int64)
-    if math.comb(n, na) <= n_resamples:
-        combos = np.array(list(itertools.combinations(range(n), na)), dtype=np.intp)
-        in_a = np.zeros((len(combos), n), dtype=bool)
-        in_a[np.arange(len(combos))[:, None], combos] = True
-        values = np.broadcast_to(pooled, in_a.shape)
-        sa = values[in_a].reshape(len(combos), na)
-        sb = values[~in_a].reshape(len(combos), n - na)
-        hits += count(_row_tail_means(sa, ka) - _row_tail_means(sb, kb))
-        total, extra = len(combos), 0
-    else:
-        generator = np.random.default_rng(seed)
-        chunk = max(1, min(n_resamples, 2_000_000 // max(n, 1)))
-        done = 0
-        while done < n_resamples:
-            m = min(chunk, n_resamples - done)
-            shuffled = generator.permuted(np.broadcast_to(pooled, (m, n)), axis=1)
-            diffs = _row_tail_means(shuffled[:, :na], ka) - _row_tail_means(
-                shuffled[:, na:], kb
-            )
-            hits += count(diffs)
-            done += m
-        total, extra = n_resamples, 1
-    greater, less = ((int(h) + extra) / (total + extra) for h in hits)
-    # Two-sided as in SciPy: twice the smaller one-sided p-value (the null
-    # distribution of a tail-mean difference need not be symmetric).
-    p = _p_from_sides(greater, less, alternative)
-    return TestResult(observed, float(p))
+    result = sps.permutation_test(
+        (x, y),
+        statistic,
+        permutation_type="independent",
+        vectorized=True,
+        n_resamples=n_resamples,
+        alternative=alternative,
+        rng=np.random.default_rng(seed),
+    )
+    return TestResult(float(result.statistic), float(result.pvalue))
 
 
 def bootstrap_ci(
@@ -303,35 +455,33 @@ def bootstrap_ci(
     n_resamples: int = 2_000,
     seed: int = 0,
 ) -> tuple[float, float]:
-    """Percentile bootstrap interval of tail_mean(a) - tail_mean(b).
+    """Percentile bootstrap interval of tail_mean(a) - tail_mean(b), unpaired.
 
-    Each sample of per-policy means is resampled with replacement, its tail retaken, and
-    the difference recorded; the interval spans the central ``confidence`` share.
-
-    Args:
-        a_means: (n_a,) per-policy mean returns under the first mask.
-        b_means: (n_b,) the same under the second mask.
-        tail: the tail fraction, in (0, 1].
-        confidence: the interval's level, in (0, 1).
-        n_resamples: bootstrap resamples.
-        seed: seed of the resampling.
+    Each sample is resampled on its own (SciPy's ``bootstrap``), its tail retaken,
+    and the interval spans the central ``confidence`` share of the differences.
     """
     if not 0.0 < confidence < 1.0:
         raise StatsError(f"confidence must be in (0, 1), got {confidence}")
     x = np.asarray(a_means, dtype=np.float64).reshape(-1)
     y = np.asarray(b_means, dtype=np.float64).reshape(-1)
     ka, kb = tail_size(len(x), tail), tail_size(len(y), tail)
-    generator = np.random.default_rng(seed)
-    diffs = np.empty(n_resamples)
-    chunk = max(1, 2_000_000 // max(len(x) + len(y), 1))
-    for start in range(0, n_resamples, chunk):
-        m = min(chunk, n_resamples - start)
-        ra = x[generator.integers(0, len(x), size=(m, len(x)))]
-        rb = y[generator.integers(0, len(y), size=(m, len(y)))]
-        diffs[start : start + m] = _row_tail_means(ra, ka) - _row_tail_means(rb, kb)
-    half = (1.0 - confidence) / 2.0
-    low, high = np.quantile(diffs, [half, 1.0 - half])
-    return float(low), float(high)
+    if np.ptp(x) == 0.0 and np.ptp(y) == 0.0:
+        d = float(x[0] - y[0])
+        return d, d
+
+    def statistic(u: np.ndarray, v: np.ndarray, axis: int = -1) -> np.ndarray:
+        return _tail_means(u, ka, axis) - _tail_means(v, kb, axis)
+
+    result = sps.bootstrap(
+        (x, y),
+        statistic,
+        vectorized=True,
+        n_resamples=n_resamples,
+        confidence_level=confidence,
+        method="percentile",
+        rng=np.random.default_rng(seed),
+    )
+    return float(result.confidence_interval.low), float(result.confidence_interval.high)
 
 
 def compare_tails(
@@ -339,7 +489,7 @@ def compare_tails(
     b_means: np.ndarray,
     tail: float = 0.15,
     *,
-    test: str = "welch",
+    test: str = DEFAULT_TEST,
     alternative: Alternative = "greater",
     confidence: float = 0.95,
     n_resamples: int = 10_000,
@@ -349,20 +499,39 @@ def compare_tails(
     """Compare the right tails of two samples of per-policy mean returns.
 
     Args:
-        a_means: (n_a,) per-policy means under the first mask.
-        b_means: (n_b,) per-policy means under the second mask.
+        a_means: (n_a,) per-policy means under the first mask, in policy order.
+        b_means: (n_b,) per-policy means under the second mask; the paired tests
+            need the same policies (n_b = n_a, index k the same policy).
         tail: the tail fraction, in (0, 1].
-        test: ``welch``, ``mannwhitney`` or ``permutation``.
+        test: one of :data:`TESTS` (default ``paired``).
         alternative: about the first sample's tail; ``greater`` by default.
-        confidence: level of the bootstrap interval of the tail-mean difference.
+        confidence: level of the interval of the tail-mean difference.
         n_resamples: permutation-test resamples.
-        n_bootstrap: bootstrap resamples; 0 skips the interval (NaN bounds).
+        n_bootstrap: bootstrap resamples (the unpaired tests' interval and the
+            paired bootstrap); 0 skips the unpaired tests' interval (NaN bounds).
         seed: seed of the permutation test and the bootstrap.
     """
     check_test(test)
     _check_alternative(alternative)
+    if not 0.0 < confidence < 1.0:
+        raise StatsError(f"confidence must be in (0, 1), got {confidence}")
     ta, tb = right_tail(a_means, tail), right_tail(b_means, tail)
-    if test == "welch":
+    interval: tuple[float, float] | None = None
+    if test == "paired":
+        result, interval = paired_tail_test(
+            a_means, b_means, tail, alternative=alternative, confidence=confidence
+        )
+    elif test == "paired-bootstrap":
+        result, interval = paired_bootstrap(
+            a_means,
+            b_means,
+            tail,
+            alternative=alternative,
+            confidence=confidence,
+            n_resamples=max(n_bootstrap, 1_000),
+            seed=seed,
+        )
+    elif test == "welch":
         result = welch(ta, tb, alternative)
     elif test == "mannwhitney":
         result = mann_whitney(ta, tb, alternative)
@@ -375,28 +544,54 @@ def compare_tails(
             n_resamples=n_resamples,
             seed=seed,
         )
-    if n_bootstrap > 0:
-        low, high = bootstrap_ci(
-            a_means,
-            b_means,
-            tail,
-            confidence=confidence,
-            n_resamples=n_bootstrap,
-            seed=seed,
+    if interval is None:
+        interval = (
+            bootstrap_ci(
+                a_means,
+                b_means,
+                tail,
+                confidence=confidence,
+                n_resamples=n_bootstrap,
+                seed=seed,
+            )
+            if n_bootstrap > 0
+            else (math.nan, math.nan)
         )
-    else:
-        low = high = math.nan
     return TailComparison(
         test=test,
         alternative=alternative,
         statistic=result.statistic,
         p_value=result.p_value,
         difference=float(ta.mean() - tb.mean()),
-        ci_low=low,
-        ci_high=high,
+        ci_low=interval[0],
+        ci_high=interval[1],
         confidence=confidence,
         n_tail=(len(ta), len(tb)),
     )
+
+
+def adjust(p_values: Sequence[float], correction: str = "holm") -> list[float]:
+    """Adjusted p-values of one family of comparisons (e.g. one search step's).
+
+    ``holm``: Holm's step-down (sorted p_(1) <= ... <= p_(m) get
+    ``max_{j <= i} min(1, (m - j + 1) p_(j))``); ``bonferroni``: ``min(1, m p)``;
+    ``none``: as given. Rejecting where the adjusted value is below alpha keeps the
+    family-wise error rate at alpha. Ties keep their given order.
+    """
+    check_correction(correction)
+    p = [float(v) for v in p_values]
+    m = len(p)
+    if correction == "none" or m == 0:
+        return p
+    if correction == "bonferroni":
+        return [min(1.0, m * v) for v in p]
+    order = sorted(range(m), key=lambda i: (p[i], i))
+    out = [0.0] * m
+    running = 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p[i]))
+        out[i] = running
+    return out
 
 
 def t_interval(
@@ -437,7 +632,7 @@ def tail_mean_ci(
     n_resamples: int = 2_000,
     seed: int = 0,
 ) -> tuple[float, float]:
-    """Percentile bootstrap interval of one sample's tail mean.
+    """Percentile bootstrap interval of one sample's tail mean (SciPy's bootstrap).
 
     Args:
         means: (n_policies,) per-policy mean returns.
@@ -450,14 +645,19 @@ def tail_mean_ci(
         raise StatsError(f"confidence must be in (0, 1), got {confidence}")
     x = np.asarray(means, dtype=np.float64).reshape(-1)
     k = tail_size(len(x), tail)
-    generator = np.random.default_rng(seed)
-    values = np.empty(n_resamples)
-    chunk = max(1, 2_000_000 // max(len(x), 1))
-    for start in range(0, n_resamples, chunk):
-        m = min(chunk, n_resamples - start)
-        values[start : start + m] = _row_tail_means(
-            x[generator.integers(0, len(x), size=(m, len(x)))], k
-        )
-    half = (1.0 - confidence) / 2.0
-    low, high = np.quantile(values, [half, 1.0 - half])
-    return float(low), float(high)
+    if np.ptp(x) == 0.0:
+        return float(x[0]), float(x[0])
+
+    def statistic(u: np.ndarray, axis: int = -1) -> np.ndarray:
+        return _tail_means(u, k, axis)
+
+    result = sps.bootstrap(
+        (x,),
+        statistic,
+        vectorized=True,
+        n_resamples=n_resamples,
+        confidence_level=confidence,
+        method="percentile",
+        rng=np.random.default_rng(seed),
+    )
+    return float(result.confidence_interval.low), float(result.confidence_interval.high)

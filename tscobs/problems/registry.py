@@ -50,12 +50,22 @@ def gridworld(
 
 
 def planted(
-    length: int = 20, noise: float = 3.0, policy: str = "linear", hidden: int = 16
+    length: int = 20,
+    noise: float = 3.0,
+    policy: str = "linear",
+    hidden: int = 16,
+    noise_groups: int = 2,
 ) -> GymProblem:
-    """A check problem: informative groups a, b and noise groups noise1, noise2."""
+    """A check problem: informative groups a, b and noise groups noise1, noise2, ..."""
     from tscobs.testing.planted import planted_problem
 
-    return planted_problem(length=length, noise=noise, policy=policy, hidden=hidden)
+    return planted_problem(
+        length=length,
+        noise=noise,
+        policy=policy,
+        hidden=hidden,
+        noise_groups=noise_groups,
+    )
 
 
 def paddle(

@@ -1,7 +1,8 @@
-"""A problem with a known answer: two informative feature groups and two of pure noise.
+"""A problem with a known answer: two informative feature groups and some of pure noise.
 
-Each step shows a fresh context: ``a`` and ``b``, uniform in [-1, 1], and ``noise1`` and
-``noise2``, uniform in [-noise, noise] and unrelated to anything. The right action is 1
+Each step shows a fresh context: ``a`` and ``b``, uniform in [-1, 1], and ``noise1``,
+``noise2`` (``noise_groups`` of them, two by default), uniform in [-noise, noise] and
+unrelated to anything. The right action is 1
 when ``a + b > 0`` and 0 otherwise; it earns 1, the wrong one 0. An episode lasts
 ``length`` steps. A policy needs both ``a`` and ``b`` to be right every time, and the
 noise groups can only disturb a random policy's choice, so a search must keep ``a+b``
@@ -22,21 +23,29 @@ import numpy as np
 from tscobs.problems.base import GymProblem
 from tscobs.seeding import splitmix64
 
-__all__ = ["GROUPS", "BatchedPlanted", "PlantedEnv", "planted_problem"]
+__all__ = ["GROUPS", "BatchedPlanted", "PlantedEnv", "groups", "planted_problem"]
 
 GROUPS: dict[str, list[int]] = {"a": [0], "b": [1], "noise1": [2], "noise2": [3]}
-"""The feature groups; ``a`` and ``b`` are informative, the others noise."""
+"""The feature groups (with two noise groups); ``a`` and ``b`` are informative."""
+
+
+def groups(noise_groups: int = 2) -> dict[str, list[int]]:
+    """The feature groups with ``noise_groups`` noise groups."""
+    return {"a": [0], "b": [1]} | {
+        f"noise{i + 1}": [2 + i] for i in range(int(noise_groups))
+    }
+
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 
 
-def contexts(seeds: np.ndarray, step: int, noise: float) -> np.ndarray:
-    """The (n x 4) contexts shown at ``step`` of the episodes reset with ``seeds``."""
+def contexts(seeds: np.ndarray, step: int, noise: float, width: int = 4) -> np.ndarray:
+    """The (n x width) contexts at ``step`` of the episodes reset with ``seeds``."""
     keys = splitmix64(np.asarray(seeds, dtype=np.int64).astype(np.uint64))
     with np.errstate(over="ignore"):
         counters = (
-            np.uint64(step) * np.uint64(4)
-            + np.arange(4, dtype=np.uint64)
+            np.uint64(step) * np.uint64(width)
+            + np.arange(width, dtype=np.uint64)
             + np.uint64(1)
         ) * _GOLDEN
     bits = splitmix64(keys[:, None] ^ counters[None, :])
@@ -51,17 +60,21 @@ class PlantedEnv(gym.Env[np.ndarray, np.int64]):
     Args:
         length: steps per episode.
         noise: half-width of the noise groups' uniform range.
+        noise_groups: how many noise groups.
     """
 
-    def __init__(self, length: int = 20, noise: float = 3.0) -> None:
+    def __init__(
+        self, length: int = 20, noise: float = 3.0, noise_groups: int = 2
+    ) -> None:
         self.length = length
         self.noise = noise
-        high = np.array([1.0, 1.0, noise, noise], dtype=np.float32)
+        self.width = 2 + int(noise_groups)
+        high = np.array([1.0, 1.0] + [noise] * int(noise_groups), dtype=np.float32)
         self.observation_space = gym.spaces.Box(-high, high, dtype=np.float32)
         self.action_space = gym.spaces.Discrete(2)
         self._key = 0
         self._t = 0
-        self._obs = np.zeros(4, dtype=np.float32)
+        self._obs = np.zeros(self.width, dtype=np.float32)
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -70,7 +83,7 @@ class PlantedEnv(gym.Env[np.ndarray, np.int64]):
         super().reset(seed=seed)
         self._key = seed if seed is not None else int(self.np_random.integers(2**62))
         self._t = 0
-        self._obs = contexts(np.array([self._key]), 0, self.noise)[0]
+        self._obs = contexts(np.array([self._key]), 0, self.noise, self.width)[0]
         return self._obs.copy(), {}
 
     def step(
@@ -80,7 +93,7 @@ class PlantedEnv(gym.Env[np.ndarray, np.int64]):
         right = int(self._obs[0] + self._obs[1] > 0)
         reward = 1.0 if int(action) == right else 0.0
         self._t += 1
-        self._obs = contexts(np.array([self._key]), self._t, self.noise)[0]
+        self._obs = contexts(np.array([self._key]), self._t, self.noise, self.width)[0]
         return self._obs.copy(), reward, self._t >= self.length, False, {}
 
 
@@ -90,20 +103,24 @@ class BatchedPlanted:
     Args:
         length: steps per episode.
         noise: half-width of the noise groups' uniform range.
+        noise_groups: how many noise groups.
     """
 
-    def __init__(self, length: int = 20, noise: float = 3.0) -> None:
+    def __init__(
+        self, length: int = 20, noise: float = 3.0, noise_groups: int = 2
+    ) -> None:
         self.length = length
         self.noise = noise
+        self.width = 2 + int(noise_groups)
         self._seeds = np.zeros(0, dtype=np.int64)
-        self._obs = np.zeros((0, 4), dtype=np.float32)
+        self._obs = np.zeros((0, self.width), dtype=np.float32)
         self._t = 0
 
     def reset(self, seeds: np.ndarray) -> np.ndarray:
         """Start one episode per seed."""
         self._seeds = np.asarray(seeds, dtype=np.int64)
         self._t = 0
-        self._obs = contexts(self._seeds, 0, self.noise)
+        self._obs = contexts(self._seeds, 0, self.noise, self.width)
         return self._obs.copy()
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -112,7 +129,7 @@ class BatchedPlanted:
         running = self._t < self.length
         rewards = (np.asarray(actions) == right).astype(np.float64) * running
         self._t += 1
-        self._obs = contexts(self._seeds, self._t, self.noise)
+        self._obs = contexts(self._seeds, self._t, self.noise, self.width)
         done = np.full(len(self._seeds), self._t >= self.length)
         return self._obs.copy(), rewards, done
 
@@ -123,18 +140,23 @@ def planted_problem(
     policy: str = "linear",
     batched: bool = True,
     hidden: int = 16,
+    noise_groups: int = 2,
 ) -> GymProblem:
     """The planted problem as a :class:`GymProblem` (batched by default)."""
+    if int(noise_groups) < 0:
+        raise ValueError(f"noise_groups must be >= 0, got {noise_groups}")
+    sizes = {"length": length, "noise": noise, "noise_groups": int(noise_groups)}
+    config = {"length": length, "noise": noise}
+    if int(noise_groups) != 2:  # the fingerprint of the two-noise problem is kept
+        config["noise_groups"] = int(noise_groups)
     return GymProblem(
-        functools.partial(PlantedEnv, length=length, noise=noise),
-        GROUPS,
+        functools.partial(PlantedEnv, **sizes),
+        groups(noise_groups),
         policy=policy,
         policy_options={"hidden": hidden} if policy == "mlp" else None,
         batched_env_fn=(
-            functools.partial(BatchedPlanted, length=length, noise=noise)
-            if batched
-            else None
+            functools.partial(BatchedPlanted, **sizes) if batched else None
         ),
         name="planted",
-        config={"length": length, "noise": noise},
+        config=config,
     )

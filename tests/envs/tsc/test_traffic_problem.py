@@ -77,7 +77,7 @@ def test_end_to_end_search_on_a_generated_network(grid):
     problem = TrafficProblem(sc, groups=("phase", "queue", "speed"))
     try:
         result = tscobs.hill_climb(
-            problem, "all", n_policies=12, n_rollouts=1, seed=0, tail=0.25, store=None
+            problem, "all", n_policies=12, n_rollouts=1, seed=0, tail=0.5, store=None
         )
         assert result.best in problem.space.masks()
         assert result.n_evaluated >= 4
