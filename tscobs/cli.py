@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -36,6 +37,12 @@ from tscobs.search import STRATEGIES, SearchResult, hill_climb
 __all__ = ["cli", "main"]
 
 F = TypeVar("F", bound=Callable[..., Any])
+
+
+def _not_nan(ctx: click.Context, param: click.Parameter, value: Any) -> Any:
+    if isinstance(value, float) and math.isnan(value):
+        raise click.BadParameter("nan is not a number in the range", ctx, param)
+    return value
 
 
 def _budget_options(func: F) -> F:
@@ -66,6 +73,7 @@ def _budget_options(func: F) -> F:
             type=click.FloatRange(0.0, 1.0, min_open=True),
             default=0.15,
             show_default=True,
+            callback=_not_nan,
             help="Fraction of the best policies kept (the right tail), in (0, 1].",
         ),
         click.option(
@@ -154,6 +162,7 @@ def _alpha_option(help_text: str) -> Callable[[F], F]:
         type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
         default=0.05,
         show_default=True,
+        callback=_not_nan,
         help=help_text,
     )
 
@@ -193,7 +202,15 @@ def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) 
     if not path.is_file():
         raise click.BadParameter(f"{value!r} does not exist", ctx, param)
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    except (UnicodeDecodeError, ValueError):
+        raise click.BadParameter(
+            f"{value!r} is not a text (YAML) file", ctx, param
+        ) from None
+    except OSError as error:
+        raise click.BadParameter(
+            f"cannot read {value!r}: {error.strerror}", ctx, param
+        ) from None
     except yaml.YAMLError as error:
         first = str(error).strip().splitlines()[0]
         raise click.BadParameter(
@@ -225,6 +242,15 @@ def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) 
             # Merged with -o flags in _setup (a flag wins for its own key).
             ctx.meta["config_options"] = tuple(f"{k}={v}" for k, v in item.items())
             continue
+        kind = next(p.type for p in ctx.command.params if p.name == target)
+        if isinstance(kind, click.types.IntParamType) and (
+            isinstance(item, bool)
+            or not isinstance(item, (int, str))
+            or (isinstance(item, str) and not item.strip().lstrip("-").isdigit())
+        ):
+            raise click.BadParameter(
+                f"{key!r} in {value!r} must be a whole number, got {item!r}", ctx, param
+            )
         if target == "starts":
             item = tuple(item) if isinstance(item, list) else (str(item),)
         elif target == "controlled" and isinstance(item, list):
@@ -352,6 +378,41 @@ def _progress(
 def _check_output(path: str | None) -> None:
     if path is not None:
         check_writable(path)
+
+
+def _same_file(a: str, b: str) -> bool:
+    if os.path.realpath(a) == os.path.realpath(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def _check_distinct(run: dict[str, Any] | None, **outputs: str | None) -> None:
+    """Refuse an output that names the result store or another output of the command.
+
+    ``outputs`` maps each output flag (``csv``, ``paths_csv``, ``plot``) to its path.
+    Written after the work, such an output would replace the store (or the other
+    output) with itself.
+    """
+    named = [(f"--{k.replace('_', '-')}", v) for k, v in outputs.items() if v]
+    if run is not None and not run.get("no_store"):
+        from tscobs.store import default_path
+
+        db = str(run.get("db") or default_path())
+        for flag, path in named:
+            if _same_file(path, db):
+                raise TscobsError(
+                    f"{flag} {path!r} is the result store (--db); writing it would "
+                    "destroy the stored rollouts: give another path"
+                )
+    for i, (flag, path) in enumerate(named):
+        for other, other_path in named[i + 1 :]:
+            if _same_file(path, other_path):
+                raise TscobsError(
+                    f"{flag} and {other} both name {path!r}: give each its own path"
+                )
 
 
 def _write_csv(frame: pd.DataFrame, path: str) -> None:
@@ -485,6 +546,7 @@ def evaluate_command(
     m = problem.space.mask(mask)
     check_budget(n_policies, n_rollouts, tail, seed)
     _check_output(csv_path)
+    _check_distinct(run, csv=csv_path)
     with (
         _runtime(run) as (runner, db),
         _progress(n_policies * n_rollouts, quiet) as progress,
@@ -595,6 +657,7 @@ def compare_command(
 
         check_plot_path(plot_path)
     _check_output(csv_path)
+    _check_distinct(run, csv=csv_path, plot=plot_path)
     check_budget(n_policies, n_rollouts, tail, seed, test)
     total = len(set(parsed)) * n_policies * n_rollouts
     with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
@@ -888,6 +951,7 @@ def _write_tails(
     type=click.FloatRange(min=0.0),
     default=0.0,
     show_default=True,
+    callback=_not_nan,
     help="With --objective cheapest: return units the best may exceed a mask by and "
     "the mask still count as not worse.",
 )
@@ -935,6 +999,7 @@ def search_command(
         start = [problem.space.mask(s) for s in starts]
     _check_output(csv_path)
     _check_output(paths_csv)
+    _check_distinct(run, csv=csv_path, paths_csv=paths_csv)
     check_budget(n_policies, n_rollouts, tail, seed, test)
     with _runtime(run) as (runner, db), _progress(None, quiet) as progress:
         result = hill_climb(
@@ -1182,6 +1247,7 @@ def literature_command(
 
         check_plot_path(plot_path)
     _check_output(csv_path)
+    _check_distinct(run, csv=csv_path, plot=plot_path)
     n_masks = len({problem.space.mask(e.spec) for e in CATALOGUE})
     check_budget(n_policies, n_rollouts, tail, seed, test)
     total = n_masks * n_policies * n_rollouts
@@ -1635,6 +1701,15 @@ def curves_command(
     if plot_path:
         check_plot_path(plot_path)
     _check_output(csv_path)
+    _check_distinct(None, csv=csv_path, plot=plot_path)
+    for flag, path in (("--csv", csv_path), ("--plot", plot_path)):
+        target = Path(path).resolve() if path else None
+        for directory in run_dirs:
+            if target is not None and target.is_relative_to(Path(directory).resolve()):
+                raise TscobsError(
+                    f"{flag} {path!r} is inside the run directory {directory!r}: "
+                    "write it elsewhere"
+                )
     frames: dict[str, pd.DataFrame] = {}
     for i, directory in enumerate(run_dirs):
         frame = _load_training_logs(directory)

@@ -9,6 +9,7 @@ on the same policies and seeds and tests each against the first.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -151,8 +152,28 @@ def check_budget(
         raise TscobsError(f"tail must be in (0, 1], got {tail}")
     if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
         raise TscobsError(f"the seed must be a non-negative integer, got {seed!r}")
+    need = int(n_policies) * int(n_rollouts) * BYTES_PER_ROLLOUT
+    have = _memory()
+    if have and need > have / 2:
+        raise TscobsError(
+            f"{n_policies:,} policies x {n_rollouts:,} rollouts need about "
+            f"{need / 2**30:,.1f} GiB of memory for their returns and metrics, and "
+            f"this machine has {have / 2**30:,.1f} GiB: lower --policies or --rollouts"
+        )
     if test is not None:
         stats.check_test_budget(int(n_policies), float(tail), test)
+
+
+BYTES_PER_ROLLOUT = 8 * 8
+"""Memory an evaluation holds per rollout: its return and up to 7 metrics, float64."""
+
+
+def _memory() -> int:
+    """This machine's physical memory in bytes (0 where it cannot be read)."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE")) * int(os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, OSError, ValueError):
+        return 0
 
 
 def tasks(

@@ -110,7 +110,8 @@ class FeatureSpace:
         Raises:
             UnknownGroupError: a name that is not a group of this space (the message
                 lists the valid ones).
-            InvalidMaskError: an empty string, or a bit string of the wrong length.
+            InvalidMaskError: an empty string, a bit string of the wrong length, or
+                a group named twice.
         """
         if isinstance(spec, Mask):
             if spec.space != self:
@@ -144,7 +145,13 @@ class FeatureSpace:
         for name in names:
             if not isinstance(name, str) or not name:
                 raise InvalidMaskError(f"invalid group name {name!r} in mask {spec!r}")
-            selected[self.index(name)] = True
+            i = self.index(name)
+            if selected[i]:
+                raise InvalidMaskError(
+                    f"group {name!r} is listed twice in mask {spec!r}; name each "
+                    "group once"
+                )
+            selected[i] = True
         return Mask(self, tuple(selected))
 
     def masks(self) -> list[Mask]:

@@ -54,9 +54,14 @@ class Outputs:
     def temp(self, target: str | os.PathLike[str]) -> Path:
         """A temporary path beside ``target`` to write it to."""
         final = check_writable(target)
-        fd, name = tempfile.mkstemp(
-            prefix=f".{final.name}.", suffix=final.suffix, dir=final.parent
-        )
+        try:
+            fd, name = tempfile.mkstemp(
+                prefix=f".{final.name}.", suffix=final.suffix, dir=final.parent
+            )
+        except OSError as error:
+            raise TscobsError(
+                f"cannot write {str(target)!r}: {error.strerror}"
+            ) from None
         os.close(fd)
         os.chmod(name, 0o666 & ~_umask())
         self._pending.append((Path(name), final))
@@ -76,16 +81,27 @@ class Outputs:
                 for tmp, final in self._pending:
                     os.replace(tmp, final)
             except OSError as failure:
+                name = self._target(failure.filename)
                 self._discard()
                 raise TscobsError(
-                    f"cannot write {failure.filename}: {failure.strerror}"
+                    f"cannot write {name!r}: {failure.strerror}"
                 ) from None
         else:
+            name = self._target(getattr(error, "filename", None))
             self._discard()
             if isinstance(error, OSError) and not isinstance(error, TscobsError):
                 raise TscobsError(
-                    f"cannot write {error.filename or 'an output'}: {error.strerror}"
+                    f"cannot write {name or 'an output'!r}: {error.strerror}"
                 ) from None
+
+    def _target(self, filename: object) -> str | None:
+        """The user's path for a temporary file's name (errors name the target)."""
+        if filename is None:
+            return None
+        for tmp, final in self._pending:
+            if str(tmp) == str(filename):
+                return str(final)
+        return str(filename)
 
     def _discard(self) -> None:
         for tmp, _ in self._pending:

@@ -154,7 +154,7 @@ def traffic(
 
     values = {"hidden": hidden, "temperature": temperature, "bias": bias}
     options = {k: values[k] for k in TRAFFIC_POLICY_OPTIONS.get(policy, ())}
-    ids = [c.strip() for c in controlled.split(",") if c.strip()]
+    ids = _controlled_ids(map, controlled)
     return TrafficProblem(
         map,
         [g.strip() for g in groups.split("+") if g.strip()],
@@ -167,6 +167,32 @@ def traffic(
         cells=cells,
         cell_length=cell_length,
     )
+
+
+def _controlled_ids(map_name: str, controlled: str) -> list[str]:
+    """The signal ids of ``controlled``, checked against the map's net file.
+
+    The check reads the net file (a fraction of a second), so a typo is reported
+    before SUMO spends seconds loading the network.
+    """
+    if not controlled.strip():
+        return []
+    ids = [c.strip() for c in controlled.split(",")]
+    if not all(ids):
+        raise ProblemError(
+            f"controlled={controlled!r} has an empty signal id; give ids separated "
+            "by commas, e.g. controlled=ID1,ID2"
+        )
+    from tscobs.envs.tsc.network import scenario, signal_ids
+
+    known = signal_ids(scenario(map_name).net)
+    unknown_ids = [i for i in ids if i not in known]
+    if unknown_ids:
+        shown = ", ".join(known[:30]) + (" ..." if len(known) > 30 else "")
+        raise ProblemError(
+            f"unknown signal {unknown_ids[0]!r} on {map_name}; valid: {shown}"
+        )
+    return ids
 
 
 def _traffic_spec(name: str) -> ProblemSpec:

@@ -145,17 +145,21 @@ def planted_problem(
     """The planted problem as a :class:`GymProblem` (batched by default)."""
     if int(noise_groups) < 0:
         raise ValueError(f"noise_groups must be >= 0, got {noise_groups}")
-    sizes = {"length": length, "noise": noise, "noise_groups": int(noise_groups)}
-    config = {"length": length, "noise": noise}
-    if int(noise_groups) != 2:  # the fingerprint of the two-noise problem is kept
-        config["noise_groups"] = int(noise_groups)
+    n_noise = int(noise_groups)
+    config: dict[str, Any] = {"length": length, "noise": noise}
+    if n_noise != 2:  # the fingerprint of the two-noise problem is kept
+        config["noise_groups"] = n_noise
     return GymProblem(
-        functools.partial(PlantedEnv, **sizes),
-        groups(noise_groups),
+        functools.partial(PlantedEnv, length=length, noise=noise, noise_groups=n_noise),
+        groups(n_noise),
         policy=policy,
         policy_options={"hidden": hidden} if policy == "mlp" else None,
         batched_env_fn=(
-            functools.partial(BatchedPlanted, **sizes) if batched else None
+            functools.partial(
+                BatchedPlanted, length=length, noise=noise, noise_groups=n_noise
+            )
+            if batched
+            else None
         ),
         name="planted",
         config=config,

@@ -26,7 +26,16 @@ def load_logs(directory: str | os.PathLike[str]) -> pd.DataFrame:
         raise TscobsError(f"{str(folder)!r} holds no tscobs training run (no logs)")
     frames = []
     for path in logs:
-        frame = pd.read_csv(path)
+        try:
+            frame = pd.read_csv(path)
+        except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError):
+            raise TscobsError(f"{str(path)!r} is not a training log") from None
+        if "episode" not in frame:
+            raise TscobsError(f"{str(path)!r} is not a training log (no episodes)")
+        if frame.empty:  # a seed that has not finished its first episode
+            continue
         frame.insert(0, "seed", int(path.parent.name.split("-", 1)[1]))
         frames.append(frame)
+    if not frames:
+        raise TscobsError(f"{str(folder)!r} holds no finished episode yet")
     return pd.concat(frames, ignore_index=True)

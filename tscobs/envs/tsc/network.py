@@ -226,3 +226,19 @@ def custom(
     )
     sc.check_files()
     return sc
+
+
+def signal_ids(net: Path) -> list[str]:
+    """The traffic lights of a SUMO net file (its ``tlLogic`` ids, first-seen order).
+
+    Read with a streaming parse, in well under the time SUMO takes to load the net,
+    so that a bad signal id is reported before any simulation starts.
+    """
+    import xml.etree.ElementTree as ET
+
+    ids: dict[str, None] = {}
+    for _, element in ET.iterparse(net, events=("end",)):
+        if element.tag == "tlLogic":
+            ids.setdefault(element.attrib.get("id", ""), None)
+        element.clear()
+    return [i for i in ids if i]
