@@ -17,7 +17,7 @@ from tscobs.errors import TscobsError
 from tscobs.evaluate import Evaluation
 from tscobs.outputs import Outputs
 
-__all__ = ["FORMATS", "check_plot_path", "plot_curves", "plot_tails"]
+__all__ = ["FORMATS", "check_plot_path", "plot_curves", "plot_tails", "plot_validity"]
 
 FORMATS = ("png", "pdf", "svg")
 """File types a figure can be written as (by the path's suffix)."""
@@ -169,4 +169,46 @@ def plot_curves(
     ax.grid(alpha=0.3)
     if title:
         ax.set_title(title, fontsize="medium")
+    return _save(plt, fig, target)
+
+
+def plot_validity(
+    scores: Mapping[str, Mapping[Any, float]],
+    truth: Mapping[Any, float],
+    path: str | os.PathLike[str],
+    *,
+    ylabel: str,
+    title: str = "",
+) -> Path:
+    """One scatter per scorer: each mask's score against its trained performance.
+
+    Args:
+        scores: scorer -> mask -> score.
+        truth: mask -> the trained metric (mean over seeds).
+        path: where to write it (.png, .pdf or .svg).
+        ylabel: the trained metric's label.
+        title: the figure's title.
+    """
+    target = check_plot_path(path)
+    plt = _pyplot()
+    names = [n for n in scores if any(m in truth for m in scores[n])]
+    if not names:
+        raise TscobsError("no scorer has a mask with a trained value to plot")
+    cols = min(4, len(names))
+    rows = (len(names) + cols - 1) // cols
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(3.2 * cols, 2.8 * rows), squeeze=False
+    )
+    for ax, name in zip(axes.flat, names, strict=False):
+        masks = [m for m in scores[name] if m in truth]
+        ax.scatter([scores[name][m] for m in masks], [truth[m] for m in masks], s=14)
+        ax.set_title(name, fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(names) :]:
+        ax.set_visible(False)
+    for ax in axes[:, 0]:
+        ax.set_ylabel(ylabel, fontsize=8)
+    if title:
+        fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
     return _save(plt, fig, target)

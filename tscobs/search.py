@@ -14,7 +14,7 @@ evaluations.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -235,6 +235,7 @@ def hill_climb(
     progress: Progress | None = None,
     executor: Any = None,
     store: Any = None,
+    known: Mapping[Mask, Evaluation] | None = None,
 ) -> SearchResult:
     """Hill Climbing over the problem's masks.
 
@@ -263,6 +264,8 @@ def hill_climb(
         store: a result store or its path: masks already stored are read, not
             rolled out again, so an interrupted search resumes; the finished search
             is recorded there too.
+        known: evaluations already made at this budget (same seed, policies and
+            rollouts), used instead of evaluating those masks again.
 
     Returns:
         A :class:`SearchResult`.
@@ -291,6 +294,7 @@ def hill_climb(
             progress,
             runner,
             db,
+            known or {},
         )
         if db is not None:
             db.save_search(
@@ -327,11 +331,14 @@ def _climb_all(
     progress: Progress | None,
     runner: Any,
     db: Any,
+    known: Mapping[Mask, Evaluation],
 ) -> SearchResult:
     evaluations: dict[Mask, Evaluation] = {}
     tested: dict[tuple[Mask, Mask], float] = {}
 
     def get(mask: Mask) -> Evaluation:
+        if mask not in evaluations and mask in known:
+            evaluations[mask] = known[mask]
         if mask not in evaluations:
             evaluations[mask] = evaluate(
                 problem,

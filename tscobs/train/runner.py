@@ -239,6 +239,9 @@ def train(
                     f"{str(folder)!r} holds a run with other settings; use another "
                     "run directory (--run-dir)"
                 )
+            if len(checkpoint["rows"]) >= episodes and (folder / "model.pt").is_file():
+                # Finished: nothing to train, rewrite or start an env for.
+                return pd.DataFrame(checkpoint["rows"])
         else:
             finished = _finished_log(folder / "log.csv", episodes)
             if finished is not None:
@@ -353,7 +356,17 @@ def _seed_worker(
     reward: str | None,
     directory: str,
     checkpoint_seconds: float,
+    parent: int | None = None,
 ) -> None:
+    import signal
+
+    from tscobs.interrupts import exit_with_parent
+
+    # Ctrl-C is the parent's to handle (it stops the seeds); a seed whose parent has
+    # died (killed, crashed) ends itself.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if parent is not None:
+        exit_with_parent(parent)
     torch.set_num_threads(1)
     try:
         train(
@@ -517,6 +530,7 @@ def _run_parallel(
                         reward,
                         str(folder / f"seed-{seed}"),
                         checkpoint_seconds,
+                        os.getpid(),
                     ),
                     daemon=True,
                 )
@@ -539,9 +553,16 @@ def _run_parallel(
             elif kind == "done":
                 running.pop(seed).join()
     finally:
+        # Stopped (done, failed, Ctrl-C or SIGTERM): no seed outlives the run.
         for process in running.values():
             if process.is_alive():
                 process.terminate()
-            process.join()
+        for process in running.values():
+            process.join(5.0)
+            if process.is_alive():
+                process.kill()
+                process.join()
+        messages.close()
+        messages.join_thread()
     if failure is not None:
         raise TscobsError(failure)

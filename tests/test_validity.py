@@ -1,0 +1,195 @@
+"""The validity study: scorer arithmetic by hand, and the command end to end."""
+
+import json
+
+import numpy as np
+import pytest
+
+from tscobs.cli import main
+from tscobs.features import FeatureSpace
+from tscobs.validity import Truth, greedy_climb, judge, relevance, study_order
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+SPACE = FeatureSpace(["a", "b"])
+
+
+def _truth(values):
+    return {
+        SPACE.mask(k): Truth(SPACE.mask(k), np.array(v, dtype=float), (0, 1))
+        for k, v in values.items()
+    }
+
+
+def test_judge_hand_computed():
+    # Trained returns: 11 best (10), then 10 (8), 01 (5), 00 (1).
+    truth = _truth({"11": [9, 11], "10": [8, 8], "01": [4, 6], "00": [1, 1]})
+    # The scorer ranks 10 first, then 11, 01, 00: one swap of four.
+    scores = {SPACE.mask(k): v for k, v in {"11": 3, "10": 4, "01": 2, "00": 1}.items()}
+    r = judge(
+        "s",
+        scores,
+        truth,
+        higher_is_better=True,
+        episodes=40,
+        training_episodes=160,
+        n_bootstrap=200,
+    )
+    assert r.spearman[0] == pytest.approx(0.8)  # 1 - 6 * 2 / (4 * 15)
+    assert r.kendall[0] == pytest.approx(4 / 6)  # 5 concordant, 1 discordant
+    assert r.top == SPACE.mask("10")
+    assert r.regret == pytest.approx(2.0) and r.regret_share == pytest.approx(0.2)
+    # Greedy climb from 11: its best neighbour 10 scores higher, then 10's
+    # neighbours (00 scores 1, 11 scores 3) are not better.
+    assert r.climb == SPACE.mask("10") and r.climb_rank == 2
+    assert r.cost_ratio == pytest.approx(0.25)
+    assert r.spearman[1] <= r.spearman[0] <= r.spearman[2]
+
+
+def test_judge_orients_a_metric_where_lower_is_better():
+    # Waiting times: 00 waits least. A scorer that predicts 00 best is perfect.
+    truth = _truth({"11": [30, 30], "10": [20, 20], "01": [15, 15], "00": [10, 10]})
+    scores = {SPACE.mask(k): v for k, v in {"11": 0, "10": 1, "01": 2, "00": 3}.items()}
+    r = judge(
+        "s",
+        scores,
+        truth,
+        higher_is_better=False,
+        episodes=1,
+        training_episodes=1,
+        n_bootstrap=50,
+    )
+    assert r.spearman[0] == pytest.approx(1.0) and r.regret == 0.0
+    assert r.climb == SPACE.mask("00") and r.climb_rank == 1
+
+
+def test_greedy_climb_stops_where_no_neighbour_is_better():
+    scores = {SPACE.mask(k): v for k, v in {"11": 1, "10": 0, "01": 2, "00": 5}.items()}
+    assert greedy_climb(scores, SPACE.mask("11")) == SPACE.mask("00")
+    scores[SPACE.mask("01")] = 0.5
+    assert greedy_climb(scores, SPACE.mask("11")) == SPACE.mask("11")
+
+
+def test_relevance_finds_the_informative_feature():
+    rng = np.random.default_rng(0)
+    x = rng.normal(size=(2000, 3))
+    y = 2.0 * x[:, 0] + rng.normal(size=2000)
+    data = [(x, y)]
+    informative = relevance(data, [np.array([0])])
+    noise = relevance(data, [np.array([1])])
+    both = relevance(data, [np.array([0, 1, 2])])
+    # I = -log(1 - R^2) / 2 with R^2 = 4 / 5.
+    assert informative == pytest.approx(-0.5 * np.log(0.2), rel=0.05)
+    assert noise == pytest.approx(0.0, abs=0.01)
+    assert both <= informative + 0.01  # noise columns add nothing out of sample
+    assert relevance(data, [np.array([], dtype=int)]) == 0.0
+
+
+def test_study_order_is_a_fixed_permutation():
+    space = FeatureSpace(["a", "b", "c"])
+    order = study_order(space.masks())
+    assert sorted(m.bitstring for m in order) == [m.bitstring for m in space.masks()]
+    assert order == study_order(list(reversed(space.masks())))
+
+
+def test_validate_gridworld_end_to_end_and_resumes(capsys, tmp_path):
+    args = [
+        "validate",
+        "gridworld",
+        "--episodes",
+        "12",
+        "--seeds",
+        "2",
+        "--last",
+        "4",
+        "--run-dir",
+        str(tmp_path / "study"),
+        "--policies",
+        "100",
+        "--rollouts",
+        "2",
+        "--relevance-episodes",
+        "5",
+        "--no-store",
+        "-q",
+    ]
+    code, out, err = run(capsys, *args, "--json")
+    assert code == 0, err
+    report = json.loads(out)
+    assert report["training_episodes"] == {"dqn": 8 * 2 * 12}
+    assert len(report["truth"]) == 8
+    names = {r["scorer"] for r in report["scorers"]}
+    assert {"relevance", "short-5[dqn]", "short-10[dqn]"} <= names
+    assert any(n.startswith("tail[") for n in names)
+    logs = sorted((tmp_path / "study").glob("dqn-*/seed-*/log.csv"))
+    assert len(logs) == 16
+    stamps = [p.stat().st_mtime_ns for p in logs]
+    code, again, _ = run(capsys, *args, "--json")  # resumes: nothing retrained
+    assert code == 0
+    assert [p.stat().st_mtime_ns for p in logs] == stamps
+    assert json.loads(again)["scorers"] == report["scorers"]
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--algo", "sarsa"], "'--algo'"),
+        (["--masks", "phase+wait"], "unknown feature group 'phase'"),
+        (["--last", "50"], "--last 50 is more than --episodes 12"),
+        (["--metric", "delay"], "--metric delay is for traffic problems"),
+    ],
+)
+def test_validate_bad_input_is_one_line(capsys, tmp_path, extra, message):
+    code, out, err = run(
+        capsys,
+        "validate",
+        "gridworld",
+        "--episodes",
+        "12",
+        "--run-dir",
+        str(tmp_path / "s"),
+        "--no-store",
+        *extra,
+    )
+    assert code == 2 and out == "" and err.count("\n") == 1 and message in err
+    assert not (tmp_path / "s").exists()
+
+
+def test_validate_refuses_a_run_directory_of_another_study(capsys, tmp_path):
+    study = tmp_path / "s"
+    code, _, _ = run(
+        capsys,
+        "train",
+        "gridworld",
+        "--mask",
+        "x+y",
+        "--episodes",
+        "3",
+        "--run-dir",
+        str(study / "dqn-110"),
+        "-q",
+    )
+    assert code == 0
+    code, _, err = run(
+        capsys,
+        "validate",
+        "gridworld",
+        "--episodes",
+        "12",
+        "--seeds",
+        "1",
+        "--run-dir",
+        str(study),
+        "--no-store",
+        "-q",
+        "--relevance-episodes",
+        "0",
+        "--policies",
+        "100",
+    )
+    assert code == 2 and "holds another training study (episodes is 3" in err

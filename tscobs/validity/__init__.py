@@ -1,0 +1,49 @@
+"""The validity study: train every mask, the ground truth that scorers are judged by.
+
+A study folder holds one ordinary training run directory per (learner, mask)::
+
+    ROOT/dqn-11011/settings.json, seed-0/log.csv, ...    (tscobs train's layout)
+
+so ``tscobs train ... --run-dir ROOT/dqn-11011`` resumes the same run and
+``tscobs curves`` reads it. Masks are trained in a fixed shuffled order, so a study
+stopped part way has a sample of masks that is not biased towards any group.
+"""
+
+from tscobs.validity.runs import (
+    HIGHER_IS_BETTER,
+    Truth,
+    ground_truth,
+    run_dir,
+    short_training,
+    study_order,
+    train_study,
+)
+from tscobs.validity.scorers import (
+    ScorerReport,
+    greedy_climb,
+    judge,
+    observed_indices,
+    relevance,
+    uniform_rollouts,
+)
+from tscobs.validity.study import Family, Study, run_study, score_random_policies
+
+__all__ = [
+    "HIGHER_IS_BETTER",
+    "Family",
+    "ScorerReport",
+    "Study",
+    "Truth",
+    "greedy_climb",
+    "ground_truth",
+    "judge",
+    "observed_indices",
+    "relevance",
+    "run_dir",
+    "run_study",
+    "score_random_policies",
+    "short_training",
+    "study_order",
+    "train_study",
+    "uniform_rollouts",
+]

@@ -1,0 +1,180 @@
+"""Where a validity study's runs live, training them, and what they reached."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from tscobs.errors import TscobsError
+from tscobs.features import Mask
+
+__all__ = [
+    "HIGHER_IS_BETTER",
+    "Truth",
+    "ground_truth",
+    "run_dir",
+    "short_training",
+    "study_order",
+    "train_study",
+]
+
+
+def run_dir(root: str | os.PathLike[str], algo: str, mask: Mask) -> Path:
+    """The run directory of ``algo`` on ``mask`` in the study folder ``root``."""
+    return Path(root) / f"{algo}-{mask.bitstring}"
+
+
+def study_order(masks: Sequence[Mask], seed: int = 0) -> list[Mask]:
+    """``masks`` in the study's training order: a permutation fixed by ``seed``.
+
+    The permutation is of the masks sorted by bit string, so it does not depend on
+    the order they were given in.
+    """
+    ordered = sorted(masks, key=lambda m: m.bitstring)
+    perm = np.random.default_rng(np.random.SeedSequence([seed, 0x7A11D])).permutation(
+        len(ordered)
+    )
+    return [ordered[int(i)] for i in perm]
+
+
+def train_study(
+    problem: Any,
+    masks: Sequence[Mask],
+    algos: Sequence[str],
+    root: str | os.PathLike[str],
+    *,
+    seeds: Sequence[int],
+    episodes: int,
+    problem_name: str | None = None,
+    options: Mapping[str, Any] | None = None,
+    workers: int = 1,
+    on_run: Callable[[str, Mask], None] | None = None,
+) -> None:
+    """Train every (mask, learner) pair over ``seeds``; finished seeds are skipped.
+
+    Masks go in :func:`study_order`; for each mask every learner in ``algos`` is
+    trained before the next mask, so a partial study has whole masks.
+    """
+    from tscobs.train.runner import make_settings, run_seeds
+
+    for mask in study_order(masks):
+        for algo in algos:
+            if on_run is not None:
+                on_run(algo, mask)
+            run_seeds(
+                problem,
+                mask,
+                algo,
+                directory=run_dir(root, algo, mask),
+                seeds=seeds,
+                episodes=episodes,
+                settings=make_settings(algo),
+                workers=workers,
+                problem_name=problem_name,
+                options=options,
+            )
+
+
+# -- the ground truth ------------------------------------------------------------------
+
+HIGHER_IS_BETTER = {"return": True, "delay": False, "waiting_time": False}
+"""The metrics a study judges masks by, and their direction."""
+
+
+@dataclass(frozen=True)
+class Truth:
+    """What training reached on one mask: each seed's mean over its last episodes.
+
+    Attributes:
+        mask: the mask.
+        values: (n_seeds,) per seed, the metric's mean over its last ``last``
+            episodes.
+        seeds: the seeds, in the order of ``values``.
+    """
+
+    mask: Mask
+    values: np.ndarray
+    seeds: tuple[int, ...]
+
+    @property
+    def mean(self) -> float:
+        """The mean over seeds."""
+        return float(np.mean(self.values))
+
+    def interval(self, confidence: float = 0.95) -> tuple[float, float]:
+        """Student-t interval of the mean over seeds (NaN with one seed)."""
+        from tscobs.stats import t_interval
+
+        _, low, high = t_interval(self.values.reshape(-1, 1), confidence)
+        return float(low[0]), float(high[0])
+
+
+def ground_truth(
+    root: str | os.PathLike[str],
+    algo: str,
+    masks: Sequence[Mask],
+    *,
+    metric: str,
+    episodes: int,
+    last: int = 10,
+) -> dict[Mask, Truth]:
+    """Each mask's trained performance from its run directory, finished seeds only.
+
+    A seed counts once its log holds ``episodes`` episodes; a mask with no finished
+    seed is left out, so a study stopped part way gives the masks it has.
+
+    Raises:
+        TscobsError: ``metric`` is not in the logs, or ``last`` is not in
+            [1, episodes].
+    """
+    if not 1 <= last <= episodes:
+        raise TscobsError(f"last must be in [1, {episodes}], got {last}")
+    out: dict[Mask, Truth] = {}
+    for mask in masks:
+        folder = run_dir(root, algo, mask)
+        values, seeds = [], []
+        for log_path in sorted(
+            folder.glob("seed-*/log.csv"), key=lambda p: int(p.parent.name[5:])
+        ):
+            log = pd.read_csv(log_path)
+            if len(log) < episodes:
+                continue
+            if metric not in log:
+                raise TscobsError(f"{str(log_path)!r} has no {metric!r} column")
+            values.append(float(log[metric].iloc[episodes - last : episodes].mean()))
+            seeds.append(int(log_path.parent.name[5:]))
+        if values:
+            out[mask] = Truth(mask, np.array(values), tuple(seeds))
+    return out
+
+
+def short_training(
+    root: str | os.PathLike[str],
+    algo: str,
+    masks: Sequence[Mask],
+    *,
+    metric: str,
+    k: int,
+    window: int = 5,
+) -> dict[Mask, float]:
+    """The short-training scorer: the metric over episodes ``k - window + 1 .. k``.
+
+    It reads the same logs as :func:`ground_truth`: what the first k episodes of
+    training would have said, at no extra cost.
+    """
+    out = {}
+    for mask in masks:
+        values = []
+        for log_path in run_dir(root, algo, mask).glob("seed-*/log.csv"):
+            log = pd.read_csv(log_path)
+            if len(log) >= k and metric in log:
+                values.append(float(log[metric].iloc[max(0, k - window) : k].mean()))
+        if values:
+            out[mask] = float(np.mean(values))
+    return out

@@ -1,0 +1,259 @@
+"""A whole validity study: train, score with every scorer, judge each."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from tscobs.errors import TscobsError
+from tscobs.features import Mask
+from tscobs.validity.runs import (
+    HIGHER_IS_BETTER,
+    Truth,
+    ground_truth,
+    short_training,
+    train_study,
+)
+from tscobs.validity.scorers import (
+    ScorerReport,
+    judge,
+    observed_indices,
+    relevance,
+    uniform_rollouts,
+)
+
+__all__ = ["Family", "Study", "run_study", "score_random_policies"]
+
+
+# -- a whole study ---------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Study:
+    """A validity study's results: per learner, the truth and every scorer's report.
+
+    Attributes:
+        metric: the metric masks are judged by.
+        truth: learner -> mask -> :class:`Truth`.
+        scores: scorer -> mask -> score (higher = predicted better).
+        reports: learner -> the scorers' :class:`ScorerReport` s.
+        training_episodes: learner -> episodes of training every mask.
+    """
+
+    metric: str
+    truth: dict[str, dict[Mask, Truth]]
+    scores: dict[str, dict[Mask, float]]
+    reports: dict[str, list[ScorerReport]]
+    training_episodes: dict[str, int]
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per (learner, scorer)."""
+        return pd.DataFrame.from_records(
+            [
+                {"learner": algo, **r.to_dict()}
+                for algo, rs in self.reports.items()
+                for r in rs
+            ]
+        )
+
+    def truth_frame(self) -> pd.DataFrame:
+        """One row per (learner, mask): the trained mean, its interval and seeds."""
+        rows = []
+        for algo, masks in self.truth.items():
+            for mask, t in sorted(masks.items(), key=lambda kv: kv[0].bitstring):
+                low, high = t.interval()
+                rows.append(
+                    {
+                        "learner": algo,
+                        "mask": str(mask),
+                        "bits": mask.bitstring,
+                        self.metric: t.mean,
+                        "ci_low": low,
+                        "ci_high": high,
+                        "seeds": len(t.seeds),
+                    }
+                )
+        return pd.DataFrame.from_records(rows)
+
+
+def score_random_policies(
+    evaluations: Mapping[Mask, Any], label: str
+) -> dict[str, dict[Mask, float]]:
+    """The random-policy scorers of one family's evaluations: tail mean and mean."""
+    return {
+        f"tail[{label}]": {m: float(ev.tail_mean) for m, ev in evaluations.items()},
+        f"mean[{label}]": {
+            m: float(np.mean(ev.policy_means)) for m, ev in evaluations.items()
+        },
+    }
+
+
+@dataclass(frozen=True)
+class Family:
+    """A random-policy family to score masks with: its problem and budget.
+
+    Attributes:
+        label: how the scorer is named, e.g. ``softmax T=50, 500 x 1``.
+        problem: the problem with that family's options.
+        n_policies: policies per mask.
+        n_rollouts: rollouts per policy.
+        tail: the tail fraction.
+    """
+
+    label: str
+    problem: Any
+    n_policies: int
+    n_rollouts: int
+    tail: float
+
+
+def run_study(
+    problem: Any,
+    masks: Sequence[Mask],
+    algos: Sequence[str],
+    root: str | os.PathLike[str],
+    *,
+    seeds: Sequence[int],
+    episodes: int,
+    last: int,
+    metric: str,
+    families: Sequence[Family] = (),
+    relevance_episodes: int = 20,
+    short: Sequence[int] = (5, 10, 20),
+    seed: int = 0,
+    executor: Any = None,
+    store: Any = None,
+    train: bool = True,
+    problem_name: str | None = None,
+    options: Mapping[str, Any] | None = None,
+    workers: int = 1,
+    on_run: Callable[[str, Mask], None] | None = None,
+    progress: Any = None,
+) -> Study:
+    """Train every mask (unless ``train`` is off), score them, judge every scorer.
+
+    Args:
+        problem: the problem trained on (its default family).
+        masks: the masks of the study.
+        algos: the learners.
+        root: the study folder.
+        seeds: the training seeds per mask and learner.
+        episodes: the training episodes per seed.
+        last: episodes at the end of training that the truth averages.
+        metric: ``return``, or for traffic ``waiting_time`` or ``delay``.
+        families: random-policy families to score with (their evaluations come from
+            ``store`` where it holds them).
+        relevance_episodes: uniform-random episodes of the relevance scorer (0: none).
+        short: the k of the short-training scorers (k <= episodes).
+        seed: the scorers' experiment seed.
+        executor: where the random-policy rollouts run.
+        store: the result store that keeps them.
+        train: train what is missing first; off, only finished seeds count.
+        problem_name: the name recorded in the run directories' settings.
+        options: the problem options recorded there.
+        workers: seeds trained at once.
+        on_run: called with (learner, mask) before each training run.
+        progress: called with the random-policy rollouts finished.
+    """
+    from tscobs.evaluate import evaluate
+    from tscobs.search import hill_climb
+
+    if metric not in HIGHER_IS_BETTER:
+        raise TscobsError(
+            f"unknown metric {metric!r}; valid: {', '.join(HIGHER_IS_BETTER)}"
+        )
+    if train:
+        train_study(
+            problem,
+            masks,
+            algos,
+            root,
+            seeds=seeds,
+            episodes=episodes,
+            problem_name=problem_name,
+            options=options,
+            workers=workers,
+            on_run=on_run,
+        )
+    truth = {
+        a: ground_truth(root, a, masks, metric=metric, episodes=episodes, last=last)
+        for a in algos
+    }
+    scores: dict[str, dict[Mask, float]] = {}
+    cost: dict[str, int] = {}
+    climbs: dict[str, Mask] = {}
+    for family in families:
+        evaluations = {
+            m: evaluate(
+                family.problem,
+                m,
+                family.n_policies,
+                family.n_rollouts,
+                seed,
+                family.tail,
+                executor=executor,
+                store=store,
+                progress=progress,
+            )
+            for m in masks
+        }
+        for name, values in score_random_policies(evaluations, family.label).items():
+            scores[name] = values
+            cost[name] = len(masks) * family.n_policies * family.n_rollouts
+        if problem.space.all() in evaluations:
+            climb = hill_climb(
+                family.problem,
+                "all",
+                n_policies=family.n_policies,
+                n_rollouts=family.n_rollouts,
+                seed=seed,
+                tail=family.tail,
+                executor="stored",
+                known=evaluations,
+            )
+            climbs[f"tail[{family.label}]"] = climb.best
+    for k in short:
+        if k > episodes:
+            continue
+        for a in algos:
+            name = f"short-{k}[{a}]"
+            values = short_training(root, a, masks, metric=metric, k=k)
+            sign = 1.0 if HIGHER_IS_BETTER[metric] else -1.0
+            scores[name] = {m: sign * v for m, v in values.items()}
+            cost[name] = len(masks) * len(seeds) * k
+    if relevance_episodes > 0:
+        data = uniform_rollouts(problem, relevance_episodes, seed)
+        scores["relevance"] = {
+            m: relevance(data, observed_indices(problem, m)) for m in masks
+        }
+        cost["relevance"] = relevance_episodes
+    scores["groups (fewer first)"] = {m: -float(len(m)) for m in masks}
+    cost["groups (fewer first)"] = 0
+    scores["groups (more first)"] = {m: float(len(m)) for m in masks}
+    cost["groups (more first)"] = 0
+    training = {a: len(masks) * len(seeds) * episodes for a in algos}
+    reports: dict[str, list[ScorerReport]] = {}
+    for a in algos:
+        if len(truth[a]) < 3:
+            reports[a] = []
+            continue
+        reports[a] = [
+            judge(
+                name,
+                values,
+                truth[a],
+                higher_is_better=HIGHER_IS_BETTER[metric],
+                episodes=cost[name],
+                training_episodes=training[a],
+                climb=climbs.get(name),
+                seed=seed,
+            )
+            for name, values in scores.items()
+            if not name.startswith("short-") or name.endswith(f"[{a}]")
+        ]
+    return Study(metric, truth, scores, reports, training)
