@@ -563,3 +563,27 @@ def test_literature_ranks_the_catalogue_on_sumo(capsys, tmp_path):
     assert code == 2 and "sets the groups itself" in err
     code, _, err = run(capsys, "literature", "gridworld")
     assert code == 2 and "needs a traffic map" in err
+
+
+def test_search_prints_each_step_and_keeps_long_mask_names_aligned(capsys):
+    code, out, _ = run(
+        capsys,
+        "search",
+        "paddle",
+        "--policies",
+        "40",
+        "--rollouts",
+        "1",
+        "--tail",
+        "0.25",
+        "--no-store",
+        "-q",
+    )
+    assert code == 0
+    lines = out.splitlines()
+    assert lines[0].startswith("paddle: 40 policies") and lines[1].startswith("step 0")
+    assert lines[-1].startswith("best: ")
+    trials = [line for line in lines if line.startswith("    ")]
+    # Every neighbour's "tail mean" column starts at the same place, even for
+    # names longer than 24 characters (ball_x+ball_y+ball_dx+ball_dy is 29).
+    assert len({line.index("tail mean") for line in trials}) == 1

@@ -134,3 +134,32 @@ def test_search_is_deterministic():
     )
     assert a.path_frame().equals(b.path_frame())
     assert a.to_frame().equals(b.to_frame())
+
+
+def test_search_reports_its_plan_steps_and_masks_as_it_goes(landscape):
+    problem = landscape(
+        ["a", "b", "c"],
+        {"a+b+c": 0.0, "a+b": 2.0, "a": 1.0, "b": 1.0, "b+c": 0.5, "a+c": 0.5},
+    )
+    events = []
+    result = tscobs.hill_climb(
+        problem,
+        "all",
+        **BUDGET,
+        on_plan=lambda c, s, n: events.append(("plan", s, n)),
+        on_evaluate=lambda c, s, m: events.append(("evaluate", s, str(m))),
+        on_step=lambda c, s, step, nxt: events.append(("step", s, str(nxt))),
+    )
+    assert events == [
+        ("plan", 0, 4),
+        ("evaluate", 0, "b+c"),
+        ("evaluate", 0, "a+b+c"),
+        ("evaluate", 0, "a+c"),
+        ("evaluate", 0, "a+b"),
+        ("step", 0, "a+b"),
+        ("plan", 1, 2),
+        ("evaluate", 1, "b"),
+        ("evaluate", 1, "a"),
+        ("step", 1, "None"),
+    ]
+    assert result.n_evaluated == 6

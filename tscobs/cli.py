@@ -32,7 +32,7 @@ from tscobs.problems.registry import (
     problem_options,
     spec,
 )
-from tscobs.search import STRATEGIES, SearchResult, hill_climb
+from tscobs.search import STRATEGIES, SearchResult, Step, hill_climb
 
 __all__ = ["cli", "main"]
 
@@ -370,6 +370,7 @@ def _progress(
         def advance(n: int) -> None:
             bar.update(n)
 
+        advance.bar = bar  # type: ignore[attr-defined]
         yield advance
     finally:
         bar.close()
@@ -1001,7 +1002,34 @@ def search_command(
     _check_output(paths_csv)
     _check_distinct(run, csv=csv_path, paths_csv=paths_csv)
     check_budget(n_policies, n_rollouts, tail, seed, test)
-    with _runtime(run) as (runner, db), _progress(None, quiet) as progress:
+    header = (
+        _header(problem, n_policies, n_rollouts, seed, tail)
+        + f"; {test} test, {correction} correction, alpha {alpha:g}, "
+        f"strategy {strategy}"
+    )
+    single = start != "every" and len(start) == 1
+    live = not as_json and single
+    if live:
+        click.echo(header)
+    width = _mask_width(problem.space)
+    with _runtime(run) as (runner, db), _progress(0, quiet) as progress:
+        bar = progress.bar  # type: ignore[attr-defined]
+
+        def on_plan(climb: int, step: int, n_masks: int) -> None:
+            bar.total += n_masks * n_policies * n_rollouts
+            bar.refresh()
+
+        def on_evaluate(climb: int, step: int, mask: Mask) -> None:
+            where = f"climb {climb + 1}/{len(result_starts)}, " if not single else ""
+            bar.set_postfix_str(f"{where}step {step}: {mask} [{mask.bitstring}]")
+            bar.refresh()
+
+        def on_step(climb: int, index: int, step: Step, nxt: Mask | None) -> None:
+            if live:
+                for line in _step_lines(index, step, nxt, width):
+                    bar.write(line, file=sys.stdout)
+
+        result_starts = problem.space.masks() if start == "every" else start
         result = hill_climb(
             problem,
             start,
@@ -1017,6 +1045,9 @@ def search_command(
             progress=progress,
             executor=runner,
             store=db,
+            on_evaluate=on_evaluate,
+            on_step=on_step,
+            on_plan=on_plan,
         )
     with Outputs() as out:
         if csv_path:
@@ -1042,14 +1073,10 @@ def search_command(
             report["objective"] = _choice_json(choice, result)
         _json(report)
         return
-    click.echo(
-        _header(problem, n_policies, n_rollouts, seed, tail)
-        + f"; {test} test, {correction} correction, alpha {alpha:g}, "
-        f"strategy {strategy}"
-    )
     if len(result.climbs) == 1:
-        _print_climb(result)
+        _print_best(result)
     else:
+        click.echo(header)
         _print_multistart(result)
     if choice is not None:
         _print_choice(choice, result)
@@ -1112,26 +1139,33 @@ def _print_choice(choice: Any, result: SearchResult) -> None:
     click.echo(f"  rule: {_choice_rule(choice)}; among {len(choice.costs)} masks")
 
 
-def _print_climb(result: SearchResult) -> None:
-    for i, step in enumerate(result.path):
-        moved = (
-            f" (moved in, p = {_fmt(step.p_value, 4)}, adjusted "
-            f"{_fmt(step.p_adjusted, 4)})"
-            if step.p_value is not None
-            else " (start)"
+def _mask_width(space: Any) -> int:
+    """Column width for mask names: the longest mask of the space, at least 24."""
+    return max(24, len("+".join(space.groups)))
+
+
+def _step_lines(index: int, step: Step, nxt: Mask | None, width: int) -> list[str]:
+    """The lines of one step of a climb: the mask stood on and its neighbours."""
+    moved = (
+        f" (moved in, p = {_fmt(step.p_value, 4)}, adjusted {_fmt(step.p_adjusted, 4)})"
+        if step.p_value is not None
+        else " (start)"
+    )
+    lines = [
+        f"step {index}: {step.mask} [{step.mask.bitstring}] "
+        f"tail mean {_fmt(step.tail_mean)}{moved}"
+    ]
+    for trial in step.trials:
+        mark = "  <- move" if trial.mask == nxt else ""
+        lines.append(
+            f"    {trial.mask!s:<{width}} tail mean {_fmt(trial.tail_mean):>8}"
+            f"  p = {_fmt(trial.p_value, 4)}  adjusted "
+            f"{_fmt(trial.p_adjusted, 4)}{mark}"
         )
-        click.echo(
-            f"step {i}: {step.mask} [{step.mask.bitstring}] "
-            f"tail mean {_fmt(step.tail_mean)}{moved}"
-        )
-        nxt = result.path[i + 1].mask if i + 1 < len(result.path) else None
-        for trial in step.trials:
-            mark = "  <- move" if trial.mask == nxt else ""
-            click.echo(
-                f"    {trial.mask!s:<24} tail mean {_fmt(trial.tail_mean):>8}"
-                f"  p = {_fmt(trial.p_value, 4)}  adjusted "
-                f"{_fmt(trial.p_adjusted, 4)}{mark}"
-            )
+    return lines
+
+
+def _print_best(result: SearchResult) -> None:
     ev = result.evaluations[result.best]
     click.echo(
         f"best: {result.best} [{result.best.bitstring}] tail mean "

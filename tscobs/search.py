@@ -14,7 +14,7 @@ evaluations.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -236,6 +236,9 @@ def hill_climb(
     executor: Any = None,
     store: Any = None,
     known: Mapping[Mask, Evaluation] | None = None,
+    on_evaluate: Callable[[int, int, Mask], None] | None = None,
+    on_step: Callable[[int, int, Step, Mask | None], None] | None = None,
+    on_plan: Callable[[int, int, int], None] | None = None,
 ) -> SearchResult:
     """Hill Climbing over the problem's masks.
 
@@ -266,6 +269,12 @@ def hill_climb(
             is recorded there too.
         known: evaluations already made at this budget (same seed, policies and
             rollouts), used instead of evaluating those masks again.
+        on_evaluate: called with (climb, step, mask) before a mask is evaluated
+            (read from the store or rolled out), for progress displays.
+        on_step: called with (climb, step index, the :class:`Step`, the mask it
+            moves to or ``None``) as each step is decided.
+        on_plan: called with (climb, step, n) when a step starts, n the masks it
+            will evaluate at most (not yet evaluated), for a progress total.
 
     Returns:
         A :class:`SearchResult`.
@@ -295,6 +304,9 @@ def hill_climb(
             runner,
             db,
             known or {},
+            on_evaluate,
+            on_step,
+            on_plan,
         )
         if db is not None:
             db.save_search(
@@ -332,14 +344,20 @@ def _climb_all(
     runner: Any,
     db: Any,
     known: Mapping[Mask, Evaluation],
+    on_evaluate: Callable[[int, int, Mask], None] | None = None,
+    on_step: Callable[[int, int, Step, Mask | None], None] | None = None,
+    on_plan: Callable[[int, int, int], None] | None = None,
 ) -> SearchResult:
     evaluations: dict[Mask, Evaluation] = {}
     tested: dict[tuple[Mask, Mask], float] = {}
+    where = [0, 0]  # the climb and step being decided, for on_evaluate
 
     def get(mask: Mask) -> Evaluation:
         if mask not in evaluations and mask in known:
             evaluations[mask] = known[mask]
         if mask not in evaluations:
+            if on_evaluate is not None:
+                on_evaluate(where[0], where[1], mask)
             evaluations[mask] = evaluate(
                 problem,
                 mask,
@@ -370,7 +388,8 @@ def _climb_all(
         return tested[key]
 
     climbs = []
-    for first in starts:
+    for number, first in enumerate(starts):
+        where[0], where[1] = number, 0
         used = {first}
         visited = {first}
         current = first
@@ -378,6 +397,9 @@ def _climb_all(
         path: list[Step] = []
         while True:
             untried = [n for n in current.neighbours() if n not in visited]
+            if on_plan is not None:
+                new = {current, *untried} - evaluations.keys() - known.keys()
+                on_plan(number, len(path), len(new))
             tested_here: list[tuple[Mask, float]] = []
             chosen: Trial | None = None
             if strategy == "first":
@@ -417,6 +439,14 @@ def _climb_all(
                     None if moved_in is None else moved_in.p_adjusted,
                 )
             )
+            if on_step is not None:
+                on_step(
+                    number,
+                    len(path) - 1,
+                    path[-1],
+                    None if chosen is None else chosen.mask,
+                )
+            where[1] = len(path)
             if chosen is None:
                 break
             current, moved_in = chosen.mask, chosen
