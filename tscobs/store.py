@@ -9,9 +9,15 @@ what is stored and computes only the rest, so an interrupted evaluation or searc
 multi-start search reuses every mask another start or another run has evaluated.
 
 Each task's results are written in one transaction: a crash leaves whole tasks or none.
-The database runs in WAL mode (readers do not block the writer). A file that is not a
-tscobs store (another SQLite database, or not SQLite at all) is refused with a clear
-error and never written to.
+The database runs in WAL mode (readers do not block the writer). A new store gets its
+tables, its application id and its schema version in one transaction, so a creation
+that is interrupted (Ctrl-C, a killed process) or raced by another process leaves
+either nothing or a whole store. An existing file is first inspected read-only; only
+once it is known to be a tscobs store (or an empty database, or one holding exactly
+tscobs' tables) is it written to. Any other file (not SQLite at all, another
+application's database, a damaged one, one written by a newer tscobs) is refused with a
+clear error and its bytes are left as they were. A write that fails because the disk is
+full raises :class:`StoreWriteError`; what was stored before is kept.
 
 The default location is ``$TSCOBS_DB`` if set, else ``~/.cache/tscobs/results.sqlite``.
 """
@@ -21,8 +27,12 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import random
 import sqlite3
-from collections.abc import Iterable, Mapping
+import time
+from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager, suppress
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -31,7 +41,14 @@ import pandas as pd
 
 from tscobs.errors import TscobsError
 
-__all__ = ["APPLICATION_ID", "Store", "StoreError", "default_path", "fingerprint"]
+__all__ = [
+    "APPLICATION_ID",
+    "Store",
+    "StoreError",
+    "StoreWriteError",
+    "default_path",
+    "fingerprint",
+]
 
 APPLICATION_ID = 0x74736362  # "tscb", in SQLite's header: marks a tscobs store
 SCHEMA_VERSION = 1
@@ -64,6 +81,108 @@ CREATE TABLE IF NOT EXISTS searches (
 
 class StoreError(TscobsError, ValueError):
     """A store file that cannot be used (not SQLite, another application's, newer)."""
+
+
+class StoreWriteError(TscobsError, OSError):
+    """The store could not be written: the disk is full, or a write failed.
+
+    What was stored before is kept (the failed transaction is rolled back), so the same
+    command resumes from there once the write can succeed.
+    """
+
+
+_SQLITE_MAGIC = b"SQLite format 3\x00"
+_JOURNAL_MAGIC = bytes.fromhex("d9d505f920a163d7")
+# SQLite's result codes (the low byte of an extended code) that this module tells apart.
+_SQLITE_CORRUPT = 11
+_SQLITE_FULL = 13
+_SQLITE_IOERR = 10
+_SQLITE_NOTADB = 26
+_SQLITE_BUSY = 5
+_SQLITE_READONLY_ROLLBACK = 776
+_STATEMENTS = [s.strip() for s in _SCHEMA.split(";") if s.strip()]
+_TIMEOUT = 60.0  # seconds to wait for another process's lock
+
+
+# What SQLite's messages say, for a Python (3.10) whose errors lack sqlite_errorcode.
+_MESSAGES = {
+    "database disk image is malformed": _SQLITE_CORRUPT,
+    "file is not a database": _SQLITE_NOTADB,
+    "database or disk is full": _SQLITE_FULL,
+    "disk I/O error": _SQLITE_IOERR,
+    "database is locked": _SQLITE_BUSY,
+}
+
+
+def _code(error: sqlite3.Error) -> int | None:
+    """The SQLite result code of an error (extended where Python has it), or None."""
+    code = getattr(error, "sqlite_errorcode", None)
+    if code is not None:
+        return int(code)
+    return next((c for text, c in _MESSAGES.items() if text in str(error)), None)
+
+
+def _is(error: sqlite3.Error, *codes: int) -> bool:
+    """Whether an error's primary result code is one of ``codes``."""
+    code = _code(error)
+    return code is not None and code & 0xFF in codes
+
+
+def _is_disk_failure(error: sqlite3.Error) -> bool:
+    """Whether an error says a write (or the disk under it) failed: full, I/O error."""
+    return _is(error, _SQLITE_FULL, _SQLITE_IOERR)
+
+
+def _use_wal(db: sqlite3.Connection) -> None:
+    """Put the database in WAL mode (once; it stays so), waiting for other processes.
+
+    Switching a rollback-journal file takes an exclusive lock, and where two processes
+    want it at once SQLite answers one of them "database is locked" without waiting
+    (that would deadlock), so the switch is retried until it is done or times out.
+    """
+    deadline = time.monotonic() + _TIMEOUT
+    while True:
+        try:
+            if db.execute("PRAGMA journal_mode").fetchone()[0] != "wal":
+                db.execute("PRAGMA journal_mode=WAL").fetchall()
+            return
+        except sqlite3.OperationalError as error:
+            if not _is(error, _SQLITE_BUSY) or time.monotonic() > deadline:
+                raise
+            time.sleep(random.uniform(0.005, 0.05))
+
+
+def _plausible(header: bytes) -> bool:
+    """Whether the first 100 bytes of a file are a valid SQLite header.
+
+    That is, a page size (a power of two from 512 to 65536) and the fixed payload
+    fractions (64, 32, 32) at their offsets.
+    """
+    if len(header) < 100:
+        return False
+    size = int.from_bytes(header[16:18], "big")
+    size = 65536 if size == 1 else size
+    return 512 <= size <= 65536 and size & (size - 1) == 0 and header[21:24] == b"@  "
+
+
+def _normalized(sql: str) -> str:
+    return " ".join(sql.split())
+
+
+@cache
+def _own_schema() -> dict[str, str]:
+    """Each name in a store's schema -> its CREATE statement, as SQLite records it."""
+    db = sqlite3.connect(":memory:")
+    try:
+        db.executescript(_SCHEMA)
+        return {
+            name: _normalized(sql)
+            for name, sql in db.execute(
+                "SELECT name, sql FROM sqlite_master WHERE sql IS NOT NULL"
+            )
+        }
+    finally:
+        db.close()
 
 
 def default_path() -> Path:
@@ -108,76 +227,239 @@ class Store:
 
     def __init__(self, path: str | os.PathLike[str] | None = None) -> None:
         self.path = Path(path) if path is not None else default_path()
-        self._check_file()
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        if self.path.is_dir():
+            raise StoreError(f"{self.path} is a folder, not a store file")
         try:
-            self._db = sqlite3.connect(self.path, timeout=60.0)
-            self._db.execute("PRAGMA journal_mode=WAL")
-            self._db.execute("PRAGMA synchronous=NORMAL")
-            self._init_schema()
-        except sqlite3.DatabaseError as error:
-            raise StoreError(
-                f"{self.path} is not a usable tscobs store: {error}"
-            ) from None
+            # Everything is read (read-only) before anything is written.
+            to_write = self._inspect_file()
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._db = self._connect(to_write)
+        except sqlite3.Error as error:
+            raise self._error(error) from None
+        except OSError as error:
+            raise StoreError(f"{self.path} cannot be opened: {error}") from None
 
-    def _check_file(self) -> None:
+    # -- opening ---------------------------------------------------------------------
+
+    def _inspect_file(self) -> bool:
+        """Check, without writing, that the file is (or may become) a store.
+
+        Returns:
+            whether anything must be created (tables, application id, schema version).
+
+        Raises:
+            StoreError: the file is not SQLite, another application's, damaged or newer.
+        """
         p = self.path
-        if p.is_dir():
-            raise StoreError(f"{p} is a folder, not a store file")
-        if not p.exists() or p.stat().st_size == 0:
-            return
+        if not p.exists():
+            return True
+        if self._was_empty_before_journal():
+            # The first write to a new database was interrupted (its journal records an
+            # empty file): SQLite rolls it back, to the empty file, when opened.
+            self._recover()
         with open(p, "rb") as f:
             header = f.read(100)
-        if not header.startswith(b"SQLite format 3\x00"):
+        if not header:
+            return True
+        if not header.startswith(_SQLITE_MAGIC):
             raise StoreError(
                 f"{p} is not a tscobs store (not an SQLite database); "
                 "give another --db path"
             )
+        if not _plausible(header):
+            raise StoreError(
+                f"{p} is a damaged SQLite database (its header is not valid) and was "
+                "left as it is; give another --db path"
+            )
+        # The id in the file itself can be older than the one in its WAL, but a file
+        # marked as another application's is refused before it is even opened.
         app_id = int.from_bytes(header[68:72], "big")
         if app_id not in (0, APPLICATION_ID):
-            raise StoreError(
-                f"{p} is another application's SQLite database "
-                f"(application id {app_id:#x}); give another --db path"
+            raise self._foreign_id(app_id)
+        try:
+            return self._inspect_readonly()
+        except sqlite3.OperationalError as error:
+            code = _code(error)
+            hot = code == _SQLITE_READONLY_ROLLBACK or (
+                code is None
+                and "readonly database" in str(error)
+                and Path(f"{p}-journal").exists()
             )
-        if app_id == 0:
-            # An SQLite file without our id: only an empty one may become a store.
-            db = sqlite3.connect(f"file:{p}?mode=ro", uri=True)
-            try:
-                tables = [
-                    r[0]
-                    for r in db.execute(
-                        "SELECT name FROM sqlite_master WHERE type='table'"
-                    )
-                ]
-            except sqlite3.DatabaseError as error:
-                raise StoreError(f"{p} is a damaged SQLite database: {error}") from None
-            finally:
-                db.close()
-            if tables:
-                raise StoreError(
-                    f"{p} is an SQLite database of another application (tables: "
-                    f"{', '.join(tables[:5])}); give another --db path"
-                )
+            if not hot:
+                raise
+        # A rollback-journal database whose last write was interrupted: SQLite rolls the
+        # write back when the file is next opened for writing. That is done here only
+        # for a file of ours (the one case left: it was empty before, is done above).
+        if app_id != APPLICATION_ID:
+            raise StoreError(
+                f"{p} is an SQLite database with an interrupted write of another "
+                f"program ({p.name}-journal); open it with that program, or give "
+                "another --db path"
+            )
+        self._recover()
+        return self._inspect_readonly()
 
-    def _init_schema(self) -> None:
-        db = self._db
-        with db:
-            db.execute(f"PRAGMA application_id={APPLICATION_ID}")
-            db.executescript(_SCHEMA)
-            row = db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
-            if row is None:
-                db.execute(
-                    "INSERT INTO meta VALUES ('schema', ?)", (str(SCHEMA_VERSION),)
-                )
-            elif int(row[0]) > SCHEMA_VERSION:
+    def _recover(self) -> None:
+        """Open the file for writing, so SQLite rolls back an interrupted write."""
+        db = sqlite3.connect(self.path, timeout=_TIMEOUT)
+        try:
+            db.execute("SELECT count(*) FROM sqlite_master").fetchone()
+        except sqlite3.DatabaseError as error:
+            if _is_disk_failure(error) or _is(error, _SQLITE_BUSY):
+                raise
+            # Not (or no longer) an SQLite file: what it is, is found out next.
+        finally:
+            db.close()
+
+    def _was_empty_before_journal(self) -> bool:
+        """Whether a rollback journal beside the file records an empty database."""
+        try:
+            with open(f"{self.path}-journal", "rb") as f:
+                header = f.read(28)
+        except OSError:
+            return False
+        return header.startswith(_JOURNAL_MAGIC) and header[16:20] == b"\0\0\0\0"
+
+    def _inspect_readonly(self) -> bool:
+        uri = self.path.absolute().as_uri() + "?mode=ro"
+        db = sqlite3.connect(uri, uri=True, timeout=_TIMEOUT)
+        try:
+            to_write = self._inspect(db)
+            check = db.execute("PRAGMA quick_check").fetchone()
+            if check is None or check[0] != "ok":
                 raise StoreError(
-                    f"{self.path} was written by a newer tscobs (schema {row[0]}); "
-                    "upgrade tscobs"
+                    f"{self.path} is damaged ({check[0] if check else '?'}) and was "
+                    "left as it is; give another --db path"
                 )
-        # Check the file's integrity quickly (a truncated or damaged file fails here).
-        check = db.execute("PRAGMA quick_check").fetchone()
-        if check is None or check[0] != "ok":
-            raise StoreError(f"{self.path} is damaged: {check[0] if check else '?'}")
+            return to_write
+        finally:
+            db.close()
+
+    def _inspect(self, db: sqlite3.Connection) -> bool:
+        """Check what ``db`` holds; whether tables, id or version must be written."""
+        app_id = int(db.execute("PRAGMA application_id").fetchone()[0])
+        if app_id not in (0, APPLICATION_ID):
+            raise self._foreign_id(app_id)
+        objects = db.execute("SELECT type, name, sql FROM sqlite_master").fetchall()
+        names = {name for _, name, _ in objects}
+        own = _own_schema()
+        if app_id == 0 and objects:
+            # Without our id, only tscobs' own tables (left, say, by an old tscobs whose
+            # creation was interrupted) make a file ours.
+            user_version = int(db.execute("PRAGMA user_version").fetchone()[0])
+            ours = user_version == 0 and all(
+                own.get(name) == _normalized(sql)
+                if sql is not None
+                else kind == "index" and name.startswith("sqlite_autoindex_")
+                for kind, name, sql in objects
+            )
+            if not ours:
+                # Its own tables first: they say whose it is.
+                tables = sorted(
+                    (name for kind, name, _ in objects if kind == "table"),
+                    key=lambda name: name in own,
+                )
+                raise StoreError(
+                    f"{self.path} is an SQLite database of another application "
+                    f"(tables: {', '.join(tables[:5]) or 'none'}); "
+                    "give another --db path"
+                )
+        version = None
+        if "meta" in names:
+            row = db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
+            if row is not None:
+                try:
+                    version = int(row[0])
+                except (TypeError, ValueError):
+                    version = 0
+                if version < 1:
+                    raise StoreError(
+                        f"{self.path} has an unreadable schema version {row[0]!r}; "
+                        "give another --db path"
+                    )
+                if version > SCHEMA_VERSION:
+                    raise StoreError(
+                        f"{self.path} was written by a newer tscobs (schema "
+                        f"{version}); upgrade tscobs"
+                    )
+        return app_id == 0 or version != SCHEMA_VERSION or not own.keys() <= names
+
+    def _connect(self, to_write: bool) -> sqlite3.Connection:
+        """Open the (inspected) file for writing: WAL mode, and what is missing."""
+        db = sqlite3.connect(self.path, timeout=_TIMEOUT)
+        try:
+            _use_wal(db)
+            db.execute("PRAGMA synchronous=NORMAL")
+            if to_write:
+                self._create(db)
+        except BaseException:
+            db.close()
+            raise
+        return db
+
+    def _create(self, db: sqlite3.Connection) -> None:
+        """Tables, application id and schema version, in one transaction."""
+        db.execute("BEGIN IMMEDIATE")
+        try:
+            # Another process may have created the store since it was inspected.
+            if self._inspect(db):
+                db.execute(f"PRAGMA application_id={APPLICATION_ID}")
+                for statement in _STATEMENTS:
+                    db.execute(statement)
+                db.execute(
+                    "INSERT OR IGNORE INTO meta VALUES ('schema', ?)",
+                    (str(SCHEMA_VERSION),),
+                )
+            db.commit()
+        except BaseException:
+            _rollback(db)
+            raise
+
+    def _foreign_id(self, app_id: int) -> StoreError:
+        return StoreError(
+            f"{self.path} is another application's SQLite database "
+            f"(application id {app_id:#x}); give another --db path"
+        )
+
+    def _error(self, error: sqlite3.Error) -> TscobsError:
+        """The one-line error for an SQLite error met while opening or writing."""
+        if _is_disk_failure(error):
+            return self._write_error(error)
+        if _is(error, _SQLITE_CORRUPT, _SQLITE_NOTADB):
+            return StoreError(
+                f"{self.path} is a damaged SQLite database ({error}) and was left as "
+                "it is; give another --db path"
+            )
+        if _is(error, _SQLITE_BUSY):
+            return StoreError(
+                f"{self.path} is locked by another process ({error}); try again "
+                "when it is done"
+            )
+        return StoreError(f"{self.path} is not a usable tscobs store: {error}")
+
+    def _write_error(self, error: sqlite3.Error) -> StoreWriteError:
+        if _is(error, _SQLITE_FULL):
+            why = "the disk is full"
+        else:
+            why = f"the write failed ({error}; is the disk full?)"
+        return StoreWriteError(
+            f"could not write to the store {self.path}: {why}; what was stored "
+            "before is kept, and the same command resumes from there once there "
+            "is room"
+        )
+
+    @contextmanager
+    def _transaction(self) -> Iterator[sqlite3.Connection]:
+        """One write transaction: committed, or rolled back on any error."""
+        db = self._db
+        try:
+            yield db
+            db.commit()
+        except BaseException as error:
+            _rollback(db)
+            if isinstance(error, sqlite3.Error) and _is_disk_failure(error):
+                raise self._write_error(error) from None
+            raise
 
     def close(self) -> None:
         """Close the database."""
@@ -193,8 +475,8 @@ class Store:
 
     def register(self, fp: str, problem: str, config: Mapping[str, Any]) -> None:
         """Record what a fingerprint stands for (once)."""
-        with self._db:
-            self._db.execute(
+        with self._transaction() as db:
+            db.execute(
                 "INSERT OR IGNORE INTO experiments VALUES (?, ?, ?)",
                 (
                     fp,
@@ -248,8 +530,8 @@ class Store:
                     else None
                 )
                 rows.append((fp, mask, int(k), int(r), float(returns[i, j]), extra))
-        with self._db:
-            self._db.executemany(
+        with self._transaction() as db:
+            db.executemany(
                 "INSERT OR REPLACE INTO rollouts VALUES (?, ?, ?, ?, ?, ?)", rows
             )
 
@@ -267,8 +549,8 @@ class Store:
 
     def save_search(self, fp: str, settings: Mapping[str, Any], result: Any) -> int:
         """Record a finished search; returns its id."""
-        with self._db:
-            cur = self._db.execute(
+        with self._transaction() as db:
+            cur = db.execute(
                 "INSERT INTO searches (fingerprint, settings, result) VALUES (?, ?, ?)",
                 (
                     fp,
@@ -295,3 +577,9 @@ class Store:
             self._db,
         )
         return {"rollouts": rollouts, "searches": searches}
+
+
+def _rollback(db: sqlite3.Connection) -> None:
+    """Roll back what is pending; a failure to do so (the disk is gone) is ignored."""
+    with suppress(sqlite3.Error):
+        db.rollback()
