@@ -227,7 +227,7 @@ def evaluate(
         The :class:`Evaluation` of the mask.
     """
     from tscobs.executors import running
-    from tscobs.store import fingerprint
+    from tscobs.store import problem_fingerprint, problem_version
 
     check_budget(n_policies, n_rollouts, tail, seed)
     if batch_size < 1:
@@ -237,8 +237,12 @@ def evaluate(
         fp = ""
         metrics: dict[str, np.ndarray] = {}
         if db is not None:
-            fp = fingerprint(problem.config(), seed)
-            db.register(fp, problem.name, problem.config())
+            fp = problem_fingerprint(problem, seed)
+            db.register(
+                fp,
+                problem.name,
+                {**problem.config(), "version": problem_version(problem)},
+            )
             returns, metrics = db.load(fp, m.bitstring, n_policies, n_rollouts)
             todo = [int(k) for k in np.flatnonzero(np.isnan(returns).any(axis=1))]
             if progress is not None and len(todo) < n_policies:

@@ -33,7 +33,7 @@ from tscobs.evaluate import (
 from tscobs.executors import running
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
-from tscobs.store import fingerprint
+from tscobs.store import problem_fingerprint
 
 __all__ = ["STRATEGIES", "Climb", "SearchResult", "Step", "Trial", "hill_climb"]
 
@@ -310,7 +310,7 @@ def hill_climb(
         )
         if db is not None:
             db.save_search(
-                fingerprint(problem.config(), seed), result.settings, _summary(result)
+                problem_fingerprint(problem, seed), result.settings, _summary(result)
             )
     return result
 

@@ -48,6 +48,8 @@ __all__ = [
     "StoreWriteError",
     "default_path",
     "fingerprint",
+    "problem_fingerprint",
+    "problem_version",
 ]
 
 APPLICATION_ID = 0x74736362  # "tscb", in SQLite's header: marks a tscobs store
@@ -207,15 +209,29 @@ def _canonical(value: Any) -> Any:
     return value
 
 
-def fingerprint(config: Mapping[str, Any], seed: int) -> str:
-    """A stable hash of a problem configuration and an experiment seed."""
-    text = json.dumps(
-        {"config": _canonical(config), "seed": int(seed)},
-        sort_keys=True,
-        separators=(",", ":"),
-        default=str,
-    )
+def fingerprint(config: Mapping[str, Any], seed: int, version: int = 1) -> str:
+    """A stable hash of a problem configuration, its version and an experiment seed.
+
+    ``version`` is the problem's trajectory version (:func:`problem_version`): a
+    problem whose code changes what a seed gives bumps it, so rollouts stored by the
+    older code are not reused for the new one. Version 1 hashes as fingerprints did
+    before versions existed, so the stores made then are read as version 1.
+    """
+    key: dict[str, Any] = {"config": _canonical(config), "seed": int(seed)}
+    if int(version) != 1:
+        key["version"] = int(version)
+    text = json.dumps(key, sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def problem_version(problem: Any) -> int:
+    """A problem's trajectory version: its ``version`` attribute, 1 if it has none."""
+    return int(getattr(problem, "version", 1))
+
+
+def problem_fingerprint(problem: Any, seed: int) -> str:
+    """The fingerprint of ``problem`` (config and version) under ``seed``."""
+    return fingerprint(problem.config(), seed, problem_version(problem))
 
 
 class Store:
@@ -566,11 +582,16 @@ class Store:
         """The rollouts (with their problem) and the searches, as data frames."""
         rollouts = pd.read_sql_query(
             "SELECT e.problem, r.fingerprint, r.mask, r.policy, r.rollout, "
-            "r.return, r.metrics FROM rollouts r "
+            "r.return, r.metrics, e.config FROM rollouts r "
             "JOIN experiments e USING (fingerprint) "
             "ORDER BY e.problem, r.fingerprint, r.mask, r.policy, r.rollout",
             self._db,
         )
+        # The problem version that made each rollout (1 before versions existed).
+        versions = {
+            c: int(json.loads(c).get("version", 1)) for c in rollouts["config"].unique()
+        }
+        rollouts.insert(2, "version", rollouts.pop("config").map(versions))
         searches = pd.read_sql_query(
             "SELECT id, fingerprint, created, settings, result "
             "FROM searches ORDER BY id",

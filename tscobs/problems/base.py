@@ -123,6 +123,9 @@ class GymProblem:
         max_steps: an episode still running after this many steps is cut there.
         name: a short name for reports.
         config: what else determines the returns (env settings), for fingerprints.
+        version: the trajectory version, part of the store's fingerprint: bump it
+            whenever a change to the env's code changes what a seed gives, so that
+            rollouts stored by the old code are not reused.
 
     Example:
         >>> import gymnasium as gym
@@ -143,8 +146,10 @@ class GymProblem:
         max_steps: int = 10_000,
         name: str = "gym",
         config: Mapping[str, Any] | None = None,
+        version: int = 1,
     ) -> None:
         self.env_fn = env_fn
+        self.version = int(version)
         self.groups = {g: [int(i) for i in idx] for g, idx in groups.items()}
         self.policy = make_policy(policy, **dict(policy_options or {}))
         self.batched_env_fn = batched_env_fn

@@ -49,7 +49,16 @@ class TrafficProblem:
         name: a short name for reports (default: the map's).
         cells: cells per lane of the cell groups (``position``, ``spatial``).
         cell_length: metres per cell of the cell groups.
+
+    Attributes:
+        version: the trajectory version of the traffic env, part of the store's
+            fingerprint.
     """
+
+    version = 1
+    """Bump whenever a change to the env, observations, rewards or metrics changes
+    what a seed gives; stored rollouts of the old version are then not reused
+    (docs/reliability.md)."""
 
     def __init__(
         self,
