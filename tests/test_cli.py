@@ -587,3 +587,26 @@ def test_search_prints_each_step_and_keeps_long_mask_names_aligned(capsys):
     # Every neighbour's "tail mean" column starts at the same place, even for
     # names longer than 24 characters (ball_x+ball_y+ball_dx+ball_dy is 29).
     assert len({line.index("tail mean") for line in trials}) == 1
+
+
+def test_problems_fits_a_terminal_and_lists_each_problems_options(capsys):
+    code, out, _ = run(capsys, "problems")
+    assert code == 0
+    assert max(len(line) for line in out.splitlines()) <= 100
+    assert "planted" in out and "known answer" in out
+    assert "  paddle: variant=baseline" in out
+    assert "cologne1 ... arterial4x4: groups=" in out  # the maps share one line
+
+
+def test_train_writes_outside_the_committed_runs_by_default(
+    capsys, tmp_path, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)
+    code, _, _ = run(
+        capsys, "train", "gridworld", "--mask", "x+y", "--episodes", "2", "-q"
+    )
+    assert code == 0
+    assert (
+        tmp_path / "results" / "train" / "gridworld-110-dqn" / "seed-0" / "log.csv"
+    ).is_file()
+    assert not (tmp_path / "runs").exists()

@@ -494,21 +494,37 @@ def problems_command(as_json: bool) -> None:
     if as_json:
         _json({"problems": rows})
         return
+    import textwrap
+
     click.echo(
         _table(
-            ["problem", "groups", "policies x rollouts", "options", "description"],
+            ["problem", "groups", "policies x rollouts", "description"],
             [
                 [
                     r["name"],
                     "+".join(r["groups"]),
                     f"{r['n_policies']} x {r['n_rollouts']}",
-                    " ".join(f"{k}={v}" for k, v in r["options"].items()),
                     r["description"],
                 ]
                 for r in rows
             ],
         )
     )
+    click.echo("\noptions (-o KEY=VALUE), with their defaults:")
+    shared: dict[str, list[str]] = {}
+    for r in rows:
+        text = " ".join(f"{k}={v}" for k, v in r["options"].items())
+        shared.setdefault(text, []).append(r["name"])
+    for text, names in shared.items():
+        who = names[0] if len(names) == 1 else f"{names[0]} ... {names[-1]}"
+        click.echo(
+            textwrap.fill(
+                text,
+                width=88,
+                initial_indent=f"  {who}: ",
+                subsequent_indent=" " * 6,
+            )
+        )
 
 
 @cli.command("evaluate")
@@ -1738,7 +1754,7 @@ def validate_command(
     "--run-dir",
     type=click.Path(file_okay=False),
     help="Where logs, checkpoints and models go; running the same command again "
-    "resumes it [default: runs/train/PROBLEM-BITS-ALGO].",
+    "resumes it [default: results/train/PROBLEM-BITS-ALGO].",
 )
 @click.option(
     "--set",
@@ -1818,7 +1834,7 @@ def train_command(
         raise TscobsError(
             f"--reward is for traffic problems; {problem_name} has its env's own reward"
         )
-    directory = Path(run_dir or f"runs/train/{problem.name}-{m.bitstring}-{algo}")
+    directory = Path(run_dir or f"results/train/{problem.name}-{m.bitstring}-{algo}")
     if directory.exists() and not directory.is_dir():
         raise TscobsError(f"cannot use {str(directory)!r} as a run directory: a file")
     seeds = list(range(seed, seed + n_seeds))
@@ -2358,9 +2374,12 @@ def simulate_command(
         "unfinished": "unfinished trips",
         "return": "return (summed reward)",
     }
+    counts = ("trips", "unfinished")
     for key, label in labels.items():
         if key in result:
-            click.echo(f"  {label:<30} {result[key]:.2f}")
+            value = result[key]
+            shown = f"{value:.0f}" if key in counts else f"{value:.2f}"
+            click.echo(f"  {label:<30} {shown}")
 
 
 def main(argv: Sequence[str] | None = None) -> int:

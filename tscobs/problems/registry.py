@@ -110,14 +110,13 @@ class ProblemSpec:
 
 
 PROBLEMS: dict[str, ProblemSpec] = {
-    "gridworld": ProblemSpec(
-        gridworld, "10x10 grid world of Section 3.2 (x, y, t)", 1000, 10
-    ),
-    "paddle": ProblemSpec(
-        paddle, "single-player Pong, 5 groups (variant=baseline|hard)", 500, 5
-    ),
+    "gridworld": ProblemSpec(gridworld, "grid world, Section 3.2", 1000, 10),
+    "paddle": ProblemSpec(paddle, "single-player Pong", 500, 5),
     "planted": ProblemSpec(
-        planted, "two informative groups (a, b) and two noise groups", 1000, 2
+        planted,
+        "known answer: a, b matter",
+        1000,
+        2,
     ),
 }
 """Every named problem."""
@@ -198,7 +197,7 @@ def _controlled_ids(map_name: str, controlled: str) -> list[str]:
 def _traffic_spec(name: str) -> ProblemSpec:
     return ProblemSpec(
         functools.partial(traffic, name),
-        f"RESCO map {name} (SUMO; groups phase, approach, wait, queue, speed)",
+        "RESCO map (SUMO)",
         500,
         1,
     )

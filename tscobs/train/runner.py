@@ -358,13 +358,11 @@ def _seed_worker(
     checkpoint_seconds: float,
     parent: int | None = None,
 ) -> None:
-    import signal
-
-    from tscobs.interrupts import exit_with_parent
+    from tscobs.interrupts import exit_with_parent, ignore_ctrl_c
 
     # Ctrl-C is the parent's to handle (it stops the seeds); a seed whose parent has
     # died (killed, crashed) ends itself.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    ignore_ctrl_c()
     if parent is not None:
         exit_with_parent(parent)
     torch.set_num_threads(1)
@@ -443,14 +441,15 @@ def run_seeds(
             if existing.get(key) != value:
                 raise TscobsError(
                     f"{str(folder)!r} holds another training study ({key} is "
-                    f"{existing.get(key)!r}, not {value!r}); use another run directory"
+                    f"{existing.get(key)!r}, not {value!r}); use another run directory "
+                    "(--run-dir)"
                 )
         known = [int(s) for s in existing.get("seeds", [])]
     else:
         if folder.exists() and any(folder.iterdir()):
             raise TscobsError(
                 f"{str(folder)!r} is not empty and holds no tscobs training run; use "
-                "another run directory"
+                "another run directory (--run-dir)"
             )
         known = []
     folder.mkdir(parents=True, exist_ok=True)
@@ -508,6 +507,8 @@ def _run_parallel(
 ) -> None:
     import multiprocessing
 
+    from tscobs.interrupts import starting_workers
+
     context = multiprocessing.get_context("spawn")
     messages = context.Queue()
     waiting = list(seeds)
@@ -534,7 +535,8 @@ def _run_parallel(
                     ),
                     daemon=True,
                 )
-                process.start()
+                with starting_workers():
+                    process.start()
                 running[seed] = process
             try:
                 kind, seed, payload = messages.get(timeout=1.0)

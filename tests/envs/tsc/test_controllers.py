@@ -1,4 +1,5 @@
 import json
+import re
 import subprocess
 import sys
 
@@ -106,7 +107,10 @@ def test_cli_simulate_and_networks(capsys, tmp_path):
         data
     )
     assert main(["simulate", str(out_dir), "--controller", "max-pressure"]) == 0
-    assert "average delay (s)" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "average delay (s)" in out
+    # Counts print as counts, not as floats.
+    assert re.search(r"^  trips +\d+$", out, re.MULTILINE), out
 
 
 def test_cli_networks_list(capsys):
