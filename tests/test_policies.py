@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+import tscobs
 from tscobs import seeding
 from tscobs.errors import ProblemError, UnknownNameError
 from tscobs.policies import MLP, Linear, Sign, make_policy, repeat
@@ -92,3 +93,43 @@ def test_env_seeds_depend_only_on_policy_and_rollout():
     assert len(np.unique(grid)) == 6
     assert (grid >= 0).all() and (grid < 2**31).all()
     assert not np.array_equal(grid, seeding.env_seeds(4, [0, 1, 2], [0, 1]))
+
+
+@pytest.mark.parametrize("name", ["gridworld", "paddle", "planted"])
+def test_softmax_works_on_every_problem_and_batches_replay_single_episodes(name):
+    from tscobs.problems.base import GymProblem
+    from tscobs.problems.registry import make_problem
+
+    problem = make_problem(name, {"policy": "softmax", "temperature": "2"})
+    assert problem.config()["policy_options"] == {"temperature": 2.0}
+    batched = tscobs.evaluate(problem, "all", 12, 2, seed=3, batch_size=5)
+    again = tscobs.evaluate(problem, "all", 12, 2, seed=3, batch_size=12)
+    np.testing.assert_array_equal(batched.returns, again.returns)
+    assert isinstance(problem, GymProblem)
+    single = GymProblem(
+        problem.env_fn,
+        problem.groups,
+        "softmax",
+        policy_options={"temperature": 2.0},
+        max_steps=problem.max_steps,
+    )
+    alone = tscobs.evaluate(single, "all", 12, 2, seed=3)
+    np.testing.assert_array_equal(batched.returns, alone.returns)
+    other = tscobs.evaluate(problem, "all", 12, 2, seed=4)
+    assert not np.array_equal(batched.returns, other.returns)
+
+
+def test_softmax_on_a_gymnasium_env():
+    import gymnasium as gym
+
+    problem = tscobs.GymProblem(
+        lambda: gym.make("CartPole-v1"),
+        {"cart": [0, 1], "pole": [2, 3]},
+        policy="softmax",
+        policy_options={"temperature": 2.0},
+    )
+    first = tscobs.evaluate(problem, "pole", 6, 2, seed=0)
+    assert first.returns.min() >= 1
+    np.testing.assert_array_equal(
+        first.returns, tscobs.evaluate(problem, "pole", 6, 2, seed=0).returns
+    )

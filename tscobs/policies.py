@@ -55,15 +55,14 @@ class PolicyFamily(ABC):
         """Draw one policy's parameters (no batch axis) for the full input space."""
 
     @abstractmethod
-    def act(
-        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
-    ) -> np.ndarray:
+    def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Choose actions.
 
         Args:
             params: a batch of n policies (restricted to the observed inputs).
             obs: (n x n_observed) observations, row i for policy i.
-            rng: the random numbers of a stochastic family (ignored by the others).
+            rng: the random numbers of a stochastic family (ignored by the others):
+                a generator, or one generator per row.
 
         Returns:
             (n,) integer actions.
@@ -164,9 +163,7 @@ class Linear(PolicyFamily):
         w[-1] *= self.bias
         return {"W": w}
 
-    def act(
-        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
-    ) -> np.ndarray:
+    def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return the action with the highest linear score (the first on a tie)."""
         return np.argmax(_scores(params["W"], obs), axis=1)
 
@@ -193,9 +190,7 @@ class Sign(PolicyFamily):
     def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
         return {"W": rng.uniform(-1.0, 1.0, size=(n_inputs + 1, 2))}
 
-    def act(
-        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
-    ) -> np.ndarray:
+    def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return ``2 * (f1 > 0) + (f2 > 0)``."""
         f = _scores(params["W"], obs)
         return 2 * (f[:, 0] > 0).astype(np.int64) + (f[:, 1] > 0).astype(np.int64)
@@ -226,9 +221,7 @@ class MLP(PolicyFamily):
             "W2": rng.uniform(-1.0, 1.0, size=(self.hidden + 1, n_actions)),
         }
 
-    def act(
-        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
-    ) -> np.ndarray:
+    def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return the action with the highest output of the network."""
         hidden = np.tanh(_scores(params["W1"], obs))
         return np.argmax(_scores(params["W2"], hidden), axis=1)
@@ -262,17 +255,23 @@ class Softmax(Linear):
         """The temperature (and the bias scale when it is not 1)."""
         return {"temperature": self.temperature, **super().options()}
 
-    def act(
-        self, params: Params, obs: np.ndarray, rng: np.random.Generator | None = None
-    ) -> np.ndarray:
-        """Sample one action per row from the softmax of the scaled scores."""
+    def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
+        """Sample one action per row from the softmax of the scaled scores.
+
+        ``rng`` is one generator (rows draw from it in order) or a sequence of
+        generators, one per row (each episode its own stream, so an episode's
+        actions do not depend on which others share its batch).
+        """
         if rng is None:
             raise ProblemError("softmax policies need a random generator to act")
         z = _scores(params["W"], obs) / self.temperature
         z -= z.max(axis=1, keepdims=True)
         p = np.exp(z)
         p /= p.sum(axis=1, keepdims=True)
-        u = rng.random(len(p))[:, None]
+        if isinstance(rng, np.random.Generator):
+            u = rng.random(len(p))[:, None]
+        else:
+            u = np.array([g.random() for g in rng])[:, None]
         return np.minimum((np.cumsum(p, axis=1) < u).sum(axis=1), p.shape[1] - 1)
 
 

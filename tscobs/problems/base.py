@@ -237,14 +237,29 @@ class GymProblem:
         full = self.policy.sample(seed, policies, self.n_inputs, self.n_actions)
         params = self.policy.restrict(full, keep)
         seeds = seeding.env_seeds(seed, policies, rollouts)
+        # A stochastic family draws from one stream per (policy, rollout), the same
+        # streams as on traffic, so batched and single episodes replay each other.
+        streams = (
+            [
+                seeding.rng(seed, seeding.ACTIONS, int(k), int(r))
+                for k in policies
+                for r in rollouts
+            ]
+            if self.policy.stochastic
+            else None
+        )
         if self.batched_env_fn is not None:
-            returns = self._run_batched(params, keep, seeds)
+            returns = self._run_batched(params, keep, seeds, streams)
         else:
-            returns = self._run_single(params, keep, seeds)
+            returns = self._run_single(params, keep, seeds, streams)
         return Rollouts(returns=returns)
 
     def _run_batched(
-        self, params: dict[str, np.ndarray], keep: np.ndarray, seeds: np.ndarray
+        self,
+        params: dict[str, np.ndarray],
+        keep: np.ndarray,
+        seeds: np.ndarray,
+        streams: list[np.random.Generator] | None = None,
     ) -> np.ndarray:
         if self._batched is None:
             assert self.batched_env_fn is not None
@@ -261,7 +276,8 @@ class GymProblem:
         params = per_episode
         for _ in range(self.max_steps):
             # Act only for the episodes still running (ended ones ignore actions).
-            actions[running] = self.policy.act(params, obs[running][:, keep])
+            rng = None if streams is None else [streams[i] for i in running]
+            actions[running] = self.policy.act(params, obs[running][:, keep], rng)
             obs, rewards, done = env.step(actions)
             total += rewards
             if done.all():
@@ -275,7 +291,11 @@ class GymProblem:
         return total.reshape(n_policies, n_rollouts)
 
     def _run_single(
-        self, params: dict[str, np.ndarray], keep: np.ndarray, seeds: np.ndarray
+        self,
+        params: dict[str, np.ndarray],
+        keep: np.ndarray,
+        seeds: np.ndarray,
+        streams: list[np.random.Generator] | None = None,
     ) -> np.ndarray:
         if self._env is None:
             self._env = self.env_fn()
@@ -285,10 +305,11 @@ class GymProblem:
             policy = {name: value[i : i + 1] for name, value in params.items()}
             for j in range(seeds.shape[1]):
                 obs, _ = env.reset(seed=int(seeds[i, j]))
+                rng = None if streams is None else streams[i * seeds.shape[1] + j]
                 total = 0.0
                 for _ in range(self.max_steps):
                     x = np.asarray(obs, dtype=np.float64).reshape(1, -1)[:, keep]
-                    action = int(self.policy.act(policy, x)[0])
+                    action = int(self.policy.act(policy, x, rng)[0])
                     obs, reward, terminated, truncated, _ = env.step(action)
                     total += float(reward)
                     if terminated or truncated:

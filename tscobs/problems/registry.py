@@ -25,16 +25,33 @@ __all__ = [
 ]
 
 
-def _policy_options(policy: str, hidden: int) -> dict[str, Any]:
-    return {"hidden": hidden} if policy == "mlp" else {}
+POLICY_OPTIONS = {
+    "linear": ("bias",),
+    "softmax": ("temperature", "bias"),
+    "mlp": ("hidden",),
+}
+"""Each policy family's options among the problems' shared ones."""
+
+
+def _policy_options(
+    policy: str, hidden: int = 16, temperature: float = 1.0, bias: float = 1.0
+) -> dict[str, Any]:
+    values = {"hidden": hidden, "temperature": temperature, "bias": bias}
+    return {k: values[k] for k in POLICY_OPTIONS.get(policy, ())}
 
 
 def gridworld(
-    size: int = 10, horizon: int = 20, policy: str = "sign", hidden: int = 16
+    size: int = 10,
+    horizon: int = 20,
+    policy: str = "sign",
+    hidden: int = 16,
+    temperature: float = 1.0,
+    bias: float = 1.0,
 ) -> GymProblem:
     """The grid world of the method's Section 3.2 (groups x, y, t; sign policies).
 
-    ``hidden`` is the hidden width of ``mlp`` policies.
+    ``hidden`` is the hidden width of ``mlp`` policies, ``temperature`` that of
+    ``softmax`` ones, ``bias`` the bias scale of ``linear`` and ``softmax``.
     """
     from tscobs.envs.gridworld import GROUPS, BatchedGridWorld, GridWorldEnv
 
@@ -42,7 +59,7 @@ def gridworld(
         functools.partial(GridWorldEnv, size=size, horizon=horizon),
         GROUPS,
         policy=policy,
-        policy_options=_policy_options(policy, hidden),
+        policy_options=_policy_options(policy, hidden, temperature, bias),
         batched_env_fn=functools.partial(BatchedGridWorld, size=size, horizon=horizon),
         name="gridworld",
         config={"size": size, "horizon": horizon},
@@ -55,6 +72,8 @@ def planted(
     policy: str = "linear",
     hidden: int = 16,
     noise_groups: int = 2,
+    temperature: float = 1.0,
+    bias: float = 1.0,
 ) -> GymProblem:
     """A check problem: informative groups a, b and noise groups noise1, noise2, ..."""
     from tscobs.testing.planted import planted_problem
@@ -63,8 +82,8 @@ def planted(
         length=length,
         noise=noise,
         policy=policy,
-        hidden=hidden,
         noise_groups=noise_groups,
+        policy_options=_policy_options(policy, hidden, temperature, bias),
     )
 
 
@@ -73,6 +92,8 @@ def paddle(
     max_steps: int = 1000,
     policy: str = "mlp",
     hidden: int = 16,
+    temperature: float = 1.0,
+    bias: float = 1.0,
 ) -> GymProblem:
     """Paddle, a single-player Pong (5 groups; two-layer MLP policies)."""
     from tscobs.envs.paddle import GROUPS, BatchedPaddle, PaddleEnv, settings
@@ -82,7 +103,7 @@ def paddle(
         functools.partial(PaddleEnv, variant=variant, max_steps=max_steps),
         GROUPS,
         policy=policy,
-        policy_options=_policy_options(policy, hidden),
+        policy_options=_policy_options(policy, hidden, temperature, bias),
         batched_env_fn=functools.partial(
             BatchedPaddle, variant=variant, max_steps=max_steps
         ),
@@ -122,11 +143,7 @@ PROBLEMS: dict[str, ProblemSpec] = {
 """Every named problem."""
 
 
-TRAFFIC_POLICY_OPTIONS = {
-    "linear": ("bias",),
-    "softmax": ("temperature", "bias"),
-    "mlp": ("hidden",),
-}
+TRAFFIC_POLICY_OPTIONS = POLICY_OPTIONS
 
 
 def traffic(

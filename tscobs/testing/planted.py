@@ -141,6 +141,7 @@ def planted_problem(
     batched: bool = True,
     hidden: int = 16,
     noise_groups: int = 2,
+    policy_options: dict[str, Any] | None = None,
 ) -> GymProblem:
     """The planted problem as a :class:`GymProblem` (batched by default)."""
     if int(noise_groups) < 0:
@@ -153,7 +154,13 @@ def planted_problem(
         functools.partial(PlantedEnv, length=length, noise=noise, noise_groups=n_noise),
         groups(n_noise),
         policy=policy,
-        policy_options={"hidden": hidden} if policy == "mlp" else None,
+        policy_options=(
+            policy_options
+            if policy_options is not None
+            else {"hidden": hidden}
+            if policy == "mlp"
+            else None
+        ),
         batched_env_fn=(
             functools.partial(
                 BatchedPlanted, length=length, noise=noise, noise_groups=n_noise
