@@ -19,8 +19,8 @@ class LandscapeProblem:
     Policy k's return under a mask is score(mask) + a standard normal draw keyed by
     (seed, k, r), so the landscape of tail means is known in advance; with ``rho`` < 1
     the draw is mixed with one of the mask's own, so masks correlate at ``rho``. It
-    counts how often each mask is rolled out, to check that a search never evaluates
-    one twice.
+    counts how often each mask, and each policy of each mask, is rolled out, to check
+    that a search never evaluates a policy twice.
     """
 
     def __init__(
@@ -30,6 +30,7 @@ class LandscapeProblem:
         self.scores = {self._space.mask(k): v for k, v in scores.items()}
         self.rho = float(rho)
         self.calls: dict[Mask, int] = {}
+        self.policy_calls: dict[tuple[Mask, int], int] = {}
 
     @property
     def name(self) -> str:
@@ -46,6 +47,9 @@ class LandscapeProblem:
         self, mask: Mask, policies: Sequence[int], rollouts: Sequence[int], seed: int
     ) -> Rollouts:
         self.calls[mask] = self.calls.get(mask, 0) + 1
+        for k in policies:
+            key = (mask, int(k))
+            self.policy_calls[key] = self.policy_calls.get(key, 0) + 1
         noise = np.array(
             [
                 [seeding.rng(seed, 9, k, r).standard_normal() for r in rollouts]

@@ -117,3 +117,43 @@ def test_a_climb_on_a_null_problem_rarely_moves(landscape):
         for s in range(20)
     )
     assert moved <= 2, moved
+
+
+def _race(x: np.ndarray, y: np.ndarray, tail: float, alpha: float) -> tuple[bool, int]:
+    """One sequential comparison of x against y: (crossed, policies used)."""
+    from tscobs.sequential import SequentialDesign, z_of
+
+    points, bounds = SequentialDesign().plan(len(x), alpha)
+    for j, (n, bound) in enumerate(zip(points, bounds, strict=True)):
+        z = z_of(stats.paired_tail_test(x[:n], y[:n], tail)[0].p_value)
+        if z >= bound:
+            return True, n
+        if j >= 1 and z <= 0.0:
+            return False, n
+    return False, len(x)
+
+
+@pytest.mark.parametrize("rho", [0.0, 0.9])
+def test_sequential_design_keeps_the_false_positive_rate(rho):
+    # Under the null the race crosses its efficacy boundary at most alpha of the
+    # time, with looks every 50 policies from 100 to 500, and stops early mostly.
+    x, y = _null_samples("bimodal" if rho else "normal", rho, 500, seed=21)
+    runs = [_race(a, b, 0.15, 0.05) for a, b in zip(x[:2000], y[:2000], strict=True)]
+    rate = float(np.mean([crossed for crossed, _ in runs]))
+    used = float(np.mean([n for _, n in runs])) / 500
+    assert 0.02 <= rate <= 0.065, rate
+    assert used < 0.6, used
+
+
+def test_sequential_design_keeps_its_power():
+    # A real difference that the fixed 500-policy test finds about 70 % of the time
+    # (rho 0.9, +0.1 sd): the race finds it nearly as often, with fewer policies.
+    rng = np.random.default_rng(5)
+    z = rng.standard_normal((600, 2, 500))
+    y = z[:, 0]
+    x = 0.9 * z[:, 0] + np.sqrt(1 - 0.81) * z[:, 1] + 0.1
+    fixed = float(np.mean(_paired_p(x, y, 0.15) < 0.05))
+    runs = [_race(a, b, 0.15, 0.05) for a, b in zip(x, y, strict=True)]
+    raced = float(np.mean([c for c, _ in runs]))
+    assert fixed - 0.1 <= raced <= fixed + 0.02, (fixed, raced)
+    assert float(np.mean([n for _, n in runs])) < 500 * 0.8

@@ -522,6 +522,10 @@ def test_search_cheapest_objective(capsys, tmp_path):
     assert report["cheapest"]["cost"] == 1.0 and "+ 100" in report["rule"]
     rows = {m["bits"]: m for m in report["masks"]}
     assert rows["0100"]["adequate"] and rows["0100"]["cost"] == 2.0
+    # Adequacy needs every mask at the full budget: not with a race's early stops.
+    assert json.loads(out)["settings"]["design"] == "fixed"
+    code, _, err = run(capsys, *base, "--design", "sequential")
+    assert code == 2 and "use --design fixed with it" in err
 
 
 def test_search_cheapest_needs_a_cost_for_every_group(capsys, tmp_path):
@@ -582,7 +586,8 @@ def test_search_prints_each_step_and_keeps_long_mask_names_aligned(capsys):
     assert code == 0
     lines = out.splitlines()
     assert lines[0].startswith("paddle: 40 policies") and lines[1].startswith("step 0")
-    assert lines[-1].startswith("best: ")
+    assert lines[-2].startswith("best: ")
+    assert lines[-1].startswith("episodes: ") and "for the fixed design" in lines[-1]
     trials = [line for line in lines if line.startswith("    ")]
     # Every neighbour's "tail mean" column starts at the same place, even for
     # names longer than 24 characters (ball_x+ball_y+ball_dx+ball_dy is 29).

@@ -141,7 +141,9 @@ def test_store_reuses_everything_stored(gridworld, tmp_path):
 
 def test_an_interrupted_search_resumes_without_recomputing(gridworld, tmp_path):
     db = tmp_path / "store.sqlite"
-    expected = tscobs.hill_climb(gridworld, "every", n_policies=150, n_rollouts=2)
+    expected = tscobs.hill_climb(
+        gridworld, "every", n_policies=150, n_rollouts=2, design="fixed"
+    )
     # The run dies in the middle of the search: after 11 tasks, the next task holding
     # policy 0 (the first task of the 5th mask, 3 tasks per mask) fails for good.
     crashing = Flaky(
@@ -149,18 +151,36 @@ def test_an_interrupted_search_resumes_without_recomputing(gridworld, tmp_path):
     )
     with pytest.raises(TaskFailedError):
         tscobs.hill_climb(
-            crashing, "every", n_policies=150, n_rollouts=2, batch_size=50, store=db
+            crashing,
+            "every",
+            n_policies=150,
+            n_rollouts=2,
+            batch_size=50,
+            store=db,
+            design="fixed",
         )
     assert crashing.calls == 12
     resumed = Flaky(gridworld, tmp_path / "b", failures=0)
     result = tscobs.hill_climb(
-        resumed, "every", n_policies=150, n_rollouts=2, batch_size=50, store=db
+        resumed,
+        "every",
+        n_policies=150,
+        n_rollouts=2,
+        batch_size=50,
+        store=db,
+        design="fixed",
     )
     assert result.path_frame().equals(expected.path_frame())
     assert resumed.calls == 3 * result.n_evaluated - 12  # only what was missing
     rerun = Flaky(gridworld, tmp_path / "c", failures=0)
     tscobs.hill_climb(
-        rerun, "every", n_policies=150, n_rollouts=2, batch_size=50, store=db
+        rerun,
+        "every",
+        n_policies=150,
+        n_rollouts=2,
+        batch_size=50,
+        store=db,
+        design="fixed",
     )
     assert rerun.calls == 0
 
@@ -204,6 +224,8 @@ def test_cli_resume_and_export(capsys, tmp_path):
     db = tmp_path / "s.sqlite"
     args = [
         "search",
+        "--design",
+        "fixed",
         "gridworld",
         "--start",
         "all",

@@ -22,14 +22,18 @@ def test_climbs_to_the_best_significant_neighbour_and_stops(landscape):
     assert [str(t.mask) for t in result.path[1].trials] == ["b", "a"]
     assert all(t.p_value > 0.5 for t in result.path[1].trials)
     assert result.n_evaluated == 6
-    assert all(n == 1 for n in problem.calls.values())
+    assert set(problem.policy_calls.values()) == {1}  # no policy rolled out twice
 
 
 def test_first_strategy_takes_the_first_significant_neighbour(landscape):
     scores = {"a+b+c": 0.0, "b+c": 1.0, "a+c": 3.0, "a+b": 0.0}
     best = tscobs.hill_climb(landscape(["a", "b", "c"], scores), "all", **BUDGET)
     first = tscobs.hill_climb(
-        landscape(["a", "b", "c"], scores), "all", strategy="first", **BUDGET
+        landscape(["a", "b", "c"], scores),
+        "all",
+        strategy="first",
+        design="fixed",
+        **BUDGET,
     )
     assert str(best.path[1].mask) == "a+c"
     assert str(first.path[1].mask) == "b+c"
@@ -56,7 +60,7 @@ def test_every_start_shares_evaluations(landscape):
         str(m) for m in problem.space.masks()
     ]
     assert result.n_evaluated == 8
-    assert all(n == 1 for n in problem.calls.values())
+    assert set(problem.policy_calls.values()) == {1}  # no policy rolled out twice
     assert str(result.best) == "a+b"
     assert sum(result.counts.values()) == 8
     assert result.counts[problem.space.mask("a+b")] == max(result.counts.values())
@@ -88,6 +92,9 @@ def test_frames(landscape):
         ({"alpha": 0.0}, TscobsError, "alpha must be in"),
         ({"alpha": 1.0}, TscobsError, "alpha must be in"),
         ({"strategy": "random"}, UnknownNameError, "unknown strategy 'random'"),
+        ({"design": "racing"}, UnknownNameError, "unknown design 'racing'"),
+        ({"strategy": "first"}, TscobsError, "use --strategy best"),
+        ({"test": "welch"}, TscobsError, "uses a paired test; --test welch"),
         ({"test": "z"}, UnknownNameError, "unknown test 'z'"),
         ({"n_policies": 0}, TscobsError, "number of policies"),
     ],
@@ -114,7 +121,13 @@ def test_sanity_keeps_informative_groups_and_drops_noise(seed, start):
 @pytest.mark.parametrize("test", ["mannwhitney", "permutation"])
 def test_sanity_with_other_tests(test):
     result = tscobs.hill_climb(
-        planted_problem(), "all", n_policies=1000, n_rollouts=2, seed=11, test=test
+        planted_problem(),
+        "all",
+        n_policies=1000,
+        n_rollouts=2,
+        seed=11,
+        test=test,
+        design="fixed",
     )
     assert str(result.best) == "a+b"
 
@@ -163,3 +176,28 @@ def test_search_reports_its_plan_steps_and_masks_as_it_goes(landscape):
         ("step", 1, "None"),
     ]
     assert result.n_evaluated == 6
+
+
+def test_a_sequential_design_needs_a_first_look_with_a_tail(landscape):
+    from tscobs.sequential import SequentialDesign
+
+    with pytest.raises(TscobsError, match="the first look needs 34 policies"):
+        tscobs.hill_climb(
+            landscape(["a"], {}), "all", **BUDGET, sequential=SequentialDesign(10)
+        )
+    with pytest.raises(TscobsError, match="batch of a sequential design must be"):
+        SequentialDesign(0)
+
+
+def test_sequential_and_fixed_designs_agree_on_a_clear_landscape(landscape):
+    scores = {"a+b+c": 0.0, "a+b": 2.0, "a": 1.0, "b": 1.0, "b+c": 0.5, "a+c": 0.5}
+    fixed = tscobs.hill_climb(
+        landscape(["a", "b", "c"], scores, rho=0.5), "all", design="fixed", **BUDGET
+    )
+    raced = tscobs.hill_climb(
+        landscape(["a", "b", "c"], scores, rho=0.5), "all", **BUDGET
+    )
+    assert [s.mask for s in raced.path] == [s.mask for s in fixed.path]
+    assert raced.episodes < fixed.episodes == fixed.episodes_fixed == 6 * 200 * 2
+    stops = {t.stop for s in raced.path for t in s.trials}
+    assert "efficacy" in stops and stops <= {"efficacy", "futility", "end"}

@@ -179,6 +179,8 @@ CONFIG_KEYS = {
     "alpha": "alpha",
     "test": "test",
     "correction": "correction",
+    "design": "design",
+    "look_every": "look_every",
     "start": "starts",
     "strategy": "strategy",
     "batch_size": "batch_size",
@@ -934,6 +936,22 @@ def _write_tails(
     "(holm: Holm's step-down; bonferroni; none).",
 )
 @click.option(
+    "--design",
+    type=click.Choice(["sequential", "fixed"]),
+    default="sequential",
+    show_default=True,
+    help="sequential: race each step's neighbours in batches of --look-every "
+    "policies and stop each comparison once decided (same error rates, a fraction "
+    "of the episodes); fixed: every mask gets all --policies.",
+)
+@click.option(
+    "--look-every",
+    type=click.IntRange(min=1),
+    default=50,
+    show_default=True,
+    help="With --design sequential: policies added between looks.",
+)
+@click.option(
     "--strategy",
     type=click.Choice(STRATEGIES),
     default="best",
@@ -983,6 +1001,8 @@ def search_command(
     tail: float,
     test: str,
     correction: str,
+    design: str,
+    look_every: int,
     options: tuple[str, ...],
     batch_size: int,
     as_json: bool,
@@ -1018,10 +1038,30 @@ def search_command(
     _check_output(paths_csv)
     _check_distinct(run, csv=csv_path, paths_csv=paths_csv)
     check_budget(n_policies, n_rollouts, tail, seed, test)
+    from tscobs.search import check_design
+    from tscobs.sequential import SequentialDesign
+
+    if objective == "cheapest" and design == "sequential":
+        # "Not significantly worse" needs every mask at the full budget: a mask that
+        # a race dropped early has too few policies to show that it is worse.
+        ctx = click.get_current_context()
+        if ctx.get_parameter_source("design") == click.core.ParameterSource.COMMANDLINE:
+            raise TscobsError(
+                "--objective cheapest judges every mask at the full budget: use "
+                "--design fixed with it"
+            )
+        design = "fixed"
+    race = SequentialDesign(batch=look_every)
+    check_design(design, race, test, strategy, n_policies, tail)
     header = (
         _header(problem, n_policies, n_rollouts, seed, tail)
         + f"; {test} test, {correction} correction, alpha {alpha:g}, "
-        f"strategy {strategy}"
+        f"strategy {strategy}, "
+        + (
+            f"sequential design (looks every {look_every})"
+            if design == "sequential"
+            else "fixed design"
+        )
     )
     single = start != "every" and len(start) == 1
     live = not as_json and single
@@ -1057,6 +1097,8 @@ def search_command(
             test=test,
             correction=correction,
             strategy=strategy,  # type: ignore[arg-type]
+            design=design,
+            sequential=race,
             batch_size=batch_size,
             progress=progress,
             executor=runner,
@@ -1173,10 +1215,13 @@ def _step_lines(index: int, step: Step, nxt: Mask | None, width: int) -> list[st
     ]
     for trial in step.trials:
         mark = "  <- move" if trial.mask == nxt else ""
+        raced = (
+            f"  [{trial.stop} at {trial.n_policies}]" if trial.stop is not None else ""
+        )
         lines.append(
             f"    {trial.mask!s:<{width}} tail mean {_fmt(trial.tail_mean):>8}"
             f"  p = {_fmt(trial.p_value, 4)}  adjusted "
-            f"{_fmt(trial.p_adjusted, 4)}{mark}"
+            f"{_fmt(trial.p_adjusted, 4)}{raced}{mark}"
         )
     return lines
 
@@ -1186,6 +1231,14 @@ def _print_best(result: SearchResult) -> None:
     click.echo(
         f"best: {result.best} [{result.best.bitstring}] tail mean "
         f"{_fmt(ev.tail_mean)}; {result.n_evaluated} masks evaluated"
+    )
+    _print_episodes(result)
+
+
+def _print_episodes(result: SearchResult) -> None:
+    click.echo(
+        f"episodes: {result.episodes:,}, against {result.episodes_fixed:,} for the "
+        f"fixed design ({result.episodes / result.episodes_fixed:.2f})"
     )
 
 
@@ -1206,6 +1259,7 @@ def _print_multistart(result: SearchResult) -> None:
         f"average; {result.n_evaluated} in all"
     )
     click.echo(f"best (most often returned): {result.best} [{result.best.bitstring}]")
+    _print_episodes(result)
 
 
 def _mask_json(mask: Mask) -> dict[str, str]:
@@ -1384,6 +1438,8 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
                         "tail_mean": trial.tail_mean,
                         "p_value": trial.p_value,
                         "p_adjusted": trial.p_adjusted,
+                        "n_policies": trial.n_policies,
+                        "stop": trial.stop,
                         "moved": trial.mask == nxt,
                     }
                 )
@@ -1395,6 +1451,25 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
         "n_evaluated": result.n_evaluated,
         "mean_evaluated": result.mean_evaluated,
         "n_moved": result.n_moved,
+        "episodes": result.episodes,
+        "episodes_fixed": result.episodes_fixed,
+        "steps": [
+            {
+                "climb": i,
+                "step": j,
+                "mask": s.mask.bitstring,
+                "episodes": sum(
+                    (t.n_policies or result.settings["n_policies"])
+                    * result.settings["n_rollouts"]
+                    for t in s.trials
+                ),
+                "episodes_fixed": len(s.trials)
+                * result.settings["n_policies"]
+                * result.settings["n_rollouts"],
+            }
+            for i, c in enumerate(result.climbs)
+            for j, s in enumerate(c.path)
+        ],
         "counts": [
             {**_mask_json(m), "count": c, "tail_mean": result.evaluations[m].tail_mean}
             for m, c in result.counts.items()

@@ -113,10 +113,24 @@ def _positive_int(value: object) -> bool:
 
 
 @contextmanager
-def _opened(store: Any) -> Iterator[Any]:
-    """A Store for a path (closed afterwards), or the store or ``None`` as given."""
+def _opened(store: Any, scratch: bool = False) -> Iterator[Any]:
+    """A Store for a path (closed afterwards), or the store or ``None`` as given.
+
+    ``scratch``: with no store given, a temporary one (removed afterwards), for work
+    that extends evaluations in steps and must not compute a policy twice.
+    """
     from tscobs.store import Store
 
+    if store is None and scratch:
+        import tempfile
+
+        with tempfile.TemporaryDirectory(prefix="tscobs-") as folder:
+            db = Store(os.path.join(folder, "scratch.sqlite"))
+            try:
+                yield db
+            finally:
+                db.close()
+        return
     if store is None or isinstance(store, Store):
         yield store
         return

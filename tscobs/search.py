@@ -13,6 +13,7 @@ evaluations.
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -33,6 +34,7 @@ from tscobs.evaluate import (
 from tscobs.executors import running
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
+from tscobs.sequential import DESIGNS, SequentialDesign, z_of
 from tscobs.store import problem_fingerprint
 
 __all__ = ["STRATEGIES", "Climb", "SearchResult", "Step", "Trial", "hill_climb"]
@@ -51,13 +53,20 @@ class Trial:
         tail_mean: its tail mean.
         p_value: p-value of "the neighbour's tail is greater than the current one's".
         p_adjusted: ``p_value`` corrected for the step's comparisons; a move needs
-            it below alpha.
+            it below alpha (in the sequential design: Bonferroni over the step, and
+            the move needs the efficacy boundary crossed).
+        n_policies: the policies the comparison used (the sequential design stops
+            early; ``None``: all of them).
+        stop: why a sequential comparison stopped: ``efficacy``, ``futility`` or
+            ``end`` (the last look); ``None`` in the fixed design.
     """
 
     mask: Mask
     tail_mean: float
     p_value: float
     p_adjusted: float
+    n_policies: int | None = None
+    stop: str | None = None
 
 
 @dataclass(frozen=True)
@@ -153,6 +162,17 @@ class SearchResult:
         return sum(c.moved for c in self.climbs)
 
     @property
+    def episodes(self) -> int:
+        """Episodes the search needed: each mask's evaluated policies x rollouts."""
+        return sum(ev.n_policies * ev.n_rollouts for ev in self.evaluations.values())
+
+    @property
+    def episodes_fixed(self) -> int:
+        """Episodes the fixed design needs for the same masks: all policies each."""
+        s = self.settings
+        return len(self.evaluations) * int(s["n_policies"]) * int(s["n_rollouts"])
+
+    @property
     def mean_evaluated(self) -> float:
         """Average number of distinct masks a climb needed."""
         return sum(c.n_evaluated for c in self.climbs) / len(self.climbs)
@@ -231,6 +251,8 @@ def hill_climb(
     test: str = stats.DEFAULT_TEST,
     correction: str = "holm",
     strategy: Strategy = "best",
+    design: str = "sequential",
+    sequential: SequentialDesign | None = None,
     batch_size: int = DEFAULT_BATCH,
     progress: Progress | None = None,
     executor: Any = None,
@@ -260,6 +282,11 @@ def hill_climb(
             moves to the first significant one, each judged at alpha / m for the m
             untried neighbours (Bonferroni, the only correction that can judge a
             neighbour before the others are tested; ``none`` uses alpha).
+        design: ``sequential`` (default): a step races its neighbours in batches
+            and stops each comparison once decided (:mod:`tscobs.sequential`; a
+            paired test, strategy best); ``fixed``: every mask gets
+            ``n_policies`` (needed for the unpaired tests and strategy first).
+        sequential: the sequential design's batch and futility rule.
         batch_size: policies per task.
         progress: called with the number of rollouts finished after each task.
         executor: where tasks run (see :func:`tscobs.evaluate`); one pool serves
@@ -286,8 +313,9 @@ def hill_climb(
         raise TscobsError(f"alpha must be in (0, 1), got {alpha}")
     if strategy not in STRATEGIES:
         raise UnknownNameError(unknown("strategy", strategy, STRATEGIES))
+    race = check_design(design, sequential, test, strategy, n_policies, tail)
     starts = _starts(problem, start)
-    with running(executor) as runner, _opened(store) as db:
+    with running(executor) as runner, _opened(store, race is not None) as db:
         result = _climb_all(
             problem,
             starts,
@@ -307,6 +335,7 @@ def hill_climb(
             on_evaluate,
             on_step,
             on_plan,
+            race,
         )
         if db is not None:
             db.save_search(
@@ -347,21 +376,24 @@ def _climb_all(
     on_evaluate: Callable[[int, int, Mask], None] | None = None,
     on_step: Callable[[int, int, Step, Mask | None], None] | None = None,
     on_plan: Callable[[int, int, int], None] | None = None,
+    race: SequentialDesign | None = None,
 ) -> SearchResult:
     evaluations: dict[Mask, Evaluation] = {}
-    tested: dict[tuple[Mask, Mask], float] = {}
+    tested: dict[tuple[Mask, Mask, int], float] = {}
     where = [0, 0]  # the climb and step being decided, for on_evaluate
 
-    def get(mask: Mask) -> Evaluation:
+    def get(mask: Mask, n: int = n_policies) -> Evaluation:
+        """The mask's evaluation on its first n policies (computing what is new)."""
         if mask not in evaluations and mask in known:
             evaluations[mask] = known[mask]
-        if mask not in evaluations:
-            if on_evaluate is not None:
+        have = evaluations.get(mask)
+        if have is None or have.n_policies < n:
+            if on_evaluate is not None and have is None:
                 on_evaluate(where[0], where[1], mask)
             evaluations[mask] = evaluate(
                 problem,
                 mask,
-                n_policies,
+                n,
                 n_rollouts,
                 seed,
                 tail,
@@ -370,14 +402,14 @@ def _climb_all(
                 executor=runner,
                 store=db,
             )
-        return evaluations[mask]
+        return _first(evaluations[mask], n)
 
-    def p_better(candidate: Mask, current: Mask) -> float:
-        key = (candidate, current)
+    def p_better(candidate: Mask, current: Mask, n: int = n_policies) -> float:
+        key = (candidate, current, n)
         if key not in tested:
             result = stats.compare_tails(
-                get(candidate).policy_means,
-                get(current).policy_means,
+                get(candidate, n).policy_means,
+                get(current, n).policy_means,
                 tail,
                 test=test,
                 alternative="greater",
@@ -386,6 +418,38 @@ def _climb_all(
             )
             tested[key] = result.p_value
         return tested[key]
+
+    def raced(current: Mask, untried: list[Mask]) -> list[Trial]:
+        """Race the untried neighbours against the current mask (sequential)."""
+        assert race is not None
+        m = max(1, len(untried))
+        level = alpha / m if correction != "none" else alpha
+        points, bounds = race.plan(n_policies, level)
+        alive = list(untried)
+        done: dict[Mask, Trial] = {}
+        for j, (n, bound) in enumerate(zip(points, bounds, strict=True)):
+            last = j == len(points) - 1
+            for neighbour in list(alive):
+                p = p_better(neighbour, current, n)
+                z = z_of(p)
+                stop = (
+                    "efficacy"
+                    if z >= bound
+                    else "end"
+                    if last
+                    else "futility"
+                    if j >= 1 and z <= race.futility
+                    else None
+                )
+                if stop is not None:
+                    adjusted = min(1.0, m * p) if correction != "none" else p
+                    done[neighbour] = Trial(
+                        neighbour, get(neighbour, n).tail_mean, p, adjusted, n, stop
+                    )
+                    alive.remove(neighbour)
+            if not alive:
+                break
+        return [done[n] for n in untried]
 
     climbs = []
     for number, first in enumerate(starts):
@@ -402,7 +466,15 @@ def _climb_all(
                 on_plan(number, len(path), len(new))
             tested_here: list[tuple[Mask, float]] = []
             chosen: Trial | None = None
-            if strategy == "first":
+            if race is not None:
+                trials = raced(current, untried)
+                used.update(untried)
+                winners = [t for t in trials if t.stop == "efficacy"]
+                if winners:
+                    chosen = min(
+                        winners, key=lambda t: (-t.tail_mean, t.p_value, t.mask)
+                    )
+            elif strategy == "first":
                 level = alpha / len(untried) if correction != "none" else alpha
                 for neighbour in untried:
                     p = p_better(neighbour, current)
@@ -411,29 +483,32 @@ def _climb_all(
                         break
             else:
                 tested_here = [(n, p_better(n, current)) for n in untried]
-            if strategy == "first" and correction != "none":
-                # Judged against alpha / m as found: Bonferroni over the m untried.
-                adjusted = [min(1.0, len(untried) * p) for _, p in tested_here]
-            else:
-                adjusted = stats.adjust([p for _, p in tested_here], correction)
-            used.update(n for n, _ in tested_here)
-            trials = [
-                Trial(n, get(n).tail_mean, p, a)
-                for (n, p), a in zip(tested_here, adjusted, strict=True)
-            ]
-            significant = [t for t in trials if t.p_adjusted < alpha]
-            if significant:
-                chosen = (
-                    significant[0]
-                    if strategy == "first"
-                    else min(
-                        significant, key=lambda t: (-t.tail_mean, t.p_value, t.mask)
+            if race is None:
+                if strategy == "first" and correction != "none":
+                    # Judged against alpha / m as found: Bonferroni over the m untried.
+                    adjusted = [min(1.0, len(untried) * p) for _, p in tested_here]
+                else:
+                    adjusted = stats.adjust([p for _, p in tested_here], correction)
+                used.update(n for n, _ in tested_here)
+                trials = [
+                    Trial(n, get(n).tail_mean, p, a)
+                    for (n, p), a in zip(tested_here, adjusted, strict=True)
+                ]
+                significant = [t for t in trials if t.p_adjusted < alpha]
+                if significant:
+                    chosen = (
+                        significant[0]
+                        if strategy == "first"
+                        else min(
+                            significant,
+                            key=lambda t: (-t.tail_mean, t.p_value, t.mask),
+                        )
                     )
-                )
+            stood = evaluations[current] if current in evaluations else get(current)
             path.append(
                 Step(
                     current,
-                    get(current).tail_mean,
+                    stood.tail_mean,
                     None if moved_in is None else moved_in.p_value,
                     tuple(trials),
                     None if moved_in is None else moved_in.p_adjusted,
@@ -462,6 +537,66 @@ def _climb_all(
         "test": test,
         "correction": correction,
         "strategy": strategy,
+        "design": "fixed" if race is None else "sequential",
+        **(
+            {"batch": race.batch, "futility": race.futility} if race is not None else {}
+        ),
         "starts": [str(s) for s in starts],
     }
     return SearchResult(tuple(climbs), evaluations, settings)
+
+
+def _first(ev: Evaluation, n: int) -> Evaluation:
+    """An evaluation restricted to its first n policies (the same object if all)."""
+    if ev.n_policies == n:
+        return ev
+    return Evaluation(
+        mask=ev.mask,
+        returns=ev.returns[:n],
+        seed=ev.seed,
+        tail=ev.tail,
+        metrics={k: v[:n] for k, v in ev.metrics.items()},
+    )
+
+
+def check_design(
+    design: str,
+    sequential: SequentialDesign | None,
+    test: str,
+    strategy: str,
+    n_policies: int,
+    tail: float,
+) -> SequentialDesign | None:
+    """The sequential design to race with, or ``None`` for the fixed one.
+
+    Raises:
+        UnknownNameError: an unknown design.
+        TscobsError: a sequential design with a test or strategy it cannot use, or a
+            first look whose tail is too small for the paired test.
+    """
+    if design not in DESIGNS:
+        raise UnknownNameError(unknown("design", design, DESIGNS))
+    if design == "fixed":
+        return None
+    race = sequential or SequentialDesign()
+    if test not in stats.PAIRED_TESTS:
+        raise TscobsError(
+            f"the sequential design uses a paired test; --test {test} is not one "
+            f"({', '.join(stats.PAIRED_TESTS)})"
+        )
+    if strategy != "best":
+        raise TscobsError(
+            "the sequential design races every neighbour at once: use --strategy best"
+        )
+    from tscobs.sequential import looks
+
+    first = looks(n_policies, race.batch, race.first_look)[0]
+    if stats.tail_size(first, tail) < stats.MIN_PAIRED_TAIL:
+        need = math.ceil((stats.MIN_PAIRED_TAIL - 1e-9) / tail)
+        raise TscobsError(
+            f"the sequential design's first look ({first} policies, tail {tail}) "
+            f"keeps fewer than {stats.MIN_PAIRED_TAIL} policies in the tail: the "
+            f"first look needs {need} policies (--look-every {math.ceil(need / 2)} "
+            "or more, or --design fixed)"
+        )
+    return race
