@@ -54,6 +54,7 @@ def _climb(problem: Any, start: Any, budget: dict[str, Any], store: str, runner:
                     tail=tail,
                     test=test,
                     correction=correction,
+                    design="fixed",
                     executor=runner,
                     store=store,
                 )
@@ -170,6 +171,7 @@ def _cheapest(problem: Any, store: str) -> dict[str, Any]:
             tail=0.25,
             test=test,
             correction=correction,
+            design="fixed",
             executor="stored",
             store=store,
             batch_size=5,
