@@ -39,7 +39,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from scipy import stats as sps
@@ -208,6 +208,15 @@ def _tail_means(x: np.ndarray, k: int, axis: int = -1) -> np.ndarray:
     return np.asarray(top.mean(axis=-1))
 
 
+def _tail_difference(ka: int, kb: int) -> Any:
+    """The vectorised statistic tail_mean(u) - tail_mean(v) for SciPy's resamplers."""
+
+    def statistic(u: np.ndarray, v: np.ndarray, axis: int = -1) -> np.ndarray:
+        return _tail_means(u, ka, axis) - _tail_means(v, kb, axis)
+
+    return statistic
+
+
 def tail_influence(values: np.ndarray, tail: float) -> np.ndarray:
     """Each value's influence value for the upper-tail mean.
 
@@ -312,9 +321,7 @@ def paired_bootstrap(
     x, y = _paired(a_means, b_means, "paired-bootstrap")
     k = tail_size(len(x), tail)
 
-    def statistic(u: np.ndarray, v: np.ndarray, axis: int = -1) -> np.ndarray:
-        return _tail_means(u, k, axis) - _tail_means(v, k, axis)
-
+    statistic = _tail_difference(k, k)
     observed = float(statistic(x, y))
     if np.ptp(x - y) == 0.0:
         # x = y + c: every resample's difference is c.
@@ -431,12 +438,9 @@ def permutation_test(
     y = np.asarray(b_means, dtype=np.float64).reshape(-1)
     ka, kb = tail_size(len(x), tail), tail_size(len(y), tail)
 
-    def statistic(u: np.ndarray, v: np.ndarray, axis: int = -1) -> np.ndarray:
-        return _tail_means(u, ka, axis) - _tail_means(v, kb, axis)
-
     result = sps.permutation_test(
         (x, y),
-        statistic,
+        _tail_difference(ka, kb),
         permutation_type="independent",
         vectorized=True,
         n_resamples=n_resamples,
@@ -469,12 +473,9 @@ def bootstrap_ci(
         d = float(x[0] - y[0])
         return d, d
 
-    def statistic(u: np.ndarray, v: np.ndarray, axis: int = -1) -> np.ndarray:
-        return _tail_means(u, ka, axis) - _tail_means(v, kb, axis)
-
     result = sps.bootstrap(
         (x, y),
-        statistic,
+        _tail_difference(ka, kb),
         vectorized=True,
         n_resamples=n_resamples,
         confidence_level=confidence,
