@@ -2459,12 +2459,16 @@ def simulate_command(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; bad input is one line on stderr and exit code 2."""
+    from tscobs.interrupts import sigterm_as_interrupt
+
     try:
-        code = cli.main(
-            args=list(argv) if argv is not None else None,
-            prog_name="tscobs",
-            standalone_mode=False,
-        )
+        # SIGTERM (kill, a scheduler, a container) stops a run as Ctrl-C does.
+        with sigterm_as_interrupt():
+            code = cli.main(
+                args=list(argv) if argv is not None else None,
+                prog_name="tscobs",
+                standalone_mode=False,
+            )
     except click.exceptions.UsageError as error:
         name = error.ctx.command_path if error.ctx is not None else "tscobs"
         click.echo(f"{name}: error: {error.format_message()}", err=True)

@@ -7,7 +7,9 @@ problem, and so its environment (a SUMO simulation, say), alive between tasks.
 * ``serial``: in this process, one task after another.
 * ``process``: a pool of local worker processes (``workers``, default: the number of
   cores), started with the ``spawn`` method (safe with SUMO and threads), each holding
-  one copy of the problem for all its tasks.
+  one copy of the problem for all its tasks. A run stopped by Ctrl-C (or SIGTERM, see
+  :mod:`tscobs.interrupts`) stops its workers at once; a worker whose parent dies,
+  even by SIGKILL, ends itself.
 * ``ray``: Ray tasks on an existing cluster (``address``) or a local one; Ray is the
   ``ray`` extra.
 * any :class:`concurrent.futures.Executor` (e.g. Dask's ``Client.get_executor()``);
@@ -26,11 +28,13 @@ import multiprocessing
 import os
 import pickle
 import threading
+import time
 from collections.abc import Iterator, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
 from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.interrupts import exit_with_parent, ignore_ctrl_c, starting_workers
 from tscobs.problems.base import Problem, Rollouts
 from tscobs.tasks import Task
 
@@ -139,7 +143,12 @@ class StoredOnly:
 _WORKER: dict[str, Problem] = {}
 
 
-def _init_worker(key: str, payload: bytes) -> None:
+def _init_worker(key: str, payload: bytes, parent: int | None = None) -> None:
+    # Ctrl-C is the parent's to handle (it stops the workers); a worker whose parent
+    # has died (killed, crashed) ends itself.
+    ignore_ctrl_c()
+    if parent is not None:
+        exit_with_parent(parent)
     _WORKER.clear()
     _WORKER[key] = pickle.loads(payload)
 
@@ -181,41 +190,54 @@ def _drive(
 ) -> Iterator[tuple[Task, Rollouts]]:
     """Submit tasks, yield results as they complete, resubmit failures (bounded)."""
     tries = {i: 0 for i in range(len(tasks))}
-    pending = {submit(tasks[i]): i for i in tries}
-    while pending:
-        done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
-        broken = False
-        failed: list[tuple[int, BaseException]] = []
-        for future in done:
-            i = pending.pop(future)
-            try:
-                yield tasks[i], future.result()
-            except TscobsError:
-                raise
-            except BrokenProcessPool as lost:
-                broken = True
-                failed.append((i, lost))
-            except Exception as crash:
-                failed.append((i, crash))
-        if broken and on_broken is not None:
-            # Every task still in the broken pool is lost with it.
-            for future in list(pending):
-                failed.append((pending.pop(future), BrokenProcessPool("worker died")))
-            on_broken()
-        for i, error in failed:
-            tries[i] += 1
-            if tries[i] > retries:
-                for future in pending:
-                    future.cancel()
-                reason = (
-                    "its worker died" if isinstance(error, BrokenProcessPool) else error
-                )
-                raise TaskFailedError(tasks[i], tries[i], reason)
+    pending: dict[cf.Future[Rollouts], int] = {}
+    try:
+        for i in tries:
             pending[submit(tasks[i])] = i
+        while pending:
+            done, _ = cf.wait(list(pending), return_when=cf.FIRST_COMPLETED)
+            broken = False
+            failed: list[tuple[int, BaseException]] = []
+            for future in done:
+                i = pending.pop(future)
+                try:
+                    yield tasks[i], future.result()
+                except TscobsError:
+                    raise
+                except BrokenProcessPool as lost:
+                    broken = True
+                    failed.append((i, lost))
+                except Exception as crash:
+                    failed.append((i, crash))
+            if broken and on_broken is not None:
+                # Every task still in the broken pool is lost with it.
+                for future in list(pending):
+                    gone = BrokenProcessPool("worker died")
+                    failed.append((pending.pop(future), gone))
+                on_broken()
+            for i, error in failed:
+                tries[i] += 1
+                if tries[i] > retries:
+                    reason = (
+                        "its worker died"
+                        if isinstance(error, BrokenProcessPool)
+                        else error
+                    )
+                    raise TaskFailedError(tasks[i], tries[i], reason)
+                pending[submit(tasks[i])] = i
+    finally:
+        # Stopped early (a failure, Ctrl-C, a caller that stopped reading): tasks not
+        # yet started are dropped, so that they hold up no later run.
+        for future in pending:
+            future.cancel()
 
 
 class Processes:
     """A pool of local worker processes, each keeping the problem alive.
+
+    Workers ignore Ctrl-C: a run stopped by it (or by any exception) stops its busy
+    workers at once, here or in :meth:`close`, rather than waiting for their tasks. A
+    worker whose parent process dies ends itself (:func:`.interrupts.exit_with_parent`).
 
     Args:
         workers: worker processes (default: the number of cores).
@@ -232,6 +254,7 @@ class Processes:
         self._pool: cf.ProcessPoolExecutor | None = None
         self._key: str | None = None
         self._payload = b""
+        self._busy: set[cf.Future[Rollouts]] = set()
 
     def _start(self) -> cf.ProcessPoolExecutor:
         if self._pool is None:
@@ -239,7 +262,7 @@ class Processes:
                 self.workers,
                 mp_context=multiprocessing.get_context("spawn"),
                 initializer=_init_worker,
-                initargs=(self._key or "", self._payload),
+                initargs=(self._key or "", self._payload, os.getpid()),
             )
         return self._pool
 
@@ -247,6 +270,21 @@ class Processes:
         if self._pool is not None:
             self._pool.shutdown(wait=False, cancel_futures=True)
         self._pool = None
+        self._busy.clear()
+
+    def _stop(self) -> None:
+        """Stop the pool now: its busy workers are terminated, not waited for."""
+        pool, self._pool = self._pool, None
+        self._busy.clear()
+        if pool is not None:
+            _terminate(pool)
+
+    def _submit(self, key: str, task: Task) -> cf.Future[Rollouts]:
+        with starting_workers():  # the pool starts its workers as tasks come
+            future = self._start().submit(_run_in_worker, key, task)
+        self._busy.add(future)
+        future.add_done_callback(self._busy.discard)
+        return future
 
     def run(
         self, problem: Problem, tasks: Sequence[Task]
@@ -258,19 +296,46 @@ class Processes:
             self._key, self._payload = key, payload
 
         def submit(task: Task) -> cf.Future[Rollouts]:
-            return self._start().submit(_run_in_worker, key, task)
+            return self._submit(key, task)
 
-        yield from _drive(submit, tasks, self.retries, on_broken=self._restart)
+        try:
+            yield from _drive(submit, tasks, self.retries, on_broken=self._restart)
+        except (KeyboardInterrupt, SystemExit):
+            self._stop()
+            raise
 
     def close(self) -> None:
-        """Stop the workers."""
-        if self._pool is not None:
+        """Stop the workers (a task still running is stopped, not waited for)."""
+        if any(not future.done() for future in list(self._busy)):
+            self._stop()
+        elif self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
         self._pool = None
 
     def __del__(self) -> None:
         with contextlib.suppress(Exception):  # never raise from a finaliser
             self._restart()
+
+
+def _terminate(pool: cf.ProcessPoolExecutor, grace: float = 5.0) -> None:
+    """Shut ``pool`` down now: terminate its workers, kill any left after ``grace``."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.terminate()
+    deadline = time.monotonic() + grace
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.join(max(0.0, deadline - time.monotonic()))
+            if process.is_alive():
+                process.kill()
+                process.join(1.0)
+    # The pool's manager thread finds its workers gone, fails what was left and
+    # releases the queues (so no semaphore is left for the resource tracker).
+    manager = getattr(pool, "_executor_manager_thread", None)
+    if manager is not None:
+        manager.join(grace)
 
 
 class External:

@@ -12,8 +12,8 @@ test to every neighbour still racing:
   over the step's m neighbours, so the step's family-wise error stays at alpha);
 * **futility** (non-binding): from the second look on, a neighbour whose estimate
   points the wrong way (z <= 0) is dropped. The first look comes after two batches:
-  an earlier one dropped small real gains too often (docs/results.md). Dropping never makes a false move more
-  likely, so the efficacy boundary ignores it.
+  an earlier one dropped small real gains too often (docs/results.md). Dropping
+  never makes a false move more likely, so the efficacy boundary ignores it.
 
 z is the paired test's one-sided p-value turned into a normal quantile. The current
 mask is evaluated as far as its longest-racing neighbour; every policy is computed

@@ -1,0 +1,169 @@
+"""Stopping cleanly: SIGTERM as Ctrl-C, and worker processes that outlive no parent.
+
+* :func:`sigterm_as_interrupt` (the command line runs in it) or
+  :func:`interrupt_on_sigterm`: SIGTERM raises :class:`KeyboardInterrupt` in the main
+  thread, so ``kill``, a scheduler or a container stops a run the way Ctrl-C does:
+  finished rollouts stay in the store, the workers are stopped, and the exit code is
+  130.
+* :func:`exit_with_parent` (each worker process calls it at start): a daemon thread ends
+  the worker within moments of its parent's death, however that came (SIGKILL, a
+  crash, an out-of-memory kill), so no worker goes on simulating for nobody.
+* :func:`starting_workers` around starting worker processes, and :func:`ignore_ctrl_c`
+  in them: Ctrl-C reaches a terminal's whole process group, but only the parent acts
+  on it (it stops its workers), so no worker prints a traceback, not even one still
+  starting up.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import signal
+import threading
+import time
+from collections.abc import Iterator
+from multiprocessing.connection import wait
+from types import FrameType
+from typing import Any
+
+__all__ = [
+    "ORPHANED",
+    "exit_with_parent",
+    "ignore_ctrl_c",
+    "interrupt_on_sigterm",
+    "sigterm_as_interrupt",
+    "starting_workers",
+]
+
+ORPHANED = 75
+"""The exit status of a worker that ended because its parent had gone."""
+
+_INTERVAL = 0.5
+_watching: int | None = None
+
+
+def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt(f"signal {signal.Signals(signum).name}")
+
+
+def interrupt_on_sigterm() -> Any:
+    """Make SIGTERM raise KeyboardInterrupt in the main thread, as SIGINT does.
+
+    Does nothing outside the main thread (where no handler can be set) or where
+    SIGTERM is ignored (by the caller's choice, e.g. ``trap '' TERM``).
+
+    Returns:
+        The previous handler, for :func:`signal.signal` to restore, or ``None`` if
+        nothing was changed.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    previous = signal.getsignal(signal.SIGTERM)
+    if previous is signal.SIG_IGN or previous is _raise_interrupt:
+        return None
+    signal.signal(signal.SIGTERM, _raise_interrupt)
+    return previous
+
+
+@contextlib.contextmanager
+def sigterm_as_interrupt() -> Iterator[None]:
+    """In this block SIGTERM raises KeyboardInterrupt (:func:`interrupt_on_sigterm`).
+
+    The handler that was there before is put back afterwards.
+    """
+    previous = interrupt_on_sigterm()
+    try:
+        yield
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+_CTRL_C = {signal.SIGINT}
+_MASKS = hasattr(signal, "pthread_sigmask")
+
+
+@contextlib.contextmanager
+def starting_workers() -> Iterator[None]:
+    """Start worker processes in this block: they start with Ctrl-C held back.
+
+    SIGINT is blocked in this thread meanwhile (a Ctrl-C to this process is delivered
+    when the block ends, not lost); a process started here inherits the blocked
+    signal, so a Ctrl-C cannot interrupt its start-up, and its :func:`ignore_ctrl_c`
+    drops it. As multiprocessing's resource tracker does; nothing happens where
+    signal masks are missing (Windows).
+    """
+    if not _MASKS:
+        yield
+        return
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, _CTRL_C)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def ignore_ctrl_c() -> None:
+    """In a worker process: ignore SIGINT (and drop one held back at its start)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if _MASKS:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, _CTRL_C)
+
+
+def _watch(parent: int, sentinel: Any, interval: float) -> None:
+    while True:
+        if sentinel is not None:
+            try:
+                # Readable (a pipe at its end, a process handle set) once the parent
+                # has exited: the wait wakes at once.
+                if wait([sentinel], timeout=interval):
+                    break
+            except (OSError, ValueError):  # closed by someone: poll the id alone
+                sentinel = None
+        else:
+            time.sleep(interval)
+        # An orphan is adopted by init (or a subreaper): its parent id changes.
+        if os.name == "posix" and os.getppid() != parent:
+            break
+    os._exit(ORPHANED)
+
+
+def exit_with_parent(parent: int | None = None, interval: float = _INTERVAL) -> None:
+    """End this process (``os._exit``) as soon as its parent process is gone.
+
+    For worker processes: a daemon thread waits on the parent's sentinel from
+    :mod:`multiprocessing` (which wakes the moment the parent exits) and checks every
+    ``interval`` seconds that the parent id is still ``parent``. The thread runs while
+    the main thread is busy in Python code or in C code that releases the GIL (pipes,
+    sleeps, most of NumPy and PyTorch), so a busy worker ends too; C code that holds
+    the GIL delays it to the end of that call (libsumo in-process holds it for each
+    ``simulationStep``, milliseconds for one env step; tscobs' default libsumo backend
+    runs SUMO in a process of its own, which ends when its pipe to the worker closes).
+    Calling it again in the same process does nothing.
+
+    Args:
+        parent: the parent's process id, as the parent gave it (``os.getpid()`` there):
+            a parent that died before the worker got here is noticed too. Default: the
+            current parent.
+        interval: seconds between checks of the parent id.
+    """
+    global _watching
+    if _watching == os.getpid():
+        return
+    process = multiprocessing.parent_process()
+    try:
+        sentinel = process.sentinel if process is not None else None
+    except ValueError:  # a parent process object without one
+        sentinel = None
+    if parent is None:
+        parent = process.pid if process is not None and process.pid else os.getppid()
+    if process is not None and process.pid != parent:
+        sentinel = None  # not the parent we were told of: trust the id alone
+    _watching = os.getpid()
+    threading.Thread(
+        target=_watch,
+        args=(int(parent), sentinel, float(interval)),
+        name="tscobs-exit-with-parent",
+        daemon=True,
+    ).start()
