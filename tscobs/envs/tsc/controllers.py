@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from tscobs.envs.tsc import sumo
 from tscobs.envs.tsc.env import TrafficSignalEnv
 from tscobs.errors import UnknownNameError, unknown
 
@@ -33,12 +34,17 @@ def _prefer_current(scores: np.ndarray, current: int) -> int:
 
 def _max_pressure(env: TrafficSignalEnv, rng: np.random.Generator) -> dict[str, int]:
     conn = env.sumo
-    count = conn.lane.getLastStepVehicleNumber
     actions = {}
     for tl in env.agents:
         signal = env.signals[tl]
-        lanes = {lane for _, a, b in signal.movements for lane in (a, b)}
-        n = {lane: count(lane) for lane in lanes}
+        # The lanes in first-seen order: the reads are made in a fixed order.
+        lanes = list(
+            dict.fromkeys(lane for _, a, b in signal.movements for lane in (a, b))
+        )
+        counts = sumo.call_many(
+            conn, "lane", "getLastStepVehicleNumber", [(lane,) for lane in lanes]
+        )
+        n = dict(zip(lanes, counts, strict=True))
         pressure = np.array(
             [
                 sum(n[a] - n[b] for i, a, b in signal.movements if state[i] in "gG")

@@ -54,7 +54,10 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
             behaviour: no limit).
         keep_programs: observe but do not act: every signal runs its own program
             (the fixed-time baseline).
-        backend: ``libsumo`` (default, in-process) or ``traci`` (a subprocess).
+        backend: ``libsumo`` (default: libsumo in a fresh process per simulation, so
+            that an episode depends only on its seed and actions), ``traci`` (a SUMO
+            program per simulation, over a socket) or ``libsumo-inprocess`` (in this
+            process, fastest, but not reproducible: see :mod:`.sumo`).
         gui: show ``sumo-gui`` (needs ``backend="traci"``).
         distance: detection distance to the next signal, metres (RESCO: 200).
         cells: cells per lane of the cell groups (``position``, ``spatial``).
@@ -131,9 +134,11 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self._tmp: str | None = None
         self._closed = False
         self._running = False
+        self._worker: sumo.Worker | None = None
 
-        # Read the signals from the network once (the first simulation is kept for
-        # the first reset).
+        # Read the signals from the network once. This simulation is never an
+        # episode's (every reset starts its own), so that an episode does not depend
+        # on whether it is the env's first; it stays up for ``env.sumo`` until then.
         self._start(self._next_seed)
         all_ids = list(self.sumo.trafficlight.getIDList())
         wanted = list(controlled) if controlled is not None else list(sc.lights)
@@ -174,7 +179,9 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self._act_spaces = {
             tl: spaces.Discrete(s.n_actions) for tl, s in self.signals.items()
         }
-        self._fresh = True  # the simulation started above is unused so far
+        self._requests = [
+            self._trackers[tl].request(self._needs) for tl in self.possible_agents
+        ]
 
     # -- spaces and layout -------------------------------------------------------
 
@@ -188,7 +195,11 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
 
     @property
     def sumo(self) -> Any:
-        """The running simulation (libsumo or a traci connection), for controllers."""
+        """The running simulation, for controllers: used like the libsumo module.
+
+        A :class:`~.sumo.Worker` (the default backend), a traci connection, or the
+        libsumo module itself (``libsumo-inprocess``).
+        """
         if not self._running:
             raise TscobsError("no simulation is running: call reset() first")
         return self._conn
@@ -250,12 +261,19 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         if self._closed:
             raise TscobsError("this env has been closed")
         self._stop()
-        if self.backend == "libsumo":
-            owner = _LIBSUMO_OWNER() if _LIBSUMO_OWNER is not None else None
-            if owner is not None and owner is not self:
-                owner._taken_over()
-            _LIBSUMO_OWNER = weakref.ref(self)
-        self._conn, _ = sumo.start(self.backend, self._sumo_args(seed), gui=self.gui)
+        if self.backend == "libsumo" and sumo.ISOLATED and not self.gui:
+            if self._worker is None:
+                self._worker = sumo.Worker()
+            cmd = [sumo.binary("sumo"), *self._sumo_args(seed)]
+            self._conn = self._worker.start(cmd)
+        else:
+            if self.backend in ("libsumo", sumo.INPROCESS) and not self.gui:
+                owner = _LIBSUMO_OWNER() if _LIBSUMO_OWNER is not None else None
+                if owner is not None and owner is not self:
+                    owner._taken_over()
+                _LIBSUMO_OWNER = weakref.ref(self)
+            name = sumo.INPROCESS if self.backend == "libsumo" else self.backend
+            self._conn, _ = sumo.start(name, self._sumo_args(seed), gui=self.gui)
         self._sim_seed = seed
         self._running = True
 
@@ -281,9 +299,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
             self._next_seed = int(seed)
         sumo_seed = self._next_seed
         self._next_seed += 1
-        if not (self._fresh and self._running and sumo_seed == self._sim_seed):
-            self._start(sumo_seed)
-        self._fresh = False
+        self._start(sumo_seed)
         self._episode_seed = sumo_seed
         self.agents = list(self.possible_agents)
         self._time = float(self.scenario.start_time)
@@ -294,21 +310,34 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         for tracker in self._trackers.values():
             tracker.reset()
         if not self.keep_programs:
-            for tl in self.agents:
-                self._conn.trafficlight.setRedYellowGreenState(
-                    tl, self._phase_state(tl)
-                )
+            self._set_states([(tl, self._phase_state(tl)) for tl in self.agents])
         measurements = self._measure()
         self.measurements = measurements
         obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
         return obs, {tl: {} for tl in self.agents}
 
+    def _set_states(self, states: list[tuple[str, str]]) -> None:
+        # In the given order, in one round trip to the worker.
+        if states:
+            sumo.call_many(self._conn, "trafficlight", "setRedYellowGreenState", states)
+
     def _measure(self) -> dict[str, Measurement]:
+        # Every agent's lanes are read in one go (one round trip to the worker), in
+        # agent order; then each tracker updates its counters from its reads.
         step = float(self.scenario.step_length)
+        conn = self._conn
+        if isinstance(conn, sumo.Worker):
+            reads = conn.read_lanes(self._requests)
+        else:
+            reads = observations.read_lanes(
+                conn,
+                self._requests,
+                [self._trackers[tl].counters for tl in self.possible_agents],
+            )
         out = {}
-        for tl in self.agents:
+        for tl, raw in zip(self.possible_agents, reads, strict=True):
             phase = self._program_phase(tl) if self.keep_programs else self._phase[tl]
-            out[tl] = self._trackers[tl].measure(self._conn, phase, step, self._needs)
+            out[tl] = self._trackers[tl].update(raw, phase, step, self._needs)
         return out
 
     def _program_phase(self, agent: str) -> int:
@@ -349,14 +378,15 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         if not self._running:
             raise TscobsError(
                 "this env's simulation was taken over by another env in this process "
-                "(libsumo runs one simulation per process): use backend='traci' to run "
-                "several at once"
+                "(in-process libsumo runs one simulation per process): use "
+                "backend='libsumo' or 'traci' to run several at once"
             )
         sc = self.scenario
         conn = self._conn
         changed: list[str] = []
         if not self.keep_programs:
-            for tl in self.agents:
+            chosen = {}
+            for tl in self.agents:  # every action is checked before any is applied
                 if tl not in actions:
                     raise TscobsError(f"no action given for signal {tl!r}")
                 action = int(actions[tl])
@@ -365,7 +395,11 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
                     raise TscobsError(
                         f"action {action} of signal {tl!r} is not in 0..{n - 1}"
                     )
+                chosen[tl] = action
+            yellows = []
+            for tl, action in chosen.items():
                 current = self._phase[tl]
+                n = self.signals[tl].n_actions
                 if (
                     self.max_green is not None
                     and action == current
@@ -374,18 +408,16 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
                 ):
                     action = (current + 1) % n
                 if action != current:
-                    conn.trafficlight.setRedYellowGreenState(
-                        tl, self.signals[tl].yellow(current, action)
-                    )
+                    yellows.append((tl, self.signals[tl].yellow(current, action)))
                     self._phase[tl] = action
                     self._held[tl] = 0.0
                     changed.append(tl)
                 self._held[tl] += sc.step_length
+            self._set_states(yellows)
         end = self._time + sc.step_length
         if changed:
             conn.simulationStep(self._time + sc.yellow_length)
-            for tl in changed:
-                conn.trafficlight.setRedYellowGreenState(tl, self._phase_state(tl))
+            self._set_states([(tl, self._phase_state(tl)) for tl in changed])
         conn.simulationStep(end)
         self._time = end
         measurements = self._measure()
@@ -427,6 +459,9 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         global _LIBSUMO_OWNER
         self._stop()
         self._closed = True
+        if self._worker is not None:
+            self._worker.shutdown()
+            self._worker = None
         if _LIBSUMO_OWNER is not None and _LIBSUMO_OWNER() is self:
             _LIBSUMO_OWNER = None
         if self._tmp is not None:

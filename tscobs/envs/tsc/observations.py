@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 
 from tscobs.envs.tsc.signals import Signal
+from tscobs.envs.tsc.worker import LaneRequest, read_lanes
 from tscobs.errors import UnknownNameError, unknown
 
 __all__ = [
@@ -56,6 +57,7 @@ __all__ = [
     "FeatureGroup",
     "Measurement",
     "Tracker",
+    "read_lanes",
     "register",
     "resolve",
 ]
@@ -325,20 +327,44 @@ class Tracker:
         self.counters = {}
         self.seen = set()
 
+    def request(self, needs: frozenset[str]) -> LaneRequest:
+        """What :func:`read_lanes` must read for ``needs`` on this signal's lanes."""
+        return (
+            tuple(self.signal.lanes),
+            float(self.distance),
+            VEHICLES in needs,
+            SPEED in needs,
+            OCCUPANCY in needs,
+        )
+
     def measure(
         self, conn: Any, phase: int, step_length: float, needs: frozenset[str]
     ) -> Measurement:
         """Read what ``needs`` asks for; update the counters when vehicles are read."""
+        raw = read_lanes(conn, [self.request(needs)], [self.counters])[0]
+        return self.update(raw, phase, step_length, needs)
+
+    def update(
+        self,
+        raw: tuple[
+            list[float] | None, list[list[tuple[str, float, Any, float]]] | None
+        ],
+        phase: int,
+        step_length: float,
+        needs: frozenset[str],
+    ) -> Measurement:
+        """The measurement from this step's reads (:func:`read_lanes`).
+
+        Updates the waiting counters when vehicles were read.
+        """
+        occupancy, per_lane = raw
         m = Measurement(phase=phase)
-        lanes = self.signal.lanes
-        n = len(lanes)
+        n = len(self.signal.lanes)
         if OCCUPANCY in needs:
-            m.occupancy = np.array(
-                [conn.lane.getLastStepOccupancy(lane) for lane in lanes],
-                dtype=np.float64,
-            )
+            m.occupancy = np.array(occupancy, dtype=np.float64)
         if VEHICLES not in needs:
             return m
+        assert per_lane is not None
         want_speed = SPEED in needs
         want_cells = CELLS in needs
         n_cells, cell_length = self.cells, self.cell_length
@@ -352,41 +378,31 @@ class Tracker:
         speed = [0.0] * n
         counters = self.counters
         seen: set[str] = set()
-        get_ids = conn.lane.getLastStepVehicleIDs
-        next_tls = conn.vehicle.getNextTLS
-        waiting = conn.vehicle.getWaitingTime
-        get_speed = conn.vehicle.getSpeed
-        limit = self.distance
-        for i, lane in enumerate(lanes):
-            for vehicle in get_ids(lane):
-                ahead = next_tls(vehicle)
-                if not ahead or ahead[0][2] > limit:
-                    continue
+        for i, found in enumerate(per_lane):
+            for vehicle, dist, w, v in found:
                 seen.add(vehicle)
                 c = counters.get(vehicle)
                 if c is not None:
                     c += step_length
                     counters[vehicle] = c
-                else:
-                    w = waiting(vehicle)
-                    if w > 0:
-                        counters[vehicle] = c = w
+                elif w > 0:
+                    counters[vehicle] = c = w
                 if c:
                     queue[i] += 1.0
                     wait[i] += c
                 else:
                     approach[i] += 1.0
                 if want_speed:
-                    v = get_speed(vehicle)
                     speed[i] += v
                 if want_cells:
-                    k = max(0, int(ahead[0][2] // cell_length))
+                    k = max(0, int(dist // cell_length))
                     if k < n_cells:
                         cell_count[i][k] += 1.0
                         if want_speed:
                             cell_speed[i][k] += v
-        for gone in self.seen - seen:
-            counters.pop(gone, None)
+        # Counters of vehicles no longer observed go, in the counters' own order.
+        for gone in [vehicle for vehicle in counters if vehicle not in seen]:
+            del counters[gone]
         self.seen = seen
         m.approach = np.array(approach)
         m.queue = np.array(queue)

@@ -1,7 +1,18 @@
 """Finding and starting SUMO from the PyPI wheels, lazily.
 
-``libsumo`` (SUMO in-process, one simulation per process, fastest) is the default;
-``traci`` (a SUMO subprocess over a socket, so ``sumo-gui`` can be used) is selectable.
+Backends:
+
+* ``libsumo`` (the default): libsumo in a fresh process per simulation, forked by a
+  small worker process (:mod:`.worker`) and called over a pipe, so that a simulation's
+  results depend only on its seed and the calls made to it (libsumo's results depend on
+  the memory layout of the process it runs in, so an in-process simulation is not a
+  function of its seed: see :mod:`.worker`). Where ``os.fork`` is missing (Windows) it
+  runs in-process.
+* ``traci``: a SUMO program per simulation over a socket (so ``sumo-gui`` can be used);
+  also one fresh process per simulation, but slower (a round trip per call).
+* ``libsumo-inprocess``: libsumo in this process, one simulation per process: the
+  fastest, but not reproducible (see above); for comparisons and debugging only.
+
 Nothing is imported or looked up until a simulation starts; a missing wheel raises a
 :class:`~tscobs.errors.SumoNotFoundError` that says what to install. No ``SUMO_HOME`` is
 needed: the ``eclipse-sumo`` wheel ships the binaries and tools.
@@ -13,17 +24,33 @@ import contextlib
 import importlib
 import itertools
 import os
+import pickle
 import shutil
+import signal
+import subprocess
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+from tscobs.envs.tsc import worker
 from tscobs.errors import TscobsError
 
-__all__ = ["BACKENDS", "SumoNotFoundError", "backend", "binary", "sumo_home", "tool"]
+__all__ = [
+    "BACKENDS",
+    "SumoNotFoundError",
+    "SumoWorkerError",
+    "Worker",
+    "backend",
+    "binary",
+    "call_many",
+    "sumo_home",
+    "tool",
+]
 
-BACKENDS = ("libsumo", "traci")
+BACKENDS = ("libsumo", "traci", "libsumo-inprocess")
+INPROCESS = "libsumo-inprocess"
 INSTALL = "pip install 'tscobs[sumo]' (eclipse-sumo, libsumo, sumolib, traci)"
 
 
@@ -31,12 +58,18 @@ class SumoNotFoundError(TscobsError, ImportError):
     """SUMO, or one of its Python bindings, is not installed."""
 
 
+class SumoWorkerError(RuntimeError):
+    """The process running a simulation died, or its answers cannot be trusted."""
+
+
 def backend(name: str = "libsumo") -> ModuleType:
-    """Import the SUMO binding ``name`` (``libsumo`` or ``traci``)."""
+    """Import the SUMO binding of backend ``name`` (the libsumo or traci module)."""
     if name not in BACKENDS:
         raise TscobsError(
             f"unknown SUMO backend {name!r}; valid: {', '.join(BACKENDS)}"
         )
+    if name == INPROCESS:
+        name = "libsumo"
     try:
         # libsumo prints version warnings (e.g. about pyarrow) on import: keep them
         # off stdout, which carries our tables and JSON.
@@ -105,15 +138,20 @@ def tool(*parts: str) -> Path:
 _labels = itertools.count()
 
 
-def start(backend_name: str, args: list[str], gui: bool = False) -> tuple[Any, str]:
-    """Start a simulation; returns the connection-like module/object and its label.
+ISOLATED = hasattr(os, "fork")
+"""Whether ``libsumo`` runs each simulation in a fresh process (POSIX)."""
 
-    libsumo runs one simulation per process; traci gets a fresh labelled connection.
+
+def start(backend_name: str, args: list[str], gui: bool = False) -> tuple[Any, str]:
+    """Start an in-process or traci simulation; returns the connection and its label.
+
+    In-process libsumo runs one simulation per process; traci gets a fresh labelled
+    connection. (The isolated ``libsumo`` backend starts through :class:`Worker`.)
     """
     module = backend(backend_name)
     cmd = [binary("sumo-gui" if gui else "sumo"), *args]
     try:
-        if backend_name == "libsumo":
+        if backend_name in ("libsumo", INPROCESS):
             if gui:
                 raise TscobsError("the GUI needs the traci backend (backend='traci')")
             module.start(cmd)
@@ -128,3 +166,304 @@ def start(backend_name: str, args: list[str], gui: bool = False) -> tuple[Any, s
         raise TscobsError(
             f"SUMO could not load the scenario: {message[-1] if message else error}"
         ) from None
+
+
+def _load_error(message: str) -> TscobsError:
+    lines = message.strip().splitlines()
+    return TscobsError(
+        f"SUMO could not load the scenario: {lines[-1] if lines else message}"
+    )
+
+
+def call_many(
+    conn: Any, domain: str, name: str, many: Sequence[tuple[Any, ...]]
+) -> list[Any]:
+    """``[conn.<domain>.<name>(*args) for args in many]``, one trip to a Worker."""
+    if isinstance(conn, Worker):
+        return conn.call_many(domain, name, many)
+    function = getattr(getattr(conn, domain), name)
+    return [function(*args) for args in many]
+
+
+# The worker's environment: fixed, so that its memory at each fork does not depend on
+# the caller's shell (only what it needs to find Python's modules and libsumo's files).
+_WORKER_ENV_KEYS = (
+    "PYTHONPATH",
+    "PYTHONHOME",
+    "PYTHONUSERBASE",
+    "PYTHONNOUSERSITE",
+    "LD_LIBRARY_PATH",
+    "DYLD_LIBRARY_PATH",
+    "SUMO_HOME",
+)
+_WORKER_ENV_FIXED = {
+    "PYTHONHASHSEED": "0",
+    "OPENBLAS_NUM_THREADS": "1",
+    "OMP_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+}
+_BOOT = (
+    "import runpy, sys; del sys.path[0]; "
+    "runpy.run_path(sys.argv[1], run_name='__tscobs_sumo_worker__')"
+)
+
+
+class _Domain:
+    """``worker.<domain>``: its functions are calls in the simulation's process."""
+
+    def __init__(self, owner: Worker, domain: str) -> None:
+        self._owner = owner
+        self._domain = domain
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        owner, domain = self._owner, self._domain
+
+        wait = not _no_answer(name)
+
+        def call(*args: Any) -> Any:
+            return owner._request(("call", domain, name, args), wait)
+
+        call.__name__ = name
+        setattr(self, name, call)
+        return call
+
+
+class Worker:
+    """The ``libsumo`` backend: each simulation in a fresh process, called over a pipe.
+
+    Used like the libsumo module (``worker.vehicle.getSpeed(v)``,
+    ``worker.simulationStep(t)``); results that are SWIG objects in libsumo come as
+    namespaces with the same attributes. Setters and ``simulationStep`` (which return
+    ``None``) do not wait for their answer: an error they raise comes with the next call
+    that returns a value (the calls run in order all the same). One worker process
+    (started on the first :meth:`start`) serves one simulation at a time; :meth:`close`
+    ends the simulation and :meth:`shutdown` the worker. A simulation whose process
+    dies raises :class:`SumoWorkerError`; the next :meth:`start` works again.
+    """
+
+    DOMAINS = frozenset(
+        {
+            "busstop",
+            "calibrator",
+            "chargingstation",
+            "edge",
+            "gui",
+            "inductionloop",
+            "junction",
+            "lane",
+            "lanearea",
+            "meandata",
+            "multientryexit",
+            "overheadwire",
+            "parkingarea",
+            "person",
+            "poi",
+            "polygon",
+            "rerouter",
+            "route",
+            "routeprobe",
+            "simulation",
+            "trafficlight",
+            "variablespeedsign",
+            "vehicle",
+            "vehicletype",
+        }
+    )
+
+    def __init__(self) -> None:
+        self._process: subprocess.Popen[bytes] | None = None
+        self._send: Any = None
+        self._receive: Any = None
+        self._running = False
+        self._pending = 0
+        self.pid: int | None = None
+        """The process id of the running simulation."""
+
+    def _boot(self) -> None:
+        from multiprocessing.connection import Connection
+
+        backend("libsumo")  # fails here, saying what to install, if it is missing
+        from_parent, to_worker = os.pipe()
+        from_worker, to_parent = os.pipe()
+        env = {k: os.environ[k] for k in _WORKER_ENV_KEYS if k in os.environ}
+        env.update(_WORKER_ENV_FIXED)
+        try:
+            self._process = subprocess.Popen(
+                [
+                    sys.executable,
+                    "-c",
+                    _BOOT,
+                    str(worker.__file__),
+                    str(from_parent),
+                    str(to_parent),
+                ],
+                pass_fds=(from_parent, to_parent),
+                env=env,
+                stdin=subprocess.DEVNULL,
+            )
+        except BaseException:
+            os.close(to_worker)
+            os.close(from_worker)
+            raise
+        finally:
+            os.close(from_parent)
+            os.close(to_parent)
+        self._send = Connection(to_worker, readable=False)
+        self._receive = Connection(from_worker, writable=False)
+
+    def _exchange(self, message: tuple[Any, ...], wait: bool = True) -> tuple[Any, ...]:
+        """Send a request; unless ``wait`` is false, wait for its answer.
+
+        Requests sent without waiting (setters, simulation steps: their answer is
+        ``None``) are answered in order before the next awaited one; the first error
+        among them is raised then (a dead simulation's at once).
+        """
+        if self._send is None:
+            raise SumoWorkerError("the SUMO worker has been shut down")
+        try:
+            self._send.send(message)
+            self._pending += 1
+            # (A bound on the answers left in the pipe, so that neither side blocks.)
+            if not wait and self._pending < _MAX_PENDING:
+                return ("ok", None)
+            failed: tuple[Any, ...] | None = None
+            while True:
+                reply: tuple[Any, ...] = self._receive.recv()
+                self._pending -= 1
+                if reply[0] != "ok" and reply[1] == worker.DIED:
+                    self._pending = 0  # what it had not answered will never be
+                    return reply
+                if self._pending == 0:
+                    break
+                if reply[0] != "ok" and failed is None:
+                    failed = reply
+            if failed is not None:
+                return failed
+        except (EOFError, OSError, pickle.UnpicklingError) as error:
+            process = self._process
+            code = process.poll() if process is not None else None
+            self._broken()
+            why = (
+                f"the SUMO worker exited with status {code} (see its messages above)"
+                if code is not None
+                else f"the SUMO process died ({error!r})"
+            )
+            raise SumoWorkerError(f"{why} during {message[0]!r}") from None
+        except BaseException:
+            # Interrupted mid-request: the next answer would be this one's.
+            self._broken()
+            raise
+        return reply
+
+    def _broken(self) -> None:
+        self._running = False
+        self.shutdown()
+
+    def _request(self, message: tuple[Any, ...], wait: bool = True) -> Any:
+        if not self._running:
+            raise TscobsError("no simulation is running in the SUMO worker")
+        reply = self._exchange(message, wait)
+        if reply[0] == "ok":
+            return reply[1]
+        if reply[1] == worker.DIED:
+            self._running = False
+            self.pid = None
+        raise _remote_error(reply[1], reply[2])
+
+    def start(self, cmd: Sequence[str]) -> Worker:
+        """Start a simulation (``cmd``: SUMO's command line) in a fresh process."""
+        if self._running:
+            self.close()
+        if self._send is None:
+            self._boot()
+        reply = self._exchange(("start", list(cmd)))
+        if reply[0] != "ok":
+            if reply[1] == worker.DIED:
+                raise _remote_error(reply[1], reply[2])
+            raise _load_error(reply[2])
+        self.pid = int(reply[1])
+        self._running = True
+        return self
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        if name in self.DOMAINS:
+            value: Any = _Domain(self, name)
+        else:
+            wait = not _no_answer(name)
+
+            def value(*args: Any) -> Any:
+                return self._request(("call", None, name, args), wait)
+
+            value.__name__ = name
+        setattr(self, name, value)
+        return value
+
+    def call_many(
+        self, domain: str, name: str, many: Sequence[tuple[Any, ...]]
+    ) -> list[Any]:
+        """``[<domain>.<name>(*args) for args in many]`` in one round trip."""
+        if _no_answer(name):
+            self._request(("many", domain, name, list(many)), wait=False)
+            return [None] * len(many)
+        result: list[Any] = self._request(("many", domain, name, list(many)))
+        return result
+
+    def read_lanes(self, requests: Sequence[Any]) -> list[Any]:
+        """:func:`.worker.read_lanes` in the simulation's process, in one round trip."""
+        result: list[Any] = self._request(("read", list(requests)))
+        return result
+
+    def close(self) -> None:
+        """End the running simulation (its outputs are written when this returns)."""
+        if self._running:
+            self._running = False
+            try:
+                reply = self._exchange(("close",))
+            finally:
+                self.pid = None
+            if reply[0] != "ok" and reply[1] != worker.DIED:
+                raise _remote_error(reply[1], reply[2])
+
+    def shutdown(self) -> None:
+        """Stop the worker process (ending a running simulation)."""
+        self._running = False
+        self._pending = 0
+        for connection in (self._send, self._receive):
+            if connection is not None:
+                with contextlib.suppress(OSError):
+                    connection.close()
+        self._send = self._receive = None
+        if self.pid is not None:
+            # A running simulation would only notice at its next request.
+            with contextlib.suppress(OSError):
+                os.kill(self.pid, signal.SIGKILL)
+            self.pid = None
+        process, self._process = self._process, None
+        if process is not None:
+            try:
+                process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+
+
+_MAX_PENDING = 256
+
+
+def _no_answer(name: str) -> bool:
+    # libsumo's setters and simulationStep return None: no need to wait for them.
+    return name == "simulationStep" or name.startswith("set")
+
+
+def _remote_error(kind: str, message: str) -> Exception:
+    """The exception a call raised in the simulation's process, as raised here."""
+    if kind in ("TraCIException", "FatalTraCIError"):
+        with contextlib.suppress(ImportError):
+            module = backend("libsumo")
+            error: Exception = getattr(module, kind)(message)
+            return error
+    return SumoWorkerError(f"{kind}: {message}")
