@@ -199,3 +199,37 @@ def test_fig3_x_plus_y_beats_every_other_mask(gridworld, seed):
     frame = result.to_frame()
     assert list(frame["mask"]) == ["x+y", "x", "y", "none", "x+y+t"]
     assert frame["p_value"].iloc[0] is None or np.isnan(frame["p_value"].iloc[0])
+
+
+def test_evaluate_many_gives_what_evaluate_gives_mask_by_mask(gridworld, tmp_path):
+    from tscobs.evaluate import evaluate_many
+
+    db = tmp_path / "s.sqlite"
+    both = evaluate_many(
+        gridworld,
+        {gridworld.space.mask("x"): 40, gridworld.space.mask("y"): 70},
+        3,
+        seed=2,
+        batch_size=25,
+        store=db,
+    )
+    for mask, n in (("x", 40), ("y", 70)):
+        alone = tscobs.evaluate(gridworld, mask, n, 3, seed=2)
+        np.testing.assert_array_equal(
+            both[gridworld.space.mask(mask)].returns, alone.returns
+        )
+    # Extending one mask computes only its new policies, the rest is read.
+    calls = []
+    more = evaluate_many(
+        gridworld,
+        {gridworld.space.mask("x"): 60},
+        3,
+        seed=2,
+        store=db,
+        progress=calls.append,
+    )
+    assert calls == [40 * 3, 20 * 3]
+    np.testing.assert_array_equal(
+        more[gridworld.space.mask("x")].returns,
+        tscobs.evaluate(gridworld, "x", 60, 3, seed=2).returns,
+    )

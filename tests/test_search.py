@@ -165,8 +165,8 @@ def test_search_reports_its_plan_steps_and_masks_as_it_goes(landscape):
     )
     assert events == [
         ("plan", 0, 4),
-        ("evaluate", 0, "b+c"),
         ("evaluate", 0, "a+b+c"),
+        ("evaluate", 0, "b+c"),
         ("evaluate", 0, "a+c"),
         ("evaluate", 0, "a+b"),
         ("step", 0, "a+b"),

@@ -10,7 +10,7 @@ on the same policies and seeds and tests each against the first.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
@@ -33,6 +33,7 @@ __all__ = [
     "check_budget",
     "compare",
     "evaluate",
+    "evaluate_many",
     "tasks",
 ]
 
@@ -240,16 +241,63 @@ def evaluate(
     Returns:
         The :class:`Evaluation` of the mask.
     """
+    m = problem.space.mask(mask)
+    return evaluate_many(
+        problem,
+        {m: n_policies},
+        n_rollouts,
+        seed,
+        tail,
+        batch_size=batch_size,
+        progress=progress,
+        executor=executor,
+        store=store,
+    )[m]
+
+
+def evaluate_many(
+    problem: Problem,
+    budgets: Mapping[Mask, int],
+    n_rollouts: int = 10,
+    seed: int = 0,
+    tail: float = 0.15,
+    *,
+    batch_size: int = DEFAULT_BATCH,
+    progress: Progress | None = None,
+    executor: Any = None,
+    store: Any = None,
+) -> dict[Mask, Evaluation]:
+    """Evaluate several masks at once, each on its own number of policies.
+
+    The masks' tasks run together (one pool serves them all), so a few policies of
+    each of several masks keep every worker busy. The numbers are those
+    :func:`evaluate` gives mask by mask.
+
+    Args:
+        problem: the problem.
+        budgets: mask -> its policies (indices ``0 .. n - 1``).
+        n_rollouts: episodes per policy.
+        seed: the experiment seed.
+        tail: the right-tail fraction.
+        batch_size: policies per task.
+        progress: called with the number of rollouts finished (or found stored).
+        executor: where tasks run (as for :func:`evaluate`).
+        store: the result store (as for :func:`evaluate`).
+    """
     from tscobs.executors import running
     from tscobs.store import problem_fingerprint, problem_version
 
-    check_budget(n_policies, n_rollouts, tail, seed)
+    for n in budgets.values():
+        check_budget(n, n_rollouts, tail, seed)
     if batch_size < 1:
         raise TscobsError(f"batch_size must be at least 1, got {batch_size}")
-    m = problem.space.mask(mask)
+    masks = [problem.space.mask(m) for m in budgets]
+    sizes = {m: int(budgets[m]) for m in masks}
+    returns: dict[Mask, np.ndarray] = {}
+    metrics: dict[Mask, dict[str, np.ndarray]] = {}
     with _opened(store) as db, running(executor) as runner:
         fp = ""
-        metrics: dict[str, np.ndarray] = {}
+        work: list[Task] = []
         if db is not None:
             fp = problem_fingerprint(problem, seed)
             db.register(
@@ -257,19 +305,24 @@ def evaluate(
                 problem.name,
                 {**problem.config(), "version": problem_version(problem)},
             )
-            returns, metrics = db.load(fp, m.bitstring, n_policies, n_rollouts)
-            todo = [int(k) for k in np.flatnonzero(np.isnan(returns).any(axis=1))]
-            if progress is not None and len(todo) < n_policies:
-                progress((n_policies - len(todo)) * n_rollouts)
-        else:
-            returns = np.full((n_policies, n_rollouts), np.nan)
-            todo = list(range(n_policies))
-        work = list(tasks(m, todo, n_rollouts, seed, batch_size))
+        for m in masks:
+            n = sizes[m]
+            if db is not None:
+                returns[m], metrics[m] = db.load(fp, m.bitstring, n, n_rollouts)
+                todo = [
+                    int(k) for k in np.flatnonzero(np.isnan(returns[m]).any(axis=1))
+                ]
+                if progress is not None and len(todo) < n:
+                    progress((n - len(todo)) * n_rollouts)
+            else:
+                returns[m], metrics[m] = np.full((n, n_rollouts), np.nan), {}
+                todo = list(range(n))
+            work.extend(tasks(m, todo, n_rollouts, seed, batch_size))
         for task, result in runner.run(problem, work):
-            rows = np.array(task.policies)
-            returns[rows] = result.returns
+            m, rows = task.mask, np.array(task.policies)
+            returns[m][rows] = result.returns
             for name, values in result.metrics.items():
-                metrics.setdefault(name, np.full((n_policies, n_rollouts), np.nan))[
+                metrics[m].setdefault(name, np.full((sizes[m], n_rollouts), np.nan))[
                     rows
                 ] = values
             if db is not None:
@@ -283,7 +336,12 @@ def evaluate(
                 )
             if progress is not None:
                 progress(task.size)
-    return Evaluation(mask=m, returns=returns, seed=seed, tail=tail, metrics=metrics)
+    return {
+        m: Evaluation(
+            mask=m, returns=returns[m], seed=seed, tail=tail, metrics=metrics[m]
+        )
+        for m in masks
+    }
 
 
 @dataclass(frozen=True)

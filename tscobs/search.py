@@ -30,6 +30,7 @@ from tscobs.evaluate import (
     _opened,
     check_budget,
     evaluate,
+    evaluate_many,
 )
 from tscobs.executors import running
 from tscobs.features import Mask, MaskLike
@@ -404,6 +405,34 @@ def _climb_all(
             )
         return _first(evaluations[mask], n)
 
+    def extend(masks: Sequence[Mask], n: int) -> None:
+        """Bring every mask to n policies in one batch of tasks (all workers busy)."""
+        for mask in masks:
+            if mask not in evaluations and mask in known:
+                evaluations[mask] = known[mask]
+        short = [
+            m for m in masks if m not in evaluations or evaluations[m].n_policies < n
+        ]
+        if not short:
+            return
+        if on_evaluate is not None:
+            for mask in short:
+                if mask not in evaluations:
+                    on_evaluate(where[0], where[1], mask)
+        evaluations.update(
+            evaluate_many(
+                problem,
+                dict.fromkeys(short, n),
+                n_rollouts,
+                seed,
+                tail,
+                batch_size=batch_size,
+                progress=progress,
+                executor=runner,
+                store=db,
+            )
+        )
+
     def p_better(candidate: Mask, current: Mask, n: int = n_policies) -> float:
         key = (candidate, current, n)
         if key not in tested:
@@ -429,6 +458,7 @@ def _climb_all(
         done: dict[Mask, Trial] = {}
         for j, (n, bound) in enumerate(zip(points, bounds, strict=True)):
             last = j == len(points) - 1
+            extend([current, *alive], n)
             for neighbour in list(alive):
                 p = p_better(neighbour, current, n)
                 z = z_of(p)
