@@ -1579,7 +1579,7 @@ def _episode_line(seed: int, row: dict[str, Any], episodes: int) -> str:
 @click.option(
     "--relevance-episodes",
     type=click.IntRange(min=0),
-    default=20,
+    default=100,
     show_default=True,
     help="Uniform-random episodes of the relevance scorer (0: skip it).",
 )

@@ -80,10 +80,10 @@ def relevance(
     columns: Sequence[np.ndarray],
     folds: int = 2,
 ) -> float:
-    """Linear-Gaussian mutual information between features and return-to-go.
+    """Gaussian mutual information between features and return-to-go.
 
     ``I = -log(1 - R^2) / 2`` with R^2 that of a ridge regression of the
-    return-to-go on the chosen columns, measured out of sample (``folds``-fold, in
+    return-to-go on the chosen columns and their squares, measured out of sample (``folds``-fold, in
     contiguous blocks, so episodes stay together), averaged over agents. A column
     that carries nothing lowers the held-out R^2 instead of raising it, so larger
     masks are not favoured for their size. 0 for no columns.
@@ -93,9 +93,12 @@ def relevance(
         if len(keep) == 0:
             scores.append(0.0)
             continue
-        features = x[:, keep]
-        scale = features.std(axis=0)
-        features = (features - features.mean(axis=0)) / np.where(scale > 0, scale, 1)
+        raw = x[:, keep]
+        scale = raw.std(axis=0)
+        raw = (raw - raw.mean(axis=0)) / np.where(scale > 0, scale, 1)
+        # Each feature and its square: a distance to a goal or a queue's size
+        # matters through its magnitude, which a linear term alone cannot see.
+        features = np.column_stack([raw, raw**2 - 1.0])
         blocks = np.array_split(np.arange(len(y)), folds)
         residual = total = 0.0
         for i, test in enumerate(blocks):

@@ -123,7 +123,7 @@ def run_study(
     last: int,
     metric: str,
     families: Sequence[Family] = (),
-    relevance_episodes: int = 20,
+    relevance_episodes: int = 100,
     short: Sequence[int] = (5, 10, 20),
     seed: int = 0,
     executor: Any = None,
