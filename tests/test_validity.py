@@ -193,3 +193,23 @@ def test_validate_refuses_a_run_directory_of_another_study(capsys, tmp_path):
         "100",
     )
     assert code == 2 and "holds another training study (episodes is 3" in err
+
+
+def test_search_reminds_of_the_measured_agreement(capsys):
+    code, out, _ = run(
+        capsys,
+        "search",
+        "gridworld",
+        "--policies",
+        "200",
+        "--rollouts",
+        "2",
+        "--no-store",
+        "-q",
+    )
+    assert code == 0
+    assert out.splitlines()[-1].startswith("validity (docs/validity.md): on gridworld")
+    code, out, _ = run(
+        capsys, "search", "planted", "--policies", "200", "--no-store", "-q"
+    )
+    assert "validity" not in out  # no study of planted

@@ -1136,6 +1136,11 @@ def search_command(
     else:
         click.echo(header)
         _print_multistart(result)
+    from tscobs.validity import measured
+
+    note = measured(problem.name)
+    if note is not None:
+        click.echo(note)
     if choice is not None:
         _print_choice(choice, result)
 

@@ -28,6 +28,21 @@ from tscobs.validity.scorers import (
 )
 from tscobs.validity.study import Family, Study, run_study, score_random_policies
 
+
+def measured(problem_name: str) -> str | None:
+    """One line on how far this problem's no-training answer held against training.
+
+    From the committed validity studies (docs/validity.md); ``None`` where none
+    exists yet.
+    """
+    import json
+    from importlib import resources
+
+    text = resources.files("tscobs.validity").joinpath("measured.json").read_text()
+    found = json.loads(text).get(problem_name)
+    return str(found) if found is not None else None
+
+
 __all__ = [
     "HIGHER_IS_BETTER",
     "Family",
@@ -37,6 +52,7 @@ __all__ = [
     "greedy_climb",
     "ground_truth",
     "judge",
+    "measured",
     "observed_indices",
     "relevance",
     "run_dir",

@@ -83,8 +83,9 @@ def relevance(
     """Gaussian mutual information between features and return-to-go.
 
     ``I = -log(1 - R^2) / 2`` with R^2 that of a ridge regression of the
-    return-to-go on the chosen columns and their squares, measured out of sample (``folds``-fold, in
-    contiguous blocks, so episodes stay together), averaged over agents. A column
+    return-to-go on the chosen columns and their squares, measured out of sample
+    (``folds``-fold, in contiguous blocks, so episodes stay together), averaged over
+    agents. A column
     that carries nothing lowers the held-out R^2 instead of raising it, so larger
     masks are not favoured for their size. 0 for no columns.
     """
