@@ -48,7 +48,15 @@ def rate(test: str, x, y, tail: float) -> float | None:
         return None
     hits = [
         stats.compare_tails(
-            a, b, tail, test=test, n_resamples=999, n_bootstrap=999, seed=i
+            a,
+            b,
+            tail,
+            test=test,
+            n_resamples=999,
+            # Only the paired bootstrap's p-value needs resamples; the others' CI
+            # does not enter the rate.
+            n_bootstrap=999 if test == "paired-bootstrap" else 0,
+            seed=i,
         ).p_value
         < 0.05
         for i, (a, b) in enumerate(zip(x, y, strict=True))
@@ -60,9 +68,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--repeats", type=int, default=2000)
     parser.add_argument("--slow-repeats", type=int, default=400)
+    parser.add_argument("--tests", nargs="*", default=list(stats.TESTS))
     args = parser.parse_args()
     slow = {"paired-bootstrap", "permutation"}
-    for test in stats.TESTS:
+    for test in args.tests:
         repeats = args.slow_repeats if test in slow else args.repeats
         print(f"\n### {test} ({repeats} repeats per cell)\n")
         header = "| n | tail | " + " | ".join(
