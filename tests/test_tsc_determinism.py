@@ -135,3 +135,35 @@ def test_returns_and_metrics_depend_on_the_seed_only(tmp_path):
         d = json.loads(distinct.pop())
         assert all(r < 0 for r in d["returns"])  # vehicles did wait
         assert all(t > 0 for t in d["metrics"]["trips"])
+
+
+def test_every_executor_gives_the_same_traffic_rollouts():
+    # The cologne1 policies whose episodes flipped under the in-process backend, on
+    # each executor: here, two worker processes, and a local Ray cluster.
+    import numpy as np
+
+    from tscobs.executors import make_executor
+    from tscobs.problems.traffic import TrafficProblem
+    from tscobs.tasks import Task
+
+    problem = TrafficProblem("cologne1", end_time=26400)
+    mask = problem.space.mask("all")
+    work = [Task(mask, (13, 21), (0,), 0), Task(mask, (10, 14), (0,), 0)]
+    results = {}
+    kinds = ["serial", "process"]
+    try:
+        import ray  # noqa: F401
+
+        kinds.append("ray")
+    except ImportError:
+        pass
+    for kind in kinds:
+        runner = make_executor(kind, workers=2)
+        try:
+            got = dict(runner.run(problem, work))
+        finally:
+            runner.close()
+        results[kind] = np.concatenate([got[t].returns for t in work])
+    problem.env.close()
+    for kind in kinds[1:]:
+        np.testing.assert_array_equal(results[kind], results["serial"], err_msg=kind)

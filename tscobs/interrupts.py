@@ -81,6 +81,9 @@ def sigterm_as_interrupt() -> Iterator[None]:
 
 
 _CTRL_C = {signal.SIGINT}
+# Held back while workers start: an interrupt in the middle of writing a worker's
+# start-up data would leave it to die reading half of it (a traceback on stderr).
+_HELD = {signal.SIGINT, signal.SIGTERM}
 _MASKS = hasattr(signal, "pthread_sigmask")
 
 
@@ -88,16 +91,17 @@ _MASKS = hasattr(signal, "pthread_sigmask")
 def starting_workers() -> Iterator[None]:
     """Start worker processes in this block: they start with Ctrl-C held back.
 
-    SIGINT is blocked in this thread meanwhile (a Ctrl-C to this process is delivered
-    when the block ends, not lost); a process started here inherits the blocked
-    signal, so a Ctrl-C cannot interrupt its start-up, and its :func:`ignore_ctrl_c`
-    drops it. As multiprocessing's resource tracker does; nothing happens where
+    SIGINT and SIGTERM are blocked in this thread meanwhile (delivered when the block
+    ends, not lost), so an interrupt cannot cut a worker's start-up data short. A
+    process started here inherits the blocked signals, so a Ctrl-C cannot interrupt
+    its start-up; its :func:`ignore_ctrl_c` drops the Ctrl-C and lets SIGTERM end
+    it. As multiprocessing's resource tracker does; nothing happens where
     signal masks are missing (Windows).
     """
     if not _MASKS:
         yield
         return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, _CTRL_C)
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
     try:
         yield
     finally:
@@ -108,7 +112,8 @@ def ignore_ctrl_c() -> None:
     """In a worker process: ignore SIGINT (and drop one held back at its start)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if _MASKS:
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, _CTRL_C)
+        # SIGTERM was held back too while this worker started: it ends it from here.
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, _HELD)
 
 
 def _watch(parent: int, sentinel: Any, interval: float) -> None:
