@@ -182,3 +182,27 @@ def test_curves_on_an_empty_log_and_into_a_run(capsys, tmp_path):
     log.write_text(log.read_text().splitlines()[0] + "\n")  # a header only
     code, _, err = run(capsys, "curves", str(tmp_path / "run"))
     assert code == 2 and err.count("\n") == 1 and "holds no finished episode" in err
+
+
+def test_an_unreachable_ray_address_is_one_line_in_bounded_time(capsys, tmp_path):
+    pytest.importorskip("ray")
+    started = time.monotonic()
+    code, out, err = run(
+        capsys,
+        "evaluate",
+        "gridworld",
+        "-m",
+        "x",
+        "--policies",
+        "20",
+        "--executor",
+        "ray",
+        "--address",
+        "127.0.0.1:1",
+        "--db",
+        str(tmp_path / "s.db"),
+    )
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "cannot reach a Ray cluster at 127.0.0.1:1" in err
+    assert time.monotonic() - started < 15
+    assert list(tmp_path.iterdir()) == []  # no store made

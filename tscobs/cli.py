@@ -333,16 +333,16 @@ def _runtime(run: dict[str, Any]) -> Iterator[tuple[Any, Any]]:
 
     if run.get("address") and run.get("executor") != "ray":
         raise TscobsError("--address needs --executor ray")
-    db = None if run.get("no_store") else Store(run.get("db"))
+    # The executor first: a cluster that cannot be reached leaves no store behind.
+    runner = make_executor(
+        run.get("executor", "process"),
+        workers=run.get("workers"),
+        address=run.get("address"),
+    )
     try:
-        runner = make_executor(
-            run.get("executor", "process"),
-            workers=run.get("workers"),
-            address=run.get("address"),
-        )
+        db = None if run.get("no_store") else Store(run.get("db"))
     except BaseException:
-        if db is not None:
-            db.close()
+        runner.close()
         raise
     try:
         yield runner, db

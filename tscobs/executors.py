@@ -399,6 +399,7 @@ class RayExecutor:
                 "log_to_driver": False,
             }
             if address is not None:
+                _check_reachable(address)
                 kwargs["address"] = address
             elif num_cpus is not None:
                 kwargs["num_cpus"] = num_cpus
@@ -448,6 +449,33 @@ def running(spec: Any) -> Iterator[Runner]:
         yield runner
     finally:
         runner.close()
+
+
+RAY_CONNECT_SECONDS = 10.0
+"""How long to try to reach a Ray cluster's address before giving up."""
+
+
+def _check_reachable(address: str, timeout: float = RAY_CONNECT_SECONDS) -> None:
+    """Refuse a Ray address that nothing answers at, in bounded time.
+
+    Ray itself retries an unreachable head for minutes, printing its retry logs. A
+    ``host:port`` address is probed with a TCP connection first; other forms (``auto``,
+    ``ray://...``) are left to Ray.
+    """
+    import socket
+
+    host, sep, port = address.rpartition(":")
+    if not sep or not port.isdigit() or "://" in address or not host:
+        return
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout):
+            pass
+    except OSError as error:
+        reason = error.strerror or type(error).__name__
+        raise TscobsError(
+            f"cannot reach a Ray cluster at {address} ({reason}, after at most "
+            f"{timeout:g} s); start one with 'ray start --head' or check the address"
+        ) from None
 
 
 def make_executor(
