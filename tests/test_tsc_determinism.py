@@ -94,6 +94,7 @@ def _run(cases: list[dict], hash_seed: int) -> subprocess.Popen[str]:
 def test_returns_and_metrics_depend_on_the_seed_only(tmp_path):
     grid = generate("grid", tmp_path / "grid", size=2, end=300, demand=1800)
     cologne = [10, 13, 14, 21]
+    ingolstadt = [0, 1]
     grid_policies = [0, 1, 2, 3]
     cases = [
         {
@@ -103,6 +104,14 @@ def test_returns_and_metrics_depend_on_the_seed_only(tmp_path):
             "rollouts": [0],
             # in order; then reversed, with the heap stirred between steps
             "runs": [[0, cologne], [7, cologne[::-1]]],
+        },
+        {
+            # A RESCO map with several signals (7), a short horizon.
+            "name": "ingolstadt7",
+            "map": "ingolstadt7",
+            "end_time": 57900,  # 5 minutes after its start
+            "rollouts": [0],
+            "runs": [[0, ingolstadt], [5, ingolstadt[::-1]]],
         },
         {
             "name": "grid",
@@ -124,7 +133,7 @@ def test_returns_and_metrics_depend_on_the_seed_only(tmp_path):
             rows.setdefault((d["case"], d["policy"]), {}).setdefault(
                 f"PYTHONHASHSEED={h}", []
             ).append(row)
-    assert len(rows) == len(cologne) + len(grid_policies)
+    assert len(rows) == len(cologne) + len(ingolstadt) + len(grid_policies)
     for (case, policy), by_run in rows.items():
         assert all(len(v) == 2 for v in by_run.values())
         distinct = {row for runs in by_run.values() for row in runs}
