@@ -11,6 +11,7 @@ Climbing moves from mask to mask while a neighbour is significantly better.
     True
 """
 
+import tscobs.envs  # noqa: F401  (registers the Gymnasium ids tscobs/GridWorld-v0, ...)
 from tscobs.errors import TscobsError
 from tscobs.evaluate import Comparison, Evaluation, compare, evaluate
 from tscobs.features import FeatureSpace, Mask

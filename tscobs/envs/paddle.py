@@ -106,10 +106,24 @@ class PaddleEnv(gym.Env[np.ndarray, np.int64]):
     Args:
         variant: ``baseline`` or ``hard``.
         max_steps: steps after which an episode is truncated.
+        render_mode: ``None`` or ``"rgb_array"`` (a 150 x 150 RGB picture of the
+            field, from numpy alone).
     """
 
-    def __init__(self, variant: str = "baseline", max_steps: int = 1000) -> None:
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}  # noqa: RUF012
+
+    def __init__(
+        self,
+        variant: str = "baseline",
+        max_steps: int = 1000,
+        render_mode: str | None = None,
+    ) -> None:
         _check(max_steps)
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(
+                f"unknown render_mode {render_mode!r}; valid: None, 'rgb_array'"
+            )
+        self.render_mode = render_mode
         self.variant = variant
         self.settings = settings(variant)
         self.max_steps = max_steps
@@ -140,6 +154,28 @@ class PaddleEnv(gym.Env[np.ndarray, np.int64]):
         self._t = 0
         self._over = False
         return self._obs(), {}
+
+    def render(self) -> np.ndarray | None:
+        """The field as a (150, 150, 3) uint8 picture: paddle white, ball orange."""
+        if self.render_mode != "rgb_array":
+            return None
+        cell = 4.0  # pixels of the field per picture pixel
+        size = int(2 * 300 / cell)
+        frame = np.zeros((size, size, 3), dtype=np.uint8)
+        frame[:, :] = (20, 30, 40)
+        px, bx, by = (float(v) for v in self._state[:3])
+
+        def at(x: float, y: float) -> tuple[int, int]:
+            col = int(np.clip((x + 300) / cell, 0, size - 1))
+            row = int(np.clip((300 - y) / cell, 0, size - 1))
+            return row, col
+
+        row, left = at(px - HIT_REACH, PADDLE_Y)
+        _, right = at(px + HIT_REACH, PADDLE_Y)
+        frame[max(0, row - 1) : row + 2, left : right + 1] = (240, 240, 240)
+        row, col = at(bx, by)
+        frame[max(0, row - 2) : row + 3, max(0, col - 2) : col + 3] = (255, 140, 0)
+        return frame
 
     def step(
         self, action: np.int64 | int
@@ -185,10 +221,24 @@ class BatchedPaddle:
     Args:
         variant: ``baseline`` or ``hard``.
         max_steps: steps after which an episode is truncated.
+        render_mode: ``None`` or ``"rgb_array"`` (a 150 x 150 RGB picture of the
+            field, from numpy alone).
     """
 
-    def __init__(self, variant: str = "baseline", max_steps: int = 1000) -> None:
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}  # noqa: RUF012
+
+    def __init__(
+        self,
+        variant: str = "baseline",
+        max_steps: int = 1000,
+        render_mode: str | None = None,
+    ) -> None:
         _check(max_steps)
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(
+                f"unknown render_mode {render_mode!r}; valid: None, 'rgb_array'"
+            )
+        self.render_mode = render_mode
         self.variant = variant
         self.settings = settings(variant)
         self.max_steps = max_steps
