@@ -432,3 +432,29 @@ def test_bad_cell_settings_are_refused(make, planted):
     net, routes = planted
     with pytest.raises(TscobsError, match="cells must be at least 1"):
         make(net=net, routes=routes, end_time=30, features="position", cells=0)
+
+
+def test_aec_constructor_passes_the_api_test(grid):
+    from pettingzoo.test import api_test
+
+    from tscobs.envs.tsc import env as aec_env
+
+    aec = aec_env(net=grid.net, routes=grid.routes, end_time=200)
+    try:
+        api_test(aec, num_cycles=30)
+    finally:
+        aec.close()
+
+
+def test_state_is_every_agents_observation_and_render_mode_human_is_the_gui(make, grid):
+    env = make(net=grid.net, routes=grid.routes, end_time=200)
+    with pytest.raises(TscobsError, match="call reset"):
+        env.state()
+    obs, _ = env.reset(seed=0)
+    state = env.state()
+    assert env.state_space.contains(state)
+    np.testing.assert_array_equal(
+        state, np.concatenate([obs[a] for a in env.possible_agents])
+    )
+    with pytest.raises(TscobsError, match="unknown render_mode 'rgb_array'"):
+        parallel_env(net=grid.net, routes=grid.routes, render_mode="rgb_array")

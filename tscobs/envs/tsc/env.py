@@ -66,7 +66,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         sumo_args: extra SUMO command-line arguments.
     """
 
-    metadata = {"name": "tscobs_tsc_v0", "render_modes": []}  # noqa: RUF012
+    metadata = {"name": "tscobs_tsc_v0", "render_modes": ["human"]}  # noqa: RUF012
 
     def __init__(
         self,
@@ -87,7 +87,17 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         cell_length: float = observations.DEFAULT_CELL_LENGTH,
         tripinfo: bool = True,
         sumo_args: Sequence[str] = (),
+        render_mode: str | None = None,
     ) -> None:
+        if render_mode not in (None, "human"):
+            raise TscobsError(
+                f"unknown render_mode {render_mode!r}; valid: None, 'human' (SUMO's "
+                "GUI)"
+            )
+        self.render_mode = render_mode
+        if render_mode == "human":
+            # PettingZoo's convention for a GUI: SUMO's own, which needs traci.
+            gui, backend = True, "traci"
         if isinstance(map, Scenario):
             sc = map
             if end_time is not None:
@@ -314,6 +324,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         measurements = self._measure()
         self.measurements = measurements
         obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
+        self._last_obs = obs
         return obs, {tl: {} for tl in self.agents}
 
     def _set_states(self, states: list[tuple[str, str]]) -> None:
@@ -423,6 +434,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         measurements = self._measure()
         self.measurements = measurements
         obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
+        self._last_obs = obs
         rew = {tl: self.reward_fn.compute(m) for tl, m in measurements.items()}
         queued = [m.queue for m in measurements.values() if m.queue is not None]
         if queued:
@@ -475,9 +487,43 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         except Exception:
             pass
 
+    @property
+    def state_space(self) -> spaces.Box:
+        """The space of :meth:`state`: every agent's observation, concatenated."""
+        size = sum(
+            int(np.prod(self._obs_spaces[a].shape)) for a in self.possible_agents
+        )
+        return spaces.Box(low=0.0, high=np.inf, shape=(size,), dtype=np.float32)
+
     def state(self) -> np.ndarray:
-        """The concatenated observations of every agent (for centralised critics)."""
-        raise NotImplementedError("state() is not provided by this env")
+        """The last observations of every agent, concatenated in agent order.
+
+        For centralised critics. Raises a TscobsError before the first reset.
+        """
+        last = getattr(self, "_last_obs", None)
+        if not last:
+            raise TscobsError("no state yet: call reset() first")
+        return np.concatenate([last[a] for a in self.possible_agents])
+
+    def render(self) -> None:
+        """SUMO's GUI draws itself (``render_mode="human"``); nothing to do here."""
+
+
+def raw_env(**kwargs: Any) -> Any:
+    """The traffic env as a PettingZoo AEC env (agents act one after another).
+
+    Made from :func:`parallel_env` (same options) with PettingZoo's converter.
+    """
+    from pettingzoo.utils.conversions import (  # type: ignore[import-untyped]
+        parallel_to_aec,
+    )
+
+    return parallel_to_aec(parallel_env(**kwargs))
+
+
+def env(**kwargs: Any) -> Any:
+    """PettingZoo's usual AEC constructor: :func:`raw_env` (order-enforced)."""
+    return raw_env(**kwargs)
 
 
 def parallel_env(
