@@ -206,3 +206,20 @@ def test_an_unreachable_ray_address_is_one_line_in_bounded_time(capsys, tmp_path
     assert "cannot reach a Ray cluster at 127.0.0.1:1" in err
     assert time.monotonic() - started < 15
     assert list(tmp_path.iterdir()) == []  # no store made
+
+
+def test_a_store_path_under_a_regular_file_is_one_line(capsys, tmp_path):
+    (tmp_path / "f").write_text("not a folder")
+    code, out, err = run(
+        capsys,
+        "evaluate",
+        "gridworld",
+        "-m",
+        "x",
+        "--policies",
+        "20",
+        "--db",
+        str(tmp_path / "f" / "s.db"),
+    )
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "cannot be opened" in err and "Traceback" not in err
