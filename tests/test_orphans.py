@@ -241,8 +241,15 @@ def test_sigterm_stops_busy_workers_without_waiting_for_their_tasks(tmp_path):
 
 
 def test_the_tscobs_command_stops_on_sigterm_as_on_ctrl_c(tmp_path):
-    run = Run([sys.executable, "-m", "tscobs", *SEARCH.split(), "--no-store"], tmp_path)
+    db = tmp_path / "runs.db"
+    run = Run(
+        [sys.executable, "-m", "tscobs", *SEARCH.split(), "--db", str(db)], tmp_path
+    )
     run.wait_for_workers(1)
+    # A running search: its workers past start-up, with results in. (A SIGTERM during
+    # a worker's start-up can still make that worker print its start-up traceback:
+    # docs/reliability.md.)
+    _until("stored rollouts", lambda: _rows(db) > 0)
     run.signal(signal.SIGTERM)
     assert run.process.returncode == 130
     assert run.stderr().strip() == "tscobs: interrupted"

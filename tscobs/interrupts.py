@@ -43,8 +43,19 @@ _INTERVAL = 0.5
 _watching: int | None = None
 
 
+_deferring = 0  # depth of starting_workers blocks in the main thread
+_pending: str | None = None  # an interrupt that arrived inside one
+
+
 def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
-    raise KeyboardInterrupt(f"signal {signal.Signals(signum).name}")
+    global _pending
+    name = signal.Signals(signum).name
+    if _deferring:
+        # Workers are being started: raising now could cut a worker's start-up data
+        # short. starting_workers raises it when the start is done.
+        _pending = name
+        return
+    raise KeyboardInterrupt(f"signal {name}")
 
 
 def interrupt_on_sigterm() -> Any:
@@ -73,11 +84,19 @@ def sigterm_as_interrupt() -> Iterator[None]:
     The handler that was there before is put back afterwards.
     """
     previous = interrupt_on_sigterm()
+    previous_int = None
+    if previous is not None and signal.getsignal(signal.SIGINT) is (
+        signal.default_int_handler
+    ):
+        # Ctrl-C the same way, so that it too waits for a worker start to finish.
+        previous_int = signal.signal(signal.SIGINT, _raise_interrupt)
     try:
         yield
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+        if previous_int is not None:
+            signal.signal(signal.SIGINT, previous_int)
 
 
 _CTRL_C = {signal.SIGINT}
@@ -92,20 +111,32 @@ def starting_workers() -> Iterator[None]:
     """Start worker processes in this block: they start with Ctrl-C held back.
 
     SIGINT and SIGTERM are blocked in this thread meanwhile (delivered when the block
-    ends, not lost), so an interrupt cannot cut a worker's start-up data short. A
+    ends, not lost), and an interrupt that the CLI's handler catches meanwhile (from
+    any thread) is raised when the block ends, so it cannot cut a worker's start-up
+    data short. A
     process started here inherits the blocked signals, so a Ctrl-C cannot interrupt
     its start-up; its :func:`ignore_ctrl_c` drops the Ctrl-C and lets SIGTERM end
     it. As multiprocessing's resource tracker does; nothing happens where
     signal masks are missing (Windows).
     """
-    if not _MASKS:
-        yield
-        return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+    global _deferring, _pending
+    main = threading.current_thread() is threading.main_thread()
+    if main:
+        _deferring += 1
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD) if _MASKS else None
     try:
         yield
+    except BaseException:
+        _pending = None  # leaving anyway
+        raise
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        if previous is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+        if main:
+            _deferring -= 1
+    if main and not _deferring and _pending is not None:
+        name, _pending = _pending, None
+        raise KeyboardInterrupt(f"signal {name}")
 
 
 def ignore_ctrl_c() -> None:
