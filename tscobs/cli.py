@@ -805,22 +805,21 @@ def power_command(
     parsed = [problem.space.mask(m) for m in masks]
     check_budget(n_policies, n_rollouts, tail, seed, "paired")
     total = len(set(parsed)) * n_policies * n_rollouts
+    from tscobs.evaluate import evaluate_many
+
     with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
-        evs = [
-            evaluate(
-                problem,
-                m,
-                n_policies,
-                n_rollouts,
-                seed,
-                tail,
-                batch_size=batch_size,
-                progress=progress,
-                executor=runner,
-                store=db,
-            )
-            for m in parsed
-        ]
+        done = evaluate_many(
+            problem,
+            dict.fromkeys(parsed, n_policies),
+            n_rollouts,
+            seed,
+            tail,
+            batch_size=batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+        )
+    evs = [done[m] for m in parsed]
     pilot = measure(evs[0].policy_means, evs[1].policy_means, tail)
     scale = abs(evs[0].tail_mean)
     sizes = list(effects) or [

@@ -221,24 +221,10 @@ class BatchedPaddle:
     Args:
         variant: ``baseline`` or ``hard``.
         max_steps: steps after which an episode is truncated.
-        render_mode: ``None`` or ``"rgb_array"`` (a 150 x 150 RGB picture of the
-            field, from numpy alone).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 30}  # noqa: RUF012
-
-    def __init__(
-        self,
-        variant: str = "baseline",
-        max_steps: int = 1000,
-        render_mode: str | None = None,
-    ) -> None:
+    def __init__(self, variant: str = "baseline", max_steps: int = 1000) -> None:
         _check(max_steps)
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(
-                f"unknown render_mode {render_mode!r}; valid: None, 'rgb_array'"
-            )
-        self.render_mode = render_mode
         self.variant = variant
         self.settings = settings(variant)
         self.max_steps = max_steps
