@@ -29,7 +29,6 @@ from tscobs.evaluate import (
     Progress,
     _opened,
     check_budget,
-    evaluate,
     evaluate_many,
 )
 from tscobs.executors import running
@@ -385,24 +384,7 @@ def _climb_all(
 
     def get(mask: Mask, n: int = n_policies) -> Evaluation:
         """The mask's evaluation on its first n policies (computing what is new)."""
-        if mask not in evaluations and mask in known:
-            evaluations[mask] = known[mask]
-        have = evaluations.get(mask)
-        if have is None or have.n_policies < n:
-            if on_evaluate is not None and have is None:
-                on_evaluate(where[0], where[1], mask)
-            evaluations[mask] = evaluate(
-                problem,
-                mask,
-                n,
-                n_rollouts,
-                seed,
-                tail,
-                batch_size=batch_size,
-                progress=progress,
-                executor=runner,
-                store=db,
-            )
+        extend([mask], n)
         return _first(evaluations[mask], n)
 
     def extend(masks: Sequence[Mask], n: int) -> None:
