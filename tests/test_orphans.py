@@ -309,3 +309,35 @@ def test_traffic_workers_and_their_simulations_end_with_their_run(tmp_path, sign
         err = run.stderr()
         assert err.strip().splitlines()[-1] == "tscobs: interrupted", err
         assert "Traceback" not in err and "leaked" not in err, err
+
+
+SPAWN_WITH_CTRL_C_HELD = """
+import multiprocessing, signal, sys
+from tscobs.interrupts import starting_workers
+
+def report(end):
+    end.send(sorted(int(s) for s in signal.pthread_sigmask(signal.SIG_BLOCK, [])))
+
+if __name__ == "__main__":
+    context = multiprocessing.get_context("spawn")
+    here, there = context.Pipe()  # (a Queue would start the tracker itself)
+    with starting_workers():  # the first spawn of this process: no tracker yet
+        process = context.Process(target=report, args=(there,))
+        process.start()
+    print(here.recv())
+    process.join()
+"""
+
+
+def test_a_worker_spawned_first_starts_with_ctrl_c_held(tmp_path: Path) -> None:
+    # CPython's resource tracker, started by the first spawn, unblocks SIGINT and
+    # SIGTERM as it starts: the worker would then start with Ctrl-C live, and a
+    # Ctrl-C during its imports printed a traceback (a CI failure).
+    script = tmp_path / "spawn.py"
+    script.write_text(SPAWN_WITH_CTRL_C_HELD)
+    done = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, done.stderr
+    held = eval(done.stdout.strip())
+    assert int(signal.SIGINT) in held and int(signal.SIGTERM) in held

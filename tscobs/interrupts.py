@@ -123,6 +123,13 @@ def starting_workers() -> Iterator[None]:
     main = threading.current_thread() is threading.main_thread()
     if main:
         _deferring += 1
+    if _MASKS and os.name == "posix":
+        # A spawned worker needs multiprocessing's resource tracker, which starts on
+        # the first spawn and, in doing so, *unblocks* SIGINT and SIGTERM rather than
+        # restoring the mask it found (CPython 3.11): start it before blocking them.
+        from multiprocessing import resource_tracker
+
+        resource_tracker.ensure_running()
     previous = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD) if _MASKS else None
     try:
         yield
