@@ -17,14 +17,19 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
 from tscobs import stats
+from tscobs.budget import Budget
 from tscobs.errors import TscobsError
-from tscobs.evaluate import Evaluation, Progress, check_budget, evaluate
+from tscobs.evaluate import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.features import Mask
+from tscobs.problems.base import Problem
+
+if TYPE_CHECKING:
+    from tscobs.costs import SensorCosts
 
 __all__ = ["CATALOGUE", "GROUPS", "Entry", "RankRow", "Ranking", "rank"]
 
@@ -39,6 +44,9 @@ GROUPS = (
     "spatial",
 )
 """The feature space the catalogue's masks live in."""
+
+DEFAULT_BUDGET = Budget(n_policies=500, n_rollouts=1, batch_size=10)
+"""The ranking's budget unless told otherwise (a traffic episode is long)."""
 
 
 @dataclass(frozen=True)
@@ -170,17 +178,17 @@ class Ranking:
 
 
 def rank(
-    problem: Any,
+    problem: Problem | Evaluator,
     entries: Sequence[Entry] = CATALOGUE,
-    n_policies: int = 500,
-    n_rollouts: int = 1,
-    seed: int = 0,
-    tail: float = 0.15,
+    n_policies: int | None = None,
+    n_rollouts: int | None = None,
+    seed: int | None = None,
+    tail: float | None = None,
     *,
     test: str = stats.DEFAULT_TEST,
     confidence: float = 0.95,
-    costs: Any = None,
-    batch_size: int = 10,
+    costs: SensorCosts | None = None,
+    batch_size: int | None = None,
     progress: Progress | None = None,
     executor: Any = None,
     store: Any = None,
@@ -189,55 +197,57 @@ def rank(
 
     Args:
         problem: a traffic problem whose groups include every entry's groups
-            (e.g. ``make_problem("ingolstadt7", {"groups": "+".join(GROUPS)})``).
+            (e.g. ``make_problem("ingolstadt7", {"groups": "+".join(GROUPS)})``),
+            or an :class:`~tscobs.evaluator.Evaluator` of one (then give none of
+            the budget's numbers, ``progress``, ``executor`` or ``store``).
         entries: the observation spaces to rank.
-        n_policies: random policies per mask.
-        n_rollouts: episodes per policy.
-        seed: the experiment seed.
-        tail: the right-tail fraction.
+        n_policies: random policies per mask (default 500).
+        n_rollouts: episodes per policy (default 1).
+        seed: the experiment seed (default 0).
+        tail: the right-tail fraction (default 0.15).
         test: the test of each mask against the best.
         confidence: level of the tail-mean bootstrap intervals.
         costs: a :class:`~tscobs.costs.SensorCosts` for a cost column.
-        batch_size: policies per task.
+        batch_size: policies per task (default 10).
         progress: called with the number of rollouts finished.
         executor: where tasks run (as for :func:`evaluate`).
         store: the result store (as for :func:`evaluate`).
     """
     stats.check_test(test)
-    check_budget(n_policies, n_rollouts, tail, seed, test)
     if not entries:
         raise TscobsError("no observation space to rank")
-    missing = sorted({g for e in entries for g in e.groups} - set(problem.space.groups))
-    if missing:
-        raise TscobsError(
-            f"problem {problem.name} has no feature group {missing[0]!r}; the "
-            f"catalogue needs groups {'+'.join(GROUPS)}"
-        )
-    keys: dict[Mask, list[str]] = {}
-    for entry in entries:
-        keys.setdefault(problem.space.mask(entry.spec), []).append(entry.key)
-    evaluations = {
-        m: evaluate(
-            problem,
-            m,
-            n_policies,
-            n_rollouts,
-            seed,
-            tail,
-            batch_size=batch_size,
-            progress=progress,
-            executor=executor,
-            store=store,
-        )
-        for m in keys
-    }
+    with evaluator_for(
+        problem,
+        n_policies,
+        n_rollouts,
+        seed,
+        tail,
+        batch_size=batch_size,
+        progress=progress,
+        executor=executor,
+        store=store,
+        defaults=DEFAULT_BUDGET,
+    ) as ev:
+        ev.budget.check(test)
+        space = ev.problem.space
+        missing = sorted({g for e in entries for g in e.groups} - set(space.groups))
+        if missing:
+            raise TscobsError(
+                f"problem {ev.problem.name} has no feature group {missing[0]!r}; the "
+                f"catalogue needs groups {'+'.join(GROUPS)}"
+            )
+        keys: dict[Mask, list[str]] = {}
+        for entry in entries:
+            keys.setdefault(space.mask(entry.spec), []).append(entry.key)
+        evaluations = ev.evaluate_many(list(keys))
+    tail, seed = ev.budget.tail, ev.budget.seed
     order = sorted(keys, key=lambda m: -evaluations[m].tail_mean)
     best = evaluations[order[0]]
     rows = []
     for i, m in enumerate(order):
-        ev = evaluations[m]
+        one = evaluations[m]
         low, high = stats.tail_mean_ci(
-            ev.policy_means, tail, confidence=confidence, seed=seed
+            one.policy_means, tail, confidence=confidence, seed=seed
         )
         p = (
             None
@@ -245,7 +255,7 @@ def rank(
             else float(
                 stats.compare_tails(
                     best.policy_means,
-                    ev.policy_means,
+                    one.policy_means,
                     tail,
                     test=test,
                     n_bootstrap=0,
@@ -254,5 +264,5 @@ def rank(
             )
         )
         cost = float(costs.cost(m)) if costs is not None else None
-        rows.append(RankRow(tuple(keys[m]), m, ev.tail_mean, low, high, p, cost))
+        rows.append(RankRow(tuple(keys[m]), m, one.tail_mean, low, high, p, cost))
     return Ranking(tuple(rows), evaluations, test, confidence)

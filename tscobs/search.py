@@ -23,19 +23,10 @@ import pandas as pd
 
 from tscobs import stats
 from tscobs.errors import TscobsError, UnknownNameError, unknown
-from tscobs.evaluate import (
-    DEFAULT_BATCH,
-    Evaluation,
-    Progress,
-    _opened,
-    check_budget,
-    evaluate_many,
-)
-from tscobs.executors import running
+from tscobs.evaluate import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
 from tscobs.sequential import DESIGNS, SequentialDesign, z_of
-from tscobs.store import problem_fingerprint
 
 __all__ = ["STRATEGIES", "Climb", "SearchResult", "Step", "Trial", "hill_climb"]
 
@@ -240,20 +231,20 @@ def _starts(problem: Problem, start: MaskLike | Sequence[MaskLike]) -> list[Mask
 
 
 def hill_climb(
-    problem: Problem,
+    problem: Problem | Evaluator,
     start: MaskLike | Sequence[MaskLike] = "all",
     *,
-    n_policies: int = 1000,
-    n_rollouts: int = 10,
-    seed: int = 0,
-    tail: float = 0.15,
+    n_policies: int | None = None,
+    n_rollouts: int | None = None,
+    seed: int | None = None,
+    tail: float | None = None,
     alpha: float = 0.05,
     test: str = stats.DEFAULT_TEST,
     correction: str = "holm",
     strategy: Strategy = "best",
     design: str = "sequential",
     sequential: SequentialDesign | None = None,
-    batch_size: int = DEFAULT_BATCH,
+    batch_size: int | None = None,
     progress: Progress | None = None,
     executor: Any = None,
     store: Any = None,
@@ -265,13 +256,17 @@ def hill_climb(
     """Hill Climbing over the problem's masks.
 
     Args:
-        problem: the problem to search.
+        problem: the problem to search, or an
+            :class:`~tscobs.evaluator.Evaluator` holding the budget, runner, store
+            and the evaluations made so far (then give none of ``n_policies`` ..
+            ``tail``, ``batch_size``, ``progress``, ``executor``, ``store``).
         start: a mask (``"all"``, the default, is the full space), a list of masks
             (one climb from each), or ``"every"`` (one climb from every mask).
-        n_policies: random policies per mask.
-        n_rollouts: episodes per policy.
-        seed: the experiment seed (the same for every mask: common random numbers).
-        tail: the right-tail fraction, in (0, 1].
+        n_policies: random policies per mask (default 1000).
+        n_rollouts: episodes per policy (default 10).
+        seed: the experiment seed (the same for every mask: common random numbers;
+            default 0).
+        tail: the right-tail fraction, in (0, 1] (default 0.15).
         alpha: significance level of a move, in (0, 1).
         test: one of :data:`tscobs.stats.TESTS` (default ``paired``).
         correction: the step's multiple-comparison correction, ``holm`` (default),
@@ -287,7 +282,7 @@ def hill_climb(
             paired test, strategy best); ``fixed``: every mask gets
             ``n_policies`` (needed for the unpaired tests and strategy first).
         sequential: the sequential design's batch and futility rule.
-        batch_size: policies per task.
+        batch_size: policies per task (default 100).
         progress: called with the number of rollouts finished after each task.
         executor: where tasks run (see :func:`tscobs.evaluate`); one pool serves
             the whole search.
@@ -308,39 +303,41 @@ def hill_climb(
     """
     stats.check_test(test)
     stats.check_correction(correction)
-    check_budget(n_policies, n_rollouts, tail, seed, test)
     if not 0.0 < alpha < 1.0:
         raise TscobsError(f"alpha must be in (0, 1), got {alpha}")
     if strategy not in STRATEGIES:
         raise UnknownNameError(unknown("strategy", strategy, STRATEGIES))
-    race = check_design(design, sequential, test, strategy, n_policies, tail)
-    starts = _starts(problem, start)
-    with running(executor) as runner, _opened(store, race is not None) as db:
+    with evaluator_for(
+        problem,
+        n_policies,
+        n_rollouts,
+        seed,
+        tail,
+        batch_size=batch_size,
+        progress=progress,
+        executor=executor,
+        store=store,
+    ) as ev:
+        b = ev.budget
+        b.check(test)
+        race = check_design(design, sequential, test, strategy, b.n_policies, b.tail)
+        starts = _starts(ev.problem, start)
+        for evaluation in (known or {}).values():
+            ev.add(evaluation)
         result = _climb_all(
-            problem,
+            ev,
             starts,
-            n_policies,
-            n_rollouts,
-            seed,
-            tail,
             alpha,
             test,
             correction,
             strategy,
-            batch_size,
-            progress,
-            runner,
-            db,
-            known or {},
             on_evaluate,
             on_step,
             on_plan,
             race,
         )
-        if db is not None:
-            db.save_search(
-                problem_fingerprint(problem, seed), result.settings, _summary(result)
-            )
+        if ev.store is not None:
+            ev.store.save_search(ev.fingerprint, result.settings, _summary(result))
     return result
 
 
@@ -358,62 +355,40 @@ def _summary(result: SearchResult) -> dict[str, Any]:
 
 
 def _climb_all(
-    problem: Problem,
+    ev: Evaluator,
     starts: list[Mask],
-    n_policies: int,
-    n_rollouts: int,
-    seed: int,
-    tail: float,
     alpha: float,
     test: str,
     correction: str,
     strategy: str,
-    batch_size: int,
-    progress: Progress | None,
-    runner: Any,
-    db: Any,
-    known: Mapping[Mask, Evaluation],
     on_evaluate: Callable[[int, int, Mask], None] | None = None,
     on_step: Callable[[int, int, Step, Mask | None], None] | None = None,
     on_plan: Callable[[int, int, int], None] | None = None,
     race: SequentialDesign | None = None,
 ) -> SearchResult:
-    evaluations: dict[Mask, Evaluation] = {}
+    problem, b = ev.problem, ev.budget
+    n_policies, tail, seed = b.n_policies, b.tail, b.seed
+    reached: dict[Mask, int] = {}  # the policies this search used, per mask
     tested: dict[tuple[Mask, Mask, int], float] = {}
     where = [0, 0]  # the climb and step being decided, for on_evaluate
 
     def get(mask: Mask, n: int = n_policies) -> Evaluation:
         """The mask's evaluation on its first n policies (computing what is new)."""
         extend([mask], n)
-        return _first(evaluations[mask], n)
+        return ev.evaluate(mask, n)
 
     def extend(masks: Sequence[Mask], n: int) -> None:
         """Bring every mask to n policies in one batch of tasks (all workers busy)."""
-        for mask in masks:
-            if mask not in evaluations and mask in known:
-                evaluations[mask] = known[mask]
-        short = [
-            m for m in masks if m not in evaluations or evaluations[m].n_policies < n
-        ]
+        short = [m for m in masks if reached.get(m, 0) < n]
         if not short:
             return
         if on_evaluate is not None:
             for mask in short:
-                if mask not in evaluations:
+                if mask not in reached and ev.held(mask) < n:
                     on_evaluate(where[0], where[1], mask)
-        evaluations.update(
-            evaluate_many(
-                problem,
-                dict.fromkeys(short, n),
-                n_rollouts,
-                seed,
-                tail,
-                batch_size=batch_size,
-                progress=progress,
-                executor=runner,
-                store=db,
-            )
-        )
+        ev.evaluate_many(dict.fromkeys(short, n))
+        for mask in short:
+            reached[mask] = n
 
     def p_better(candidate: Mask, current: Mask, n: int = n_policies) -> float:
         key = (candidate, current, n)
@@ -474,7 +449,11 @@ def _climb_all(
         while True:
             untried = [n for n in current.neighbours() if n not in visited]
             if on_plan is not None:
-                new = {current, *untried} - evaluations.keys() - known.keys()
+                new = [
+                    m
+                    for m in (current, *untried)
+                    if m not in reached and ev.held(m) < n_policies
+                ]
                 on_plan(number, len(path), len(new))
             tested_here: list[tuple[Mask, float]] = []
             chosen: Trial | None = None
@@ -516,7 +495,11 @@ def _climb_all(
                             key=lambda t: (-t.tail_mean, t.p_value, t.mask),
                         )
                     )
-            stood = evaluations[current] if current in evaluations else get(current)
+            stood = (
+                ev.evaluate(current, reached[current])
+                if current in reached
+                else get(current)
+            )
             path.append(
                 Step(
                     current,
@@ -542,7 +525,7 @@ def _climb_all(
     settings = {
         "problem": problem.name,
         "n_policies": n_policies,
-        "n_rollouts": n_rollouts,
+        "n_rollouts": b.n_rollouts,
         "seed": seed,
         "tail": tail,
         "alpha": alpha,
@@ -555,20 +538,8 @@ def _climb_all(
         ),
         "starts": [str(s) for s in starts],
     }
+    evaluations = {m: ev.evaluate(m, n) for m, n in reached.items()}
     return SearchResult(tuple(climbs), evaluations, settings)
-
-
-def _first(ev: Evaluation, n: int) -> Evaluation:
-    """An evaluation restricted to its first n policies (the same object if all)."""
-    if ev.n_policies == n:
-        return ev
-    return Evaluation(
-        mask=ev.mask,
-        returns=ev.returns[:n],
-        seed=ev.seed,
-        tail=ev.tail,
-        metrics={k: v[:n] for k, v in ev.metrics.items()},
-    )
 
 
 def check_design(

@@ -160,7 +160,7 @@ def run_study(
         on_run: called with (learner, mask) before each training run.
         progress: called with the random-policy rollouts finished.
     """
-    from tscobs.evaluate import evaluate
+    from tscobs.evaluate import evaluate_many
     from tscobs.search import hill_climb
 
     if metric not in HIGHER_IS_BETTER:
@@ -188,20 +188,16 @@ def run_study(
     cost: dict[str, int] = {}
     climbs: dict[str, Mask] = {}
     for family in families:
-        evaluations = {
-            m: evaluate(
-                family.problem,
-                m,
-                family.n_policies,
-                family.n_rollouts,
-                seed,
-                family.tail,
-                executor=executor,
-                store=store,
-                progress=progress,
-            )
-            for m in masks
-        }
+        evaluations = evaluate_many(
+            family.problem,
+            dict.fromkeys(masks, family.n_policies),
+            family.n_rollouts,
+            seed,
+            family.tail,
+            executor=executor,
+            store=store,
+            progress=progress,
+        )
         for name, values in score_random_policies(evaluations, family.label).items():
             scores[name] = values
             cost[name] = len(masks) * family.n_policies * family.n_rollouts
