@@ -1,10 +1,20 @@
+from typing import Any, ClassVar
+
 import numpy as np
 import pytest
 
 import tscobs
 from tscobs import seeding
 from tscobs.errors import ProblemError, UnknownNameError
-from tscobs.policies import MLP, Linear, Sign, make_policy, repeat
+from tscobs.policies import (
+    MLP,
+    POLICY_FAMILIES,
+    Linear,
+    Sign,
+    make_policy,
+    repeat,
+)
+from tscobs.problems.registry import make_problem, problem_options
 
 
 @pytest.mark.parametrize("family", [Linear(), Sign(), MLP(hidden=5)])
@@ -133,3 +143,37 @@ def test_softmax_on_a_gymnasium_env():
     np.testing.assert_array_equal(
         first.returns, tscobs.evaluate(problem, "pole", 6, 2, seed=0).returns
     )
+
+
+class _Constant(Linear):
+    """A test family with an option of its own: always the same action."""
+
+    name = "constant"
+    OPTIONS: ClassVar[dict[str, Any]] = {"action": 0}
+
+    def __init__(self, action: int = 0) -> None:
+        super().__init__()
+        self.action = int(action)
+
+    def options(self) -> dict[str, Any]:
+        return {"action": self.action}
+
+    def act(self, params, obs, rng=None):
+        return np.full(len(obs), self.action, dtype=np.int64)
+
+
+@pytest.mark.parametrize("name", ["gridworld", "paddle", "planted"])
+def test_a_new_family_is_one_class_and_its_options_are_every_problems(
+    name, monkeypatch
+):
+    monkeypatch.setitem(POLICY_FAMILIES, "constant", _Constant)
+    assert problem_options(name)["action"] == 0
+    problem = make_problem(name, {"policy": "constant", "action": "1"})
+    assert problem.config()["policy_options"] == {"action": 1}
+    # The family ignores what it observes: every mask gives the same returns.
+    seen = tscobs.evaluate(problem, "all", 4, 2).returns
+    blind = tscobs.evaluate(problem, problem.space.mask([]), 4, 2).returns
+    np.testing.assert_array_equal(seen, blind)
+    # Another family's option is accepted and changes nothing for this one.
+    again = make_problem(name, {"policy": "constant", "action": "1", "hidden": "3"})
+    assert again.config() == problem.config()

@@ -14,7 +14,7 @@ acts for many policies (or many episodes of them) at once.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar
 
 import numpy as np
@@ -30,7 +30,9 @@ __all__ = [
     "PolicyFamily",
     "Sign",
     "Softmax",
+    "family_options",
     "make_policy",
+    "options_of",
 ]
 
 Params = dict[str, np.ndarray]
@@ -49,6 +51,9 @@ class PolicyFamily(ABC):
     input_key: ClassVar[str]
     stochastic: ClassVar[bool] = False
     """Whether :meth:`act` draws random numbers (from the generator it is given)."""
+    OPTIONS: ClassVar[dict[str, Any]] = {}
+    """The family's options (its constructor's keyword arguments) and defaults: what
+    a problem accepts as ``-o NAME=VALUE`` when this family is chosen."""
 
     @abstractmethod
     def _draw(self, rng: np.random.Generator, n_inputs: int, n_actions: int) -> Params:
@@ -150,6 +155,7 @@ class Linear(PolicyFamily):
 
     name = "linear"
     input_key = "W"
+    OPTIONS: ClassVar[dict[str, Any]] = {"bias": 1.0}
 
     def __init__(self, bias: float = 1.0) -> None:
         self.bias = float(bias)
@@ -205,6 +211,7 @@ class MLP(PolicyFamily):
 
     name = "mlp"
     input_key = "W1"
+    OPTIONS: ClassVar[dict[str, Any]] = {"hidden": 16}
 
     def __init__(self, hidden: int = 16) -> None:
         if int(hidden) < 1:
@@ -242,6 +249,7 @@ class Softmax(Linear):
 
     name = "softmax"
     stochastic = True
+    OPTIONS: ClassVar[dict[str, Any]] = {"temperature": 1.0, "bias": 1.0}
 
     def __init__(self, temperature: float = 1.0, bias: float = 1.0) -> None:
         super().__init__(bias)
@@ -278,7 +286,30 @@ class Softmax(Linear):
 POLICY_FAMILIES: dict[str, type[PolicyFamily]] = {
     family.name: family for family in (Linear, Sign, MLP, Softmax)
 }
-"""The policy families known by name."""
+"""The policy families known by name. A new family is one :class:`PolicyFamily`
+subclass added here: its :attr:`~PolicyFamily.OPTIONS` become every problem's
+options."""
+
+
+def family_options() -> dict[str, Any]:
+    """Every family's options with their defaults (one default per name)."""
+    merged: dict[str, Any] = {}
+    for family in POLICY_FAMILIES.values():
+        for key, default in family.OPTIONS.items():
+            if merged.setdefault(key, default) != default:
+                raise ProblemError(
+                    f"policy option {key!r} has two defaults: {merged[key]!r} and "
+                    f"{default!r} ({family.name})"
+                )
+    return merged
+
+
+def options_of(family: str, values: Mapping[str, Any]) -> dict[str, Any]:
+    """Of ``values``, those that family ``family`` takes (others are not its)."""
+    cls = POLICY_FAMILIES.get(family)
+    if cls is None:
+        return {}
+    return {k: values[k] for k in cls.OPTIONS if k in values}
 
 
 def make_policy(spec: str | PolicyFamily, **options: Any) -> PolicyFamily:

@@ -25,33 +25,17 @@ __all__ = [
 ]
 
 
-POLICY_OPTIONS = {
-    "linear": ("bias",),
-    "softmax": ("temperature", "bias"),
-    "mlp": ("hidden",),
-}
-"""Each policy family's options among the problems' shared ones."""
-
-
-def _policy_options(
-    policy: str, hidden: int = 16, temperature: float = 1.0, bias: float = 1.0
-) -> dict[str, Any]:
-    values = {"hidden": hidden, "temperature": temperature, "bias": bias}
-    return {k: values[k] for k in POLICY_OPTIONS.get(policy, ())}
-
-
 def gridworld(
     size: int = 10,
     horizon: int = 20,
     policy: str = "sign",
-    hidden: int = 16,
-    temperature: float = 1.0,
-    bias: float = 1.0,
+    policy_options: Mapping[str, Any] | None = None,
 ) -> GymProblem:
     """The grid world of the method's Section 3.2 (groups x, y, t; sign policies).
 
-    ``hidden`` is the hidden width of ``mlp`` policies, ``temperature`` that of
-    ``softmax`` ones, ``bias`` the bias scale of ``linear`` and ``softmax``.
+    ``policy_options`` are the family's own (:attr:`PolicyFamily.OPTIONS`, e.g.
+    ``hidden`` of ``mlp``, ``temperature`` of ``softmax``); every problem here takes
+    them the same way.
     """
     from tscobs.envs.gridworld import GROUPS, BatchedGridWorld, GridWorldEnv
 
@@ -59,7 +43,7 @@ def gridworld(
         functools.partial(GridWorldEnv, size=size, horizon=horizon),
         GROUPS,
         policy=policy,
-        policy_options=_policy_options(policy, hidden, temperature, bias),
+        policy_options=policy_options,
         batched_env_fn=functools.partial(BatchedGridWorld, size=size, horizon=horizon),
         name="gridworld",
         config={"size": size, "horizon": horizon},
@@ -70,10 +54,8 @@ def planted(
     length: int = 20,
     noise: float = 3.0,
     policy: str = "linear",
-    hidden: int = 16,
     noise_groups: int = 2,
-    temperature: float = 1.0,
-    bias: float = 1.0,
+    policy_options: Mapping[str, Any] | None = None,
 ) -> GymProblem:
     """A check problem: informative groups a, b and noise groups noise1, noise2, ..."""
     from tscobs.testing.planted import planted_problem
@@ -83,7 +65,7 @@ def planted(
         noise=noise,
         policy=policy,
         noise_groups=noise_groups,
-        policy_options=_policy_options(policy, hidden, temperature, bias),
+        policy_options=policy_options,
     )
 
 
@@ -91,9 +73,7 @@ def paddle(
     variant: str = "baseline",
     max_steps: int = 1000,
     policy: str = "mlp",
-    hidden: int = 16,
-    temperature: float = 1.0,
-    bias: float = 1.0,
+    policy_options: Mapping[str, Any] | None = None,
 ) -> GymProblem:
     """Paddle, a single-player Pong (5 groups; two-layer MLP policies)."""
     from tscobs.envs.paddle import GROUPS, BatchedPaddle, PaddleEnv, settings
@@ -103,7 +83,7 @@ def paddle(
         functools.partial(PaddleEnv, variant=variant, max_steps=max_steps),
         GROUPS,
         policy=policy,
-        policy_options=_policy_options(policy, hidden, temperature, bias),
+        policy_options=policy_options,
         batched_env_fn=functools.partial(
             BatchedPaddle, variant=variant, max_steps=max_steps
         ),
@@ -143,17 +123,12 @@ PROBLEMS: dict[str, ProblemSpec] = {
 """Every named problem."""
 
 
-TRAFFIC_POLICY_OPTIONS = POLICY_OPTIONS
-
-
 def traffic(
     map: str = "ingolstadt7",
     groups: str = "phase+approach+wait+queue+speed",
     controlled: str = "",
     policy: str = "linear",
-    hidden: int = 16,
-    temperature: float = 1.0,
-    bias: float = 1.0,
+    policy_options: Mapping[str, Any] | None = None,
     end_time: int = 0,
     max_green: int = 0,
     scale: str = "drq_norm",
@@ -168,15 +143,13 @@ def traffic(
     """
     from tscobs.problems.traffic import TrafficProblem
 
-    values = {"hidden": hidden, "temperature": temperature, "bias": bias}
-    options = {k: values[k] for k in TRAFFIC_POLICY_OPTIONS.get(policy, ())}
     ids = _controlled_ids(map, controlled)
     return TrafficProblem(
         map,
         [g.strip() for g in groups.split("+") if g.strip()],
         ids or None,
         policy,
-        policy_options=options,
+        policy_options=policy_options,
         end_time=end_time or None,
         max_green=max_green or None,
         scale=scale,
@@ -228,13 +201,25 @@ def problem_names() -> list[str]:
 
 
 def problem_options(name: str) -> dict[str, Any]:
-    """The options of problem ``name`` and their defaults."""
+    """The options of problem ``name`` and their defaults.
+
+    A factory's keyword arguments, with ``policy_options`` replaced by every policy
+    family's options (:func:`tscobs.policies.family_options`), right after
+    ``policy``.
+    """
+    from tscobs.policies import family_options
+
     spec = _spec(name)
-    return {
-        p.name: p.default
-        for p in inspect.signature(spec.factory).parameters.values()
-        if p.default is not inspect.Parameter.empty
-    }
+    options: dict[str, Any] = {}
+    for p in inspect.signature(spec.factory).parameters.values():
+        if p.default is inspect.Parameter.empty:
+            continue
+        if p.name == "policy_options":
+            continue
+        options[p.name] = p.default
+        if p.name == "policy":
+            options.update(family_options())
+    return options
 
 
 def _spec(name: str) -> ProblemSpec:
@@ -279,16 +264,29 @@ def make_problem(name: str, options: Mapping[str, Any] | None = None) -> Problem
         UnknownNameError: an unknown problem or option (the message lists the valid
             ones).
     """
+    from tscobs.policies import family_options, options_of
+
     spec = _spec(name)
     defaults = problem_options(name)
+    shared = family_options()
     kwargs: dict[str, Any] = {}
+    chosen: dict[str, Any] = {}
     for key, value in (options or {}).items():
         if key not in defaults:
             raise UnknownNameError(
                 f"problem {name} has no option {key!r}; "
                 f"valid: {', '.join(sorted(defaults))}"
             )
-        kwargs[key] = _coerce(name, key, value, defaults[key])
+        value = _coerce(name, key, value, defaults[key])
+        if key in shared:
+            chosen[key] = value
+        else:
+            kwargs[key] = value
+    if "policy" in defaults:
+        # The chosen family's options, at their defaults unless given; another
+        # family's options are accepted and have no effect.
+        family = str(kwargs.get("policy", defaults["policy"]))
+        kwargs["policy_options"] = options_of(family, {**shared, **chosen})
     try:
         return spec.factory(**kwargs)
     except ValueError as error:
