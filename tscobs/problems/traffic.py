@@ -15,7 +15,7 @@ and is kept between tasks; it is made on first use.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -67,7 +67,7 @@ class TrafficProblem:
         controlled: Sequence[str] | None = None,
         policy: str | PolicyFamily = "linear",
         *,
-        policy_options: dict[str, Any] | None = None,
+        policy_options: Mapping[str, Any] | None = None,
         end_time: int | None = None,
         max_green: int | None = None,
         scale: str | None = None,

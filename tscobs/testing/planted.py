@@ -15,6 +15,7 @@ single env exactly.
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 from typing import Any
 
 import gymnasium as gym
@@ -141,7 +142,7 @@ def planted_problem(
     batched: bool = True,
     hidden: int = 16,
     noise_groups: int = 2,
-    policy_options: dict[str, Any] | None = None,
+    policy_options: Mapping[str, Any] | None = None,
 ) -> GymProblem:
     """The planted problem as a :class:`GymProblem` (batched by default)."""
     if int(noise_groups) < 0:
