@@ -70,6 +70,13 @@ class Problem(Protocol):
         ...
 
 
+# A problem that can also be trained has a method
+#     training_env(mask, reward=None) -> tscobs.train.envs.TrainingEnv
+# that builds its env observing the mask's groups only (tscobs.train.training_env
+# asks for it). It is not part of the Problem protocol: a problem that is only
+# searched needs none.
+
+
 class BatchedEnv(Protocol):
     """Many episodes of one environment stepped in lockstep (e.g. in numpy).
 
@@ -217,6 +224,21 @@ class GymProblem:
         m = self._space.mask(mask)
         chosen = [i for g in m.groups for i in self.groups[g]]
         return np.array(sorted(self.fixed + chosen), dtype=np.intp)
+
+    def training_env(self, mask: MaskLike, reward: str | None = None) -> Any:
+        """The env for a trainer: one agent that observes the mask's indices.
+
+        Raises:
+            ProblemError: a ``reward`` (a Gymnasium env has its own).
+        """
+        from tscobs.problems.training import GymTrainingEnv
+
+        if reward is not None:
+            raise ProblemError(
+                f"problem {self.name} has its env's own reward; --reward is for "
+                "traffic problems"
+            )
+        return GymTrainingEnv(self.env_fn(), self.observed(mask), self.max_steps)
 
     def __getstate__(self) -> dict[str, Any]:
         # Envs are rebuilt where the problem is unpickled (e.g. in a worker process).

@@ -25,8 +25,9 @@ from tscobs.errors import ProblemError
 from tscobs.features import FeatureSpace, Mask
 from tscobs.policies import PolicyFamily, make_policy
 from tscobs.problems.base import Rollouts
+from tscobs.problems.training import Step, TrainingEnv
 
-__all__ = ["METRICS", "TrafficProblem"]
+__all__ = ["METRICS", "TrafficProblem", "TrafficTrainingEnv"]
 
 METRICS = ("delay", "waiting_time", "trip_time", "queue", "trips")
 """The episode metrics stored with each rollout."""
@@ -148,24 +149,43 @@ class TrafficProblem:
         state["_env"] = None
         return state
 
+    def _make_env(self, groups: Sequence[str], reward: str) -> Any:
+        from tscobs.envs.tsc.env import TrafficSignalEnv
+
+        return TrafficSignalEnv(
+            self.map,
+            self.controlled,
+            list(groups),
+            scale=self.scale,
+            reward=reward,
+            end_time=self.end_time,
+            max_green=self.max_green,
+            cells=self.cells,
+            cell_length=self.cell_length,
+        )
+
     @property
     def env(self) -> Any:
         """The env, made on first use (all groups of the space observed)."""
         if self._env is None:
-            from tscobs.envs.tsc.env import TrafficSignalEnv
-
-            self._env = TrafficSignalEnv(
-                self.map,
-                self.controlled,
-                list(self.groups),
-                scale=self.scale,
-                reward=self.reward,
-                end_time=self.end_time,
-                max_green=self.max_green,
-                cells=self.cells,
-                cell_length=self.cell_length,
-            )
+            self._env = self._make_env(self.groups, self.reward)
         return self._env
+
+    def training_env(self, mask: Mask | str, reward: str | None = None) -> Any:
+        """The env for a trainer: one agent per signal, the mask's groups observed.
+
+        Args:
+            mask: the mask (at least one group: an agent must observe something).
+            reward: the env's reward (default ``wait_norm``, RESCO's choice for its
+                learning agents).
+        """
+        m = self._space.mask(mask)
+        if m.is_empty:
+            raise ProblemError(
+                "a traffic agent needs at least one feature group to observe; "
+                f"choose a mask of {', '.join(self._space.groups)}"
+            )
+        return TrafficTrainingEnv(self._make_env(m.groups, reward or "wait_norm"))
 
     def agents(self) -> list[str]:
         """The controlled signals, in order."""
@@ -243,3 +263,45 @@ class TrafficProblem:
                     if name in episode:
                         metrics[name][i, j] = episode[name]
         return Rollouts(returns=returns, metrics=metrics)
+
+
+class TrafficTrainingEnv(TrainingEnv):
+    """The PettingZoo traffic env, one agent per controlled signal.
+
+    Episodes end at the scenario's end time, a time limit: never terminal.
+    """
+
+    def __init__(self, env: Any) -> None:
+        self.env = env
+        self.agents = list(env.possible_agents)
+        self.n_inputs = [
+            int(np.prod(env.observation_space(a).shape)) for a in self.agents
+        ]
+        self.n_actions = [int(env.action_space(a).n) for a in self.agents]
+
+    def reset(self, seed: int) -> list[np.ndarray]:
+        """Start SUMO with ``seed``."""
+        obs, _ = self.env.reset(seed=int(seed))
+        return [np.asarray(obs[a], dtype=np.float32) for a in self.agents]
+
+    def step(self, actions: list[int]) -> Step:
+        """Advance one decision step."""
+        obs, rewards, _, _, infos = self.env.step(
+            {a: int(x) for a, x in zip(self.agents, actions, strict=True)}
+        )
+        done = not self.env.agents
+        metrics: dict[str, float] = {}
+        if done:
+            first: dict[str, Any] = next(iter(infos.values()), {})
+            metrics = dict(first.get("metrics", {}))
+        return Step(
+            [np.asarray(obs[a], dtype=np.float32) for a in self.agents],
+            [float(rewards[a]) for a in self.agents],
+            done,
+            False,
+            metrics,
+        )
+
+    def close(self) -> None:
+        """Stop SUMO."""
+        self.env.close()
