@@ -9,20 +9,38 @@ Climbing moves from mask to mask while a neighbour is significantly better.
     >>> result = tscobs.hill_climb(problem, "all", n_policies=200, n_rollouts=5)
     >>> str(result.best) in {str(m) for m in problem.space.masks()}
     True
+
+The public names are imported when first used (``tscobs.hill_climb``, ``from tscobs
+import evaluate``), so that ``import tscobs`` (and ``tscobs --help``) needs neither
+NumPy, pandas, SciPy nor Gymnasium. Importing it registers the Gymnasium ids
+``tscobs/GridWorld-v0``, ... (see :mod:`tscobs.envs`).
 """
+
+from __future__ import annotations
+
+import importlib
+import sys
+import types
+from typing import TYPE_CHECKING, Any
 
 import tscobs.envs  # noqa: F401  (registers the Gymnasium ids tscobs/GridWorld-v0, ...)
 from tscobs.errors import TscobsError
-from tscobs.evaluate import Comparison, Evaluation, compare, evaluate
-from tscobs.features import FeatureSpace, Mask
-from tscobs.problems import GymProblem, Problem, make_problem
-from tscobs.search import SearchResult, hill_climb
+
+if TYPE_CHECKING:
+    from tscobs.budget import Budget
+    from tscobs.evaluate import Comparison, Evaluation, compare, evaluate
+    from tscobs.evaluator import Evaluator
+    from tscobs.features import FeatureSpace, Mask
+    from tscobs.problems import GymProblem, Problem, make_problem
+    from tscobs.search import SearchResult, hill_climb
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "Budget",
     "Comparison",
     "Evaluation",
+    "Evaluator",
     "FeatureSpace",
     "GymProblem",
     "Mask",
@@ -35,3 +53,50 @@ __all__ = [
     "hill_climb",
     "make_problem",
 ]
+
+_HOMES = {
+    "Budget": "tscobs.budget",
+    "Evaluator": "tscobs.evaluator",
+    "Comparison": "tscobs.evaluate",
+    "Evaluation": "tscobs.evaluate",
+    "compare": "tscobs.evaluate",
+    "evaluate": "tscobs.evaluate",
+    "FeatureSpace": "tscobs.features",
+    "Mask": "tscobs.features",
+    "GymProblem": "tscobs.problems",
+    "Problem": "tscobs.problems",
+    "make_problem": "tscobs.problems",
+    "SearchResult": "tscobs.search",
+    "hill_climb": "tscobs.search",
+}
+"""Each lazily imported public name -> the module it comes from."""
+
+
+def __getattr__(name: str) -> Any:
+    """Import a public name on first use (PEP 562)."""
+    home = _HOMES.get(name)
+    if home is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(home), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})
+
+
+class _Package(types.ModuleType):
+    """The package module: ``tscobs.evaluate`` stays the function.
+
+    The import system sets a package's attribute to a submodule it loads, so loading
+    the module :mod:`tscobs.evaluate` would hide the function of the same name.
+    """
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name in _HOMES and isinstance(value, types.ModuleType):
+            value = getattr(value, name)
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

@@ -9,8 +9,7 @@ is saved task by task, so a stopped run resumes. Because a task's numbers depend
 on its (mask, policies, rollouts, seed), the numbers are the same however the work is
 cut, whichever runner runs it, and whatever was stored or cached before.
 
-    >>> from tscobs import make_problem
-    >>> from tscobs.budget import Budget
+    >>> from tscobs import Budget, Evaluator, make_problem
     >>> problem = make_problem("gridworld")
     >>> with Evaluator(problem, Budget(n_policies=40, n_rollouts=2)) as ev:
     ...     first = ev.evaluate("x+y", 20)
@@ -31,7 +30,7 @@ import numpy as np
 
 from tscobs import stats
 from tscobs.budget import Budget, check_budget, tasks
-from tscobs.errors import TscobsError
+from tscobs.errors import SettingsError
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
 from tscobs.tasks import Task
@@ -91,7 +90,7 @@ class Evaluation:
         if n == self.n_policies:
             return self
         if not 1 <= n <= self.n_policies:
-            raise TscobsError(
+            raise SettingsError(
                 f"{self.mask} has {self.n_policies} policies evaluated, not {n}"
             )
         return Evaluation(
@@ -240,7 +239,7 @@ class Evaluator:
         """Take an evaluation made elsewhere (at this budget's seed and rollouts)."""
         b = self.budget
         if evaluation.seed != b.seed or evaluation.n_rollouts != b.n_rollouts:
-            raise TscobsError(
+            raise SettingsError(
                 f"an evaluation of {evaluation.mask} at seed {evaluation.seed} and "
                 f"{evaluation.n_rollouts} rollouts cannot join one at seed {b.seed} "
                 f"and {b.n_rollouts} rollouts"

@@ -17,13 +17,17 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.errors import ScenarioError, UnknownNameError, unknown
 
-__all__ = ["Scenario", "ScenarioError", "custom", "data_root", "maps", "scenario"]
-
-
-class ScenarioError(TscobsError, ValueError):
-    """A scenario that cannot be used: missing or malformed files, bad timing."""
+__all__ = [
+    "Scenario",
+    "ScenarioError",
+    "custom",
+    "data_root",
+    "find_scenario",
+    "maps",
+    "scenario",
+]
 
 
 @dataclass(frozen=True)
@@ -226,6 +230,34 @@ def custom(
     )
     sc.check_files()
     return sc
+
+
+def find_scenario(
+    spec: str | os.PathLike[str], *, end_time: int | None = None
+) -> Scenario:
+    """A RESCO map by name, or the scenario in a folder: its net and route files.
+
+    Args:
+        spec: one of :func:`maps`, or a folder holding one ``.net.xml`` file and at
+            least one ``.rou.xml`` file (as ``tscobs networks generate`` writes them);
+            a map's name wins over a folder of the same name.
+        end_time: the episode's end (a folder's default: 3600 s; a map's: its own).
+
+    Raises:
+        UnknownNameError: neither a map nor a folder.
+        ScenarioError: a folder without exactly one net file and some route files.
+    """
+    text = os.fspath(spec)
+    path = Path(text)
+    if text not in maps() and path.is_dir():
+        nets = sorted(path.glob("*.net.xml"))
+        routes = sorted(path.glob("*.rou.xml"))
+        if len(nets) != 1 or not routes:
+            raise ScenarioError(
+                f"folder {text!r} must hold one .net.xml and at least one .rou.xml file"
+            )
+        return custom(nets[0], list(routes), end_time=end_time or 3600)
+    return scenario(text, end_time=end_time)
 
 
 def signal_ids(net: Path) -> list[str]:

@@ -1,0 +1,454 @@
+"""What the commands share: options, the config file, problem setup, run and outputs.
+
+The option decorators (:func:`_budget_options`, :func:`_alpha_option`,
+``_test_option``, ``_config_option``, ``_costs_option``), the ``--config`` loader
+(:data:`CONFIG_KEYS`), ``-o KEY=VALUE`` parsing, building a command's problem, its
+executor and store (:func:`_runtime`), the progress bar, and the checks and writes of
+output files.
+
+Only click and light modules are imported here: the choices that the options offer
+are the library's, written out (tests/test_cli_imports.py checks that they match), so
+that ``tscobs --help`` needs neither NumPy, pandas nor SciPy.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, TypeVar
+
+import click
+
+from tscobs.errors import OutputError, SettingsError
+from tscobs.outputs import Outputs, check_writable
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from tscobs.evaluate import Evaluation, Progress
+    from tscobs.problems.base import Problem
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+EXECUTORS = ("serial", "process", "ray", "stored")
+"""The executors' names (:data:`tscobs.executors.EXECUTORS`)."""
+
+TESTS = ("paired", "paired-bootstrap", "welch", "mannwhitney", "permutation")
+"""The tests' names (:data:`tscobs.stats.TESTS`)."""
+
+DEFAULT_TEST = "paired"
+"""The default test (:data:`tscobs.stats.DEFAULT_TEST`)."""
+
+CORRECTIONS = ("holm", "bonferroni", "none")
+"""The multiple-comparison corrections (:data:`tscobs.stats.CORRECTIONS`)."""
+
+STRATEGIES = ("best", "first")
+"""The search's move strategies (:data:`tscobs.search.STRATEGIES`)."""
+
+
+def _not_nan(ctx: click.Context, param: click.Parameter, value: Any) -> Any:
+    if isinstance(value, float) and math.isnan(value):
+        raise click.BadParameter("nan is not a number in the range", ctx, param)
+    return value
+
+
+def _budget_options(func: F) -> F:
+    """The options every evaluating command shares."""
+    decorators = [
+        click.option(
+            "--policies",
+            "n_policies",
+            type=click.IntRange(min=1),
+            help="Random policies per mask [default: the problem's, "
+            "1000 for gridworld].",
+        ),
+        click.option(
+            "--rollouts",
+            "n_rollouts",
+            type=click.IntRange(min=1),
+            help="Episodes per policy [default: the problem's, 10 for gridworld].",
+        ),
+        click.option(
+            "--seed",
+            type=click.IntRange(min=0),
+            default=0,
+            show_default=True,
+            help="Experiment seed: the same seed gives the same numbers.",
+        ),
+        click.option(
+            "--tail",
+            type=click.FloatRange(0.0, 1.0, min_open=True),
+            default=0.15,
+            show_default=True,
+            callback=_not_nan,
+            help="Fraction of the best policies kept (the right tail), in (0, 1].",
+        ),
+        click.option(
+            "--variant",
+            metavar="NAME",
+            help="The problem's variant, e.g. paddle --variant hard "
+            "(= -o variant=NAME).",
+        ),
+        click.option(
+            "--controlled",
+            metavar="ID,ID,...",
+            help="Traffic problems: the signals to control (= -o controlled=...).",
+        ),
+        click.option(
+            "-o",
+            "--option",
+            "options",
+            multiple=True,
+            metavar="KEY=VALUE",
+            help="A problem option, e.g. -o size=8 (see `tscobs problems`).",
+        ),
+        click.option(
+            "--batch-size",
+            type=click.IntRange(min=1),
+            default=100,
+            show_default=True,
+            help="Policies per task (does not change the numbers).",
+        ),
+        click.option(
+            "--json",
+            "as_json",
+            is_flag=True,
+            help="Print one JSON object instead of a table.",
+        ),
+        click.option("--quiet", "-q", is_flag=True, help="No progress bar."),
+        click.option(
+            "--executor",
+            type=click.Choice(list(EXECUTORS)),
+            default="process",
+            show_default=True,
+            envvar="TSCOBS_EXECUTOR",
+            help="Where rollouts run: here, local worker processes, or Ray; stored: "
+            "nowhere, replay from the store only (env TSCOBS_EXECUTOR).",
+        ),
+        click.option(
+            "--workers",
+            type=click.IntRange(min=1),
+            help="Worker processes (process) or CPUs of a local Ray cluster "
+            "[default: the number of cores].",
+        ),
+        click.option(
+            "--address",
+            help="The Ray cluster's address (with --executor ray) [default: start a "
+            "local cluster].",
+        ),
+        click.option(
+            "--db",
+            type=click.Path(dir_okay=False),
+            help="The result store (SQLite): stored rollouts are reused, so an "
+            "interrupted run resumes [default: $TSCOBS_DB, else "
+            "~/.cache/tscobs/results.sqlite].",
+        ),
+        click.option(
+            "--no-store", is_flag=True, help="Neither read nor write the result store."
+        ),
+    ]
+    for decorator in reversed(decorators):
+        func = decorator(func)
+    return func
+
+
+_test_option = click.option(
+    "--test",
+    type=click.Choice(TESTS),
+    default=DEFAULT_TEST,
+    show_default=True,
+    help="Test comparing two tails: paired (policies paired by index, calibrated), "
+    "paired-bootstrap, welch (the paper's; liberal), mannwhitney, permutation "
+    "(pooled); see docs/statistics.md.",
+)
+
+
+def _alpha_option(help_text: str) -> Callable[[F], F]:
+    return click.option(
+        "--alpha",
+        type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
+        default=0.05,
+        show_default=True,
+        callback=_not_nan,
+        help=help_text,
+    )
+
+
+CONFIG_KEYS = {
+    "problem": "problem_name",
+    "options": "options",
+    "controlled": "controlled",
+    "variant": "variant",
+    "policies": "n_policies",
+    "rollouts": "n_rollouts",
+    "seed": "seed",
+    "tail": "tail",
+    "alpha": "alpha",
+    "test": "test",
+    "correction": "correction",
+    "design": "design",
+    "look_every": "look_every",
+    "start": "starts",
+    "strategy": "strategy",
+    "batch_size": "batch_size",
+    "executor": "executor",
+    "workers": "workers",
+    "db": "db",
+    "objective": "objective",
+    "costs": "costs_path",
+    "margin": "margin",
+}
+"""Config-file keys -> the command's parameters."""
+
+
+def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) -> None:
+    """Read a YAML config into the command's defaults: flags given still win."""
+    if value is None:
+        return
+    import yaml
+
+    path = Path(value)
+    if not path.is_file():
+        raise click.BadParameter(f"{value!r} does not exist", ctx, param)
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    except (UnicodeDecodeError, ValueError):
+        raise click.BadParameter(
+            f"{value!r} is not a text (YAML) file", ctx, param
+        ) from None
+    except OSError as error:
+        raise click.BadParameter(
+            f"cannot read {value!r}: {error.strerror}", ctx, param
+        ) from None
+    except yaml.YAMLError as error:
+        first = str(error).strip().splitlines()[0]
+        raise click.BadParameter(
+            f"{value!r} is not valid YAML: {first}", ctx, param
+        ) from None
+    if not isinstance(data, dict):
+        raise click.BadParameter(
+            f"{value!r} must hold a mapping of settings", ctx, param
+        )
+    names = {p.name for p in ctx.command.params}
+    defaults: dict[str, Any] = {}
+    for key, item in data.items():
+        target = CONFIG_KEYS.get(str(key))
+        if target is None:
+            raise click.BadParameter(
+                f"unknown setting {key!r} in {value!r}; valid: "
+                f"{', '.join(sorted(CONFIG_KEYS))}",
+                ctx,
+                param,
+            )
+        if target not in names:
+            # A study's file serves every command: each takes the settings it has.
+            continue
+        if target == "options":
+            if not isinstance(item, dict):
+                raise click.BadParameter(
+                    f"'options' in {value!r} must be a mapping", ctx, param
+                )
+            # Merged with -o flags in _setup (a flag wins for its own key).
+            ctx.meta["config_options"] = tuple(f"{k}={v}" for k, v in item.items())
+            continue
+        kind = next(p.type for p in ctx.command.params if p.name == target)
+        if isinstance(kind, click.types.IntParamType) and (
+            isinstance(item, bool)
+            or not isinstance(item, (int, str))
+            or (isinstance(item, str) and not item.strip().lstrip("-").isdigit())
+        ):
+            raise click.BadParameter(
+                f"{key!r} in {value!r} must be a whole number, got {item!r}", ctx, param
+            )
+        if target == "starts":
+            item = tuple(item) if isinstance(item, list) else (str(item),)
+        elif target == "controlled" and isinstance(item, list):
+            item = ",".join(str(i) for i in item)
+        defaults[target] = item
+    ctx.default_map = {**(ctx.default_map or {}), **defaults}
+
+
+_costs_option = click.option(
+    "--costs",
+    "costs_path",
+    type=click.Path(dir_okay=False),
+    help="Sensor costs (YAML: sensors with cost and provides, free groups) "
+    "[default: loop 1, radar 3, camera 4 per approach; see tscobs/costs.py].",
+)
+
+_config_option = click.option(
+    "--config",
+    type=click.Path(dir_okay=False),
+    callback=_load_config,
+    is_eager=True,
+    expose_value=False,
+    help="A YAML file of settings (see configs/); flags given here override it.",
+)
+
+
+def _parse_options(options: Sequence[str], flag: str = "-o") -> dict[str, str]:
+    """KEY=VALUE items (of ``flag``) as a mapping; a malformed item is a usage error."""
+    parsed: dict[str, str] = {}
+    for item in options:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise click.BadParameter(
+                f"{item!r} is not KEY=VALUE", param_hint=f"'{flag}'"
+            )
+        parsed[key.strip()] = value.strip()
+    return parsed
+
+
+def _problem_options(
+    options: Sequence[str], variant: str | None, controlled: str | None
+) -> dict[str, str]:
+    """The problem options of a command: its --config file's, then -o, then flags."""
+    ctx = click.get_current_context(silent=True)
+    from_config = ctx.meta.get("config_options", ()) if ctx is not None else ()
+    parsed = _parse_options((*from_config, *options))
+    if variant is not None:
+        parsed["variant"] = variant
+    if controlled is not None:
+        parsed["controlled"] = controlled
+    return parsed
+
+
+def _setup(
+    name: str,
+    options: Sequence[str],
+    n_policies: int | None,
+    n_rollouts: int | None,
+    variant: str | None = None,
+    controlled: str | None = None,
+) -> tuple[Problem, int, int]:
+    from tscobs.problems.registry import make_problem, spec
+
+    if not name:
+        raise SettingsError("give a PROBLEM (or a --config file that names one)")
+    problem = make_problem(name, _problem_options(options, variant, controlled))
+    defaults = spec(name)
+    return (
+        problem,
+        n_policies if n_policies is not None else defaults.n_policies,
+        n_rollouts if n_rollouts is not None else defaults.n_rollouts,
+    )
+
+
+@contextmanager
+def _runtime(run: dict[str, Any]) -> Iterator[tuple[Any, Any]]:
+    """The executor and the store that the run options ask for, closed afterwards."""
+    from tscobs.executors import make_executor
+    from tscobs.store import Store
+
+    if run.get("address") and run.get("executor") != "ray":
+        raise SettingsError("--address needs --executor ray")
+    # The executor first: a cluster that cannot be reached leaves no store behind.
+    runner = make_executor(
+        run.get("executor", "process"),
+        workers=run.get("workers"),
+        address=run.get("address"),
+    )
+    try:
+        db = None if run.get("no_store") else Store(run.get("db"))
+    except BaseException:
+        runner.close()
+        raise
+    try:
+        yield runner, db
+    finally:
+        runner.close()
+        if db is not None:
+            db.close()
+
+
+@contextmanager
+def _progress(
+    total: int | None, quiet: bool, unit: str = "rollout"
+) -> Iterator[Progress]:
+    """A tqdm bar on stderr (hidden with --quiet or when stderr is not a terminal)."""
+    from tqdm import tqdm
+
+    bar = tqdm(
+        total=total,
+        unit=unit,
+        disable=True if quiet else None,
+        file=sys.stderr,
+        dynamic_ncols=True,
+        leave=False,
+    )
+    try:
+
+        def advance(n: int) -> None:
+            bar.update(n)
+
+        advance.bar = bar  # type: ignore[attr-defined]
+        yield advance
+    finally:
+        bar.close()
+
+
+def _check_output(path: str | None) -> None:
+    if path is not None:
+        check_writable(path)
+
+
+def _same_file(a: str, b: str) -> bool:
+    if os.path.realpath(a) == os.path.realpath(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def _check_distinct(run: dict[str, Any] | None, **outputs: str | None) -> None:
+    """Refuse an output that names the result store or another output of the command.
+
+    ``outputs`` maps each output flag (``csv``, ``paths_csv``, ``plot``) to its path.
+    Written after the work, such an output would replace the store (or the other
+    output) with itself.
+    """
+    named = [(f"--{k.replace('_', '-')}", v) for k, v in outputs.items() if v]
+    if run is not None and not run.get("no_store"):
+        from tscobs.store import default_path
+
+        db = str(run.get("db") or default_path())
+        for flag, path in named:
+            if _same_file(path, db):
+                raise OutputError(
+                    f"{flag} {path!r} is the result store (--db); writing it would "
+                    "destroy the stored rollouts: give another path"
+                )
+    for i, (flag, path) in enumerate(named):
+        for other, other_path in named[i + 1 :]:
+            if _same_file(path, other_path):
+                raise OutputError(
+                    f"{flag} and {other} both name {path!r}: give each its own path"
+                )
+
+
+def _write_csv(frame: pd.DataFrame, path: str) -> None:
+    """Write a CSV whole or not at all."""
+    with Outputs() as out:
+        frame.to_csv(out.temp(path), index=False)
+
+
+def _write_tails(
+    evaluations: Sequence[Evaluation],
+    frame: pd.DataFrame,
+    plot_path: str | None,
+    csv_path: str | None,
+    title: str,
+) -> None:
+    """The tails' figure and the table's CSV: both appear together or neither does."""
+    with Outputs() as out:
+        if plot_path:
+            from tscobs.plots import plot_tails
+
+            plot_tails(evaluations, out.temp(plot_path), title=title)
+        if csv_path:
+            frame.to_csv(out.temp(csv_path), index=False)

@@ -1,0 +1,447 @@
+"""The commands that evaluate masks.
+
+``problems`` (the named problems), ``evaluate`` (one mask), ``compare`` (masks on the
+same policies, tested against the first) and ``power`` (sizing a budget from a pilot).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import click
+
+from tscobs.cli.common import (
+    _alpha_option,
+    _budget_options,
+    _check_distinct,
+    _check_output,
+    _config_option,
+    _progress,
+    _runtime,
+    _setup,
+    _test_option,
+    _write_csv,
+    _write_tails,
+)
+from tscobs.cli.format import (
+    _fmt,
+    _header,
+    _json,
+    _marked,
+    _mask_json,
+    _returns_frame,
+    _table,
+)
+from tscobs.errors import InvalidMaskError, TscobsError
+
+
+@click.command("problems")
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+def problems_command(as_json: bool) -> None:
+    """List the named problems, their feature groups and options."""
+    from tscobs.problems.registry import (
+        make_problem,
+        problem_names,
+        problem_options,
+        spec,
+    )
+
+    rows: list[dict[str, Any]] = []
+    for name in problem_names():
+        about = spec(name)
+        problem = make_problem(name)
+        rows.append(
+            {
+                "name": name,
+                "description": about.description,
+                "groups": list(problem.space.groups),
+                "options": problem_options(name),
+                "n_policies": about.n_policies,
+                "n_rollouts": about.n_rollouts,
+            }
+        )
+    if as_json:
+        _json({"problems": rows})
+        return
+    import textwrap
+
+    click.echo(
+        _table(
+            ["problem", "groups", "policies x rollouts", "description"],
+            [
+                [
+                    r["name"],
+                    "+".join(r["groups"]),
+                    f"{r['n_policies']} x {r['n_rollouts']}",
+                    r["description"],
+                ]
+                for r in rows
+            ],
+        )
+    )
+    click.echo("\noptions (-o KEY=VALUE), with their defaults:")
+    shared: dict[str, list[str]] = {}
+    for r in rows:
+        text = " ".join(f"{k}={v}" for k, v in r["options"].items())
+        shared.setdefault(text, []).append(r["name"])
+    for text, names in shared.items():
+        who = names[0] if len(names) == 1 else f"{names[0]} ... {names[-1]}"
+        click.echo(
+            textwrap.fill(
+                text,
+                width=88,
+                initial_indent=f"  {who}: ",
+                subsequent_indent=" " * 6,
+            )
+        )
+
+
+@click.command("evaluate")
+@click.argument("problem_name", metavar="PROBLEM")
+@_config_option
+@click.option("--mask", "-m", required=True, help="The mask, e.g. x+y, 110, all.")
+@_budget_options
+@click.option(
+    "--csv",
+    "csv_path",
+    type=click.Path(dir_okay=False),
+    help="Write every rollout's return (policy, rollout, return) as CSV.",
+)
+def evaluate_command(
+    problem_name: str,
+    mask: str,
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    variant: str | None,
+    csv_path: str | None,
+    **run: Any,
+) -> None:
+    """Evaluate one mask: random-policy returns and their right tail.
+
+    Example: tscobs evaluate gridworld --mask x+y --policies 1000 --rollouts 10 --seed 0
+    """
+    from tscobs.evaluate import check_budget, evaluate
+
+    problem, n_policies, n_rollouts = _setup(
+        problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
+    )
+    m = problem.space.mask(mask)
+    check_budget(n_policies, n_rollouts, tail, seed)
+    _check_output(csv_path)
+    _check_distinct(run, csv=csv_path)
+    with (
+        _runtime(run) as (runner, db),
+        _progress(n_policies * n_rollouts, quiet) as progress,
+    ):
+        ev = evaluate(
+            problem,
+            m,
+            n_policies,
+            n_rollouts,
+            seed,
+            tail,
+            batch_size=batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+        )
+    if csv_path:
+        _write_csv(_returns_frame(ev), csv_path)
+    summary = ev.summary()
+    if as_json:
+        _json(
+            {
+                "command": "evaluate",
+                "problem": problem.name,
+                **summary,
+                "p_value": None,
+                "rows": [{**summary, "p_value": None}],
+            }
+        )
+        return
+    click.echo(_header(problem, n_policies, n_rollouts, seed, tail))
+    click.echo(
+        _table(
+            ["mask", "bits", "tail mean", "tail size", "mean", "best"],
+            [
+                [
+                    str(ev.mask),
+                    ev.mask.bitstring,
+                    _fmt(ev.tail_mean),
+                    str(summary["tail_size"]),
+                    _fmt(summary["mean"]),
+                    _fmt(summary["best"]),
+                ]
+            ],
+        )
+    )
+
+
+@click.command("compare")
+@click.argument("problem_name", metavar="PROBLEM")
+@_config_option
+@click.argument("masks", nargs=-1, required=True)
+@_budget_options
+@_test_option
+@_alpha_option("Significance level: rows with p < alpha are marked significant.")
+@click.option(
+    "--plot",
+    "plot_path",
+    type=click.Path(dir_okay=False),
+    help="Write the right-tail histograms (Fig. 3 style) to a PNG/PDF/SVG.",
+)
+@click.option(
+    "--csv", "csv_path", type=click.Path(dir_okay=False), help="Write the table as CSV."
+)
+def compare_command(
+    problem_name: str,
+    masks: tuple[str, ...],
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    test: str,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    variant: str | None,
+    alpha: float,
+    plot_path: str | None,
+    csv_path: str | None,
+    **run: Any,
+) -> None:
+    """Compare masks on the same policies and seeds; test the first against each other.
+
+    The p-value of each row is that of "the first mask's tail is greater than this
+    mask's" under --test. Example: tscobs compare gridworld x+y x y none x+y+t
+    """
+    from tscobs.evaluate import check_budget, compare
+
+    problem, n_policies, n_rollouts = _setup(
+        problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
+    )
+    parsed = [problem.space.mask(m) for m in masks]
+    if len(parsed) < 2:
+        raise InvalidMaskError("compare needs at least two masks, e.g. x+y x")
+    if plot_path:
+        from tscobs.plots import check_plot_path
+
+        check_plot_path(plot_path)
+    _check_output(csv_path)
+    _check_distinct(run, csv=csv_path, plot=plot_path)
+    check_budget(n_policies, n_rollouts, tail, seed, test)
+    total = len(set(parsed)) * n_policies * n_rollouts
+    with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
+        result = compare(
+            problem,
+            parsed,
+            n_policies,
+            n_rollouts,
+            seed,
+            tail,
+            test=test,
+            batch_size=batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+        )
+    frame = _marked(result.to_frame(), [r.p_value for r in result.rows], alpha)
+    _write_tails(
+        [r.evaluation for r in result.rows],
+        frame,
+        plot_path,
+        csv_path,
+        f"{problem.name}: right tails ({tail:.0%} of {n_policies} "
+        f"policies, {n_rollouts} rollouts, seed {seed})",
+    )
+    if as_json:
+        _json(
+            {
+                "command": "compare",
+                "problem": problem.name,
+                "reference": str(result.reference),
+                "test": test,
+                "alternative": result.alternative,
+                "alpha": alpha,
+                "n_policies": n_policies,
+                "n_rollouts": n_rollouts,
+                "seed": seed,
+                "tail": tail,
+                "rows": frame.astype(object)
+                .where(frame.notna(), None)
+                .to_dict("records"),
+            }
+        )
+        return
+    click.echo(
+        _header(problem, n_policies, n_rollouts, seed, tail)
+        + f"; {test} test, H1: {result.reference} has the greater tail"
+        + f" (* p < {alpha:g})"
+    )
+    click.echo(
+        _table(
+            ["mask", "bits", "tail mean", "diff vs first", "95% CI", "p-value", "sig"],
+            [
+                [
+                    str(r.mask),
+                    r.mask.bitstring,
+                    _fmt(r.tail_mean),
+                    "-" if r.test is None else _fmt(r.test.difference),
+                    "-"
+                    if r.test is None
+                    else f"[{_fmt(r.test.ci_low)}, {_fmt(r.test.ci_high)}]",
+                    _fmt(r.p_value, 4),
+                    "*" if r.p_value is not None and r.p_value < alpha else "",
+                ]
+                for r in result.rows
+            ],
+        )
+    )
+    if plot_path:
+        click.echo(f"figure written to {plot_path}")
+
+
+@click.command("power")
+@click.argument("problem_name", metavar="PROBLEM")
+@_config_option
+@click.argument("masks", nargs=2)
+@_budget_options
+@_alpha_option("The paired test's level (one-sided).")
+@click.option(
+    "--power",
+    "target",
+    type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
+    default=0.8,
+    show_default=True,
+    help="The power wanted.",
+)
+@click.option(
+    "--effect",
+    "effects",
+    type=click.FloatRange(min=0.0, min_open=True),
+    multiple=True,
+    help="A tail-mean difference to size for, in return units (repeatable) "
+    "[default: the observed one, and 1 %, 2 % and 5 % of the first mask's tail].",
+)
+def power_command(
+    problem_name: str,
+    masks: tuple[str, str],
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    variant: str | None,
+    alpha: float,
+    target: float,
+    effects: tuple[float, ...],
+    **run: Any,
+) -> None:
+    """Size a budget: policies the paired test needs, from a pilot of two masks.
+
+    Evaluates the two masks on the same policies (from the store where they are
+    there: --executor stored never computes), measures the spread of the paired
+    differences and the masks' correlation, and prints the policies needed for each
+    effect at --power. Example: tscobs power ingolstadt7 11111 11011 --config
+    configs/resco_ingolstadt7_softmax50.yaml --db runs/ingolstadt7_softmax50.sqlite
+    --executor stored
+    """
+    from tscobs.evaluate import check_budget
+    from tscobs.power import measure, paired_power, policies_needed
+
+    problem, n_policies, n_rollouts = _setup(
+        problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
+    )
+    parsed = [problem.space.mask(m) for m in masks]
+    check_budget(n_policies, n_rollouts, tail, seed, "paired")
+    total = len(set(parsed)) * n_policies * n_rollouts
+    from tscobs.evaluate import evaluate_many
+
+    with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
+        done = evaluate_many(
+            problem,
+            dict.fromkeys(parsed, n_policies),
+            n_rollouts,
+            seed,
+            tail,
+            batch_size=batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+        )
+    evs = [done[m] for m in parsed]
+    pilot = measure(evs[0].policy_means, evs[1].policy_means, tail)
+    scale = abs(evs[0].tail_mean)
+    sizes = list(effects) or [
+        *([abs(pilot.difference)] if pilot.difference != 0 else []),
+        *(f * scale for f in (0.01, 0.02, 0.05) if scale > 0),
+    ]
+    rows = []
+    for effect in sizes:
+        try:
+            needed: int | None = policies_needed(effect, pilot.sd, tail, alpha, target)
+        except TscobsError:
+            needed = None
+        rows.append(
+            {
+                "effect": effect,
+                "relative": effect / scale if scale else None,
+                "power_now": paired_power(n_policies, effect, pilot.sd, tail, alpha),
+                "policies_needed": needed,
+            }
+        )
+    report = {
+        "command": "power",
+        "problem": problem.name,
+        "masks": [_mask_json(m) for m in parsed],
+        "n_policies": n_policies,
+        "n_rollouts": n_rollouts,
+        "seed": seed,
+        "tail": tail,
+        "alpha": alpha,
+        "power": target,
+        "difference": pilot.difference,
+        "sd": pilot.sd,
+        "rho": pilot.rho,
+        "spearman": pilot.spearman,
+        "rows": rows,
+    }
+    if as_json:
+        _json(report)
+        return
+    a, b = parsed
+    click.echo(
+        _header(problem, n_policies, n_rollouts, seed, tail)
+        + f"; paired test, alpha {alpha:g} (one-sided), power {target:g}"
+    )
+    click.echo(
+        f"pilot: {a} [{a.bitstring}] - {b} [{b.bitstring}]: tail-mean difference "
+        f"{_fmt(pilot.difference)}; paired sd {_fmt(pilot.sd)}; correlation "
+        f"{_fmt(pilot.rho, 3)} (Spearman of the means {_fmt(pilot.spearman, 3)})"
+    )
+    click.echo(
+        _table(
+            ["effect", "of tail", f"power at {n_policies}", "policies needed"],
+            [
+                [
+                    _fmt(r["effect"]),
+                    "-" if r["relative"] is None else f"{r['relative']:.1%}",
+                    f"{r['power_now']:.2f}",
+                    "> 10,000,000"
+                    if r["policies_needed"] is None
+                    else f"{r['policies_needed']:,}",
+                ]
+                for r in rows
+            ],
+        )
+    )

@@ -1,0 +1,60 @@
+"""The ``export`` command: the result store's rollouts and searches as tables."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from tscobs.errors import MissingExtraError, OutputError, StoreError
+from tscobs.outputs import Outputs
+
+
+@click.command("export")
+@click.option(
+    "--db",
+    type=click.Path(dir_okay=False),
+    help="The result store [default: $TSCOBS_DB, else ~/.cache/tscobs/results.sqlite].",
+)
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["csv", "parquet"]),
+    default="csv",
+    show_default=True,
+    help="The table format (parquet needs pyarrow).",
+)
+@click.option(
+    "--out",
+    "out_dir",
+    type=click.Path(file_okay=False),
+    default=".",
+    show_default=True,
+    help="The folder for rollouts.EXT and searches.EXT.",
+)
+def export_command(db: str | None, fmt: str, out_dir: str) -> None:
+    """Write the store's rollouts and searches as tables (CSV or Parquet)."""
+    from tscobs.store import Store, default_path
+
+    path = Path(db) if db else default_path()
+    if not path.is_file():
+        raise StoreError(f"no result store at {str(path)!r}")
+    if fmt == "parquet":
+        import importlib.util
+
+        if importlib.util.find_spec("pyarrow") is None:
+            raise MissingExtraError("Parquet export needs pyarrow: pip install pyarrow")
+    folder = Path(out_dir)
+    if not folder.is_dir():
+        raise OutputError(f"folder {out_dir!r} does not exist")
+    with Store(path) as store:
+        tables = store.tables()
+    with Outputs() as out:
+        for name, frame in tables.items():
+            target = out.temp(folder / f"{name}.{fmt}")
+            if fmt == "csv":
+                frame.to_csv(target, index=False)
+            else:
+                frame.to_parquet(target, index=False)
+    for name, frame in tables.items():
+        click.echo(f"{folder / f'{name}.{fmt}'}: {len(frame)} rows")

@@ -1,0 +1,318 @@
+"""How the commands print: tables, numbers, JSON, and the lines of a search.
+
+:func:`_table` and :func:`_fmt` make the text tables, :func:`_json` the ``--json``
+objects (non-finite numbers as null); the rest turn the library's results (an
+evaluation's returns, a search's climbs, a cheapest-mask choice, a training run's
+summary) into rows, lines or JSON. Heavy modules are imported only where used.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import click
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from tscobs.evaluate import Evaluation
+    from tscobs.features import Mask
+    from tscobs.problems.base import Problem
+    from tscobs.search import SearchResult, Step
+
+
+def _fmt(value: float | None, digits: int = 3) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    if abs(value) < 10.0 ** (-digits) and value != 0.0:
+        return f"{value:.1e}"
+    return f"{value:.{digits}f}"
+
+
+def _table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(headers)]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True))]
+    lines.append("  ".join("-" * w for w in widths))
+    lines += [
+        "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows
+    ]
+    return "\n".join(line.rstrip() for line in lines)
+
+
+def _json(obj: dict[str, Any]) -> None:
+    def clean(x: Any) -> Any:
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, (list, tuple)):
+            return [clean(v) for v in x]
+        return x
+
+    click.echo(json.dumps(clean(obj), indent=2))
+
+
+def _header(
+    problem: Problem, n_policies: int, n_rollouts: int, seed: int, tail: float
+) -> str:
+    return (
+        f"{problem.name}: {n_policies} policies x {n_rollouts} rollouts, "
+        f"seed {seed}, tail {tail:g}"
+    )
+
+
+def _returns_frame(ev: Evaluation) -> pd.DataFrame:
+    import pandas as pd
+
+    n_p, n_r = ev.returns.shape
+    return pd.DataFrame(
+        {
+            "mask": str(ev.mask),
+            "policy": [k for k in range(n_p) for _ in range(n_r)],
+            "rollout": [r for _ in range(n_p) for r in range(n_r)],
+            "return": ev.returns.reshape(-1),
+        }
+    )
+
+
+def _marked(
+    frame: pd.DataFrame, p_values: Sequence[float | None], alpha: float
+) -> pd.DataFrame:
+    """The table with a ``significant`` column (``None`` for the reference row)."""
+    frame["significant"] = [None if p is None else bool(p < alpha) for p in p_values]
+    return frame
+
+
+def _mask_json(mask: Mask) -> dict[str, str]:
+    return {"mask": str(mask), "bits": mask.bitstring}
+
+
+def _choice_json(choice: Any, result: SearchResult) -> dict[str, Any]:
+    return {
+        "objective": "cheapest",
+        "rule": _choice_rule(choice),
+        "best": {
+            **_mask_json(choice.best),
+            "cost": choice.costs[choice.best],
+            "tail_mean": result.evaluations[choice.best].tail_mean,
+        },
+        "cheapest": {
+            **_mask_json(choice.cheapest),
+            "cost": choice.costs[choice.cheapest],
+            "tail_mean": result.evaluations[choice.cheapest].tail_mean,
+            "p_value": choice.p_values[choice.cheapest],
+        },
+        "masks": [
+            {
+                **_mask_json(m),
+                "cost": choice.costs[m],
+                "tail_mean": result.evaluations[m].tail_mean,
+                "p_value": choice.p_values[m],
+                "adequate": choice.adequate(m),
+            }
+            for m in result.evaluations
+        ],
+    }
+
+
+def _choice_rule(choice: Any) -> str:
+    return (
+        f"not significantly worse than the search's mask: one-sided {choice.test} "
+        f"test of 'its tail > mask tail + {choice.margin:g}' not rejected at alpha "
+        f"{choice.alpha:g}"
+    )
+
+
+def _print_choice(choice: Any, result: SearchResult) -> None:
+    best, cheap = choice.best, choice.cheapest
+    click.echo(
+        f"search's mask: {best} [{best.bitstring}] cost {choice.costs[best]:g}, "
+        f"tail mean {_fmt(result.evaluations[best].tail_mean)}"
+    )
+    p = choice.p_values[cheap]
+    click.echo(
+        f"cheapest mask: {cheap} [{cheap.bitstring}] cost {choice.costs[cheap]:g}, "
+        f"tail mean {_fmt(result.evaluations[cheap].tail_mean)}"
+        + (f", p = {_fmt(p, 4)} against it" if p is not None else " (the same)")
+    )
+    click.echo(f"  rule: {_choice_rule(choice)}; among {len(choice.costs)} masks")
+
+
+def _mask_width(space: Any) -> int:
+    """Column width for mask names: the longest mask of the space, at least 24."""
+    return max(24, len("+".join(space.groups)))
+
+
+def _step_lines(index: int, step: Step, nxt: Mask | None, width: int) -> list[str]:
+    """The lines of one step of a climb: the mask stood on and its neighbours."""
+    moved = (
+        f" (moved in, p = {_fmt(step.p_value, 4)}, adjusted {_fmt(step.p_adjusted, 4)})"
+        if step.p_value is not None
+        else " (start)"
+    )
+    lines = [
+        f"step {index}: {step.mask} [{step.mask.bitstring}] "
+        f"tail mean {_fmt(step.tail_mean)}{moved}"
+    ]
+    for trial in step.trials:
+        mark = "  <- move" if trial.mask == nxt else ""
+        raced = (
+            f"  [{trial.stop} at {trial.n_policies}]" if trial.stop is not None else ""
+        )
+        lines.append(
+            f"    {trial.mask!s:<{width}} tail mean {_fmt(trial.tail_mean):>8}"
+            f"  p = {_fmt(trial.p_value, 4)}  adjusted "
+            f"{_fmt(trial.p_adjusted, 4)}{raced}{mark}"
+        )
+    return lines
+
+
+def _print_best(result: SearchResult) -> None:
+    ev = result.evaluations[result.best]
+    click.echo(
+        f"best: {result.best} [{result.best.bitstring}] tail mean "
+        f"{_fmt(ev.tail_mean)}; {result.n_evaluated} masks evaluated"
+    )
+    _print_episodes(result)
+
+
+def _print_episodes(result: SearchResult) -> None:
+    click.echo(
+        f"episodes: {result.episodes:,}, against {result.episodes_fixed:,} for the "
+        f"fixed design ({result.episodes / result.episodes_fixed:.2f})"
+    )
+
+
+def _print_multistart(result: SearchResult) -> None:
+    rows = [
+        [
+            str(mask),
+            mask.bitstring,
+            str(count),
+            _fmt(result.evaluations[mask].tail_mean),
+        ]
+        for mask, count in result.counts.items()
+    ]
+    click.echo(_table(["returned mask", "bits", "starts", "tail mean"], rows))
+    click.echo(
+        f"{len(result.climbs)} starts, {result.n_moved} of them moved; "
+        f"{result.mean_evaluated:.2f} distinct masks evaluated per start on "
+        f"average; {result.n_evaluated} in all"
+    )
+    click.echo(f"best (most often returned): {result.best} [{result.best.bitstring}]")
+    _print_episodes(result)
+
+
+def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
+    rows = []
+    for i, climb in enumerate(result.climbs):
+        for j, step in enumerate(climb.path):
+            nxt = climb.path[j + 1].mask if j + 1 < len(climb.path) else None
+            for trial in step.trials:
+                rows.append(
+                    {
+                        "climb": i,
+                        "step": j,
+                        "from": str(step.mask),
+                        **_mask_json(trial.mask),
+                        "tail_mean": trial.tail_mean,
+                        "p_value": trial.p_value,
+                        "p_adjusted": trial.p_adjusted,
+                        "n_policies": trial.n_policies,
+                        "stop": trial.stop,
+                        "moved": trial.mask == nxt,
+                    }
+                )
+    return {
+        "command": "search",
+        "problem": problem.name,
+        "settings": result.settings,
+        **{"best": str(result.best), "best_bits": result.best.bitstring},
+        "n_evaluated": result.n_evaluated,
+        "mean_evaluated": result.mean_evaluated,
+        "n_moved": result.n_moved,
+        "episodes": result.episodes,
+        "episodes_fixed": result.episodes_fixed,
+        "steps": [
+            {
+                "climb": i,
+                "step": j,
+                "mask": s.mask.bitstring,
+                "episodes": sum(
+                    (t.n_policies or result.settings["n_policies"])
+                    * result.settings["n_rollouts"]
+                    for t in s.trials
+                ),
+                "episodes_fixed": len(s.trials)
+                * result.settings["n_policies"]
+                * result.settings["n_rollouts"],
+            }
+            for i, c in enumerate(result.climbs)
+            for j, s in enumerate(c.path)
+        ],
+        "counts": [
+            {**_mask_json(m), "count": c, "tail_mean": result.evaluations[m].tail_mean}
+            for m, c in result.counts.items()
+        ],
+        "climbs": [
+            {
+                "start": str(c.start),
+                "best": str(c.best),
+                "n_evaluated": c.n_evaluated,
+                "moved": c.moved,
+                "path": [
+                    {
+                        **_mask_json(s.mask),
+                        "tail_mean": s.tail_mean,
+                        "p_value": s.p_value,
+                        "p_adjusted": s.p_adjusted,
+                    }
+                    for s in c.path
+                ],
+            }
+            for c in result.climbs
+        ],
+        "evaluations": [ev.summary() for ev in result.evaluations.values()],
+        "rows": rows,
+    }
+
+
+def _episode_line(seed: int, row: dict[str, Any], episodes: int) -> str:
+    parts = [f"seed {seed}: episode {row['episode']}/{episodes}"]
+    parts.append(f"return {_fmt(row['return'], 2)}")
+    for key in ("delay", "waiting_time"):
+        if key in row:
+            parts.append(f"{key} {_fmt(row[key], 1)} s")
+    if "epsilon" in row:
+        parts.append(f"epsilon {_fmt(row['epsilon'], 2)}")
+    return ", ".join(parts) + f" ({row['seconds']:.1f} s)"
+
+
+def _print_curve_summary(summary: dict[str, dict[str, float]], last: int) -> None:
+    from tscobs.train.summary import METRICS
+
+    rows = [
+        [
+            METRICS[key],
+            _fmt(v["first_episode"], 2),
+            _fmt(v["last_mean"], 2),
+            f"[{_fmt(v['ci_low'], 2)}, {_fmt(v['ci_high'], 2)}]",
+            _fmt(v["best"], 2),
+        ]
+        for key, v in summary.items()
+    ]
+    click.echo(
+        _table(
+            [
+                "metric",
+                "episode 1",
+                f"last {last} episodes",
+                "95% CI over seeds",
+                "best episode",
+            ],
+            rows,
+        )
+    )

@@ -1,0 +1,447 @@
+"""The commands that search: ``search`` (Hill Climbing) and ``literature``.
+
+``literature`` ranks the observation spaces of the traffic literature on a map.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import TYPE_CHECKING, Any
+
+import click
+
+from tscobs.cli.common import (
+    CORRECTIONS,
+    STRATEGIES,
+    _alpha_option,
+    _budget_options,
+    _check_distinct,
+    _check_output,
+    _config_option,
+    _costs_option,
+    _not_nan,
+    _progress,
+    _runtime,
+    _setup,
+    _test_option,
+    _write_tails,
+)
+from tscobs.cli.format import (
+    _choice_json,
+    _fmt,
+    _header,
+    _json,
+    _marked,
+    _mask_width,
+    _print_best,
+    _print_choice,
+    _print_multistart,
+    _search_json,
+    _step_lines,
+    _table,
+)
+from tscobs.errors import SettingsError, UnknownNameError
+from tscobs.outputs import Outputs
+
+if TYPE_CHECKING:
+    from tscobs.features import Mask
+    from tscobs.search import Step
+
+
+@click.command("search")
+@click.argument("problem_name", metavar="PROBLEM", required=False)
+@_config_option
+@click.option(
+    "--start",
+    "starts",
+    multiple=True,
+    default=("all",),
+    show_default=True,
+    help="Start mask (repeatable), 'all' (the full space) or 'every' "
+    "(one climb from each mask).",
+)
+@_alpha_option("Significance level of a move.")
+@_test_option
+@click.option(
+    "--correction",
+    type=click.Choice(CORRECTIONS),
+    default="holm",
+    show_default=True,
+    help="Multiple-comparison correction over the neighbours one step tests "
+    "(holm: Holm's step-down; bonferroni; none).",
+)
+@click.option(
+    "--design",
+    type=click.Choice(["sequential", "fixed"]),
+    default="sequential",
+    show_default=True,
+    help="sequential: race each step's neighbours in batches of --look-every "
+    "policies and stop each comparison once decided (same error rates, a fraction "
+    "of the episodes); fixed: every mask gets all --policies.",
+)
+@click.option(
+    "--look-every",
+    type=click.IntRange(min=1),
+    default=50,
+    show_default=True,
+    help="With --design sequential: policies added between looks.",
+)
+@click.option(
+    "--strategy",
+    type=click.Choice(STRATEGIES),
+    default="best",
+    show_default=True,
+    help="best: move to the best significant neighbour; first: to the first.",
+)
+@_budget_options
+@click.option(
+    "--csv",
+    "csv_path",
+    type=click.Path(dir_okay=False),
+    help="Write the returned masks (mask, bits, starts, tail mean) as CSV.",
+)
+@click.option(
+    "--paths-csv",
+    "paths_csv",
+    type=click.Path(dir_okay=False),
+    help="Write every climb's path (climb, step, mask, tail mean, p-value) as CSV.",
+)
+@click.option(
+    "--objective",
+    type=click.Choice(["best", "cheapest"]),
+    default="best",
+    show_default=True,
+    help="cheapest: also report the cheapest evaluated mask whose tail is not "
+    "significantly worse than the search's mask (--test, --alpha, --margin; sensor "
+    "costs from --costs).",
+)
+@_costs_option
+@click.option(
+    "--margin",
+    type=click.FloatRange(min=0.0),
+    default=0.0,
+    show_default=True,
+    callback=_not_nan,
+    help="With --objective cheapest: return units the best may exceed a mask by and "
+    "the mask still count as not worse.",
+)
+def search_command(
+    problem_name: str,
+    starts: tuple[str, ...],
+    alpha: float,
+    strategy: str,
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    test: str,
+    correction: str,
+    design: str,
+    look_every: int,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    variant: str | None,
+    csv_path: str | None,
+    paths_csv: str | None,
+    objective: str,
+    costs_path: str | None,
+    margin: float,
+    **run: Any,
+) -> None:
+    """Hill Climbing over masks: move to a significantly better neighbour until none is.
+
+    Example: tscobs search gridworld --start all ; tscobs search gridworld --start every
+    ; tscobs search ingolstadt7 --objective cheapest
+    """
+    from tscobs.evaluate import check_budget
+    from tscobs.search import hill_climb
+
+    problem, n_policies, n_rollouts = _setup(
+        problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
+    )
+    sensor_costs = None
+    if objective == "cheapest" or costs_path:
+        sensor_costs = _sensor_costs(costs_path)
+        sensor_costs.check(problem.space)
+    start: Any
+    if any(s.strip().lower() == "every" for s in starts):
+        if len(starts) > 1:
+            raise SettingsError("--start every cannot be combined with other starts")
+        start = "every"
+    else:
+        start = [problem.space.mask(s) for s in starts]
+    _check_output(csv_path)
+    _check_output(paths_csv)
+    _check_distinct(run, csv=csv_path, paths_csv=paths_csv)
+    check_budget(n_policies, n_rollouts, tail, seed, test)
+    from tscobs.search import check_design
+    from tscobs.sequential import SequentialDesign
+
+    if objective == "cheapest" and design == "sequential":
+        # "Not significantly worse" needs every mask at the full budget: a mask that
+        # a race dropped early has too few policies to show that it is worse.
+        ctx = click.get_current_context()
+        if ctx.get_parameter_source("design") == click.core.ParameterSource.COMMANDLINE:
+            raise SettingsError(
+                "--objective cheapest judges every mask at the full budget: use "
+                "--design fixed with it"
+            )
+        design = "fixed"
+    race = SequentialDesign(batch=look_every)
+    check_design(design, race, test, strategy, n_policies, tail)
+    header = (
+        _header(problem, n_policies, n_rollouts, seed, tail)
+        + f"; {test} test, {correction} correction, alpha {alpha:g}, "
+        f"strategy {strategy}, "
+        + (
+            f"sequential design (looks every {look_every})"
+            if design == "sequential"
+            else "fixed design"
+        )
+    )
+    single = start != "every" and len(start) == 1
+    live = not as_json and single
+    if live:
+        click.echo(header)
+    width = _mask_width(problem.space)
+    with _runtime(run) as (runner, db), _progress(0, quiet) as progress:
+        bar = progress.bar  # type: ignore[attr-defined]
+
+        def on_plan(climb: int, step: int, n_masks: int) -> None:
+            bar.total += n_masks * n_policies * n_rollouts
+            bar.refresh()
+
+        def on_evaluate(climb: int, step: int, mask: Mask) -> None:
+            where = f"climb {climb + 1}/{len(result_starts)}, " if not single else ""
+            bar.set_postfix_str(f"{where}step {step}: {mask} [{mask.bitstring}]")
+            bar.refresh()
+
+        def on_step(climb: int, index: int, step: Step, nxt: Mask | None) -> None:
+            if live:
+                for line in _step_lines(index, step, nxt, width):
+                    bar.write(line, file=sys.stdout)
+
+        result_starts = problem.space.masks() if start == "every" else start
+        result = hill_climb(
+            problem,
+            start,
+            n_policies=n_policies,
+            n_rollouts=n_rollouts,
+            seed=seed,
+            tail=tail,
+            alpha=alpha,
+            test=test,
+            correction=correction,
+            strategy=strategy,  # type: ignore[arg-type]
+            design=design,
+            sequential=race,
+            batch_size=batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+            on_evaluate=on_evaluate,
+            on_step=on_step,
+            on_plan=on_plan,
+        )
+    with Outputs() as out:
+        if csv_path:
+            result.summary_frame().to_csv(out.temp(csv_path), index=False)
+        if paths_csv:
+            result.path_frame().to_csv(out.temp(paths_csv), index=False)
+    choice = None
+    if objective == "cheapest":
+        from tscobs.costs import cheapest_adequate
+
+        assert sensor_costs is not None
+        choice = cheapest_adequate(
+            result.evaluations,
+            sensor_costs,
+            test=test,
+            alpha=alpha,
+            margin=margin,
+            best=result.best,
+        )
+    if as_json:
+        report = _search_json(problem, result)
+        if choice is not None:
+            report["objective"] = _choice_json(choice, result)
+        _json(report)
+        return
+    if len(result.climbs) == 1:
+        _print_best(result)
+    else:
+        click.echo(header)
+        _print_multistart(result)
+    from tscobs.validity import measured
+
+    note = measured(problem.name)
+    if note is not None:
+        click.echo(note)
+    if choice is not None:
+        _print_choice(choice, result)
+
+
+def _sensor_costs(path: str | None) -> Any:
+    from tscobs.costs import DEFAULT_SENSORS, load_costs
+
+    return load_costs(path) if path else DEFAULT_SENSORS
+
+
+LITERATURE_COLUMNS = [
+    "rank",
+    "ref",
+    "mask",
+    "groups",
+    "tail mean",
+    "95% CI",
+    "p vs best",
+    "sig",
+    "cost",
+]
+
+
+@click.command("literature")
+@click.argument("map_name", metavar="MAP")
+@_config_option
+@_budget_options
+@_test_option
+@_alpha_option("Significance level: rows with p < alpha are marked significant.")
+@_costs_option
+@click.option(
+    "--plot",
+    "plot_path",
+    type=click.Path(dir_okay=False),
+    help="Draw the right tails of the masks, best first (.png, .pdf, .svg).",
+)
+@click.option(
+    "--csv",
+    "csv_path",
+    type=click.Path(dir_okay=False),
+    help="Write the ranking as CSV.",
+)
+def literature_command(
+    map_name: str,
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    test: str,
+    alpha: float,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    variant: str | None,
+    costs_path: str | None,
+    plot_path: str | None,
+    csv_path: str | None,
+    **run: Any,
+) -> None:
+    """Rank the literature's observation spaces (Table 1 (A)-(K), RESCO, the paper's).
+
+    Every space is evaluated under the same random policies and seeds; the p-value of
+    each row is that of "the best space's tail is greater than this one's".
+    Example: tscobs literature ingolstadt7 --policies 100 -o end_time=58200
+    """
+    from tscobs.envs.tsc.network import maps
+    from tscobs.evaluate import check_budget
+    from tscobs.literature import CATALOGUE, GROUPS, rank
+    from tscobs.problems.traffic import TrafficProblem
+
+    if map_name not in maps():
+        raise UnknownNameError(
+            f"tscobs literature needs a traffic map, not {map_name!r}; valid: "
+            + ", ".join(maps())
+        )
+    if any(o.partition("=")[0].strip() == "groups" for o in options):
+        raise SettingsError(
+            "tscobs literature sets the groups itself (" + "+".join(GROUPS) + ")"
+        )
+    problem, n_policies, n_rollouts = _setup(
+        map_name,
+        (*options, "groups=" + "+".join(GROUPS)),
+        n_policies,
+        n_rollouts,
+        variant,
+        run.pop("controlled"),
+    )
+    assert isinstance(problem, TrafficProblem)
+    sensor_costs = _sensor_costs(costs_path)
+    sensor_costs.check(problem.space)
+    if plot_path:
+        from tscobs.plots import check_plot_path
+
+        check_plot_path(plot_path)
+    _check_output(csv_path)
+    _check_distinct(run, csv=csv_path, plot=plot_path)
+    n_masks = len({problem.space.mask(e.spec) for e in CATALOGUE})
+    check_budget(n_policies, n_rollouts, tail, seed, test)
+    total = n_masks * n_policies * n_rollouts
+    with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
+        ranking = rank(
+            problem,
+            CATALOGUE,
+            n_policies,
+            n_rollouts,
+            seed,
+            tail,
+            test=test,
+            costs=sensor_costs,
+            batch_size=batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+        )
+    frame = _marked(ranking.to_frame(), [r.p_value for r in ranking.rows], alpha)
+    _write_tails(
+        [ranking.evaluations[r.mask] for r in ranking.rows],
+        frame,
+        plot_path,
+        csv_path,
+        f"{problem.name}: the literature's observation spaces "
+        f"({tail:.0%} of {n_policies} policies, seed {seed})",
+    )
+    if as_json:
+        _json(
+            {
+                "command": "literature",
+                "problem": problem.name,
+                "test": test,
+                "alpha": alpha,
+                "n_policies": n_policies,
+                "n_rollouts": n_rollouts,
+                "seed": seed,
+                "tail": tail,
+                "rows": frame.astype(object)
+                .where(frame.notna(), None)
+                .to_dict("records"),
+            }
+        )
+        return
+    click.echo(
+        _header(problem, n_policies, n_rollouts, seed, tail)
+        + f"; {test} test, H1: the best has the greater tail (* p < {alpha:g})"
+    )
+    click.echo(
+        _table(
+            LITERATURE_COLUMNS,
+            [
+                [
+                    str(i + 1),
+                    ",".join(r.keys),
+                    str(r.mask),
+                    str(r.n_groups),
+                    _fmt(r.tail_mean),
+                    f"[{_fmt(r.ci_low)}, {_fmt(r.ci_high)}]",
+                    _fmt(r.p_value, 4),
+                    "*" if r.p_value is not None and r.p_value < alpha else "",
+                    "-" if r.cost is None else f"{r.cost:g}",
+                ]
+                for i, r in enumerate(ranking.rows)
+            ],
+        )
+    )
+    if plot_path:
+        click.echo(f"figure written to {plot_path}")

@@ -1,0 +1,358 @@
+"""The training commands: ``train`` (DQN or PPO on a mask) and ``curves``.
+
+``curves`` compares finished runs: a summary table (:mod:`tscobs.train.summary`) and
+the mean curves with confidence bands.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import click
+
+from tscobs.cli.common import (
+    _check_distinct,
+    _check_output,
+    _config_option,
+    _parse_options,
+    _problem_options,
+    _setup,
+)
+from tscobs.cli.format import (
+    _episode_line,
+    _fmt,
+    _json,
+    _mask_json,
+    _print_curve_summary,
+    _table,
+)
+from tscobs.errors import OutputError, RunError, SettingsError
+from tscobs.outputs import Outputs
+
+TRAIN_METRICS = (
+    "return",
+    "delay",
+    "waiting_time",
+    "trip_time",
+    "queue",
+    "steps",
+    "loss",
+)
+"""The metrics ``curves`` offers (:data:`tscobs.train.summary.METRICS`)."""
+
+
+@click.command("train")
+@click.argument("problem_name", metavar="PROBLEM")
+@_config_option
+@click.option(
+    "--mask", "-m", required=True, help="The observed groups, e.g. phase+wait+queue."
+)
+@click.option(
+    "--algo",
+    type=click.Choice(["dqn", "ppo"]),
+    default="dqn",
+    show_default=True,
+    help="dqn: double DQN (RESCO's IDQN); ppo: PPO (RESCO's IPPO).",
+)
+@click.option(
+    "--episodes",
+    type=click.IntRange(min=1),
+    default=100,
+    show_default=True,
+    help="Training episodes per seed.",
+)
+@click.option(
+    "--seeds",
+    "n_seeds",
+    type=click.IntRange(min=1),
+    default=1,
+    show_default=True,
+    help="Independent runs: seeds --seed, --seed+1, ...",
+)
+@click.option(
+    "--seed",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="The first run's seed.",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    help="Seeds trained at once, one process each [default: seeds or cores, "
+    "whichever is fewer].",
+)
+@click.option(
+    "--run-dir",
+    type=click.Path(file_okay=False),
+    help="Where logs, checkpoints and models go; running the same command again "
+    "resumes it [default: results/train/PROBLEM-BITS-ALGO].",
+)
+@click.option(
+    "--set",
+    "sets",
+    multiple=True,
+    metavar="KEY=VALUE",
+    help="An algorithm setting, e.g. --set lr=5e-4 --set hidden=128,128 "
+    "(see docs/training.md).",
+)
+@click.option(
+    "--reward",
+    type=click.Choice(["wait", "wait_norm"]),
+    help="Traffic problems: the reward learned from [default: wait_norm, RESCO's].",
+)
+@click.option(
+    "--variant",
+    metavar="NAME",
+    help="The problem's variant, e.g. paddle --variant hard (= -o variant=NAME).",
+)
+@click.option(
+    "--controlled",
+    metavar="ID,ID,...",
+    help="Traffic problems: the signals to control (= -o controlled=...).",
+)
+@click.option(
+    "-o",
+    "--option",
+    "options",
+    multiple=True,
+    metavar="KEY=VALUE",
+    help="A problem option, e.g. -o end_time=30600 (see `tscobs problems`).",
+)
+@click.option(
+    "--checkpoint-seconds",
+    type=click.FloatRange(min=0.0),
+    default=30.0,
+    show_default=True,
+    help="Least time between checkpoints (one is always written at the end).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@click.option("--quiet", "-q", is_flag=True, help="No line per episode.")
+def train_command(
+    problem_name: str,
+    mask: str,
+    algo: str,
+    episodes: int,
+    n_seeds: int,
+    seed: int,
+    workers: int | None,
+    run_dir: str | None,
+    sets: tuple[str, ...],
+    reward: str | None,
+    variant: str | None,
+    controlled: str | None,
+    options: tuple[str, ...],
+    checkpoint_seconds: float,
+    as_json: bool,
+    quiet: bool,
+) -> None:
+    """Train DQN or PPO agents on a mask (one per intersection on traffic).
+
+    Each seed's per-episode return and metrics go to RUN_DIR/seed-N/log.csv, with the
+    resolved settings in RUN_DIR/settings.json; see `tscobs curves` for plots.
+
+    Example: tscobs train ingolstadt7 --mask phase+wait+queue --algo dqn --seeds 5
+    """
+    import os
+
+    import pandas as pd
+
+    from tscobs.train import make_settings, run_seeds
+    from tscobs.train.summary import curve_summary
+
+    problem, _, _ = _setup(problem_name, options, None, None, variant, controlled)
+    m = problem.space.mask(mask)
+    settings = make_settings(algo, _parse_options(sets, "--set"))
+    from tscobs.problems.traffic import TrafficProblem
+
+    if reward is not None and not isinstance(problem, TrafficProblem):
+        raise SettingsError(
+            f"--reward is for traffic problems; {problem_name} has its env's own reward"
+        )
+    directory = Path(run_dir or f"results/train/{problem.name}-{m.bitstring}-{algo}")
+    if directory.exists() and not directory.is_dir():
+        raise RunError(f"cannot use {str(directory)!r} as a run directory: a file")
+    seeds = list(range(seed, seed + n_seeds))
+    n_workers = workers or min(n_seeds, os.cpu_count() or 1)
+    parsed = _problem_options(options, variant, controlled)
+
+    def progress(s: int, row: dict[str, Any]) -> None:
+        if not quiet:
+            click.echo(_episode_line(s, row, episodes), err=True)
+
+    import torch
+
+    torch.set_num_threads(1)
+    logs = run_seeds(
+        problem,
+        m,
+        algo,
+        directory=directory,
+        seeds=seeds,
+        episodes=episodes,
+        settings=settings,
+        reward=reward,
+        workers=n_workers,
+        problem_name=problem_name,
+        options=parsed,
+        checkpoint_seconds=checkpoint_seconds,
+        progress=progress,
+    )
+    frame = pd.concat(
+        [log.assign(seed=s) for s, log in logs.items()], ignore_index=True
+    )
+    summary = curve_summary(frame, min(10, episodes))
+    if as_json:
+        _json(
+            {
+                "problem": problem.name,
+                "mask": _mask_json(m),
+                "algo": algo,
+                "episodes": episodes,
+                "seeds": seeds,
+                "run_dir": str(directory),
+                "summary": summary,
+            }
+        )
+        return
+    click.echo(
+        f"{problem.name}: {algo} on {m} [{m.bitstring}], {episodes} episodes x "
+        f"{len(seeds)} seeds"
+    )
+    _print_curve_summary(summary, min(10, episodes))
+    click.echo(f"logs, checkpoints and models in {directory}")
+
+
+@click.command("curves")
+@click.argument("run_dirs", nargs=-1, required=True, type=click.Path(file_okay=False))
+@click.option(
+    "--metric",
+    type=click.Choice(list(TRAIN_METRICS)),
+    help="The curve to summarise and plot [default: waiting_time where the runs "
+    "have it, else return].",
+)
+@click.option(
+    "--label",
+    "labels",
+    multiple=True,
+    help="A name per run directory, in order [default: mask (algo)].",
+)
+@click.option(
+    "--last",
+    type=click.IntRange(min=1),
+    default=10,
+    show_default=True,
+    help="Summarise the mean of each seed's last N episodes.",
+)
+@click.option(
+    "--plot",
+    "plot_path",
+    type=click.Path(dir_okay=False),
+    help="Draw mean curves with 95% confidence bands over seeds (.png, .pdf, .svg).",
+)
+@click.option(
+    "--csv",
+    "csv_path",
+    type=click.Path(dir_okay=False),
+    help="Write every run's episode logs as one CSV (with run and seed columns).",
+)
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+def curves_command(
+    run_dirs: tuple[str, ...],
+    metric: str | None,
+    labels: tuple[str, ...],
+    last: int,
+    plot_path: str | None,
+    csv_path: str | None,
+    as_json: bool,
+) -> None:
+    """Compare training runs: a summary table, and curves with confidence bands.
+
+    Example: tscobs curves runs/train/ingolstadt7-11111-dqn
+    runs/train/ingolstadt7-10110-dqn --plot fig5c.png
+    """
+    import pandas as pd
+
+    from tscobs.plots import check_plot_path, plot_curves
+    from tscobs.train.logs import load_logs
+    from tscobs.train.summary import METRICS, run_summary
+
+    if labels and len(labels) != len(run_dirs):
+        raise SettingsError(
+            f"give one --label per run directory ({len(run_dirs)}), got {len(labels)}"
+        )
+    if plot_path:
+        check_plot_path(plot_path)
+    _check_output(csv_path)
+    _check_distinct(None, csv=csv_path, plot=plot_path)
+    for flag, path in (("--csv", csv_path), ("--plot", plot_path)):
+        target = Path(path).resolve() if path else None
+        for directory in run_dirs:
+            if target is not None and target.is_relative_to(Path(directory).resolve()):
+                raise OutputError(
+                    f"{flag} {path!r} is inside the run directory {directory!r}: "
+                    "write it elsewhere"
+                )
+    frames: dict[str, pd.DataFrame] = {}
+    for i, directory in enumerate(run_dirs):
+        frame = load_logs(directory)
+        info = json.loads((Path(directory) / "settings.json").read_text())
+        label = labels[i] if labels else f"{info.get('mask')} ({info.get('algo')})"
+        if label in frames:
+            label = f"{label} [{directory}]"
+        frames[label] = frame
+    if metric is None:
+        metric = (
+            "waiting_time"
+            if all("waiting_time" in f for f in frames.values())
+            else "return"
+        )
+    missing = [label for label, f in frames.items() if metric not in f]
+    if missing:
+        raise RunError(f"run {missing[0]!r} has no {metric!r} in its logs")
+    rows = []
+    report: dict[str, Any] = {}
+    curves: dict[str, Any] = {}
+    for label, frame in frames.items():
+        table = frame.pivot(index="seed", columns="episode", values=metric)
+        curves[label] = table.to_numpy(dtype=float)
+        report[label] = r = run_summary(frame, metric, last)
+        rows.append(
+            [
+                label,
+                str(r["seeds"]),
+                str(r["episodes"]),
+                _fmt(r["first_episode"], 2),
+                _fmt(r["last_mean"], 2),
+                f"[{_fmt(r['ci_low'], 2)}, {_fmt(r['ci_high'], 2)}]",
+                _fmt(r["best"], 2),
+            ]
+        )
+    with Outputs() as out:
+        if csv_path:
+            pd.concat(
+                [f.assign(run=label) for label, f in frames.items()], ignore_index=True
+            ).to_csv(out.temp(csv_path), index=False)
+    if plot_path:
+        plot_curves(curves, plot_path, ylabel=METRICS[metric])
+    if as_json:
+        _json({"metric": metric, "last": last, "runs": report})
+        return
+    click.echo(
+        _table(
+            [
+                "run",
+                "seeds",
+                "episodes",
+                f"{metric}: episode 1",
+                f"last {last}",
+                "95% CI over seeds",
+                "best episode",
+            ],
+            rows,
+        )
+    )
+    if plot_path:
+        click.echo(f"figure written to {plot_path}")

@@ -1,0 +1,292 @@
+"""The ``validate`` command: how well each no-training score predicts trained agents."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import click
+
+from tscobs.cli.common import (
+    _budget_options,
+    _check_distinct,
+    _check_output,
+    _config_option,
+    _parse_options,
+    _problem_options,
+    _progress,
+    _runtime,
+    _setup,
+)
+from tscobs.cli.format import _json, _table
+from tscobs.errors import SettingsError
+from tscobs.outputs import Outputs
+
+if TYPE_CHECKING:
+    from tscobs.features import Mask
+
+
+@click.command("validate")
+@click.argument("problem_name", metavar="PROBLEM", required=False)
+@_config_option
+@click.option(
+    "--masks",
+    "mask_specs",
+    multiple=True,
+    help="A mask of the study (repeatable) [default: every mask of the problem].",
+)
+@click.option(
+    "--algo",
+    "algos",
+    type=click.Choice(["dqn", "ppo"]),
+    multiple=True,
+    help="A learner (repeatable) [default: dqn].",
+)
+@click.option(
+    "--seeds",
+    "n_seeds",
+    type=click.IntRange(min=1),
+    default=3,
+    show_default=True,
+    help="Training seeds per mask and learner (seeds 0, 1, ...).",
+)
+@click.option(
+    "--episodes",
+    type=click.IntRange(min=1),
+    default=100,
+    show_default=True,
+    help="Training episodes per seed.",
+)
+@click.option(
+    "--last",
+    type=click.IntRange(min=1),
+    default=10,
+    show_default=True,
+    help="A mask's trained performance: the mean of each seed's last episodes.",
+)
+@click.option(
+    "--metric",
+    type=click.Choice(["return", "waiting_time", "delay"]),
+    help="What masks are judged by [default: waiting_time on traffic, else return].",
+)
+@click.option(
+    "--run-dir",
+    type=click.Path(file_okay=False),
+    help="The study folder (one train run directory per learner and mask; a "
+    "rerun resumes) [default: results/validity/PROBLEM].",
+)
+@click.option(
+    "--family",
+    "families",
+    multiple=True,
+    help="A random-policy family to score with, as problem options, e.g. "
+    "policy=softmax,temperature=50 (repeatable) [default: the problem's own].",
+)
+@click.option(
+    "--relevance-episodes",
+    type=click.IntRange(min=0),
+    default=100,
+    show_default=True,
+    help="Uniform-random episodes of the relevance scorer (0: skip it).",
+)
+@click.option(
+    "--train/--no-train",
+    default=True,
+    show_default=True,
+    help="Train what is missing first, or judge only the finished seeds.",
+)
+@click.option(
+    "--csv", "csv_path", type=click.Path(dir_okay=False), help="Write the table."
+)
+@click.option(
+    "--plot",
+    "plot_path",
+    type=click.Path(dir_okay=False),
+    help="Scatter plots of each score against trained performance (first learner).",
+)
+@_budget_options
+def validate_command(
+    problem_name: str | None,
+    mask_specs: tuple[str, ...],
+    algos: tuple[str, ...],
+    n_seeds: int,
+    episodes: int,
+    last: int,
+    metric: str | None,
+    run_dir: str | None,
+    families: tuple[str, ...],
+    relevance_episodes: int,
+    train: bool,
+    csv_path: str | None,
+    plot_path: str | None,
+    n_policies: int | None,
+    n_rollouts: int | None,
+    seed: int,
+    tail: float,
+    options: tuple[str, ...],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+    variant: str | None,
+    **run: Any,
+) -> None:
+    """How well does each no-training score predict what trained agents reach?
+
+    Trains every mask with each learner over several seeds (resumable train run
+    directories), then ranks the masks by each scorer (random-policy tails, short
+    training, a relevance score from uniform-random rollouts, mask size) and reports
+    rank correlations with bootstrap CIs, the regret of each scorer's top mask, the
+    rank of its climb's mask, and its cost in episodes. Example: tscobs validate
+    gridworld --algo dqn --episodes 200
+    """
+    from tscobs.evaluate import check_budget
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import HIGHER_IS_BETTER, Family, run_study
+
+    controlled = run.pop("controlled")
+    problem, n_policies, n_rollouts = _setup(
+        problem_name or "", options, n_policies, n_rollouts, variant, controlled
+    )
+    assert problem_name is not None
+    from tscobs.problems.traffic import TrafficProblem
+
+    is_traffic = isinstance(problem, TrafficProblem)
+    metric = metric or ("waiting_time" if is_traffic else "return")
+    if metric != "return" and not is_traffic:
+        raise SettingsError(f"--metric {metric} is for traffic problems; use return")
+    if last > episodes:
+        raise SettingsError(f"--last {last} is more than --episodes {episodes}")
+    masks = (
+        [problem.space.mask(m) for m in mask_specs]
+        if mask_specs
+        else problem.space.masks()
+    )
+    if len(set(masks)) < 3:
+        raise SettingsError("a validity study needs at least 3 distinct masks")
+    learners = list(dict.fromkeys(algos or ("dqn",)))
+    check_budget(n_policies, n_rollouts, tail, seed, "paired")
+    base = _problem_options(options, variant, controlled)
+    fams = [
+        Family(
+            f"{problem.name}, {n_policies} x {n_rollouts}",
+            problem,
+            n_policies,
+            n_rollouts,
+            tail,
+        )
+    ]
+    for spec_text in families:
+        extra = _parse_options(spec_text.split(","), "--family")
+        fam_problem = make_problem(problem_name, {**base, **extra})
+        label = ",".join(f"{k}={v}" for k, v in extra.items())
+        fams.append(Family(label, fam_problem, n_policies, n_rollouts, tail))
+    if families:
+        fams = fams[1:]
+    root = Path(run_dir or f"results/validity/{problem.name}")
+    _check_output(csv_path)
+    if plot_path:
+        from tscobs.plots import check_plot_path
+
+        check_plot_path(plot_path)
+    _check_distinct(run, csv=csv_path, plot=plot_path)
+    import torch
+
+    torch.set_num_threads(1)
+
+    def on_run(algo: str, mask: Mask) -> None:
+        if not quiet:
+            click.echo(f"training {algo} on {mask} [{mask.bitstring}]", err=True)
+
+    with _runtime(run) as (runner, db), _progress(None, quiet) as progress:
+        study = run_study(
+            problem,
+            masks,
+            learners,
+            root,
+            seeds=list(range(n_seeds)),
+            episodes=episodes,
+            last=last,
+            metric=metric,
+            families=fams,
+            relevance_episodes=relevance_episodes,
+            seed=seed,
+            executor=runner,
+            store=db,
+            train=train,
+            problem_name=problem_name,
+            options=base,
+            workers=int(run.get("workers") or 1),
+            on_run=on_run,
+            progress=progress,
+        )
+    frame = study.to_frame()
+    with Outputs() as out:
+        if csv_path:
+            frame.to_csv(out.temp(csv_path), index=False)
+    if plot_path:
+        from tscobs.plots import plot_validity
+
+        first = learners[0]
+        plot_validity(
+            study.scores,
+            {m: t.mean for m, t in study.truth[first].items()},
+            plot_path,
+            ylabel=f"{metric} ({first})",
+            title=f"{problem.name}: scores against trained {first}",
+        )
+    if as_json:
+        _json(
+            {
+                "command": "validate",
+                "problem": problem.name,
+                "metric": metric,
+                "higher_is_better": HIGHER_IS_BETTER[metric],
+                "run_dir": str(root),
+                "training_episodes": study.training_episodes,
+                "truth": study.truth_frame().to_dict("records"),
+                "scorers": frame.to_dict("records"),
+            }
+        )
+        return
+    for algo in learners:
+        truth = study.truth[algo]
+        click.echo(
+            f"{problem.name}: {algo}, {len(truth)} of {len(masks)} masks trained "
+            f"({n_seeds} seeds x {episodes} episodes; {metric} over the last {last}); "
+            f"training every mask costs {study.training_episodes[algo]:,} episodes"
+        )
+        if not study.reports[algo]:
+            click.echo("  fewer than 3 masks trained: nothing to judge yet")
+            continue
+        click.echo(
+            _table(
+                [
+                    "scorer",
+                    "Spearman [95% CI]",
+                    "Kendall",
+                    "top",
+                    "regret",
+                    "climb",
+                    "rank",
+                    "episodes",
+                    "cost",
+                ],
+                [
+                    [
+                        r.name,
+                        f"{r.spearman[0]:+.2f} [{r.spearman[1]:+.2f}, "
+                        f"{r.spearman[2]:+.2f}]",
+                        f"{r.kendall[0]:+.2f}",
+                        r.top.bitstring,
+                        f"{r.regret:.3g} ({r.regret_share:.0%})",
+                        r.climb.bitstring,
+                        str(r.climb_rank),
+                        f"{r.episodes:,}",
+                        f"{r.cost_ratio:.2f}",
+                    ]
+                    for r in study.reports[algo]
+                ],
+            )
+        )
+    if plot_path:
+        click.echo(f"figure written to {plot_path}")
