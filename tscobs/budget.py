@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from numbers import Integral
 from typing import TYPE_CHECKING
 
-from tscobs.errors import TscobsError
+from tscobs.errors import BudgetError
 
 if TYPE_CHECKING:
     from tscobs.features import Mask
@@ -63,21 +63,21 @@ def check_budget(
     (:func:`tscobs.stats.check_test_budget`).
     """
     if not _positive_int(n_policies):
-        raise TscobsError(
+        raise BudgetError(
             f"the number of policies must be a positive integer, got {n_policies!r}"
         )
     if not _positive_int(n_rollouts):
-        raise TscobsError(
+        raise BudgetError(
             f"the number of rollouts must be a positive integer, got {n_rollouts!r}"
         )
     if not 0.0 < float(tail) <= 1.0:
-        raise TscobsError(f"tail must be in (0, 1], got {tail}")
+        raise BudgetError(f"tail must be in (0, 1], got {tail}")
     if not isinstance(seed, Integral) or isinstance(seed, bool) or int(seed) < 0:
-        raise TscobsError(f"the seed must be a non-negative integer, got {seed!r}")
+        raise BudgetError(f"the seed must be a non-negative integer, got {seed!r}")
     need = int(n_policies) * int(n_rollouts) * BYTES_PER_ROLLOUT
     have = _memory()
     if have and need > have / 2:
-        raise TscobsError(
+        raise BudgetError(
             f"{n_policies:,} policies x {n_rollouts:,} rollouts need about "
             f"{need / 2**30:,.1f} GiB of memory for their returns and metrics, and "
             f"this machine has {have / 2**30:,.1f} GiB: lower --policies or --rollouts"
@@ -112,7 +112,7 @@ class Budget:
     def __post_init__(self) -> None:
         check_budget(self.n_policies, self.n_rollouts, self.tail, self.seed)
         if not _positive_int(self.batch_size):
-            raise TscobsError(
+            raise BudgetError(
                 f"batch_size must be a positive integer, got {self.batch_size!r}"
             )
 

@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from tscobs import stats
-from tscobs.errors import TscobsError
+from tscobs.errors import CostsError, SettingsError
 from tscobs.features import FeatureSpace, Mask
 
 __all__ = [
@@ -68,14 +68,14 @@ class SensorCosts:
         """Refuse negative costs."""
         for name, (cost, _) in self.sensors.items():
             if not cost >= 0:
-                raise TscobsError(f"sensor {name!r} has a negative cost {cost}")
+                raise CostsError(f"sensor {name!r} has a negative cost {cost}")
 
     def check(self, space: FeatureSpace) -> None:
         """Raise unless every group of ``space`` is free or provided by a sensor."""
         provided = set(self.free).union(*(g for _, g in self.sensors.values()))
         missing = [g for g in space.groups if g not in provided]
         if missing:
-            raise TscobsError(
+            raise CostsError(
                 f"no sensor provides feature group {missing[0]!r}; add it to a "
                 "sensor's 'provides' or to 'free' in the costs"
             )
@@ -100,7 +100,7 @@ class SensorCosts:
                         best = key
         if best is None:
             missing = sorted(need - set().union(*(g for _, g in self.sensors.values())))
-            raise TscobsError(f"no sensor provides feature group {missing[0]!r}")
+            raise CostsError(f"no sensor provides feature group {missing[0]!r}")
         return best[0], best[2]
 
     def cost(self, mask: Mask) -> float:
@@ -142,20 +142,20 @@ def load_costs(path: str | os.PathLike[str]) -> SensorCosts:
 
     p = Path(path)
     if not p.is_file():
-        raise TscobsError(f"costs file {str(p)!r} does not exist")
+        raise CostsError(f"costs file {str(p)!r} does not exist")
     try:
         data = yaml.safe_load(p.read_text()) or {}
     except yaml.YAMLError as error:
         first = str(error).strip().splitlines()[0]
-        raise TscobsError(f"costs file {str(p)!r} is not valid YAML: {first}") from None
+        raise CostsError(f"costs file {str(p)!r} is not valid YAML: {first}") from None
     if not isinstance(data, dict) or not isinstance(data.get("sensors"), dict):
-        raise TscobsError(
+        raise CostsError(
             f"costs file {str(p)!r} needs a 'sensors' mapping: name -> "
             "{cost: NUMBER, provides: [GROUP, ...]}"
         )
     unknown_keys = sorted(set(data) - {"sensors", "free"})
     if unknown_keys:
-        raise TscobsError(
+        raise CostsError(
             f"unknown key {unknown_keys[0]!r} in costs file {str(p)!r}; valid: "
             "free, sensors"
         )
@@ -166,26 +166,26 @@ def load_costs(path: str | os.PathLike[str]) -> SensorCosts:
             or "cost" not in entry
             or "provides" not in entry
         ):
-            raise TscobsError(
+            raise CostsError(
                 f"sensor {name!r} in {str(p)!r} needs 'cost' and 'provides'"
             )
         try:
             cost = float(entry["cost"])
         except (TypeError, ValueError):
-            raise TscobsError(
+            raise CostsError(
                 f"sensor {name!r} in {str(p)!r}: cost {entry['cost']!r} is not a number"
             ) from None
         provides = entry["provides"]
         if not isinstance(provides, list) or not all(
             isinstance(g, str) for g in provides
         ):
-            raise TscobsError(
+            raise CostsError(
                 f"sensor {name!r} in {str(p)!r}: 'provides' must be a list of groups"
             )
         sensors[str(name)] = (cost, frozenset(provides))
     free = data.get("free", [])
     if not isinstance(free, list):
-        raise TscobsError(f"'free' in {str(p)!r} must be a list of groups")
+        raise CostsError(f"'free' in {str(p)!r} must be a list of groups")
     return SensorCosts(sensors, frozenset(str(g) for g in free))
 
 
@@ -243,18 +243,18 @@ def cheapest_adequate(
     Ties in cost go to the greater tail mean, then to fewer groups.
     """
     if not evaluations:
-        raise TscobsError("no evaluated mask to choose from")
+        raise SettingsError("no evaluated mask to choose from")
     if not 0.0 < alpha < 1.0:
-        raise TscobsError(f"alpha must be in (0, 1), got {alpha}")
+        raise SettingsError(f"alpha must be in (0, 1), got {alpha}")
     if not (margin >= 0 and math.isfinite(margin)):
-        raise TscobsError(f"margin must be a number >= 0, got {margin}")
+        raise SettingsError(f"margin must be a number >= 0, got {margin}")
     stats.check_test(test)
     masks = list(evaluations)
     costs.check(masks[0].space)
     if best is None:
         best = max(masks, key=lambda m: evaluations[m].tail_mean)
     elif best not in evaluations:
-        raise TscobsError(f"the reference mask {best} was not evaluated")
+        raise SettingsError(f"the reference mask {best} was not evaluated")
     best_means = np.asarray(evaluations[best].policy_means)
     tail = evaluations[best].tail
     cost = {m: costs.cost(m) for m in masks}

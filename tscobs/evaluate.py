@@ -26,7 +26,7 @@ from tscobs.budget import (
     check_budget,
     tasks,
 )
-from tscobs.errors import InvalidMaskError, TscobsError
+from tscobs.errors import InvalidMaskError, SettingsError
 from tscobs.evaluator import Evaluation, Evaluator, Progress, opened_store
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
@@ -88,7 +88,7 @@ def evaluator_for(
         }
         extra = [k for k, v in given.items() if v is not None]
         if extra:
-            raise TscobsError(
+            raise SettingsError(
                 f"{', '.join(extra)} belong to the Evaluator: give them when making "
                 "it, not with it"
             )

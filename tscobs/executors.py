@@ -33,7 +33,16 @@ from collections.abc import Iterator, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
-from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.errors import (
+    ExecutorError,
+    MissingExtraError,
+    NotStoredError,
+    SettingsError,
+    TaskFailedError,
+    TscobsError,
+    UnknownNameError,
+    unknown,
+)
 from tscobs.interrupts import exit_with_parent, ignore_ctrl_c, starting_workers
 from tscobs.problems.base import Problem, Rollouts
 from tscobs.tasks import Task
@@ -54,25 +63,6 @@ __all__ = [
 
 EXECUTORS = ("serial", "process", "ray", "stored")
 DEFAULT_RETRIES = 3
-
-
-class TaskFailedError(TscobsError, RuntimeError):
-    """A task failed on every try."""
-
-    def __init__(self, task: Task, tries: int, cause: BaseException | str) -> None:
-        policies = task.policies
-        span = (
-            f"{policies[0]}..{policies[-1]}" if len(policies) > 1 else str(policies[0])
-        )
-        super().__init__(
-            f"task failed {tries} times: mask {task.mask} ({task.mask.bitstring}), "
-            f"policies {span}, seed {task.seed}: {cause}"
-        )
-        self.task = task
-
-
-class NotStoredError(TscobsError, LookupError):
-    """A replay needed rollouts that its store does not hold."""
 
 
 class Runner(Protocol):
@@ -249,7 +239,7 @@ class Processes:
     ) -> None:
         self.workers = int(workers or os.cpu_count() or 1)
         if self.workers < 1:
-            raise TscobsError(f"workers must be at least 1, got {workers}")
+            raise SettingsError(f"workers must be at least 1, got {workers}")
         self.retries = retries
         self._pool: cf.ProcessPoolExecutor | None = None
         self._key: str | None = None
@@ -387,7 +377,7 @@ class RayExecutor:
         try:
             import ray
         except ImportError:
-            raise TscobsError(
+            raise MissingExtraError(
                 "the ray executor needs Ray: pip install 'tscobs[ray]'"
             ) from None
         self._ray = ray
@@ -406,7 +396,7 @@ class RayExecutor:
             try:
                 ray.init(**kwargs)
             except (ConnectionError, RuntimeError, ValueError) as error:
-                raise TscobsError(
+                raise ExecutorError(
                     f"cannot reach a Ray cluster at {address}: {error}"
                 ) from None
             self._started = True
@@ -429,7 +419,7 @@ class RayExecutor:
         except TaskFailedError:
             raise
         except ray.exceptions.RayError as error:
-            raise TscobsError(f"Ray failed: {error}") from None
+            raise ExecutorError(f"Ray failed: {error}") from None
 
     def close(self) -> None:
         """Shut down a local cluster this executor started."""
@@ -472,7 +462,7 @@ def _check_reachable(address: str, timeout: float = RAY_CONNECT_SECONDS) -> None
             pass
     except OSError as error:
         reason = error.strerror or type(error).__name__
-        raise TscobsError(
+        raise ExecutorError(
             f"cannot reach a Ray cluster at {address} ({reason}, after at most "
             f"{timeout:g} s); start one with 'ray start --head' or check the address"
         ) from None
@@ -500,4 +490,4 @@ def make_executor(
         return External(spec, retries)
     if hasattr(spec, "run") and hasattr(spec, "close"):
         return spec
-    raise TscobsError(f"cannot run tasks on {spec!r}: give a name or an Executor")
+    raise SettingsError(f"cannot run tasks on {spec!r}: give a name or an Executor")

@@ -23,7 +23,7 @@ import pandas as pd
 
 from tscobs import stats
 from tscobs.budget import Budget
-from tscobs.errors import TscobsError
+from tscobs.errors import ProblemError, SettingsError
 from tscobs.evaluate import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.features import Mask
 from tscobs.problems.base import Problem
@@ -215,7 +215,7 @@ def rank(
     """
     stats.check_test(test)
     if not entries:
-        raise TscobsError("no observation space to rank")
+        raise SettingsError("no observation space to rank")
     with evaluator_for(
         problem,
         n_policies,
@@ -232,7 +232,7 @@ def rank(
         space = ev.problem.space
         missing = sorted({g for e in entries for g in e.groups} - set(space.groups))
         if missing:
-            raise TscobsError(
+            raise ProblemError(
                 f"problem {ev.problem.name} has no feature group {missing[0]!r}; the "
                 f"catalogue needs groups {'+'.join(GROUPS)}"
             )

@@ -12,7 +12,7 @@ import tempfile
 from pathlib import Path
 from types import TracebackType
 
-from tscobs.errors import TscobsError
+from tscobs.errors import OutputError, TscobsError
 
 __all__ = ["Outputs", "check_writable"]
 
@@ -22,13 +22,13 @@ def check_writable(path: str | os.PathLike[str]) -> Path:
     target = Path(path)
     folder = target.parent
     if not folder.is_dir():
-        raise TscobsError(
+        raise OutputError(
             f"cannot write {str(target)!r}: folder {str(folder)!r} does not exist"
         )
     if target.is_dir():
-        raise TscobsError(f"cannot write {str(target)!r}: it is a folder")
+        raise OutputError(f"cannot write {str(target)!r}: it is a folder")
     if not os.access(folder, os.W_OK | os.X_OK):
-        raise TscobsError(
+        raise OutputError(
             f"cannot write {str(target)!r}: folder {str(folder)!r} is not writable"
         )
     return target
@@ -59,7 +59,7 @@ class Outputs:
                 prefix=f".{final.name}.", suffix=final.suffix, dir=final.parent
             )
         except OSError as error:
-            raise TscobsError(
+            raise OutputError(
                 f"cannot write {str(target)!r}: {error.strerror}"
             ) from None
         os.close(fd)
@@ -83,14 +83,14 @@ class Outputs:
             except OSError as failure:
                 name = self._target(failure.filename)
                 self._discard()
-                raise TscobsError(
+                raise OutputError(
                     f"cannot write {name!r}: {failure.strerror}"
                 ) from None
         else:
             name = self._target(getattr(error, "filename", None))
             self._discard()
             if isinstance(error, OSError) and not isinstance(error, TscobsError):
-                raise TscobsError(
+                raise OutputError(
                     f"cannot write {name or 'an output'!r}: {error.strerror}"
                 ) from None
 

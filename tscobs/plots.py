@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from tscobs.errors import TscobsError
+from tscobs.errors import MissingExtraError, OutputError, SettingsError
 from tscobs.evaluate import Evaluation
 from tscobs.outputs import Outputs
 
@@ -30,7 +30,7 @@ def _pyplot() -> Any:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        raise TscobsError(
+        raise MissingExtraError(
             "plotting needs matplotlib: pip install 'tscobs[plot]'"
         ) from None
     return plt
@@ -52,12 +52,12 @@ def check_plot_path(path: str | os.PathLike[str]) -> Path:
     p = Path(path)
     suffix = p.suffix.lower().lstrip(".")
     if suffix not in FORMATS:
-        raise TscobsError(
+        raise OutputError(
             f"cannot write a figure to {str(p)!r}: use a name ending in "
             f"{', '.join('.' + f for f in FORMATS)}"
         )
     if not p.parent.is_dir():
-        raise TscobsError(
+        raise OutputError(
             f"cannot write {str(p)!r}: folder {str(p.parent)!r} does not exist"
         )
     return p
@@ -85,7 +85,7 @@ def plot_tails(
     """
     target = check_plot_path(path)
     if not evaluations:
-        raise TscobsError("nothing to plot: no evaluations given")
+        raise SettingsError("nothing to plot: no evaluations given")
     plt = _pyplot()
     tails = [ev.right_tail for ev in evaluations]
     pooled = np.concatenate(tails)
@@ -153,7 +153,7 @@ def plot_curves(
 
     target = check_plot_path(path)
     if not curves:
-        raise TscobsError("nothing to plot: no curves given")
+        raise SettingsError("nothing to plot: no curves given")
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 4.2), dpi=120)
     for label, values in curves.items():
@@ -193,7 +193,7 @@ def plot_validity(
     plt = _pyplot()
     names = [n for n in scores if any(m in truth for m in scores[n])]
     if not names:
-        raise TscobsError("no scorer has a mask with a trained value to plot")
+        raise SettingsError("no scorer has a mask with a trained value to plot")
     cols = min(4, len(names))
     rows = (len(names) + cols - 1) // cols
     fig, axes = plt.subplots(

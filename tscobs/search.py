@@ -22,7 +22,13 @@ from typing import Any, Literal
 import pandas as pd
 
 from tscobs import stats
-from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.errors import (
+    BudgetError,
+    InvalidMaskError,
+    SettingsError,
+    UnknownNameError,
+    unknown,
+)
 from tscobs.evaluate import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
@@ -226,7 +232,7 @@ def _starts(problem: Problem, start: MaskLike | Sequence[MaskLike]) -> list[Mask
         return [space.mask(start)]
     starts = list(start)
     if not starts:
-        raise TscobsError("no start mask given")
+        raise InvalidMaskError("no start mask given")
     return [space.mask(s) for s in starts]
 
 
@@ -304,7 +310,7 @@ def hill_climb(
     stats.check_test(test)
     stats.check_correction(correction)
     if not 0.0 < alpha < 1.0:
-        raise TscobsError(f"alpha must be in (0, 1), got {alpha}")
+        raise SettingsError(f"alpha must be in (0, 1), got {alpha}")
     if strategy not in STRATEGIES:
         raise UnknownNameError(unknown("strategy", strategy, STRATEGIES))
     with evaluator_for(
@@ -563,12 +569,12 @@ def check_design(
         return None
     race = sequential or SequentialDesign()
     if test not in stats.PAIRED_TESTS:
-        raise TscobsError(
+        raise SettingsError(
             f"the sequential design uses a paired test; --test {test} is not one "
             f"({', '.join(stats.PAIRED_TESTS)})"
         )
     if strategy != "best":
-        raise TscobsError(
+        raise SettingsError(
             "the sequential design races every neighbour at once: use --strategy best"
         )
     from tscobs.sequential import looks
@@ -576,7 +582,7 @@ def check_design(
     first = looks(n_policies, race.batch, race.first_look)[0]
     if stats.tail_size(first, tail) < stats.MIN_PAIRED_TAIL:
         need = math.ceil((stats.MIN_PAIRED_TAIL - 1e-9) / tail)
-        raise TscobsError(
+        raise BudgetError(
             f"the sequential design's first look ({first} policies, tail {tail}) "
             f"keeps fewer than {stats.MIN_PAIRED_TAIL} policies in the tail: the "
             f"first look needs {need} policies (--look-every {math.ceil(need / 2)} "

@@ -32,7 +32,7 @@ from functools import lru_cache
 import numpy as np
 from scipy import stats as sps
 
-from tscobs.errors import TscobsError
+from tscobs.errors import SettingsError
 
 __all__ = ["DESIGNS", "SequentialDesign", "efficacy_boundaries", "looks"]
 
@@ -46,7 +46,9 @@ def looks(n_policies: int, batch: int, first: int | None = None) -> list[int]:
     ``first`` is the size of the first look (default: ``batch``).
     """
     if batch < 1:
-        raise TscobsError(f"the batch of a sequential design must be >= 1, got {batch}")
+        raise SettingsError(
+            f"the batch of a sequential design must be >= 1, got {batch}"
+        )
     start = max(1, min(int(first or batch), n_policies))
     points = list(range(start, n_policies, batch))
     return [*points, n_policies] if not points or points[-1] != n_policies else points
@@ -94,11 +96,11 @@ class SequentialDesign:
 
     def __post_init__(self) -> None:
         if int(self.batch) < 1:
-            raise TscobsError(
+            raise SettingsError(
                 f"the batch of a sequential design must be >= 1, got {self.batch}"
             )
         if not math.isfinite(self.futility):
-            raise TscobsError(f"futility must be a number, got {self.futility}")
+            raise SettingsError(f"futility must be a number, got {self.futility}")
 
     @property
     def first_look(self) -> int:

@@ -44,7 +44,7 @@ from typing import Any, Literal
 import numpy as np
 from scipy import stats as sps
 
-from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.errors import StatsError, UnknownNameError, unknown
 
 __all__ = [
     "CORRECTIONS",
@@ -87,10 +87,6 @@ MIN_PAIRED_TAIL = 5
 """The fewest policies a tail may hold for the paired tests."""
 CORRECTIONS = ("holm", "bonferroni", "none")
 """Multiple-comparison corrections for one search step's p-values."""
-
-
-class StatsError(TscobsError, ValueError):
-    """A statistical comparison that cannot be made with the data given."""
 
 
 @dataclass(frozen=True)
@@ -610,10 +606,10 @@ def t_interval(
         has a NaN interval.
     """
     if not 0.0 < confidence < 1.0:
-        raise TscobsError(f"confidence must be in (0, 1), got {confidence}")
+        raise StatsError(f"confidence must be in (0, 1), got {confidence}")
     x = np.asarray(samples, dtype=np.float64)
     if x.ndim != 2:
-        raise TscobsError(f"samples must be 2-d (runs x points), got shape {x.shape}")
+        raise StatsError(f"samples must be 2-d (runs x points), got shape {x.shape}")
     n = np.sum(~np.isnan(x), axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
         mean = np.where(n > 0, np.nansum(x, axis=0) / np.maximum(n, 1), np.nan)

@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from tscobs.errors import TscobsError
+from tscobs.errors import StoreError, StoreWriteError, TscobsError
 
 __all__ = [
     "APPLICATION_ID",
@@ -79,18 +79,6 @@ CREATE TABLE IF NOT EXISTS searches (
     result TEXT NOT NULL
 );
 """
-
-
-class StoreError(TscobsError, ValueError):
-    """A store file that cannot be used (not SQLite, another application's, newer)."""
-
-
-class StoreWriteError(TscobsError, OSError):
-    """The store could not be written: the disk is full, or a write failed.
-
-    What was stored before is kept (the failed transaction is rolled back), so the same
-    command resumes from there once the write can succeed.
-    """
 
 
 _SQLITE_MAGIC = b"SQLite format 3\x00"

@@ -54,9 +54,9 @@ def __getattr__(name: str) -> Any:
     try:
         import torch  # noqa: F401
     except ImportError:
-        from tscobs.errors import TscobsError
+        from tscobs.errors import MissingExtraError
 
-        raise TscobsError(
+        raise MissingExtraError(
             "training needs PyTorch: pip install 'tscobs[train]'"
         ) from None
     return getattr(importlib.import_module(f"{__name__}.{_HOMES[name]}"), name)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from tscobs.errors import TscobsError
+from tscobs.errors import RunError
 
 __all__ = ["load_logs"]
 
@@ -23,19 +23,19 @@ def load_logs(directory: str | os.PathLike[str]) -> pd.DataFrame:
         folder.glob("seed-*/log.csv"), key=lambda p: int(p.parent.name.split("-")[1])
     )
     if not (folder / "settings.json").is_file() or not logs:
-        raise TscobsError(f"{str(folder)!r} holds no tscobs training run (no logs)")
+        raise RunError(f"{str(folder)!r} holds no tscobs training run (no logs)")
     frames = []
     for path in logs:
         try:
             frame = pd.read_csv(path)
         except (pd.errors.EmptyDataError, pd.errors.ParserError, UnicodeDecodeError):
-            raise TscobsError(f"{str(path)!r} is not a training log") from None
+            raise RunError(f"{str(path)!r} is not a training log") from None
         if "episode" not in frame:
-            raise TscobsError(f"{str(path)!r} is not a training log (no episodes)")
+            raise RunError(f"{str(path)!r} is not a training log (no episodes)")
         if frame.empty:  # a seed that has not finished its first episode
             continue
         frame.insert(0, "seed", int(path.parent.name.split("-", 1)[1]))
         frames.append(frame)
     if not frames:
-        raise TscobsError(f"{str(folder)!r} holds no finished episode yet")
+        raise RunError(f"{str(folder)!r} holds no finished episode yet")
     return pd.concat(frames, ignore_index=True)

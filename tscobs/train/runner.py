@@ -33,7 +33,14 @@ import pandas as pd
 import torch
 
 from tscobs import seeding
-from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.errors import (
+    RunError,
+    SettingsError,
+    TrainingError,
+    TscobsError,
+    UnknownNameError,
+    unknown,
+)
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
 from tscobs.train.dqn import DQN, DQNSettings
@@ -84,7 +91,7 @@ def make_settings(algo: str, values: Mapping[str, Any] | None = None) -> Setting
     try:
         return cls(**kwargs)
     except ValueError as error:
-        raise TscobsError(str(error)) from None
+        raise SettingsError(str(error)) from None
 
 
 def _coerce(algo: str, key: str, value: Any, default: Any) -> Any:
@@ -111,7 +118,7 @@ def _coerce(algo: str, key: str, value: Any, default: Any) -> Any:
             bool: "true or false",
             int: "an integer",
         }
-        raise TscobsError(
+        raise SettingsError(
             f"{algo} setting {key}={value!r} must be "
             f"{kind.get(type(default), 'a number')}"
         ) from None
@@ -163,7 +170,7 @@ def _finished_log(path: Path, episodes: int) -> pd.DataFrame | None:
     done = 0 if log is None or "episode" not in log else len(log)
     if log is not None and done == episodes:
         return log
-    raise TscobsError(
+    raise RunError(
         f"{str(path)!r} holds {done} of {episodes} episodes and no checkpoint to "
         "resume from; remove that seed's folder to train it again, or use another "
         "run directory (--run-dir)"
@@ -209,9 +216,9 @@ def train(
     learner_cls, settings_cls = ALGORITHMS[algo]
     settings = settings if settings is not None else settings_cls()
     if not isinstance(settings, settings_cls):
-        raise TscobsError(f"{algo} needs {settings_cls.__name__}, got {settings!r}")
+        raise SettingsError(f"{algo} needs {settings_cls.__name__}, got {settings!r}")
     if episodes < 1:
-        raise TscobsError(f"episodes must be at least 1, got {episodes}")
+        raise SettingsError(f"episodes must be at least 1, got {episodes}")
     m = problem.space.mask(mask)
     identity = {
         "algo": algo,
@@ -230,12 +237,12 @@ def train(
             try:
                 checkpoint = torch.load(path, weights_only=False)
             except Exception as error:
-                raise TscobsError(
+                raise RunError(
                     f"cannot read checkpoint {str(path)!r} ({type(error).__name__}); "
                     "remove it to start this seed again"
                 ) from None
             if checkpoint.get("identity") != identity:
-                raise TscobsError(
+                raise RunError(
                     f"{str(folder)!r} holds a run with other settings; use another "
                     "run directory (--run-dir)"
                 )
@@ -415,9 +422,9 @@ def run_seeds(
     m = problem.space.mask(mask)
     settings = settings if settings is not None else make_settings(algo)
     if not seeds:
-        raise TscobsError("give at least one seed")
+        raise SettingsError("give at least one seed")
     if len(set(seeds)) != len(seeds):
-        raise TscobsError(f"a seed is listed twice in {list(seeds)}")
+        raise SettingsError(f"a seed is listed twice in {list(seeds)}")
     folder = Path(directory)
     described = _describe(
         problem_name or problem.name,
@@ -434,12 +441,12 @@ def run_seeds(
         try:
             existing = json.loads(settings_path.read_text())
         except (OSError, ValueError):
-            raise TscobsError(
+            raise RunError(
                 f"{str(settings_path)!r} is not a tscobs run's settings file"
             ) from None
         for key, value in described.items():
             if existing.get(key) != value:
-                raise TscobsError(
+                raise RunError(
                     f"{str(folder)!r} holds another training study ({key} is "
                     f"{existing.get(key)!r}, not {value!r}); use another run directory "
                     "(--run-dir)"
@@ -447,7 +454,7 @@ def run_seeds(
         known = [int(s) for s in existing.get("seeds", [])]
     else:
         if folder.exists() and any(folder.iterdir()):
-            raise TscobsError(
+            raise RunError(
                 f"{str(folder)!r} is not empty and holds no tscobs training run; use "
                 "another run directory (--run-dir)"
             )
@@ -567,4 +574,4 @@ def _run_parallel(
         messages.close()
         messages.join_thread()
     if failure is not None:
-        raise TscobsError(failure)
+        raise TrainingError(failure)

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from tscobs.errors import TscobsError
+from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
 
 __all__ = [
@@ -134,7 +134,7 @@ def ground_truth(
             [1, episodes].
     """
     if not 1 <= last <= episodes:
-        raise TscobsError(f"last must be in [1, {episodes}], got {last}")
+        raise SettingsError(f"last must be in [1, {episodes}], got {last}")
     out: dict[Mask, Truth] = {}
     for mask in masks:
         folder = run_dir(root, algo, mask)
@@ -146,7 +146,7 @@ def ground_truth(
             if len(log) < episodes:
                 continue
             if metric not in log:
-                raise TscobsError(f"{str(log_path)!r} has no {metric!r} column")
+                raise RunError(f"{str(log_path)!r} has no {metric!r} column")
             values.append(float(log[metric].iloc[episodes - last : episodes].mean()))
             seeds.append(int(log_path.parent.name[5:]))
         if values:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from tscobs.errors import TscobsError
+from tscobs.errors import SettingsError
 from tscobs.features import Mask
 from tscobs.validity.runs import Truth
 
@@ -202,7 +202,7 @@ def judge(
 
     masks = sorted((m for m in scores if m in truth), key=lambda m: m.bitstring)
     if len(masks) < 3:
-        raise TscobsError(
+        raise SettingsError(
             f"scorer {name}: only {len(masks)} masks have both a score and a "
             "trained value; the correlation needs at least 3"
         )

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from tscobs.errors import TscobsError
+from tscobs.errors import UnknownNameError
 from tscobs.features import Mask
 from tscobs.validity.runs import (
     HIGHER_IS_BETTER,
@@ -164,7 +164,7 @@ def run_study(
     from tscobs.search import hill_climb
 
     if metric not in HIGHER_IS_BETTER:
-        raise TscobsError(
+        raise UnknownNameError(
             f"unknown metric {metric!r}; valid: {', '.join(HIGHER_IS_BETTER)}"
         )
     if train:

@@ -28,8 +28,15 @@ from tscobs.envs.tsc import metrics as metrics_mod
 from tscobs.envs.tsc import observations, rewards, sumo
 from tscobs.envs.tsc.network import Scenario, custom, scenario
 from tscobs.envs.tsc.observations import VEHICLES, Measurement, Tracker
-from tscobs.envs.tsc.signals import SignalError, build_signal
-from tscobs.errors import TscobsError
+from tscobs.envs.tsc.signals import build_signal
+from tscobs.errors import (
+    EnvStateError,
+    ProblemError,
+    ScenarioError,
+    SignalError,
+    TscobsError,
+    UnknownNameError,
+)
 
 __all__ = ["TrafficSignalEnv", "parallel_env"]
 
@@ -90,7 +97,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         render_mode: str | None = None,
     ) -> None:
         if render_mode not in (None, "human"):
-            raise TscobsError(
+            raise UnknownNameError(
                 f"unknown render_mode {render_mode!r}; valid: None, 'human' (SUMO's "
                 "GUI)"
             )
@@ -109,7 +116,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self.groups, self.scale = observations.resolve(features, scale)
         self.reward_fn = rewards.resolve(reward)
         if max_green is not None and max_green < sc.step_length:
-            raise TscobsError(
+            raise ProblemError(
                 f"max_green must be at least the step length ({sc.step_length} s), "
                 f"got {max_green}"
             )
@@ -119,7 +126,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self.gui = gui
         self.distance = float(distance)
         if int(cells) < 1 or float(cell_length) <= 0:
-            raise TscobsError(
+            raise ProblemError(
                 "cells must be at least 1 and cell_length positive, got "
                 f"cells={cells}, cell_length={cell_length}"
             )
@@ -211,7 +218,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         libsumo module itself (``libsumo-inprocess``).
         """
         if not self._running:
-            raise TscobsError("no simulation is running: call reset() first")
+            raise EnvStateError("no simulation is running: call reset() first")
         return self._conn
 
     def phase(self, agent: str) -> int:
@@ -269,7 +276,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
     def _start(self, seed: int) -> None:
         global _LIBSUMO_OWNER
         if self._closed:
-            raise TscobsError("this env has been closed")
+            raise EnvStateError("this env has been closed")
         self._stop()
         if self.backend == "libsumo" and sumo.ISOLATED and not self.gui:
             if self._worker is None:
@@ -385,9 +392,9 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
     ]:
         """Apply one action per agent and advance one decision step."""
         if not self.agents:
-            raise TscobsError("the episode is over: call reset() first")
+            raise EnvStateError("the episode is over: call reset() first")
         if not self._running:
-            raise TscobsError(
+            raise EnvStateError(
                 "this env's simulation was taken over by another env in this process "
                 "(in-process libsumo runs one simulation per process): use "
                 "backend='libsumo' or 'traci' to run several at once"
@@ -399,11 +406,11 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
             chosen = {}
             for tl in self.agents:  # every action is checked before any is applied
                 if tl not in actions:
-                    raise TscobsError(f"no action given for signal {tl!r}")
+                    raise ProblemError(f"no action given for signal {tl!r}")
                 action = int(actions[tl])
                 n = self.signals[tl].n_actions
                 if not 0 <= action < n:
-                    raise TscobsError(
+                    raise ProblemError(
                         f"action {action} of signal {tl!r} is not in 0..{n - 1}"
                     )
                 chosen[tl] = action
@@ -502,7 +509,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         """
         last = getattr(self, "_last_obs", None)
         if not last:
-            raise TscobsError("no state yet: call reset() first")
+            raise EnvStateError("no state yet: call reset() first")
         return np.concatenate([last[a] for a in self.possible_agents])
 
     def render(self) -> None:
@@ -551,7 +558,7 @@ def parallel_env(
     """
     if net is not None or routes is not None:
         if net is None or routes is None:
-            raise TscobsError("give both net and routes for a custom scenario")
+            raise ScenarioError("give both net and routes for a custom scenario")
         route_list = (
             [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
         )

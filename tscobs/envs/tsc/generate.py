@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from tscobs.envs.tsc import sumo
-from tscobs.errors import TscobsError, UnknownNameError, unknown
+from tscobs.errors import ScenarioError, SettingsError, UnknownNameError, unknown
 
 __all__ = ["LAYOUTS", "Generated", "generate"]
 
@@ -39,7 +39,7 @@ def _run(cmd: list[str], what: str) -> None:
     done = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
     if done.returncode != 0:
         tail = (done.stderr or done.stdout).strip().splitlines()[-3:]
-        raise TscobsError(f"{what} failed: {' | '.join(tail)}")
+        raise ScenarioError(f"{what} failed: {' | '.join(tail)}")
 
 
 def generate(
@@ -72,7 +72,7 @@ def generate(
     if layout not in LAYOUTS:
         raise UnknownNameError(unknown("layout", layout, LAYOUTS))
     if size < 1 or lanes < 1 or demand <= 0 or end <= 0 or length <= 0 or attach <= 0:
-        raise TscobsError(
+        raise SettingsError(
             "size, lanes, demand, end, length and attach must all be positive"
         )
     nx, ny = {"single": (1, 1), "arterial": (size, 1), "grid": (size, size)}[layout]

@@ -13,13 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from tscobs.errors import TscobsError
+from tscobs.errors import SignalError
 
 __all__ = ["Signal", "SignalError", "build_signal", "yellow_state"]
-
-
-class SignalError(TscobsError, ValueError):
-    """A signal that cannot be controlled as asked (unknown id, no green phase)."""
 
 
 def yellow_state(current: str, new: str) -> str:

@@ -35,7 +35,15 @@ from types import ModuleType
 from typing import Any
 
 from tscobs.envs.tsc import worker
-from tscobs.errors import TscobsError
+from tscobs.errors import (
+    EnvStateError,
+    ProblemError,
+    ScenarioError,
+    SumoNotFoundError,
+    SumoWorkerError,
+    TscobsError,
+    UnknownNameError,
+)
 
 __all__ = [
     "BACKENDS",
@@ -54,18 +62,10 @@ INPROCESS = "libsumo-inprocess"
 INSTALL = "pip install 'tscobs[sumo]' (eclipse-sumo, libsumo, sumolib, traci)"
 
 
-class SumoNotFoundError(TscobsError, ImportError):
-    """SUMO, or one of its Python bindings, is not installed."""
-
-
-class SumoWorkerError(RuntimeError):
-    """The process running a simulation died, or its answers cannot be trusted."""
-
-
 def backend(name: str = "libsumo") -> ModuleType:
     """Import the SUMO binding of backend ``name`` (the libsumo or traci module)."""
     if name not in BACKENDS:
-        raise TscobsError(
+        raise UnknownNameError(
             f"unknown SUMO backend {name!r}; valid: {', '.join(BACKENDS)}"
         )
     if name == INPROCESS:
@@ -153,7 +153,7 @@ def start(backend_name: str, args: list[str], gui: bool = False) -> tuple[Any, s
     try:
         if backend_name in ("libsumo", INPROCESS):
             if gui:
-                raise TscobsError("the GUI needs the traci backend (backend='traci')")
+                raise ProblemError("the GUI needs the traci backend (backend='traci')")
             module.start(cmd)
             return module, "libsumo"
         label = f"tscobs-{os.getpid()}-{next(_labels)}"
@@ -163,7 +163,7 @@ def start(backend_name: str, args: list[str], gui: bool = False) -> tuple[Any, s
         raise
     except Exception as error:  # libsumo and traci raise their own exception types
         message = str(error).strip().splitlines()
-        raise TscobsError(
+        raise ScenarioError(
             f"SUMO could not load the scenario: {message[-1] if message else error}"
         ) from None
 
@@ -363,7 +363,7 @@ class Worker:
 
     def _request(self, message: tuple[Any, ...], wait: bool = True) -> Any:
         if not self._running:
-            raise TscobsError("no simulation is running in the SUMO worker")
+            raise EnvStateError("no simulation is running in the SUMO worker")
         reply = self._exchange(message, wait)
         if reply[0] == "ok":
             return reply[1]
