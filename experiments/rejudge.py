@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any
 
 import tscobs
-from tscobs.costs import DEFAULT_SENSORS, cheapest_adequate
+from tscobs.envs.tsc.costs import DEFAULT_SENSORS, cheapest_adequate
 from tscobs.errors import TscobsError
 from tscobs.problems.registry import make_problem
 
@@ -116,7 +116,7 @@ def _compare(problem: Any, masks: list[str], budget: dict[str, Any], store, runn
 
 
 def _literature(store: str) -> dict[str, Any]:
-    from tscobs.literature import CATALOGUE, GROUPS, rank
+    from tscobs.envs.tsc.literature import CATALOGUE, GROUPS, rank
 
     problem = make_problem(
         "ingolstadt7",

@@ -277,7 +277,7 @@ _costs_option = click.option(
     "costs_path",
     type=click.Path(dir_okay=False),
     help="Sensor costs (YAML: sensors with cost and provides, free groups) "
-    "[default: loop 1, radar 3, camera 4 per approach; see tscobs/costs.py].",
+    "[default: loop 1, radar 3, camera 4 per approach; see tscobs/envs/tsc/costs.py].",
 )
 
 _config_option = click.option(

@@ -252,7 +252,7 @@ def search_command(
             result.path_frame().to_csv(out.temp(paths_csv), index=False)
     choice = None
     if objective == "cheapest":
-        from tscobs.costs import cheapest_adequate
+        from tscobs.envs.tsc.costs import cheapest_adequate
 
         assert sensor_costs is not None
         choice = cheapest_adequate(
@@ -284,9 +284,9 @@ def search_command(
 
 
 def _sensor_costs(path: str | None) -> Any:
-    from tscobs.costs import DEFAULT_SENSORS, load_costs
+    from tscobs.envs.tsc.costs import default_costs, load_costs
 
-    return load_costs(path) if path else DEFAULT_SENSORS
+    return load_costs(path) if path else default_costs()
 
 
 LITERATURE_COLUMNS = [
@@ -345,9 +345,9 @@ def literature_command(
     each row is that of "the best space's tail is greater than this one's".
     Example: tscobs literature ingolstadt7 --policies 100 -o end_time=58200
     """
+    from tscobs.envs.tsc.literature import CATALOGUE, GROUPS, rank
     from tscobs.envs.tsc.network import maps
     from tscobs.evaluate import check_budget
-    from tscobs.literature import CATALOGUE, GROUPS, rank
     from tscobs.problems.traffic import TrafficProblem
 
     if map_name not in maps():

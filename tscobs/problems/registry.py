@@ -12,6 +12,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError, UnknownNameError, unknown
 from tscobs.problems.base import GymProblem, Problem
 
@@ -58,7 +59,7 @@ def planted(
     policy_options: Mapping[str, Any] | None = None,
 ) -> GymProblem:
     """A check problem: informative groups a, b and noise groups noise1, noise2, ..."""
-    from tscobs.testing.planted import planted_problem
+    from tscobs.problems.planted import planted_problem
 
     return planted_problem(
         length=length,
@@ -125,7 +126,7 @@ PROBLEMS: dict[str, ProblemSpec] = {
 
 def traffic(
     map: str = "ingolstadt7",
-    groups: str = "phase+approach+wait+queue+speed",
+    groups: str = "+".join(RESCO_GROUPS),
     controlled: str = "",
     policy: str = "linear",
     policy_options: Mapping[str, Any] | None = None,

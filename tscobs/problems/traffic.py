@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from tscobs import seeding
+from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError
 from tscobs.features import FeatureSpace, Mask
 from tscobs.policies import PolicyFamily, make_policy
@@ -64,7 +65,7 @@ class TrafficProblem:
     def __init__(
         self,
         map: Any = "ingolstadt7",
-        groups: Sequence[str] = ("phase", "approach", "wait", "queue", "speed"),
+        groups: Sequence[str] = RESCO_GROUPS,
         controlled: Sequence[str] | None = None,
         policy: str | PolicyFamily = "linear",
         *,

@@ -112,6 +112,10 @@ class FeatureGroup:
         sensor: what a real sensor would have to measure to provide it.
         per_cell: 0 for one value per lane, else the channels per cell (the group
             gives ``per_cell * cells`` values per lane).
+        sensors: the kinds of sensor that can provide it (names of
+            :data:`tscobs.envs.tsc.costs.SENSOR_PRICES`); none for a group the
+            controller knows itself (free). The default sensor costs derive from
+            these.
     """
 
     name: str
@@ -120,6 +124,7 @@ class FeatureGroup:
     norm: float | tuple[float, ...]
     sensor: str
     per_cell: int = 0
+    sensors: tuple[str, ...] = ()
 
     def width(self, cells: int = DEFAULT_CELLS) -> int:
         """Values per lane."""
@@ -176,6 +181,7 @@ register(
         frozenset({VEHICLES}),
         28.0,
         "moving vehicles within 200 m of the stop line (camera, radar or probe data)",
+        sensors=("radar", "camera"),
     )
 )
 register(
@@ -185,6 +191,7 @@ register(
         frozenset({VEHICLES}),
         28.0,
         "accumulated waiting time of stopped vehicles within 200 m (camera tracking)",
+        sensors=("camera",),
     )
 )
 register(
@@ -194,6 +201,7 @@ register(
         frozenset({VEHICLES}),
         28.0,
         "stopped (waiting) vehicles within 200 m (camera, radar or a chain of loops)",
+        sensors=("loop", "radar", "camera"),
     )
 )
 register(
@@ -203,6 +211,7 @@ register(
         frozenset({VEHICLES, SPEED}),
         20.0 * 28.0,
         "sum of the speeds of vehicles within 200 m (radar or camera)",
+        sensors=("radar", "camera"),
     )
 )
 register(
@@ -213,6 +222,7 @@ register(
         1.0,
         "share of the lane's length covered by vehicles (SUMO's lane occupancy, 0..1; "
         "a long loop detector or a camera)",
+        sensors=("loop", "radar", "camera"),
     )
 )
 
@@ -233,6 +243,7 @@ register(
         "each vehicle's position along the lane, per cell from the stop line "
         "(a camera that tracks vehicles, or connected-vehicle data)",
         per_cell=1,
+        sensors=("camera",),
     )
 )
 register(
@@ -244,13 +255,15 @@ register(
         "an image of the approach: presence and speed per cell (a camera that "
         "tracks each vehicle's position and speed)",
         per_cell=2,
+        sensors=("camera",),
     )
 )
 
 RESCO_GROUPS = ("phase", "approach", "wait", "queue", "speed")
+"""RESCO's five groups: the default feature space of the traffic problems."""
 PRESETS: dict[str, tuple[tuple[str, ...], str]] = {
     "resco": (RESCO_GROUPS, "drq_norm"),
-    "all": (("phase", "approach", "wait", "queue", "speed", "occupancy"), "drq_norm"),
+    "all": ((*RESCO_GROUPS, "occupancy"), "drq_norm"),
     "drq": (("drq_phase", "approach", "wait", "queue", "speed"), "raw"),
     "drq_norm": (("drq_phase", "approach", "wait", "queue", "speed"), "drq_norm"),
 }

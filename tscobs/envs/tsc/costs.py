@@ -1,12 +1,13 @@
 """What a mask costs in sensors, and the cheapest mask that is as good as the best.
 
-Every traffic feature group is something a sensor has to measure (the ``sensor`` line of
-each group in :mod:`tscobs.envs.tsc.observations`). A :class:`SensorCosts` lists sensor
-kinds, what each costs per intersection approach and which groups it provides; groups
-listed as ``free`` cost nothing (the controller's own phase). A mask's cost is that of
-the cheapest set of sensor kinds that together provide all its groups: one camera that
-gives both ``wait`` and ``queue`` is paid once. A plain cost per group is the special
-case of one sensor kind per group.
+Every traffic feature group is something a sensor has to measure: each group in
+:mod:`tscobs.envs.tsc.observations` names the sensor kinds that can provide it
+(``sensors``), and the default costs (:func:`default_costs`) derive from those. A
+:class:`SensorCosts` lists sensor kinds, what each costs per intersection approach and
+which groups it provides; groups listed as ``free`` cost nothing (the controller's own
+phase). A mask's cost is that of the cheapest set of sensor kinds that together provide
+all its groups: one camera that gives both ``wait`` and ``queue`` is paid once. A plain
+cost per group is the special case of one sensor kind per group.
 
 The default costs (:data:`DEFAULT_SENSORS`) are relative, illustrative units per
 approach, not prices: an inductive loop 1, a radar 3, a video camera with vehicle
@@ -45,9 +46,11 @@ from tscobs.features import FeatureSpace, Mask
 
 __all__ = [
     "DEFAULT_SENSORS",
+    "SENSOR_PRICES",
     "Adequate",
     "SensorCosts",
     "cheapest_adequate",
+    "default_costs",
     "load_costs",
 ]
 
@@ -108,28 +111,42 @@ class SensorCosts:
         return self.cover(mask.groups)[0]
 
 
-DEFAULT_SENSORS = SensorCosts(
-    sensors={
-        "loop": (1.0, frozenset({"occupancy", "queue"})),
-        "radar": (3.0, frozenset({"approach", "queue", "speed", "occupancy"})),
-        "camera": (
-            4.0,
-            frozenset(
-                {
-                    "approach",
-                    "wait",
-                    "queue",
-                    "speed",
-                    "occupancy",
-                    "position",
-                    "spatial",
-                }
-            ),
-        ),
-    },
-    free=frozenset({"phase", "drq_phase"}),
-)
+SENSOR_PRICES: dict[str, float] = {"loop": 1.0, "radar": 3.0, "camera": 4.0}
 """Illustrative relative costs per approach: loop 1, radar 3, tracking camera 4."""
+
+
+def default_costs() -> SensorCosts:
+    """The default costs, from what each registered feature group declares.
+
+    A group's ``sensors`` (:class:`~tscobs.envs.tsc.observations.FeatureGroup`) name
+    the kinds that can provide it, priced by :data:`SENSOR_PRICES`; a group with none
+    is free. A group registered later (``observations.register``) is covered too.
+
+    Raises:
+        CostsError: a group that names a sensor kind with no price.
+    """
+    from tscobs.envs.tsc.observations import GROUPS
+
+    provides: dict[str, set[str]] = {kind: set() for kind in SENSOR_PRICES}
+    free = set()
+    for group in GROUPS.values():
+        if not group.sensors:
+            free.add(group.name)
+        for kind in group.sensors:
+            if kind not in provides:
+                raise CostsError(
+                    f"feature group {group.name!r} names sensor {kind!r}, which has "
+                    f"no price; known: {', '.join(SENSOR_PRICES)}"
+                )
+            provides[kind].add(group.name)
+    return SensorCosts(
+        sensors={k: (SENSOR_PRICES[k], frozenset(v)) for k, v in provides.items()},
+        free=frozenset(free),
+    )
+
+
+DEFAULT_SENSORS = default_costs()
+"""The default costs of the built-in groups (:func:`default_costs` at import)."""
 
 
 def load_costs(path: str | os.PathLike[str]) -> SensorCosts:

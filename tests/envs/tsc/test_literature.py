@@ -1,7 +1,7 @@
 import numpy as np
 
-from tscobs.costs import DEFAULT_SENSORS
-from tscobs.literature import CATALOGUE, GROUPS, rank
+from tscobs.envs.tsc.costs import DEFAULT_SENSORS
+from tscobs.envs.tsc.literature import CATALOGUE, GROUPS, rank
 
 TABLE_1 = {
     "A": {"occupancy", "wait"},

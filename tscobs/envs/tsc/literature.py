@@ -23,13 +23,14 @@ import pandas as pd
 
 from tscobs import stats
 from tscobs.budget import Budget
+from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError, SettingsError
 from tscobs.evaluate import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.features import Mask
 from tscobs.problems.base import Problem
 
 if TYPE_CHECKING:
-    from tscobs.costs import SensorCosts
+    from tscobs.envs.tsc.costs import SensorCosts
 
 __all__ = ["CATALOGUE", "GROUPS", "Entry", "RankRow", "Ranking", "rank"]
 
@@ -95,7 +96,7 @@ CATALOGUE: tuple[Entry, ...] = (
     Entry("K", ("occupancy",), "Table 1 (K): occupancy"),
     Entry(
         "RESCO",
-        ("phase", "approach", "wait", "queue", "speed"),
+        RESCO_GROUPS,
         "RESCO's state (drq): its five groups",
     ),
     Entry(
@@ -207,7 +208,7 @@ def rank(
         tail: the right-tail fraction (default 0.15).
         test: the test of each mask against the best.
         confidence: level of the tail-mean bootstrap intervals.
-        costs: a :class:`~tscobs.costs.SensorCosts` for a cost column.
+        costs: a :class:`~tscobs.envs.tsc.costs.SensorCosts` for a cost column.
         batch_size: policies per task (default 10).
         progress: called with the number of rollouts finished.
         executor: where tasks run (as for :func:`evaluate`).

@@ -1,10 +1,15 @@
 import pytest
 
 import tscobs
-from tscobs.costs import DEFAULT_SENSORS, SensorCosts, cheapest_adequate, load_costs
+from tscobs.envs.tsc.costs import (
+    DEFAULT_SENSORS,
+    SensorCosts,
+    cheapest_adequate,
+    load_costs,
+)
+from tscobs.envs.tsc.literature import GROUPS
 from tscobs.errors import TscobsError
 from tscobs.features import FeatureSpace
-from tscobs.literature import GROUPS
 
 
 def test_a_mask_costs_its_cheapest_sensor_set():
@@ -89,3 +94,32 @@ def test_costs_files(tmp_path):
             load_costs(good)
     with pytest.raises(TscobsError, match="does not exist"):
         load_costs(tmp_path / "none.yaml")
+
+
+def test_default_costs_derive_from_what_each_group_declares(monkeypatch):
+    import dataclasses
+
+    from tscobs.envs.tsc import observations
+    from tscobs.envs.tsc.costs import default_costs
+    from tscobs.errors import CostsError
+
+    # The built-in groups give the documented table.
+    assert default_costs() == DEFAULT_SENSORS
+    assert DEFAULT_SENSORS.sensors["loop"] == (1.0, frozenset({"occupancy", "queue"}))
+    assert DEFAULT_SENSORS.free == frozenset({"phase", "drq_phase"})
+    # A group registered later is priced by the sensors it names.
+    counts = dataclasses.replace(
+        observations.GROUPS["queue"], name="halting", sensors=("loop",)
+    )
+    monkeypatch.setitem(observations.GROUPS, "halting", counts)
+    costs = default_costs()
+    assert "halting" in costs.sensors["loop"][1]
+    assert "halting" not in costs.sensors["camera"][1]
+    space = FeatureSpace(["phase", "halting"])
+    assert costs.cost(space.mask("phase+halting")) == 1.0
+    # One that names a sensor kind with no price is refused, naming both.
+    monkeypatch.setitem(
+        observations.GROUPS, "halting", dataclasses.replace(counts, sensors=("lidar",))
+    )
+    with pytest.raises(CostsError, match="'halting' names sensor 'lidar'"):
+        default_costs()
