@@ -29,9 +29,9 @@ import os
 import pickle
 import threading
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 from tscobs.errors import (
     ExecutorError,
@@ -44,8 +44,10 @@ from tscobs.errors import (
     unknown,
 )
 from tscobs.interrupts import exit_with_parent, ignore_ctrl_c, starting_workers
-from tscobs.problems.base import Problem, Rollouts
 from tscobs.tasks import Task
+
+if TYPE_CHECKING:
+    from tscobs.problems.base import Problem, Rollouts
 
 __all__ = [
     "EXECUTORS",
@@ -61,7 +63,6 @@ __all__ = [
     "running",
 ]
 
-EXECUTORS = ("serial", "process", "ray", "stored")
 DEFAULT_RETRIES = 3
 
 
@@ -475,19 +476,31 @@ def make_executor(
     address: str | None = None,
     retries: int = DEFAULT_RETRIES,
 ) -> Runner:
-    """A runner from a name (``serial``, ``process``, ``ray``) or an Executor."""
-    if spec is None or spec == "serial":
-        return Serial(retries)
-    if spec == "stored":
-        return StoredOnly()
+    """A runner from a name (:data:`RUNNERS`), an Executor or a runner."""
+    if spec is None:
+        spec = "serial"
     if isinstance(spec, str):
-        if spec == "process":
-            return Processes(workers, retries)
-        if spec == "ray":
-            return RayExecutor(address, workers, retries)
-        raise UnknownNameError(unknown("executor", spec, EXECUTORS))
+        if spec not in RUNNERS:
+            raise UnknownNameError(unknown("executor", spec, EXECUTORS))
+        return RUNNERS[spec](workers, address, retries)
     if isinstance(spec, cf.Executor):
         return External(spec, retries)
     if hasattr(spec, "run") and hasattr(spec, "close"):
         return spec
     raise SettingsError(f"cannot run tasks on {spec!r}: give a name or an Executor")
+
+
+RunnerFactory = Callable[[int | None, str | None, int], Runner]
+"""(workers, address, retries) -> a runner."""
+
+RUNNERS: dict[str, RunnerFactory] = {
+    "serial": lambda workers, address, retries: Serial(retries),
+    "process": lambda workers, address, retries: Processes(workers, retries),
+    "ray": lambda workers, address, retries: RayExecutor(address, workers, retries),
+    "stored": lambda workers, address, retries: StoredOnly(),
+}
+"""The runners by name. A new executor is a class with ``run`` and ``close`` (see
+:class:`Runner`) and one entry here; the command line's ``--executor`` lists them."""
+
+EXECUTORS = tuple(RUNNERS)
+"""The runners' names."""

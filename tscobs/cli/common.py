@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import click
 
 from tscobs.errors import OutputError, SettingsError
+from tscobs.executors import EXECUTORS  # light: a new executor shows up here by itself
 from tscobs.outputs import Outputs, check_writable
 
 if TYPE_CHECKING:
@@ -34,8 +35,6 @@ if TYPE_CHECKING:
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-EXECUTORS = ("serial", "process", "ray", "stored")
-"""The executors' names (:data:`tscobs.executors.EXECUTORS`)."""
 
 TESTS = ("paired", "paired-bootstrap", "welch", "mannwhitney", "permutation")
 """The tests' names (:data:`tscobs.stats.TESTS`)."""
