@@ -149,7 +149,7 @@ def plot_curves(
     Returns:
         The path written.
     """
-    from tscobs.stats import t_interval
+    from tscobs.intervals import t_interval
 
     target = check_plot_path(path)
     if not curves:

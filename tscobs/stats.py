@@ -32,6 +32,9 @@ per-policy correlation of 0.5).
 Alternatives follow SciPy: ``greater`` (the default) tests whether the first sample's
 tail is greater than the second's. :func:`adjust` corrects the p-values of the
 comparisons one search step makes (Holm's step-down by default).
+
+The tail primitives live in :mod:`tscobs.tails` and the intervals in
+:mod:`tscobs.intervals`; both are re-exported here.
 """
 
 from __future__ import annotations
@@ -45,6 +48,8 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs.errors import StatsError, UnknownNameError, unknown
+from tscobs.intervals import t_interval, tail_mean_ci
+from tscobs.tails import right_tail, tail_influence, tail_mean, tail_means, tail_size
 
 __all__ = [
     "CORRECTIONS",
@@ -143,20 +148,6 @@ def _check_alternative(alternative: str) -> None:
         raise UnknownNameError(unknown("alternative", alternative, _ALTERNATIVES))
 
 
-def tail_size(n: int, tail: float) -> int:
-    """How many of ``n`` values form the right tail: ceil(tail * n), at least 1.
-
-    Raises:
-        StatsError: ``tail`` outside (0, 1] or ``n`` < 1.
-    """
-    if not 0.0 < tail <= 1.0:
-        raise StatsError(f"tail must be in (0, 1], got {tail}")
-    if n < 1:
-        raise StatsError(f"need at least one value to take a tail of, got {n}")
-    # The small slack keeps 0.15 * 1000 (= 150.00000000000003) at 150.
-    return max(1, math.ceil(tail * n - 1e-9))
-
-
 def check_test_budget(n_policies: int, tail: float, test: str) -> None:
     """Raise a :class:`StatsError` when ``test`` cannot judge tails of this size.
 
@@ -178,54 +169,13 @@ def check_test_budget(n_policies: int, tail: float, test: str) -> None:
     )
 
 
-def right_tail(values: np.ndarray, tail: float) -> np.ndarray:
-    """The largest ``tail_size(len(values), tail)`` values, in descending order.
-
-    Args:
-        values: (n,) values, e.g. per-policy mean returns.
-        tail: the fraction kept, in (0, 1].
-    """
-    x = np.asarray(values, dtype=np.float64).reshape(-1)
-    k = tail_size(len(x), tail)
-    return np.sort(x)[::-1][:k]
-
-
-def tail_mean(values: np.ndarray, tail: float) -> float:
-    """The mean of :func:`right_tail`."""
-    return float(np.mean(right_tail(values, tail)))
-
-
-def _tail_means(x: np.ndarray, k: int, axis: int = -1) -> np.ndarray:
-    """Mean of the k largest entries along ``axis``."""
-    x = np.moveaxis(np.asarray(x, dtype=np.float64), axis, -1)
-    if k == x.shape[-1]:
-        return np.asarray(x.mean(axis=-1))
-    top = -np.partition(-x, k - 1, axis=-1)[..., :k]
-    return np.asarray(top.mean(axis=-1))
-
-
 def _tail_difference(ka: int, kb: int) -> Any:
     """The vectorised statistic tail_mean(u) - tail_mean(v) for SciPy's resamplers."""
 
     def statistic(u: np.ndarray, v: np.ndarray, axis: int = -1) -> np.ndarray:
-        return _tail_means(u, ka, axis) - _tail_means(v, kb, axis)
+        return tail_means(u, ka, axis) - tail_means(v, kb, axis)
 
     return statistic
-
-
-def tail_influence(values: np.ndarray, tail: float) -> np.ndarray:
-    """Each value's influence value for the upper-tail mean.
-
-    With q the k-th largest of the n values (k = :func:`tail_size`), value i gets
-    ``q + max(x_i - q, 0) * n / k``. Their mean is exactly the tail mean, and their
-    spread is that of the tail mean's influence function (the upper superquantile's),
-    so a t-statistic over them is the delta-method test of the tail mean.
-    """
-    x = np.asarray(values, dtype=np.float64).reshape(-1)
-    n = len(x)
-    k = tail_size(n, tail)
-    q = float(-np.partition(-x, k - 1)[k - 1])
-    return np.asarray(q + np.maximum(x - q, 0.0) * (n / k))
 
 
 def _paired(a: np.ndarray, b: np.ndarray, test: str) -> tuple[np.ndarray, np.ndarray]:
@@ -589,72 +539,3 @@ def adjust(p_values: Sequence[float], correction: str = "holm") -> list[float]:
         running = max(running, min(1.0, (m - rank) * p[i]))
         out[i] = running
     return out
-
-
-def t_interval(
-    samples: np.ndarray, confidence: float = 0.95
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Mean and Student-t confidence interval of each column (e.g. seeds x episodes).
-
-    Args:
-        samples: (n_runs x n_points); NaN entries (a run without that point) are
-            left out of their column.
-        confidence: the interval's coverage, in (0, 1).
-
-    Returns:
-        (mean, low, high), each (n_points,). A column with fewer than two values
-        has a NaN interval.
-    """
-    if not 0.0 < confidence < 1.0:
-        raise StatsError(f"confidence must be in (0, 1), got {confidence}")
-    x = np.asarray(samples, dtype=np.float64)
-    if x.ndim != 2:
-        raise StatsError(f"samples must be 2-d (runs x points), got shape {x.shape}")
-    n = np.sum(~np.isnan(x), axis=0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mean = np.where(n > 0, np.nansum(x, axis=0) / np.maximum(n, 1), np.nan)
-        dev = np.where(np.isnan(x), 0.0, x - mean)
-        var = np.sum(dev**2, axis=0) / (n - 1)
-        df = np.maximum(n - 1, 1)
-        half = sps.t.ppf(0.5 + confidence / 2.0, df) * np.sqrt(var / n)
-    half = np.where(n >= 2, half, np.nan)
-    return mean, mean - half, mean + half
-
-
-def tail_mean_ci(
-    means: np.ndarray,
-    tail: float,
-    *,
-    confidence: float = 0.95,
-    n_resamples: int = 2_000,
-    seed: int = 0,
-) -> tuple[float, float]:
-    """Percentile bootstrap interval of one sample's tail mean (SciPy's bootstrap).
-
-    Args:
-        means: (n_policies,) per-policy mean returns.
-        tail: the tail fraction, in (0, 1].
-        confidence: the interval's level, in (0, 1).
-        n_resamples: bootstrap resamples.
-        seed: seed of the resampling.
-    """
-    if not 0.0 < confidence < 1.0:
-        raise StatsError(f"confidence must be in (0, 1), got {confidence}")
-    x = np.asarray(means, dtype=np.float64).reshape(-1)
-    k = tail_size(len(x), tail)
-    if np.ptp(x) == 0.0:
-        return float(x[0]), float(x[0])
-
-    def statistic(u: np.ndarray, axis: int = -1) -> np.ndarray:
-        return _tail_means(u, k, axis)
-
-    result = sps.bootstrap(
-        (x,),
-        statistic,
-        vectorized=True,
-        n_resamples=n_resamples,
-        confidence_level=confidence,
-        method="percentile",
-        rng=np.random.default_rng(seed),
-    )
-    return float(result.confidence_interval.low), float(result.confidence_interval.high)

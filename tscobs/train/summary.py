@@ -26,7 +26,7 @@ from typing import Any
 
 import pandas as pd
 
-from tscobs.stats import t_interval
+from tscobs.intervals import t_interval
 
 __all__ = ["BETTER", "METRICS", "curve_summary", "run_summary"]
 
