@@ -4,7 +4,7 @@ Both evaluate the same random policies and rollouts (same seeds, so the same epi
 the script checks that the returns are identical) under one mask. The plain loop is
 GymProblem without a batched env: one Gymnasium episode at a time, one policy call per
 step. Reports medians of --repeats runs, measured in one process, and the ratio.
-Targets: at least 100x (issue 2, grid world, 1000 x 10; issue 4, Paddle).
+Targets: at least 100x (grid world, 1000 x 10; Paddle).
 
 usage: python benchmarks/batched_eval.py gridworld [--policies 1000 --rollouts 10]
        python benchmarks/batched_eval.py paddle [--policies 200 --rollouts 5]

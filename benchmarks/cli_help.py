@@ -3,7 +3,7 @@
 Each is a fresh interpreter (``python -m tscobs ...``, as the console script runs it),
 timed from start to exit; runs alternate, and medians of --repeats runs are reported
 with their ratio to ``python -c "import click"`` (the floor: the interpreter and click
-alone). Target (issue 15): each help under 0.3 s, so the command modules import only
+alone). Target: each help under 0.3 s, so the command modules import only
 click and light modules, and the library (NumPy, pandas, SciPy, torch, Gymnasium) is
 imported by the command that runs.
 

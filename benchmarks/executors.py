@@ -5,7 +5,7 @@ The workload is the grid world through the plain Gymnasium loop (one episode at 
 as a SUMO env runs), 2000 policies x 5 rollouts of one mask in tasks of 100 policies;
 the pools are started and warmed up before timing (their start-up is reported apart).
 Also the batched grid world, whose tasks are milliseconds long, to show where process
-overhead dominates. Targets (issue 5): at least 1.8x at 2 workers; Ray within 15 % of
+overhead dominates. Targets: at least 1.8x at 2 workers; Ray within 15 % of
 the process executor; a rerun of a finished search computes no rollout.
 
 usage: python benchmarks/executors.py [--repeats 3] [--no-ray]

@@ -6,7 +6,7 @@ one update per step from the second minibatch on (RESCO's defaults: batch 32, ta
 copy every 500 steps). To measure a learner past its first episode, the IDQN runs
 train ``--warm`` episodes first and time the last one. Every run is a fresh process
 (libsumo runs one simulation per process); runs alternate, and the medians of
---repeats runs and their ratio are printed. Target (issue 7): at most 2x.
+--repeats runs and their ratio are printed. Target: at most 2x.
 
 usage: python benchmarks/train_overhead.py [--map ingolstadt7] [--repeats 3] [--warm 2]
 """

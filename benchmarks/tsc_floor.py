@@ -1,15 +1,16 @@
 """One uniform-random episode of the traffic env against the bare libsumo floor.
 
-The floor is ../shared/tools/sumo_floor.py: a bare libsumo loop with RESCO's timing that
+The floor is benchmarks/sumo_floor.py: a bare libsumo loop with RESCO's timing that
 picks a random green every step (``floor``: reads nothing; ``reads``: also reads each
-observed vehicle's wait, speed and next-TLS distance). The env episode uses the same
-action stream (``random.Random(0).randrange`` per signal, in the map's light order), so
-both drive the same traffic. Every run is a fresh process (libsumo runs one simulation
-per process), runs alternate, and medians of --repeats runs are reported with their
-ratios. Target (issue 3): the env with all groups observed at most 1.10x the floor.
+observed vehicle's wait, speed and next-TLS distance), on the same scenario files. The
+env episode uses the same action stream (``random.Random(0).randrange`` per signal, in
+the map's light order), so both drive the same traffic. Every run is a fresh process
+(libsumo runs one simulation per process), runs alternate, and medians of --repeats runs
+are reported with their ratios. Target: the env with all groups observed at most 1.10x
+the floor.
 
 usage: python benchmarks/tsc_floor.py [--repeats 5] [--maps ingolstadt7 ingolstadt21]
-                                      [--data ../shared/data/resco] [--sumo-rl PYTHON]
+                                      [--sumo-rl PYTHON]
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-FLOOR = ROOT.parent / "shared" / "tools" / "sumo_floor.py"
+FLOOR = ROOT / "benchmarks" / "sumo_floor.py"
 
 EPISODE = """
 import random, sys, time
@@ -65,11 +66,11 @@ import sumo
 os.environ.setdefault("SUMO_HOME", sumo.SUMO_HOME)
 os.environ["LIBSUMO_AS_TRACI"] = "1"
 import sumo_rl
-data, name, begin = sys.argv[1], sys.argv[2], int(sys.argv[3])
+net, routes, begin = sys.argv[1], sys.argv[2], int(sys.argv[3])
 t1 = time.perf_counter()
 env = sumo_rl.parallel_env(
-    net_file=f"{data}/{name}/{name}.net.xml",
-    route_file=f"{data}/{name}/{name}.rou.xml",
+    net_file=net,
+    route_file=routes,
     use_gui=False, begin_time=begin, num_seconds=3600, delta_time=10, yellow_time=3,
     min_green=5, sumo_warnings=False)
 rng = random.Random(0)
@@ -94,23 +95,19 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--maps", nargs="+", default=["ingolstadt7", "ingolstadt21"])
     parser.add_argument(
-        "--data", default=str(ROOT.parent / "shared" / "data" / "resco")
-    )
-    parser.add_argument(
         "--sumo-rl",
         metavar="PYTHON",
         help="an interpreter with sumo-rl 1.4.5 installed, to time it too",
     )
     args = parser.parse_args()
     runs = {
-        "floor": lambda m: [sys.executable, str(FLOOR), args.data, m, "floor"],
-        "floor reads": lambda m: [sys.executable, str(FLOOR), args.data, m, "reads"],
+        "floor": lambda m: [sys.executable, str(FLOOR), m, "floor"],
+        "floor reads": lambda m: [sys.executable, str(FLOOR), m, "reads"],
         "floor reads + tripinfo": lambda m: [
             sys.executable,
             "-c",
             FLOOR_TRIPINFO,
             str(FLOOR),
-            args.data,
             m,
             "reads",
         ],
@@ -131,8 +128,8 @@ def main() -> None:
             args.sumo_rl,
             "-c",
             SUMO_RL,
-            args.data,
-            m,
+            str(scenario(m).net),
+            ",".join(str(r) for r in scenario(m).routes),
             str(scenario(m).start_time),
         ]
     print(

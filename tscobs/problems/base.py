@@ -123,8 +123,10 @@ class GymProblem:
         env_fn: makes the env (called once here to read its spaces, and kept).
         groups: group name -> flat observation indices. Groups may not overlap;
             indices in no group are always observed.
-        policy: a policy family name (``linear``, ``sign``, ``mlp``) or instance.
-        policy_options: options for a family given by name, e.g. ``{"hidden": 8}``.
+        policy: a policy family name (:data:`tscobs.policies.POLICY_FAMILIES`:
+            ``linear``, ``sign``, ``mlp``, ``softmax``) or instance.
+        policy_options: options for a family given by name (its ``OPTIONS``), e.g.
+            ``{"hidden": 8}`` or ``{"temperature": 2.0}``.
         batched_env_fn: optionally makes a :class:`BatchedEnv` of the same env; then a
             whole task (every policy and rollout) is stepped in one numpy pass.
         max_steps: an episode still running after this many steps is cut there.
