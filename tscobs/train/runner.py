@@ -154,12 +154,15 @@ def _write_log(rows: list[dict[str, Any]], path: Path) -> None:
         pd.DataFrame(rows).to_csv(out.temp(path), index=False)
 
 
-def _finished_log(path: Path, episodes: int) -> pd.DataFrame | None:
+def _finished_log(
+    path: Path, episodes: int, until: int | None = None
+) -> pd.DataFrame | None:
     """A seed's log without a checkpoint: finished (returned) or refused.
 
     Committed studies keep their logs but not their checkpoints. A log of all
-    ``episodes`` episodes is a finished seed and is never trained again; a shorter
-    one cannot be resumed, and starting over would overwrite it, so it is refused.
+    ``episodes`` episodes is a finished seed and is never trained again (nor one of
+    at least ``until`` episodes, whose first ``until`` are returned); a shorter one
+    cannot be resumed, and starting over would overwrite it, so it is refused.
     """
     if not path.is_file():
         return None
@@ -169,7 +172,9 @@ def _finished_log(path: Path, episodes: int) -> pd.DataFrame | None:
         log = None
     done = 0 if log is None or "episode" not in log else len(log)
     if log is not None and done == episodes:
-        return log
+        return log if until is None else log.iloc[:until]
+    if log is not None and until is not None and done >= until:
+        return log.iloc[:until]
     raise RunError(
         f"{str(path)!r} holds {done} of {episodes} episodes and no checkpoint to "
         "resume from; remove that seed's folder to train it again, or use another "
@@ -189,6 +194,7 @@ def train(
     directory: str | os.PathLike[str] | None = None,
     checkpoint_seconds: float = 30.0,
     progress: Progress | None = None,
+    until: int | None = None,
 ) -> pd.DataFrame:
     """Train one learner per agent of ``problem``'s env under ``mask``.
 
@@ -205,6 +211,10 @@ def train(
         checkpoint_seconds: the least time between checkpoints (one is always
             written at the end).
         progress: called with each finished episode's row.
+        until: stop after this many of the ``episodes`` (schedules such as DQN's
+            epsilon stay those of ``episodes``), checkpoint and log written; a call
+            with a greater ``until`` (or none) resumes, one with a smaller returns
+            the first ``until`` rows: a stopped run is a prefix of the whole run.
 
     Returns:
         One row per episode (1-based ``episode``): ``return`` (summed over agents),
@@ -219,6 +229,9 @@ def train(
         raise SettingsError(f"{algo} needs {settings_cls.__name__}, got {settings!r}")
     if episodes < 1:
         raise SettingsError(f"episodes must be at least 1, got {episodes}")
+    if until is not None and not 1 <= until <= episodes:
+        raise SettingsError(f"until must be in [1, {episodes}], got {until}")
+    stop = episodes if until is None else int(until)
     m = problem.space.mask(mask)
     identity = {
         "algo": algo,
@@ -248,9 +261,11 @@ def train(
                 )
             if len(checkpoint["rows"]) >= episodes and (folder / "model.pt").is_file():
                 # Finished: nothing to train, rewrite or start an env for.
-                return pd.DataFrame(checkpoint["rows"])
+                return pd.DataFrame(checkpoint["rows"][:stop])
+            if until is not None and len(checkpoint["rows"]) >= until:
+                return pd.DataFrame(checkpoint["rows"][:until])  # stopped at until
         else:
-            finished = _finished_log(folder / "log.csv", episodes)
+            finished = _finished_log(folder / "log.csv", episodes, until)
             if finished is not None:
                 return finished
     env = training_env(problem, m, reward)
@@ -265,7 +280,7 @@ def train(
             rows = list(checkpoint["rows"])
         width = learner.width
         last_save = time.monotonic()
-        for episode in range(len(rows), episodes):
+        for episode in range(len(rows), stop):
             started = time.perf_counter()
             learner.start_episode(episode)
             obs = pad(env.reset(episode_seed(int(seed), episode)), width)
@@ -294,7 +309,7 @@ def train(
             }
             rows.append(row)
             if folder is not None:
-                last = episode + 1 == episodes
+                last = episode + 1 == stop
                 if last or time.monotonic() - last_save >= checkpoint_seconds:
                     _save(
                         {
@@ -309,7 +324,7 @@ def train(
                 _write_log(rows, folder / "log.csv")
             if progress is not None:
                 progress(row)
-        if folder is not None:
+        if folder is not None and stop == episodes:
             _save(
                 {
                     "identity": identity,
@@ -350,6 +365,35 @@ def _describe(
         "reward": reward,
         "settings": json.loads(json.dumps(dataclasses.asdict(settings))),
     }
+
+
+def check_study(folder: Path, described: Mapping[str, Any]) -> list[int]:
+    """The seeds ``folder``'s study lists (reads only); RunError if it holds other.
+
+    Other: another study (problem, options, mask, algo, episodes, reward, settings).
+    """
+    settings_path = folder / "settings.json"
+    if not settings_path.is_file():
+        if folder.exists() and any(folder.iterdir()):
+            raise RunError(
+                f"{str(folder)!r} is not empty and holds no tscobs training run; use "
+                "another run directory (--run-dir)"
+            )
+        return []
+    try:
+        existing = json.loads(settings_path.read_text())
+    except (OSError, ValueError):
+        raise RunError(
+            f"{str(settings_path)!r} is not a tscobs run's settings file"
+        ) from None
+    for key, value in described.items():
+        if existing.get(key) != value:
+            raise RunError(
+                f"{str(folder)!r} holds another training study ({key} is "
+                f"{existing.get(key)!r}, not {value!r}); use another run directory "
+                "(--run-dir)"
+            )
+    return [int(s) for s in existing.get("seeds", [])]
 
 
 def _seed_worker(
@@ -436,31 +480,10 @@ def run_seeds(
         settings,
         reward,
     )
-    settings_path = folder / "settings.json"
-    if settings_path.is_file():
-        try:
-            existing = json.loads(settings_path.read_text())
-        except (OSError, ValueError):
-            raise RunError(
-                f"{str(settings_path)!r} is not a tscobs run's settings file"
-            ) from None
-        for key, value in described.items():
-            if existing.get(key) != value:
-                raise RunError(
-                    f"{str(folder)!r} holds another training study ({key} is "
-                    f"{existing.get(key)!r}, not {value!r}); use another run directory "
-                    "(--run-dir)"
-                )
-        known = [int(s) for s in existing.get("seeds", [])]
-    else:
-        if folder.exists() and any(folder.iterdir()):
-            raise RunError(
-                f"{str(folder)!r} is not empty and holds no tscobs training run; use "
-                "another run directory (--run-dir)"
-            )
-        known = []
+    known = check_study(folder, described)
     folder.mkdir(parents=True, exist_ok=True)
     all_seeds = sorted({*known, *(int(s) for s in seeds)})
+    settings_path = folder / "settings.json"
     settings_path.write_text(json.dumps({**described, "seeds": all_seeds}, indent=2))
 
     def report(seed: int) -> Progress | None:

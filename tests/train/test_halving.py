@@ -1,0 +1,260 @@
+"""tscobs search --scorer train: successive halving of short training runs.
+
+Real DQN training on the grid world, with tiny budgets (5 to 20 episodes), so no
+known answer is asserted: DQN needs a few hundred episodes to learn the grid world
+(tests/train/test_learning.py), and below 100 every mask scores about alike. What is
+checked is the mechanism: the rungs, the resume, the prefix property and the inputs.
+"""
+
+import itertools
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from tscobs.cli import main
+from tscobs.errors import TscobsError
+from tscobs.problems.registry import make_problem
+from tscobs.train import load_logs, train
+from tscobs.train.halving import (
+    halving_cost,
+    rung_episodes,
+    schedule,
+    successive_halving,
+)
+
+BASE = ["search", "gridworld", "--scorer", "train", "--algo", "dqn"]
+TINY = ["--min-episodes", "5", "--max-episodes", "20", "--eta", "2"]
+FOUR = ["--masks", "x+y", "--masks", "x", "--masks", "t", "--masks", "none"]
+VALIDITY = Path(__file__).parents[2] / "runs" / "validity" / "gridworld"
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def logs(root):
+    return {
+        p.relative_to(root): (p.read_bytes(), p.stat().st_mtime_ns)
+        for p in sorted(Path(root).glob("*/seed-*/log.csv"))
+    }
+
+
+@pytest.fixture(scope="module")
+def grid():
+    return make_problem("gridworld")
+
+
+def test_the_schedule_and_its_cost():
+    assert rung_episodes(5, 20, 2) == [5, 10, 20]
+    assert rung_episodes(25, 200, 2) == [25, 50, 100, 200]
+    assert rung_episodes(5, 100, 3) == [5, 15, 45, 100]
+    assert rung_episodes(7, 7, 2) == [7]
+    # 8 masks: 8, 4, then 2, which leave one: no rung trains a single mask.
+    assert schedule(8, 25, 200, 2) == [(25, 8), (50, 4), (100, 2)]
+    assert schedule(8, 5, 10, 2) == [(5, 8), (10, 4)]  # stops at max episodes
+    assert halving_cost(8, 5, 25, 200, 2) == 5 * (8 * 25 + 4 * 25 + 2 * 50)
+    with pytest.raises(TscobsError, match="eta must be greater than 1"):
+        rung_episodes(5, 20, 1.0)
+
+
+def test_halving_keeps_the_best_half_per_rung_and_resumes_for_free(
+    capsys, tmp_path, grid
+):
+    root = tmp_path / "halving"
+    csv = tmp_path / "rungs.csv"
+    args = [*BASE, *TINY, "--run-dir", str(root)]
+    code, out, err = run(capsys, *args, "--json", "--csv", str(csv))
+    assert code == 0, err
+    report = json.loads(out)
+    assert report["command"] == "search" and report["problem"] == "gridworld"
+    rungs = report["rungs"]
+    assert [r["episodes"] for r in rungs] == [5, 10, 20]
+    assert [len(r["masks"]) for r in rungs] == [8, 4, 2]
+    for rung, nxt in itertools.pairwise(rungs):
+        values = [m["value"] for m in rung["masks"]]
+        assert values == sorted(values, reverse=True)  # best first (return)
+        kept = [m["mask"] for m in rung["masks"] if m["kept"]]
+        assert kept == [m["mask"] for m in rung["masks"]][: len(nxt["masks"])]
+        assert sorted(kept) == sorted(m["mask"] for m in nxt["masks"])
+    assert report["best"] == rungs[-1]["masks"][0]["mask"]
+    assert report["episodes"] == report["trained"] == 8 * 5 + 4 * 5 + 2 * 10
+    assert report["episodes_full"] == 8 * 20
+    assert "rung 3/3: 2 masks to 20 episodes" in err  # progress on stderr
+    assert len(pd.read_csv(csv)) == 8 + 4 + 2
+    # Every run is an ordinary run directory of a whole 20-episode run.
+    for masks in rungs[0]["masks"]:
+        folder = root / f"dqn-{masks['bits']}"
+        settings = json.loads((folder / "settings.json").read_text())
+        assert settings["episodes"] == 20 and settings["seeds"] == [0]
+        done = max(
+            r["episodes"]
+            for r in rungs
+            if any(m["mask"] == masks["mask"] for m in r["masks"])
+        )
+        assert len(load_logs(folder)) == done
+    # (3) Run again: every rung is on disk, nothing is trained or rewritten.
+    before = logs(root)
+    code, again, err = run(capsys, *args, "--json")
+    assert code == 0, err
+    assert json.loads(again)["trained"] == 0
+    assert json.loads(again)["rungs"] == rungs
+    assert logs(root) == before
+    # The table: one per rung, the choice and the cost.
+    code, text, _ = run(capsys, *args, "-q")
+    assert code == 0
+    assert "rung 1: 5 episodes (last 5)" in text and "kept" in text
+    assert f"best mask: {report['best']} [" in text
+    assert "training episodes: 80 of 160" in text and "this run trained 0" in text
+    # (4) A rung's run is the prefix of the whole run of the same seed.
+    whole = train(grid, "x+y", "dqn", episodes=20, seed=0).drop(columns="seconds")
+    part = pd.read_csv(root / "dqn-110" / "seed-0" / "log.csv").drop(columns="seconds")
+    pd.testing.assert_frame_equal(part, whole.iloc[: len(part)], check_dtype=False)
+
+
+def test_the_same_seed_gives_the_same_output(capsys, tmp_path):
+    outs = []
+    for name in ("a", "b"):
+        code, out, err = run(
+            capsys, *BASE, *TINY, *FOUR, "--seeds", "2", "--seed", "3", "--json",
+            "--run-dir", str(tmp_path / name),
+        )  # fmt: skip
+        assert code == 0, err
+        report = json.loads(out)
+        assert report.pop("run_dir") == str(tmp_path / name)
+        outs.append(report)
+    assert outs[0] == outs[1]
+    assert outs[0]["settings"]["seeds"] == [3, 4]
+    assert [len(r["masks"]) for r in outs[0]["rungs"]] == [4, 2]
+    assert all(len(m["per_seed"]) == 2 for m in outs[0]["rungs"][0]["masks"])
+
+
+def test_worker_processes_give_the_numbers_of_a_serial_run(capsys, tmp_path):
+    args = [*BASE, "--min-episodes", "3", "--max-episodes", "6", "--masks", "x+y"]
+    args += ["--masks", "t", "--masks", "x", "--json", "-q"]
+    reports = []
+    for executor in ("serial", "process"):
+        code, out, err = run(
+            capsys, *args, "--executor", executor, "--workers", "2",
+            "--run-dir", str(tmp_path / executor),
+        )  # fmt: skip
+        assert code == 0, err
+        reports.append(json.loads(out))
+        del reports[-1]["run_dir"]
+    assert reports[0] == reports[1]
+
+
+def test_an_interrupted_halving_resumes_without_training_a_rung_again(grid, tmp_path):
+    class StopError(Exception):
+        pass
+
+    done = []
+
+    def stop_after_20(n):
+        done.append(n)
+        if len(done) == 20:  # rung 1 is 4 masks x 2 seeds x 2 episodes = 16
+            raise StopError
+
+    kwargs = {
+        "root": tmp_path,
+        "min_episodes": 2,
+        "max_episodes": 8,
+        "eta": 2,
+        "seeds": [0, 1],
+        "checkpoint_seconds": 0,
+    }
+    masks = ["x+y", "x", "t", "none"]
+    with pytest.raises(StopError):
+        successive_halving(grid, masks, "dqn", progress=stop_after_20, **kwargs)
+    # Rung 1 and 4 episodes of rung 2 are on disk: only the 4 others are trained.
+    again = successive_halving(grid, masks, "dqn", **kwargs)
+    assert again.episodes == 2 * (4 * 2 + 2 * 2) == 24
+    assert again.trained == 4
+    fresh = successive_halving(grid, masks, "dqn", **{**kwargs, "root": tmp_path / "f"})
+    assert fresh.trained == fresh.episodes
+    assert [r.scores for r in again.rungs] == [r.scores for r in fresh.rungs]
+
+
+@pytest.mark.skipif(
+    not (VALIDITY / "dqn-110" / "seed-0" / "log.csv").is_file(),
+    reason="the validity study's grid-world runs are not here",
+)
+def test_a_rung_is_the_prefix_of_the_validity_studys_run(grid, tmp_path):
+    # The study's DQN runs: RESCO's settings, 200 episodes; a halving run with the
+    # same settings and max episodes is the same run, stopped early.
+    part = train(grid, "x+y", "dqn", episodes=200, seed=0, until=6, directory=tmp_path)
+    truth = pd.read_csv(VALIDITY / "dqn-110" / "seed-0" / "log.csv")
+    cols = [c for c in part.columns if c != "seconds"]
+    pd.testing.assert_frame_equal(part[cols], truth[cols].iloc[:6], check_dtype=False)
+
+
+def test_objective_cheapest_takes_the_cheapest_adequate_finalist(capsys, tmp_path):
+    costs = tmp_path / "costs.yaml"
+    costs.write_text(
+        "sensors:\n  gps: {cost: 5, provides: [x, y]}\n"
+        "  clock: {cost: 1, provides: [t]}\n"
+    )
+    args = [*BASE, *TINY, *FOUR, "--run-dir", str(tmp_path / "r"), "--json"]
+    args += ["--objective", "cheapest", "--costs", str(costs), "-q"]
+    code, out, err = run(capsys, *args, "--margin", "1000")
+    assert code == 0, err
+    choice = json.loads(out)["objective"]
+    finalists = json.loads(out)["rungs"][-1]["masks"]
+    assert [m["mask"] for m in choice["masks"]] == [m["mask"] for m in finalists]
+    assert all(m["adequate"] for m in choice["masks"])  # within a margin of 1000
+    assert choice["cheapest"]["cost"] == min(m["cost"] for m in choice["masks"])
+    assert "within 1000 of the best's" in choice["rule"]
+    code, out, _ = run(capsys, *args, "--margin", "0")
+    assert code == 0
+    best = json.loads(out)["objective"]["best"]
+    assert best["mask"] == json.loads(out)["best"]
+
+
+BAD = [
+    ([*BASE, "--eta", "1"], "'--eta'"),
+    ([*BASE, "--min-episodes", "30", "--max-episodes", "20"], "min episodes (30)"),
+    (["search", "gridworld", "--scorer", "train"], "needs --algo"),
+    (["search", "gridworld", "--algo", "dqn"], "--algo needs --scorer train"),
+    (["search", "gridworld", "--eta", "3"], "--eta needs --scorer train"),
+    ([*BASE, "--policies", "10"], "--policies does not apply to --scorer train"),
+    ([*BASE, "--start", "x"], "--start does not apply to --scorer train"),
+    ([*BASE, "--executor", "ray"], "not --executor ray"),
+    ([*BASE, "--metric", "delay"], "the metric delay is for traffic"),
+    ([*BASE, "--masks", "x+z"], "unknown feature group 'z'"),
+    ([*BASE, "--masks", "x", "--masks", "x"], "listed twice"),
+    ([*BASE, "--objective", "cheapest"], "no sensor provides feature group 'x'"),
+    ([*BASE, "--algo", "a2c"], "'--algo'"),
+]
+
+
+@pytest.mark.parametrize(("args", "message"), BAD)
+def test_bad_input_is_one_line_and_exit_2(capsys, tmp_path, args, message):
+    target = tmp_path / "never"
+    code, out, err = run(capsys, *args, "--run-dir", str(target))
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and message in err, err
+    assert not target.exists()  # nothing written
+
+
+def test_a_run_directory_of_another_study_is_refused(capsys, tmp_path, grid):
+    # A training run's own folder is not a folder of runs.
+    code, _, err = run(capsys, "train", "gridworld", "-m", "x", "--episodes", "2",
+                       "--run-dir", str(tmp_path / "one"), "-q")  # fmt: skip
+    assert code == 0, err
+    code, _, err = run(capsys, *BASE, *TINY, "--run-dir", str(tmp_path / "one"))
+    assert code == 2 and "is one training run, not a folder of runs" in err
+    # A mask's folder with a run of other episodes: refused before anything is written.
+    root = tmp_path / "other"
+    code, _, err = run(
+        capsys, "train", "gridworld", "-m", "t", "--episodes", "3",
+        "--run-dir", str(root / "dqn-001"), "-q",
+    )  # fmt: skip
+    assert code == 0, err
+    code, out, err = run(capsys, *BASE, *TINY, "--run-dir", str(root))
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "holds another training study (episodes is 3, not 20)" in err
+    assert sorted(p.name for p in root.iterdir()) == ["dqn-001"]

@@ -1,0 +1,599 @@
+"""Learner-aware search: choose a mask by successive halving of short training runs.
+
+Every candidate mask is trained with the learner for ``min_episodes`` episodes on
+each seed; the best ``1/eta`` of the masks (by the metric's mean over the rung's last
+``last`` episodes, averaged over seeds) go on, for ``eta`` times as many episodes;
+and so on until one mask is left or the masks have ``max_episodes`` episodes.
+
+Every run is configured as a whole ``max_episodes`` run (DQN's epsilon decays over
+``max_episodes`` whatever the rung) and a rung trains it only *until* its episodes
+(``until`` of :func:`tscobs.train.runner.train`); the next rung resumes it from its
+checkpoint. So a rung's run is the prefix of the whole run of the same seed, no
+rung is trained twice, and each run is an ordinary run directory,
+``ROOT/ALGO-BITS/seed-S`` (the validity study's layout), that ``tscobs curves``
+reads. Cost, in training episodes: :func:`halving_cost`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import queue as queue_mod
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from tscobs.errors import RunError, SettingsError, TrainingError, TscobsError
+from tscobs.features import Mask
+from tscobs.outputs import Outputs
+from tscobs.train.runner import Settings, _describe, check_study, make_settings, train
+from tscobs.validity.runs import HIGHER_IS_BETTER, run_dir
+
+__all__ = [
+    "HalvingResult",
+    "Rung",
+    "cheapest_finalist",
+    "halving_cost",
+    "report",
+    "rung_episodes",
+    "schedule",
+    "successive_halving",
+    "write_csv",
+]
+
+
+def rung_episodes(min_episodes: int, max_episodes: int, eta: float) -> list[int]:
+    """The episodes each rung trains to: ``ceil(min * eta**r)``, capped at ``max``."""
+    if not eta > 1:
+        raise SettingsError(f"eta must be greater than 1, got {eta}")
+    if not 1 <= min_episodes <= max_episodes:
+        raise SettingsError(
+            f"the min episodes ({min_episodes}) must be in [1, the max episodes "
+            f"({max_episodes})]"
+        )
+    out = [int(min_episodes)]
+    while out[-1] < max_episodes:
+        nxt = math.ceil(min_episodes * eta ** len(out) - 1e-9)
+        out.append(min(int(max_episodes), max(nxt, out[-1] + 1)))
+    return out
+
+
+def _n_kept(n: int, eta: float) -> int:
+    return max(1, math.floor(n / eta + 1e-9))
+
+
+def schedule(
+    n_masks: int, min_episodes: int, max_episodes: int, eta: float
+) -> list[tuple[int, int]]:
+    """Each rung's (episodes, masks) of a halving of ``n_masks`` masks.
+
+    ``n_0 = n_masks`` and ``n_{r+1} = max(1, floor(n_r / eta))``; the last rung is
+    the one at ``max_episodes`` or the one that leaves a single mask.
+    """
+    out: list[tuple[int, int]] = []
+    n = int(n_masks)
+    for until in rung_episodes(min_episodes, max_episodes, eta):
+        out.append((until, n))
+        if _n_kept(n, eta) == 1:
+            break
+        n = _n_kept(n, eta)
+    return out
+
+
+def halving_cost(
+    n_masks: int, n_seeds: int, min_episodes: int, max_episodes: int, eta: float
+) -> int:
+    """Training episodes of a halving from scratch: seeds x sum of n_r (e_r - e_r-1)."""
+    plan = schedule(n_masks, min_episodes, max_episodes, eta)
+    starts = [0] + [e for e, _ in plan[:-1]]
+    return n_seeds * sum(n * (e - s) for (e, n), s in zip(plan, starts, strict=True))
+
+
+@dataclass(frozen=True)
+class Rung:
+    """One rung: every mask in it trained to ``episodes`` on every seed.
+
+    Attributes:
+        index: 0 for the first rung.
+        episodes: the episodes each run has after the rung.
+        window: how many of the last episodes a score averages.
+        scores: mask -> mean over seeds of the metric's mean over the window, best
+            first (see :func:`successive_halving` for ties).
+        per_seed: mask -> each seed's value, in the order of the seeds.
+        kept: the masks promoted to the next rung; at the last rung, the chosen one.
+    """
+
+    index: int
+    episodes: int
+    window: int
+    scores: dict[Mask, float]
+    per_seed: dict[Mask, tuple[float, ...]]
+    kept: tuple[Mask, ...]
+
+
+@dataclass(frozen=True)
+class HalvingResult:
+    """The outcome of :func:`successive_halving`.
+
+    Attributes:
+        best: the chosen mask, best of the last rung.
+        tied: the last rung's masks whose score equals the best's (best first).
+        rungs: every rung, in order.
+        settings: what was run (algorithm, budgets, eta, seeds, metric...).
+        episodes: training episodes the halving takes from scratch.
+        episodes_full: those of training every mask to ``max_episodes``.
+        trained: the episodes this call trained (0 when every rung was on disk).
+        root: the folder of the run directories.
+    """
+
+    best: Mask
+    tied: tuple[Mask, ...]
+    rungs: tuple[Rung, ...]
+    settings: dict[str, Any]
+    episodes: int
+    episodes_full: int
+    trained: int
+    root: Path
+
+    def frame(self) -> pd.DataFrame:
+        """One row per rung and mask: episodes, score, rank and whether it was kept."""
+        rows = [
+            {
+                "rung": r.index + 1,
+                "episodes": r.episodes,
+                "mask": str(m),
+                "bits": m.bitstring,
+                self.settings["metric"]: score,
+                "rank": rank + 1,
+                "kept": m in r.kept,
+            }
+            for r in self.rungs
+            for rank, (m, score) in enumerate(r.scores.items())
+        ]
+        return pd.DataFrame(rows)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready summary (as ``tscobs search --scorer train --json`` prints)."""
+        return {
+            "settings": self.settings,
+            "best": str(self.best),
+            "best_bits": self.best.bitstring,
+            "tied": [str(m) for m in self.tied],
+            "episodes": self.episodes,
+            "episodes_full": self.episodes_full,
+            "ratio": self.episodes / self.episodes_full,
+            "trained": self.trained,
+            "run_dir": str(self.root),
+            "rungs": [
+                {
+                    "rung": r.index + 1,
+                    "episodes": r.episodes,
+                    "window": r.window,
+                    "masks": [
+                        {
+                            "mask": str(m),
+                            "bits": m.bitstring,
+                            "value": score,
+                            "per_seed": list(r.per_seed[m]),
+                            "kept": m in r.kept,
+                        }
+                        for m, score in r.scores.items()
+                    ],
+                }
+                for r in self.rungs
+            ],
+        }
+
+
+def _rank_key(metric: str) -> Callable[[tuple[Mask, float]], tuple[Any, ...]]:
+    sign = -1.0 if HIGHER_IS_BETTER[metric] else 1.0
+
+    def key(item: tuple[Mask, float]) -> tuple[Any, ...]:
+        mask, score = item
+        value = sign * score if np.isfinite(score) else math.inf
+        # Ties: fewer groups first, then the bit string (never the input order).
+        return (value, len(mask), mask.bitstring)
+
+    return key
+
+
+def successive_halving(
+    problem: Any,
+    masks: Sequence[Mask | str] | None,
+    algo: str,
+    *,
+    root: str | os.PathLike[str],
+    min_episodes: int,
+    max_episodes: int,
+    eta: float = 2.0,
+    seeds: Sequence[int] = (0,),
+    metric: str = "return",
+    last: int = 10,
+    settings: Settings | None = None,
+    reward: str | None = None,
+    problem_name: str | None = None,
+    options: Mapping[str, Any] | None = None,
+    workers: int = 1,
+    checkpoint_seconds: float = 30.0,
+    progress: Callable[[int], None] | None = None,
+    on_rung: Callable[[int, int, int], None] | None = None,
+) -> HalvingResult:
+    """Choose a mask by successive halving of training runs (see the module's doc).
+
+    Args:
+        problem: the problem; its space gives the masks.
+        masks: the candidates (default: every mask of the space).
+        algo: ``dqn`` or ``ppo``.
+        root: the run directories' folder (``ROOT/ALGO-BITS/seed-S``); finished
+            rungs found there are read, not trained.
+        min_episodes: the first rung's episodes.
+        max_episodes: the whole run's (every run's schedule is that of these).
+        eta: the factor between rungs' episodes; a rung keeps ``floor(n / eta)``
+            of its ``n`` masks, at least one.
+        seeds: the seeds of every mask.
+        metric: a key of :data:`tscobs.validity.runs.HIGHER_IS_BETTER`.
+        last: a rung's score averages its last ``min(last, episodes)`` episodes.
+        settings: the learner's settings (default: :func:`make_settings`'s).
+        reward: for traffic, the env's reward (default ``wait_norm``).
+        problem_name: recorded in each run's ``settings.json``.
+        options: the problem's options, recorded there too.
+        workers: (mask, seed) runs trained at once, one process each.
+        checkpoint_seconds: the least time between checkpoints within a rung.
+        progress: called with 1 per episode trained.
+        on_rung: called at each rung's start with (index, masks, episodes).
+
+    Ties in score go to the mask with fewer groups, then to the lower bit string.
+    """
+    space = problem.space
+    candidates = [space.mask(m) for m in (masks if masks else space.masks())]
+    if len(set(candidates)) != len(candidates):
+        raise SettingsError("a mask is listed twice in the candidates")
+    seeds = [int(s) for s in seeds]
+    if not seeds or len(set(seeds)) != len(seeds):
+        raise SettingsError(f"give distinct seeds, got {seeds}")
+    if metric not in HIGHER_IS_BETTER:
+        raise SettingsError(
+            f"metric must be one of {', '.join(HIGHER_IS_BETTER)}, got {metric!r}"
+        )
+    if last < 1:
+        raise SettingsError(f"last must be at least 1, got {last}")
+    from tscobs.problems.traffic import TrafficProblem
+
+    if metric != "return" and not isinstance(problem, TrafficProblem):
+        raise SettingsError(f"the metric {metric} is for traffic problems")
+    plan = schedule(len(candidates), min_episodes, max_episodes, eta)
+    settings = settings if settings is not None else make_settings(algo)
+    folder = Path(root)
+    if folder.exists() and not folder.is_dir():
+        raise RunError(f"cannot use {str(folder)!r} as a run directory: a file")
+    if (folder / "settings.json").is_file():
+        raise RunError(
+            f"{str(folder)!r} is one training run, not a folder of runs; give "
+            "another run directory (--run-dir)"
+        )
+    described = {
+        m: _describe(
+            problem_name or problem.name,
+            options or {},
+            problem,
+            m,
+            algo,
+            max_episodes,
+            settings,
+            reward,
+        )
+        for m in candidates
+    }
+    known = {m: check_study(run_dir(folder, algo, m), d) for m, d in described.items()}
+    for m, d in described.items():  # every check passed: now write
+        path = run_dir(folder, algo, m)
+        path.mkdir(parents=True, exist_ok=True)
+        (path / "settings.json").write_text(
+            json.dumps({**d, "seeds": sorted({*known[m], *seeds})}, indent=2)
+        )
+
+    trained = 0
+
+    def count(_: Any = None) -> None:
+        nonlocal trained
+        trained += 1
+        if progress is not None:
+            progress(1)
+
+    key = _rank_key(metric)
+    alive = sorted(candidates, key=lambda m: m.bitstring)
+    rungs: list[Rung] = []
+    with _Pool(problem, workers) as pool:
+        for index, (until, _) in enumerate(plan):
+            if on_rung is not None:
+                on_rung(index, len(alive), until)
+            jobs = [
+                (
+                    (m, seed),
+                    {
+                        "mask": m,
+                        "algo": algo,
+                        "episodes": int(max_episodes),
+                        "seed": seed,
+                        "settings": settings,
+                        "reward": reward,
+                        "directory": str(run_dir(folder, algo, m) / f"seed-{seed}"),
+                        "checkpoint_seconds": checkpoint_seconds,
+                        "until": until,
+                    },
+                )
+                for m in alive
+                for seed in seeds
+            ]
+            pool.run(jobs, count)
+            window = min(last, until)
+            per_seed = {
+                m: tuple(
+                    _score(
+                        run_dir(folder, algo, m) / f"seed-{s}", metric, until, window
+                    )
+                    for s in seeds
+                )
+                for m in alive
+            }
+            ranked = sorted(
+                ((m, float(np.mean(v))) for m, v in per_seed.items()), key=key
+            )
+            final = index == len(plan) - 1
+            kept = [m for m, _ in ranked[: 1 if final else plan[index + 1][1]]]
+            rungs.append(
+                Rung(index, until, window, dict(ranked), per_seed, tuple(kept))
+            )
+            if final:
+                break
+            alive = kept
+    last_rung = rungs[-1]
+    best = last_rung.kept[0]
+    best_score = last_rung.scores[best]
+    tied = tuple(m for m, s in last_rung.scores.items() if s == best_score)
+    return HalvingResult(
+        best=best,
+        tied=tied,
+        rungs=tuple(rungs),
+        settings={
+            "scorer": "train",
+            "algo": algo,
+            "masks": [str(m) for m in candidates],
+            "min_episodes": int(min_episodes),
+            "max_episodes": int(max_episodes),
+            "eta": float(eta),
+            "seeds": seeds,
+            "metric": metric,
+            "higher_is_better": HIGHER_IS_BETTER[metric],
+            "last": int(last),
+            "rungs": [{"episodes": e, "masks": n} for e, n in plan],
+            "reward": reward,
+            "learner": json.loads(json.dumps(dataclasses.asdict(settings))),
+        },
+        episodes=halving_cost(
+            len(candidates), len(seeds), min_episodes, max_episodes, eta
+        ),
+        episodes_full=len(candidates) * len(seeds) * int(max_episodes),
+        trained=trained,
+        root=folder,
+    )
+
+
+def _score(seed_dir: Path, metric: str, until: int, window: int) -> float:
+    """The metric's mean over episodes ``until - window + 1 .. until`` of one run."""
+    log = pd.read_csv(seed_dir / "log.csv")
+    if metric not in log:
+        raise RunError(
+            f"{str(seed_dir / 'log.csv')!r} has no {metric!r}; the problem's "
+            "metrics are in its logs' columns"
+        )
+    if len(log) < until:
+        raise RunError(f"{str(seed_dir)!r} has {len(log)} of {until} episodes")
+    return float(log[metric].iloc[until - window : until].mean())
+
+
+# -- a rung's runs: here, or in worker processes --------------------------------------
+
+
+def _worker(tasks: Any, messages: Any, problem: Any, parent: int) -> None:
+    import torch
+
+    from tscobs.interrupts import exit_with_parent, ignore_ctrl_c
+
+    ignore_ctrl_c()  # the parent's to handle: it stops the workers
+    exit_with_parent(parent)
+    torch.set_num_threads(1)
+    while True:
+        job = tasks.get()
+        if job is None:
+            return
+        name, kwargs = job
+
+        def report(_: Any, name: Any = name) -> None:
+            messages.put(("episode", name))
+
+        try:
+            train(problem, progress=report, **kwargs)
+        except TscobsError as error:
+            messages.put(("error", name, str(error)))
+        except BaseException as error:  # reported to the parent, which stops
+            messages.put(("error", name, f"{type(error).__name__}: {error}"))
+        else:
+            messages.put(("done", name))
+
+
+class _Pool:
+    """``workers`` processes kept for every rung of one halving (none for one)."""
+
+    def __init__(self, problem: Any, workers: int) -> None:
+        self.problem = problem
+        self.workers = int(workers)
+        self.processes: list[Any] = []
+
+    def __enter__(self) -> _Pool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        # Done, failed, Ctrl-C or SIGTERM: no worker outlives the halving.
+        for process in self.processes:
+            if process.is_alive():
+                process.terminate()
+        for process in self.processes:
+            process.join(5.0)
+            if process.is_alive():
+                process.kill()
+                process.join()
+        if self.processes:
+            for channel in (self.tasks, self.messages):
+                channel.close()
+                channel.join_thread()
+
+    def _start(self, n: int) -> None:
+        import multiprocessing
+
+        from tscobs.interrupts import starting_workers
+
+        context = multiprocessing.get_context("spawn")
+        self.tasks, self.messages = context.Queue(), context.Queue()
+        for _ in range(n):
+            process = context.Process(
+                target=_worker,
+                args=(self.tasks, self.messages, self.problem, os.getpid()),
+                daemon=True,
+            )
+            with starting_workers():
+                process.start()
+            self.processes.append(process)
+
+    def run(
+        self, jobs: list[tuple[Any, dict[str, Any]]], count: Callable[[], None]
+    ) -> None:
+        """Train every job (name, train's keyword arguments); raise on a failure."""
+        if self.workers <= 1 or len(jobs) <= 1:
+            for _, kwargs in jobs:
+                train(self.problem, progress=lambda _: count(), **kwargs)
+            return
+        if not self.processes:
+            self._start(self.workers)
+        for job in jobs:
+            self.tasks.put(job)
+        waiting = {name for name, _ in jobs}
+        while waiting:
+            try:
+                message = self.messages.get(timeout=1.0)
+            except queue_mod.Empty:
+                dead = [p for p in self.processes if not p.is_alive()]
+                if dead:
+                    raise TrainingError(
+                        f"a training worker stopped with exit code {dead[0].exitcode}"
+                    ) from None
+                continue
+            if message[0] == "episode":
+                count()
+            elif message[0] == "error":
+                mask, seed = message[1]
+                raise TrainingError(f"training {mask} seed {seed}: {message[2]}")
+            else:
+                waiting.discard(message[1])
+
+
+# -- the cheapest adequate mask, and the report -----------------------------------
+
+
+def cheapest_finalist(
+    result: HalvingResult, costs: Any, margin: float = 0.0
+) -> dict[str, Any]:
+    """The cheapest mask of the last rung whose score is within ``margin`` of the best.
+
+    ``costs`` gives ``cost(mask)`` (a :class:`~tscobs.costs.SensorCosts`). No test
+    over seeds (a few seeds cannot show two masks equal): the rule is the margin
+    alone. Ties in cost go to the better rank. Returns a JSON-ready dict: ``rule``,
+    ``best``, ``cheapest`` and every mask of the last rung with its cost, value and
+    whether it is ``adequate``.
+    """
+    if not (margin >= 0 and math.isfinite(margin)):
+        raise SettingsError(f"margin must be a number >= 0, got {margin}")
+    scores = result.rungs[-1].scores  # best first
+    target = scores[result.best]
+    higher = result.settings["higher_is_better"]
+    rows = {
+        m: {
+            "mask": str(m),
+            "bits": m.bitstring,
+            "cost": float(costs.cost(m)),
+            "value": v,
+            "adequate": bool(v + margin >= target if higher else v - margin <= target),
+        }
+        for m, v in scores.items()
+    }
+    order = list(scores)
+    chosen = min(
+        (m for m in order if rows[m]["adequate"]),
+        key=lambda m: (rows[m]["cost"], order.index(m)),
+    )
+    return {
+        "objective": "cheapest",
+        "rule": f"the cheapest of the last rung's {len(order)} masks whose value is "
+        f"within {margin:g} of the best's",
+        "best": rows[result.best],
+        "cheapest": rows[chosen],
+        "masks": list(rows.values()),
+    }
+
+
+def report(result: HalvingResult, choice: Mapping[str, Any] | None = None) -> str:
+    """The result as text: a table per rung, the choice and the cost."""
+    s = result.settings
+    metric = s["metric"]
+    lines = [
+        f"successive halving of {s['algo']} runs: {len(s['masks'])} masks x "
+        f"{len(s['seeds'])} seeds, episodes {s['min_episodes']} to "
+        f"{s['max_episodes']}, eta {s['eta']:g}; {metric} over a rung's last "
+        f"{s['last']} episodes, {'higher' if s['higher_is_better'] else 'lower'} "
+        "is better"
+    ]
+    for r in result.rungs:
+        lines.append(f"rung {r.index + 1}: {r.episodes} episodes (last {r.window})")
+        cells = [["mask", "bits", str(metric), ""]] + [
+            [str(m), m.bitstring, f"{v:.2f}", "kept" if m in r.kept else ""]
+            for m, v in r.scores.items()
+        ]
+        widths = [max(len(c[i]) for c in cells) for i in range(4)]
+        cells.insert(1, ["-" * w for w in widths])
+        lines += [
+            "  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip()
+            for row in cells
+        ]
+    best = result.best
+    tied = ", ".join(str(m) for m in result.tied[1:])
+    lines.append(
+        f"best mask: {best} [{best.bitstring}], {metric} "
+        f"{result.rungs[-1].scores[best]:.2f} at {result.rungs[-1].episodes} "
+        "episodes" + (f" (tied with {tied})" if tied else "")
+    )
+    lines.append(
+        f"training episodes: {result.episodes:,} of {result.episodes_full:,} to train "
+        f"every mask to {s['max_episodes']} "
+        f"({result.episodes / result.episodes_full:.2f}); this run trained "
+        f"{result.trained:,}; runs in {result.root}"
+    )
+    if choice is not None:
+        cheap, ref = choice["cheapest"], choice["best"]
+        lines.append(
+            f"cheapest mask: {cheap['mask']} [{cheap['bits']}] cost "
+            f"{cheap['cost']:g}, {metric} {cheap['value']:.2f} (best's cost "
+            f"{ref['cost']:g}); rule: {choice['rule']}"
+        )
+    return "\n".join(lines)
+
+
+def write_csv(result: HalvingResult, path: str) -> None:
+    """The rung table (:meth:`HalvingResult.frame`) as CSV, whole or not at all."""
+    with Outputs() as out:
+        result.frame().to_csv(out.temp(path), index=False)
