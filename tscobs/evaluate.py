@@ -64,6 +64,8 @@ def evaluator_for(
     executor: Any = None,
     store: Any = None,
     defaults: Budget | None = None,
+    cut: bool | None = None,
+    test: str | None = None,
 ) -> Iterator[Evaluator]:
     """The Evaluator a one-call function works with.
 
@@ -71,11 +73,27 @@ def evaluator_for(
     is made from the numbers given (``defaults``' where ``None``) and closed at the
     end.
 
+    ``cut`` is the Evaluator's (``None``: where the problem allows it); ``test``, the
+    test its evaluations are for, turns cutting off where that test needs whole
+    episodes (:data:`tscobs.stats.EXACT_UNDER_CUTTING`).
+
     Raises:
-        TscobsError: an Evaluator together with budget numbers, a runner or a store
-            (they belong to the Evaluator).
+        SettingsError: an Evaluator together with budget numbers, a runner or a
+            store (they belong to the Evaluator), or cutting with a test that is
+            not exact under it.
     """
+    exact = test is None or test in stats.EXACT_UNDER_CUTTING
+    if not exact and cut:
+        raise SettingsError(
+            f"the {test} test needs whole episodes: cutting is exact only for "
+            f"{', '.join(stats.EXACT_UNDER_CUTTING)} (use --no-cut)"
+        )
     if isinstance(target, Evaluator):
+        if not exact and target.cutting:
+            raise SettingsError(
+                f"the {test} test needs whole episodes, and this Evaluator cuts "
+                "them: make it with cut=False"
+            )
         given = {
             "n_policies": n_policies,
             "n_rollouts": n_rollouts,
@@ -85,6 +103,7 @@ def evaluator_for(
             "executor": executor,
             "store": store,
             "progress": progress,
+            "cut": cut,
         }
         extra = [k for k, v in given.items() if v is not None]
         if extra:
@@ -103,7 +122,12 @@ def evaluator_for(
         batch_size=base.batch_size if batch_size is None else batch_size,
     )
     with Evaluator(
-        target, budget, executor=executor, store=store, progress=progress
+        target,
+        budget,
+        executor=executor,
+        store=store,
+        progress=progress,
+        cut=cut if exact else False,
     ) as made:
         yield made
 
@@ -120,6 +144,7 @@ def evaluate(
     progress: Progress | None = None,
     executor: Any = None,
     store: Any = None,
+    cut: bool | None = None,
 ) -> Evaluation:
     """Roll out ``n_policies`` random policies ``n_rollouts`` times each under ``mask``.
 
@@ -140,6 +165,8 @@ def evaluate(
             :func:`tscobs.executors.make_executor` (kept open for the caller).
         store: a :class:`tscobs.store.Store` (or a path to one): stored rollouts are
             reused, new ones saved task by task.
+        cut: cut hopeless episodes (default: where the problem allows it; see
+            :mod:`tscobs.evaluator`).
 
     Returns:
         The :class:`Evaluation` of the mask.
@@ -154,6 +181,7 @@ def evaluate(
         progress=progress,
         executor=executor,
         store=store,
+        cut=cut,
     ) as ev:
         return ev.evaluate(mask)
 
@@ -169,6 +197,7 @@ def evaluate_many(
     progress: Progress | None = None,
     executor: Any = None,
     store: Any = None,
+    cut: bool | None = None,
 ) -> dict[Mask, Evaluation]:
     """Evaluate several masks at once, each on its own number of policies.
 
@@ -186,6 +215,7 @@ def evaluate_many(
         progress: called with the number of rollouts finished (or found stored).
         executor: where tasks run (as for :func:`evaluate`).
         store: the result store (as for :func:`evaluate`).
+        cut: cut hopeless episodes (as for :func:`evaluate`).
     """
     with evaluator_for(
         problem,
@@ -197,6 +227,7 @@ def evaluate_many(
         progress=progress,
         executor=executor,
         store=store,
+        cut=cut,
     ) as ev:
         return ev.evaluate_many(budgets)
 
@@ -280,6 +311,7 @@ def compare(
     progress: Progress | None = None,
     executor: Any = None,
     store: Any = None,
+    cut: bool | None = None,
 ) -> Comparison:
     """Evaluate masks on the same policies and seeds; test the first against each other.
 
@@ -298,6 +330,8 @@ def compare(
         progress: called with the number of rollouts finished after each task.
         executor: where tasks run (see :func:`evaluate`); one pool serves every mask.
         store: a result store or its path (see :func:`evaluate`).
+        cut: cut hopeless episodes (as for :func:`evaluate`; off for a test that
+            needs whole episodes).
     """
     if len(masks) < 2:
         raise InvalidMaskError(f"compare needs at least two masks, got {len(masks)}")
@@ -312,6 +346,8 @@ def compare(
         progress=progress,
         executor=executor,
         store=store,
+        cut=cut,
+        test=test,
     ) as ev:
         ev.budget.check(test)
         parsed = [ev.problem.space.mask(m) for m in masks]

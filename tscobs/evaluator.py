@@ -21,6 +21,7 @@ cut, whichever runner runs it, and whatever was stored or cached before.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import os
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -33,6 +34,7 @@ from tscobs.budget import Budget, check_budget, tasks
 from tscobs.errors import SettingsError
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
+from tscobs.tails import tail_size
 from tscobs.tasks import Task
 
 __all__ = ["Evaluation", "Evaluator", "Progress"]
@@ -85,6 +87,37 @@ class Evaluation:
         """The mean of :attr:`right_tail`: the mask's score."""
         return float(self.right_tail.mean())
 
+    @property
+    def cut(self) -> np.ndarray:
+        """(n_policies,) whether each policy's episodes were cut short.
+
+        A cut policy's returns are upper bounds (its mean is below the tail), so the
+        tail mean and the tests on tails are exact, but not the other statistics of
+        the whole sample (its mean, a permutation or bootstrap over all policies).
+        """
+        flags = self.metrics.get("cut")
+        if flags is None:
+            return np.zeros(self.n_policies, dtype=bool)
+        return np.asarray((flags == 1.0).any(axis=1))
+
+    @property
+    def n_cut(self) -> int:
+        """How many policies were cut short."""
+        return int(self.cut.sum())
+
+    def cut_outside_tail(self) -> np.ndarray:
+        """The cut policies whose bound is not below this sample's tail.
+
+        There should be none: such a policy's true mean might belong to the tail.
+        """
+        cut = self.cut
+        if not cut.any():
+            return np.zeros(0, dtype=np.intp)
+        means = self.policy_means
+        k = tail_size(len(means), self.tail)
+        q = float(-np.partition(-means, k - 1)[k - 1])
+        return np.flatnonzero(cut & (means >= q))
+
     def first(self, n: int) -> Evaluation:
         """This evaluation on its first ``n`` policies (itself if it has ``n``)."""
         if n == self.n_policies:
@@ -104,17 +137,20 @@ class Evaluation:
     def summary(self) -> dict[str, Any]:
         """A JSON-able summary: mask, tail mean and the shape of the sample."""
         means = self.policy_means
+        cut = self.n_cut
         return {
             "mask": str(self.mask),
             "bits": self.mask.bitstring,
             "tail_mean": self.tail_mean,
             "tail_size": len(self.right_tail),
-            "mean": float(means.mean()),
+            # With cut policies the sample's mean is not known, only the tail's.
+            "mean": None if cut else float(means.mean()),
             "best": float(means.max()),
             "n_policies": self.n_policies,
             "n_rollouts": self.n_rollouts,
             "seed": self.seed,
             "tail": self.tail,
+            "cut": cut,
         }
 
 
@@ -152,6 +188,12 @@ class Evaluator:
         progress: called with the number of rollouts finished (or found stored).
         known: evaluations already made at this budget's seed and rollouts, used
             instead of computing those masks' first policies again.
+        cut: cut hopeless episodes (exact for the tail mean and the tail-only tests;
+            see the module's docstring). ``None`` (default): where the problem's
+            rewards are never positive (``rewards_at_most_zero``).
+
+    Raises:
+        SettingsError: ``cut=True`` on a problem whose episodes cannot be cut.
     """
 
     def __init__(
@@ -163,7 +205,16 @@ class Evaluator:
         store: Any = None,
         progress: Progress | None = None,
         known: Mapping[Mask, Evaluation] | None = None,
+        cut: bool | None = None,
     ) -> None:
+        can = bool(getattr(problem, "rewards_at_most_zero", False))
+        if cut and not can:
+            raise SettingsError(
+                f"episodes of problem {problem.name} cannot be cut: its rewards are "
+                "not declared to be <= 0 (rewards_at_most_zero)"
+            )
+        self.cutting = can if cut is None else bool(cut)
+        """Whether hopeless episodes are cut (see the module's docstring)."""
         self.problem = problem
         self.budget = budget if budget is not None else Budget()
         self.progress = progress
@@ -249,13 +300,27 @@ class Evaluator:
             self._metrics[evaluation.mask] = dict(evaluation.metrics)
 
     def _evaluation(self, mask: Mask, n: int) -> Evaluation:
-        return Evaluation(
+        ev = Evaluation(
             mask=mask,
             returns=self._returns[mask],
             seed=self.budget.seed,
             tail=self.budget.tail,
             metrics=self._metrics[mask],
         ).first(n)
+        stray = ev.cut_outside_tail()
+        if stray.size:
+            # Rows cut at a bound this look's tail reaches: computed again, whole.
+            self._recompute(mask, [int(k) for k in stray])
+            return self._evaluation(mask, n)
+        return ev
+
+    def _recompute(self, mask: Mask, rows: list[int]) -> None:
+        b = self.budget
+        returns = {mask: self._returns[mask].copy()}
+        metrics = {mask: {k: v.copy() for k, v in self._metrics[mask].items()}}
+        work = list(tasks(mask, rows, b.n_rollouts, b.seed, b.batch_size))
+        self._run_into(work, returns, metrics, self.store)
+        self._returns[mask], self._metrics[mask] = returns[mask], metrics[mask]
 
     # -- evaluating -------------------------------------------------------------------
 
@@ -304,7 +369,7 @@ class Evaluator:
         db = self.store
         returns: dict[Mask, np.ndarray] = {}
         metrics: dict[Mask, dict[str, np.ndarray]] = {}
-        work: list[Task] = []
+        todo: dict[Mask, list[int]] = {}
         for m, n in short.items():
             have = self.held(m)
             returns[m] = np.full((n, rollouts), np.nan)
@@ -316,22 +381,50 @@ class Evaluator:
                     metrics[m][name][:have] = values
             if db is not None:
                 stored, stored_metrics = db.load(self._fp, m.bitstring, n, rollouts)
+                if not self.cutting and "cut" in stored_metrics:
+                    # Cut rows hold bounds, not returns: computed again, whole.
+                    stored[(stored_metrics["cut"] == 1.0).any(axis=1)] = np.nan
                 returns[m][have:] = stored[have:]
                 for name, values in stored_metrics.items():
                     metrics[m].setdefault(name, np.full((n, rollouts), np.nan))
                     metrics[m][name][have:] = values[have:]
-            todo = [int(k) for k in np.flatnonzero(np.isnan(returns[m]).any(axis=1))]
-            found = n - have - len(todo)
+            todo[m] = [int(k) for k in np.flatnonzero(np.isnan(returns[m]).any(axis=1))]
+            found = n - have - len(todo[m])
             if self.progress is not None and found > 0:
                 self.progress(found * rollouts)
-            work.extend(tasks(m, todo, rollouts, b.seed, b.batch_size))
+        while any(todo.values()):
+            # One phase: every mask's next rows, with the cut its finished rows allow.
+            work: list[Task] = []
+            for m, rows in todo.items():
+                if not rows:
+                    continue
+                chunk, below = self._phase(returns[m], metrics[m], rows)
+                todo[m] = rows[len(chunk) :]
+                for task in tasks(m, chunk, rollouts, b.seed, b.batch_size):
+                    work.append(dataclasses.replace(task, cut_below=below))
+            self._run_into(work, returns, metrics, db)
+        for m in short:
+            self._returns[m], self._metrics[m] = returns[m], metrics[m]
+
+    def _run_into(
+        self,
+        work: list[Task],
+        returns: dict[Mask, np.ndarray],
+        metrics: dict[Mask, dict[str, np.ndarray]],
+        db: Any,
+    ) -> None:
+        """Run tasks, filling the masks' arrays and the store as each task lands."""
+        rollouts = self.budget.n_rollouts
         for task, result in self._run(work):
             m, rows = task.mask, np.array(task.policies)
+            size = returns[m].shape[0]
             returns[m][rows] = result.returns
+            if "cut" in metrics[m] and "cut" not in result.metrics:
+                metrics[m]["cut"][rows] = 0.0  # computed whole this time
             for name, values in result.metrics.items():
-                metrics[m].setdefault(name, np.full((short[m], rollouts), np.nan))[
-                    rows
-                ] = values
+                metrics[m].setdefault(name, np.full((size, rollouts), np.nan))[rows] = (
+                    values
+                )
             if db is not None:
                 db.save(
                     self._fp,
@@ -343,5 +436,29 @@ class Evaluator:
                 )
             if self.progress is not None:
                 self.progress(task.size)
-        for m in short:
-            self._returns[m], self._metrics[m] = returns[m], metrics[m]
+
+    def _phase(
+        self, returns: np.ndarray, metrics: dict[str, np.ndarray], rows: list[int]
+    ) -> tuple[list[int], float | None]:
+        """The next rows to roll out, and the mean return below which one may be cut.
+
+        Without cutting: every row at once. With it, the cut is the k-th best mean of
+        the policies already finished whole (k the tail of the budget's policies, or
+        of the rows asked for if more): no look at up to that many policies can have
+        its tail below it, so a policy cut there is outside every such tail. Rows go
+        in phases that double the finished ones (the first brings them to 2k), so
+        later phases cut closer to the tail.
+        """
+        if not self.cutting:
+            return rows, None
+        n = returns.shape[0]
+        k = tail_size(max(n, self.budget.n_policies), self.budget.tail)
+        whole = ~np.isnan(returns).any(axis=1)
+        if "cut" in metrics:
+            whole &= ~(metrics["cut"] == 1.0).any(axis=1)
+        means = returns[whole].mean(axis=1)
+        known = len(means)
+        if known < k:
+            return rows[: max(1, 2 * k - known)], None
+        below = float(-np.partition(-means, k - 1)[k - 1])
+        return rows[: max(self.budget.batch_size, known)], below

@@ -81,6 +81,11 @@ class Runner(Protocol):
 
 
 def _execute(problem: Problem, task: Task) -> Rollouts:
+    if task.cut_below is not None:
+        rollout: Any = problem.rollout
+        return rollout(
+            task.mask, task.policies, task.rollouts, task.seed, cut_below=task.cut_below
+        )
     return problem.rollout(task.mask, task.policies, task.rollouts, task.seed)
 
 

@@ -254,6 +254,7 @@ def hill_climb(
     progress: Progress | None = None,
     executor: Any = None,
     store: Any = None,
+    cut: bool | None = None,
     known: Mapping[Mask, Evaluation] | None = None,
     on_evaluate: Callable[[int, int, Mask], None] | None = None,
     on_step: Callable[[int, int, Step, Mask | None], None] | None = None,
@@ -295,6 +296,8 @@ def hill_climb(
         store: a result store or its path: masks already stored are read, not
             rolled out again, so an interrupted search resumes; the finished search
             is recorded there too.
+        cut: cut hopeless episodes (default: where the problem allows it and the
+            test is exact under it; :mod:`tscobs.evaluator`).
         known: evaluations already made at this budget (same seed, policies and
             rollouts), used instead of evaluating those masks again.
         on_evaluate: called with (climb, step, mask) before a mask is evaluated
@@ -323,6 +326,8 @@ def hill_climb(
         progress=progress,
         executor=executor,
         store=store,
+        cut=cut,
+        test=test,
     ) as ev:
         b = ev.budget
         b.check(test)

@@ -54,6 +54,7 @@ from tscobs.tails import right_tail, tail_influence, tail_mean, tail_means, tail
 __all__ = [
     "CORRECTIONS",
     "DEFAULT_TEST",
+    "EXACT_UNDER_CUTTING",
     "MIN_PAIRED_TAIL",
     "PAIRED_TESTS",
     "TESTS",
@@ -88,6 +89,12 @@ DEFAULT_TEST = "paired"
 """The test used unless another is asked for."""
 PAIRED_TESTS = ("paired", "paired-bootstrap")
 """The tests that pair policies by index (both masks need the same policies)."""
+EXACT_UNDER_CUTTING = ("paired", "welch", "mannwhitney")
+"""The tests whose result depends on the tails alone (for the paired test: on the
+influence values, q for every policy outside the tail), so that episodes cut below
+the tail (tscobs.evaluator) change nothing. The permutation test and the paired
+bootstrap look at every policy's value and need uncut episodes."""
+
 MIN_PAIRED_TAIL = 5
 """The fewest policies a tail may hold for the paired tests."""
 CORRECTIONS = ("holm", "bonferroni", "none")

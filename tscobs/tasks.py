@@ -11,12 +11,18 @@ __all__ = ["Task"]
 
 @dataclass(frozen=True)
 class Task:
-    """One unit of work: every rollout index of a few policy indices under a mask."""
+    """One unit of work: every rollout index of a few policy indices under a mask.
+
+    ``cut_below``: where set, a policy whose mean return is sure to end below it may
+    be cut short (only for a problem whose rewards are never positive; see
+    :mod:`tscobs.evaluator`).
+    """
 
     mask: Mask
     policies: tuple[int, ...]
     rollouts: tuple[int, ...]
     seed: int
+    cut_below: float | None = None
 
     @property
     def size(self) -> int:

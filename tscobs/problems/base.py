@@ -70,6 +70,13 @@ class Problem(Protocol):
         ...
 
 
+# A problem whose rewards are never positive may say so with a class attribute
+#     rewards_at_most_zero = True
+# and accept rollout(..., cut_below=VALUE): it may then stop a policy's episodes once
+# its mean return is sure to end below VALUE, return those upper bounds, and mark the
+# policy's rows with a "cut" metric of 1 (0 on the others). The Evaluator uses this
+# to skip episodes that cannot change a tail (tscobs.evaluator).
+#
 # A problem that can also be trained has a method
 #     training_env(mask, reward=None) -> tscobs.train.envs.TrainingEnv
 # that builds its env observing the mask's groups only (tscobs.train.training_env

@@ -57,6 +57,10 @@ class TrafficProblem:
             fingerprint.
     """
 
+    rewards_at_most_zero = True
+    """Every reward is <= 0 (minus waiting time), so a running return bounds the
+    final one from above and hopeless episodes can be cut exactly."""
+
     version = 1
     """Bump whenever a change to the env, observations, rewards or metrics changes
     what a seed gives; stored rollouts of the old version are then not reused
@@ -224,9 +228,28 @@ class TrafficProblem:
         return out
 
     def rollout(
-        self, mask: Mask, policies: Sequence[int], rollouts: Sequence[int], seed: int
+        self,
+        mask: Mask,
+        policies: Sequence[int],
+        rollouts: Sequence[int],
+        seed: int,
+        *,
+        cut_below: float | None = None,
     ) -> Rollouts:
-        """Roll out each policy once per rollout index (one SUMO episode each)."""
+        """Roll out each policy once per rollout index (one SUMO episode each).
+
+        Args:
+            mask: the observed groups.
+            policies: policy indices.
+            rollouts: rollout indices.
+            seed: the experiment seed.
+            cut_below: stop a policy's episodes once its mean return over
+                ``rollouts`` is sure to end below this: rewards are never positive
+                (:attr:`rewards_at_most_zero`), so the return so far bounds the final
+                one from above. A cut policy's returns are those bounds (the
+                rollouts not started count 0) and its metrics NaN; the ``cut``
+                metric is 1 on its rows (0 on the others).
+        """
         if mask.space != self._space:
             raise ProblemError(f"mask {mask} is not a mask of {self._space!r}")
         env = self.env
@@ -235,9 +258,13 @@ class TrafficProblem:
         seeds = seeding.env_seeds(seed, policies, rollouts)
         returns = np.zeros(seeds.shape)
         metrics = {name: np.full(seeds.shape, np.nan) for name in METRICS}
+        cut = np.zeros(seeds.shape)
+        # The policy's mean is below cut_below once its summed return is below this.
+        floor = None if cut_below is None else float(cut_below) * len(rollouts)
         for i, k in enumerate(policies):
             params = self.policy_params(mask, int(k), seed)
             batched = {a: {n: v[None] for n, v in params[a].items()} for a in agents}
+            done = 0.0  # the policy's finished rollouts' returns
             for j, r in enumerate(rollouts):
                 rng = (
                     seeding.rng(seed, seeding.ACTIONS, int(k), int(r))
@@ -258,11 +285,19 @@ class TrafficProblem:
                     }
                     obs, rewards, _, _, infos = env.step(actions)
                     total += float(sum(rewards.values()))
+                    if floor is not None and done + total < floor and env.agents:
+                        env.stop_episode()
+                        cut[i, :] = 1.0
                 returns[i, j] = total
+                if cut[i, j]:
+                    break  # the rollouts not started keep 0, an upper bound
+                done += total
                 episode = next(iter(infos.values()), {}).get("metrics", {})
                 for name in METRICS:
                     if name in episode:
                         metrics[name][i, j] = episode[name]
+        if floor is not None:
+            metrics["cut"] = cut
         return Rollouts(returns=returns, metrics=metrics)
 
 

@@ -160,3 +160,24 @@ def test_cli_controlled_subset_of_ingolstadt21(capsys):
     )
     err = capsys.readouterr().err
     assert code == 2 and "unknown signal 'nowhere' on ingolstadt21" in err
+
+
+def test_cut_traffic_episodes_leave_tails_and_tests_unchanged():
+    # Traffic rewards are minus waiting time: a running return bounds the final one,
+    # so episodes below every tail the budget can see stop early (issue 16).
+    problem = tscobs.make_problem(
+        "ingolstadt7", {"end_time": "58200", "policy": "softmax", "temperature": "50"}
+    )
+    budget = dict(n_policies=20, n_rollouts=1, seed=0, tail=0.25, batch_size=5)
+    masks = ["all", "phase+queue"]
+    cut = tscobs.compare(problem, masks, **budget, cut=True)
+    whole = tscobs.compare(problem, masks, **budget, cut=False)
+    assert sum(row.evaluation.n_cut for row in cut.rows) > 0
+    for a, b in zip(cut.rows, whole.rows, strict=True):
+        assert a.evaluation.n_cut + b.evaluation.n_cut == a.evaluation.n_cut
+        assert a.tail_mean == b.tail_mean
+        np.testing.assert_array_equal(a.evaluation.right_tail, b.evaluation.right_tail)
+    assert cut.rows[1].p_value == whole.rows[1].p_value
+    # A cut episode's metrics are unknown, its "cut" flag says so.
+    first = cut.rows[0].evaluation
+    assert np.isnan(first.metrics["delay"][first.cut]).all()

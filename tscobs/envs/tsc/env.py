@@ -473,6 +473,16 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         )
         return result
 
+    def stop_episode(self) -> None:
+        """End the running episode now (its simulation is stopped): no agent is left.
+
+        For cutting an episode whose return can no longer matter
+        (:meth:`tscobs.problems.traffic.TrafficProblem.rollout`); the next
+        :meth:`reset` starts a fresh simulation as always.
+        """
+        self._stop()
+        self.agents = []
+
     def close(self) -> None:
         """Stop SUMO and remove the env's temporary files."""
         global _LIBSUMO_OWNER

@@ -193,6 +193,7 @@ def rank(
     progress: Progress | None = None,
     executor: Any = None,
     store: Any = None,
+    cut: bool | None = None,
 ) -> Ranking:
     """Evaluate the catalogue's masks on the same policies and seeds, and rank them.
 
@@ -213,6 +214,7 @@ def rank(
         progress: called with the number of rollouts finished.
         executor: where tasks run (as for :func:`evaluate`).
         store: the result store (as for :func:`evaluate`).
+        cut: cut hopeless episodes (as for :func:`evaluate`).
     """
     stats.check_test(test)
     if not entries:
@@ -227,6 +229,8 @@ def rank(
         progress=progress,
         executor=executor,
         store=store,
+        cut=cut,
+        test=test,
         defaults=DEFAULT_BUDGET,
     ) as ev:
         ev.budget.check(test)
