@@ -187,3 +187,22 @@ def test_cutting_where_it_is_not_exact_is_refused():
     # By default a test that needs whole episodes just gets them.
     result = compare(DrainProblem(), ["a", "b"], 50, 1, test="permutation")
     assert all(row.evaluation.n_cut == 0 for row in result.rows)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["evaluate", "gridworld", "-m", "x", "--cut"], "cannot be cut"),
+        (
+            ["compare", "ingolstadt7", "all", "phase", "--test", "permutation", "--cut"],
+            "needs whole episodes",
+        ),
+        (["validate", "gridworld", "--cut", "--no-train"], "does not cut"),
+    ],
+)
+def test_cut_where_it_cannot_work_is_one_line_and_exit_2(capsys, args, message):
+    from tscobs.cli import main
+
+    assert main([*args, "--policies", "40", "--rollouts", "1", "-q"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err and "Traceback" not in err

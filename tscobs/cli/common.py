@@ -149,6 +149,13 @@ def _budget_options(func: F) -> F:
         click.option(
             "--no-store", is_flag=True, help="Neither read nor write the result store."
         ),
+        click.option(
+            "--cut/--no-cut",
+            default=None,
+            help="Stop hopeless episodes early: exact for the tail mean and the "
+            "paired, welch and mannwhitney tests [default: on where the problem's "
+            "rewards are never positive (traffic) and the test allows it].",
+        ),
     ]
     for decorator in reversed(decorators):
         func = decorator(func)
@@ -200,6 +207,7 @@ CONFIG_KEYS = {
     "objective": "objective",
     "costs": "costs_path",
     "margin": "margin",
+    "cut": "cut",
 }
 """Config-file keys -> the command's parameters."""
 
@@ -451,3 +459,10 @@ def _write_tails(
             plot_tails(evaluations, out.temp(plot_path), title=title)
         if csv_path:
             frame.to_csv(out.temp(csv_path), index=False)
+
+
+def _sensor_costs(path: str | None) -> Any:
+    """The sensor costs of --costs FILE, else the defaults the groups declare."""
+    from tscobs.envs.tsc.costs import default_costs, load_costs
+
+    return load_costs(path) if path else default_costs()

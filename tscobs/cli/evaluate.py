@@ -150,6 +150,7 @@ def evaluate_command(
             progress=progress,
             executor=runner,
             store=db,
+            cut=run.get("cut"),
         )
     if csv_path:
         _write_csv(_returns_frame(ev), csv_path)
@@ -251,6 +252,7 @@ def compare_command(
             progress=progress,
             executor=runner,
             store=db,
+            cut=run.get("cut"),
         )
     frame = _marked(result.to_frame(), [r.p_value for r in result.rows], alpha)
     _write_tails(
@@ -378,6 +380,7 @@ def power_command(
             progress=progress,
             executor=runner,
             store=db,
+            cut=run.get("cut"),
         )
     evs = [done[m] for m in parsed]
     pilot = measure(evs[0].policy_means, evs[1].policy_means, tail)

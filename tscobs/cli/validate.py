@@ -197,6 +197,11 @@ def validate_command(
         if not quiet:
             click.echo(f"training {algo} on {mask} [{mask.bitstring}]", err=True)
 
+    if run.get("cut"):
+        raise SettingsError(
+            "tscobs validate scores masks by their mean return too, which needs whole "
+            "episodes: it does not cut them (leave out --cut)"
+        )
     with _runtime(run) as (runner, db), _progress(None, quiet) as progress:
         study = run_study(
             problem,

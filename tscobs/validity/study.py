@@ -197,6 +197,7 @@ def run_study(
             executor=executor,
             store=store,
             progress=progress,
+            cut=False,  # the mean scorer needs every policy's whole return
         )
         for name, values in score_random_policies(evaluations, family.label).items():
             scores[name] = values

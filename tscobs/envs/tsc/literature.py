@@ -214,9 +214,14 @@ def rank(
         progress: called with the number of rollouts finished.
         executor: where tasks run (as for :func:`evaluate`).
         store: the result store (as for :func:`evaluate`).
-        cut: cut hopeless episodes (as for :func:`evaluate`).
+        cut: must be left off: the tail-mean intervals resample every policy.
     """
     stats.check_test(test)
+    if cut:
+        raise SettingsError(
+            "the ranking's intervals resample every policy, so they need whole "
+            "episodes: the literature ranking does not cut them"
+        )
     if not entries:
         raise SettingsError("no observation space to rank")
     with evaluator_for(
@@ -229,10 +234,15 @@ def rank(
         progress=progress,
         executor=executor,
         store=store,
-        cut=cut,
+        cut=None if isinstance(problem, Evaluator) else False,
         test=test,
         defaults=DEFAULT_BUDGET,
     ) as ev:
+        if ev.cutting:
+            raise SettingsError(
+                "the ranking's intervals resample every policy: give it an Evaluator "
+                "made with cut=False"
+            )
         ev.budget.check(test)
         space = ev.problem.space
         missing = sorted({g for e in entries for g in e.groups} - set(space.groups))
