@@ -527,3 +527,32 @@ def test_a_committed_store_opens_and_is_not_changed(tmp_path):
         assert len(store.tables()["rollouts"]) == store.count()
     assert digest(path) == before
     assert not sidecars(path)
+
+
+def test_each_study_gets_its_own_default_store(tmp_path, monkeypatch, capsys):
+    from tscobs.cli import main
+    from tscobs.store import default_path
+
+    monkeypatch.delenv("TSCOBS_DB")
+    monkeypatch.setenv("HOME", str(tmp_path))
+    cache = tmp_path / ".cache" / "tscobs"
+    assert default_path("gridworld") == cache / "gridworld.sqlite"
+    assert default_path("paddle-hard") == cache / "paddle-hard.sqlite"
+    assert default_path("a/b c") == cache / "a_b_c.sqlite"
+    args = ["--policies", "20", "--rollouts", "1", "--executor", "serial", "-q"]
+    assert main(["evaluate", "gridworld", "-m", "x", *args]) == 0
+    assert main(["evaluate", "planted", "-m", "a", *args]) == 0
+    assert sorted(p.name for p in cache.glob("*.sqlite")) == [
+        "gridworld.sqlite",
+        "planted.sqlite",
+    ]
+    # export without --db cannot guess among several: it says so, naming them.
+    capsys.readouterr()
+    assert main(["export", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "gridworld.sqlite" in err and "--db" in err
+    # The shared store of earlier versions keeps serving a study without its own.
+    (cache / "gridworld.sqlite").unlink()
+    (cache / "results.sqlite").write_bytes((cache / "planted.sqlite").read_bytes())
+    assert default_path("gridworld") == cache / "results.sqlite"
+    assert default_path("planted") == cache / "planted.sqlite"

@@ -19,7 +19,9 @@ application's database, a damaged one, one written by a newer tscobs) is refused
 clear error and its bytes are left as they were. A write that fails because the disk is
 full raises :class:`StoreWriteError`; what was stored before is kept.
 
-The default location is ``$TSCOBS_DB`` if set, else ``~/.cache/tscobs/results.sqlite``.
+The default location is ``$TSCOBS_DB`` if set, else a store per study (per problem:
+``~/.cache/tscobs/gridworld.sqlite``, ``~/.cache/tscobs/ingolstadt7.sqlite``, ...), so
+that unrelated studies do not share one file (:func:`default_path`).
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ import hashlib
 import json
 import os
 import random
+import re
 import sqlite3
 import time
 from collections.abc import Iterable, Iterator, Mapping
@@ -46,6 +49,7 @@ __all__ = [
     "Store",
     "StoreError",
     "StoreWriteError",
+    "cache_dir",
     "default_path",
     "fingerprint",
     "problem_fingerprint",
@@ -175,12 +179,34 @@ def _own_schema() -> dict[str, str]:
         db.close()
 
 
-def default_path() -> Path:
-    """``$TSCOBS_DB``, else ``~/.cache/tscobs/results.sqlite``."""
+def cache_dir() -> Path:
+    """Where the default stores live: ``~/.cache/tscobs``."""
+    return Path.home() / ".cache" / "tscobs"
+
+SHARED = "results.sqlite"
+"""The one store earlier versions used for every study."""
+
+
+def default_path(study: str | None = None) -> Path:
+    """The store to use when none is given.
+
+    ``$TSCOBS_DB`` if set; else the study's own ``~/.cache/tscobs/STUDY.sqlite``
+    (``STUDY`` the problem's name, made safe as a file name). Where the study has no
+    store of its own yet and the shared ``results.sqlite`` of earlier versions exists,
+    that one is used, so that nothing it holds is computed again. Without a study:
+    the shared one.
+    """
     env = os.environ.get("TSCOBS_DB")
     if env:
         return Path(env)
-    return Path.home() / ".cache" / "tscobs" / "results.sqlite"
+    shared = cache_dir() / SHARED
+    if not study:
+        return shared
+    name = re.sub(r"[^A-Za-z0-9._-]+", "_", study).strip("._") or "study"
+    own = cache_dir() / f"{name}.sqlite"
+    if not own.exists() and shared.is_file():
+        return shared
+    return own
 
 
 def _canonical(value: Any) -> Any:

@@ -143,8 +143,8 @@ def _budget_options(func: F) -> F:
             "--db",
             type=click.Path(dir_okay=False),
             help="The result store (SQLite): stored rollouts are reused, so an "
-            "interrupted run resumes [default: $TSCOBS_DB, else "
-            "~/.cache/tscobs/results.sqlite].",
+            "interrupted run resumes [default: $TSCOBS_DB, else the study's own "
+            "~/.cache/tscobs/PROBLEM.sqlite].",
         ),
         click.option(
             "--no-store", is_flag=True, help="Neither read nor write the result store."
@@ -346,10 +346,16 @@ def _setup(
 
 
 @contextmanager
-def _runtime(run: dict[str, Any]) -> Iterator[tuple[Any, Any]]:
-    """The executor and the store that the run options ask for, closed afterwards."""
+def _runtime(
+    run: dict[str, Any], study: str | None = None
+) -> Iterator[tuple[Any, Any]]:
+    """The executor and the store that the run options ask for, closed afterwards.
+
+    ``study`` (the problem's name) picks the default store when ``--db`` is not given
+    (:func:`tscobs.store.default_path`).
+    """
     from tscobs.executors import make_executor
-    from tscobs.store import Store
+    from tscobs.store import Store, default_path
 
     if run.get("address") and run.get("executor") != "ray":
         raise SettingsError("--address needs --executor ray")
@@ -360,7 +366,9 @@ def _runtime(run: dict[str, Any]) -> Iterator[tuple[Any, Any]]:
         address=run.get("address"),
     )
     try:
-        db = None if run.get("no_store") else Store(run.get("db"))
+        db = (
+            None if run.get("no_store") else Store(run.get("db") or default_path(study))
+        )
     except BaseException:
         runner.close()
         raise
@@ -412,7 +420,9 @@ def _same_file(a: str, b: str) -> bool:
         return False
 
 
-def _check_distinct(run: dict[str, Any] | None, **outputs: str | None) -> None:
+def _check_distinct(
+    run: dict[str, Any] | None, study: str | None = None, **outputs: str | None
+) -> None:
     """Refuse an output that names the result store or another output of the command.
 
     ``outputs`` maps each output flag (``csv``, ``paths_csv``, ``plot``) to its path.
@@ -423,7 +433,7 @@ def _check_distinct(run: dict[str, Any] | None, **outputs: str | None) -> None:
     if run is not None and not run.get("no_store"):
         from tscobs.store import default_path
 
-        db = str(run.get("db") or default_path())
+        db = str(run.get("db") or default_path(study))
         for flag, path in named:
             if _same_file(path, db):
                 raise OutputError(

@@ -134,9 +134,9 @@ def evaluate_command(
     m = problem.space.mask(mask)
     check_budget(n_policies, n_rollouts, tail, seed)
     _check_output(csv_path)
-    _check_distinct(run, csv=csv_path)
+    _check_distinct(run, problem.name, csv=csv_path)
     with (
-        _runtime(run) as (runner, db),
+        _runtime(run, problem.name) as (runner, db),
         _progress(n_policies * n_rollouts, quiet) as progress,
     ):
         ev = evaluate(
@@ -236,10 +236,13 @@ def compare_command(
 
         check_plot_path(plot_path)
     _check_output(csv_path)
-    _check_distinct(run, csv=csv_path, plot=plot_path)
+    _check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
     check_budget(n_policies, n_rollouts, tail, seed, test)
     total = len(set(parsed)) * n_policies * n_rollouts
-    with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
+    with (
+        _runtime(run, problem.name) as (runner, db),
+        _progress(total, quiet) as progress,
+    ):
         result = compare(
             problem,
             parsed,
@@ -369,7 +372,10 @@ def power_command(
     total = len(set(parsed)) * n_policies * n_rollouts
     from tscobs.evaluate import evaluate_many
 
-    with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
+    with (
+        _runtime(run, problem.name) as (runner, db),
+        _progress(total, quiet) as progress,
+    ):
         done = evaluate_many(
             problem,
             dict.fromkeys(parsed, n_policies),

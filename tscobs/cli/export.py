@@ -14,7 +14,8 @@ from tscobs.outputs import Outputs
 @click.option(
     "--db",
     type=click.Path(dir_okay=False),
-    help="The result store [default: $TSCOBS_DB, else ~/.cache/tscobs/results.sqlite].",
+    help="The result store [default: $TSCOBS_DB, else the only store in "
+    "~/.cache/tscobs].",
 )
 @click.option(
     "--format",
@@ -34,9 +35,20 @@ from tscobs.outputs import Outputs
 )
 def export_command(db: str | None, fmt: str, out_dir: str) -> None:
     """Write the store's rollouts and searches as tables (CSV or Parquet)."""
-    from tscobs.store import Store, default_path
+    from tscobs.store import Store, cache_dir, default_path
 
     path = Path(db) if db else default_path()
+    if not db and not path.is_file():
+        cache = cache_dir()
+        found = sorted(cache.glob("*.sqlite")) if cache.is_dir() else []
+        if len(found) == 1:
+            path = found[0]
+        elif found:
+            names = ", ".join(p.name for p in found)
+            raise StoreError(
+                f"{len(found)} result stores in {str(cache)!r} ({names}): give one "
+                "with --db"
+            )
     if not path.is_file():
         raise StoreError(f"no result store at {str(path)!r}")
     if fmt == "parquet":

@@ -193,7 +193,7 @@ def search_command(
         start = [problem.space.mask(s) for s in starts]
     _check_output(csv_path)
     _check_output(paths_csv)
-    _check_distinct(run, csv=csv_path, paths_csv=paths_csv)
+    _check_distinct(run, problem.name, csv=csv_path, paths_csv=paths_csv)
     check_budget(n_policies, n_rollouts, tail, seed, test)
     from tscobs.search import check_design
     from tscobs.sequential import SequentialDesign
@@ -225,7 +225,7 @@ def search_command(
     if live:
         click.echo(header)
     width = _mask_width(problem.space)
-    with _runtime(run) as (runner, db), _progress(0, quiet) as progress:
+    with _runtime(run, problem.name) as (runner, db), _progress(0, quiet) as progress:
         bar = progress.bar  # type: ignore[attr-defined]
 
         def on_plan(climb: int, step: int, n_masks: int) -> None:
@@ -389,11 +389,14 @@ def literature_command(
 
         check_plot_path(plot_path)
     _check_output(csv_path)
-    _check_distinct(run, csv=csv_path, plot=plot_path)
+    _check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
     n_masks = len({problem.space.mask(e.spec) for e in CATALOGUE})
     check_budget(n_policies, n_rollouts, tail, seed, test)
     total = n_masks * n_policies * n_rollouts
-    with _runtime(run) as (runner, db), _progress(total, quiet) as progress:
+    with (
+        _runtime(run, problem.name) as (runner, db),
+        _progress(total, quiet) as progress,
+    ):
         ranking = rank(
             problem,
             CATALOGUE,

@@ -188,7 +188,7 @@ def validate_command(
         from tscobs.plots import check_plot_path
 
         check_plot_path(plot_path)
-    _check_distinct(run, csv=csv_path, plot=plot_path)
+    _check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
     import torch
 
     torch.set_num_threads(1)
@@ -202,7 +202,10 @@ def validate_command(
             "tscobs validate scores masks by their mean return too, which needs whole "
             "episodes: it does not cut them (leave out --cut)"
         )
-    with _runtime(run) as (runner, db), _progress(None, quiet) as progress:
+    with (
+        _runtime(run, problem.name) as (runner, db),
+        _progress(None, quiet) as progress,
+    ):
         study = run_study(
             problem,
             masks,
