@@ -180,10 +180,16 @@ def _print_best(result: SearchResult) -> None:
 
 
 def _print_episodes(result: SearchResult) -> None:
+    cut = _n_cut(result)
     click.echo(
         f"episodes: {result.episodes:,}, against {result.episodes_fixed:,} for the "
         f"fixed design ({result.episodes / result.episodes_fixed:.2f})"
+        + (f"; {cut:,} policies cut short (below every tail)" if cut else "")
     )
+
+
+def _n_cut(result: SearchResult) -> int:
+    return sum(ev.n_cut for ev in result.evaluations.values())
 
 
 def _print_multistart(result: SearchResult) -> None:
@@ -236,6 +242,7 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
         "n_moved": result.n_moved,
         "episodes": result.episodes,
         "episodes_fixed": result.episodes_fixed,
+        "cut": _n_cut(result),
         "steps": [
             {
                 "climb": i,
