@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import math
 import os
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -41,6 +42,12 @@ __all__ = ["Evaluation", "Evaluator", "Progress"]
 
 Progress = Callable[[int], None]
 """Called with the number of rollouts just finished (or found stored)."""
+
+FIRST_PHASE = 40
+"""Policies of a mask rolled out whole before any is cut (more for small tails)."""
+
+CUT_RANK = 2.0
+"""Where a phase cuts: at the best CUT_RANK x tail share of the policies finished."""
 
 
 @dataclass(frozen=True)
@@ -442,23 +449,28 @@ class Evaluator:
     ) -> tuple[list[int], float | None]:
         """The next rows to roll out, and the mean return below which one may be cut.
 
-        Without cutting: every row at once. With it, the cut is the k-th best mean of
-        the policies already finished whole (k the tail of the budget's policies, or
-        of the rows asked for if more): no look at up to that many policies can have
-        its tail below it, so a policy cut there is outside every such tail. Rows go
-        in phases that double the finished ones (the first brings them to 2k), so
-        later phases cut closer to the tail.
+        Without cutting: every row at once. With it, rows go in phases: the first
+        :data:`FIRST_PHASE` policies whole, then phases that double the policies
+        finished, each cut at the :data:`CUT_RANK` x tail best of them (for a tail
+        of 15 %, their 70th percentile): one tail-width below where a tail
+        starts, so that a later look's tail reaches that bound only rarely. Where one
+        does, :meth:`_evaluation` computes the rows it reaches again, whole: the
+        results are exact either way, and the phases, fixed by what was finished
+        before each, make the same cuts on every run.
         """
         if not self.cutting:
             return rows, None
-        n = returns.shape[0]
-        k = tail_size(max(n, self.budget.n_policies), self.budget.tail)
-        whole = ~np.isnan(returns).any(axis=1)
-        if "cut" in metrics:
-            whole &= ~(metrics["cut"] == 1.0).any(axis=1)
-        means = returns[whole].mean(axis=1)
+        tail = self.budget.tail
+        # Every finished policy counts, the cut ones with their bounds: a cut one is
+        # below the cut it met, so it ranks below the share that sets the next one.
+        done = ~np.isnan(returns).any(axis=1)
+        means = returns[done].mean(axis=1)
         known = len(means)
-        if known < k:
-            return rows[: max(1, 2 * k - known)], None
-        below = float(-np.partition(-means, k - 1)[k - 1])
+        first = max(FIRST_PHASE, math.ceil(4 / tail))
+        if known < first:
+            return rows[: first - known], None
+        rank = min(known, max(1, math.ceil(CUT_RANK * tail * known)))
+        if rank >= known:
+            return rows, None  # a tail as wide as the sample: nothing to cut
+        below = float(-np.partition(-means, rank - 1)[rank - 1])
         return rows[: max(self.budget.batch_size, known)], below
