@@ -78,3 +78,12 @@ def test_a_gymnasium_problem_refuses_a_reward_of_its_own():
     problem = make_problem("gridworld")
     with pytest.raises(ProblemError, match="its env's own reward"):
         training_env(problem, problem.space.all(), reward="wait")
+
+
+def test_tscobs_train_planted_from_the_command_line(tmp_path, capsys):
+    from tscobs.cli import main
+
+    run = tmp_path / "planted-run"
+    args = ["train", "planted", "--mask", "a+b", "--algo", "dqn", "--episodes", "2"]
+    assert main([*args, "--run-dir", str(run), "-q"]) == 0
+    assert (run / "seed-0" / "log.csv").is_file()
