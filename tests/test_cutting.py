@@ -189,12 +189,15 @@ def test_cutting_where_it_is_not_exact_is_refused():
     assert all(row.evaluation.n_cut == 0 for row in result.rows)
 
 
+CUT = ["--cut"]
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
         (["evaluate", "gridworld", "-m", "x", "--cut"], "cannot be cut"),
         (
-            ["compare", "ingolstadt7", "all", "phase", "--test", "permutation", "--cut"],
+            ["compare", "ingolstadt7", "all", "phase", "--test", "permutation", *CUT],
             "needs whole episodes",
         ),
         (["validate", "gridworld", "--cut", "--no-train"], "does not cut"),

@@ -26,7 +26,6 @@ that unrelated studies do not share one file (:func:`default_path`).
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import random
@@ -43,6 +42,8 @@ import numpy as np
 import pandas as pd
 
 from tscobs.errors import StoreError, StoreWriteError, TscobsError
+from tscobs.fingerprint import canonical as _canonical
+from tscobs.fingerprint import fingerprint, problem_fingerprint, problem_version
 
 __all__ = [
     "APPLICATION_ID",
@@ -183,6 +184,7 @@ def cache_dir() -> Path:
     """Where the default stores live: ``~/.cache/tscobs``."""
     return Path.home() / ".cache" / "tscobs"
 
+
 SHARED = "results.sqlite"
 """The one store earlier versions used for every study."""
 
@@ -207,45 +209,6 @@ def default_path(study: str | None = None) -> Path:
     if not own.exists() and shared.is_file():
         return shared
     return own
-
-
-def _canonical(value: Any) -> Any:
-    if isinstance(value, Mapping):
-        return {str(k): _canonical(v) for k, v in sorted(value.items())}
-    if isinstance(value, (list, tuple)):
-        return [_canonical(v) for v in value]
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, (np.floating,)):
-        return float(value)
-    if isinstance(value, Path):
-        return str(value)
-    return value
-
-
-def fingerprint(config: Mapping[str, Any], seed: int, version: int = 1) -> str:
-    """A stable hash of a problem configuration, its version and an experiment seed.
-
-    ``version`` is the problem's trajectory version (:func:`problem_version`): a
-    problem whose code changes what a seed gives bumps it, so rollouts stored by the
-    older code are not reused for the new one. Version 1 hashes as fingerprints did
-    before versions existed, so the stores made then are read as version 1.
-    """
-    key: dict[str, Any] = {"config": _canonical(config), "seed": int(seed)}
-    if int(version) != 1:
-        key["version"] = int(version)
-    text = json.dumps(key, sort_keys=True, separators=(",", ":"), default=str)
-    return hashlib.sha256(text.encode()).hexdigest()[:32]
-
-
-def problem_version(problem: Any) -> int:
-    """A problem's trajectory version: its ``version`` attribute, 1 if it has none."""
-    return int(getattr(problem, "version", 1))
-
-
-def problem_fingerprint(problem: Any, seed: int) -> str:
-    """The fingerprint of ``problem`` (config and version) under ``seed``."""
-    return fingerprint(problem.config(), seed, problem_version(problem))
 
 
 class Store:
