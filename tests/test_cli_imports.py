@@ -87,6 +87,7 @@ def test_every_command_is_registered():
         "networks",
         "power",
         "problems",
+        "report",
         "search",
         "simulate",
         "train",

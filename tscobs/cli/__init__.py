@@ -27,6 +27,7 @@ from tscobs.cli.evaluate import (
     problems_command,
 )
 from tscobs.cli.export import export_command
+from tscobs.cli.report import report_command
 from tscobs.cli.search import literature_command, search_command
 from tscobs.cli.traffic import networks_group, simulate_command
 from tscobs.cli.train import curves_command, train_command
@@ -58,6 +59,7 @@ for _command in (
     train_command,
     curves_command,
     export_command,
+    report_command,
     networks_group,
     simulate_command,
 ):

@@ -1,0 +1,275 @@
+"""tscobs report: one self-contained HTML page per recorded search (issue 19, item 2).
+
+The pages are parsed with html.parser (structure, tables, every image a decodable
+base64 PNG, nothing loaded from elsewhere, text escaped); where chromium is on PATH a
+headless browser also renders one (skipped otherwise).
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import shutil
+import sqlite3
+import subprocess
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pytest
+
+import tscobs
+from tscobs.cli import main
+from tscobs.errors import SettingsError, StoreError
+from tscobs.report import build_report, recorded_searches
+from tscobs.store import Store
+
+ROOT = Path(__file__).resolve().parents[1]
+SOFTMAX50 = ROOT / "runs" / "ingolstadt7_softmax50.sqlite"
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+class Page(HTMLParser):
+    """What the checks need of a page: tags, texts, titles and images."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__()
+        self.tags: list[str] = []
+        self.texts: list[str] = []
+        self.title = ""
+        self.images: list[dict[str, str | None]] = []
+        self.links: list[str] = []
+        self._in_title = False
+        self.feed(text)
+        self.close()
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append(tag)
+        attributes = dict(attrs)
+        if tag == "title":
+            self._in_title = True
+        if tag == "img":
+            self.images.append(attributes)
+        for name in ("src", "href"):
+            if attributes.get(name) and tag != "img":
+                self.links.append(str(attributes[name]))
+
+    def handle_endtag(self, tag):
+        if tag == "title":
+            self._in_title = False
+
+    def handle_data(self, data):
+        if self._in_title:
+            self.title += data
+        self.texts.append(data)
+
+    @property
+    def text(self) -> str:
+        return " ".join(self.texts)
+
+
+def _check_page(text: str) -> Page:
+    assert text.startswith("<!DOCTYPE html>")
+    page = Page(text)
+    assert page.title.startswith("tscobs report: ")
+    assert page.tags.count("h1") == 1
+    assert page.tags.count("table") >= 3
+    assert page.images, "a report draws the tails"
+    for image in page.images:
+        src = str(image.get("src"))
+        assert src.startswith("data:image/png;base64,")
+        assert base64.b64decode(src.split(",", 1)[1], validate=True).startswith(PNG)
+        assert image.get("alt")
+    # Self-contained: no script, stylesheet link, frame or remote address.
+    assert not {"script", "link", "iframe", "object"} & set(page.tags)
+    assert page.links == []
+    assert "http://" not in text and "https://" not in text
+    return page
+
+
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@pytest.fixture(scope="module")
+def grid_store(tmp_path_factory):
+    # A quick grid-world search; the odd name checks that the path is escaped.
+    path = tmp_path_factory.mktemp("grid") / 'a<b>&"c.sqlite'
+    problem = tscobs.make_problem("gridworld")
+    tscobs.hill_climb(problem, "all", n_policies=200, n_rollouts=2, store=path)
+    return path
+
+
+def test_grid_world_report(grid_store):
+    before = _digest(grid_store)
+    text = build_report(grid_store)
+    page = _check_page(text)
+    assert page.title == "tscobs report: gridworld, search 1"
+    assert "x+y" in page.text
+    assert 'a<b>&"c' not in text  # the store's name is escaped text, not a tag
+    assert 'a<b>&"c.sqlite' in page.text
+    assert "a&lt;b&gt;&amp;&quot;c.sqlite" in text
+    assert 'class="warning"' not in text  # the replay follows the recorded path
+    # Not a traffic problem: no sensor bill; nothing written to the store.
+    assert "cheapest adequate" not in page.text
+    assert _digest(grid_store) == before
+    assert len(recorded_searches(grid_store)) == 1
+
+
+@pytest.fixture(scope="module")
+def fixed_grid_store(tmp_path_factory):
+    # A fixed-design search: every mask at the full budget.
+    path = tmp_path_factory.mktemp("fixed") / "grid.sqlite"
+    problem = tscobs.make_problem("gridworld")
+    tscobs.hill_climb(
+        problem, "all", n_policies=200, n_rollouts=2, design="fixed", store=path
+    )
+    return path
+
+
+def test_grid_world_report_with_training_runs(fixed_grid_store):
+    runs = [ROOT / "runs/validity/gridworld"]  # a folder of run directories
+    page = Page(build_report(fixed_grid_store, runs=runs, figures=False))
+    assert "Training confirmation" in page.text
+    assert "x+y (dqn) [dqn-110]" in page.text and "(the chosen mask)" in page.text
+    assert "fixed, best" in page.text
+    assert page.images == []
+
+
+def test_validity_numbers(grid_store):
+    text = build_report(
+        grid_store, validity=ROOT / "runs/validity/gridworld", figures=False
+    )
+    page = Page(text)
+    assert "Validity" in page.text
+    assert "dqn: 8 masks trained for 200 episodes" in page.text
+    assert "ppo: 8 masks trained for 1000 episodes" in page.text
+    assert "trained rank: 1 of 8" in page.text  # x+y is the best trained mask
+
+
+def test_softmax50_store_report(tmp_path):
+    # The committed store is only copied: reading SQLite in WAL mode may add files.
+    before = _digest(SOFTMAX50)
+    store = tmp_path / "softmax50.sqlite"
+    shutil.copyfile(SOFTMAX50, store)
+    text = build_report(store, search=1, runs=[ROOT / "runs/train"], figures=True)
+    page = _check_page(text)
+    assert page.title == "tscobs report: ingolstadt7, search 1"
+    words = page.text
+    # The recorded climb (Welch, no correction): one move, dropping wait.
+    assert "welch, none correction" in words
+    assert "phase+approach+queue+speed" in words
+    assert "0.01364" in words
+    assert 'class="warning"' not in text
+    # The sensor bill at the default costs: radar (3) instead of the camera (4).
+    assert "The cheapest adequate mask" in words
+    assert "radar, cost 3 per approach" in words
+    # The training runs of ingolstadt7 only (not Paddle's), IDQN and IPPO.
+    assert "ingolstadt7-11011-dqn" in words and "ingolstadt7-11111-ppo" in words
+    assert "paddle" not in words
+    assert len(page.images) == 3  # two steps' tails and the training curves
+    assert _digest(SOFTMAX50) == before
+    assert [s.id for s in recorded_searches(store)] == [1, 2]
+
+
+def test_a_store_without_searches_and_a_missing_search(tmp_path, fixed_grid_store):
+    empty = tmp_path / "empty.sqlite"
+    Store(empty).close()
+    with pytest.raises(StoreError, match="holds no recorded search"):
+        build_report(empty)
+    with pytest.raises(StoreError, match="no result store"):
+        build_report(tmp_path / "missing.sqlite")
+    with pytest.raises(SettingsError, match="has no search 3; its searches: 1"):
+        build_report(fixed_grid_store, search=3)
+
+
+def test_a_problem_defined_in_python_is_given(tmp_path):
+    path = tmp_path / "planted.sqlite"
+    problem = tscobs.make_problem("planted")
+    tscobs.hill_climb(problem, "all", n_policies=100, n_rollouts=1, store=path)
+    text = build_report(path, problem=problem, figures=False)
+    assert "tscobs report: planted, search 1" in text
+    other = tscobs.make_problem("gridworld")
+    with pytest.raises(StoreError, match="was not made on problem gridworld"):
+        build_report(path, problem=other)
+
+
+def test_report_command(capsys, tmp_path, grid_store):
+    out = tmp_path / "report.html"
+    code = main(["report", "--db", str(grid_store), "--out", str(out)])
+    assert code == 0
+    assert capsys.readouterr().out.strip() == f"report written to {out}"
+    _check_page(out.read_text(encoding="utf-8"))
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--db", "{tmp}/missing.sqlite"], "no result store at"),
+        (["--db", "{empty}"], "holds no recorded search"),
+        (["--db", "{grid}", "--search", "9"], "has no search 9"),
+        (["--db", "{grid}", "--runs", "{tmp}/nothing"], "does not exist"),
+        (["--db", "{text}"], "cannot be read"),
+        (["--db", "{foreign}"], "is not a tscobs result store"),
+    ],
+)
+def test_report_bad_input(capsys, tmp_path, grid_store, args, message):
+    empty = tmp_path / "empty.sqlite"
+    Store(empty).close()
+    (tmp_path / "notes.txt").write_text("not a store\n" * 50)
+    foreign = sqlite3.connect(tmp_path / "foreign.sqlite")
+    foreign.execute("CREATE TABLE t (x)")
+    foreign.close()
+    names = {
+        "tmp": tmp_path,
+        "empty": empty,
+        "grid": grid_store,
+        "text": tmp_path / "notes.txt",
+        "foreign": tmp_path / "foreign.sqlite",
+    }
+    out = tmp_path / "report.html"
+    args = [a.format(**names) for a in args]
+    code = main(["report", *args, "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and message in err
+    assert "Traceback" not in err
+    assert not out.exists()
+
+
+def test_report_refuses_to_overwrite_the_store(capsys, grid_store):
+    before = _digest(grid_store)
+    code = main(["report", "--db", str(grid_store), "--out", str(grid_store)])
+    assert code == 2
+    assert "is the result store" in capsys.readouterr().err
+    assert _digest(grid_store) == before
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="no chromium on PATH")
+def test_a_headless_browser_renders_the_page(tmp_path, grid_store):
+    from PIL import Image
+
+    page = tmp_path / "report.html"
+    page.write_text(build_report(grid_store), encoding="utf-8")
+    shot = tmp_path / "shot.png"
+    common = ["chromium", "--headless", "--no-sandbox", "--disable-gpu"]
+    subprocess.run(
+        [*common, "--window-size=1200,2400", f"--screenshot={shot}", page.as_uri()],
+        check=True,
+        capture_output=True,
+        timeout=120,
+    )
+    dom = subprocess.run(
+        [*common, "--dump-dom", page.as_uri()],
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    ).stdout
+    assert "<title>tscobs report: gridworld, search 1</title>" in dom
+    with Image.open(shot) as image:
+        gray = image.convert("L")
+        low, high = gray.getextrema()
+        assert gray.size == (1200, 2400)
+        assert high - low > 100  # not blank: text and figures were drawn
+        # Many distinct shades: the embedded figures decoded and were painted.
+        assert len(gray.getcolors(maxcolors=256 * 256) or []) > 20

@@ -1,0 +1,85 @@
+"""The ``report`` command: one self-contained HTML page of a recorded search."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from tscobs.cli.common import _check_output, _costs_option, _same_file, _sensor_costs
+from tscobs.errors import OutputError, RunError, StoreError
+from tscobs.outputs import Outputs
+
+
+@click.command("report")
+@click.option(
+    "--db",
+    required=True,
+    type=click.Path(dir_okay=False),
+    help="The result store holding the search (read only; nothing is simulated).",
+)
+@click.option(
+    "--search",
+    "search_id",
+    type=click.IntRange(min=1),
+    help="The search's id in the store (tscobs export lists them) [default: the "
+    "last recorded].",
+)
+@click.option(
+    "--runs",
+    "run_dirs",
+    multiple=True,
+    type=click.Path(file_okay=False),
+    help="A training run directory, or a folder of them (those of the search's "
+    "problem are taken), to confirm the choice with (repeatable).",
+)
+@click.option(
+    "--validity",
+    "validity_dir",
+    type=click.Path(file_okay=False),
+    help="A validity study folder (runs/validity/STUDY): how its trained masks rank.",
+)
+@_costs_option
+@click.option(
+    "--out",
+    "out_path",
+    required=True,
+    type=click.Path(dir_okay=False),
+    help="The HTML file to write (whole or not at all).",
+)
+def report_command(
+    db: str,
+    search_id: int | None,
+    run_dirs: tuple[str, ...],
+    validity_dir: str | None,
+    costs_path: str | None,
+    out_path: str,
+) -> None:
+    """Write one self-contained HTML page of a search recorded in a store.
+
+    The search is replayed from the store (--executor stored: no rollout is
+    computed): its settings, each step's tails, p-values, adjusted p-values and
+    intervals, the tail histograms, the chosen mask, the cheapest adequate mask and
+    its sensor bill (traffic problems), and the training runs given with --runs.
+    Example: tscobs report --db runs/ingolstadt7_softmax50.sqlite --runs runs/train
+    --out report.html
+    """
+    if not Path(db).is_file():
+        raise StoreError(f"no result store at {db!r}")
+    _check_output(out_path)
+    if _same_file(out_path, db):
+        raise OutputError(
+            f"--out {out_path!r} is the result store (--db): give another path"
+        )
+    for folder in (*run_dirs, *([validity_dir] if validity_dir else [])):
+        if not Path(folder).is_dir():
+            raise RunError(f"folder {folder!r} does not exist")
+    from tscobs.report import build_report
+
+    costs = _sensor_costs(costs_path) if costs_path else None
+    page = build_report(
+        db, search=search_id, runs=run_dirs, validity=validity_dir, costs=costs
+    )
+    with Outputs() as out:
+        out.temp(out_path).write_text(page, encoding="utf-8")
+    click.echo(f"report written to {out_path}")
