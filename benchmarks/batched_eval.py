@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import functools
+import os
 import platform
 import statistics
 import time
@@ -88,9 +89,10 @@ def main() -> None:
         tscobs.evaluate(plain, mask, n_p, n_r, 0)
         t_plain.append(time.perf_counter() - t0)
     b, p = statistics.median(t_batched), statistics.median(t_plain)
+    load = " ".join(f"{x:.2f}" for x in os.getloadavg())
     print(
         f"machine: {platform.machine()} python {platform.python_version()} "
-        f"numpy {np.__version__}"
+        f"numpy {np.__version__}, load average {load}"
     )
     print(
         f"{args.problem} {n_p} policies x {n_r} rollouts, mask {mask}: "

@@ -177,3 +177,45 @@ def test_a_new_family_is_one_class_and_its_options_are_every_problems(
     # Another family's option is accepted and changes nothing for this one.
     again = make_problem(name, {"policy": "constant", "action": "1", "hidden": "3"})
     assert again.config() == problem.config()
+
+
+def _stacked_scores(weights, obs):
+    """The reference: ``[s; 1] @ W`` as a stack of row products, then the bias."""
+    x = np.asarray(obs, dtype=np.float64)
+    return np.matmul(x[:, None, :], weights[:, :-1, :])[:, 0, :] + weights[:, -1, :]
+
+
+@pytest.mark.parametrize(
+    ("family", "n_actions"),
+    [(Linear(), 3), (Sign(), 4), (MLP(hidden=16), 3), (MLP(hidden=5), 3)],
+)
+def test_actions_are_the_stacked_products_and_do_not_depend_on_the_batch(
+    family, n_actions
+):
+    from tscobs.policies import _scores
+
+    rng = np.random.default_rng(4)
+    n, d = 61, 5
+    params = family.sample(2, range(n), d, n_actions)
+    obs = (rng.normal(size=(n, d)) * [0.5, 2.0, 2.0, 3.0, 3.0]).astype(np.float32)
+    key = family.input_key
+    # The scores, bit for bit those of the row-wise stacked products.
+    np.testing.assert_array_equal(
+        _scores(params[key], obs), _stacked_scores(params[key], obs)
+    )
+    if isinstance(family, MLP):
+        hidden = np.tanh(_stacked_scores(params["W1"], obs))
+        expected = np.argmax(_stacked_scores(params["W2"], hidden), axis=1)
+        np.testing.assert_array_equal(family.act(params, obs), expected)
+    actions = family.act(params, obs)
+    # Any batch: alone, in slices of other sizes, shuffled.
+    for size in (1, 2, 7, 33):
+        for start in range(0, n, size):
+            part = {k: v[start : start + size] for k, v in params.items()}
+            np.testing.assert_array_equal(
+                family.act(part, obs[start : start + size]),
+                actions[start : start + size],
+            )
+    order = rng.permutation(n)
+    shuffled = {k: v[order] for k, v in params.items()}
+    np.testing.assert_array_equal(family.act(shuffled, obs[order]), actions[order])

@@ -142,7 +142,9 @@ def _scores(weights: np.ndarray, obs: np.ndarray) -> np.ndarray:
     """
     x = np.asarray(obs, dtype=np.float64)
     # A stack of (1 x d) @ (d x m) products: each row on its own, whatever n is.
-    return np.matmul(x[:, None, :], weights[:, :-1, :])[:, 0, :] + weights[:, -1, :]
+    scores = np.matmul(x[:, None, :], weights[:, :-1, :])[:, 0, :]
+    scores += weights[:, -1, :]
+    return scores
 
 
 class Linear(PolicyFamily):
@@ -230,7 +232,8 @@ class MLP(PolicyFamily):
 
     def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return the action with the highest output of the network."""
-        hidden = np.tanh(_scores(params["W1"], obs))
+        hidden = _scores(params["W1"], obs)
+        np.tanh(hidden, out=hidden)
         return np.argmax(_scores(params["W2"], hidden), axis=1)
 
 

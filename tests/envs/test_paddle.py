@@ -154,3 +154,115 @@ def test_paddle_is_deterministic():
 def test_unknown_variant():
     with pytest.raises(tscobs.TscobsError, match="unknown Paddle variant 'easy'"):
         tscobs.make_problem("paddle", {"variant": "easy"})
+
+
+class _Lockstep:
+    """BatchedPaddle behind the plain BatchedEnv protocol only (no advance/keep)."""
+
+    def __init__(self, variant, max_steps):
+        self._env = BatchedPaddle(variant, max_steps=max_steps)
+
+    def reset(self, seeds):
+        return self._env.reset(seeds)
+
+    def step(self, actions):
+        return self._env.step(actions)
+
+
+def _follow(obs):
+    """A paddle that follows the ball: it hits often, so episodes run long."""
+    gap = obs[:, 1] - obs[:, 0]
+    return np.where(gap > 0.2, RIGHT, np.where(gap < -0.2, LEFT, STAY))
+
+
+@pytest.mark.parametrize("variant", ["baseline", "hard"])
+def test_advance_and_keep_replay_single_envs_with_hits(variant):
+    # Rows are dropped at odd moments; the kept ones go on exactly as single envs.
+    seeds = np.arange(40) * 7919 + 11
+    batched = BatchedPaddle(variant, max_steps=700)
+    singles = [PaddleEnv(variant, max_steps=700) for _ in seeds]
+    obs = batched.reset(seeds)
+    for env, s, o in zip(singles, seeds, obs, strict=True):
+        np.testing.assert_array_equal(env.reset(seed=int(s))[0], o)
+    rows = np.arange(len(seeds))  # the single env of each batched row
+    live = np.ones(len(seeds), dtype=bool)
+    rng = np.random.default_rng(0)
+    hits = ended = 0
+    for t in range(700):
+        actions = _follow(obs)
+        noisy = rng.random(len(actions)) < 0.2
+        actions[noisy] = rng.integers(0, 3, noisy.sum())
+        obs, rewards, done = batched.advance(actions)
+        stopped = set() if done is None else set(done.tolist())
+        for i in np.flatnonzero(live):
+            o, r, term, trunc, _ = singles[rows[i]].step(int(actions[i]))
+            np.testing.assert_array_equal(obs[i], o, err_msg=f"step {t}, row {i}")
+            assert rewards[i] == r, f"step {t}, row {i}: {rewards[i]} != {r}"
+            assert (i in stopped) == (term or trunc), f"step {t}, row {i}"
+            hits += r > 2
+            ended += term or trunc
+        if done is not None:
+            live[done] = False
+        if live.sum() == 0:
+            break
+        if t % 37 == 5:
+            keep = np.flatnonzero(live | (rng.random(len(live)) < 0.3))
+            obs = batched.keep(keep)
+            rows, live = rows[keep], live[keep]
+    assert not live.any() and ended == len(seeds)
+    assert hits > 50  # the hit and miss tests were exercised, not skipped
+
+
+@pytest.mark.parametrize("variant", ["baseline", "hard"])
+@pytest.mark.parametrize(("n_policies", "n_rollouts"), [(7, 3), (40, 2)])
+def test_batched_returns_are_the_plain_loops(variant, n_policies, n_rollouts):
+    # The fast path (advance/keep), the lockstep path (step) and the single env give
+    # the same returns, at two task sizes and under masks that drop inputs.
+    from tscobs.problems.base import GymProblem
+
+    options = {"variant": variant, "max_steps": "1000"}
+    fast = tscobs.make_problem("paddle", options)
+    lockstep = GymProblem(
+        lambda: PaddleEnv(variant),
+        GROUPS,
+        policy="mlp",
+        batched_env_fn=lambda: _Lockstep(variant, 1000),
+        max_steps=1000,
+    )
+    plain = GymProblem(lambda: PaddleEnv(variant), GROUPS, policy="mlp", max_steps=1000)
+    for mask in ("all", "01101"):
+        a = tscobs.evaluate(fast, mask, n_policies, n_rollouts, seed=5).returns
+        b = tscobs.evaluate(lockstep, mask, n_policies, n_rollouts, seed=5).returns
+        c = tscobs.evaluate(plain, mask, n_policies, n_rollouts, seed=5).returns
+        np.testing.assert_array_equal(a, c)
+        np.testing.assert_array_equal(b, c)
+        assert len(np.unique(a)) > n_policies // 2  # varied, not a lucky constant
+
+
+@pytest.mark.parametrize(("problem_steps", "env_steps"), [(120, 1000), (1000, 150)])
+def test_the_shorter_step_limit_cuts_the_episodes(problem_steps, env_steps):
+    from tscobs.problems.base import GymProblem
+
+    def problem(batched):
+        return GymProblem(
+            lambda: PaddleEnv(max_steps=env_steps),
+            GROUPS,
+            policy="softmax",
+            batched_env_fn=(
+                (lambda: BatchedPaddle(max_steps=env_steps)) if batched else None
+            ),
+            max_steps=problem_steps,
+        )
+
+    fast = tscobs.evaluate(problem(True), "all", 15, 2, seed=2, batch_size=4).returns
+    plain = tscobs.evaluate(problem(False), "all", 15, 2, seed=2).returns
+    np.testing.assert_array_equal(fast, plain)
+
+
+def test_batched_step_checks_its_actions():
+    env = BatchedPaddle()
+    env.reset(np.arange(3))
+    with pytest.raises(ValueError, match="invalid action"):
+        env.step(np.array([0, 3, 1]))
+    with pytest.raises(ValueError, match="expected 3 actions"):
+        env.step(np.array([0, 1]))

@@ -218,6 +218,20 @@ class BatchedPaddle:
     Episode i reset with ``seeds[i]`` follows :class:`PaddleEnv` reset with the same
     seed step for step; ended episodes ignore their actions and earn 0.
 
+    Besides the :class:`~tscobs.problems.base.BatchedEnv` protocol (:meth:`reset`,
+    :meth:`step`) it has the faster one of :class:`~tscobs.problems.base.RunningEnv`
+    (:meth:`advance`, :meth:`keep`) that ``GymProblem`` uses: it steps its current rows
+    only, reports the rows that ended, and drops the ended ones when told.
+
+    Every row steps with the same array operations as :class:`PaddleEnv`'s scalar
+    ones, in the same order, so the results are the same floats. Two things make a
+    step cheap: the state is one (5 x n) array updated in place, a row per variable,
+    and the hit and miss tests run only on steps where some ball may be low enough
+    for them (a ball moves ``ball_speed`` px a step, so the lowest ball says how many
+    steps are safe). An ended row is *parked*: its ball stands still at the start
+    height, where no test fires; its observations and rewards after its end mean
+    nothing. :attr:`done` holds the flags that :meth:`step` returns.
+
     Args:
         variant: ``baseline`` or ``hard``.
         max_steps: steps after which an episode is truncated.
@@ -228,56 +242,137 @@ class BatchedPaddle:
         self.variant = variant
         self.settings = settings(variant)
         self.max_steps = max_steps
-        self._s = np.zeros((0, 5))
+        s = self.settings
+        # By action (0 left, 1 stay, 2 right): the paddle's move and the step's cost,
+        # the values PaddleEnv computes ((a - 1) * speed; MOVE_COST when moving).
+        self._moves = np.array([-s.paddle_speed, 0.0, s.paddle_speed])
+        self._costs = np.array([MOVE_COST, 0.0, MOVE_COST])
+        self._scale = np.array([[SCALE], [SCALE], [SCALE], [1.0], [1.0]])
+        # A ball at or above this height is neither in the hit window nor missed.
+        self._low = HIT_Y + s.hit_window
+        # An ended row's ball (x, y, dx, dy): still, at the start height.
+        self._parked = np.array([[0.0], [START_Y], [0.0], [0.0]])
+        self._rows(np.zeros((5, 0)), np.zeros(0, dtype=bool))
         self._t = 0
+        self._quiet = 0
         self.done = np.zeros(0, dtype=bool)
 
-    def _obs(self) -> np.ndarray:
-        obs = self._s.astype(np.float32)
-        obs[:, :3] = (self._s[:, :3] * SCALE).astype(np.float32)
-        return obs
+    def _rows(self, state: np.ndarray, live: np.ndarray) -> None:
+        """Take ``state`` (5 x rows: px, bx, by, dx, dy) as the current rows."""
+        self._s = state
+        self._live = live
+        self._px = state[0]
+        self._ball = state[1:3]
+        self._vel = state[3:5]
+        self._obs = np.empty(state.shape[::-1], dtype=np.float32)
+        self._far = np.empty((2, state.shape[1]), dtype=bool)
+        self._size = np.empty((2, state.shape[1]))
+        self._observe()
+
+    def _observe(self) -> None:
+        # As PaddleEnv._obs: float32 of the scaled float64 values, one row per episode.
+        np.multiply(self._s, self._scale, out=self._obs.T)
 
     def reset(self, seeds: np.ndarray) -> np.ndarray:
         """Start one episode per seed; returns (n x 5) observations."""
         x, dx, dy = starts(seeds, self.settings.ball_speed)
         n = len(x)
-        self._s = np.stack([np.zeros(n), x, np.full(n, START_Y), dx, dy], axis=1)
+        state = np.stack([np.zeros(n), x, np.full(n, START_Y), dx, dy])
+        self._rows(state, np.ones(n, dtype=bool))
         self._t = 0
+        self._calm()
         self.done = np.zeros(n, dtype=bool)
-        return self._obs()
+        return self._obs.copy()
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Step every running episode; returns observations, rewards, done flags."""
-        s = self.settings
-        idx = np.flatnonzero(~self.done)
-        reward = np.zeros(len(self.done))
+        a = np.asarray(actions, dtype=np.int64)
+        if a.shape != self.done.shape:
+            raise ValueError(f"expected {len(self.done)} actions, got shape {a.shape}")
+        if len(a) and (a.min() < LEFT or a.max() > RIGHT):
+            raise ValueError("invalid action; valid: 0 left, 1 stay, 2 right")
+        ended_before = self.done.copy()
+        obs, reward, ended = self.advance(a)
+        np.copyto(reward, 0.0, where=ended_before)
+        if ended is not None:
+            self.done[ended] = True
+        return obs.copy(), reward, self.done.copy()
+
+    def advance(
+        self, actions: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """Step the current rows with their actions (0, 1 or 2; not checked).
+
+        Returns:
+            The rows' observations (a buffer the next call overwrites), their rewards
+            (those of rows that ended before mean nothing), and the indices of the
+            rows that ended at this step (``None`` if none did).
+        """
+        a = actions
+        px = self._px
         self._t += 1
-        if len(idx):
-            a = np.asarray(actions, dtype=np.int64)[idx]
-            state = self._s[idx]
-            px, bx, by, dx, dy = (state[:, i] for i in range(5))
-            moving = a != STAY
-            px = np.where(
-                moving,
-                np.clip(px + (a - 1) * s.paddle_speed, -PADDLE_BOUND, PADDLE_BOUND),
-                px,
-            )
-            r = np.where(moving, MOVE_COST, 0.0)
-            bx = bx + dx
-            by = by + dy
-            dx = np.where(np.abs(bx) > WALL, -dx, dx)
-            dy = np.where(by > WALL, -dy, dy)
-            hit = (
-                (dy < 0)
-                & (np.abs(by - HIT_Y) < s.hit_window)
-                & (np.abs(bx - px) <= HIT_REACH)
-            )
-            dy = np.where(hit, -dy, dy)
-            r = r + HIT_REWARD * hit
-            missed = by < -WALL
-            r = r + MISS_REWARD * missed
-            reward[idx] = r
-            self._s[idx] = np.stack([px, bx, by, dx, dy], axis=1)
-            ended = missed | (self._t >= self.max_steps)
-            self.done[idx[ended]] = True
-        return self._obs(), reward, self.done.copy()
+        np.add(px, self._moves.take(a), out=px)
+        np.minimum(px, PADDLE_BOUND, out=px)
+        np.maximum(px, -PADDLE_BOUND, out=px)
+        reward = self._costs.take(a)
+        ball, vel = self._ball, self._vel
+        ball += vel
+        # |bx| > WALL: a side wall. |by| > WALL: the top, or a miss (by < -WALL), on a
+        # step that tests for misses (it is low), which undoes that flip.
+        np.greater(np.abs(ball, out=self._size), WALL, out=self._far)
+        np.negative(vel, out=vel, where=self._far)
+        ended = None
+        if self._quiet > 0:
+            self._quiet -= 1
+            self._observe()
+        else:
+            ended = self._hits_and_misses(reward)
+        if self._t >= self.max_steps:  # truncated (the missed rows are live still)
+            ended = np.flatnonzero(self._live)
+            self._s[1:, ended] = self._parked
+        if ended is not None:
+            self._live[ended] = False
+        return self._obs, reward, ended
+
+    def _hits_and_misses(self, reward: np.ndarray) -> np.ndarray | None:
+        """Hit the falling balls in the window and reach; end (and park) the missed.
+
+        Also writes the observations (before parking: an episode's last observation
+        is its ball below the field).
+        """
+        s = self._s
+        px, bx, by, _, dy = s
+        hit = (
+            (dy < 0)
+            & (np.abs(by - HIT_Y) < self.settings.hit_window)
+            & (np.abs(bx - px) <= HIT_REACH)
+        )
+        np.negative(dy, out=dy, where=hit)
+        np.add(reward, HIT_REWARD, out=reward, where=hit)
+        missed = by < -WALL
+        ended = np.flatnonzero(missed)
+        if len(ended):
+            np.negative(dy, out=dy, where=missed)  # undo the flip of |by| > WALL
+            np.add(reward, MISS_REWARD, out=reward, where=missed)
+        self._observe()
+        if len(ended):
+            s[1:, ended] = self._parked
+        self._calm()
+        return ended if len(ended) else None
+
+    def _calm(self) -> None:
+        """Count the coming steps on which no ball can reach the hit window."""
+        if self._s.shape[1] == 0:
+            self._quiet = 0
+            return
+        lowest = float(self._s[2].min())
+        # After k steps every ball is at least lowest - k * speed high (one fewer step,
+        # to leave a margin).
+        steps = (lowest - self._low) // self.settings.ball_speed - 1
+        self._quiet = max(0, int(steps))
+
+    def keep(self, rows: np.ndarray) -> np.ndarray:
+        """Keep only the current rows ``rows`` (in that order); returns their obs."""
+        self._rows(self._s[:, rows], self._live[rows])
+        self.done = self.done[rows]
+        return self._obs

@@ -20,7 +20,14 @@ from tscobs.errors import ProblemError
 from tscobs.features import FeatureSpace, Mask, MaskLike
 from tscobs.policies import PolicyFamily, make_policy, repeat
 
-__all__ = ["BatchedEnv", "GymProblem", "MaskObservation", "Problem", "Rollouts"]
+__all__ = [
+    "BatchedEnv",
+    "GymProblem",
+    "MaskObservation",
+    "Problem",
+    "Rollouts",
+    "RunningEnv",
+]
 
 
 @dataclass(frozen=True)
@@ -97,6 +104,29 @@ class BatchedEnv(Protocol):
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Step all episodes; return observations, (n,) rewards, (n,) done flags."""
+        ...
+
+
+@runtime_checkable
+class RunningEnv(BatchedEnv, Protocol):
+    """A batched env that can also step only the episodes still running (faster).
+
+    After :meth:`~BatchedEnv.reset`, its *rows* are the episodes, in order;
+    :meth:`keep` drops some. GymProblem uses this protocol when the env has it.
+    """
+
+    def advance(
+        self, actions: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """Step the rows; return their observations and rewards, and the ended rows.
+
+        The third value holds the indices of the rows that ended at this step (or is
+        ``None``); rows that ended before may return anything.
+        """
+        ...
+
+    def keep(self, rows: np.ndarray) -> np.ndarray:
+        """Keep only the rows ``rows``, in that order; return their observations."""
         ...
 
 
@@ -300,11 +330,24 @@ class GymProblem:
         # Episode order is policy-major, matching seeds.ravel().
         per_episode = repeat(params, n_rollouts)
         obs = env.reset(seeds.ravel())
-        n = n_policies * n_rollouts
+        if isinstance(env, RunningEnv):
+            total = self._run_rows(env, per_episode, keep, obs, streams)
+        else:
+            total = self._run_lockstep(env, per_episode, keep, obs, streams)
+        return total.reshape(n_policies, n_rollouts)
+
+    def _run_lockstep(
+        self,
+        env: BatchedEnv,
+        params: dict[str, np.ndarray],
+        keep: np.ndarray,
+        obs: np.ndarray,
+        streams: list[np.random.Generator] | None,
+    ) -> np.ndarray:
+        n = len(obs)
         total = np.zeros(n)
         actions = np.zeros(n, dtype=np.int64)
         running = np.arange(n)
-        params = per_episode
         for _ in range(self.max_steps):
             # Act only for the episodes still running (ended ones ignore actions).
             rng = None if streams is None else [streams[i] for i in running]
@@ -319,7 +362,49 @@ class GymProblem:
             if 2 * int(still.sum()) <= len(running):
                 running = running[still]
                 params = {k: v[still] for k, v in params.items()}
-        return total.reshape(n_policies, n_rollouts)
+        return total
+
+    def _run_rows(
+        self,
+        env: RunningEnv,
+        params: dict[str, np.ndarray],
+        keep: np.ndarray,
+        obs: np.ndarray,
+        streams: list[np.random.Generator] | None,
+    ) -> np.ndarray:
+        """Step a :class:`RunningEnv`: its rows are the episodes not yet dropped.
+
+        Each row's return is summed step by step as in the single loop (the rewards
+        of a step, then the next), and stored when its episode ends. Ended rows are
+        dropped (with their parameters) once a tenth of the rows have ended.
+        """
+        act = self.policy.act
+        whole = len(keep) == obs.shape[1]  # keep is sorted: every index
+        episode = np.arange(len(obs))  # the episode of each row
+        total = np.zeros(len(obs))  # by episode
+        running = np.zeros(len(obs))  # by row
+        live = np.ones(len(obs), dtype=bool)
+        n_live = len(obs)
+        for _ in range(self.max_steps if n_live else 0):
+            rng = None if streams is None else [streams[i] for i in episode]
+            obs, rewards, ended = env.advance(
+                act(params, obs if whole else obs[:, keep], rng)
+            )
+            running += rewards
+            if ended is None:
+                continue
+            total[episode[ended]] = running[ended]
+            live[ended] = False
+            n_live -= len(ended)
+            if n_live == 0:
+                return total
+            if 10 * n_live <= 9 * len(live):
+                rows = np.flatnonzero(live)
+                obs = env.keep(rows)
+                params = {k: v[rows] for k, v in params.items()}
+                episode, running, live = episode[rows], running[rows], live[rows]
+        total[episode[live]] = running[live]
+        return total
 
     def _run_single(
         self,
