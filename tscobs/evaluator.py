@@ -44,7 +44,8 @@ Progress = Callable[[int], None]
 """Called with the number of rollouts just finished (or found stored)."""
 
 FIRST_PHASE = 40
-"""Policies of a mask rolled out whole before any is cut (more for small tails)."""
+"""Policies of a mask rolled out whole before any is cut (half the budget's policies
+if that is fewer, but at least two tails' worth)."""
 
 CUT_RANK = 2.0
 """Where a phase cuts: at the best CUT_RANK x tail share of the policies finished."""
@@ -450,13 +451,13 @@ class Evaluator:
         """The next rows to roll out, and the mean return below which one may be cut.
 
         Without cutting: every row at once. With it, rows go in phases: the first
-        :data:`FIRST_PHASE` policies whole, then phases that double the policies
-        finished, each cut at the :data:`CUT_RANK` x tail best of them (for a tail
-        of 15 %, their 70th percentile): one tail-width below where a tail
-        starts, so that a later look's tail reaches that bound only rarely. Where one
-        does, :meth:`_evaluation` computes the rows it reaches again, whole: the
-        results are exact either way, and the phases, fixed by what was finished
-        before each, make the same cuts on every run.
+        :data:`FIRST_PHASE` policies whole (fewer on a small budget), then phases that
+        double the policies finished, each cut at the :data:`CUT_RANK` x tail best of
+        them (for a tail of 15 %, their 70th percentile): one tail-width below where a
+        tail starts, so that a later look's tail reaches that bound only rarely. Where
+        one does, :meth:`_evaluation` computes the rows it reaches again, whole: the
+        results are exact either way, and the phases, fixed by what was finished before
+        each, make the same cuts on every run.
         """
         if not self.cutting:
             return rows, None
@@ -466,7 +467,9 @@ class Evaluator:
         done = ~np.isnan(returns).any(axis=1)
         means = returns[done].mean(axis=1)
         known = len(means)
-        first = max(FIRST_PHASE, math.ceil(4 / tail))
+        # Whole at first: FIRST_PHASE policies (half the budget's if it is small),
+        # and never fewer than two tails' worth.
+        first = max(math.ceil(2 / tail), min(FIRST_PHASE, self.budget.n_policies // 2))
         if known < first:
             return rows[: first - known], None
         rank = min(known, max(1, math.ceil(CUT_RANK * tail * known)))
