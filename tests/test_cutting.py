@@ -209,3 +209,28 @@ def test_cut_where_it_cannot_work_is_one_line_and_exit_2(capsys, args, message):
     assert main([*args, "--policies", "40", "--rollouts", "1", "-q"]) == 2
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err and "Traceback" not in err
+
+
+def test_an_evaluator_that_does_not_cut_recomputes_cut_rows_it_is_given():
+    cut = evaluate(DrainProblem(), "b", 100, 1, seed=0, cut=True)
+    assert cut.n_cut > 0
+    budget = Budget(n_policies=100, n_rollouts=1, seed=0)
+    with Evaluator(DrainProblem(), budget, cut=False, known={cut.mask: cut}) as ev:
+        whole = ev.evaluate("b")
+    assert whole.n_cut == 0
+    fresh = evaluate(DrainProblem(), "b", 100, 1, seed=0, cut=False)
+    np.testing.assert_array_equal(whole.returns, fresh.returns)
+
+
+def test_rollouts_stored_whole_are_never_replaced_by_bounds(tmp_path):
+    # A store holds one whole rollout per policy; a two-rollout run that cuts must
+    # not overwrite them with bounds when it computes the second rollouts.
+    path = tmp_path / "drain.sqlite"
+    one = evaluate(DrainProblem(), "b", 100, 1, seed=3, cut=False, store=path)
+    two = evaluate(DrainProblem(), "b", 100, 2, seed=3, cut=True, store=path)
+    assert two.tail_mean == evaluate(DrainProblem(), "b", 100, 2, seed=3).tail_mean
+    again = evaluate(
+        DrainProblem(), "b", 100, 1, seed=3, cut=False, store=path, executor="stored"
+    )
+    np.testing.assert_array_equal(again.returns, one.returns)
+    assert again.n_cut == 0

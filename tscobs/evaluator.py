@@ -315,9 +315,10 @@ class Evaluator:
             tail=self.budget.tail,
             metrics=self._metrics[mask],
         ).first(n)
-        stray = ev.cut_outside_tail()
+        # Rows cut at a bound this look's tail reaches, or any cut row when this
+        # evaluator does not cut (given it by add/known): computed again, whole.
+        stray = ev.cut_outside_tail() if self.cutting else np.flatnonzero(ev.cut)
         if stray.size:
-            # Rows cut at a bound this look's tail reaches: computed again, whole.
             self._recompute(mask, [int(k) for k in stray])
             return self._evaluation(mask, n)
         return ev
@@ -408,7 +409,12 @@ class Evaluator:
                     continue
                 chunk, below = self._phase(returns[m], metrics[m], rows)
                 todo[m] = rows[len(chunk) :]
-                for task in tasks(m, chunk, rollouts, b.seed, b.batch_size):
+                # A policy with rollouts stored whole is not cut: its task would
+                # replace them with bounds.
+                partial = [k for k in chunk if not np.isnan(returns[m][k]).all()]
+                fresh = [k for k in chunk if np.isnan(returns[m][k]).all()]
+                work.extend(tasks(m, partial, rollouts, b.seed, b.batch_size))
+                for task in tasks(m, fresh, rollouts, b.seed, b.batch_size):
                     work.append(dataclasses.replace(task, cut_below=below))
             self._run_into(work, returns, metrics, db)
         for m in short:

@@ -370,7 +370,11 @@ def _costs(problem: Problem, result: SearchResult, store: Any, costs: Any) -> st
     # The candidates: every evaluated mask the store holds at the full budget.
     numbers = (s["n_policies"], s["n_rollouts"], s["seed"], s["tail"])
     held: dict[Mask, Any] = {}
-    with Evaluator(problem, Budget(*numbers), executor="stored", store=store) as ev:
+    from tscobs.stats import EXACT_UNDER_CUTTING
+
+    cut = None if s.get("test", "welch") in EXACT_UNDER_CUTTING else False
+    budget = Budget(*numbers)
+    with Evaluator(problem, budget, executor="stored", store=store, cut=cut) as ev:
         for mask in result.evaluations:
             try:
                 held[mask] = ev.evaluate(mask)

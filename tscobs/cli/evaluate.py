@@ -386,7 +386,7 @@ def power_command(
             progress=progress,
             executor=runner,
             store=db,
-            cut=run.get("cut"),
+            cut=False,  # the pilot's correlation reads every policy's return
         )
     evs = [done[m] for m in parsed]
     pilot = measure(evs[0].policy_means, evs[1].policy_means, tail)

@@ -74,6 +74,8 @@ def _returns_frame(ev: Evaluation) -> pd.DataFrame:
             "policy": [k for k in range(n_p) for _ in range(n_r)],
             "rollout": [r for _ in range(n_p) for r in range(n_r)],
             "return": ev.returns.reshape(-1),
+            # 1: the policy was cut short below every tail; its return is a bound.
+            "cut": [int(c) for c in ev.cut for _ in range(n_r)],
         }
     )
 

@@ -33,6 +33,9 @@ __all__ = ["METRICS", "TrafficProblem", "TrafficTrainingEnv"]
 METRICS = ("delay", "waiting_time", "trip_time", "queue", "trips")
 """The episode metrics stored with each rollout."""
 
+NONPOSITIVE_REWARDS = ("wait", "wait_norm")
+"""The env's rewards that are never positive (minus waiting time)."""
+
 
 class TrafficProblem:
     """Random-policy rollouts on the traffic env.
@@ -57,9 +60,8 @@ class TrafficProblem:
             fingerprint.
     """
 
-    rewards_at_most_zero = True
-    """Every reward is <= 0 (minus waiting time), so a running return bounds the
-    final one from above and hopeless episodes can be cut exactly."""
+    trains_empty_mask = False
+    """A traffic agent must observe some group (:meth:`training_env`)."""
 
     version = 1
     """Bump whenever a change to the env, observations, rewards or metrics changes
@@ -153,6 +155,15 @@ class TrafficProblem:
         state = self.__dict__.copy()
         state["_env"] = None
         return state
+
+    @property
+    def rewards_at_most_zero(self) -> bool:
+        """Whether every reward is <= 0, so that hopeless episodes can be cut.
+
+        True for RESCO's rewards (minus waiting time, plain or normalised); a reward
+        registered otherwise is not assumed to be.
+        """
+        return self.reward in NONPOSITIVE_REWARDS
 
     def _make_env(self, groups: Sequence[str], reward: str) -> Any:
         from tscobs.envs.tsc.env import TrafficSignalEnv

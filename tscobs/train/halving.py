@@ -8,10 +8,9 @@ and so on until one mask is left or the masks have ``max_episodes`` episodes.
 Every run is configured as a whole ``max_episodes`` run (DQN's epsilon decays over
 ``max_episodes`` whatever the rung) and a rung trains it only *until* its episodes
 (``until`` of :func:`tscobs.train.runner.train`); the next rung resumes it from its
-checkpoint. So a rung's run is the prefix of the whole run of the same seed, no
-rung is trained twice, and each run is an ordinary run directory,
-``ROOT/ALGO-BITS/seed-S`` (the validity study's layout), that ``tscobs curves``
-reads. Cost, in training episodes: :func:`halving_cost`.
+checkpoint. So a rung's run is the prefix of the whole run of the same seed, no rung
+is trained twice, and each run is an ordinary run directory, ``ROOT/ALGO-BITS/seed-S``
+(the validity study's layout). Cost, in training episodes: :func:`halving_cost`.
 """
 
 from __future__ import annotations
@@ -251,7 +250,9 @@ def successive_halving(
     Ties in score go to the mask with fewer groups, then to the lower bit string.
     """
     space = problem.space
-    candidates = [space.mask(m) for m in (masks if masks else space.masks())]
+    empty_ok = getattr(problem, "trains_empty_mask", True)  # traffic: must observe
+    every = [m for m in space.masks() if empty_ok or not m.is_empty]
+    candidates = [space.mask(m) for m in masks] if masks else every
     if len(set(candidates)) != len(candidates):
         raise SettingsError("a mask is listed twice in the candidates")
     seeds = [int(s) for s in seeds]
