@@ -68,16 +68,17 @@ def _returns_frame(ev: Evaluation) -> pd.DataFrame:
     import pandas as pd
 
     n_p, n_r = ev.returns.shape
-    return pd.DataFrame(
+    frame = pd.DataFrame(
         {
             "mask": str(ev.mask),
             "policy": [k for k in range(n_p) for _ in range(n_r)],
             "rollout": [r for _ in range(n_p) for r in range(n_r)],
             "return": ev.returns.reshape(-1),
-            # 1: the policy was cut short below every tail; its return is a bound.
-            "cut": [int(c) for c in ev.cut for _ in range(n_r)],
         }
     )
+    if ev.n_cut:  # 1: the policy was cut short below every tail; its return a bound
+        frame["cut"] = [int(c) for c in ev.cut for _ in range(n_r)]
+    return frame
 
 
 def _marked(
