@@ -18,13 +18,11 @@ NumPy, pandas, SciPy nor Gymnasium. Importing it registers the Gymnasium ids
 
 from __future__ import annotations
 
-import importlib
-import sys
-import types
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import tscobs.envs  # noqa: F401  (registers the Gymnasium ids tscobs/GridWorld-v0, ...)
 from tscobs.errors import TscobsError
+from tscobs.lazy import lazy_names
 
 if TYPE_CHECKING:
     from tscobs.budget import Budget
@@ -71,32 +69,4 @@ _HOMES = {
 }
 """Each lazily imported public name -> the module it comes from."""
 
-
-def __getattr__(name: str) -> Any:
-    """Import a public name on first use (PEP 562)."""
-    home = _HOMES.get(name)
-    if home is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(home), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
-
-
-class _Package(types.ModuleType):
-    """The package module: ``tscobs.evaluate`` stays the function.
-
-    The import system sets a package's attribute to a submodule it loads, so loading
-    the module :mod:`tscobs.evaluate` would hide the function of the same name.
-    """
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        if name in _HOMES and isinstance(value, types.ModuleType):
-            value = getattr(value, name)
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package
+lazy_names(__name__, _HOMES)

@@ -13,10 +13,9 @@ a light module of this package (costs, observations) loads neither PettingZoo no
 
 from __future__ import annotations
 
-import importlib
-import sys
-import types
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from tscobs.lazy import lazy_names
 
 if TYPE_CHECKING:
     from tscobs.envs.tsc.env import TrafficSignalEnv, env, parallel_env, raw_env
@@ -44,32 +43,4 @@ _HOMES = {
     "scenario": "tscobs.envs.tsc.network",
 }
 
-
-def __getattr__(name: str) -> Any:
-    """Import a public name on first use (PEP 562)."""
-    home = _HOMES.get(name)
-    if home is None:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(home), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
-
-
-class _Package(types.ModuleType):
-    """The package module: ``tscobs.envs.tsc.env`` stays the function.
-
-    The import system sets a package's attribute to a submodule it loads, so loading
-    the module :mod:`tscobs.envs.tsc.env` would hide the function of the same name.
-    """
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        if name in _HOMES and isinstance(value, types.ModuleType):
-            value = getattr(value, name)
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package
+lazy_names(__name__, _HOMES)
