@@ -120,11 +120,6 @@ class Budget:
         """Raise if the tail is too small for ``test`` at this many policies."""
         check_budget(self.n_policies, self.n_rollouts, self.tail, self.seed, test)
 
-    @property
-    def episodes(self) -> int:
-        """Episodes one mask costs: policies x rollouts."""
-        return self.n_policies * self.n_rollouts
-
 
 def tasks(
     mask: Mask,
