@@ -64,9 +64,7 @@ def main(name: str, mode: str = "floor") -> None:
     lanes = {
         tl: list(
             dict.fromkeys(
-                lane
-                for group in sc.lane_sets.get(tl, {}).values()
-                for lane in group
+                lane for group in sc.lane_sets.get(tl, {}).values() for lane in group
             )
             or dict.fromkeys(libsumo.trafficlight.getControlledLanes(tl))
         )

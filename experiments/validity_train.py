@@ -6,6 +6,9 @@ Resumable: finished seeds are skipped and part-way seeds resume from their check
 so the same command continues a stopped study. Run it niced in the background, e.g.
 ``nohup nice -n 10 python experiments/validity_train.py ingolstadt7 &``. Its runs are
 ordinary ``tscobs train`` run directories under runs/validity/STUDY/ALGO-BITS.
+
+Several processes may run the same study at once (one per free core): each run is
+locked while it trains, and a process skips the runs another one holds.
 """
 
 from __future__ import annotations
@@ -39,7 +42,7 @@ def main(name: str) -> None:
             flush=True,
         )
 
-    train_study(
+    skipped = train_study(
         problem,
         problem.space.masks(),
         algos,
@@ -50,7 +53,12 @@ def main(name: str) -> None:
         options=options,
         on_run=on_run,
     )
-    print(f"[{time.monotonic() - started:8.0f} s] {name}: complete", flush=True)
+    left = ", ".join(f"{algo} on {mask}" for algo, mask in skipped)
+    print(
+        f"[{time.monotonic() - started:8.0f} s] {name}: complete"
+        + (f" but for the runs other processes hold ({left})" if skipped else ""),
+        flush=True,
+    )
 
 
 if __name__ == "__main__":

@@ -97,6 +97,49 @@ def test_study_order_is_a_fixed_permutation():
     assert order == study_order(list(reversed(space.masks())))
 
 
+def test_a_run_another_process_trains_is_skipped(tmp_path):
+    # Two processes on one study: the run the other holds is left to it, the rest
+    # trained. The lock is an flock, which a second open file in this process also
+    # sees as held.
+    import subprocess
+    import sys
+
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import train_study
+    from tscobs.validity.runs import run_dir
+
+    problem = make_problem("gridworld")
+    space = problem.space
+    masks = [space.mask("x"), space.mask("y")]
+    held = run_dir(tmp_path, "dqn", masks[0])
+    holder = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys, fcntl, pathlib; p = pathlib.Path(sys.argv[1]);"
+            "p.parent.mkdir(parents=True, exist_ok=True);"
+            "f = open(p.parent / ('.' + p.name + '.lock'), 'a');"
+            "fcntl.flock(f, fcntl.LOCK_EX); print('held', flush=True);"
+            "sys.stdin.read()",
+            str(held),
+        ],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        skipped = train_study(problem, masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
+    finally:
+        holder.communicate("")
+    assert skipped == [("dqn", masks[0])]
+    assert not held.exists()
+    assert (run_dir(tmp_path, "dqn", masks[1]) / "seed-0" / "log.csv").is_file()
+    # Released: the same call now trains the run that was held, and only that one.
+    assert train_study(problem, masks, ["dqn"], tmp_path, seeds=(0,), episodes=3) == []
+    assert (held / "seed-0" / "log.csv").is_file()
+
+
 def test_validate_gridworld_end_to_end_and_resumes(capsys, tmp_path):
     args = [
         "validate",

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,34 @@ __all__ = [
 def run_dir(root: str | os.PathLike[str], algo: str, mask: Mask) -> Path:
     """The run directory of ``algo`` on ``mask`` in the study folder ``root``."""
     return Path(root) / f"{algo}-{mask.bitstring}"
+
+
+@contextlib.contextmanager
+def _claimed(directory: Path) -> Iterator[bool]:
+    """Hold ``directory``'s training lock if no other process holds it.
+
+    Yields whether this process got it. The lock is an ``flock`` on a file beside the
+    run directory, so it goes with its process however that ends (and several
+    processes can share one study: each trains the runs the others are not
+    training). Where ``fcntl`` is missing (Windows) every claim succeeds.
+    """
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows
+        yield True
+        return
+    directory.parent.mkdir(parents=True, exist_ok=True)
+    path = directory.parent / f".{directory.name}.lock"
+    with open(path, "a") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            yield False
+            return
+        try:
+            yield True
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def study_order(masks: Sequence[Mask], seed: int = 0) -> list[Mask]:
@@ -55,30 +84,42 @@ def train_study(
     options: Mapping[str, Any] | None = None,
     workers: int = 1,
     on_run: Callable[[str, Mask], None] | None = None,
-) -> None:
+) -> list[tuple[str, Mask]]:
     """Train every (mask, learner) pair over ``seeds``; finished seeds are skipped.
 
     Masks go in :func:`study_order`; for each mask every learner in ``algos`` is
-    trained before the next mask, so a partial study has whole masks.
+    trained before the next mask, so a partial study has whole masks. Several
+    processes may train one study at once: a (mask, learner) run being trained by
+    another process is skipped (see :func:`_claimed`), so a second process started
+    on the same study works on the next runs.
+
+    Returns the (learner, mask) runs skipped because another process held them.
     """
     from tscobs.train.runner import make_settings, run_seeds
 
+    skipped: list[tuple[str, Mask]] = []
     for mask in study_order(masks):
         for algo in algos:
-            if on_run is not None:
-                on_run(algo, mask)
-            run_seeds(
-                problem,
-                mask,
-                algo,
-                directory=run_dir(root, algo, mask),
-                seeds=seeds,
-                episodes=episodes,
-                settings=make_settings(algo),
-                workers=workers,
-                problem_name=problem_name,
-                options=options,
-            )
+            directory = run_dir(root, algo, mask)
+            with _claimed(directory) as mine:
+                if not mine:
+                    skipped.append((algo, mask))
+                    continue
+                if on_run is not None:
+                    on_run(algo, mask)
+                run_seeds(
+                    problem,
+                    mask,
+                    algo,
+                    directory=directory,
+                    seeds=seeds,
+                    episodes=episodes,
+                    settings=make_settings(algo),
+                    workers=workers,
+                    problem_name=problem_name,
+                    options=options,
+                )
+    return skipped
 
 
 # -- the ground truth ------------------------------------------------------------------
