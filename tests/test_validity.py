@@ -256,3 +256,16 @@ def test_search_reminds_of_the_measured_agreement(capsys):
         capsys, "search", "planted", "--policies", "200", "--no-store", "-q"
     )
     assert "validity" not in out  # no study of planted
+
+
+def test_a_traffic_study_leaves_out_the_empty_mask():
+    # A traffic agent must observe something, so its study trains 31 of 32 masks;
+    # the grid world's agent can learn blind, so all 8 of its masks are trained.
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import trainable
+
+    traffic = make_problem("ingolstadt7")
+    masks = trainable(traffic)
+    assert len(masks) == 31
+    assert all(not m.is_empty for m in masks)
+    assert len(trainable(make_problem("gridworld"))) == 8

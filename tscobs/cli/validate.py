@@ -141,7 +141,7 @@ def validate_command(
     """
     from tscobs.evaluate import check_budget
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import HIGHER_IS_BETTER, Family, run_study
+    from tscobs.validity import HIGHER_IS_BETTER, Family, run_study, trainable
 
     controlled = run.pop("controlled")
     problem, n_policies, n_rollouts = _setup(
@@ -159,7 +159,7 @@ def validate_command(
     masks = (
         [problem.space.mask(m) for m in mask_specs]
         if mask_specs
-        else problem.space.masks()
+        else trainable(problem)  # a traffic agent must observe something
     )
     if len(set(masks)) < 3:
         raise SettingsError("a validity study needs at least 3 distinct masks")

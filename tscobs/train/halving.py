@@ -32,7 +32,7 @@ from tscobs.errors import RunError, SettingsError, TrainingError, TscobsError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
 from tscobs.train.runner import Settings, _describe, check_study, make_settings, train
-from tscobs.validity.runs import HIGHER_IS_BETTER, run_dir
+from tscobs.validity.runs import HIGHER_IS_BETTER, run_dir, trainable
 
 __all__ = [
     "HalvingResult",
@@ -250,9 +250,7 @@ def successive_halving(
     Ties in score go to the mask with fewer groups, then to the lower bit string.
     """
     space = problem.space
-    empty_ok = getattr(problem, "trains_empty_mask", True)  # traffic: must observe
-    every = [m for m in space.masks() if empty_ok or not m.is_empty]
-    candidates = [space.mask(m) for m in masks] if masks else every
+    candidates = [space.mask(m) for m in masks] if masks else trainable(problem)
     if len(set(candidates)) != len(candidates):
         raise SettingsError("a mask is listed twice in the candidates")
     seeds = [int(s) for s in seeds]

@@ -17,6 +17,7 @@ from tscobs.validity.runs import (
     short_training,
     study_order,
     train_study,
+    trainable,
 )
 from tscobs.validity.scorers import (
     ScorerReport,
@@ -61,5 +62,6 @@ __all__ = [
     "short_training",
     "study_order",
     "train_study",
+    "trainable",
     "uniform_rollouts",
 ]

@@ -23,12 +23,25 @@ __all__ = [
     "short_training",
     "study_order",
     "train_study",
+    "trainable",
 ]
 
 
 def run_dir(root: str | os.PathLike[str], algo: str, mask: Mask) -> Path:
     """The run directory of ``algo`` on ``mask`` in the study folder ``root``."""
     return Path(root) / f"{algo}-{mask.bitstring}"
+
+
+def trainable(problem: Any, masks: Sequence[Mask] | None = None) -> list[Mask]:
+    """``masks`` (default: all of the problem's) less those it cannot train on.
+
+    That is the empty mask where the problem says its agents must observe something
+    (``trains_empty_mask``: a traffic agent needs at least one feature group).
+    """
+    chosen = list(problem.space.masks() if masks is None else masks)
+    if getattr(problem, "trains_empty_mask", True):
+        return chosen
+    return [m for m in chosen if not m.is_empty]
 
 
 @contextlib.contextmanager
@@ -88,7 +101,8 @@ def train_study(
     """Train every (mask, learner) pair over ``seeds``; finished seeds are skipped.
 
     Masks go in :func:`study_order`; for each mask every learner in ``algos`` is
-    trained before the next mask, so a partial study has whole masks. Several
+    trained before the next mask, so a partial study has whole masks. Masks the
+    problem cannot train on are left out (:func:`trainable`). Several
     processes may train one study at once: a (mask, learner) run being trained by
     another process is skipped (see :func:`_claimed`), so a second process started
     on the same study works on the next runs.
@@ -98,7 +112,7 @@ def train_study(
     from tscobs.train.runner import make_settings, run_seeds
 
     skipped: list[tuple[str, Mask]] = []
-    for mask in study_order(masks):
+    for mask in study_order(trainable(problem, masks)):
         for algo in algos:
             directory = run_dir(root, algo, mask)
             with _claimed(directory) as mine:
