@@ -199,23 +199,31 @@ def test_actions_are_the_stacked_products_and_do_not_depend_on_the_batch(
     params = family.sample(2, range(n), d, n_actions)
     obs = (rng.normal(size=(n, d)) * [0.5, 2.0, 2.0, 3.0, 3.0]).astype(np.float32)
     key = family.input_key
-    # The scores, bit for bit those of the row-wise stacked products.
+    prepared = family.prepare(params)
+    # The scores, bit for bit those of the row-wise stacked products, whether the
+    # weights are one array or prepared (split into contiguous inputs and bias).
     np.testing.assert_array_equal(
-        _scores(params[key], obs), _stacked_scores(params[key], obs)
+        _scores(params, key, obs), _stacked_scores(params[key], obs)
     )
+    np.testing.assert_array_equal(
+        _scores(prepared, key, obs), _stacked_scores(params[key], obs)
+    )
+    assert prepared[key + ":inputs"].flags.c_contiguous
     if isinstance(family, MLP):
         hidden = np.tanh(_stacked_scores(params["W1"], obs))
         expected = np.argmax(_stacked_scores(params["W2"], hidden), axis=1)
         np.testing.assert_array_equal(family.act(params, obs), expected)
     actions = family.act(params, obs)
-    # Any batch: alone, in slices of other sizes, shuffled.
-    for size in (1, 2, 7, 33):
-        for start in range(0, n, size):
-            part = {k: v[start : start + size] for k, v in params.items()}
-            np.testing.assert_array_equal(
-                family.act(part, obs[start : start + size]),
-                actions[start : start + size],
-            )
-    order = rng.permutation(n)
-    shuffled = {k: v[order] for k, v in params.items()}
-    np.testing.assert_array_equal(family.act(shuffled, obs[order]), actions[order])
+    np.testing.assert_array_equal(family.act(prepared, obs), actions)
+    # Any batch: alone, in slices of other sizes, shuffled; either form.
+    for form in (params, prepared):
+        for size in (1, 2, 7, 33):
+            for start in range(0, n, size):
+                part = {k: v[start : start + size] for k, v in form.items()}
+                np.testing.assert_array_equal(
+                    family.act(part, obs[start : start + size]),
+                    actions[start : start + size],
+                )
+        order = rng.permutation(n)
+        shuffled = {k: v[order] for k, v in form.items()}
+        np.testing.assert_array_equal(family.act(shuffled, obs[order]), actions[order])

@@ -49,6 +49,8 @@ class PolicyFamily(ABC):
 
     name: ClassVar[str]
     input_key: ClassVar[str]
+    weight_keys: ClassVar[tuple[str, ...]] = ("W",)
+    """The parameters that are ``[x; 1]`` weight arrays (:func:`_scores` takes them)."""
     stochastic: ClassVar[bool] = False
     """Whether :meth:`act` draws random numbers (from the generator it is given)."""
     OPTIONS: ClassVar[dict[str, Any]] = {}
@@ -115,6 +117,24 @@ class PolicyFamily(ABC):
             return {name: value[None][:0] for name, value in empty.items()}
         return {name: np.stack([d[name] for d in draws]) for name in draws[0]}
 
+    def prepare(self, params: Params) -> Params:
+        """The same policies in the form :meth:`act` is fastest with, over many steps.
+
+        Each ``[s; 1]`` weight array is split once into its input rows and its bias
+        row, each contiguous, so that no step copies them again (a matrix product
+        over a strided view copies it first). :meth:`act` gives the same actions,
+        bit for bit, for either form; the batch axis stays first, so a prepared
+        batch can be indexed and repeated as before.
+        """
+        out: Params = {}
+        for name, value in params.items():
+            if name in self.weight_keys:
+                out[name + INPUTS] = np.ascontiguousarray(value[:, :-1, :])
+                out[name + BIAS] = np.ascontiguousarray(value[:, -1, :])
+            else:
+                out[name] = value
+        return out
+
     def restrict(self, params: Params, keep: np.ndarray) -> Params:
         """Keep only the input rows ``keep`` (and the bias row) of the first layer.
 
@@ -134,16 +154,29 @@ def repeat(params: Params, times: int) -> Params:
     return {name: np.repeat(value, times, axis=0) for name, value in params.items()}
 
 
-def _scores(weights: np.ndarray, obs: np.ndarray) -> np.ndarray:
-    """Scores ``[s; 1] @ W``: weights (n x (d+1) x m), obs (n x d) -> (n x m).
+INPUTS = ":inputs"
+BIAS = ":bias"
+"""Suffixes of a weight array's two parts in prepared parameters
+(:meth:`PolicyFamily.prepare`)."""
 
-    Row i depends only on row i of each input, computed the same way for any n, so
-    results do not depend on how policies are batched.
+
+def _scores(params: Params, key: str, obs: np.ndarray) -> np.ndarray:
+    """Scores ``[s; 1] @ W`` of weights ``params[key]``: (n x (d+1) x m), obs (n x d).
+
+    Returns (n x m). Row i depends only on row i of each input, computed the same way
+    for any n, so results do not depend on how policies are batched. Prepared
+    parameters (the weights split into inputs and bias) give the same floats.
     """
     x = np.asarray(obs, dtype=np.float64)
+    inputs = params.get(key + INPUTS)
+    if inputs is None:
+        weights = params[key]
+        inputs, bias = weights[:, :-1, :], weights[:, -1, :]
+    else:
+        bias = params[key + BIAS]
     # A stack of (1 x d) @ (d x m) products: each row on its own, whatever n is.
-    scores = np.matmul(x[:, None, :], weights[:, :-1, :])[:, 0, :]
-    scores += weights[:, -1, :]
+    scores = np.matmul(x[:, None, :], inputs)[:, 0, :]
+    scores += bias
     return scores
 
 
@@ -173,7 +206,7 @@ class Linear(PolicyFamily):
 
     def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return the action with the highest linear score (the first on a tie)."""
-        return np.argmax(_scores(params["W"], obs), axis=1)
+        return np.argmax(_scores(params, "W", obs), axis=1)
 
 
 class Sign(PolicyFamily):
@@ -200,7 +233,7 @@ class Sign(PolicyFamily):
 
     def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return ``2 * (f1 > 0) + (f2 > 0)``."""
-        f = _scores(params["W"], obs)
+        f = _scores(params, "W", obs)
         return 2 * (f[:, 0] > 0).astype(np.int64) + (f[:, 1] > 0).astype(np.int64)
 
 
@@ -213,6 +246,7 @@ class MLP(PolicyFamily):
 
     name = "mlp"
     input_key = "W1"
+    weight_keys = ("W1", "W2")
     OPTIONS: ClassVar[dict[str, Any]] = {"hidden": 16}
 
     def __init__(self, hidden: int = 16) -> None:
@@ -232,9 +266,9 @@ class MLP(PolicyFamily):
 
     def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return the action with the highest output of the network."""
-        hidden = _scores(params["W1"], obs)
+        hidden = _scores(params, "W1", obs)
         np.tanh(hidden, out=hidden)
-        return np.argmax(_scores(params["W2"], hidden), axis=1)
+        return np.argmax(_scores(params, "W2", hidden), axis=1)
 
 
 class Softmax(Linear):
@@ -275,7 +309,7 @@ class Softmax(Linear):
         """
         if rng is None:
             raise ProblemError("softmax policies need a random generator to act")
-        z = _scores(params["W"], obs) / self.temperature
+        z = _scores(params, "W", obs) / self.temperature
         z -= z.max(axis=1, keepdims=True)
         p = np.exp(z)
         p /= p.sum(axis=1, keepdims=True)

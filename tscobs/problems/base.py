@@ -327,8 +327,9 @@ class GymProblem:
             self._batched = self.batched_env_fn()
         env = self._batched
         n_policies, n_rollouts = seeds.shape
-        # Episode order is policy-major, matching seeds.ravel().
-        per_episode = repeat(params, n_rollouts)
+        # Episode order is policy-major, matching seeds.ravel(); the weights are
+        # split once here, not copied at every step (the same actions).
+        per_episode = self.policy.prepare(repeat(params, n_rollouts))
         obs = env.reset(seeds.ravel())
         if isinstance(env, RunningEnv):
             total = self._run_rows(env, per_episode, keep, obs, streams)
