@@ -200,7 +200,7 @@ CUT = ["--cut"]
             ["compare", "ingolstadt7", "all", "phase", "--test", "permutation", *CUT],
             "needs whole episodes",
         ),
-        (["validate", "gridworld", "--cut", "--no-train"], "does not cut"),
+        (["validate", "gridworld", "--cut", "--no-train"], "cannot be cut"),
     ],
 )
 def test_cut_where_it_cannot_work_is_one_line_and_exit_2(capsys, args, message):
@@ -234,3 +234,37 @@ def test_rollouts_stored_whole_are_never_replaced_by_bounds(tmp_path):
     )
     np.testing.assert_array_equal(again.returns, one.returns)
     assert again.n_cut == 0
+
+
+def test_a_validity_study_that_cuts_scores_tails_exactly_and_drops_the_means(tmp_path):
+    # Cutting keeps every tail exact but not the means: a cutting study has the
+    # same tail scores as a whole one, no mean scorer, and simulates fewer steps.
+    from tscobs.validity import Family
+    from tscobs.validity.study import run_study
+
+    def study(cut):
+        problem = DrainProblem()
+        family = Family("drain", problem, 120, 1, 0.15)
+        result = run_study(
+            problem,
+            problem.space.masks(),
+            ["dqn"],
+            tmp_path / "none-trained",
+            seeds=[0],
+            episodes=10,
+            last=5,
+            metric="return",
+            families=[family],
+            relevance_episodes=0,
+            short=(),
+            train=False,
+            store=None,
+            cut=cut,
+        )
+        return result.scores, problem.steps
+
+    whole, whole_steps = study(False)
+    cut, cut_steps = study(True)
+    assert set(whole) - set(cut) == {"mean[drain]"}
+    assert cut["tail[drain]"] == whole["tail[drain]"]
+    assert cut_steps < whole_steps

@@ -138,6 +138,10 @@ def validate_command(
     rank correlations with bootstrap CIs, the regret of each scorer's top mask, the
     rank of its climb's mask, and its cost in episodes. Example: tscobs validate
     gridworld --algo dqn --episodes 200
+
+    Random-policy episodes run whole here unless --cut is given (traffic only):
+    cutting keeps the tails exact, but not the mean-return scorers, which are then
+    left out.
     """
     from tscobs.evaluate import check_budget
     from tscobs.problems.registry import make_problem
@@ -197,10 +201,12 @@ def validate_command(
         if not quiet:
             click.echo(f"training {algo} on {mask} [{mask.bitstring}]", err=True)
 
-    if run.get("cut"):
+    # Whole episodes unless --cut is asked for: the mean scorer needs them.
+    cut = bool(run.get("cut"))
+    if cut and not getattr(problem, "rewards_at_most_zero", False):
         raise SettingsError(
-            "tscobs validate scores masks by their mean return too, which needs whole "
-            "episodes: it does not cut them (leave out --cut)"
+            f"--cut: the episodes of {problem.name} cannot be cut (its rewards are not "
+            "declared to be <= 0); leave out --cut"
         )
     with (
         _runtime(run, problem.name) as (runner, db),
@@ -226,6 +232,7 @@ def validate_command(
             workers=int(run.get("workers") or 1),
             on_run=on_run,
             progress=progress,
+            cut=cut,
         )
     frame = study.to_frame()
     with Outputs() as out:

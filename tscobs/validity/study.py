@@ -134,6 +134,7 @@ def run_study(
     workers: int = 1,
     on_run: Callable[[str, Mask], None] | None = None,
     progress: Any = None,
+    cut: bool = False,
 ) -> Study:
     """Train every mask (unless ``train`` is off), score them, judge every scorer.
 
@@ -159,6 +160,9 @@ def run_study(
         workers: seeds trained at once.
         on_run: called with (learner, mask) before each training run.
         progress: called with the random-policy rollouts finished.
+        cut: cut the random policies' hopeless episodes (for problems whose rewards
+            are never positive). Their tails are exact under cutting but their
+            means are not, so the families' ``mean[...]`` scorers are left out.
     """
     from tscobs.evaluate import evaluate_many
     from tscobs.search import hill_climb
@@ -197,9 +201,11 @@ def run_study(
             executor=executor,
             store=store,
             progress=progress,
-            cut=False,  # the mean scorer needs every policy's whole return
+            cut=cut,  # off: the mean scorer needs every policy's whole return
         )
         for name, values in score_random_policies(evaluations, family.label).items():
+            if cut and name.startswith("mean["):
+                continue
             scores[name] = values
             cost[name] = len(masks) * family.n_policies * family.n_rollouts
         if problem.space.all() in evaluations:
