@@ -193,27 +193,53 @@ def test_layout_and_spaces(make, single):
     assert env.action_space("A0").n == 2
 
 
-def test_yellow_on_a_change_only(make, planted, monkeypatch):
+@pytest.mark.parametrize("backend", ["libsumo", "libsumo-inprocess"])
+def test_yellow_on_a_change_only(make, planted, monkeypatch, backend):
+    # The signal's state at each simulation step of two decision steps: yellow for
+    # the yellow time when the phase changes, green straight away when it does not.
+    # With the worker a decision step is one batch of requests: the state is read
+    # inside it, just before each simulation step.
     net, routes = planted
-    env = make(net=net, routes=routes, end_time=60)
+    env = make(net=net, routes=routes, end_time=60, backend=backend)
     env.reset(seed=0)
     conn = env.sumo
     env.step({"A0": 0})
     seen = []
-    original = conn.simulationStep
+    if backend == "libsumo":
+        original = conn.batch
 
-    def spy(t=0.0):
-        seen.append((t, conn.trafficlight.getRedYellowGreenState("A0")))
-        return original(t)
+        def spy(requests):
+            asked, times, probes = [], [], set()
+            for r in requests:
+                if r[:3] == ("call", None, "simulationStep"):
+                    probes.add(len(asked))
+                    times.append(r[3][0])
+                    asked.append(
+                        ("call", "trafficlight", "getRedYellowGreenState", ("A0",))
+                    )
+                asked.append(r)
+            values = original(asked)
+            seen.extend(zip(times, [values[i] for i in sorted(probes)], strict=True))
+            return [v for i, v in enumerate(values) if i not in probes]
 
-    monkeypatch.setattr(conn, "simulationStep", spy)
+        monkeypatch.setattr(conn, "batch", spy)
+    else:
+        original = conn.simulationStep
+
+        def spy(t=0.0):
+            seen.append((t, conn.trafficlight.getRedYellowGreenState("A0")))
+            return original(t)
+
+        monkeypatch.setattr(conn, "simulationStep", spy)
     env.step({"A0": 1})
     env.step({"A0": 1})
     monkeypatch.undo()
     greens = env.signals["A0"].greens
-    assert seen[0] == (13.0, yellow_state(greens[0], greens[1]))
-    assert seen[1] == (20.0, greens[1])
-    assert seen[2] == (30.0, greens[1])
+    assert seen == [
+        (13.0, yellow_state(greens[0], greens[1])),
+        (20.0, greens[1]),
+        (30.0, greens[1]),
+    ]
 
 
 def test_yellow_state_rule():

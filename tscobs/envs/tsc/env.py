@@ -326,32 +326,47 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self._queue_steps = 0
         for tracker in self._trackers.values():
             tracker.reset()
+        ops = []
         if not self.keep_programs:
-            self._set_states([(tl, self._phase_state(tl)) for tl in self.agents])
-        measurements = self._measure()
+            ops.append(
+                self._states_op([(tl, self._phase_state(tl)) for tl in self.agents])
+            )
+        measurements = self._measure(self._run_and_read(ops))
         self.measurements = measurements
         obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
         self._last_obs = obs
         return obs, {tl: {} for tl in self.agents}
 
-    def _set_states(self, states: list[tuple[str, str]]) -> None:
-        # In the given order, in one round trip to the worker.
-        if states:
-            sumo.call_many(self._conn, "trafficlight", "setRedYellowGreenState", states)
+    @staticmethod
+    def _states_op(states: list[tuple[str, str]]) -> tuple[Any, ...]:
+        # Set these signals' states, in the given order.
+        return ("many", "trafficlight", "setRedYellowGreenState", states)
 
-    def _measure(self) -> dict[str, Measurement]:
-        # Every agent's lanes are read in one go (one round trip to the worker), in
-        # agent order; then each tracker updates its counters from its reads.
-        step = float(self.scenario.step_length)
+    def _run_and_read(self, ops: list[tuple[Any, ...]]) -> list[Any]:
+        """Run ``ops`` (``many``/``call`` requests) in order, then read every lane.
+
+        With the worker all of it is one batch, one round trip; every agent's lanes
+        are read in one go, in agent order.
+        """
         conn = self._conn
         if isinstance(conn, sumo.Worker):
-            reads = conn.read_lanes(self._requests)
-        else:
-            reads = observations.read_lanes(
-                conn,
-                self._requests,
-                [self._trackers[tl].counters for tl in self.possible_agents],
-            )
+            values = conn.batch([*ops, ("read", self._requests)])
+            reads: list[Any] = values[-1]
+            return reads
+        for op, domain, name, args in ops:
+            if op == "many":
+                sumo.call_many(conn, domain, name, args)
+            else:
+                getattr(getattr(conn, domain) if domain else conn, name)(*args)
+        return observations.read_lanes(
+            conn,
+            self._requests,
+            [self._trackers[tl].counters for tl in self.possible_agents],
+        )
+
+    def _measure(self, reads: list[Any]) -> dict[str, Measurement]:
+        # Each tracker updates its counters from its signal's reads.
+        step = float(self.scenario.step_length)
         out = {}
         for tl, raw in zip(self.possible_agents, reads, strict=True):
             phase = self._program_phase(tl) if self.keep_programs else self._phase[tl]
@@ -400,8 +415,10 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
                 "backend='libsumo' or 'traci' to run several at once"
             )
         sc = self.scenario
-        conn = self._conn
         changed: list[str] = []
+        # The step's requests, run in order and then the lanes read: one round trip
+        # to the SUMO worker per decision step.
+        ops: list[tuple[Any, ...]] = []
         if not self.keep_programs:
             chosen = {}
             for tl in self.agents:  # every action is checked before any is applied
@@ -431,14 +448,17 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
                     self._held[tl] = 0.0
                     changed.append(tl)
                 self._held[tl] += sc.step_length
-            self._set_states(yellows)
+            if yellows:
+                ops.append(self._states_op(yellows))
         end = self._time + sc.step_length
         if changed:
-            conn.simulationStep(self._time + sc.yellow_length)
-            self._set_states([(tl, self._phase_state(tl)) for tl in changed])
-        conn.simulationStep(end)
+            ops.append(
+                ("call", None, "simulationStep", (self._time + sc.yellow_length,))
+            )
+            ops.append(self._states_op([(tl, self._phase_state(tl)) for tl in changed]))
+        ops.append(("call", None, "simulationStep", (end,)))
         self._time = end
-        measurements = self._measure()
+        measurements = self._measure(self._run_and_read(ops))
         self.measurements = measurements
         obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
         self._last_obs = obs

@@ -412,6 +412,15 @@ class Worker:
         result: list[Any] = self._request(("many", domain, name, list(many)))
         return result
 
+    def batch(self, requests: Sequence[tuple[Any, ...]]) -> list[Any]:
+        """Run ``call``/``many``/``read`` requests in order, in one round trip.
+
+        Returns their values, in order. The first request to fail raises here, and
+        those after it are not run.
+        """
+        result: list[Any] = self._request(("batch", list(requests)))
+        return result
+
     def read_lanes(self, requests: Sequence[Any]) -> list[Any]:
         """:func:`.worker.read_lanes` in the simulation's process, in one round trip."""
         result: list[Any] = self._request(("read", list(requests)))

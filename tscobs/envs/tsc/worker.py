@@ -18,9 +18,12 @@ imported by :mod:`.observations` for the in-process backends, so that both read 
 same way.
 
 Protocol (pickled tuples over two pipes): ``("start", cmd)``, then any number of
-``("call", domain, name, args)``, ``("many", domain, name, list_of_args)`` and
-``("read", requests)``, then ``("close",)``; every request is answered with
-``("ok", value)`` or ``("error", kind, message)``.
+``("call", domain, name, args)``, ``("many", domain, name, list_of_args)``,
+``("read", requests)`` and ``("batch", list_of_those)``, then ``("close",)``; every
+request is answered with ``("ok", value)`` or ``("error", kind, message)``. A batch
+runs its requests in order and answers once, with the list of their values (or the
+first error; the requests after it are not run): the env's whole decision step is one
+batch, one round trip.
 """
 
 from __future__ import annotations
@@ -108,6 +111,22 @@ def plain(value: Any) -> Any:
 # -- the worker process ----------------------------------------------------------------
 
 
+def _execute(sumo: Any, message: tuple[Any, ...]) -> Any:
+    """The value of one ``call``, ``many`` or ``read`` request."""
+    op = message[0]
+    if op == "call":
+        _, domain, name, args = message
+        target = getattr(sumo, domain) if domain else sumo
+        return plain(getattr(target, name)(*args))
+    if op == "many":
+        _, domain, name, many = message
+        function = getattr(getattr(sumo, domain) if domain else sumo, name)
+        return [plain(function(*args)) for args in many]
+    if op == "read":
+        return read_lanes(sumo, message[1])
+    raise ValueError(f"unknown request {op!r}")
+
+
 def _simulation(receive: Any, send: Any, sumo: Any) -> None:
     """Run one simulation in a freshly forked child; never returns."""
     import os
@@ -133,22 +152,16 @@ def _simulation(receive: Any, send: Any, sumo: Any) -> None:
             os._exit(EXIT_EOF)
         op = message[0]
         try:
-            if op == "call":
-                _, domain, name, args = message
-                target = getattr(sumo, domain) if domain else sumo
-                value = plain(getattr(target, name)(*args))
-            elif op == "many":
-                _, domain, name, many = message
-                function = getattr(getattr(sumo, domain) if domain else sumo, name)
-                value = [plain(function(*args)) for args in many]
-            elif op == "read":
-                value = read_lanes(sumo, message[1])
-            elif op == "close":
+            if op == "close":
                 sumo.close()
                 send.send(("ok", None))
                 os._exit(0)
+            elif op == "batch":
+                # Several requests in order, one answer: the list of their values,
+                # or the first error (the requests after it are not run).
+                value = [_execute(sumo, part) for part in message[1]]
             else:
-                raise ValueError(f"unknown request {op!r}")
+                value = _execute(sumo, message)
         except Exception as error:  # answered, and the simulation goes on
             send.send(("error", type(error).__name__, str(error)))
             continue
