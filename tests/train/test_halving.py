@@ -147,6 +147,28 @@ def test_worker_processes_give_the_numbers_of_a_serial_run(capsys, tmp_path):
     assert reports[0] == reports[1]
 
 
+def test_a_local_ray_cluster_gives_the_numbers_of_a_serial_run(capsys, tmp_path):
+    # A real Ray cluster, started here with two CPUs: every (mask, seed) run of a
+    # rung is a Ray task training in its own folder, with the same numbers.
+    pytest.importorskip("ray")
+    args = [*BASE, "--min-episodes", "3", "--max-episodes", "6", "--masks", "x+y"]
+    args += ["--masks", "t", "--masks", "x", "--seeds", "2", "--json", "-q"]
+    reports = []
+    for executor in ("serial", "ray"):
+        code, out, err = run(
+            capsys, *args, "--executor", executor, "--workers", "2",
+            "--run-dir", str(tmp_path / executor),
+        )  # fmt: skip
+        assert code == 0, err
+        reports.append(json.loads(out))
+        del reports[-1]["run_dir"]
+    assert reports[0] == reports[1]
+    # One rung: 3 masks x 2 seeds x 3 episodes, and the one mask it keeps is the
+    # answer (not trained further).
+    assert reports[1]["trained"] == 3 * 2 * 3
+    assert logs(tmp_path / "serial").keys() == logs(tmp_path / "ray").keys()
+
+
 def test_an_interrupted_halving_resumes_without_training_a_rung_again(grid, tmp_path):
     class StopError(Exception):
         pass
@@ -221,7 +243,8 @@ BAD = [
     (["search", "gridworld", "--eta", "3"], "--eta needs --scorer train"),
     ([*BASE, "--policies", "10"], "--policies does not apply to --scorer train"),
     ([*BASE, "--start", "x"], "--start does not apply to --scorer train"),
-    ([*BASE, "--executor", "ray"], "not --executor ray"),
+    ([*BASE, "--executor", "stored"], "--executor stored does not apply"),
+    ([*BASE, "--address", "127.0.0.1:1"], "--address needs --executor ray"),
     ([*BASE, "--metric", "delay"], "the metric delay is for traffic"),
     ([*BASE, "--masks", "x+z"], "unknown feature group 'z'"),
     ([*BASE, "--masks", "x", "--masks", "x"], "listed twice"),

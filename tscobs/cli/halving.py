@@ -72,7 +72,7 @@ _TRAIN_OPTIONS = [
 TAIL_ONLY = (
     *("starts", "alpha", "test", "correction", "design", "look_every", "strategy"),
     *("n_policies", "n_rollouts", "tail", "batch_size", "paths_csv", "db"),
-    *("no_store", "address"),
+    *("no_store",),
 )
 TRAIN_ONLY = (
     *("algo", "masks", "min_episodes", "max_episodes", "eta", "n_seeds"),
@@ -96,12 +96,13 @@ def _train_search(opts: dict[str, Any]) -> None:
 
     if opts["algo"] is None:
         raise SettingsError("--scorer train needs --algo (dqn or ppo)")
-    if opts["executor"] in ("ray", "stored"):
+    if opts["executor"] == "stored":
         raise SettingsError(
-            f"--scorer train trains in local processes (--executor process or "
-            f"serial), not --executor {opts['executor']}: its runs are checkpoint "
-            "folders on this machine"
+            "--scorer train trains, so --executor stored does not apply (use "
+            "process, serial or ray)"
         )
+    if opts.get("address") and opts["executor"] != "ray":
+        raise SettingsError("--address needs --executor ray")
     options, variant, controlled = opts["options"], opts["variant"], opts["controlled"]
     problem, _, _ = _setup(
         opts["problem_name"], options, None, None, variant, controlled
@@ -149,6 +150,8 @@ def _train_search(opts: dict[str, Any]) -> None:
             workers=workers,
             progress=progress,
             on_rung=on_rung,
+            executor="ray" if opts["executor"] == "ray" else "process",
+            address=opts.get("address"),
         )
     if opts["csv_path"]:
         halving.write_csv(result, opts["csv_path"])

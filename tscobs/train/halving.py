@@ -222,6 +222,8 @@ def successive_halving(
     checkpoint_seconds: float = 30.0,
     progress: Callable[[int], None] | None = None,
     on_rung: Callable[[int, int, int], None] | None = None,
+    executor: str = "process",
+    address: str | None = None,
 ) -> HalvingResult:
     """Choose a mask by successive halving of training runs (see the module's doc).
 
@@ -242,10 +244,18 @@ def successive_halving(
         reward: for traffic, the env's reward (default ``wait_norm``).
         problem_name: recorded in each run's ``settings.json``.
         options: the problem's options, recorded there too.
-        workers: (mask, seed) runs trained at once, one process each.
+        workers: (mask, seed) runs trained at once, one process each (with
+            ``executor="ray"`` and no ``address``: the local cluster's CPUs).
         checkpoint_seconds: the least time between checkpoints within a rung.
         progress: called with 1 per episode trained.
         on_rung: called at each rung's start with (index, masks, episodes).
+        executor: where a rung's runs train: ``process`` (local worker processes;
+            here when ``workers`` is 1) or ``ray`` (Ray tasks, one per run, on the
+            cluster at ``address`` or a local one). Every run trains in its own
+            folder under ``root``, which Ray workers must see: on a cluster of
+            several machines, a shared filesystem. The numbers are the same
+            wherever the runs train.
+        address: the Ray cluster's address (``executor="ray"`` only).
 
     Ties in score go to the mask with fewer groups, then to the lower bit string.
     """
@@ -308,7 +318,16 @@ def successive_halving(
     key = _rank_key(metric)
     alive = sorted(candidates, key=lambda m: m.bitstring)
     rungs: list[Rung] = []
-    with _Pool(problem, workers) as pool:
+    if executor not in ("process", "ray"):
+        raise SettingsError(f"unknown executor {executor!r}; valid: process, ray")
+    if address is not None and executor != "ray":
+        raise SettingsError("an address is for the ray executor")
+    pool: _Pool = (
+        _RayPool(problem, workers, address)
+        if executor == "ray"
+        else _Pool(problem, workers)
+    )
+    with pool:
         for index, (until, _) in enumerate(plan):
             if on_rung is not None:
                 on_rung(index, len(alive), until)
@@ -500,6 +519,73 @@ class _Pool:
                 raise TrainingError(f"training {mask} seed {seed}: {message[2]}")
             else:
                 waiting.discard(message[1])
+
+
+def _train_job(problem: Any, kwargs: dict[str, Any]) -> int:
+    """One Ray task: train one run to its rung; returns the episodes it trained."""
+    import torch
+
+    torch.set_num_threads(1)
+    episodes = 0
+
+    def count(_: Any) -> None:
+        nonlocal episodes
+        episodes += 1
+
+    train(problem, progress=count, **kwargs)
+    return episodes
+
+
+class _RayPool(_Pool):
+    """A rung's runs as Ray tasks, one per (mask, seed), on a cluster or a local one."""
+
+    def __init__(self, problem: Any, workers: int, address: str | None) -> None:
+        super().__init__(problem, workers)
+        self.address = address
+        self.cluster: Any = None
+
+    def __enter__(self) -> _RayPool:
+        from tscobs.executors import RayExecutor
+
+        # The executor starts (and at the end stops) a local cluster, or joins one.
+        self.cluster = RayExecutor(
+            self.address, None if self.address else max(1, self.workers)
+        )
+        self.ray = self.cluster._ray
+        self.remote = self.ray.remote(max_retries=0)(_train_job)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.cluster is not None:
+            self.cluster.close()
+            self.cluster = None
+
+    def run(
+        self, jobs: list[tuple[Any, dict[str, Any]]], count: Callable[[], None]
+    ) -> None:
+        """Train every job as a Ray task; raise on the first failure."""
+        ray = self.ray
+        problem = ray.put(self.problem)
+        waiting = {self.remote.remote(problem, kwargs): name for name, kwargs in jobs}
+        try:
+            while waiting:
+                done, _ = ray.wait(list(waiting), num_returns=1)
+                name = waiting.pop(done[0])
+                try:
+                    episodes = ray.get(done[0])
+                except ray.exceptions.RayTaskError as error:
+                    cause = error.cause if error.cause is not None else error
+                    mask, seed = name
+                    text = str(cause) if isinstance(cause, TscobsError) else repr(cause)
+                    raise TrainingError(
+                        f"training {mask} seed {seed}: {text}"
+                    ) from None
+                for _ in range(int(episodes)):
+                    count()
+        except BaseException:
+            for ref in waiting:
+                ray.cancel(ref, force=True)
+            raise
 
 
 # -- the cheapest adequate mask, and the report -----------------------------------
