@@ -269,3 +269,31 @@ def test_a_traffic_study_leaves_out_the_empty_mask():
     assert len(masks) == 31
     assert all(not m.is_empty for m in masks)
     assert len(trainable(make_problem("gridworld"))) == 8
+
+
+def test_relevance_scores_are_kept_in_the_study_folder(tmp_path, monkeypatch):
+    # The uniform-random rollouts are made once; a later study reads the scores,
+    # and only a mask the file lacks brings the rollouts back.
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import study
+
+    calls = []
+    real = study.uniform_rollouts
+
+    def counted(*args, **kwargs):
+        calls.append(args[1:])
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(study, "uniform_rollouts", counted)
+    problem = make_problem("gridworld")
+    space = problem.space
+    some = [space.mask("x"), space.mask("x+y")]
+    first = study.relevance_scores(problem, some, 5, 0, tmp_path)
+    assert len(calls) == 1 and len(list(tmp_path.glob("relevance-*.json"))) == 1
+    assert study.relevance_scores(problem, some, 5, 0, tmp_path) == first
+    assert len(calls) == 1  # read back, not recomputed
+    more = study.relevance_scores(problem, [*some, space.mask("t")], 5, 0, tmp_path)
+    assert len(calls) == 2 and {m: more[m] for m in some} == first
+    # Another budget is another file, computed afresh.
+    study.relevance_scores(problem, some, 6, 0, tmp_path)
+    assert len(calls) == 3 and len(list(tmp_path.glob("relevance-*.json"))) == 2

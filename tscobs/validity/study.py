@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import json
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -27,7 +29,13 @@ from tscobs.validity.scorers import (
     uniform_rollouts,
 )
 
-__all__ = ["Family", "Study", "run_study", "score_random_policies"]
+__all__ = [
+    "Family",
+    "Study",
+    "relevance_scores",
+    "run_study",
+    "score_random_policies",
+]
 
 
 # -- a whole study ---------------------------------------------------------------------
@@ -91,6 +99,51 @@ def score_random_policies(
             m: float(np.mean(ev.policy_means)) for m, ev in evaluations.items()
         },
     }
+
+
+def relevance_scores(
+    problem: Any,
+    masks: Sequence[Mask],
+    episodes: int,
+    seed: int,
+    root: str | os.PathLike[str] | None = None,
+) -> dict[Mask, float]:
+    """The relevance score of every mask, kept in the study folder ``root``.
+
+    The uniform-random rollouts behind it cost ``episodes`` episodes (minutes on a
+    traffic map), so the scores are written to ``root/relevance-FINGERPRINT.json``
+    (the fingerprint of the problem, the seed and the episodes) and read back by a
+    later study; the rollouts are made again only for a mask the file lacks.
+    """
+    from tscobs.fingerprint import problem_fingerprint
+
+    key = problem_fingerprint(problem, seed)
+    path = (
+        None if root is None else Path(root) / f"relevance-{key[:16]}-{episodes}.json"
+    )
+    kept: dict[str, float] = {}
+    if path is not None and path.is_file():
+        saved = json.loads(path.read_text())
+        if saved.get("fingerprint") == key and saved.get("episodes") == episodes:
+            kept = {str(b): float(v) for b, v in saved["scores"].items()}
+    missing = [m for m in masks if m.bitstring not in kept]
+    if missing:
+        data = uniform_rollouts(problem, episodes, seed)
+        for m in missing:
+            kept[m.bitstring] = float(relevance(data, observed_indices(problem, m)))
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            record = {
+                "fingerprint": key,
+                "problem": problem.name,
+                "seed": seed,
+                "episodes": episodes,
+                "scores": dict(sorted(kept.items())),
+            }
+            temp = path.with_suffix(".tmp")
+            temp.write_text(json.dumps(record, indent=2) + "\n")
+            temp.replace(path)
+    return {m: kept[m.bitstring] for m in masks}
 
 
 @dataclass(frozen=True)
@@ -230,10 +283,9 @@ def run_study(
             scores[name] = {m: sign * v for m, v in values.items()}
             cost[name] = len(masks) * len(seeds) * k
     if relevance_episodes > 0:
-        data = uniform_rollouts(problem, relevance_episodes, seed)
-        scores["relevance"] = {
-            m: relevance(data, observed_indices(problem, m)) for m in masks
-        }
+        scores["relevance"] = relevance_scores(
+            problem, masks, relevance_episodes, seed, root
+        )
         cost["relevance"] = relevance_episodes
     scores["groups (fewer first)"] = {m: -float(len(m)) for m in masks}
     cost["groups (fewer first)"] = 0
