@@ -32,6 +32,7 @@ from scipy import stats as sps
 from tscobs import stats
 from tscobs.evaluate import compare
 from tscobs.problems.registry import make_problem
+from tscobs.tails import tail_size
 
 OPTIONS = {
     "groups": "phase+approach+wait+queue+speed",
@@ -99,6 +100,8 @@ def returns(horizon: str) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Per mask: (policy index, return) of its whole (uncut) stored episodes."""
     path, _ = HORIZONS[horizon]
     con = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+    kinds = con.execute("SELECT COUNT(DISTINCT fingerprint) FROM rollouts").fetchone()
+    assert kinds == (1,), f"{path} holds rollouts of several settings"
     out: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     for mask in (START, *NEIGHBOURS):
         got = con.execute(
@@ -118,7 +121,7 @@ def returns(horizon: str) -> dict[str, tuple[np.ndarray, np.ndarray]]:
 def agreement(n: int) -> dict[str, Any]:
     """How the 30-minute horizon's returns agree with the hour's, on ``n`` policies."""
     full, short = returns("60 min"), returns("30 min")
-    k = int(np.ceil(TAIL * n))
+    k = tail_size(n, TAIL)
     per_mask = {}
     for mask in (START, *NEIGHBOURS):
         fp, fr = full[mask]

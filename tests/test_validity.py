@@ -269,6 +269,12 @@ def test_a_traffic_study_leaves_out_the_empty_mask():
     assert len(masks) == 31
     assert all(not m.is_empty for m in masks)
     assert len(trainable(make_problem("gridworld"))) == 8
+    # Leaving the empty mask out keeps the others in the order of all 32.
+    from tscobs.validity.runs import training_order
+
+    every = traffic.space.masks()
+    expected = [m for m in study_order(every) if not m.is_empty]
+    assert training_order(traffic, every) == expected
 
 
 def test_relevance_scores_are_kept_in_the_study_folder(tmp_path, monkeypatch):

@@ -49,8 +49,10 @@ class PolicyFamily(ABC):
 
     name: ClassVar[str]
     input_key: ClassVar[str]
-    weight_keys: ClassVar[tuple[str, ...]] = ("W",)
-    """The parameters that are ``[x; 1]`` weight arrays (:func:`_scores` takes them)."""
+    weight_keys: ClassVar[tuple[str, ...]] = ()
+    """The parameters that are ``[x; 1]`` weight arrays read through :func:`_scores`,
+    which :meth:`prepare` may split (none by default: a family's own ``act`` may read
+    its parameters directly)."""
     stochastic: ClassVar[bool] = False
     """Whether :meth:`act` draws random numbers (from the generator it is given)."""
     OPTIONS: ClassVar[dict[str, Any]] = {}
@@ -190,6 +192,7 @@ class Linear(PolicyFamily):
 
     name = "linear"
     input_key = "W"
+    weight_keys = ("W",)
     OPTIONS: ClassVar[dict[str, Any]] = {"bias": 1.0}
 
     def __init__(self, bias: float = 1.0) -> None:
@@ -220,6 +223,7 @@ class Sign(PolicyFamily):
 
     name = "sign"
     input_key = "W"
+    weight_keys = ("W",)
 
     def check(self, n_actions: int) -> None:
         """The sign family needs exactly four actions."""

@@ -234,6 +234,13 @@ def validate_command(
             progress=progress,
             cut=cut,
         )
+    if study.skipped:
+        held = ", ".join(f"{algo} on {mask.bitstring}" for algo, mask in study.skipped)
+        click.echo(
+            f"note: {len(study.skipped)} runs were being trained by another process "
+            f"and count only with their finished seeds ({held})",
+            err=True,
+        )
     frame = study.to_frame()
     with Outputs() as out:
         if csv_path:

@@ -278,7 +278,8 @@ def successive_halving(
         raise SettingsError(f"the metric {metric} is for traffic problems")
     plan = schedule(len(candidates), min_episodes, max_episodes, eta)
     settings = settings if settings is not None else make_settings(algo)
-    folder = Path(root)
+    # Absolute: a Ray worker's working directory is not this process's.
+    folder = Path(root).resolve()
     if folder.exists() and not folder.is_dir():
         raise RunError(f"cannot use {str(folder)!r} as a run directory: a file")
     if (folder / "settings.json").is_file():
@@ -579,6 +580,11 @@ class _RayPool(_Pool):
                     text = str(cause) if isinstance(cause, TscobsError) else repr(cause)
                     raise TrainingError(
                         f"training {mask} seed {seed}: {text}"
+                    ) from None
+                except ray.exceptions.RayError as error:  # a lost worker or node
+                    mask, seed = name
+                    raise TrainingError(
+                        f"training {mask} seed {seed}: Ray failed: {error}"
                     ) from None
                 for _ in range(int(episodes)):
                     count()

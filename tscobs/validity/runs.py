@@ -24,6 +24,7 @@ __all__ = [
     "study_order",
     "train_study",
     "trainable",
+    "training_order",
 ]
 
 
@@ -85,6 +86,17 @@ def study_order(masks: Sequence[Mask], seed: int = 0) -> list[Mask]:
     return [ordered[int(i)] for i in perm]
 
 
+def training_order(problem: Any, masks: Sequence[Mask]) -> list[Mask]:
+    """The masks a study trains, in the study's order.
+
+    That is :func:`study_order` of all the masks given, less those the problem
+    cannot train on (:func:`trainable`). Leaving a mask out does not reshuffle the
+    others, so a study resumed after the rule changed keeps its order.
+    """
+    can = set(trainable(problem, masks))
+    return [m for m in study_order(masks) if m in can]
+
+
 def train_study(
     problem: Any,
     masks: Sequence[Mask],
@@ -112,7 +124,7 @@ def train_study(
     from tscobs.train.runner import make_settings, run_seeds
 
     skipped: list[tuple[str, Mask]] = []
-    for mask in study_order(trainable(problem, masks)):
+    for mask in training_order(problem, masks):
         for algo in algos:
             directory = run_dir(root, algo, mask)
             with _claimed(directory) as mine:

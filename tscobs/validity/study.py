@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import tempfile
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -58,6 +59,8 @@ class Study:
     scores: dict[str, dict[Mask, float]]
     reports: dict[str, list[ScorerReport]]
     training_episodes: dict[str, int]
+    skipped: tuple[tuple[str, Mask], ...] = ()
+    """(learner, mask) runs left to another process training them (not judged)."""
 
     def to_frame(self) -> pd.DataFrame:
         """One row per (learner, scorer)."""
@@ -101,6 +104,24 @@ def score_random_policies(
     }
 
 
+def _untrainable_neighbours(problem: Any, masks: Sequence[Mask]) -> list[Mask]:
+    """The masks of the space the problem cannot train on next to one of ``masks``."""
+    from tscobs.validity.runs import trainable
+
+    every = problem.space.masks()
+    left_out = [m for m in every if m not in set(trainable(problem, every))]
+    chosen = set(masks)
+    return [
+        m
+        for m in left_out
+        if any(len(set(m.groups) ^ set(n.groups)) == 1 for n in chosen)
+    ]
+
+
+RELEVANCE_VERSION = 1
+"""Bumped when the relevance score or its rollouts change: older files are ignored."""
+
+
 def relevance_scores(
     problem: Any,
     masks: Sequence[Mask],
@@ -118,14 +139,20 @@ def relevance_scores(
     from tscobs.fingerprint import problem_fingerprint
 
     key = problem_fingerprint(problem, seed)
-    path = (
-        None if root is None else Path(root) / f"relevance-{key[:16]}-{episodes}.json"
-    )
+    name = f"relevance-{key[:16]}-{episodes}.json"
+    path = None if root is None else Path(root) / name
     kept: dict[str, float] = {}
     if path is not None and path.is_file():
-        saved = json.loads(path.read_text())
-        if saved.get("fingerprint") == key and saved.get("episodes") == episodes:
-            kept = {str(b): float(v) for b, v in saved["scores"].items()}
+        try:
+            saved = json.loads(path.read_text())
+            if (
+                saved.get("fingerprint") == key
+                and saved.get("episodes") == episodes
+                and saved.get("version") == RELEVANCE_VERSION
+            ):
+                kept = {str(b): float(v) for b, v in saved["scores"].items()}
+        except (ValueError, KeyError, TypeError, AttributeError):
+            kept = {}  # unreadable: made again below
     missing = [m for m in masks if m.bitstring not in kept]
     if missing:
         data = uniform_rollouts(problem, episodes, seed)
@@ -135,14 +162,19 @@ def relevance_scores(
             path.parent.mkdir(parents=True, exist_ok=True)
             record = {
                 "fingerprint": key,
+                "version": RELEVANCE_VERSION,
                 "problem": problem.name,
                 "seed": seed,
                 "episodes": episodes,
                 "scores": dict(sorted(kept.items())),
             }
-            temp = path.with_suffix(".tmp")
-            temp.write_text(json.dumps(record, indent=2) + "\n")
-            temp.replace(path)
+            # A temporary file of this process's own, then one atomic rename.
+            handle, temp = tempfile.mkstemp(
+                dir=path.parent, prefix=path.name, suffix=".tmp"
+            )
+            with os.fdopen(handle, "w") as out:
+                out.write(json.dumps(record, indent=2) + "\n")
+            os.replace(temp, path)
     return {m: kept[m.bitstring] for m in masks}
 
 
@@ -224,8 +256,9 @@ def run_study(
         raise UnknownNameError(
             f"unknown metric {metric!r}; valid: {', '.join(HIGHER_IS_BETTER)}"
         )
+    skipped: list[tuple[str, Mask]] = []
     if train:
-        train_study(
+        skipped = train_study(
             problem,
             masks,
             algos,
@@ -244,10 +277,14 @@ def run_study(
     scores: dict[str, dict[Mask, float]] = {}
     cost: dict[str, int] = {}
     climbs: dict[str, Mask] = {}
+    # Random policies need no training: their climb may also reach a mask the
+    # learners cannot train on (the empty mask of traffic), so every mask of the
+    # space that is a neighbour of the study's is scored.
+    scored = list(dict.fromkeys([*masks, *_untrainable_neighbours(problem, masks)]))
     for family in families:
         evaluations = evaluate_many(
             family.problem,
-            dict.fromkeys(masks, family.n_policies),
+            dict.fromkeys(scored, family.n_policies),
             family.n_rollouts,
             seed,
             family.tail,
@@ -311,4 +348,4 @@ def run_study(
             for name, values in scores.items()
             if not name.startswith("short-") or name.endswith(f"[{a}]")
         ]
-    return Study(metric, truth, scores, reports, training)
+    return Study(metric, truth, scores, reports, training, tuple(skipped))
