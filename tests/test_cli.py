@@ -615,3 +615,11 @@ def test_train_writes_outside_the_committed_runs_by_default(
         tmp_path / "results" / "train" / "gridworld-110-dqn" / "seed-0" / "log.csv"
     ).is_file()
     assert not (tmp_path / "runs").exists()
+
+
+def test_a_command_group_without_a_command_shows_its_help(capsys):
+    # Its help as --help shows it, not wrapped in an error line.
+    assert main(["networks"]) == 2
+    out, err = capsys.readouterr()
+    assert err.startswith("Usage: tscobs networks") and "Commands:" in err
+    assert "error:" not in err and out == ""

@@ -78,6 +78,10 @@ def main(argv: Sequence[str] | None = None) -> int:
                 prog_name="tscobs",
                 standalone_mode=False,
             )
+    except click.exceptions.NoArgsIsHelpError as error:
+        # A command group given no command: its help, as `--help` shows it.
+        click.echo(error.format_message(), err=True)
+        return 2
     except click.exceptions.UsageError as error:
         name = error.ctx.command_path if error.ctx is not None else "tscobs"
         click.echo(f"{name}: error: {error.format_message()}", err=True)
