@@ -106,7 +106,7 @@ def judge(name: str) -> dict[str, Any]:
             )
         assert result.trained == 0, "a replay must not train"
         chosen = result.best
-        regret = sign * (truth[best].mean - truth[chosen].mean)
+        regret = sign * (truth[best].mean - truth[chosen].mean) + 0.0  # no -0.0
         rows.append(
             {
                 "min_episodes": min_episodes,
