@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -380,30 +381,69 @@ def _runtime(
             db.close()
 
 
+PLAIN_PROGRESS_SECONDS = 60.0
+"""Where stderr is not a terminal (a log file, nohup), a progress line this often."""
+
+
 @contextmanager
 def _progress(
     total: int | None, quiet: bool, unit: str = "rollout"
 ) -> Iterator[Progress]:
-    """A tqdm bar on stderr (hidden with --quiet or when stderr is not a terminal)."""
+    """Progress on stderr: a tqdm bar on a terminal, else a plain line now and then.
+
+    Nothing with --quiet. Where stderr is not a terminal (a background run writing a
+    log), a line with the count, the share of the total and the time left is
+    written every :data:`PLAIN_PROGRESS_SECONDS`.
+    """
     from tqdm import tqdm
 
+    plain = not quiet and not sys.stderr.isatty()
     bar = tqdm(
         total=total,
         unit=unit,
-        disable=True if quiet else None,
+        disable=True if quiet or plain else None,
         file=sys.stderr,
         dynamic_ncols=True,
         leave=False,
     )
+    started = last = time.monotonic()
+    done = 0
+
+    def line(now: float) -> None:
+        elapsed = now - started
+        text = f"tscobs: {done:,} {unit}s"
+        if total:
+            text += f" of {total:,} ({done / total:.0%})"
+        text += f", {_duration(elapsed)}"
+        if total and 0 < done < total:
+            text += f", about {_duration(elapsed * (total - done) / done)} left"
+        print(text, file=sys.stderr, flush=True)
+
     try:
 
         def advance(n: int) -> None:
+            nonlocal done, last
             bar.update(n)
+            done += n
+            if plain:
+                now = time.monotonic()
+                if now - last >= PLAIN_PROGRESS_SECONDS:
+                    last = now
+                    line(now)
 
         advance.bar = bar  # type: ignore[attr-defined]
         yield advance
     finally:
         bar.close()
+
+
+def _duration(seconds: float) -> str:
+    """``42 s``, ``7 min`` or ``2.5 h``."""
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
 
 
 def _check_output(path: str | None) -> None:
