@@ -586,8 +586,10 @@ def test_search_prints_each_step_and_keeps_long_mask_names_aligned(capsys):
     assert code == 0
     lines = out.splitlines()
     assert lines[0].startswith("paddle: 40 policies") and lines[1].startswith("step 0")
-    assert lines[-2].startswith("best: ")
-    assert lines[-1].startswith("episodes: ") and "for the fixed design" in lines[-1]
+    assert lines[-3].startswith("best: ")
+    assert lines[-2].startswith("episodes: ") and "for the fixed design" in lines[-2]
+    # Paddle has a validity study: its one-line reminder comes last.
+    assert lines[-1].startswith("validity (docs/validity.md): on paddle")
     trials = [line for line in lines if line.startswith("    ")]
     # Every neighbour's "tail mean" column starts at the same place, even for
     # names longer than 24 characters (ball_x+ball_y+ball_dx+ball_dy is 29).
