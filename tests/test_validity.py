@@ -303,3 +303,24 @@ def test_relevance_scores_are_kept_in_the_study_folder(tmp_path, monkeypatch):
     # Another budget is another file, computed afresh.
     study.relevance_scores(problem, some, 6, 0, tmp_path)
     assert len(calls) == 3 and len(list(tmp_path.glob("relevance-*.json"))) == 2
+
+
+def test_with_two_learners_each_is_judged_by_the_others_trained_ranking(
+    capsys, tmp_path
+):
+    # Each learner's report has the other's trained values as a scorer (its cost:
+    # the other's training), never its own.
+    args = [
+        "validate", "gridworld", "--algo", "dqn", "--algo", "ppo", "--episodes", "6",
+        "--seeds", "2", "--last", "3", "--run-dir", str(tmp_path / "study"),
+        "--masks", "x+y+t", "--masks", "x+y", "--masks", "x", "--masks", "t",
+        "--policies", "40", "--rollouts", "1", "--relevance-episodes", "0",
+        "--no-store", "-q", "--json",
+    ]  # fmt: skip
+    code, out, err = run(capsys, *args)
+    assert code == 0, err
+    report = json.loads(out)
+    by = {(r["learner"], r["scorer"]): r for r in report["scorers"]}
+    assert ("dqn", "trained[ppo]") in by and ("ppo", "trained[dqn]") in by
+    assert ("dqn", "trained[dqn]") not in by and ("ppo", "trained[ppo]") not in by
+    assert by[("dqn", "trained[ppo]")]["episodes"] == 4 * 2 * 6

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from tscobs.errors import UnknownNameError
+from tscobs.errors import NotStoredError, UnknownNameError
 from tscobs.features import Mask
 from tscobs.validity.runs import (
     HIGHER_IS_BETTER,
@@ -299,17 +299,23 @@ def run_study(
             scores[name] = values
             cost[name] = len(masks) * family.n_policies * family.n_rollouts
         if problem.space.all() in evaluations:
-            climb = hill_climb(
-                family.problem,
-                "all",
-                n_policies=family.n_policies,
-                n_rollouts=family.n_rollouts,
-                seed=seed,
-                tail=family.tail,
-                executor="stored",
-                known=evaluations,
-            )
-            climbs[f"tail[{family.label}]"] = climb.best
+            try:
+                climb = hill_climb(
+                    family.problem,
+                    "all",
+                    n_policies=family.n_policies,
+                    n_rollouts=family.n_rollouts,
+                    seed=seed,
+                    tail=family.tail,
+                    executor="stored",
+                    known=evaluations,
+                )
+            except NotStoredError:
+                # It left the study's masks (a --masks subset): its climb is then
+                # the greedy one on its scores within them, as for point scorers.
+                pass
+            else:
+                climbs[f"tail[{family.label}]"] = climb.best
     for k in short:
         if k > episodes:
             continue
@@ -329,6 +335,27 @@ def run_study(
     scores["groups (more first)"] = {m: float(len(m)) for m in masks}
     cost["groups (more first)"] = 0
     training = {a: len(masks) * len(seeds) * episodes for a in algos}
+    # Another learner's trained ranking, as a scorer: how far one learner's answer
+    # carries to another bounds what any learner-blind score can do for both.
+    sign = 1.0 if HIGHER_IS_BETTER[metric] else -1.0
+    for b in algos if len(algos) > 1 else ():
+        scores[f"trained[{b}]"] = {m: sign * t.mean for m, t in truth[b].items()}
+        cost[f"trained[{b}]"] = training[b]
+
+    def judged(name: str, a: str) -> bool:
+        if name.startswith("short-"):
+            return name.endswith(f"[{a}]")
+        if name.startswith("trained["):
+            # Another learner's, once it covers 3 of this one's masks and the full
+            # space (where its climb starts).
+            other = scores[name]
+            return (
+                name != f"trained[{a}]"
+                and sum(m in other for m in truth[a]) >= 3
+                and problem.space.all() in other
+            )
+        return True
+
     reports: dict[str, list[ScorerReport]] = {}
     for a in algos:
         if len(truth[a]) < 3:
@@ -346,6 +373,6 @@ def run_study(
                 seed=seed,
             )
             for name, values in scores.items()
-            if not name.startswith("short-") or name.endswith(f"[{a}]")
+            if judged(name, a)
         ]
     return Study(metric, truth, scores, reports, training, tuple(skipped))
