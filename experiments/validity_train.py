@@ -1,6 +1,9 @@
 """Train the validity study's ground truth: every mask, per learner, over several seeds.
 
-Usage: python experiments/validity_train.py STUDY   (STUDY: see STUDIES below)
+Usage: python experiments/validity_train.py STUDY [STUDY ...]   (see STUDIES below)
+
+Several studies are trained one after the other, so a core stays busy when the first
+is done.
 
 Resumable: finished seeds are skipped and part-way seeds resume from their checkpoints,
 so the same command continues a stopped study. Run it niced in the background, e.g.
@@ -62,4 +65,15 @@ def main(name: str) -> None:
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    names = sys.argv[1:]
+    unknown = [n for n in names if n not in STUDIES]
+    if not names or unknown:
+        print(
+            f"usage: validity_train.py STUDY [STUDY ...]; studies: "
+            f"{', '.join(STUDIES)}"
+            + (f" (unknown: {', '.join(unknown)})" if unknown else ""),
+            file=sys.stderr,
+        )
+        sys.exit(2)
+    for study in names:
+        main(study)

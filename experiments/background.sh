@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Start (or resume) the project's long computations in the background, niced, in
+# priority order. Every job resumes from its store or run directories, so running
+# this again after a stop loses at most a task or a checkpoint interval. Stop them
+# with SIGTERM (not SIGINT: background jobs ignore it):
+#   pkill -TERM -f 'validity_train.py|tscobs validate|tscobs search'
+# Logs go to ${LOGS:-/tmp/logs}. Before committing a store a job is writing, fold
+# its WAL in: python -c "import sqlite3; sqlite3.connect('runs/X.sqlite').execute('PRAGMA wal_checkpoint(PASSIVE)')"
+#
+# usage: experiments/background.sh [truth|scores|climbs|all]   (default: all)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=.venv/bin/python
+TSCOBS=.venv/bin/tscobs
+LOGS=${LOGS:-/tmp/logs}
+mkdir -p "$LOGS"
+what=${1:-all}
+
+start() {  # start NAME NICE COMMAND...: unless a job with that command line runs
+    local name=$1 level=$2
+    shift 2
+    if pgrep -f -- "$*" > /dev/null; then
+        echo "already running: $name"
+        return
+    fi
+    nohup nice -n "$level" "$@" >> "$LOGS/$name.log" 2>&1 &
+    echo "started $name (log $LOGS/$name.log)"
+}
+
+if [[ $what == truth || $what == all ]]; then
+    # 1. The validity study's ground truth on ingolstadt7 (issue 17), one process
+    #    per core; each then goes on to the Paddle baseline's remaining masks.
+    for i in 1 2; do
+        if (( $(pgrep -fc "validity_train.py ingolstadt7" || true) < 2 )); then
+            nohup nice -n 15 $PY experiments/validity_train.py ingolstadt7 paddle \
+                >> "$LOGS/truth$i.log" 2>&1 &
+            echo "started truth$i (log $LOGS/truth$i.log)"
+        fi
+    done
+fi
+if [[ $what == scores || $what == all ]]; then
+    # 2. Its random-policy scores: softmax T=50 at 200 policies, cut, into the store
+    #    that holds 11 masks at 500 (lowest priority: it takes the idle cycles).
+    start scores 19 $TSCOBS validate ingolstadt7 --algo dqn --algo ppo --seeds 2 \
+        --episodes 100 --run-dir runs/validity/ingolstadt7 --no-train \
+        --family policy=softmax,temperature=50 --policies 200 --rollouts 1 \
+        --db runs/ingolstadt7_softmax50.sqlite --cut --workers 1 --batch-size 10 --json
+fi
+if [[ $what == climbs ]]; then
+    # 3. Issue 16, once the truth is done: the paper's linear climb, and the climb at
+    #    a 30-minute screening horizon.
+    start linear 19 $TSCOBS search --config configs/resco_ingolstadt7.yaml \
+        --db runs/ingolstadt7_full.sqlite --workers 1 --json
+    start screen30 19 $TSCOBS search --config configs/resco_ingolstadt7_softmax50.yaml \
+        -o end_time=59400 --db runs/ingolstadt7_softmax50_30min.sqlite --workers 1 --json
+fi
