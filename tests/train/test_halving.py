@@ -132,32 +132,19 @@ def test_the_same_seed_gives_the_same_output(capsys, tmp_path):
     assert all(len(m["per_seed"]) == 2 for m in outs[0]["rungs"][0]["masks"])
 
 
-def test_worker_processes_give_the_numbers_of_a_serial_run(capsys, tmp_path):
-    args = [*BASE, "--min-episodes", "3", "--max-episodes", "6", "--masks", "x+y"]
-    args += ["--masks", "t", "--masks", "x", "--json", "-q"]
-    reports = []
-    for executor in ("serial", "process"):
-        code, out, err = run(
-            capsys, *args, "--executor", executor, "--workers", "2",
-            "--run-dir", str(tmp_path / executor),
-        )  # fmt: skip
-        assert code == 0, err
-        reports.append(json.loads(out))
-        del reports[-1]["run_dir"]
-    assert reports[0] == reports[1]
-
-
-def test_a_local_ray_cluster_gives_the_numbers_of_a_serial_run(capsys, tmp_path):
-    # A real Ray cluster, started here with two CPUs: every (mask, seed) run of a
-    # rung is a Ray task training in its own folder, with the same numbers.
-    pytest.importorskip("ray")
+@pytest.mark.parametrize("executor", ["process", "ray"])
+def test_other_executors_give_the_numbers_of_a_serial_run(capsys, tmp_path, executor):
+    # Worker processes, or a real Ray cluster started here with two CPUs (every
+    # (mask, seed) run of a rung a Ray task training in its own folder).
+    if executor == "ray":
+        pytest.importorskip("ray")
     args = [*BASE, "--min-episodes", "3", "--max-episodes", "6", "--masks", "x+y"]
     args += ["--masks", "t", "--masks", "x", "--seeds", "2", "--json", "-q"]
     reports = []
-    for executor in ("serial", "ray"):
+    for name in ("serial", executor):
         code, out, err = run(
-            capsys, *args, "--executor", executor, "--workers", "2",
-            "--run-dir", str(tmp_path / executor),
+            capsys, *args, "--executor", name, "--workers", "2",
+            "--run-dir", str(tmp_path / name),
         )  # fmt: skip
         assert code == 0, err
         reports.append(json.loads(out))
@@ -166,7 +153,7 @@ def test_a_local_ray_cluster_gives_the_numbers_of_a_serial_run(capsys, tmp_path)
     # One rung: 3 masks x 2 seeds x 3 episodes, and the one mask it keeps is the
     # answer (not trained further).
     assert reports[1]["trained"] == 3 * 2 * 3
-    assert logs(tmp_path / "serial").keys() == logs(tmp_path / "ray").keys()
+    assert logs(tmp_path / "serial").keys() == logs(tmp_path / executor).keys()
 
 
 def test_an_interrupted_halving_resumes_without_training_a_rung_again(grid, tmp_path):
