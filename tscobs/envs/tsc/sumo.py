@@ -421,11 +421,6 @@ class Worker:
         result: list[Any] = self._request(("batch", list(requests)))
         return result
 
-    def read_lanes(self, requests: Sequence[Any]) -> list[Any]:
-        """:func:`.worker.read_lanes` in the simulation's process, in one round trip."""
-        result: list[Any] = self._request(("read", list(requests)))
-        return result
-
     def close(self) -> None:
         """End the running simulation (its outputs are written when this returns)."""
         if self._running:
