@@ -109,7 +109,8 @@ def _untrainable_neighbours(problem: Any, masks: Sequence[Mask]) -> list[Mask]:
     from tscobs.validity.runs import trainable
 
     every = problem.space.masks()
-    left_out = [m for m in every if m not in set(trainable(problem, every))]
+    can = set(trainable(problem, every))
+    left_out = [m for m in every if m not in can]
     chosen = set(masks)
     return [
         m
