@@ -115,7 +115,9 @@ def judge(name: str) -> dict[str, Any]:
                 "last_rung_masks": len(result.rungs[-1].scores),
                 "chosen": chosen.bitstring,
                 "chosen_value": truth[chosen].mean,
-                "chosen_rank": ranked.index(chosen) + 1,
+                # 1 + the masks that trained strictly better (a tie shares a rank)
+                "chosen_rank": 1
+                + sum(sign * truth[m].mean > sign * truth[chosen].mean for m in ranked),
                 "regret": regret,
                 "regret_share": regret / abs(truth[best].mean)
                 if truth[best].mean

@@ -27,6 +27,8 @@ from tscobs.validity import train_study
 STUDIES = {
     # name: (problem, options, learners, seeds, episodes)
     "ingolstadt7": ("ingolstadt7", {}, ("dqn", "ppo"), (0, 1), 100),
+    # The held-out map: RESCO's cologne8 (8 signals), the same learners and budget.
+    "cologne8": ("cologne8", {}, ("dqn", "ppo"), (0, 1), 100),
     "paddle": ("paddle", {"variant": "baseline"}, ("dqn",), (0, 1, 2), 300),
     "paddle-hard": ("paddle", {"variant": "hard"}, ("dqn",), (0, 1, 2), 300),
     "gridworld": ("gridworld", {}, ("dqn", "ppo"), (0, 1, 2, 3, 4), 300),

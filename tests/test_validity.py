@@ -75,6 +75,62 @@ def test_greedy_climb_stops_where_no_neighbour_is_better():
     assert greedy_climb(scores, SPACE.mask("11")) == SPACE.mask("11")
 
 
+def test_greedy_climb_without_a_score_for_its_start_returns_none():
+    # Short training in a study that has not trained the full space yet.
+    scores = {SPACE.mask(k): v for k, v in {"10": 1, "01": 2, "00": 0}.items()}
+    assert greedy_climb(scores, SPACE.mask("11")) is None
+    truth = _truth({"10": [1, 1], "01": [2, 2], "00": [0, 0]})
+    r = judge(
+        "s",
+        scores,
+        truth,
+        higher_is_better=True,
+        episodes=1,
+        training_episodes=1,
+        n_bootstrap=50,
+    )
+    assert r.climb is None and r.climb_rank is None
+    assert r.to_dict()["climb"] is None
+
+
+def test_tied_masks_share_their_best_rank():
+    # 11 and 10 train the same; a climb returning 10 is as good as the best.
+    truth = _truth({"11": [5, 5], "10": [5, 5], "01": [3, 3], "00": [1, 1]})
+    values = {"11": 1, "10": 2, "01": 0, "00": 0.5}
+    scores = {SPACE.mask(k): v for k, v in values.items()}
+    r = judge(
+        "s",
+        scores,
+        truth,
+        higher_is_better=True,
+        episodes=1,
+        training_episodes=1,
+        n_bootstrap=50,
+    )
+    assert r.climb == SPACE.mask("10") and r.climb_rank == 1 and r.regret == 0.0
+
+
+def test_a_perfect_scorer_on_three_masks_keeps_its_interval_at_one():
+    # Resamples that pick one mask three times have no ranking: they are skipped,
+    # not counted as a correlation of 0 (which pulled the interval down to 0).
+    space = FeatureSpace(["a", "b"])
+    truth = {
+        space.mask(k): Truth(space.mask(k), np.array(v, dtype=float), (0, 1))
+        for k, v in {"11": [3, 3], "10": [2, 2], "01": [1, 1]}.items()
+    }
+    scores = {space.mask(k): v for k, v in {"11": 3, "10": 2, "01": 1}.items()}
+    r = judge(
+        "s",
+        scores,
+        truth,
+        higher_is_better=True,
+        episodes=1,
+        training_episodes=1,
+        n_bootstrap=400,
+    )
+    assert r.spearman == pytest.approx((1.0, 1.0, 1.0))
+
+
 def test_relevance_finds_the_informative_feature():
     rng = np.random.default_rng(0)
     x = rng.normal(size=(2000, 3))

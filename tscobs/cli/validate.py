@@ -301,8 +301,8 @@ def validate_command(
                         f"{r.kendall[0]:+.2f}",
                         r.top.bitstring,
                         f"{r.regret:.3g} ({r.regret_share:.0%})",
-                        r.climb.bitstring,
-                        str(r.climb_rank),
+                        r.climb.bitstring if r.climb is not None else "-",
+                        str(r.climb_rank) if r.climb_rank is not None else "-",
                         f"{r.episodes:,}",
                         f"{r.cost_ratio:.2f}",
                     ]

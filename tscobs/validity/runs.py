@@ -229,18 +229,25 @@ def short_training(
     metric: str,
     k: int,
     window: int = 5,
+    episodes: int | None = None,
 ) -> dict[Mask, float]:
     """The short-training scorer: the metric over episodes ``k - window + 1 .. k``.
 
     It reads the same logs as :func:`ground_truth`: what the first k episodes of
-    training would have said, at no extra cost.
+    training would have said, at no extra cost. With ``episodes`` it reads only the
+    seeds that :func:`ground_truth` counts (those finished), so both see the same
+    runs; without, every seed with at least k episodes. Seeds are read in order.
     """
+    need = k if episodes is None else max(k, episodes)
     out = {}
     for mask in masks:
         values = []
-        for log_path in run_dir(root, algo, mask).glob("seed-*/log.csv"):
+        for log_path in sorted(
+            run_dir(root, algo, mask).glob("seed-*/log.csv"),
+            key=lambda p: int(p.parent.name[5:]),
+        ):
             log = pd.read_csv(log_path)
-            if len(log) >= k and metric in log:
+            if len(log) >= need and metric in log:
                 values.append(float(log[metric].iloc[max(0, k - window) : k].mean()))
         if values:
             out[mask] = float(np.mean(values))

@@ -130,8 +130,11 @@ class ScorerReport:
         top: the mask the scorer ranks first.
         regret: how much worse the top mask trained than the best trained mask, in
             the metric's units (>= 0), and as a share of the best.
-        climb: the mask a greedy climb on the scores returns from the full space.
-        climb_rank: its rank among the trained masks (1 = best).
+        climb: the mask a greedy climb on the scores returns from the full space
+            (``None`` if the full space has no score, e.g. short training in a
+            study that has not trained it yet).
+        climb_rank: its rank among the trained masks (1 = best; tied masks share
+            the best rank of their tie), ``None`` if it is not trained.
         episodes: the scorer's cost in episodes.
         cost_ratio: ``episodes`` over the episodes of training every mask.
     """
@@ -143,8 +146,8 @@ class ScorerReport:
     top: Mask
     regret: float
     regret_share: float
-    climb: Mask
-    climb_rank: int
+    climb: Mask | None
+    climb_rank: int | None
     episodes: int
     cost_ratio: float
 
@@ -158,18 +161,21 @@ class ScorerReport:
             "top": self.top.bitstring,
             "regret": self.regret,
             "regret_share": self.regret_share,
-            "climb": self.climb.bitstring,
+            "climb": self.climb.bitstring if self.climb is not None else None,
             "climb_rank": self.climb_rank,
             "episodes": self.episodes,
             "cost_ratio": self.cost_ratio,
         }
 
 
-def greedy_climb(scores: Mapping[Mask, float], start: Mask) -> Mask:
+def greedy_climb(scores: Mapping[Mask, float], start: Mask) -> Mask | None:
     """Hill Climbing on point scores: move to the best better neighbour, else stop.
 
-    Neighbours without a score are skipped; ties go to the lower bit string.
+    Neighbours without a score are skipped; ties go to the lower bit string. Returns
+    ``None`` when ``start`` itself has no score (the climb cannot start).
     """
+    if start not in scores:
+        return None
     current = start
     while True:
         options = [n for n in current.neighbours() if n in scores]
@@ -177,6 +183,15 @@ def greedy_climb(scores: Mapping[Mask, float], start: Mask) -> Mask:
         if best is None or scores[best] <= scores[current]:
             return current
         current = best
+
+
+def competition_rank(mask: Mask, truth: Mapping[Mask, Truth], sign: float) -> int:
+    """The rank of ``mask`` among the trained masks, 1 = best.
+
+    A tie shares its best rank: 1 + the number of masks that trained strictly better.
+    """
+    value = sign * truth[mask].mean
+    return 1 + sum(1 for m in truth if sign * truth[m].mean > value)
 
 
 def judge(
@@ -210,15 +225,20 @@ def judge(
     good = np.array([sign * truth[m].mean for m in masks])
     score = np.array([scores[m] for m in masks])
 
-    def correlations(s: np.ndarray, g: np.ndarray) -> tuple[float, float]:
+    def correlations(
+        s: np.ndarray, g: np.ndarray, constant: float
+    ) -> tuple[float, float]:
+        # A constant side has no ranking: ``constant`` for the point estimate (0, no
+        # information), NaN for a bootstrap resample, so that the interval skips it
+        # instead of being pulled towards 0.
         if np.ptp(s) == 0 or np.ptp(g) == 0:
-            return 0.0, 0.0
+            return constant, constant
         return (
             float(sps.spearmanr(s, g).statistic),
             float(sps.kendalltau(s, g).statistic),
         )
 
-    rho, tau = correlations(score, good)
+    rho, tau = correlations(score, good, 0.0)
     rng = np.random.default_rng(seed)
     boot = np.empty((n_bootstrap, 2))
     for b in range(n_bootstrap):
@@ -234,8 +254,13 @@ def judge(
                 for i in pick
             ]
         )
-        boot[b] = correlations(score[pick], g)
-    low, high = np.nanquantile(boot, [0.025, 0.975], axis=0)
+        boot[b] = correlations(score[pick], g, math.nan)
+    # A column with no ranked resample at all (every trained value the same) has
+    # no interval.
+    low, high = np.full(2, math.nan), np.full(2, math.nan)
+    for j in range(2):
+        if not np.isnan(boot[:, j]).all():
+            low[j], high[j] = np.nanquantile(boot[:, j], [0.025, 0.975])
     by_truth = sorted(masks, key=lambda m: (-sign * truth[m].mean, m.bitstring))
     top = max(masks, key=lambda m: (scores[m], [-int(c) for c in m.bitstring]))
     best_value = sign * truth[by_truth[0]].mean
@@ -243,7 +268,11 @@ def judge(
     returned = (
         climb if climb is not None else greedy_climb(scores, masks[-1].space.all())
     )
-    rank = by_truth.index(returned) + 1 if returned in truth else 0
+    rank = (
+        competition_rank(returned, truth, sign)
+        if returned is not None and returned in truth
+        else None
+    )
     return ScorerReport(
         name=name,
         n_masks=len(masks),

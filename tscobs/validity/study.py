@@ -298,7 +298,9 @@ def run_study(
             if cut and name.startswith("mean["):
                 continue
             scores[name] = values
-            cost[name] = len(masks) * family.n_policies * family.n_rollouts
+            # Every mask it scored, the untrainable neighbours too; a cut episode
+            # counts as a whole one.
+            cost[name] = len(scored) * family.n_policies * family.n_rollouts
         if problem.space.all() in evaluations:
             try:
                 climb = hill_climb(
@@ -322,7 +324,9 @@ def run_study(
             continue
         for a in algos:
             name = f"short-{k}[{a}]"
-            values = short_training(root, a, masks, metric=metric, k=k)
+            values = short_training(
+                root, a, masks, metric=metric, k=k, episodes=episodes
+            )
             sign = 1.0 if HIGHER_IS_BETTER[metric] else -1.0
             scores[name] = {m: sign * v for m, v in values.items()}
             cost[name] = len(masks) * len(seeds) * k
