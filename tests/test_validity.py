@@ -196,6 +196,43 @@ def test_a_run_another_process_trains_is_skipped(tmp_path):
     assert (held / "seed-0" / "log.csv").is_file()
 
 
+def test_a_held_run_finished_meanwhile_is_not_reported(tmp_path):
+    # The other process finishes the run it holds: at the end it is done, so it is
+    # not among the runs left to others.
+    import subprocess
+    import sys
+
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import train_study
+    from tscobs.validity.runs import run_dir
+
+    problem = make_problem("gridworld")
+    masks = [problem.space.mask("x"), problem.space.mask("y")]
+    held = run_dir(tmp_path, "dqn", masks[0])
+    holder = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys, fcntl, pathlib; p = pathlib.Path(sys.argv[1]);"
+            "(p / 'seed-0').mkdir(parents=True);"
+            "f = open(p.parent / ('.' + p.name + '.lock'), 'a');"
+            "fcntl.flock(f, fcntl.LOCK_EX);"
+            "(p / 'seed-0' / 'log.csv').write_text('episode\\n1\\n2\\n3\\n');"
+            "print('held', flush=True); sys.stdin.read()",
+            str(held),
+        ],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        skipped = train_study(problem, masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
+    finally:
+        holder.communicate("")
+    assert skipped == []
+
+
 def test_validate_gridworld_end_to_end_and_resumes(capsys, tmp_path):
     args = [
         "validate",

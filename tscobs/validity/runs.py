@@ -119,7 +119,8 @@ def train_study(
     another process is skipped (see :func:`_claimed`), so a second process started
     on the same study works on the next runs.
 
-    Returns the (learner, mask) runs skipped because another process held them.
+    Returns the (learner, mask) runs skipped because another process held them and
+    still unfinished at the end (a run another process finished meanwhile is done).
     """
     from tscobs.train.runner import make_settings, run_seeds
 
@@ -145,7 +146,23 @@ def train_study(
                     problem_name=problem_name,
                     options=options,
                 )
-    return skipped
+    return [
+        (algo, mask)
+        for algo, mask in skipped
+        if not _finished(run_dir(root, algo, mask), seeds, episodes)
+    ]
+
+
+def _finished(directory: Path, seeds: Sequence[int], episodes: int) -> bool:
+    """Whether every seed's log in ``directory`` holds ``episodes`` episodes."""
+    for seed in seeds:
+        log = directory / f"seed-{seed}" / "log.csv"
+        if not log.is_file():
+            return False
+        with log.open() as f:
+            if sum(1 for _ in f) - 1 < episodes:  # the header is not an episode
+                return False
+    return True
 
 
 # -- the ground truth ------------------------------------------------------------------
