@@ -249,8 +249,11 @@ def validate_command(
         from tscobs.plots import plot_validity
 
         first = learners[0]
+        # The scorers judged for this learner: not another learner's short
+        # training, nor its own trained values against themselves.
+        judged = {r.name for r in study.reports[first]}
         plot_validity(
-            study.scores,
+            {name: v for name, v in study.scores.items() if name in judged},
             {m: t.mean for m, t in study.truth[first].items()},
             plot_path,
             ylabel=f"{metric} ({first})",
