@@ -70,6 +70,30 @@ def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path, algo):
     assert (folder / "model.pt").is_file()
 
 
+def test_a_run_stopped_before_its_first_checkpoint_interval_resumes(grid, tmp_path):
+    # The log is written every episode; a run killed before the checkpoint interval
+    # is first up used to leave a log with no checkpoint, which no rerun could
+    # resume (seen when a study's process was stopped with SIGTERM).
+    whole = train(grid, "x+y", "dqn", episodes=12, seed=2)
+    folder = tmp_path / "run"
+    with pytest.raises(StopError):
+        train(
+            grid,
+            "x+y",
+            "dqn",
+            episodes=12,
+            seed=2,
+            directory=folder,
+            checkpoint_seconds=1e9,
+            progress=_stop_after(5),
+        )
+    assert len(pd.read_csv(folder / "log.csv")) == 5
+    assert (folder / "checkpoint.pt").is_file()
+    resumed = train(grid, "x+y", "dqn", episodes=12, seed=2, directory=folder)
+    cols = [c for c in whole.columns if c != "seconds"]
+    pd.testing.assert_frame_equal(resumed[cols], whole[cols])
+
+
 def test_a_checkpoint_of_another_run_is_refused(grid, tmp_path):
     train(grid, "x+y", "dqn", episodes=2, seed=0, directory=tmp_path)
     with pytest.raises(TscobsError, match="holds a run with other settings"):

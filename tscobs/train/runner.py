@@ -310,7 +310,12 @@ def train(
             rows.append(row)
             if folder is not None:
                 last = episode + 1 == stop
-                if last or time.monotonic() - last_save >= checkpoint_seconds:
+                # The log is written every episode, so a checkpoint goes first on
+                # the run's first episode too: a log on disk always has one to
+                # resume from, even when the run is killed before the first
+                # checkpoint interval is up.
+                first = len(rows) == 1 or not (folder / "checkpoint.pt").is_file()
+                if last or first or time.monotonic() - last_save >= checkpoint_seconds:
                     _save(
                         {
                             "format": CHECKPOINT_FORMAT,
