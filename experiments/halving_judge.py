@@ -27,6 +27,7 @@ from tscobs.problems.registry import make_problem
 from tscobs.train.halving import successive_halving
 from tscobs.train.runner import make_settings
 from tscobs.validity.runs import HIGHER_IS_BETTER, ground_truth, trainable
+from tscobs.validity.scorers import competition_rank
 
 ROOT = Path(__file__).resolve().parents[1] / "runs" / "validity"
 
@@ -115,9 +116,9 @@ def judge(name: str) -> dict[str, Any]:
                 "last_rung_masks": len(result.rungs[-1].scores),
                 "chosen": chosen.bitstring,
                 "chosen_value": truth[chosen].mean,
-                # 1 + the masks that trained strictly better (a tie shares a rank)
-                "chosen_rank": 1
-                + sum(sign * truth[m].mean > sign * truth[chosen].mean for m in ranked),
+                "chosen_rank": competition_rank(
+                    chosen, {m: truth[m] for m in complete}, sign
+                ),
                 "regret": regret,
                 "regret_share": regret / abs(truth[best].mean)
                 if truth[best].mean

@@ -1,6 +1,9 @@
 """The validity study: scorer arithmetic by hand, and the command end to end."""
 
+import contextlib
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -153,13 +156,47 @@ def test_study_order_is_a_fixed_permutation():
     assert order == study_order(list(reversed(space.masks())))
 
 
+@contextlib.contextmanager
+def _held(run, episodes=0):
+    """Another process holding the study's lock on ``run`` until the block ends.
+
+    With ``episodes``, it writes that run's seed-0 log of that many episodes while
+    it holds the lock (it finished the run meanwhile). The lock is an flock, which
+    a second open file in this process also sees as held.
+    """
+    finish = (
+        "(p / 'seed-0').mkdir(parents=True);"
+        f"(p / 'seed-0' / 'log.csv').write_text('episode' + ''.join("
+        f"'\\n' + str(i + 1) for i in range({episodes})) + '\\n');"
+        if episodes
+        else ""
+    )
+    holder = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys, fcntl, pathlib; p = pathlib.Path(sys.argv[1]);"
+            "p.parent.mkdir(parents=True, exist_ok=True);"
+            "f = open(p.parent / ('.' + p.name + '.lock'), 'a');"
+            "fcntl.flock(f, fcntl.LOCK_EX);"
+            f"{finish}"
+            "print('held', flush=True); sys.stdin.read()",
+            str(run),
+        ],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        yield
+    finally:
+        holder.communicate("")
+
+
 def test_a_run_another_process_trains_is_skipped(tmp_path):
     # Two processes on one study: the run the other holds is left to it, the rest
-    # trained. The lock is an flock, which a second open file in this process also
-    # sees as held.
-    import subprocess
-    import sys
-
+    # trained.
     from tscobs.problems.registry import make_problem
     from tscobs.validity import train_study
     from tscobs.validity.runs import run_dir
@@ -168,26 +205,8 @@ def test_a_run_another_process_trains_is_skipped(tmp_path):
     space = problem.space
     masks = [space.mask("x"), space.mask("y")]
     held = run_dir(tmp_path, "dqn", masks[0])
-    holder = subprocess.Popen(
-        [
-            sys.executable,
-            "-c",
-            "import sys, fcntl, pathlib; p = pathlib.Path(sys.argv[1]);"
-            "p.parent.mkdir(parents=True, exist_ok=True);"
-            "f = open(p.parent / ('.' + p.name + '.lock'), 'a');"
-            "fcntl.flock(f, fcntl.LOCK_EX); print('held', flush=True);"
-            "sys.stdin.read()",
-            str(held),
-        ],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        assert holder.stdout.readline().strip() == "held"
+    with _held(held):
         skipped = train_study(problem, masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
-    finally:
-        holder.communicate("")
     assert skipped == [("dqn", masks[0])]
     assert not held.exists()
     assert (run_dir(tmp_path, "dqn", masks[1]) / "seed-0" / "log.csv").is_file()
@@ -199,37 +218,14 @@ def test_a_run_another_process_trains_is_skipped(tmp_path):
 def test_a_held_run_finished_meanwhile_is_not_reported(tmp_path):
     # The other process finishes the run it holds: at the end it is done, so it is
     # not among the runs left to others.
-    import subprocess
-    import sys
-
     from tscobs.problems.registry import make_problem
     from tscobs.validity import train_study
     from tscobs.validity.runs import run_dir
 
     problem = make_problem("gridworld")
     masks = [problem.space.mask("x"), problem.space.mask("y")]
-    held = run_dir(tmp_path, "dqn", masks[0])
-    holder = subprocess.Popen(
-        [
-            sys.executable,
-            "-c",
-            "import sys, fcntl, pathlib; p = pathlib.Path(sys.argv[1]);"
-            "(p / 'seed-0').mkdir(parents=True);"
-            "f = open(p.parent / ('.' + p.name + '.lock'), 'a');"
-            "fcntl.flock(f, fcntl.LOCK_EX);"
-            "(p / 'seed-0' / 'log.csv').write_text('episode\\n1\\n2\\n3\\n');"
-            "print('held', flush=True); sys.stdin.read()",
-            str(held),
-        ],
-        stdin=subprocess.PIPE,
-        stdout=subprocess.PIPE,
-        text=True,
-    )
-    try:
-        assert holder.stdout.readline().strip() == "held"
+    with _held(run_dir(tmp_path, "dqn", masks[0]), episodes=3):
         skipped = train_study(problem, masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
-    finally:
-        holder.communicate("")
     assert skipped == []
 
 

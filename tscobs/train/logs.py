@@ -9,7 +9,15 @@ import pandas as pd
 
 from tscobs.errors import RunError
 
-__all__ = ["load_logs"]
+__all__ = ["load_logs", "seed_logs"]
+
+
+def seed_logs(directory: str | os.PathLike[str]) -> list[Path]:
+    """The ``seed-N/log.csv`` files of a run directory, in seed order."""
+    return sorted(
+        Path(directory).glob("seed-*/log.csv"),
+        key=lambda p: int(p.parent.name.split("-")[1]),
+    )
 
 
 def load_logs(directory: str | os.PathLike[str]) -> pd.DataFrame:
@@ -19,9 +27,7 @@ def load_logs(directory: str | os.PathLike[str]) -> pd.DataFrame:
         TscobsError: the directory holds no training run.
     """
     folder = Path(directory)
-    logs = sorted(
-        folder.glob("seed-*/log.csv"), key=lambda p: int(p.parent.name.split("-")[1])
-    )
+    logs = seed_logs(folder)
     if not (folder / "settings.json").is_file() or not logs:
         raise RunError(f"{str(folder)!r} holds no tscobs training run (no logs)")
     frames = []

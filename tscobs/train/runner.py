@@ -279,7 +279,10 @@ def train(
             learner.load(checkpoint["learner"])
             rows = list(checkpoint["rows"])
         width = learner.width
-        last_save = time.monotonic()
+        # A fresh run saves a checkpoint on its first episode: the log is written
+        # every episode, so a log on disk always has a checkpoint to resume from,
+        # even when the run is killed before the first interval is up.
+        last_save = time.monotonic() if checkpoint is not None else -float("inf")
         for episode in range(len(rows), stop):
             started = time.perf_counter()
             learner.start_episode(episode)
@@ -310,12 +313,7 @@ def train(
             rows.append(row)
             if folder is not None:
                 last = episode + 1 == stop
-                # The log is written every episode, so a checkpoint goes first on
-                # the run's first episode too: a log on disk always has one to
-                # resume from, even when the run is killed before the first
-                # checkpoint interval is up.
-                first = len(rows) == 1 or not (folder / "checkpoint.pt").is_file()
-                if last or first or time.monotonic() - last_save >= checkpoint_seconds:
+                if last or time.monotonic() - last_save >= checkpoint_seconds:
                     _save(
                         {
                             "format": CHECKPOINT_FORMAT,

@@ -14,6 +14,7 @@ import pandas as pd
 
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
+from tscobs.train.logs import seed_logs
 
 __all__ = [
     "HIGHER_IS_BETTER",
@@ -223,9 +224,7 @@ def ground_truth(
     for mask in masks:
         folder = run_dir(root, algo, mask)
         values, seeds = [], []
-        for log_path in sorted(
-            folder.glob("seed-*/log.csv"), key=lambda p: int(p.parent.name[5:])
-        ):
+        for log_path in seed_logs(folder):
             log = pd.read_csv(log_path)
             if len(log) < episodes:
                 continue
@@ -259,10 +258,7 @@ def short_training(
     out = {}
     for mask in masks:
         values = []
-        for log_path in sorted(
-            run_dir(root, algo, mask).glob("seed-*/log.csv"),
-            key=lambda p: int(p.parent.name[5:]),
-        ):
+        for log_path in seed_logs(run_dir(root, algo, mask)):
             log = pd.read_csv(log_path)
             if len(log) >= need and metric in log:
                 values.append(float(log[metric].iloc[max(0, k - window) : k].mean()))
