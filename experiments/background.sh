@@ -29,29 +29,30 @@ start() {  # start NAME NICE COMMAND...: unless a job with that command line run
 
 if [[ $what == truth || $what == all ]]; then
     # 1. The validity study's ground truth (issue 17), one process per core. The
-    #    ingolstadt7 truth is complete (a pass over it is a no-op); next come the
-    #    Paddle baseline's remaining masks, then the held-out map, cologne8.
+    #    ingolstadt7 and Paddle truths are complete; what is left is the held-out
+    #    map, cologne8.
     for i in 1 2; do
-        if (( $(pgrep -fc "validity_train.py ingolstadt7" || true) < 2 )); then
-            nohup nice -n 15 $PY experiments/validity_train.py ingolstadt7 paddle cologne8 \
+        if (( $(pgrep -fc "validity_train.py cologne8" || true) < 2 )); then
+            nohup nice -n 15 $PY experiments/validity_train.py cologne8 \
                 >> "$LOGS/truth$i.log" 2>&1 &
             echo "started truth$i (log $LOGS/truth$i.log)"
         fi
     done
 fi
 if [[ $what == scores || $what == all ]]; then
-    # 2. The ingolstadt7 random-policy scores: softmax T=50, cut, into the store that
-    #    holds 11 masks at 500, in stages of 40 policies up to 200, so that a stop
-    #    leaves every mask at one budget (lowest priority: it takes the idle cycles).
-    if pgrep -f "tscobs validate ingolstadt7" > /dev/null; then
+    # 2. The held-out map's random-policy scores: softmax T=50, cut, the ingolstadt7
+    #    protocol unchanged (200 policies per mask, in stages of 40, so that a stop
+    #    leaves every mask at one budget; lowest priority: it takes the idle cycles).
+    #    The ingolstadt7 scores are complete (a rerun of them is a no-op).
+    if pgrep -f "tscobs validate cologne8" > /dev/null; then
         echo "already running: scores"
     else
         nohup nice -n 19 bash -c '
-            for P in 80 120 160 200; do
-                '"$TSCOBS"' validate ingolstadt7 --algo dqn --algo ppo --seeds 2 \
-                    --episodes 100 --run-dir runs/validity/ingolstadt7 --no-train \
+            for P in 40 80 120 160 200; do
+                '"$TSCOBS"' validate cologne8 --algo dqn --algo ppo --seeds 2 \
+                    --episodes 100 --run-dir runs/validity/cologne8 --no-train \
                     --family policy=softmax,temperature=50 --policies $P --rollouts 1 \
-                    --db runs/ingolstadt7_softmax50.sqlite --cut --workers 1 \
+                    --db runs/cologne8_softmax50.sqlite --cut --workers 1 \
                     --batch-size 10 --json > /dev/null || exit 1
             done' >> "$LOGS/scores.log" 2>&1 &
         echo "started scores (log $LOGS/scores.log)"
