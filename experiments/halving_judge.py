@@ -10,7 +10,7 @@ episodes against training every candidate to the end.
 
 usage: python experiments/halving_judge.py STUDY [--json]
        STUDY: gridworld-dqn, gridworld-ppo, paddle, paddle-hard, ingolstadt7-dqn,
-              ingolstadt7-ppo
+              ingolstadt7-ppo, cologne8-dqn, cologne8-ppo
 """
 
 from __future__ import annotations
@@ -56,6 +56,15 @@ STUDIES: dict[str, tuple[Any, ...]] = {
     ),
     "ingolstadt7-ppo": (
         "ingolstadt7", "ingolstadt7", {}, "ppo", 2, 100, "waiting_time",
+        [(6, 2.0), (11, 3.0), (10, 2.0)],
+    ),
+    # The held-out map, with the schedules fixed on ingolstadt7 (not tuned here).
+    "cologne8-dqn": (
+        "cologne8", "cologne8", {}, "dqn", 2, 100, "waiting_time",
+        [(6, 2.0), (11, 3.0), (10, 2.0)],
+    ),
+    "cologne8-ppo": (
+        "cologne8", "cologne8", {}, "ppo", 2, 100, "waiting_time",
         [(6, 2.0), (11, 3.0), (10, 2.0)],
     ),
 }  # fmt: skip
