@@ -8,6 +8,8 @@
 # its WAL in: python -c "import sqlite3; sqlite3.connect('runs/X.sqlite').execute('PRAGMA wal_checkpoint(PASSIVE)')"
 #
 # usage: experiments/background.sh [truth|scores|climbs|all]   (default: all)
+#   SCORE_WORKERS=2 experiments/background.sh scores: the scores on both cores, once
+#   the truth is done (the number of workers does not change the numbers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=.venv/bin/python
@@ -52,7 +54,7 @@ if [[ $what == scores || $what == all ]]; then
                 '"$TSCOBS"' validate cologne8 --algo dqn --algo ppo --seeds 2 \
                     --episodes 100 --run-dir runs/validity/cologne8 --no-train \
                     --family policy=softmax,temperature=50 --policies $P --rollouts 1 \
-                    --db runs/cologne8_softmax50.sqlite --cut --workers 1 \
+                    --db runs/cologne8_softmax50.sqlite --cut --workers '"${SCORE_WORKERS:-1}"' \
                     --batch-size 10 --json > /dev/null || exit 1
             done' >> "$LOGS/scores.log" 2>&1 &
         echo "started scores (log $LOGS/scores.log)"
