@@ -31,6 +31,10 @@ from tscobs.validity.scorers import competition_rank
 
 ROOT = Path(__file__).resolve().parents[1] / "runs" / "validity"
 
+# The traffic schedules, fixed on ingolstadt7 in session 6 and reused unchanged on the
+# held-out map.
+TRAFFIC_SCHEDULES = [(6, 2.0), (11, 3.0), (10, 2.0)]
+
 # study: (folder, problem, options, learner, seeds, episodes, metric, schedules)
 # A schedule is (min episodes, eta); every one uses the study's episodes as its max.
 STUDIES: dict[str, tuple[Any, ...]] = {
@@ -52,20 +56,20 @@ STUDIES: dict[str, tuple[Any, ...]] = {
     ),
     "ingolstadt7-dqn": (
         "ingolstadt7", "ingolstadt7", {}, "dqn", 2, 100, "waiting_time",
-        [(6, 2.0), (11, 3.0), (10, 2.0)],
+        TRAFFIC_SCHEDULES,
     ),
     "ingolstadt7-ppo": (
         "ingolstadt7", "ingolstadt7", {}, "ppo", 2, 100, "waiting_time",
-        [(6, 2.0), (11, 3.0), (10, 2.0)],
+        TRAFFIC_SCHEDULES,
     ),
-    # The held-out map, with the schedules fixed on ingolstadt7 (not tuned here).
+    # The held-out map (not tuned on).
     "cologne8-dqn": (
         "cologne8", "cologne8", {}, "dqn", 2, 100, "waiting_time",
-        [(6, 2.0), (11, 3.0), (10, 2.0)],
+        TRAFFIC_SCHEDULES,
     ),
     "cologne8-ppo": (
         "cologne8", "cologne8", {}, "ppo", 2, 100, "waiting_time",
-        [(6, 2.0), (11, 3.0), (10, 2.0)],
+        TRAFFIC_SCHEDULES,
     ),
 }  # fmt: skip
 
