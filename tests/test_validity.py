@@ -2,6 +2,7 @@
 
 import contextlib
 import json
+import re
 import subprocess
 import sys
 
@@ -413,3 +414,19 @@ def test_with_two_learners_each_is_judged_by_the_others_trained_ranking(
     assert ("dqn", "trained[ppo]") in by and ("ppo", "trained[dqn]") in by
     assert ("dqn", "trained[dqn]") not in by and ("ppo", "trained[ppo]") not in by
     assert by[("dqn", "trained[ppo]")]["episodes"] == 4 * 2 * 6
+
+
+def test_every_measured_reminder_belongs_to_a_problem_search_can_name():
+    # search looks the line up by problem.name: a misspelt key would never print
+    from importlib import resources
+
+    from tscobs.problems.registry import make_problem, problem_names
+    from tscobs.validity import measured
+
+    text = resources.files("tscobs.validity").joinpath("measured.json").read_text()
+    named = {*problem_names(), make_problem("paddle", {"variant": "hard"}).name}
+    keys = sorted(json.loads(text))
+    assert set(keys) <= named, sorted(set(keys) - named)
+    for key in keys:
+        line = str(measured(key))
+        assert re.match(rf"validity \(docs/validity\.md\): on {re.escape(key)}\b", line)
