@@ -259,6 +259,14 @@ def test_validate_gridworld_end_to_end_and_resumes(capsys, tmp_path):
     names = {r["scorer"] for r in report["scorers"]}
     assert {"relevance", "short-5[dqn]", "short-10[dqn]"} <= names
     assert any(n.startswith("tail[") for n in names)
+    # the per-mask scores behind the table: each scorer's top mask is the best
+    # scored of the trained masks
+    trained = {t["bits"] for t in report["truth"]}
+    for row in report["scorers"]:
+        scores = report["scores"][row["scorer"]]
+        assert trained <= set(scores)
+        best = max(scores[b] for b in trained)
+        assert scores[row["top"]] == best
     logs = sorted((tmp_path / "study").glob("dqn-*/seed-*/log.csv"))
     assert len(logs) == 16
     stamps = [p.stat().st_mtime_ns for p in logs]

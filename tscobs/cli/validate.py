@@ -270,6 +270,17 @@ def validate_command(
                 "training_episodes": study.training_episodes,
                 "truth": study.truth_frame().to_dict("records"),
                 "scorers": frame.to_dict("records"),
+                # Every scorer's score per mask (higher = predicted better), the
+                # points of the scatter plots, for a user's own plots.
+                "scores": {
+                    name: {
+                        m.bitstring: v
+                        for m, v in sorted(
+                            by_mask.items(), key=lambda kv: kv[0].bitstring
+                        )
+                    }
+                    for name, by_mask in study.scores.items()
+                },
             }
         )
         return
