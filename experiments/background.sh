@@ -30,12 +30,13 @@ start() {  # start NAME NICE COMMAND...: unless a job with that command line run
 }
 
 if [[ $what == truth || $what == all ]]; then
-    # 1. The validity study's ground truth (issue 17), one process per core. The
-    #    ingolstadt7 and Paddle truths are complete; what is left is the held-out
-    #    map, cologne8.
+    # 1. The validity studies' ground truth, one process per core. The ingolstadt7,
+    #    cologne8 and Paddle truths are complete; what is left is the third map,
+    #    grid4x4, judged blind (issue 27: nobody reads it before
+    #    docs/validity_protocol.md is committed).
     for i in 1 2; do
-        if (( $(pgrep -fc "validity_train.py cologne8" || true) < 2 )); then
-            nohup nice -n 15 $PY experiments/validity_train.py cologne8 \
+        if (( $(pgrep -fc "validity_train.py grid4x4" || true) < 2 )); then
+            nohup nice -n 15 $PY experiments/validity_train.py grid4x4 \
                 >> "$LOGS/truth$i.log" 2>&1 &
             echo "started truth$i (log $LOGS/truth$i.log)"
         fi

@@ -29,6 +29,10 @@ STUDIES = {
     "ingolstadt7": ("ingolstadt7", {}, ("dqn", "ppo"), (0, 1), 100),
     # The held-out map: RESCO's cologne8 (8 signals), the same learners and budget.
     "cologne8": ("cologne8", {}, ("dqn", "ppo"), (0, 1), 100),
+    # The third map, judged blind (issue 27): RESCO's grid4x4 (16 signals, a
+    # synthetic grid), the same learners and budget. Nobody reads its truth before
+    # docs/validity_protocol.md is committed.
+    "grid4x4": ("grid4x4", {}, ("dqn", "ppo"), (0, 1), 100),
     "paddle": ("paddle", {"variant": "baseline"}, ("dqn",), (0, 1, 2), 300),
     "paddle-hard": ("paddle", {"variant": "hard"}, ("dqn",), (0, 1, 2), 300),
     "gridworld": ("gridworld", {}, ("dqn", "ppo"), (0, 1, 2, 3, 4), 300),
