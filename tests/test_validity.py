@@ -438,3 +438,79 @@ def test_every_measured_reminder_belongs_to_a_problem_search_can_name():
     for key in keys:
         line = str(measured(key))
         assert re.match(rf"validity \(docs/validity\.md\): on {re.escape(key)}\b", line)
+
+
+def test_transfer_scores_a_mask_by_what_the_same_learner_reached_elsewhere(
+    capsys, tmp_path
+):
+    # Two other studies (grid worlds of other sizes, the same groups) are trained
+    # for real; the transfer scorers must be their truths, read back from their
+    # logs, and the combined scorer the mean of their ranks.
+    import pandas as pd
+    from scipy.stats import rankdata
+
+    masks = ["x+y+t", "x+y", "x", "t"]
+    common = [
+        "--episodes", "6", "--seeds", "2", "--last", "3", "--policies", "40",
+        "--rollouts", "1", "--relevance-episodes", "0", "--no-store", "-q",
+        *[a for m in masks for a in ("--masks", m)],
+    ]  # fmt: skip
+    for size in (6, 8):
+        code, _, err = run(
+            capsys, "validate", "gridworld", "-o", f"size={size}",
+            "--run-dir", str(tmp_path / f"size{size}"), *common,
+        )  # fmt: skip
+        assert code == 0, err
+    code, out, err = run(
+        capsys, "validate", "gridworld", "--run-dir", str(tmp_path / "here"),
+        "--transfer", str(tmp_path / "size6"), "--transfer", str(tmp_path / "size8"),
+        "--json", *common,
+    )  # fmt: skip
+    assert code == 0, err
+    report = json.loads(out)
+    by = {r["scorer"]: r for r in report["scorers"]}
+    space = FeatureSpace(["x", "y", "t"])
+    bits = [space.mask(m).bitstring for m in masks]
+    truths = {}
+    for size in (6, 8):
+        name = f"trained[dqn, size{size}]"
+        assert by[name]["episodes"] == 0
+        truths[size] = {
+            b: np.mean(
+                [
+                    pd.read_csv(tmp_path / f"size{size}" / f"dqn-{b}" / s / "log.csv")[
+                        "return"
+                    ]
+                    .iloc[3:6]
+                    .mean()
+                    for s in ("seed-0", "seed-1")
+                ]
+            )
+            for b in bits
+        }
+        assert report["scores"][name] == pytest.approx(truths[size])
+    ranks = np.mean([rankdata([truths[s][b] for b in bits]) for s in (6, 8)], axis=0)
+    assert report["scores"]["trained[dqn, size6+size8]"] == pytest.approx(
+        dict(zip(bits, ranks, strict=True))
+    )
+
+
+def test_transfer_from_a_study_of_other_groups_is_one_line(capsys, tmp_path):
+    code, _, err = run(
+        capsys, "train", "paddle", "--mask", "all", "--episodes", "1",
+        "--run-dir", str(tmp_path / "paddle" / "dqn-11111"), "-q",
+    )  # fmt: skip
+    assert code == 0, err
+    for folder, message in [
+        (tmp_path / "paddle", "observes paddle_x+ball_x"),
+        (tmp_path / "missing", "no such study folder"),
+        (tmp_path / "here", "is this study's own folder"),
+    ]:
+        (tmp_path / "here").mkdir(exist_ok=True)
+        code, out, err = run(
+            capsys, "validate", "gridworld", "--episodes", "6", "--last", "3", "--run-dir",
+            str(tmp_path / "here"), "--transfer", str(folder), "--no-store", "-q",
+        )  # fmt: skip
+        assert code == 2 and out == "" and err.count("\n") == 1, err
+        assert message in err, err
+    assert not any((tmp_path / "here").iterdir())  # nothing trained

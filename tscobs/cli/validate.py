@@ -90,6 +90,15 @@ if TYPE_CHECKING:
     help="Uniform-random episodes of the relevance scorer (0: skip it).",
 )
 @click.option(
+    "--transfer",
+    "transfer_dirs",
+    multiple=True,
+    type=click.Path(file_okay=False),
+    help="Another study folder of the same feature groups (repeatable), e.g. "
+    "runs/validity/ingolstadt7: the scorer trained[LEARNER, NAME] is what the same "
+    "learner reached there, free since it is already trained.",
+)
+@click.option(
     "--train/--no-train",
     default=True,
     show_default=True,
@@ -116,6 +125,7 @@ def validate_command(
     run_dir: str | None,
     families: tuple[str, ...],
     relevance_episodes: int,
+    transfer_dirs: tuple[str, ...],
     train: bool,
     csv_path: str | None,
     plot_path: str | None,
@@ -187,6 +197,20 @@ def validate_command(
     if families:
         fams = fams[1:]
     root = Path(run_dir or f"results/validity/{problem.name}")
+    transfer: dict[str, Path] = {}
+    for folder in transfer_dirs:
+        path = Path(folder)
+        if not path.is_dir():
+            raise SettingsError(f"--transfer {folder!r}: no such study folder")
+        if path.resolve() == root.resolve():
+            raise SettingsError(
+                f"--transfer {folder!r} is this study's own folder (--run-dir): give "
+                "another study's"
+            )
+        name = path.resolve().name
+        if name in transfer:
+            raise SettingsError(f"--transfer: two study folders are named {name!r}")
+        transfer[name] = path
     _check_output(csv_path)
     if plot_path:
         from tscobs.plots import check_plot_path
@@ -233,6 +257,7 @@ def validate_command(
             on_run=on_run,
             progress=progress,
             cut=cut,
+            transfer=transfer,
         )
     if study.skipped:
         held = ", ".join(f"{algo} on {mask.bitstring}" for algo, mask in study.skipped)

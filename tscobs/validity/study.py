@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from tscobs.errors import NotStoredError, UnknownNameError
+from tscobs.errors import NotStoredError, SettingsError, UnknownNameError
 from tscobs.features import Mask
 from tscobs.validity.runs import (
     HIGHER_IS_BETTER,
@@ -36,6 +36,8 @@ __all__ = [
     "relevance_scores",
     "run_study",
     "score_random_policies",
+    "study_groups",
+    "transfer_scores",
 ]
 
 
@@ -179,6 +181,90 @@ def relevance_scores(
     return {m: kept[m.bitstring] for m in masks}
 
 
+def study_groups(root: str | os.PathLike[str]) -> list[str] | None:
+    """The feature groups a study folder's runs observe from (their settings.json).
+
+    ``None`` when no run there has readable settings.
+    """
+    for settings in sorted(Path(root).glob("*/settings.json")):
+        try:
+            groups = json.loads(settings.read_text())["config"]["groups"]
+        except (OSError, ValueError, KeyError, TypeError):
+            continue
+        if isinstance(
+            groups, (list, dict)
+        ):  # traffic: names; GymProblem: name -> indices
+            return [str(g) for g in groups]
+    return None
+
+
+def check_transfer(problem: Any, studies: Mapping[str, str | os.PathLike[str]]) -> None:
+    """Refuse a transfer study folder that is missing or observes other groups.
+
+    Raises:
+        SettingsError: naming the folder and what is wrong with it.
+    """
+    groups = list(problem.space.groups)
+    for root in studies.values():
+        if not Path(root).is_dir():
+            raise SettingsError(f"--transfer {str(root)!r}: no such study folder")
+        theirs = study_groups(root)
+        if theirs is not None and theirs != groups:
+            raise SettingsError(
+                f"--transfer {str(root)!r} observes {'+'.join(theirs)}, not "
+                f"{'+'.join(groups)}: its masks are not this problem's"
+            )
+
+
+def transfer_scores(
+    problem: Any,
+    masks: Sequence[Mask],
+    algo: str,
+    studies: Mapping[str, str | os.PathLike[str]],
+    *,
+    metric: str,
+    episodes: int,
+    last: int,
+) -> dict[str, dict[Mask, float]]:
+    """The transfer scorers: what the same learner reached on other studies' masks.
+
+    ``studies`` maps a name to another study folder whose runs observe the same
+    feature groups as ``problem`` (checked from their settings). Per study, the
+    scorer ``trained[ALGO, NAME]`` is the learner's trained value there (oriented so
+    that higher is better), over the masks it has trained. With two studies or
+    more, ``trained[ALGO, NAME+NAME]`` combines them: per study the masks' ranks
+    (average ranks for ties, over the masks every study has), averaged. Ranks, not
+    values, so that a map with longer waits does not outvote the others. A study
+    with fewer than 3 of the masks trained gives no scorer.
+
+    Raises:
+        SettingsError: a study folder does not exist or observes other groups.
+    """
+    from scipy.stats import rankdata
+
+    sign = 1.0 if HIGHER_IS_BETTER[metric] else -1.0
+    check_transfer(problem, studies)
+    per_study: dict[str, dict[Mask, float]] = {}
+    for name, root in studies.items():
+        truth = ground_truth(
+            root, algo, masks, metric=metric, episodes=episodes, last=last
+        )
+        if len(truth) >= 3:
+            per_study[name] = {m: sign * t.mean for m, t in truth.items()}
+    out = {f"trained[{algo}, {name}]": v for name, v in per_study.items()}
+    if len(per_study) >= 2:
+        common = [m for m in masks if all(m in v for v in per_study.values())]
+        if len(common) >= 3:
+            ranks = np.mean(
+                [rankdata([v[m] for m in common]) for v in per_study.values()],
+                axis=0,
+            )
+            out[f"trained[{algo}, {'+'.join(per_study)}]"] = {
+                m: float(r) for m, r in zip(common, ranks, strict=True)
+            }
+    return out
+
+
 @dataclass(frozen=True)
 class Family:
     """A random-policy family to score masks with: its problem and budget.
@@ -221,6 +307,7 @@ def run_study(
     on_run: Callable[[str, Mask], None] | None = None,
     progress: Any = None,
     cut: bool = False,
+    transfer: Mapping[str, str | os.PathLike[str]] | None = None,
 ) -> Study:
     """Train every mask (unless ``train`` is off), score them, judge every scorer.
 
@@ -249,6 +336,11 @@ def run_study(
         cut: cut the random policies' hopeless episodes (for problems whose rewards
             are never positive). Their tails are exact under cutting but their
             means are not, so the families' ``mean[...]`` scorers are left out.
+        transfer: other studies of the same feature groups, name -> study folder:
+            each gives the scorer ``trained[LEARNER, NAME]``, the same learner's
+            trained values there (free: already paid for), and with two or more,
+            ``trained[LEARNER, NAME+NAME]``, the mean of their ranks
+            (:func:`transfer_scores`).
     """
     from tscobs.evaluate import evaluate_many
     from tscobs.search import hill_climb
@@ -257,6 +349,7 @@ def run_study(
         raise UnknownNameError(
             f"unknown metric {metric!r}; valid: {', '.join(HIGHER_IS_BETTER)}"
         )
+    check_transfer(problem, transfer or {})  # before any training
     skipped: list[tuple[str, Mask]] = []
     if train:
         skipped = train_study(
@@ -347,9 +440,24 @@ def run_study(
         scores[f"trained[{b}]"] = {m: sign * t.mean for m, t in truth[b].items()}
         cost[f"trained[{b}]"] = training[b]
 
+    for a in algos:
+        for name, values in transfer_scores(
+            problem,
+            masks,
+            a,
+            transfer or {},
+            metric=metric,
+            episodes=episodes,
+            last=last,
+        ).items():
+            scores[name] = values
+            cost[name] = 0
+
     def judged(name: str, a: str) -> bool:
         if name.startswith("short-"):
             return name.endswith(f"[{a}]")
+        if name.startswith("trained[") and ", " in name:
+            return name.startswith(f"trained[{a}, ")
         if name.startswith("trained["):
             # Another learner's, once it covers 3 of this one's masks and the full
             # space (where its climb starts).
