@@ -3,13 +3,13 @@
 # priority order. Every job resumes from its store or run directories, so running
 # this again after a stop loses at most a task or a checkpoint interval. Stop them
 # with SIGTERM (not SIGINT: background jobs ignore it):
-#   pkill -TERM -f 'validity_train.py|tscobs validate|tscobs search'
+#   pkill -TERM -f 'validity_train.py|tscobs validate|tscobs compare|tscobs search'
 # Logs go to ${LOGS:-/tmp/logs}. Before committing a store a job is writing, fold
 # its WAL in: python -c "import sqlite3; sqlite3.connect('runs/X.sqlite').execute('PRAGMA wal_checkpoint(PASSIVE)')"
 #
-# usage: experiments/background.sh [truth|scores|climbs|all]   (default: all)
-#   SCORE_WORKERS=2 experiments/background.sh scores: the scores on both cores, once
-#   the truth is done (the number of workers does not change the numbers).
+# usage: experiments/background.sh [truth|scores|climbs|all]   (default: all = truth)
+#   SCORE_WORKERS=2 experiments/background.sh scores: grid4x4's scores on both cores,
+#   once the truth is done (the number of workers does not change the numbers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=.venv/bin/python
@@ -42,22 +42,20 @@ if [[ $what == truth || $what == all ]]; then
         fi
     done
 fi
-if [[ $what == scores || $what == all ]]; then
-    # 2. The held-out map's random-policy scores: softmax T=50, cut, the ingolstadt7
-    #    protocol unchanged (200 policies per mask, in stages of 40, so that a stop
-    #    leaves every mask at one budget; lowest priority: it takes the idle cycles).
-    #    The ingolstadt7 scores are complete (a rerun of them is a no-op).
-    if pgrep -f "tscobs validate cologne8" > /dev/null; then
+if [[ $what == scores ]]; then
+    # 2. grid4x4's random-policy scores (docs/validity_protocol.md, scorer 1): softmax
+    #    T=50, 100 policies per mask, cut, all 32 masks, into the committed store. Its
+    #    keys are those `tscobs validate` reads, and it reads no truth. Started by
+    #    hand once the truth is done (it would slow the truth): lowest priority.
+    #    The ingolstadt7 and cologne8 scores are complete.
+    if pgrep -f "tscobs compare grid4x4" > /dev/null; then
         echo "already running: scores"
     else
-        nohup nice -n 19 bash -c '
-            for P in 40 80 120 160 200; do
-                '"$TSCOBS"' validate cologne8 --algo dqn --algo ppo --seeds 2 \
-                    --episodes 100 --run-dir runs/validity/cologne8 --no-train \
-                    --family policy=softmax,temperature=50 --policies $P --rollouts 1 \
-                    --db runs/cologne8_softmax50.sqlite --cut --workers '"${SCORE_WORKERS:-1}"' \
-                    --batch-size 10 --json > /dev/null || exit 1
-            done' >> "$LOGS/scores.log" 2>&1 &
+        masks=$($PY -c "print(' '.join(f'{i:05b}' for i in range(32)))")
+        nohup nice -n 19 $TSCOBS compare grid4x4 $masks -o policy=softmax \
+            -o temperature=50 --policies 100 --rollouts 1 --cut \
+            --db runs/grid4x4_softmax50.sqlite --workers "${SCORE_WORKERS:-1}" \
+            --batch-size 10 --json -q > /dev/null 2>> "$LOGS/scores.log" &
         echo "started scores (log $LOGS/scores.log)"
     fi
 fi

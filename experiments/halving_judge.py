@@ -10,7 +10,8 @@ episodes against training every candidate to the end.
 
 usage: python experiments/halving_judge.py STUDY [--json]
        STUDY: gridworld-dqn, gridworld-ppo, paddle, paddle-hard, ingolstadt7-dqn,
-              ingolstadt7-ppo, cologne8-dqn, cologne8-ppo
+              ingolstadt7-ppo, cologne8-dqn, cologne8-ppo, grid4x4-dqn,
+              grid4x4-ppo
 """
 
 from __future__ import annotations
@@ -69,6 +70,16 @@ STUDIES: dict[str, tuple[Any, ...]] = {
     ),
     "cologne8-ppo": (
         "cologne8", "cologne8", {}, "ppo", 2, 100, "waiting_time",
+        TRAFFIC_SCHEDULES,
+    ),
+    # The third map, judged blind (docs/validity_protocol.md): run only by
+    # experiments/judge_grid4x4.sh, once its truth is complete.
+    "grid4x4-dqn": (
+        "grid4x4", "grid4x4", {}, "dqn", 2, 100, "waiting_time",
+        TRAFFIC_SCHEDULES,
+    ),
+    "grid4x4-ppo": (
+        "grid4x4", "grid4x4", {}, "ppo", 2, 100, "waiting_time",
         TRAFFIC_SCHEDULES,
     ),
 }  # fmt: skip

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Judge every scorer on grid4x4, the map judged blind (docs/validity_protocol.md), once,
+# from committed data only: the truth's logs in runs/validity/grid4x4 and the scorers'
+# stores in runs/. It refuses to run until the truth is complete, every frozen store
+# holds its budget, and the protocol marks no scorer "not yet frozen".
+#
+# usage: experiments/judge_grid4x4.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=${PY:-.venv/bin/python}
+TSCOBS=${TSCOBS:-.venv/bin/tscobs}
+
+$PY - <<'PY'
+import sys
+from pathlib import Path
+
+import pandas as pd
+
+problems = []
+study = Path("runs/validity/grid4x4")
+for algo in ("dqn", "ppo"):
+    for bits in range(1, 32):
+        for seed in (0, 1):
+            log = study / f"{algo}-{bits:05b}" / f"seed-{seed}" / "log.csv"
+            # Only the number of rows is read here: no value of the truth.
+            if not log.is_file() or len(pd.read_csv(log, usecols=["episode"])) < 100:
+                problems.append(f"{log} is missing or has fewer than 100 episodes")
+protocol = Path("docs/validity_protocol.md").read_text()
+if "*Not yet frozen.*" in protocol:
+    problems.append("docs/validity_protocol.md still marks a scorer 'not yet frozen'")
+if not Path("runs/grid4x4_softmax50.sqlite").is_file():
+    problems.append("runs/grid4x4_softmax50.sqlite does not exist")
+if problems:
+    print(f"judge_grid4x4: not yet: {problems[0]} ({len(problems)} problems)",
+          file=sys.stderr)
+    sys.exit(2)
+PY
+
+$TSCOBS validate grid4x4 --algo dqn --algo ppo --seeds 2 --episodes 100 \
+    --run-dir runs/validity/grid4x4 --no-train \
+    --family policy=softmax,temperature=50 --policies 100 --rollouts 1 \
+    --db runs/grid4x4_softmax50.sqlite --cut --executor stored \
+    --transfer runs/validity/ingolstadt7 --transfer runs/validity/cologne8 \
+    --csv docs/validity_grid4x4.csv --plot docs/validity_grid4x4_dqn.png
+$TSCOBS validate grid4x4 --algo dqn --algo ppo --seeds 2 --episodes 100 \
+    --run-dir runs/validity/grid4x4 --no-train \
+    --family policy=softmax,temperature=50 --policies 100 --rollouts 1 \
+    --db runs/grid4x4_softmax50.sqlite --cut --executor stored \
+    --transfer runs/validity/ingolstadt7 --transfer runs/validity/cologne8 \
+    --json -q > docs/validity_grid4x4.json
+{
+    echo "["
+    $PY experiments/halving_judge.py grid4x4-dqn --json
+    echo ","
+    $PY experiments/halving_judge.py grid4x4-ppo --json
+    echo "]"
+} > docs/validity_grid4x4_halving.json
+$PY experiments/halving_judge.py grid4x4-dqn
+$PY experiments/halving_judge.py grid4x4-ppo
