@@ -508,8 +508,9 @@ def test_transfer_from_a_study_of_other_groups_is_one_line(capsys, tmp_path):
     ]:
         (tmp_path / "here").mkdir(exist_ok=True)
         code, out, err = run(
-            capsys, "validate", "gridworld", "--episodes", "6", "--last", "3", "--run-dir",
-            str(tmp_path / "here"), "--transfer", str(folder), "--no-store", "-q",
+            capsys, "validate", "gridworld", "--episodes", "6", "--last", "3",
+            "--run-dir", str(tmp_path / "here"), "--transfer", str(folder),
+            "--no-store", "-q",
         )  # fmt: skip
         assert code == 2 and out == "" and err.count("\n") == 1, err
         assert message in err, err

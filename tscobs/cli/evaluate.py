@@ -94,6 +94,12 @@ def problems_command(as_json: bool) -> None:
                 subsequent_indent=" " * 6,
             )
         )
+    click.echo(
+        "\nstandardize=N: random policies see every input as clip((x - mean) / std, "
+        "-5, 5),\n  by the statistics of N uniform-random pilot episodes (0: raw); "
+        "balance=true: then\n  every group carries the same input variance. "
+        "See docs/features.md."
+    )
 
 
 @click.command("evaluate")

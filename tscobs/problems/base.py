@@ -172,6 +172,11 @@ class GymProblem:
         version: the trajectory version, part of the store's fingerprint: bump it
             whenever a change to the env's code changes what a seed gives, so that
             rollouts stored by the old code are not reused.
+        standardize: random policies see standardized inputs, by the statistics of
+            this many uniform-random pilot episodes (0: raw inputs;
+            :mod:`tscobs.standardize`).
+        balance: with ``standardize``, each group's inputs scaled so that every
+            group carries the same total input variance.
 
     Example:
         >>> import gymnasium as gym
@@ -193,7 +198,14 @@ class GymProblem:
         name: str = "gym",
         config: Mapping[str, Any] | None = None,
         version: int = 1,
+        standardize: int = 0,
+        balance: bool = False,
     ) -> None:
+        from tscobs.standardize import check_pilot_episodes
+
+        self.standardize = check_pilot_episodes(standardize)
+        self.balance = bool(balance)
+        self._standardizer: Any = None
         self.env_fn = env_fn
         self.version = int(version)
         self.groups = {g: [int(i) for i in idx] for g, idx in groups.items()}
@@ -248,7 +260,17 @@ class GymProblem:
         return self._space
 
     def config(self) -> dict[str, Any]:
-        """The problem's settings: env config, groups, policy family and options."""
+        """The problem's settings: env config, groups, policy family and options.
+
+        With standardization, also the pilot and a hash of its statistics (which
+        this computes, on first use).
+        """
+        base = self._base_config()
+        if self.standardize:
+            base["standardize"] = self.standardizer.config()
+        return base
+
+    def _base_config(self) -> dict[str, Any]:
         return {
             "name": self._name,
             **self._config,
@@ -257,6 +279,64 @@ class GymProblem:
             "policy_options": self.policy.options(),
             "max_steps": self.max_steps,
         }
+
+    @property
+    def standardizer(self) -> Any:
+        """The :class:`~tscobs.standardize.Standardizer` (``None`` when off)."""
+        if not self.standardize:
+            return None
+        if self._standardizer is None:
+            from tscobs.fingerprint import problem_version
+            from tscobs.standardize import Standardizer, cached_pilot
+
+            def compute() -> Standardizer:
+                return Standardizer.from_observations(
+                    self.pilot_observations(self.standardize),
+                    self.standardize,
+                    [self.groups],
+                    self.balance,
+                )
+
+            key = {
+                "config": self._base_config(),
+                "version": problem_version(self),
+                "episodes": self.standardize,
+                "balance": self.balance,
+            }
+            self._standardizer = cached_pilot(key, compute)
+        return self._standardizer
+
+    def pilot_observations(self, episodes: int) -> list[np.ndarray]:
+        """Every observation of ``episodes`` uniform-random episodes (one agent).
+
+        Episode e's env seed and actions come from the pilot's own stream
+        (:data:`tscobs.standardize.PILOT`), the same in every process.
+        """
+        from tscobs.standardize import PILOT
+
+        env = self.env_fn()
+        seen: list[np.ndarray] = []
+        try:
+            for e in range(episodes):
+                rng = seeding.rng(0, PILOT, e)
+                obs, _ = env.reset(seed=int(rng.integers(2**31 - 1)))
+                seen.append(np.asarray(obs, dtype=np.float64).reshape(-1))
+                for _ in range(self.max_steps):
+                    obs, _, terminated, truncated, _ = env.step(
+                        int(rng.integers(self.n_actions))
+                    )
+                    seen.append(np.asarray(obs, dtype=np.float64).reshape(-1))
+                    if terminated or truncated:
+                        break
+        finally:
+            env.close()
+        return [np.stack(seen)]
+
+    def _z(self, obs: np.ndarray) -> np.ndarray:
+        """What the random policies see of full observations: standardized, or raw."""
+        if not self.standardize:
+            return obs
+        return self.standardizer.apply(0, obs)
 
     def observed(self, mask: MaskLike) -> np.ndarray:
         """The sorted flat observation indices seen under ``mask``."""
@@ -309,6 +389,8 @@ class GymProblem:
             if self.policy.stochastic
             else None
         )
+        if self.standardize:
+            self.standardizer  # noqa: B018 - made once, before any episode
         if self.batched_env_fn is not None:
             returns = self._run_batched(params, keep, seeds, streams)
         else:
@@ -352,7 +434,9 @@ class GymProblem:
         for _ in range(self.max_steps):
             # Act only for the episodes still running (ended ones ignore actions).
             rng = None if streams is None else [streams[i] for i in running]
-            actions[running] = self.policy.act(params, obs[running][:, keep], rng)
+            actions[running] = self.policy.act(
+                params, self._z(obs[running])[:, keep], rng
+            )
             obs, rewards, done = env.step(actions)
             total += rewards
             if done.all():
@@ -388,8 +472,9 @@ class GymProblem:
         n_live = len(obs)
         for _ in range(self.max_steps if n_live else 0):
             rng = None if streams is None else [streams[i] for i in episode]
+            seen = self._z(obs)
             obs, rewards, ended = env.advance(
-                act(params, obs if whole else obs[:, keep], rng)
+                act(params, seen if whole else seen[:, keep], rng)
             )
             running += rewards
             if ended is None:
@@ -425,7 +510,8 @@ class GymProblem:
                 rng = None if streams is None else streams[i * seeds.shape[1] + j]
                 total = 0.0
                 for _ in range(self.max_steps):
-                    x = np.asarray(obs, dtype=np.float64).reshape(1, -1)[:, keep]
+                    x = self._z(np.asarray(obs, dtype=np.float64).reshape(1, -1))
+                    x = x[:, keep]
                     action = int(self.policy.act(policy, x, rng)[0])
                     obs, reward, terminated, truncated, _ = env.step(action)
                     total += float(reward)

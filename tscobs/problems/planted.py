@@ -143,6 +143,8 @@ def planted_problem(
     hidden: int = 16,
     noise_groups: int = 2,
     policy_options: Mapping[str, Any] | None = None,
+    standardize: int = 0,
+    balance: bool = False,
 ) -> GymProblem:
     """The planted problem as a :class:`GymProblem` (batched by default)."""
     if int(noise_groups) < 0:
@@ -171,4 +173,6 @@ def planted_problem(
         ),
         name="planted",
         config=config,
+        standardize=standardize,
+        balance=balance,
     )

@@ -31,12 +31,16 @@ def gridworld(
     horizon: int = 20,
     policy: str = "sign",
     policy_options: Mapping[str, Any] | None = None,
+    standardize: int = 0,
+    balance: bool = False,
 ) -> GymProblem:
     """The grid world of the method's Section 3.2 (groups x, y, t; sign policies).
 
     ``policy_options`` are the family's own (:attr:`PolicyFamily.OPTIONS`, e.g.
     ``hidden`` of ``mlp``, ``temperature`` of ``softmax``); every problem here takes
-    them the same way.
+    them the same way. So do ``standardize`` (random policies see standardized
+    inputs, by the statistics of that many uniform-random pilot episodes; 0: raw)
+    and ``balance`` (with it, every group carries the same input variance).
     """
     from tscobs.envs.gridworld import GROUPS, BatchedGridWorld, GridWorldEnv
 
@@ -48,6 +52,8 @@ def gridworld(
         batched_env_fn=functools.partial(BatchedGridWorld, size=size, horizon=horizon),
         name="gridworld",
         config={"size": size, "horizon": horizon},
+        standardize=standardize,
+        balance=balance,
     )
 
 
@@ -57,6 +63,8 @@ def planted(
     policy: str = "linear",
     noise_groups: int = 2,
     policy_options: Mapping[str, Any] | None = None,
+    standardize: int = 0,
+    balance: bool = False,
 ) -> GymProblem:
     """A check problem: informative groups a, b and noise groups noise1, noise2, ..."""
     from tscobs.problems.planted import planted_problem
@@ -67,6 +75,8 @@ def planted(
         policy=policy,
         noise_groups=noise_groups,
         policy_options=policy_options,
+        standardize=standardize,
+        balance=balance,
     )
 
 
@@ -75,6 +85,8 @@ def paddle(
     max_steps: int = 1000,
     policy: str = "mlp",
     policy_options: Mapping[str, Any] | None = None,
+    standardize: int = 0,
+    balance: bool = False,
 ) -> GymProblem:
     """Paddle, a single-player Pong (5 groups; two-layer MLP policies)."""
     from tscobs.envs.paddle import GROUPS, BatchedPaddle, PaddleEnv, settings
@@ -91,6 +103,8 @@ def paddle(
         max_steps=max_steps,
         name="paddle" if variant == "baseline" else f"paddle-{variant}",
         config={"variant": variant, "max_steps": max_steps},
+        standardize=standardize,
+        balance=balance,
     )
 
 
@@ -135,12 +149,17 @@ def traffic(
     scale: str = "drq_norm",
     cells: int = 20,
     cell_length: float = 10.0,
+    standardize: int = 0,
+    balance: bool = False,
 ) -> Problem:
     """A RESCO map as a search problem (one random policy per controlled signal).
 
     ``controlled`` is a comma-separated list of signal ids ("" for the map's RESCO
     lights); ``end_time`` 0 keeps the map's end; ``max_green`` 0 means no limit;
-    ``cells`` and ``cell_length`` shape the cell groups (``position``, ``spatial``).
+    ``cells`` and ``cell_length`` shape the cell groups (``position``, ``spatial``);
+    ``standardize`` N: random policies see each input standardized by the statistics
+    of N uniform-random pilot episodes (0: the ``scale`` alone); ``balance``: with
+    it, every group carries the same input variance whatever its number of lanes.
     """
     from tscobs.problems.traffic import TrafficProblem
 
@@ -156,6 +175,8 @@ def traffic(
         scale=scale,
         cells=cells,
         cell_length=cell_length,
+        standardize=standardize,
+        balance=balance,
     )
 
 

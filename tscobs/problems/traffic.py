@@ -54,6 +54,11 @@ class TrafficProblem:
         name: a short name for reports (default: the map's).
         cells: cells per lane of the cell groups (``position``, ``spatial``).
         cell_length: metres per cell of the cell groups.
+        standardize: random policies see each input standardized by the statistics
+            of this many uniform-random pilot episodes (0: the ``scale`` alone;
+            :mod:`tscobs.standardize`). Trainers are not affected.
+        balance: with ``standardize``, each group's inputs scaled so that every
+            group carries the same total input variance.
 
     Attributes:
         version: the trajectory version of the traffic env, part of the store's
@@ -83,8 +88,15 @@ class TrafficProblem:
         name: str | None = None,
         cells: int | None = None,
         cell_length: float | None = None,
+        standardize: int = 0,
+        balance: bool = False,
     ) -> None:
         from tscobs.envs.tsc.network import Scenario, scenario
+        from tscobs.standardize import check_pilot_episodes
+
+        self.standardize = check_pilot_episodes(standardize)
+        self.balance = bool(balance)
+        self._standardizer: Any = None
         from tscobs.envs.tsc.observations import (
             DEFAULT_CELL_LENGTH,
             DEFAULT_CELLS,
@@ -128,7 +140,65 @@ class TrafficProblem:
         return self._space
 
     def config(self) -> dict[str, Any]:
-        """Everything that determines the returns besides mask and seeds."""
+        """Everything that determines the returns besides mask and seeds.
+
+        With standardization, also the pilot and a hash of its statistics (which
+        this computes, on first use: a few SUMO episodes, or the pilot cache).
+        """
+        base = self._base_config()
+        if self.standardize:
+            base["standardize"] = self.standardizer.config()
+        return base
+
+    @property
+    def standardizer(self) -> Any:
+        """The :class:`~tscobs.standardize.Standardizer` (``None`` when off)."""
+        if not self.standardize:
+            return None
+        if self._standardizer is None:
+            from tscobs.standardize import Standardizer, cached_pilot
+
+            def compute() -> Standardizer:
+                return Standardizer.from_observations(
+                    self.pilot_observations(self.standardize),
+                    self.standardize,
+                    [self.env.layout(a) for a in self.env.possible_agents],
+                    self.balance,
+                )
+
+            key = {
+                "config": self._base_config(),
+                "version": self.version,
+                "episodes": self.standardize,
+                "balance": self.balance,
+            }
+            self._standardizer = cached_pilot(key, compute)
+        return self._standardizer
+
+    def pilot_observations(self, episodes: int) -> list[np.ndarray]:
+        """Per signal, every observation of ``episodes`` uniform-random episodes.
+
+        Episode e's SUMO seed and actions come from the pilot's own stream
+        (:data:`tscobs.standardize.PILOT`), the same in every process.
+        """
+        from tscobs.standardize import PILOT
+
+        env = self.env
+        agents = list(env.possible_agents)
+        seen: dict[str, list[np.ndarray]] = {a: [] for a in agents}
+        for e in range(episodes):
+            rng = seeding.rng(0, PILOT, e)
+            obs, _ = env.reset(seed=int(rng.integers(2**31 - 1)))
+            while env.agents:
+                for a in env.agents:
+                    seen[a].append(np.asarray(obs[a], dtype=np.float64))
+                actions = {
+                    a: int(rng.integers(int(env.action_space(a).n))) for a in env.agents
+                }
+                obs, _, _, _, _ = env.step(actions)
+        return [np.stack(seen[a]) for a in agents]
+
+    def _base_config(self) -> dict[str, Any]:
         return {
             "problem": "traffic",
             **self._scenario_config,
@@ -266,6 +336,14 @@ class TrafficProblem:
         env = self.env
         agents = list(env.possible_agents)
         keep = {a: self._observed(a, mask) for a in agents}
+        standardizer = self.standardizer
+        index = {a: i for i, a in enumerate(agents)}
+
+        def seen(a: str, x: np.ndarray) -> np.ndarray:
+            if standardizer is None:
+                return x[keep[a]]
+            return standardizer.apply(index[a], x)[keep[a]]
+
         seeds = seeding.env_seeds(seed, policies, rollouts)
         returns = np.zeros(seeds.shape)
         metrics = {name: np.full(seeds.shape, np.nan) for name in METRICS}
@@ -289,7 +367,7 @@ class TrafficProblem:
                     actions = {
                         a: int(
                             self.policy.act(
-                                batched[a], obs[a][keep[a]].reshape(1, -1), rng
+                                batched[a], seen(a, obs[a]).reshape(1, -1), rng
                             )[0]
                         )
                         for a in env.agents

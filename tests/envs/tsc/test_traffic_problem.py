@@ -181,3 +181,35 @@ def test_cut_traffic_episodes_leave_tails_and_tests_unchanged():
     # A cut episode's metrics are unknown, its "cut" flag says so.
     first = cut.rows[0].evaluation
     assert np.isnan(first.metrics["delay"][first.cut]).all()
+
+
+def test_standardized_traffic_policies_see_every_group_on_one_scale():
+    # A real SUMO pilot (two short uniform-random episodes): after the transform the
+    # pilot's inputs have mean 0 and spread 1 per input (constant ones 0), whatever
+    # drq_norm made of them; rollouts replay exactly, and the raw problem's
+    # fingerprint is untouched.
+    from tscobs.fingerprint import problem_fingerprint
+
+    options = {"end_time": "58200", "policy": "softmax", "temperature": "2"}
+    std = tscobs.make_problem("ingolstadt7", {**options, "standardize": "2"})
+    raw = tscobs.make_problem("ingolstadt7", options)
+    try:
+        pilot = std.pilot_observations(2)
+        s = std.standardizer
+        for i, x in enumerate(pilot):
+            z = s.apply(i, x)
+            moving = x.std(axis=0) > 1e-8
+            np.testing.assert_allclose(z.mean(axis=0)[moving], 0.0, atol=0.35)
+            assert (np.abs(z) <= 5.0).all()
+            assert (z[:, ~moving] == 0).all()
+        table = s.group_table([std.env.layout(a) for a in std.env.possible_agents])
+        assert set(table) == set(std.space.groups)
+        assert table["wait"]["std"] > 10 * table["speed"]["std"]  # drq_norm's scales
+        one = tscobs.evaluate(std, "phase+wait+queue", 2, 1, seed=0, store=None)
+        two = tscobs.evaluate(std, "phase+wait+queue", 2, 1, seed=0, store=None)
+        np.testing.assert_array_equal(one.returns, two.returns)
+        assert problem_fingerprint(std, 0) != problem_fingerprint(raw, 0)
+        assert "standardize" not in raw.config()
+    finally:
+        std.env.close()
+        raw.env.close()
