@@ -7,7 +7,8 @@
 # Logs go to ${LOGS:-/tmp/logs}. Before committing a store a job is writing, fold
 # its WAL in: python -c "import sqlite3; sqlite3.connect('runs/X.sqlite').execute('PRAGMA wal_checkpoint(PASSIVE)')"
 #
-# usage: experiments/background.sh [truth|scores|climbs|all]   (default: all = truth)
+# usage: experiments/background.sh [truth|scores|standardized|oneshot|climbs|all]
+#   (default: all = truth)
 #   SCORE_WORKERS=2 experiments/background.sh scores: grid4x4's scores on both cores,
 #   once the truth is done (the number of workers does not change the numbers).
 set -euo pipefail
@@ -57,6 +58,50 @@ if [[ $what == scores ]]; then
             --db runs/grid4x4_softmax50.sqlite --workers "${SCORE_WORKERS:-1}" \
             --batch-size 10 --json -q > /dev/null 2>> "$LOGS/scores.log" &
         echo "started scores (log $LOGS/scores.log)"
+    fi
+fi
+if [[ $what == standardized ]]; then
+    # 2b. Issue 28: the standardized tail on the two city maps (the rule in
+    #     docs/validity_protocol.md, scorer 2): 50 softmax policies per mask at the
+    #     half-entropy temperature, cut, one map after the other, into the
+    #     committed stores. Judged by the same command with --executor stored.
+    if pgrep -f "standardize=3" > /dev/null; then
+        echo "already running: standardized"
+    else
+        nohup nice -n 15 bash -c '
+            for spec in ingolstadt7:1.37 cologne8:0.850; do
+                map=${spec%%:*}; t=${spec##*:}
+                '"$TSCOBS"' validate $map --algo dqn --algo ppo --seeds 2 \
+                    --episodes 100 --run-dir runs/validity/$map --no-train \
+                    --relevance-episodes 0 \
+                    --family policy=softmax,temperature=$t,standardize=3 \
+                    --policies 50 --rollouts 1 --db runs/${map}_standardized.sqlite \
+                    --cut --executor serial --batch-size 5 -q --json \
+                    > "'"$LOGS"'/standardized_$map.json" || exit 1
+            done' >> "$LOGS/standardized.log" 2>&1 &
+        echo "started standardized (log $LOGS/standardized.log)"
+    fi
+fi
+if [[ $what == oneshot ]]; then
+    # 2c. Issue 29: the one-training scorer on the two city maps (E training
+    #     episodes, K greedy evaluation episodes per mask), into
+    #     runs/validity/MAP/oneshot/; the tail is replayed from its store.
+    if pgrep -f "validate.*--oneshot" > /dev/null; then
+        echo "already running: oneshot"
+    else
+        nohup nice -n 15 bash -c '
+            for map in ingolstadt7 cologne8; do
+                for spec in ${ONESHOT_SPECS:-200:1}; do
+                    '"$TSCOBS"' validate $map --algo dqn --algo ppo --seeds 2 \
+                        --episodes 100 --run-dir runs/validity/$map --no-train \
+                        --relevance-episodes 0 --oneshot $spec \
+                        --family policy=softmax,temperature=50 --policies 200 \
+                        --rollouts 1 --db runs/${map}_softmax50.sqlite --cut \
+                        --executor stored -q --json \
+                        > "'"$LOGS"'/oneshot_${map}_${spec/:/-}.json" || exit 1
+                done
+            done' >> "$LOGS/oneshot.log" 2>&1 &
+        echo "started oneshot (log $LOGS/oneshot.log)"
     fi
 fi
 if [[ $what == climbs ]]; then

@@ -25,7 +25,7 @@ from tscobs.train.halving import (
 )
 
 BASE = ["search", "gridworld", "--scorer", "train", "--algo", "dqn"]
-TINY = ["--min-episodes", "5", "--max-episodes", "20", "--eta", "2"]
+TINY = ["--min-episodes", "5", "--max-episodes", "20", "--eta", "2", "--seeds", "1"]
 FOUR = ["--masks", "x+y", "--masks", "x", "--masks", "t", "--masks", "none"]
 VALIDITY = Path(__file__).parents[2] / "runs" / "validity" / "gridworld"
 
@@ -73,7 +73,9 @@ def test_halving_keeps_the_best_half_per_rung_and_resumes_for_free(
     assert report["command"] == "search" and report["problem"] == "gridworld"
     rungs = report["rungs"]
     assert [r["episodes"] for r in rungs] == [5, 10, 20]
-    assert [len(r["masks"]) for r in rungs] == [8, 4, 2]
+    # Half of each rung goes on, and the masks tied with the last of them.
+    sizes = [len(r["masks"]) for r in rungs]
+    assert sizes[0] == 8 and sizes[1] >= 4 and sizes[2] >= 2
     for rung, nxt in itertools.pairwise(rungs):
         values = [m["value"] for m in rung["masks"]]
         assert values == sorted(values, reverse=True)  # best first (return)
@@ -81,10 +83,14 @@ def test_halving_keeps_the_best_half_per_rung_and_resumes_for_free(
         assert kept == [m["mask"] for m in rung["masks"]][: len(nxt["masks"])]
         assert sorted(kept) == sorted(m["mask"] for m in nxt["masks"])
     assert report["best"] == rungs[-1]["masks"][0]["mask"]
-    assert report["episodes"] == report["trained"] == 8 * 5 + 4 * 5 + 2 * 10
+    assert (
+        report["episodes"]
+        == report["trained"]
+        == (sizes[0] * 5 + sizes[1] * 5 + sizes[2] * 10)
+    )
     assert report["episodes_full"] == 8 * 20
-    assert "rung 3/3: 2 masks to 20 episodes" in err  # progress on stderr
-    assert len(pd.read_csv(csv)) == 8 + 4 + 2
+    assert f"rung 3/3: {sizes[2]} masks to 20 episodes" in err  # progress on stderr
+    assert len(pd.read_csv(csv)) == sum(sizes)
     # Every run is an ordinary run directory of a whole 20-episode run.
     for masks in rungs[0]["masks"]:
         folder = root / f"dqn-{masks['bits']}"
@@ -108,7 +114,8 @@ def test_halving_keeps_the_best_half_per_rung_and_resumes_for_free(
     assert code == 0
     assert "rung 1: 5 episodes (last 5)" in text and "kept" in text
     assert f"best mask: {report['best']} [" in text
-    assert "training episodes: 80 of 160" in text and "this run trained 0" in text
+    spent = report["episodes"]
+    assert f"training episodes: {spent} of 160" in text and "this run trained 0" in text
     # (4) A rung's run is the prefix of the whole run of the same seed.
     whole = train(grid, "x+y", "dqn", episodes=20, seed=0).drop(columns="seconds")
     part = pd.read_csv(root / "dqn-110" / "seed-0" / "log.csv").drop(columns="seconds")
@@ -128,7 +135,8 @@ def test_the_same_seed_gives_the_same_output(capsys, tmp_path):
         outs.append(report)
     assert outs[0] == outs[1]
     assert outs[0]["settings"]["seeds"] == [3, 4]
-    assert [len(r["masks"]) for r in outs[0]["rungs"]] == [4, 2]
+    sizes = [len(r["masks"]) for r in outs[0]["rungs"]]
+    assert sizes[0] == 4 and sizes[1] >= 2  # (more where a tie reached the cut)
     assert all(len(m["per_seed"]) == 2 for m in outs[0]["rungs"][0]["masks"])
 
 
@@ -178,10 +186,13 @@ def test_an_interrupted_halving_resumes_without_training_a_rung_again(grid, tmp_
     masks = ["x+y", "x", "t", "none"]
     with pytest.raises(StopError):
         successive_halving(grid, masks, "dqn", progress=stop_after_20, **kwargs)
-    # Rung 1 and 4 episodes of rung 2 are on disk: only the 4 others are trained.
+    # Rung 1 and 4 episodes of rung 2 are on disk: only the others are trained
+    # (rung 2 holds 2 masks, or more where a tie reached rung 1's cut).
     again = successive_halving(grid, masks, "dqn", **kwargs)
-    assert again.episodes == 2 * (4 * 2 + 2 * 2) == 24
-    assert again.trained == 4
+    sizes = [len(r.scores) for r in again.rungs]
+    assert sizes[0] == 4 and sizes[1] >= 2
+    assert again.episodes == 2 * (4 * 2 + sizes[1] * 2)
+    assert again.trained == again.episodes - 20
     fresh = successive_halving(grid, masks, "dqn", **{**kwargs, "root": tmp_path / "f"})
     assert fresh.trained == fresh.episodes
     assert [r.scores for r in again.rungs] == [r.scores for r in fresh.rungs]
@@ -268,3 +279,35 @@ def test_a_run_directory_of_another_study_is_refused(capsys, tmp_path, grid):
     assert code == 2 and out == "" and err.count("\n") == 1
     assert "holds another training study (episodes is 3, not 20)" in err
     assert sorted(p.name for p in root.iterdir()) == ["dqn-001"]
+
+
+def test_a_rung_keeps_every_mask_tied_at_its_cut(capsys, tmp_path):
+    # Grid world DQN after 5 episodes: most masks score the same floor, so the cut
+    # falls inside a tie; every mask tied with the last one kept must go on.
+    code, out, err = run(
+        capsys, *BASE, *TINY, "--seeds", "1", "--run-dir", str(tmp_path / "h"),
+        "--json", "-q",
+    )  # fmt: skip
+    assert code == 0, err
+    report = json.loads(out)
+    ties = 0
+    for rung in report["rungs"][:-1]:
+        kept = [m for m in rung["masks"] if m["kept"]]
+        dropped = [m for m in rung["masks"] if not m["kept"]]
+        edge = kept[-1]["value"]
+        assert all(m["value"] != edge for m in dropped)
+        ties += sum(m["value"] == edge for m in kept) > 1
+    assert ties > 0  # the budget is tiny enough that a tie does reach a cut
+    # the cost counts what was trained, the tied masks too
+    assert report["episodes"] == report["trained"]
+
+
+@pytest.mark.slow
+def test_search_train_with_its_defaults_returns_x_plus_y(capsys, tmp_path):
+    code, out, err = run(
+        capsys, *BASE, "--run-dir", str(tmp_path / "h"), "--json", "-q"
+    )
+    assert code == 0, err
+    report = json.loads(out)
+    assert report["best"] == "x+y"
+    assert report["settings"]["seeds"] == [0, 1, 2, 3, 4]

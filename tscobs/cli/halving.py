@@ -1,8 +1,11 @@
-"""``tscobs search --scorer train``: the options and the run of successive halving.
+"""``tscobs search --scorer train|oneshot``: the learner-aware searches.
 
-The strategy itself is :mod:`tscobs.train.halving`; ``search`` (in
-:mod:`tscobs.cli.search`) hands over to :func:`_train_search` when ``--scorer train``
-is given.
+``train`` is successive halving of short training runs (:mod:`tscobs.train.halving`);
+``oneshot`` one mask-conditioned training that scores every mask
+(:mod:`tscobs.train.oneshot`). ``search`` (in :mod:`tscobs.cli.search`) hands over to
+:func:`_train_search` or :func:`_oneshot_search`. Their defaults are the settings
+docs/validity.md validates for each problem (:data:`TRAIN_DEFAULTS`,
+:data:`ONESHOT_DEFAULTS`).
 """
 
 from __future__ import annotations
@@ -33,40 +36,99 @@ def _count(flag: str, default: int, text: str, *name: str) -> Any:
     return click.option(flag, *name, default=default, help=text, **kind)
 
 
+def _maybe(flag: str, text: str, *name: str) -> Any:
+    return click.option(flag, *name, type=click.IntRange(min=1), help=text)
+
+
+TRAIN_DEFAULTS: dict[tuple[str, str], dict[str, Any]] = {
+    # (problem kind, learner): the halving docs/validity.md validates there.
+    ("gridworld", "dqn"): {"min": 25, "max": 200, "eta": 2.0, "seeds": 5},
+    ("gridworld", "ppo"): {"min": 125, "max": 1000, "eta": 2.0, "seeds": 5},
+    ("paddle", "dqn"): {"min": 33, "max": 300, "eta": 3.0, "seeds": 3},
+    ("traffic", "dqn"): {"min": 11, "max": 100, "eta": 3.0, "seeds": 2},
+    ("traffic", "ppo"): {"min": 11, "max": 100, "eta": 3.0, "seeds": 2},
+}
+"""Halving's defaults where a study validated them (else 25, 200, eta 2, 1 seed)."""
+
+ONESHOT_DEFAULTS: dict[tuple[str, str], dict[str, int]] = {
+    ("gridworld", "dqn"): {"episodes": 400, "eval": 20},
+    ("gridworld", "ppo"): {"episodes": 2000, "eval": 20},
+    ("paddle", "dqn"): {"episodes": 600, "eval": 5},
+    ("traffic", "dqn"): {"episodes": 200, "eval": 1},
+    ("traffic", "ppo"): {"episodes": 200, "eval": 1},
+}
+"""The one-training scorer's defaults (else 200 episodes, 5 evaluation episodes)."""
+
+
+def _kind(problem: Any) -> str:
+    from tscobs.problems.traffic import TrafficProblem
+
+    if isinstance(problem, TrafficProblem):
+        return "traffic"
+    return str(problem.name).split("-")[0]
+
+
 _TRAIN_OPTIONS = [
     click.option(
         "--scorer",
-        type=click.Choice(["tail", "train"]),
+        type=click.Choice(["tail", "train", "oneshot"]),
         default="tail",
         show_default=True,
         help="tail: the climb on random policies' tails; train: successive halving "
-        "of short training runs (docs/halving.md).",
+        "of short training runs (docs/halving.md); oneshot: one mask-conditioned "
+        "training scores every mask.",
     ),
-    click.option("--algo", type=click.Choice(["dqn", "ppo"]), help="train: learner."),
-    click.option("--masks", multiple=True, help="train: a candidate [default: all]."),
-    _count("--min-episodes", 25, "train: every mask's episodes in the first rung."),
-    _count("--max-episodes", 200, "train: the runs' length and the last rung's."),
+    click.option(
+        "--algo", type=click.Choice(["dqn", "ppo"]), help="train, oneshot: learner."
+    ),
+    click.option(
+        "--masks", multiple=True, help="train, oneshot: a candidate [default: all]."
+    ),
+    _maybe(
+        "--min-episodes",
+        "train: every mask's episodes in the first rung [default: the validated "
+        "one, e.g. 11 on traffic, 25 on gridworld; else 25].",
+    ),
+    _maybe(
+        "--max-episodes",
+        "train: the runs' length and the last rung's [default: 100 on traffic, "
+        "else the validated one or 200].",
+    ),
     click.option(
         "--eta",
         type=click.FloatRange(min=1.0, min_open=True),
-        default=2.0,
         callback=_not_nan,
-        help="train: episodes grow, masks shrink by this factor per rung.",
-        show_default=True,
+        help="train: episodes grow, masks shrink by this factor per rung "
+        "[default: 3 on traffic and Paddle, else 2].",
     ),
-    _count("--seeds", 1, "train: runs per mask: seeds --seed, --seed+1...", "n_seeds"),
+    _maybe(
+        "--seeds",
+        "train: runs per mask: seeds --seed, --seed+1... [default: 2 on traffic, 5 "
+        "on gridworld, 3 on Paddle, else 1].",
+        "n_seeds",
+    ),
     click.option(
         "--metric",
         type=click.Choice(["return", "waiting_time", "delay"]),
-        default="return",
-        show_default=True,
-        help="train: what ranks masks (waiting_time, delay: traffic, lower wins).",
+        help="train, oneshot: what ranks masks [default: waiting_time on traffic, "
+        "else return; waiting_time and delay: lower wins].",
     ),
     _count("--last", 10, "train: a rung scores the mean of its last N episodes."),
+    _maybe(
+        "--shared-episodes",
+        "oneshot: the shared training's episodes [default: 200 on traffic, 400 on "
+        "gridworld DQN].",
+    ),
+    _maybe(
+        "--eval-episodes",
+        "oneshot: greedy evaluation episodes per mask [default: 1 on traffic, 20 "
+        "on gridworld].",
+    ),
     click.option(
         "--run-dir",
         type=click.Path(file_okay=False),
-        help="train: where the runs go [default: results/halving/PROBLEM].",
+        help="train, oneshot: where the runs go [default: results/halving/PROBLEM, "
+        "results/oneshot/PROBLEM-ALGO].",
     ),
 ]
 TAIL_ONLY = (
@@ -76,8 +138,14 @@ TAIL_ONLY = (
 )
 TRAIN_ONLY = (
     *("algo", "masks", "min_episodes", "max_episodes", "eta", "n_seeds"),
-    *("metric", "last", "run_dir"),
+    *("metric", "last", "run_dir", "shared_episodes", "eval_episodes"),
 )
+"""Options of the learner-aware scorers."""
+ONLY_FOR = {
+    "train": ("min_episodes", "max_episodes", "eta", "n_seeds", "last"),
+    "oneshot": ("shared_episodes", "eval_episodes"),
+}
+"""Options of one learner-aware scorer only."""
 
 
 def _train_options(func: Any) -> Any:
@@ -109,6 +177,17 @@ def _train_search(opts: dict[str, Any]) -> None:
     )
     from tscobs.train import halving
 
+    found = TRAIN_DEFAULTS.get((_kind(problem), opts["algo"]), {})
+    for key, name, fallback in (
+        ("min_episodes", "min", 25),
+        ("max_episodes", "max", 200),
+        ("eta", "eta", 2.0),
+        ("n_seeds", "seeds", 1),
+    ):
+        if opts[key] is None:
+            opts[key] = found.get(name, fallback)
+    if opts["metric"] is None:
+        opts["metric"] = "waiting_time" if _kind(problem) == "traffic" else "return"
     masks = [problem.space.mask(m) for m in opts["masks"]]
     budget = (opts["min_episodes"], opts["max_episodes"], opts["eta"])
     plan = halving.schedule(len(masks) or 2 ** len(problem.space), *budget)
@@ -165,3 +244,106 @@ def _train_search(opts: dict[str, Any]) -> None:
         )
     else:
         click.echo(f"{problem.name}: " + halving.report(result, choice))
+
+
+def _oneshot_search(opts: dict[str, Any]) -> None:
+    """The search by one mask-conditioned training (tscobs.train.oneshot)."""
+    from pathlib import Path
+
+    from tscobs.cli.common import _problem_options
+    from tscobs.train import make_settings  # without torch: one line, exit 2
+
+    if opts["algo"] is None:
+        raise SettingsError("--scorer oneshot needs --algo (dqn or ppo)")
+    if opts["executor"] == "stored":
+        raise SettingsError(
+            "--scorer oneshot trains, so --executor stored does not apply (use "
+            "process or serial)"
+        )
+    options, variant, controlled = opts["options"], opts["variant"], opts["controlled"]
+    problem, _, _ = _setup(
+        opts["problem_name"], options, None, None, variant, controlled
+    )
+    from tscobs.train.oneshot import oneshot
+    from tscobs.validity.runs import HIGHER_IS_BETTER, trainable
+
+    kind = _kind(problem)
+    found = ONESHOT_DEFAULTS.get((kind, opts["algo"]), {})
+    episodes = opts["shared_episodes"] or found.get("episodes", 200)
+    k = opts["eval_episodes"] or found.get("eval", 5)
+    metric = opts["metric"] or ("waiting_time" if kind == "traffic" else "return")
+    if metric != "return" and kind != "traffic":
+        raise SettingsError(f"--metric {metric} is for traffic problems; use return")
+    masks = [problem.space.mask(m) for m in opts["masks"]] or trainable(problem)
+    _check_output(opts["csv_path"])
+    import torch
+
+    torch.set_num_threads(1)
+    full = TRAIN_DEFAULTS.get((kind, opts["algo"]), {}).get("max", 200)
+    with _progress(episodes + k * len(masks), opts["quiet"], "episode") as progress:
+        bar = progress.bar  # type: ignore[attr-defined]
+
+        def on_phase(phase: str) -> None:
+            line = (
+                f"training one learner for every mask, {episodes} episodes"
+                if phase == "train"
+                else f"scoring {len(masks)} masks, {k} greedy episodes each"
+            )
+            bar.set_postfix_str(phase)
+            if not opts["quiet"]:
+                bar.write(line, file=sys.stderr)
+
+        result = oneshot(
+            problem,
+            masks,
+            opts["algo"],
+            root=Path(
+                opts["run_dir"] or f"results/oneshot/{problem.name}-{opts['algo']}"
+            ),
+            episodes=episodes,
+            eval_episodes=k,
+            seed=opts["seed"],
+            metric=metric,
+            higher_is_better=HIGHER_IS_BETTER[metric],
+            settings=make_settings(opts["algo"]),
+            problem_name=opts["problem_name"],
+            options=_problem_options(options, variant, controlled),
+            progress=progress,
+            on_phase=on_phase,
+        )
+    summary = result.to_dict(full_episodes=full)
+    if opts["csv_path"]:
+        import pandas as pd
+
+        from tscobs.cli.common import _write_csv
+
+        _write_csv(
+            pd.DataFrame(
+                [{k: v for k, v in m.items() if k != "per_episode"}
+                 for m in summary["masks"]]
+            ),
+            opts["csv_path"],
+        )  # fmt: skip
+    if opts["as_json"]:
+        _json({"command": "search", "problem": problem.name, **summary})
+        return
+    from tscobs.cli.format import _table
+
+    click.echo(
+        f"{problem.name}: one {opts['algo']} learner trained {episodes} episodes "
+        f"with a random mask each, then every mask scored by {k} greedy episodes"
+    )
+    click.echo(
+        _table(
+            ["rank", "mask", "bits", metric],
+            [
+                [str(i + 1), m["mask"], m["bits"], f"{m[metric]:.4g}"]
+                for i, m in enumerate(summary["masks"])
+            ],
+        )
+    )
+    click.echo(
+        f"best mask: {result.best} [{result.best.bitstring}]; episodes: "
+        f"{result.cost:,} ({summary['cost_share']:.2f} of training every mask to "
+        f"{full})"
+    )

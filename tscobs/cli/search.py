@@ -41,7 +41,14 @@ from tscobs.cli.format import (
     _step_lines,
     _table,
 )
-from tscobs.cli.halving import TAIL_ONLY, TRAIN_ONLY, _train_options, _train_search
+from tscobs.cli.halving import (
+    ONLY_FOR,
+    TAIL_ONLY,
+    TRAIN_ONLY,
+    _oneshot_search,
+    _train_options,
+    _train_search,
+)
 from tscobs.errors import SettingsError, UnknownNameError
 from tscobs.outputs import Outputs
 
@@ -164,16 +171,24 @@ def search_command(
         run.pop(key)
     ctx = click.get_current_context()
     scorer = ctx.params["scorer"]
-    for name in TAIL_ONLY if scorer == "train" else TRAIN_ONLY:
+    learner = scorer in ("train", "oneshot")
+    other = {"train": "oneshot", "oneshot": "train"}.get(scorer)
+    for name in (*TAIL_ONLY, *ONLY_FOR[other]) if learner and other else TRAIN_ONLY:
         if ctx.get_parameter_source(name) == click.core.ParameterSource.COMMANDLINE:
             param = next(p for p in ctx.command.params if p.name == name)
+            needs = next(
+                (s for s, names in ONLY_FOR.items() if name in names),
+                "train or oneshot",
+            )
             raise SettingsError(
                 f"{param.opts[0]} "
-                + ("does not apply to" if scorer == "train" else "needs")
-                + " --scorer train"
+                + (f"does not apply to --scorer {scorer}" if learner else "needs")
+                + ("" if learner else f" --scorer {needs}")
             )
     if scorer == "train":
         return _train_search(ctx.params)
+    if scorer == "oneshot":
+        return _oneshot_search(ctx.params)
     from tscobs.evaluate import check_budget
     from tscobs.search import hill_climb
 

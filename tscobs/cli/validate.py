@@ -99,6 +99,14 @@ if TYPE_CHECKING:
     "learner reached there, free since it is already trained.",
 )
 @click.option(
+    "--oneshot",
+    "oneshot_specs",
+    multiple=True,
+    help="A one-training scorer, E or E:K (repeatable): per learner, one "
+    "mask-conditioned training of E episodes scores every mask by K greedy "
+    "episodes each [K: 1] (docs/validity.md); kept in RUN_DIR/oneshot/.",
+)
+@click.option(
     "--train/--no-train",
     default=True,
     show_default=True,
@@ -126,6 +134,7 @@ def validate_command(
     families: tuple[str, ...],
     relevance_episodes: int,
     transfer_dirs: tuple[str, ...],
+    oneshot_specs: tuple[str, ...],
     train: bool,
     csv_path: str | None,
     plot_path: str | None,
@@ -197,6 +206,7 @@ def validate_command(
     if families:
         fams = fams[1:]
     root = Path(run_dir or f"results/validity/{problem.name}")
+    oneshot = [_oneshot_spec(text) for text in oneshot_specs]
     transfer: dict[str, Path] = {}
     for folder in transfer_dirs:
         path = Path(folder)
@@ -258,6 +268,7 @@ def validate_command(
             progress=progress,
             cut=cut,
             transfer=transfer,
+            oneshot=oneshot,
         )
     if study.skipped:
         held = ", ".join(f"{algo} on {mask.bitstring}" for algo, mask in study.skipped)
@@ -351,3 +362,18 @@ def validate_command(
         )
     if plot_path:
         click.echo(f"figure written to {plot_path}")
+
+
+def _oneshot_spec(text: str) -> tuple[int, int]:
+    """``E`` or ``E:K`` as (training episodes, evaluation episodes per mask)."""
+    parts = text.split(":")
+    try:
+        values = [int(p) for p in parts]
+    except ValueError:
+        values = []
+    if len(values) not in (1, 2) or min(values, default=0) < 1:
+        raise SettingsError(
+            f"--oneshot {text!r}: give E or E:K, whole numbers of at least 1 (E "
+            "training episodes, K evaluation episodes per mask), e.g. 200:1"
+        )
+    return values[0], values[1] if len(values) == 2 else 1

@@ -297,8 +297,14 @@ class GymProblem:
                     self.balance,
                 )
 
+            # The pilot's actions are uniform: the policy family plays no part.
+            pilot_config = {
+                k: v
+                for k, v in self._base_config().items()
+                if k not in ("policy", "policy_options")
+            }
             key = {
-                "config": self._base_config(),
+                "config": pilot_config,
                 "version": problem_version(self),
                 "episodes": self.standardize,
                 "balance": self.balance,
@@ -357,7 +363,9 @@ class GymProblem:
                 f"problem {self.name} has its env's own reward; --reward is for "
                 "traffic problems"
             )
-        return GymTrainingEnv(self.env_fn(), self.observed(mask), self.max_steps)
+        return GymTrainingEnv(
+            self.env_fn(), self.observed(mask), self.max_steps, self.groups
+        )
 
     def __getstate__(self) -> dict[str, Any]:
         # Envs are rebuilt where the problem is unpickled (e.g. in a worker process).

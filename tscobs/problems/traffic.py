@@ -166,8 +166,14 @@ class TrafficProblem:
                     self.balance,
                 )
 
+            # The pilot's actions are uniform: the policy family plays no part.
+            pilot_config = {
+                k: v
+                for k, v in self._base_config().items()
+                if k not in ("policy", "policy_options")
+            }
             key = {
-                "config": self._base_config(),
+                "config": pilot_config,
                 "version": self.version,
                 "episodes": self.standardize,
                 "balance": self.balance,
@@ -426,6 +432,12 @@ class TrafficTrainingEnv(TrainingEnv):
             False,
             metrics,
         )
+
+    def input_groups(self) -> list[dict[str, list[int]]]:
+        """Per signal, each observed group's positions in its observation."""
+        return [
+            {g: list(v) for g, v in self.env.layout(a).items()} for a in self.agents
+        ]
 
     def close(self) -> None:
         """Stop SUMO."""

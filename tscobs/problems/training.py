@@ -58,6 +58,14 @@ class TrainingEnv:
     def close(self) -> None:
         """Release the env."""
 
+    def input_groups(self) -> list[dict[str, list[int]]]:
+        """Per agent, each feature group's positions in its observation.
+
+        Needed to mask groups out of a full observation (the one-training scorer,
+        :mod:`tscobs.train.oneshot`); an env that cannot say refuses.
+        """
+        raise NotImplementedError(f"{type(self).__name__} does not know its groups")
+
 
 class GymTrainingEnv(TrainingEnv):
     """A Gymnasium env seen through a mask, as one agent named ``agent``.
@@ -66,10 +74,19 @@ class GymTrainingEnv(TrainingEnv):
         env: the env.
         keep: the flat observation indices the mask keeps.
         max_steps: cut episodes after this many steps (a time limit).
+        groups: the problem's groups (group -> flat observation indices), for
+            :meth:`input_groups`.
     """
 
-    def __init__(self, env: Any, keep: np.ndarray, max_steps: int) -> None:
+    def __init__(
+        self,
+        env: Any,
+        keep: np.ndarray,
+        max_steps: int,
+        groups: dict[str, list[int]] | None = None,
+    ) -> None:
         self.env = env
+        self.groups = dict(groups or {})
         self.keep = np.asarray(keep, dtype=np.intp)
         self.max_steps = int(max_steps)
         self.agents = ["agent"]
@@ -94,6 +111,16 @@ class GymTrainingEnv(TrainingEnv):
         self._t += 1
         done = bool(terminated or truncated or self._t >= self.max_steps)
         return Step(self._view(obs), [float(reward)], done, bool(terminated))
+
+    def input_groups(self) -> list[dict[str, list[int]]]:
+        """Each group's positions among the kept entries (one agent)."""
+        position = {int(i): p for p, i in enumerate(self.keep)}
+        return [
+            {
+                g: [position[i] for i in idx if i in position]
+                for g, idx in self.groups.items()
+            }
+        ]
 
     def close(self) -> None:
         """Close the Gymnasium env."""

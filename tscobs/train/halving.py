@@ -365,7 +365,15 @@ def successive_halving(
                 ((m, float(np.mean(v))) for m, v in per_seed.items()), key=key
             )
             final = index == len(plan) - 1
-            kept = [m for m, _ in ranked[: 1 if final else plan[index + 1][1]]]
+            n_keep = 1 if final else plan[index + 1][1]
+            if not final:
+                # A rung whose scores do not separate the masks at its cut must not
+                # choose among them by the tie-break: every mask tied with the
+                # last one kept goes on too (the later rungs then hold more).
+                edge = ranked[n_keep - 1][1]
+                while n_keep < len(ranked) and _same(ranked[n_keep][1], edge):
+                    n_keep += 1
+            kept = [m for m, _ in ranked[:n_keep]]
             rungs.append(
                 Rung(index, until, window, dict(ranked), per_seed, tuple(kept))
             )
@@ -395,13 +403,20 @@ def successive_halving(
             "reward": reward,
             "learner": json.loads(json.dumps(dataclasses.asdict(settings))),
         },
-        episodes=halving_cost(
-            len(candidates), len(seeds), min_episodes, max_episodes, eta
+        episodes=len(seeds)
+        * sum(
+            len(r.scores) * (r.episodes - (rungs[i - 1].episodes if i else 0))
+            for i, r in enumerate(rungs)
         ),
         episodes_full=len(candidates) * len(seeds) * int(max_episodes),
         trained=trained,
         root=folder,
     )
+
+
+def _same(a: float, b: float) -> bool:
+    """Whether two rung scores are tied (equal, or both not a number)."""
+    return a == b or (not np.isfinite(a) and not np.isfinite(b))
 
 
 def _score(seed_dir: Path, metric: str, until: int, window: int) -> float:

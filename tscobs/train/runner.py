@@ -195,6 +195,7 @@ def train(
     checkpoint_seconds: float = 30.0,
     progress: Progress | None = None,
     until: int | None = None,
+    conditioned: Sequence[Mask] | None = None,
 ) -> pd.DataFrame:
     """Train one learner per agent of ``problem``'s env under ``mask``.
 
@@ -215,6 +216,10 @@ def train(
             epsilon stay those of ``episodes``), checkpoint and log written; a call
             with a greater ``until`` (or none) resumes, one with a smaller returns
             the first ``until`` rows: a stopped run is a prefix of the whole run.
+        conditioned: train one mask-conditioned learner instead
+            (:mod:`tscobs.train.oneshot`): ``mask`` must be the full space, and each
+            episode observes a mask drawn from these (its text in the log's
+            ``mask`` column).
 
     Returns:
         One row per episode (1-based ``episode``): ``return`` (summed over agents),
@@ -233,7 +238,9 @@ def train(
         raise SettingsError(f"until must be in [1, {episodes}], got {until}")
     stop = episodes if until is None else int(until)
     m = problem.space.mask(mask)
-    identity = {
+    if conditioned is not None and m != problem.space.all():
+        raise SettingsError("a mask-conditioned learner trains on the full space")
+    identity: dict[str, Any] = {
         "algo": algo,
         "mask": m.bitstring,
         "episodes": int(episodes),
@@ -241,6 +248,8 @@ def train(
         "reward": reward,
         "settings": dataclasses.asdict(settings),
     }
+    if conditioned is not None:
+        identity["conditioned"] = sorted(c.bitstring for c in conditioned)
     folder = Path(directory) if directory is not None else None
     checkpoint = None
     if folder is not None:
@@ -268,7 +277,7 @@ def train(
             finished = _finished_log(folder / "log.csv", episodes, until)
             if finished is not None:
                 return finished
-    env = training_env(problem, m, reward)
+    env = _env(problem, m, reward, conditioned)
     try:
         rng, generator = _generators(int(seed))
         learner = learner_cls(
@@ -285,6 +294,13 @@ def train(
         last_save = time.monotonic() if checkpoint is not None else -float("inf")
         for episode in range(len(rows), stop):
             started = time.perf_counter()
+            drawn: dict[str, str] = {}
+            if conditioned is not None:
+                from tscobs.train.oneshot import draw_mask
+
+                chosen = draw_mask(conditioned, int(seed), episode)
+                env.set_mask(chosen)
+                drawn = {"mask": str(chosen)}
             learner.start_episode(episode)
             obs = pad(env.reset(episode_seed(int(seed), episode)), width)
             total = 0.0
@@ -304,6 +320,7 @@ def train(
                     break
             row = {
                 "episode": episode + 1,
+                **drawn,
                 "return": total,
                 "steps": steps,
                 **learner.episode_stats(),
@@ -342,6 +359,50 @@ def train(
     finally:
         env.close()
     return pd.DataFrame(rows)
+
+
+def _env(
+    problem: Any, mask: Mask, reward: str | None, conditioned: Sequence[Mask] | None
+) -> Any:
+    env = training_env(problem, mask, reward)
+    if conditioned is None:
+        return env
+    from tscobs.train.oneshot import MaskConditionedEnv
+
+    return MaskConditionedEnv(env, problem.space.groups)
+
+
+def learner_from_checkpoint(
+    problem: Any,
+    algo: str,
+    episodes: int,
+    seed: int,
+    settings: Settings,
+    reward: str | None,
+    directory: str | os.PathLike[str],
+    conditioned: Sequence[Mask] | None = None,
+) -> tuple[Any, Any]:
+    """A trained learner back from its run's checkpoint, and a fresh env for it.
+
+    Raises:
+        RunError: the directory holds no readable checkpoint.
+    """
+    path = Path(directory) / "checkpoint.pt"
+    try:
+        checkpoint = torch.load(path, weights_only=False)
+    except Exception as error:
+        raise RunError(
+            f"cannot read checkpoint {str(path)!r} ({type(error).__name__}); remove "
+            "its folder to train again"
+        ) from None
+    learner_cls = ALGORITHMS[algo][0]
+    env = _env(problem, problem.space.all(), reward, conditioned)
+    rng, generator = _generators(int(seed))
+    learner = learner_cls(
+        env.n_inputs, env.n_actions, settings, episodes, rng, generator
+    )
+    learner.load(checkpoint["learner"])
+    return learner, env
 
 
 # -- several seeds -------------------------------------------------------------------

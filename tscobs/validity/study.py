@@ -21,6 +21,7 @@ from tscobs.validity.runs import (
     ground_truth,
     short_training,
     train_study,
+    training_order,
 )
 from tscobs.validity.scorers import (
     ScorerReport,
@@ -308,6 +309,7 @@ def run_study(
     progress: Any = None,
     cut: bool = False,
     transfer: Mapping[str, str | os.PathLike[str]] | None = None,
+    oneshot: Sequence[tuple[int, int]] = (),
 ) -> Study:
     """Train every mask (unless ``train`` is off), score them, judge every scorer.
 
@@ -341,6 +343,10 @@ def run_study(
             trained values there (free: already paid for), and with two or more,
             ``trained[LEARNER, NAME+NAME]``, the mean of their ranks
             (:func:`transfer_scores`).
+        oneshot: (episodes, evaluation episodes) pairs: per learner, the scorer
+            ``oneshot[LEARNER, E=.., k=..]``, one mask-conditioned training of E
+            episodes that scores every mask (:mod:`tscobs.train.oneshot`), in
+            ``root/oneshot/LEARNER-E``; its cost is E plus k per mask.
     """
     from tscobs.evaluate import evaluate_many
     from tscobs.search import hill_climb
@@ -453,7 +459,31 @@ def run_study(
             scores[name] = values
             cost[name] = 0
 
+    for a in algos:
+        for e, k in oneshot:
+            from tscobs.train.oneshot import oneshot as one_training
+            from tscobs.train.runner import make_settings
+
+            result = one_training(
+                problem,
+                training_order(problem, masks),
+                a,
+                root=Path(root) / "oneshot" / f"{a}-{e}",
+                episodes=e,
+                eval_episodes=k,
+                seed=seed,
+                metric=metric,
+                higher_is_better=HIGHER_IS_BETTER[metric],
+                settings=make_settings(a),
+                problem_name=problem_name,
+                options=options,
+            )
+            scores[f"oneshot[{a}, E={e}, k={k}]"] = result.scores()
+            cost[f"oneshot[{a}, E={e}, k={k}]"] = result.cost
+
     def judged(name: str, a: str) -> bool:
+        if name.startswith("oneshot["):
+            return name.startswith(f"oneshot[{a}, ")
         if name.startswith("short-"):
             return name.endswith(f"[{a}]")
         if name.startswith("trained[") and ", " in name:

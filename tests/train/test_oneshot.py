@@ -1,0 +1,156 @@
+"""The one-training scorer: one mask-conditioned learner scores every mask.
+
+Real DQN training on the grid world. The known answer (x+y, the mask fully trained
+agents need) is asserted at the validated defaults, in the slow test; the others
+check the mechanism: what the shared network sees, determinism, resume.
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from tscobs.cli import main
+from tscobs.problems.registry import make_problem
+from tscobs.train import make_settings
+from tscobs.train.envs import training_env
+from tscobs.train.nets import pad
+from tscobs.train.oneshot import MaskConditionedEnv, draw_mask, oneshot
+
+
+@pytest.fixture(scope="module")
+def grid():
+    return make_problem("gridworld")
+
+
+def test_a_masked_out_input_changes_no_action(grid):
+    env = MaskConditionedEnv(training_env(grid, grid.space.all()), grid.space.groups)
+    learner = make_settings("dqn")
+    from tscobs.train.dqn import DQN
+    from tscobs.train.runner import _generators
+
+    rng, generator = _generators(0)
+    dqn = DQN(env.n_inputs, env.n_actions, learner, 10, rng, generator)
+    env.set_mask(grid.space.mask("y"))
+    rng = np.random.default_rng(3)
+    changed_x = 0
+    for _ in range(200):
+        raw = rng.integers(-9, 10, size=3).astype(np.float32)
+        other = raw.copy()
+        other[0] += rng.integers(1, 5)  # x, masked out
+        a, b = env._view([raw]), env._view([other])
+        np.testing.assert_array_equal(a[0], b[0])
+        np.testing.assert_array_equal(a[0][3:], [0.0, 1.0, 0.0])  # the mask's bits
+        assert dqn.greedy(pad(a, dqn.width))[0] == dqn.greedy(pad(b, dqn.width))[0]
+        # y is observed: changing it changes the input the network sees
+        moved = raw.copy()
+        moved[1] += 1
+        changed_x += not np.array_equal(env._view([moved])[0], a[0])
+    assert changed_x == 200
+
+
+def test_masks_are_drawn_by_a_counter_based_rule(grid):
+    masks = grid.space.masks()
+    drawn = [draw_mask(masks, 0, e) for e in range(400)]
+    assert drawn == [draw_mask(list(reversed(masks)), 0, e) for e in range(400)]
+    counts = {m: drawn.count(m) for m in masks}
+    assert min(counts.values()) > 25  # every candidate gets trained on
+    assert drawn != [draw_mask(masks, 1, e) for e in range(400)]
+
+
+def _scores(root, grid, **kw):
+    result = oneshot(
+        grid, grid.space.masks(), "dqn", root=root, episodes=60, eval_episodes=3,
+        seed=0, **kw,
+    )  # fmt: skip
+    return {m.bitstring: v for m, v in result.values.items()}, result
+
+
+def test_the_same_seed_gives_the_same_scores_in_any_process(grid, tmp_path):
+    here, result = _scores(tmp_path / "a", grid)
+    assert result.cost == 60 + 3 * 8
+    log = (tmp_path / "a" / "seed-0" / "log.csv").read_text().splitlines()
+    assert log[0].startswith("episode,mask,return") and len(log) == 61
+    code = (
+        "import json, sys\n"
+        "from tscobs.problems.registry import make_problem\n"
+        "from tscobs.train.oneshot import oneshot\n"
+        "g = make_problem('gridworld')\n"
+        "r = oneshot(g, g.space.masks(), 'dqn', root=sys.argv[1], episodes=60,\n"
+        "            eval_episodes=3, seed=0)\n"
+        "print(json.dumps({m.bitstring: v for m, v in r.values.items()}))\n"
+    )
+    env = {**os.environ, "PYTHONHASHSEED": "4321"}
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(tmp_path / "b")], env=env,
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    assert json.loads(out.stdout) == here
+
+
+def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path):
+    whole, _ = _scores(tmp_path / "whole", grid)
+
+    class StopRunError(Exception):
+        pass
+
+    def stop_after(n):
+        seen = 0
+
+        def progress(k):
+            nonlocal seen
+            seen += k
+            if seen >= n:
+                raise StopRunError
+
+        return progress
+
+    # Stopped in the training (episode 30 of 60), then in the evaluation (after
+    # the 30 left and 12 more: four of the eight masks scored), then to the end.
+    for n in (30, 30 + 12):
+        with pytest.raises(StopRunError):
+            _scores(tmp_path / "cut", grid, progress=stop_after(n),
+                    checkpoint_seconds=0.0)  # fmt: skip
+    path = next((tmp_path / "cut" / "seed-0").glob("scores-*.json"))
+    assert len(json.loads(path.read_text())["masks"]) == 3  # the fourth was cut
+    again, _ = _scores(tmp_path / "cut", grid)
+    assert again == whole
+
+
+def test_a_run_directory_of_another_run_is_refused(grid, tmp_path):
+    _scores(tmp_path / "r", grid)
+    with pytest.raises(Exception, match="holds another training study"):
+        oneshot(grid, grid.space.masks(), "dqn", root=tmp_path / "r", episodes=61)
+
+
+@pytest.mark.slow
+def test_search_oneshot_with_its_defaults_returns_x_plus_y(capsys, tmp_path):
+    code = main(
+        ["search", "gridworld", "--scorer", "oneshot", "--algo", "dqn", "--run-dir",
+         str(tmp_path / "os"), "--json", "-q"]
+    )  # fmt: skip
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    report = json.loads(out)
+    assert report["best"] == "x+y"
+    assert report["episodes"] == 400 and report["eval_episodes"] == 20
+    assert report["episodes_spent"] == 400 + 20 * 8
+
+
+def test_oneshot_options_are_checked_before_any_work(capsys, tmp_path):
+    for args, message in [
+        (["--scorer", "oneshot"], "--scorer oneshot needs --algo"),
+        (["--scorer", "oneshot", "--algo", "dqn", "--eta", "3"],
+         "--eta does not apply to --scorer oneshot"),
+        (["--shared-episodes", "5"], "--shared-episodes needs --scorer oneshot"),
+        (["--scorer", "oneshot", "--algo", "dqn", "--metric", "delay"],
+         "--metric delay is for traffic problems"),
+    ]:  # fmt: skip
+        where = ["--run-dir", str(tmp_path / "x")] if "oneshot" in args else []
+        code = main(["search", "gridworld", *args, *where])
+        err = capsys.readouterr().err
+        assert code == 2 and err.count("\n") == 1 and message in err, err
+    assert not (tmp_path / "x").exists()
