@@ -153,6 +153,36 @@ class MaskObservation(gym.ObservationWrapper[np.ndarray, Any, np.ndarray]):
         return np.asarray(observation).reshape(-1)[self.keep]
 
 
+def _space(space: Any) -> Any:
+    """A space as plain numbers (not its repr, which a numpy release may change)."""
+    if isinstance(space, gym.spaces.Box):
+        return {
+            "Box": list(space.shape),
+            "dtype": str(space.dtype),
+            "low": np.asarray(space.low, dtype=np.float64).ravel().tolist(),
+            "high": np.asarray(space.high, dtype=np.float64).ravel().tolist(),
+        }
+    if isinstance(space, gym.spaces.Discrete):
+        return {"Discrete": int(space.n), "start": int(space.start)}
+    return repr(space)
+
+
+def _describe(env: Any) -> dict[str, Any]:
+    """What identifies an env beyond its name: spec, class and spaces (JSON-able)."""
+    inner = getattr(env, "unwrapped", env)
+    out: dict[str, Any] = {
+        "class": f"{type(inner).__module__}.{type(inner).__qualname__}",
+        "observation_space": _space(env.observation_space),
+        "action_space": _space(env.action_space),
+    }
+    spec = getattr(env, "spec", None)
+    if spec is not None:
+        out["id"] = spec.id
+        out["kwargs"] = {str(k): repr(v) for k, v in sorted(spec.kwargs.items())}
+        out["max_episode_steps"] = spec.max_episode_steps
+    return out
+
+
 class GymProblem:
     """Any Gymnasium env with a Box observation and a Discrete action, as a Problem.
 
@@ -177,6 +207,11 @@ class GymProblem:
             :mod:`tscobs.standardize`).
         balance: with ``standardize``, each group's inputs scaled so that every
             group carries the same total input variance.
+        describe_env: put the env's spec (id, kwargs, episode limit), class and
+            spaces in :meth:`config`, so that two envs, or one env made with other
+            arguments, never share stored rollouts. The named problems of the
+            registry pass False: their name and config say all of it, and their
+            stores keep the fingerprints they had.
 
     Example:
         >>> import gymnasium as gym
@@ -200,6 +235,7 @@ class GymProblem:
         version: int = 1,
         standardize: int = 0,
         balance: bool = False,
+        describe_env: bool = True,
     ) -> None:
         from tscobs.standardize import check_pilot_episodes
 
@@ -246,6 +282,7 @@ class GymProblem:
                     )
                 seen[i] = group
         self.fixed = [i for i in range(self.n_inputs) if i not in seen]
+        self._env_description = _describe(env) if describe_env else None
         self._env: gym.Env[Any, Any] | None = env
         self._batched: BatchedEnv | None = None
 
@@ -271,7 +308,7 @@ class GymProblem:
         return base
 
     def _base_config(self) -> dict[str, Any]:
-        return {
+        out = {
             "name": self._name,
             **self._config,
             "groups": self.groups,
@@ -279,6 +316,9 @@ class GymProblem:
             "policy_options": self.policy.options(),
             "max_steps": self.max_steps,
         }
+        if self._env_description is not None:
+            out["env"] = self._env_description
+        return out
 
     @property
     def standardizer(self) -> Any:

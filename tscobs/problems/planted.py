@@ -175,4 +175,5 @@ def planted_problem(
         config=config,
         standardize=standardize,
         balance=balance,
+        describe_env=False,  # the name and config say it all (fingerprints kept)
     )

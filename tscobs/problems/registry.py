@@ -54,6 +54,7 @@ def gridworld(
         config={"size": size, "horizon": horizon},
         standardize=standardize,
         balance=balance,
+        describe_env=False,  # the name and config say it all (fingerprints kept)
     )
 
 
@@ -105,6 +106,7 @@ def paddle(
         config={"variant": variant, "max_steps": max_steps},
         standardize=standardize,
         balance=balance,
+        describe_env=False,  # the name and config say it all (fingerprints kept)
     )
 
 

@@ -8,6 +8,7 @@ the project's ``networks/`` and ``routes/`` folders. Any other SUMO network is a
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import xml.etree.ElementTree as ET
@@ -56,6 +57,8 @@ class Scenario:
     start_time: int = 0
     end_time: int = 3600
     lane_sets: dict[str, dict[str, list[str]]] = field(default_factory=dict)
+    resco: bool = False
+    """Made by :func:`scenario` from a RESCO map's table (not a custom scenario)."""
 
     def __post_init__(self) -> None:
         if self.step_length < 1:
@@ -94,8 +97,16 @@ class Scenario:
             _check_xml(path, kind, roots[kind])
 
     def config(self) -> dict[str, Any]:
-        """The scenario's settings, for reports and fingerprints."""
-        return {
+        """The scenario's settings, for reports and fingerprints.
+
+        A store key must cover what determines a return, so this holds the files'
+        *contents* (a SHA-256 of each), not only their names: two folders with
+        files of the same names, or a map edited in place, get other fingerprints.
+        The one exception keeps the committed stores readable: a RESCO map whose
+        files are byte for byte the ones shipped (:data:`RESCO_FILES`) has the
+        fingerprint it always had, names only.
+        """
+        out: dict[str, Any] = {
             "map": self.name,
             "net": self.net.name,
             "routes": [r.name for r in self.routes],
@@ -104,6 +115,48 @@ class Scenario:
             "start_time": self.start_time,
             "end_time": self.end_time,
         }
+        digests = {
+            "net": file_digest(self.net),
+            "routes": [file_digest(r) for r in self.routes],
+        }
+        shipped = _shipped()
+        if self.resco and all(
+            shipped.get(f"{self.name}/{p.name}") == d
+            for p, d in zip(
+                (self.net, *self.routes), (digests["net"], *digests["routes"]),
+                strict=True,
+            )
+        ):  # fmt: skip
+            return out
+        out["files"] = digests
+        if not self.resco and self.lights:
+            out["lights"] = list(self.lights)
+        return out
+
+
+_digests: dict[tuple[str, int, int], str] = {}
+
+
+def file_digest(path: Path) -> str:
+    """The SHA-256 of a file's contents (cached while its size and time are)."""
+    stat = path.stat()
+    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    found = _digests.get(key)
+    if found is None:
+        h = hashlib.sha256()
+        with open(path, "rb") as f:
+            for block in iter(lambda: f.read(1 << 20), b""):
+                h.update(block)
+        found = _digests[key] = h.hexdigest()
+    return found
+
+
+@cache
+def _shipped() -> dict[str, str]:
+    """RESCO_FILES: ``MAP/FILE`` -> the SHA-256 of each file shipped with tscobs."""
+    data = resources.files("tscobs.envs.tsc") / "data"
+    table: dict[str, str] = json.loads((data / "resco_files.json").read_text())
+    return table
 
 
 _checked: dict[tuple[str, str, float, int], None] = {}
@@ -201,6 +254,7 @@ def scenario(
         start_time=start,
         end_time=end,
         lane_sets=lane_sets,
+        resco=True,
     )
 
 
