@@ -269,6 +269,7 @@ def validate_command(
             cut=cut,
             transfer=transfer,
             oneshot=oneshot,
+            batch_size=batch_size,
         )
     if study.skipped:
         held = ", ".join(f"{algo} on {mask.bitstring}" for algo, mask in study.skipped)

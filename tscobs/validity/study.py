@@ -310,6 +310,7 @@ def run_study(
     cut: bool = False,
     transfer: Mapping[str, str | os.PathLike[str]] | None = None,
     oneshot: Sequence[tuple[int, int]] = (),
+    batch_size: int | None = None,
 ) -> Study:
     """Train every mask (unless ``train`` is off), score them, judge every scorer.
 
@@ -347,6 +348,8 @@ def run_study(
             ``oneshot[LEARNER, E=.., k=..]``, one mask-conditioned training of E
             episodes that scores every mask (:mod:`tscobs.train.oneshot`), in
             ``root/oneshot/LEARNER-E``; its cost is E plus k per mask.
+        batch_size: policies per rollout task (does not change the numbers; a
+            smaller one loses less to a stop).
     """
     from tscobs.evaluate import evaluate_many
     from tscobs.search import hill_climb
@@ -392,6 +395,7 @@ def run_study(
             store=store,
             progress=progress,
             cut=cut,  # off: the mean scorer needs every policy's whole return
+            batch_size=batch_size,
         )
         for name, values in score_random_policies(evaluations, family.label).items():
             if cut and name.startswith("mean["):

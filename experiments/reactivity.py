@@ -1,0 +1,156 @@
+"""How strongly random policies react, per mask, and how much of the tail that explains.
+
+Issue 28 asks whether the random-policy tail measures what a feature tells a
+controller, or only how strongly a random policy reacts to it. For each mask this
+measures, over the observations of the pilot (uniform-random episodes, the states a
+random controller meets), the family's policies 0-49 (seed 0):
+
+- the mean action entropy, as a share of its maximum (1: uniform choice);
+- the expected phase switches per hour: 360 decisions x the mean over consecutive
+  pilot steps of P(action changes) = 1 - sum_a p_t(a) p_t+1(a).
+
+and, against the committed tail means (the store, replayed), the Spearman
+correlation of the tail with each, with a bootstrap interval over masks.
+
+usage: python experiments/reactivity.py MAP FAMILY [--policies P] [--json]
+       FAMILY: softmax50 (drq_norm, T = 50; runs/MAP_softmax50.sqlite) or
+               standardized (the protocol's rule; runs/MAP_standardized.sqlite)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+import numpy as np
+from scipy import stats as sps
+
+from tscobs.problems.registry import make_problem
+from tscobs.standardize import mean_entropy
+
+TEMPERATURES = {"ingolstadt7": 1.37, "cologne8": 0.850}  # docs/validity_protocol.md
+PILOT = 3
+POLICIES = 50
+
+
+def _options(name: str, family: str) -> dict[str, Any]:
+    if family == "softmax50":
+        return {"policy": "softmax", "temperature": 50}
+    return {
+        "policy": "softmax",
+        "temperature": TEMPERATURES[name],
+        "standardize": PILOT,
+    }
+
+
+def reactivity(name: str, family: str) -> dict[str, dict[str, float]]:
+    """Per mask (bits): mean entropy share and expected switches per hour."""
+    problem = make_problem(name, _options(name, family))
+    pilot = problem.pilot_observations(PILOT)
+    s = problem.standardizer
+    env = problem.env
+    agents = list(env.possible_agents)
+    out = {}
+    for mask in problem.space.masks():
+        entropies, switches = [], []
+        for i, agent in enumerate(agents):
+            x = pilot[i] if s is None else s.apply(i, pilot[i])
+            keep = np.array(
+                sorted(j for g in mask.groups for j in env.layout(agent)[g]),
+                dtype=np.intp,
+            )
+            n_actions = int(env.action_space(agent).n)
+            if n_actions < 2:
+                continue
+            full = problem.policy.sample(
+                0, range(POLICIES), x.shape[1], n_actions, key=(i,)
+            )
+            w = problem.policy.restrict(full, keep)["W"]  # (P, d+1, A)
+            scores = np.einsum("td,pda->pta", x[:, keep], w[:, :-1, :]) + w[:, None, -1]
+            z = scores / problem.policy.temperature
+            z -= z.max(axis=2, keepdims=True)
+            p = np.exp(z)
+            p /= p.sum(axis=2, keepdims=True)
+            entropies.append(mean_entropy([scores], problem.policy.temperature))
+            same = np.sum(p[:, 1:, :] * p[:, :-1, :], axis=2)
+            switches.append(float(np.mean(1.0 - same)) * 360.0)
+        out[mask.bitstring] = {
+            "entropy": float(np.mean(entropies)),
+            "switches_per_hour": float(np.mean(switches)),
+        }
+    env.close()
+    return out
+
+
+def tails(name: str, family: str, policies: int) -> dict[str, float]:
+    """Each mask's tail mean, replayed from the committed store."""
+    from tscobs.evaluate import evaluate_many
+    from tscobs.store import Store
+
+    problem = make_problem(name, _options(name, family))
+    with Store(f"runs/{name}_{family}.sqlite") as store:
+        evs = evaluate_many(
+            problem, dict.fromkeys(problem.space.masks(), policies), 1, 0, 0.15,
+            executor="stored", store=store, cut=True,
+        )  # fmt: skip
+    return {m.bitstring: float(e.tail_mean) for m, e in evs.items()}
+
+
+def spearman_ci(a: np.ndarray, b: np.ndarray, seed: int = 0) -> list[float]:
+    rng = np.random.default_rng(seed)
+    rho = float(sps.spearmanr(a, b).statistic)
+    boot = []
+    for _ in range(2000):
+        pick = rng.integers(0, len(a), len(a))
+        if np.ptp(a[pick]) and np.ptp(b[pick]):
+            boot.append(sps.spearmanr(a[pick], b[pick]).statistic)
+    low, high = np.quantile(boot, [0.025, 0.975])
+    return [rho, float(low), float(high)]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("map")
+    parser.add_argument("family", choices=["softmax50", "standardized"])
+    parser.add_argument("--policies", type=int, default=200)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    react = reactivity(args.map, args.family)
+    tail = tails(args.map, args.family, args.policies)
+    bits = sorted(react)
+    t = np.array([tail[b] for b in bits])
+    e = np.array([react[b]["entropy"] for b in bits])
+    sw = np.array([react[b]["switches_per_hour"] for b in bits])
+    report = {
+        "map": args.map,
+        "family": args.family,
+        "policies": args.policies,
+        "masks": {b: {**react[b], "tail": tail[b]} for b in bits},
+        "spearman_tail_entropy": spearman_ci(t, e),
+        "spearman_tail_switches": spearman_ci(t, sw),
+        "r2_tail_on_switches": float(sps.pearsonr(t, sw).statistic ** 2),
+    }
+    if args.json:
+        print(json.dumps(report, indent=1))
+        return
+    for b in bits:
+        r = report["masks"][b]
+        print(
+            f"{b}  entropy {r['entropy']:.3f}  switches/h "
+            f"{r['switches_per_hour']:6.1f}  tail {r['tail']:>14,.0f}"
+        )
+    print(
+        "Spearman(tail, entropy) {:+.2f} [{:+.2f}, {:+.2f}]".format(
+            *report["spearman_tail_entropy"]
+        )
+    )
+    print(
+        "Spearman(tail, switches) {:+.2f} [{:+.2f}, {:+.2f}]; R^2 {:.2f}".format(
+            *report["spearman_tail_switches"], report["r2_tail_on_switches"]
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()
