@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Mapping
 from pathlib import Path
 from types import TracebackType
 
 from tscobs.errors import OutputError, TscobsError
 
-__all__ = ["Outputs", "check_writable"]
+__all__ = ["Outputs", "check_writable", "refuse_overwrite"]
 
 
 def check_writable(path: str | os.PathLike[str]) -> Path:
@@ -32,6 +33,63 @@ def check_writable(path: str | os.PathLike[str]) -> Path:
             f"cannot write {str(target)!r}: folder {str(folder)!r} is not writable"
         )
     return target
+
+
+def _same(a: Path, b: Path) -> bool:
+    """Whether two paths name one file: the same real path, or a hard link."""
+    if os.path.realpath(a) == os.path.realpath(b):
+        return True
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return False
+
+
+def _inside(path: Path, folder: Path) -> bool:
+    real, top = Path(os.path.realpath(path)), Path(os.path.realpath(folder))
+    return real == top or top in real.parents
+
+
+def refuse_overwrite(
+    outputs: Mapping[str, str | os.PathLike[str] | None],
+    inputs: Mapping[str, str | os.PathLike[str] | None] | None = None,
+    folders: Mapping[str, str | os.PathLike[str] | None] | None = None,
+) -> None:
+    """The one rule for every command: no output may overwrite an input.
+
+    Args:
+        outputs: flag -> the file a command will write (``None``: not asked for).
+        inputs: flag -> a file it reads (the store, a config, a costs file).
+        folders: flag -> a folder it reads or manages (a run directory, a study):
+            no output may lie inside one.
+
+    Symbolic and hard links count: a path that resolves to an input, or shares its
+    inode, is that input.
+
+    Raises:
+        OutputError: naming the output, the input, and what to do instead.
+    """
+    named = [(f, Path(p)) for f, p in outputs.items() if p is not None]
+    for flag, path in named:
+        for other, source in (inputs or {}).items():
+            if source is not None and _same(path, Path(source)):
+                raise OutputError(
+                    f"{flag} {str(path)!r} is {other} {str(source)!r}, which this "
+                    "command reads; writing it would destroy it: give another path"
+                )
+        for other, folder in (folders or {}).items():
+            if folder is not None and _inside(path, Path(folder)):
+                raise OutputError(
+                    f"{flag} {str(path)!r} lies inside {other} {str(folder)!r}, which "
+                    "this command reads or manages: write it outside that folder"
+                )
+    for i, (flag, path) in enumerate(named):
+        for other, other_path in named[i + 1 :]:
+            if _same(path, other_path):
+                raise OutputError(
+                    f"{flag} and {other} both name {str(path)!r}: give each its own "
+                    "path"
+                )
 
 
 def _umask() -> int:

@@ -218,10 +218,16 @@ class Store:
         path: the database file; created (with its folder) if missing.
     """
 
-    def __init__(self, path: str | os.PathLike[str] | None = None) -> None:
+    def __init__(
+        self, path: str | os.PathLike[str] | None = None, *, readonly: bool = False
+    ) -> None:
         self.path = Path(path) if path is not None else default_path()
+        self.readonly = bool(readonly)
         if self.path.is_dir():
             raise StoreError(f"{self.path} is a folder, not a store file")
+        if self.readonly:
+            self._db = self._open_readonly()
+            return
         try:
             # Everything is read (read-only) before anything is written.
             to_write = self._inspect_file()
@@ -233,6 +239,25 @@ class Store:
             raise StoreError(f"{self.path} cannot be opened: {error}") from None
 
     # -- opening ---------------------------------------------------------------------
+
+    def _open_readonly(self) -> sqlite3.Connection:
+        """Open an existing store to read only: nothing is created or changed.
+
+        A missing or empty file is refused (a reader has nothing to read there), and
+        the journal mode is left as it is.
+        """
+        p = self.path
+        if not p.is_file():
+            raise StoreError(f"no result store at {str(p)!r} (this command only reads)")
+        if p.stat().st_size == 0:
+            raise StoreError(f"{str(p)!r} is an empty file, not a tscobs store")
+        try:
+            if self._inspect_file():
+                raise StoreError(f"{str(p)!r} holds no tscobs tables: not a store")
+            uri = p.absolute().as_uri() + "?mode=ro"
+            return sqlite3.connect(uri, uri=True, timeout=_TIMEOUT)
+        except sqlite3.Error as error:
+            raise self._error(error) from None
 
     def _inspect_file(self) -> bool:
         """Check, without writing, that the file is (or may become) a store.
@@ -467,7 +492,9 @@ class Store:
     # -- rollouts ------------------------------------------------------------------
 
     def register(self, fp: str, problem: str, config: Mapping[str, Any]) -> None:
-        """Record what a fingerprint stands for (once)."""
+        """Record what a fingerprint stands for (once; not in a read-only store)."""
+        if self.readonly:
+            return
         with self._transaction() as db:
             db.execute(
                 "INSERT OR IGNORE INTO experiments VALUES (?, ?, ?)",
@@ -513,6 +540,8 @@ class Store:
         metrics: Mapping[str, np.ndarray] | None = None,
     ) -> None:
         """Store one task's results in one transaction."""
+        if self.readonly:
+            raise StoreError(f"{self.path} was opened to read only: nothing is saved")
         pol, rol = list(policies), list(rollouts)
         rows = []
         for i, k in enumerate(pol):
@@ -541,7 +570,9 @@ class Store:
     # -- searches ------------------------------------------------------------------
 
     def save_search(self, fp: str, settings: Mapping[str, Any], result: Any) -> int:
-        """Record a finished search; returns its id."""
+        """Record a finished search; its id (0: a read-only store records none)."""
+        if self.readonly:
+            return 0
         with self._transaction() as db:
             cur = db.execute(
                 "INSERT INTO searches (fingerprint, settings, result) VALUES (?, ?, ?)",

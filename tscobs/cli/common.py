@@ -222,6 +222,7 @@ def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) 
     path = Path(value)
     if not path.is_file():
         raise click.BadParameter(f"{value!r} does not exist", ctx, param)
+    ctx.meta["config_path"] = value  # an input no output may overwrite
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
     except (UnicodeDecodeError, ValueError):
@@ -367,8 +368,15 @@ def _runtime(
         address=run.get("address"),
     )
     try:
+        # Replaying (--executor stored) reads only: a missing store is an error, not
+        # a new file, and the file is left as it is (its journal mode too).
         db = (
-            None if run.get("no_store") else Store(run.get("db") or default_path(study))
+            None
+            if run.get("no_store")
+            else Store(
+                run.get("db") or default_path(study),
+                readonly=run.get("executor") == "stored",
+            )
         )
     except BaseException:
         runner.close()
@@ -516,3 +524,16 @@ def _sensor_costs(path: str | None) -> Any:
     from tscobs.envs.tsc.costs import default_costs, load_costs
 
     return load_costs(path) if path else default_costs()
+
+
+def _refuse_overwrite(
+    outputs: dict[str, Any],
+    inputs: dict[str, Any] | None = None,
+    folders: dict[str, Any] | None = None,
+) -> None:
+    """:func:`tscobs.outputs.refuse_overwrite`, with the command's --config an input."""
+    from tscobs.outputs import refuse_overwrite
+
+    ctx = click.get_current_context(silent=True)
+    config = ctx.meta.get("config_path") if ctx is not None else None
+    refuse_overwrite(outputs, {**(inputs or {}), "--config": config}, folders)

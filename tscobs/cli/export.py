@@ -59,7 +59,16 @@ def export_command(db: str | None, fmt: str, out_dir: str) -> None:
     folder = Path(out_dir)
     if not folder.is_dir():
         raise OutputError(f"folder {out_dir!r} does not exist")
-    with Store(path) as store:
+    from tscobs.outputs import refuse_overwrite
+
+    refuse_overwrite(
+        {
+            f"--out ({name}.{fmt})": folder / f"{name}.{fmt}"
+            for name in ("rollouts", "searches")
+        },
+        {"the store (--db)": path},
+    )
+    with Store(path, readonly=True) as store:
         tables = store.tables()
     with Outputs() as out:
         for name, frame in tables.items():

@@ -19,6 +19,7 @@ from tscobs.cli.common import (
     _check_output,
     _not_nan,
     _progress,
+    _refuse_overwrite,
     _sensor_costs,
     _setup,
 )
@@ -196,6 +197,12 @@ def _train_search(opts: dict[str, Any]) -> None:
         sensor_costs = _sensor_costs(opts["costs_path"])
         sensor_costs.check(problem.space)
     _check_output(opts["csv_path"])
+    root = Path(opts["run_dir"] or f"results/halving/{problem.name}")
+    _refuse_overwrite(
+        {"--csv": opts["csv_path"]},
+        {"--costs": opts["costs_path"]},
+        {"the run directory (--run-dir)": root},
+    )
     seeds = list(range(opts["seed"], opts["seed"] + opts["n_seeds"]))
     import torch
 
@@ -216,7 +223,7 @@ def _train_search(opts: dict[str, Any]) -> None:
             problem,
             masks,
             opts["algo"],
-            root=Path(opts["run_dir"] or f"results/halving/{problem.name}"),
+            root=root,
             min_episodes=opts["min_episodes"],
             max_episodes=opts["max_episodes"],
             eta=opts["eta"],
@@ -276,6 +283,10 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
         raise SettingsError(f"--metric {metric} is for traffic problems; use return")
     masks = [problem.space.mask(m) for m in opts["masks"]] or trainable(problem)
     _check_output(opts["csv_path"])
+    root = Path(opts["run_dir"] or f"results/oneshot/{problem.name}-{opts['algo']}")
+    _refuse_overwrite(
+        {"--csv": opts["csv_path"]}, {}, {"the run directory (--run-dir)": root}
+    )
     import torch
 
     torch.set_num_threads(1)
@@ -297,9 +308,7 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
             problem,
             masks,
             opts["algo"],
-            root=Path(
-                opts["run_dir"] or f"results/oneshot/{problem.name}-{opts['algo']}"
-            ),
+            root=root,
             episodes=episodes,
             eval_episodes=k,
             seed=opts["seed"],

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import click
 
-from tscobs.cli.common import _check_output, _costs_option, _same_file, _sensor_costs
-from tscobs.errors import OutputError, RunError, StoreError
+from tscobs.cli.common import _check_output, _costs_option, _sensor_costs
+from tscobs.errors import RunError, StoreError
 from tscobs.outputs import Outputs
 
 
@@ -67,13 +67,19 @@ def report_command(
     if not Path(db).is_file():
         raise StoreError(f"no result store at {db!r}")
     _check_output(out_path)
-    if _same_file(out_path, db):
-        raise OutputError(
-            f"--out {out_path!r} is the result store (--db): give another path"
-        )
     for folder in (*run_dirs, *([validity_dir] if validity_dir else [])):
         if not Path(folder).is_dir():
             raise RunError(f"folder {folder!r} does not exist")
+    from tscobs.outputs import refuse_overwrite
+
+    refuse_overwrite(
+        {"--out": out_path},
+        {"the store (--db)": db, "--costs": costs_path},
+        {
+            **{f"--runs folder {i + 1}": d for i, d in enumerate(run_dirs)},
+            "--validity": validity_dir,
+        },
+    )
     from tscobs.report import build_report
 
     costs = _sensor_costs(costs_path) if costs_path else None

@@ -21,6 +21,7 @@ from tscobs.cli.common import (
     _costs_option,
     _not_nan,
     _progress,
+    _refuse_overwrite,
     _runtime,
     _sensor_costs,
     _setup,
@@ -209,6 +210,9 @@ def search_command(
     _check_output(csv_path)
     _check_output(paths_csv)
     _check_distinct(run, problem.name, csv=csv_path, paths_csv=paths_csv)
+    _refuse_overwrite(
+        {"--csv": csv_path, "--paths-csv": paths_csv}, {"--costs": costs_path}
+    )
     check_budget(n_policies, n_rollouts, tail, seed, test)
     from tscobs.search import check_design
     from tscobs.sequential import SequentialDesign

@@ -15,6 +15,7 @@ from tscobs.cli.common import (
     _parse_options,
     _problem_options,
     _progress,
+    _refuse_overwrite,
     _runtime,
     _setup,
 )
@@ -227,6 +228,14 @@ def validate_command(
 
         check_plot_path(plot_path)
     _check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
+    _refuse_overwrite(
+        {"--csv": csv_path, "--plot": plot_path},
+        {},
+        {
+            "the study folder (--run-dir)": root,
+            **{f"--transfer {name}": path for name, path in transfer.items()},
+        },
+    )
     import torch
 
     torch.set_num_threads(1)

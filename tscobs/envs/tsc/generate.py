@@ -71,9 +71,20 @@ def generate(
     """
     if layout not in LAYOUTS:
         raise UnknownNameError(unknown("layout", layout, LAYOUTS))
-    if size < 1 or lanes < 1 or demand <= 0 or end <= 0 or length <= 0 or attach <= 0:
+    import math
+
+    numbers = (size, lanes, demand, end, length, attach)
+    if not all(math.isfinite(float(v)) for v in numbers) or min(numbers) <= 0:
         raise SettingsError(
-            "size, lanes, demand, end, length and attach must all be positive"
+            "size, lanes, demand, end, length and attach must all be positive, "
+            "finite numbers"
+        )
+    if name is not None and (
+        not name or name != Path(name).name or name in (".", "..") or "/" in name
+    ):
+        raise SettingsError(
+            f"--name {name!r} must be a plain file stem (no folder, no '..'), e.g. "
+            "grid3"
         )
     nx, ny = {"single": (1, 1), "arterial": (size, 1), "grid": (size, size)}[layout]
     folder = Path(out_dir)

@@ -1,0 +1,148 @@
+"""No output overwrites an input, and reading changes nothing (issue 30).
+
+Each case exited 0 and destroyed its input before the one rule
+(tscobs.outputs.refuse_overwrite) was applied to every command.
+"""
+
+import sqlite3
+
+import pytest
+
+from tscobs.cli import main
+from tscobs.store import Store
+
+
+def run(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def snapshot(*paths):
+    return {p: p.read_bytes() if p.is_file() else None for p in paths}
+
+
+@pytest.fixture
+def store(tmp_path, capsys):
+    path = tmp_path / "grid.db"
+    code = main(["evaluate", "gridworld", "--mask", "x", "--policies", "40",
+                 "--rollouts", "1", "--db", str(path), "-q"])  # fmt: skip
+    assert code == 0
+    capsys.readouterr()
+    return path
+
+
+def one_line(code, out, err, *words):
+    assert code == 2 and out == "" and err.count("\n") == 1, err
+    assert "Traceback" not in err
+    for w in words:
+        assert w in err, err
+
+
+def test_export_never_writes_over_its_store(capsys, tmp_path, store):
+    target = tmp_path / "rollouts.csv"
+    store.rename(target)
+    before = snapshot(target)
+    one_line(*run(capsys, "export", "--db", str(target), "--out", str(tmp_path)),
+             "which this command reads")  # fmt: skip
+    assert snapshot(target) == before
+
+
+def test_report_never_writes_over_a_log_or_its_costs(capsys, tmp_path, store):
+    log = tmp_path / "run1" / "seed-0" / "log.csv"
+    log.parent.mkdir(parents=True)
+    log.write_text("episode,return\n1,0.0\n")
+    costs = tmp_path / "k.yaml"
+    costs.write_text("sensors: {}\n")
+    before = snapshot(log, costs)
+    runs = str(tmp_path / "run1")
+    one_line(*run(capsys, "report", "--db", str(store), "--runs", runs,
+                  "--out", str(log)), "lies inside")  # fmt: skip
+    one_line(*run(capsys, "report", "--db", str(store), "--costs", str(costs),
+                  "--out", str(costs)), "--costs")  # fmt: skip
+    assert snapshot(log, costs) == before
+
+
+def test_validate_never_writes_into_its_study(capsys, tmp_path):
+    log = tmp_path / "study" / "dqn-100" / "seed-0" / "log.csv"
+    log.parent.mkdir(parents=True)
+    log.write_text("x")
+    for flag in ("--csv", "--plot"):
+        out = log if flag == "--csv" else log.with_suffix(".png")
+        one_line(*run(capsys, "validate", "gridworld", "--no-train", "--no-store",
+                      "--run-dir", str(tmp_path / "study"), flag, str(out)),
+                 "lies inside")  # fmt: skip
+    assert log.read_text() == "x" and not log.with_suffix(".png").exists()
+
+
+def test_a_halving_csv_never_lands_in_its_run_directory(capsys, tmp_path):
+    settings = tmp_path / "halv" / "dqn-110" / "settings.json"
+    settings.parent.mkdir(parents=True)
+    settings.write_text("{}")
+    one_line(*run(capsys, "search", "gridworld", "--scorer", "train", "--algo",
+                  "dqn", "--run-dir", str(tmp_path / "halv"), "--csv",
+                  str(settings)), "lies inside")  # fmt: skip
+    assert settings.read_text() == "{}"
+
+
+def test_a_symlink_or_hard_link_to_the_store_is_the_store(capsys, tmp_path, store):
+    before = snapshot(store)
+    (tmp_path / "link.csv").symlink_to(store)
+    (tmp_path / "hard").mkdir()
+    (tmp_path / "hard" / "rollouts.csv").hardlink_to(store)
+    for out in (tmp_path / "link.csv", tmp_path / "hard" / "rollouts.csv"):
+        one_line(*run(capsys, "evaluate", "gridworld", "--mask", "x", "--policies",
+                      "40", "--rollouts", "1", "--db", str(store), "--csv", str(out),
+                      "-q"), "result store")  # fmt: skip
+    one_line(*run(capsys, "export", "--db", str(store), "--out",
+                  str(tmp_path / "hard")), "which this command reads")  # fmt: skip
+    assert snapshot(store) == before
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        (["--name", "../../../escape"], ["plain file stem"]),
+        (["--demand", "nan"], ["finite"]),
+    ],
+)
+def test_generate_refuses_bad_names_and_numbers_before_writing(
+    capsys, tmp_path, extra, words
+):
+    out = tmp_path / "a" / "b" / "out"
+    one_line(*run(capsys, "networks", "generate", "grid", str(out), *extra), *words)
+    assert not any(tmp_path.rglob("*.xml")) and not out.exists()
+
+
+def test_replaying_a_missing_store_creates_nothing(capsys, tmp_path):
+    path = tmp_path / "none.sqlite"
+    for command in (
+        ["evaluate", "gridworld", "--mask", "x", "--policies", "40"],
+        ["power", "gridworld", "x", "none", "--policies", "40"],
+    ):
+        code, out, err = run(capsys, *command, "--executor", "stored", "--db",
+                             str(path), "-q")  # fmt: skip
+        one_line(code, out, err, "no result store")
+        assert not path.exists()
+
+
+def test_reading_a_store_leaves_the_file_as_it_was(capsys, tmp_path, store):
+    empty = tmp_path / "empty.sqlite"
+    empty.write_bytes(b"")
+    one_line(*run(capsys, "export", "--db", str(empty), "--out", str(tmp_path)),
+             "empty file")  # fmt: skip
+    assert empty.read_bytes() == b""
+    # A store in rollback-journal mode stays in it after export and a replay.
+    with sqlite3.connect(store) as db:
+        db.execute("PRAGMA journal_mode=DELETE")
+    before = snapshot(store)
+    out = tmp_path / "out"
+    out.mkdir()
+    assert main(["export", "--db", str(store), "--out", str(out)]) == 0
+    assert main(["evaluate", "gridworld", "--mask", "x", "--policies", "40",
+                 "--rollouts", "1", "--db", str(store), "--executor", "stored",
+                 "-q"]) == 0  # fmt: skip
+    capsys.readouterr()
+    assert snapshot(store) == before
+    with Store(store, readonly=True) as s:
+        assert len(s.tables()["rollouts"]) == 40
