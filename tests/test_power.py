@@ -55,7 +55,9 @@ def test_power_command_from_a_store(capsys, tmp_path):
     db = str(tmp_path / "s.sqlite")
     args = ["power", "gridworld", "x+y", "x", "--policies", "200", "--db", db, "-q"]
     assert main([*args, "--executor", "stored"]) == 2
-    assert "does not hold mask x+y" in capsys.readouterr().err
+    # A replay reads only: a missing store is an error, not a new empty file.
+    assert "no result store at" in capsys.readouterr().err
+    assert not (tmp_path / "s.sqlite").exists()
     assert (
         main(
             ["compare", "gridworld", "x+y", "x", "--policies", "200", "--db", db, "-q"]

@@ -66,7 +66,7 @@ def export_command(db: str | None, fmt: str, out_dir: str) -> None:
             f"--out ({name}.{fmt})": folder / f"{name}.{fmt}"
             for name in ("rollouts", "searches")
         },
-        {"the store (--db)": path},
+        {"the result store (--db)": path},
     )
     with Store(path, readonly=True) as store:
         tables = store.tables()

@@ -53,7 +53,7 @@ TRAIN_DEFAULTS: dict[tuple[str, str], dict[str, Any]] = {
 
 ONESHOT_DEFAULTS: dict[tuple[str, str], dict[str, int]] = {
     ("gridworld", "dqn"): {"episodes": 400, "eval": 20},
-    ("gridworld", "ppo"): {"episodes": 2000, "eval": 20},
+    ("gridworld", "ppo"): {"episodes": 1000, "eval": 20},
     ("paddle", "dqn"): {"episodes": 600, "eval": 5},
     ("traffic", "dqn"): {"episodes": 200, "eval": 1},
     ("traffic", "ppo"): {"episodes": 200, "eval": 1},

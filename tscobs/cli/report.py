@@ -74,7 +74,7 @@ def report_command(
 
     refuse_overwrite(
         {"--out": out_path},
-        {"the store (--db)": db, "--costs": costs_path},
+        {"the result store (--db)": db, "--costs": costs_path},
         {
             **{f"--runs folder {i + 1}": d for i, d in enumerate(run_dirs)},
             "--validity": validity_dir,
