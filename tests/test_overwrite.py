@@ -146,3 +146,28 @@ def test_reading_a_store_leaves_the_file_as_it_was(capsys, tmp_path, store):
     assert snapshot(store) == before
     with Store(store, readonly=True) as s:
         assert len(s.tables()["rollouts"]) == 40
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["search", "gridworld", "--scorer", "train", "--algo", "dqn", "--eta", "inf"],
+        ["power", "gridworld", "x", "none", "--power", "nan"],
+        ["power", "gridworld", "x", "none", "--effect", "nan"],
+        ["train", "gridworld", "--mask", "x", "--checkpoint-seconds", "nan"],
+        ["search", "gridworld", "--objective", "cheapest", "--margin", "inf"],
+        ["networks", "generate", "grid", "OUT", "--length", "inf"],
+    ],
+)
+def test_a_float_option_refuses_nan_and_infinity_before_any_work(
+    capsys, tmp_path, args
+):
+    args = [str(tmp_path / "out") if a == "OUT" else a for a in args]
+    one_line(*run(capsys, *args), "not a finite number")
+    assert not any(tmp_path.iterdir())
+
+
+def test_a_huge_eta_is_one_rung_not_an_overflow():
+    from tscobs.train.halving import rung_episodes
+
+    assert rung_episodes(2, 4, 1e308) == [2, 4]

@@ -51,8 +51,12 @@ STRATEGIES = ("best", "first")
 
 
 def _not_nan(ctx: click.Context, param: click.Parameter, value: Any) -> Any:
-    if isinstance(value, float) and math.isnan(value):
-        raise click.BadParameter("nan is not a number in the range", ctx, param)
+    """Refuse NaN and infinity where a finite number is meant (every float option)."""
+    for item in value if isinstance(value, tuple) else (value,):
+        if isinstance(item, float) and not math.isfinite(item):
+            raise click.BadParameter(
+                f"{item} is not a finite number; give a number", ctx, param
+            )
     return value
 
 

@@ -16,6 +16,7 @@ from tscobs.cli.common import (
     _check_distinct,
     _check_output,
     _config_option,
+    _not_nan,
     _progress,
     _runtime,
     _setup,
@@ -329,6 +330,7 @@ def compare_command(
     "--power",
     "target",
     type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
+    callback=_not_nan,
     default=0.8,
     show_default=True,
     help="The power wanted.",
@@ -337,6 +339,7 @@ def compare_command(
     "--effect",
     "effects",
     type=click.FloatRange(min=0.0, min_open=True),
+    callback=_not_nan,
     multiple=True,
     help="A tail-mean difference to size for, in return units (repeatable) "
     "[default: the observed one, and 1 %, 2 % and 5 % of the first mask's tail].",

@@ -10,6 +10,7 @@ from typing import Any
 
 import click
 
+from tscobs.cli.common import _not_nan
 from tscobs.cli.format import _json, _table
 from tscobs.errors import SettingsError
 
@@ -110,6 +111,7 @@ def networks_list(as_json: bool) -> None:
 @click.option(
     "--length",
     type=click.FloatRange(min=1.0),
+    callback=_not_nan,
     default=200.0,
     show_default=True,
     help="Metres between junctions.",
@@ -117,6 +119,7 @@ def networks_list(as_json: bool) -> None:
 @click.option(
     "--demand",
     type=click.FloatRange(min=0.0, min_open=True),
+    callback=_not_nan,
     default=600.0,
     show_default=True,
     help="Vehicles per hour.",

@@ -16,6 +16,7 @@ from tscobs.cli.common import (
     _check_distinct,
     _check_output,
     _config_option,
+    _not_nan,
     _parse_options,
     _problem_options,
     _setup,
@@ -124,6 +125,7 @@ TRAIN_METRICS = (
 @click.option(
     "--checkpoint-seconds",
     type=click.FloatRange(min=0.0),
+    callback=_not_nan,
     default=30.0,
     show_default=True,
     help="Least time between checkpoints (one is always written at the end).",

@@ -58,7 +58,10 @@ def rung_episodes(min_episodes: int, max_episodes: int, eta: float) -> list[int]
         )
     out = [int(min_episodes)]
     while out[-1] < max_episodes:
-        nxt = math.ceil(min_episodes * eta ** len(out) - 1e-9)
+        try:
+            nxt = math.ceil(min_episodes * eta ** len(out) - 1e-9)
+        except OverflowError:  # a huge eta: the next rung is the last
+            nxt = int(max_episodes)
         out.append(min(int(max_episodes), max(nxt, out[-1] + 1)))
     return out
 
