@@ -171,3 +171,27 @@ def test_a_huge_eta_is_one_rung_not_an_overflow():
     from tscobs.train.halving import rung_episodes
 
     assert rung_episodes(2, 4, 1e308) == [2, 4]
+
+
+@pytest.mark.parametrize("content", [b"", b"\x00\xff\xfe binary", b"a,b\n1,2\n"])
+def test_validate_on_a_broken_log_is_one_line(capsys, tmp_path, content):
+    log = tmp_path / "study" / "dqn-110" / "seed-0" / "log.csv"
+    log.parent.mkdir(parents=True)
+    log.write_bytes(content)
+    one_line(*run(capsys, "validate", "gridworld", "--no-train", "--no-store",
+                  "--run-dir", str(tmp_path / "study"), "--episodes", "5",
+                  "--last", "2", "--relevance-episodes", "0", "--policies", "40",
+                  "--rollouts", "1"), "not a training log")  # fmt: skip
+    assert log.read_bytes() == content
+
+
+def test_validate_stored_fails_before_any_training(capsys, tmp_path):
+    db = tmp_path / "s.sqlite"
+    Store(db).close()
+    one_line(*run(capsys, "validate", "gridworld", "--executor", "stored", "--db",
+                  str(db), "--run-dir", str(tmp_path / "study"), "--episodes",
+                  "5", "--last", "2", "--relevance-episodes", "0", "--policies",
+                  "40", "--rollouts", "1"), "does not hold")  # fmt: skip
+    assert not (tmp_path / "study").exists() or not any(
+        (tmp_path / "study").rglob("log.csv")
+    )

@@ -200,6 +200,24 @@ class Truth:
         return float(low[0]), float(high[0])
 
 
+def _read_log(path: Path) -> pd.DataFrame:
+    """A seed's ``log.csv``, or one clear error when it is not a readable log."""
+    try:
+        log = pd.read_csv(path)
+    except (OSError, ValueError, UnicodeDecodeError, pd.errors.ParserError) as error:
+        kind = "empty" if isinstance(error, pd.errors.EmptyDataError) else "unreadable"
+        raise RunError(
+            f"{str(path)!r} is {kind}, not a training log (a CSV with an episode "
+            "column); remove that seed's folder to train it again"
+        ) from None
+    if "episode" not in log:
+        raise RunError(
+            f"{str(path)!r} has no 'episode' column: not a training log; remove that "
+            "seed's folder to train it again"
+        )
+    return log
+
+
 def ground_truth(
     root: str | os.PathLike[str],
     algo: str,
@@ -225,7 +243,7 @@ def ground_truth(
         folder = run_dir(root, algo, mask)
         values, seeds = [], []
         for log_path in seed_logs(folder):
-            log = pd.read_csv(log_path)
+            log = _read_log(log_path)
             if len(log) < episodes:
                 continue
             if metric not in log:
@@ -259,7 +277,7 @@ def short_training(
     for mask in masks:
         values = []
         for log_path in seed_logs(run_dir(root, algo, mask)):
-            log = pd.read_csv(log_path)
+            log = _read_log(log_path)
             if len(log) >= need and metric in log:
                 values.append(float(log[metric].iloc[max(0, k - window) : k].mean()))
         if values:

@@ -359,6 +359,20 @@ def run_study(
             f"unknown metric {metric!r}; valid: {', '.join(HIGHER_IS_BETTER)}"
         )
     check_transfer(problem, transfer or {})  # before any training
+    scored = list(dict.fromkeys([*masks, *_untrainable_neighbours(problem, masks)]))
+    from tscobs.executors import StoredOnly
+
+    if train and (executor == "stored" or isinstance(executor, StoredOnly)):
+        # A replay that would fail for a missing rollout fails before hours of
+        # training, not after (the same reads again below cost nothing).
+        from tscobs.evaluate import evaluate_many as replay
+
+        for family in families:
+            replay(
+                family.problem, dict.fromkeys(scored, family.n_policies),
+                family.n_rollouts, seed, family.tail, executor=executor,
+                store=store, cut=cut,
+            )  # fmt: skip
     skipped: list[tuple[str, Mask]] = []
     if train:
         skipped = train_study(
@@ -383,7 +397,6 @@ def run_study(
     # Random policies need no training: their climb may also reach a mask the
     # learners cannot train on (the empty mask of traffic), so every mask of the
     # space that is a neighbour of the study's is scored.
-    scored = list(dict.fromkeys([*masks, *_untrainable_neighbours(problem, masks)]))
     for family in families:
         evaluations = evaluate_many(
             family.problem,
