@@ -195,3 +195,18 @@ def test_validate_stored_fails_before_any_training(capsys, tmp_path):
     assert not (tmp_path / "study").exists() or not any(
         (tmp_path / "study").rglob("log.csv")
     )
+
+
+def test_report_on_damaged_inputs_is_one_line(capsys, tmp_path, store):
+    code, _, err = run(capsys, "search", "gridworld", "--policies", "40",
+                       "--rollouts", "1", "--db", str(store), "-q")  # fmt: skip
+    assert code == 0, err
+    binary = tmp_path / "costs.yaml"
+    binary.write_bytes(b"\x00\xff\xfe\x01")
+    one_line(*run(capsys, "report", "--db", str(store), "--costs", str(binary),
+                  "--out", str(tmp_path / "r.html")), "cannot be read")  # fmt: skip
+    with sqlite3.connect(store) as db:
+        db.execute("UPDATE searches SET settings = '{not json'")
+    one_line(*run(capsys, "report", "--db", str(store), "--out",
+                  str(tmp_path / "r.html")), "not valid JSON")  # fmt: skip
+    assert not (tmp_path / "r.html").exists()

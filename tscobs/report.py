@@ -112,7 +112,13 @@ def recorded_searches(db: PathLike) -> list[RecordedSearch]:
         ).fetchall()
     found = []
     for i, fp, created, settings, result, name, config in rows:
-        s, r, c = (json.loads(text or "{}") for text in (settings, result, config))
+        try:
+            s, r, c = (json.loads(text or "{}") for text in (settings, result, config))
+        except (TypeError, ValueError):
+            raise StoreError(
+                f"{os.fspath(db)}: recorded search {i} is damaged (its settings, "
+                "result or experiment are not valid JSON); give another --search"
+            ) from None
         found.append(RecordedSearch(int(i), fp, str(created), s, r, name or "", c))
     return found
 
@@ -506,7 +512,12 @@ def _validity(folder: PathLike, problem: Problem, result: SearchResult) -> str:
     scores = {m: float(e.tail_mean) for m, e in result.evaluations.items()}
     learners: dict[str, list[dict[str, Any]]] = {}
     for path in sorted(root.glob("*-*/settings.json")):
-        info = json.loads(path.read_text(encoding="utf-8"))
+        try:
+            info = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, ValueError):
+            raise RunError(
+                f"{str(path)!r} is not a run's settings file (not JSON)"
+            ) from None
         learners.setdefault(str(info.get("algo")), []).append(info)
     if not learners:
         return out + '<p class="note">The folder holds no trained mask.</p>'

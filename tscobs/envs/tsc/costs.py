@@ -161,7 +161,12 @@ def load_costs(path: str | os.PathLike[str]) -> SensorCosts:
     if not p.is_file():
         raise CostsError(f"costs file {str(p)!r} does not exist")
     try:
-        data = yaml.safe_load(p.read_text()) or {}
+        data = yaml.safe_load(p.read_text(encoding="utf-8")) or {}
+    except (UnicodeDecodeError, OSError) as error:
+        kind = "not text" if isinstance(error, UnicodeDecodeError) else str(error)
+        raise CostsError(
+            f"costs file {str(p)!r} cannot be read ({kind}): give a YAML file"
+        ) from None
     except yaml.YAMLError as error:
         first = str(error).strip().splitlines()[0]
         raise CostsError(f"costs file {str(p)!r} is not valid YAML: {first}") from None
