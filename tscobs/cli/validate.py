@@ -103,9 +103,10 @@ if TYPE_CHECKING:
     "--oneshot",
     "oneshot_specs",
     multiple=True,
-    help="A one-training scorer, E or E:K (repeatable): per learner, one "
+    help="A one-training scorer, E, E:K or E:K:M (repeatable): per learner, one "
     "mask-conditioned training of E episodes scores every mask by K greedy "
-    "episodes each [K: 1] (docs/validity.md); kept in RUN_DIR/oneshot/.",
+    "episodes each [K: 1]; with M, also halving among its M best masks, replayed "
+    "on the study's runs (docs/validity.md); kept in RUN_DIR/oneshot/.",
 )
 @click.option(
     "--train/--no-train",
@@ -374,16 +375,17 @@ def validate_command(
         click.echo(f"figure written to {plot_path}")
 
 
-def _oneshot_spec(text: str) -> tuple[int, int]:
-    """``E`` or ``E:K`` as (training episodes, evaluation episodes per mask)."""
+def _oneshot_spec(text: str) -> tuple[int, ...]:
+    """``E``, ``E:K`` or ``E:K:M``: training, evaluation episodes, finalists."""
     parts = text.split(":")
     try:
         values = [int(p) for p in parts]
     except ValueError:
         values = []
-    if len(values) not in (1, 2) or min(values, default=0) < 1:
+    if len(values) not in (1, 2, 3) or min(values, default=0) < 1:
         raise SettingsError(
-            f"--oneshot {text!r}: give E or E:K, whole numbers of at least 1 (E "
-            "training episodes, K evaluation episodes per mask), e.g. 200:1"
+            f"--oneshot {text!r}: give E, E:K or E:K:M, whole numbers of at least 1 "
+            "(E training episodes, K evaluation episodes per mask, M finalists "
+            "halved), e.g. 200:1 or 200:1:4"
         )
-    return values[0], values[1] if len(values) == 2 else 1
+    return (values[0], values[1] if len(values) > 1 else 1, *values[2:])

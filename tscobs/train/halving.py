@@ -43,8 +43,37 @@ __all__ = [
     "rung_episodes",
     "schedule",
     "successive_halving",
+    "validated_schedule",
     "write_csv",
 ]
+
+
+VALIDATED = {
+    # problem kind: (min episodes, eta) of the schedule docs/validity.md judged
+    "traffic": (11, 3.0),
+    "paddle": (33, 3.0),
+    "gridworld": (25, 2.0),
+}
+"""The halving schedules the validity studies judged, per kind of problem."""
+
+
+def validated_schedule(problem: Any, algo: str, max_episodes: int) -> tuple[int, float]:
+    """(min episodes, eta) of the schedule validated for ``problem``'s kind.
+
+    Grid world PPO starts at an eighth of its runs (125 of 1,000); elsewhere the
+    table's minimum, capped at ``max_episodes``.
+    """
+    from tscobs.problems.traffic import TrafficProblem
+
+    kind = (
+        "traffic"
+        if isinstance(problem, TrafficProblem)
+        else str(problem.name).split("-")[0]
+    )
+    if kind == "gridworld" and algo == "ppo":
+        return max(1, max_episodes // 8), 2.0
+    low, eta = VALIDATED.get(kind, (25, 2.0))
+    return min(low, max_episodes), eta
 
 
 def rung_episodes(min_episodes: int, max_episodes: int, eta: float) -> list[int]:

@@ -19,6 +19,7 @@ from tscobs.validity.runs import (
     HIGHER_IS_BETTER,
     Truth,
     ground_truth,
+    run_dir,
     short_training,
     train_study,
     training_order,
@@ -182,6 +183,54 @@ def relevance_scores(
     return {m: kept[m.bitstring] for m in masks}
 
 
+def _halve_finalists(
+    problem: Any,
+    finalists: Sequence[Mask],
+    algo: str,
+    root: str | os.PathLike[str],
+    *,
+    seeds: Sequence[int],
+    episodes: int,
+    metric: str,
+    problem_name: str | None,
+    options: Mapping[str, Any] | None,
+) -> tuple[Mask, int]:
+    """Successive halving among the finalists, replayed on the study's own runs.
+
+    The study's runs are the full runs a halving's rungs are prefixes of, so the
+    halving is replayed on a copy of their logs (nothing is trained, the committed
+    folder is not touched), with the schedule validated for the problem
+    (:data:`tscobs.train.halving.VALIDATED`). Returns the chosen mask and the
+    episodes the halving costs (what it would have trained).
+    """
+    import shutil
+
+    from tscobs.train.halving import successive_halving, validated_schedule
+    from tscobs.train.runner import make_settings
+
+    if len(finalists) == 1:
+        return finalists[0], 0
+    min_episodes, eta = validated_schedule(problem, algo, episodes)
+    with tempfile.TemporaryDirectory() as scratch:
+        for m in finalists:
+            source = run_dir(root, algo, m)
+            for path in [
+                source / "settings.json",
+                *sorted(source.glob("seed-*/log.csv")),
+            ]:
+                if path.is_file():
+                    dest = Path(scratch) / path.relative_to(Path(root))
+                    dest.parent.mkdir(parents=True, exist_ok=True)
+                    shutil.copyfile(path, dest)
+        result = successive_halving(
+            problem, list(finalists), algo, root=scratch, min_episodes=min_episodes,
+            max_episodes=episodes, eta=eta, seeds=seeds, metric=metric,
+            settings=make_settings(algo), problem_name=problem_name,
+            options=options,
+        )  # fmt: skip
+    return result.best, result.episodes
+
+
 def study_groups(root: str | os.PathLike[str]) -> list[str] | None:
     """The feature groups a study folder's runs observe from (their settings.json).
 
@@ -309,7 +358,7 @@ def run_study(
     progress: Any = None,
     cut: bool = False,
     transfer: Mapping[str, str | os.PathLike[str]] | None = None,
-    oneshot: Sequence[tuple[int, int]] = (),
+    oneshot: Sequence[tuple[int, ...]] = (),
     batch_size: int | None = None,
 ) -> Study:
     """Train every mask (unless ``train`` is off), score them, judge every scorer.
@@ -344,10 +393,12 @@ def run_study(
             trained values there (free: already paid for), and with two or more,
             ``trained[LEARNER, NAME+NAME]``, the mean of their ranks
             (:func:`transfer_scores`).
-        oneshot: (episodes, evaluation episodes) pairs: per learner, the scorer
-            ``oneshot[LEARNER, E=.., k=..]``, one mask-conditioned training of E
-            episodes that scores every mask (:mod:`tscobs.train.oneshot`), in
-            ``root/oneshot/LEARNER-E``; its cost is E plus k per mask.
+        oneshot: (episodes, evaluation episodes[, finalists]): per learner, the
+            scorer ``oneshot[LEARNER, E=.., k=..]``, one mask-conditioned training
+            of E episodes that scores every mask (:mod:`tscobs.train.oneshot`), in
+            ``root/oneshot/LEARNER-E``; its cost is E plus k per mask. With
+            finalists M, also the choice of successive halving among its M best
+            masks (:func:`_halve_finalists`), its cost added.
         batch_size: policies per rollout task (does not change the numbers; a
             smaller one loses less to a stop).
     """
@@ -477,7 +528,9 @@ def run_study(
             cost[name] = 0
 
     for a in algos:
-        for e, k in oneshot:
+        for spec in oneshot:
+            e, k = spec[0], spec[1]
+            finalists = spec[2] if len(spec) > 2 else 0
             from tscobs.train.oneshot import oneshot as one_training
             from tscobs.train.runner import make_settings
 
@@ -497,6 +550,20 @@ def run_study(
             )
             scores[f"oneshot[{a}, E={e}, k={k}]"] = result.scores()
             cost[f"oneshot[{a}, E={e}, k={k}]"] = result.cost
+            if finalists:
+                name = f"oneshot[{a}, E={e}, k={k}] + halving of {finalists}"
+                chosen, spent = _halve_finalists(
+                    problem, result.ranked()[:finalists], a, root, seeds=seeds,
+                    episodes=episodes, metric=metric, problem_name=problem_name,
+                    options=options,
+                )  # fmt: skip
+                # A choice, not a ranking: the chosen mask first, the rest as the
+                # shared network ranked them.
+                values = dict(result.scores())
+                values[chosen] = max(values.values()) + 1.0
+                scores[name] = values
+                cost[name] = result.cost + spent
+                climbs[name] = chosen
 
     def judged(name: str, a: str) -> bool:
         if name.startswith("oneshot["):
