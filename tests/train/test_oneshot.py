@@ -154,3 +154,21 @@ def test_oneshot_options_are_checked_before_any_work(capsys, tmp_path):
         err = capsys.readouterr().err
         assert code == 2 and err.count("\n") == 1 and message in err, err
     assert not (tmp_path / "x").exists()
+
+
+def test_finalists_are_the_shared_networks_best_and_halving_chooses_among_them(
+    capsys, tmp_path
+):
+    code = main(
+        ["search", "gridworld", "--scorer", "oneshot", "--algo", "dqn",
+         "--shared-episodes", "60", "--eval-episodes", "3", "--finalists", "2",
+         "--run-dir", str(tmp_path / "os"), "--json", "-q"]
+    )  # fmt: skip
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    report = json.loads(out)
+    top2 = [m["mask"] for m in report["masks"][:2]]
+    halved = report["finalists"]
+    assert sorted(halved["settings"]["masks"]) == sorted(top2)
+    assert report["best"] == halved["best"] and report["best"] in top2
+    assert report["episodes_spent"] == 60 + 3 * 8 + halved["episodes"]

@@ -121,6 +121,11 @@ _TRAIN_OPTIONS = [
         "gridworld DQN].",
     ),
     _maybe(
+        "--finalists",
+        "oneshot: then successive halving of short runs of the M best-scored masks "
+        "(the validated schedule) chooses among them [default: none].",
+    ),
+    _maybe(
         "--eval-episodes",
         "oneshot: greedy evaluation episodes per mask [default: 1 on traffic, 20 "
         "on gridworld].",
@@ -139,12 +144,12 @@ TAIL_ONLY = (
 )
 TRAIN_ONLY = (
     *("algo", "masks", "min_episodes", "max_episodes", "eta", "n_seeds"),
-    *("metric", "last", "run_dir", "shared_episodes", "eval_episodes"),
+    *("metric", "last", "run_dir", "shared_episodes", "eval_episodes", "finalists"),
 )
 """Options of the learner-aware scorers."""
 ONLY_FOR = {
     "train": ("min_episodes", "max_episodes", "eta", "n_seeds", "last"),
-    "oneshot": ("shared_episodes", "eval_episodes"),
+    "oneshot": ("shared_episodes", "eval_episodes", "finalists"),
 }
 """Options of one learner-aware scorer only."""
 
@@ -321,6 +326,32 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
             on_phase=on_phase,
         )
     summary = result.to_dict(full_episodes=full)
+    if opts["finalists"] and opts["finalists"] > 1:
+        from tscobs.train.halving import successive_halving, validated_schedule
+
+        low, eta = validated_schedule(problem, opts["algo"], full)
+        seeds = TRAIN_DEFAULTS.get((kind, opts["algo"]), {}).get("seeds", 1)
+        halved = successive_halving(
+            problem,
+            result.ranked()[: opts["finalists"]],
+            opts["algo"],
+            root=root / "finalists",
+            min_episodes=low,
+            max_episodes=full,
+            eta=eta,
+            seeds=range(opts["seed"], opts["seed"] + seeds),
+            metric=metric,
+            settings=make_settings(opts["algo"]),
+            problem_name=opts["problem_name"],
+            options=_problem_options(options, variant, controlled),
+        )
+        summary["finalists"] = {
+            **halved.to_dict(),
+            "run_dir": str(halved.root),
+        }
+        summary["best"], summary["best_bits"] = str(halved.best), halved.best.bitstring
+        summary["episodes_spent"] += halved.episodes
+        summary["cost_share"] = summary["episodes_spent"] / summary["episodes_full"]
     if opts["csv_path"]:
         import pandas as pd
 
@@ -351,8 +382,16 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
             ],
         )
     )
+    if "finalists" in summary:
+        click.echo(
+            f"halving among the {opts['finalists']} best: "
+            + ", ".join(
+                f"{m['mask']} {m['value']:.4g}"
+                for m in summary["finalists"]["rungs"][-1]["masks"]
+            )
+        )
     click.echo(
-        f"best mask: {result.best} [{result.best.bitstring}]; episodes: "
-        f"{result.cost:,} ({summary['cost_share']:.2f} of training every mask to "
-        f"{full})"
+        f"best mask: {summary['best']} [{summary['best_bits']}]; episodes: "
+        f"{summary['episodes_spent']:,} ({summary['cost_share']:.2f} of training "
+        f"every mask to {full})"
     )
