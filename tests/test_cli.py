@@ -16,23 +16,30 @@ def run(capsys, *args):
     return code, out, err
 
 
-@pytest.mark.parametrize(
-    "command",
-    [
-        [],
-        ["evaluate"],
-        ["compare"],
-        ["search"],
-        ["problems"],
-        ["train"],
-        ["curves"],
-        ["literature"],
-    ],
-)
+def _commands():
+    """Every command and subcommand the CLI has, found from the click group."""
+    import click
+
+    from tscobs.cli import cli
+
+    found = [[]]
+
+    def walk(group, prefix):
+        for name, command in group.commands.items():
+            found.append([*prefix, name])
+            if isinstance(command, click.Group):
+                walk(command, [*prefix, name])
+
+    walk(cli, [])
+    return found
+
+
+@pytest.mark.parametrize("command", _commands(), ids=lambda c: " ".join(c) or "tscobs")
 def test_help_on_every_command(capsys, command):
     code, out, _ = run(capsys, *command, "--help")
     assert code == 0
     assert "Usage: tscobs" in out
+    assert len(_commands()) >= 15  # 13 commands and the networks subcommands
 
 
 def test_evaluate_json_matches_the_library(capsys):
