@@ -210,3 +210,11 @@ def test_report_on_damaged_inputs_is_one_line(capsys, tmp_path, store):
     one_line(*run(capsys, "report", "--db", str(store), "--out",
                   str(tmp_path / "r.html")), "not valid JSON")  # fmt: skip
     assert not (tmp_path / "r.html").exists()
+
+
+def test_a_stored_return_that_is_not_a_number_is_one_line(capsys, store):
+    with sqlite3.connect(store) as db:
+        db.execute("UPDATE rollouts SET return = 'lots' WHERE policy = 3")
+    one_line(*run(capsys, "evaluate", "gridworld", "--mask", "x", "--policies",
+                  "40", "--rollouts", "1", "--db", str(store), "--executor",
+                  "stored", "-q"), "not a number")  # fmt: skip

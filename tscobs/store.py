@@ -343,10 +343,18 @@ class Store:
         db = sqlite3.connect(uri, uri=True, timeout=_TIMEOUT)
         try:
             to_write = self._inspect(db)
-            check = db.execute("PRAGMA quick_check").fetchone()
-            if check is None or check[0] != "ok":
+            check = db.execute("PRAGMA quick_check").fetchall()
+            if not check or check[0][0] != "ok":
+                # SQLite lists every problem it found: one line says the first.
+                lines = [
+                    line
+                    for row in check
+                    for line in str(row[0]).splitlines()
+                    if line.strip()
+                ] or ["?"]
+                more = f", and {len(lines) - 1} more" if len(lines) > 1 else ""
                 raise StoreError(
-                    f"{self.path} is damaged ({check[0] if check else '?'}) and was "
+                    f"{self.path} is damaged ({lines[0].strip()}{more}) and was "
                     "left as it is; give another --db path"
                 )
             return to_write
@@ -522,12 +530,20 @@ class Store:
             (fp, mask, n_policies, n_rollouts),
         )
         for policy, rollout, ret, extra in rows:
-            returns[policy, rollout] = ret
-            if extra:
-                for name, value in json.loads(extra).items():
+            try:
+                value = float(ret)
+                found = json.loads(extra).items() if extra else ()
+                for name, m in found:
                     metrics.setdefault(name, np.full((n_policies, n_rollouts), np.nan))[
                         policy, rollout
-                    ] = value
+                    ] = float(m)
+            except (TypeError, ValueError, AttributeError):
+                raise StoreError(
+                    f"{self.path} is damaged: the stored rollout of mask {mask} "
+                    f"(policy {policy}, rollout {rollout}) holds {ret!r}, not a "
+                    "number; give another --db path"
+                ) from None
+            returns[policy, rollout] = value
         return returns, metrics
 
     def save(
