@@ -115,8 +115,16 @@ def main() -> None:
     parser.add_argument("family", choices=["softmax50", "standardized"])
     parser.add_argument("--policies", type=int, default=200)
     parser.add_argument("--json", action="store_true")
+    parser.add_argument(
+        "--no-tail", action="store_true", help="reactivity only (no store needed)"
+    )
     args = parser.parse_args()
     react = reactivity(args.map, args.family)
+    if args.no_tail:
+        for b, r in sorted(react.items()):
+            print(f"{b}  entropy {r['entropy']:.3f}  switches/h "
+                  f"{r['switches_per_hour']:6.1f}")  # fmt: skip
+        return
     tail = tails(args.map, args.family, args.policies)
     bits = sorted(react)
     t = np.array([tail[b] for b in bits])
