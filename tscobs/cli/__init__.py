@@ -40,11 +40,14 @@ __all__ = ["cli", "main"]
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="tscobs")
 def cli() -> None:
-    """Choose an RL agent's observation space without training it.
+    """Choose which observations (sensors) an RL agent needs; measure the trust.
 
-    For each feature mask, tscobs samples random policies, rolls them out, keeps the
-    right tail (best --tail fraction) of their mean returns, and compares masks with a
-    statistical test. Masks are written x+y, as bits (110), none or all.
+    Masks are scored by random-policy tails (search --scorer tail: the paper's
+    method, no training), by the learner's own short training (--scorer train:
+    successive halving), or by one mask-conditioned training (--scorer oneshot), and
+    validate judges each against fully trained agents: on the traffic maps only the
+    learner-aware ones predict them (docs/validity.md). Masks are written x+y, as
+    bits (110), none or all.
     """
 
 
