@@ -26,7 +26,7 @@ for algo in ("dqn", "ppo"):
             if not log.is_file() or len(pd.read_csv(log, usecols=["episode"])) < 100:
                 problems.append(f"{log} is missing or has fewer than 100 episodes")
 protocol = Path("docs/validity_protocol.md").read_text()
-if "*Not yet frozen.*" in protocol:
+if "<!-- not frozen -" + "->" in protocol:
     problems.append("docs/validity_protocol.md still marks a scorer 'not yet frozen'")
 if not Path("runs/grid4x4_softmax50.sqlite").is_file():
     problems.append("runs/grid4x4_softmax50.sqlite does not exist")
@@ -41,12 +41,14 @@ $TSCOBS validate grid4x4 --algo dqn --algo ppo --seeds 2 --episodes 100 \
     --family policy=softmax,temperature=50 --policies 100 --rollouts 1 \
     --db runs/grid4x4_softmax50.sqlite --cut --executor stored \
     --transfer runs/validity/ingolstadt7 --transfer runs/validity/cologne8 \
+    --oneshot 200:1:3 \
     --csv docs/validity_grid4x4.csv --plot docs/validity_grid4x4_dqn.png
 $TSCOBS validate grid4x4 --algo dqn --algo ppo --seeds 2 --episodes 100 \
     --run-dir runs/validity/grid4x4 --no-train \
     --family policy=softmax,temperature=50 --policies 100 --rollouts 1 \
     --db runs/grid4x4_softmax50.sqlite --cut --executor stored \
     --transfer runs/validity/ingolstadt7 --transfer runs/validity/cologne8 \
+    --oneshot 200:1:3 \
     --json -q > docs/validity_grid4x4.json
 {
     echo "["
