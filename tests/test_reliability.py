@@ -92,8 +92,14 @@ def test_two_outputs_with_one_path_are_refused(capsys, tmp_path):
     ("args", "message"),
     [
         (["evaluate", "gridworld", "-m", "x+x"], "group 'x' is listed twice"),
-        (["search", "gridworld", "--alpha", "nan"], "'--alpha': nan is not a finite number"),
-        (["search", "gridworld", "--tail", "nan"], "'--tail': nan is not a finite number"),
+        (
+            ["search", "gridworld", "--alpha", "nan"],
+            "'--alpha': nan is not a finite number",
+        ),
+        (
+            ["search", "gridworld", "--tail", "nan"],
+            "'--tail': nan is not a finite number",
+        ),
         (
             ["evaluate", "gridworld", "-m", "x", "--policies", "1000000000"],
             "1,000,000,000 policies x 10 rollouts need about",

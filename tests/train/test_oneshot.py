@@ -115,7 +115,7 @@ def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path):
             _scores(tmp_path / "cut", grid, progress=stop_after(n),
                     checkpoint_seconds=0.0)  # fmt: skip
     path = next((tmp_path / "cut" / "seed-0").glob("scores-*.json"))
-    assert len(json.loads(path.read_text())["masks"]) == 3  # the fourth was cut
+    assert len(json.loads(path.read_text())["masks"]) == 4  # kept as each was scored
     again, _ = _scores(tmp_path / "cut", grid)
     assert again == whole
 
@@ -172,3 +172,22 @@ def test_finalists_are_the_shared_networks_best_and_halving_chooses_among_them(
     assert sorted(halved["settings"]["masks"]) == sorted(top2)
     assert report["best"] == halved["best"] and report["best"] in top2
     assert report["episodes_spent"] == 60 + 3 * 8 + halved["episodes"]
+
+
+def test_the_evaluations_are_the_same_with_worker_processes(grid, tmp_path):
+    # The masks' evaluations run as executor tasks: serial and in worker processes
+    # they give the same scores (the shared training is the same run, copied).
+    import shutil
+
+    serial, _ = _scores(tmp_path / "serial", grid)
+    shutil.copytree(tmp_path / "serial", tmp_path / "pooled")
+    for scores in (tmp_path / "pooled" / "seed-0").glob("scores-*.json"):
+        scores.unlink()
+    from tscobs.executors import make_executor
+
+    runner = make_executor("process", workers=2)
+    try:
+        pooled, _ = _scores(tmp_path / "pooled", grid, executor=runner)
+    finally:
+        runner.close()
+    assert pooled == serial

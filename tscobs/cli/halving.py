@@ -258,6 +258,12 @@ def _train_search(opts: dict[str, Any]) -> None:
         click.echo(f"{problem.name}: " + halving.report(result, choice))
 
 
+def _closing(runner: Any) -> Any:
+    import contextlib
+
+    return contextlib.closing(runner)
+
+
 def _oneshot_search(opts: dict[str, Any]) -> None:
     """The search by one mask-conditioned training (tscobs.train.oneshot)."""
     from pathlib import Path
@@ -296,7 +302,16 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
 
     torch.set_num_threads(1)
     full = TRAIN_DEFAULTS.get((kind, opts["algo"]), {}).get("max", 200)
-    with _progress(episodes + k * len(masks), opts["quiet"], "episode") as progress:
+    from tscobs.executors import make_executor
+
+    # The masks' evaluations run as tasks of the executor asked for (one per mask).
+    runner = make_executor(
+        opts["executor"], workers=opts["workers"], address=opts.get("address")
+    )
+    with (
+        _closing(runner),
+        _progress(episodes + k * len(masks), opts["quiet"], "episode") as progress,
+    ):
         bar = progress.bar  # type: ignore[attr-defined]
 
         def on_phase(phase: str) -> None:
@@ -324,6 +339,7 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
             options=_problem_options(options, variant, controlled),
             progress=progress,
             on_phase=on_phase,
+            executor=runner,
         )
     summary = result.to_dict(full_episodes=full)
     if opts["finalists"] and opts["finalists"] > 1:

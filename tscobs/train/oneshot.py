@@ -247,6 +247,95 @@ def _write_scores(
         out.temp(path).write_text(json.dumps(record, indent=2) + "\n")
 
 
+class SharedNetwork:
+    """The trained shared network as a problem the executors can run tasks of.
+
+    A task's mask is evaluated by the network, greedy, for each rollout index ``j``
+    on the env seed :func:`eval_seed` (run seed, j): its "returns" are the metric of
+    each evaluation episode. Each worker process loads the network from the run's
+    checkpoint once, so an evaluation is the same wherever it runs.
+    """
+
+    def __init__(
+        self,
+        problem: Any,
+        algo: str,
+        episodes: int,
+        seed: int,
+        settings: Any,
+        reward: str | None,
+        directory: Path,
+        candidates: Sequence[Mask],
+        metric: str,
+    ) -> None:
+        self.problem = problem
+        self.algo = algo
+        self.episodes = int(episodes)
+        self.run_seed = int(seed)
+        self.settings = settings
+        self.reward = reward
+        self.directory = Path(directory).resolve()
+        self.candidates = list(candidates)
+        self.metric = metric
+        self._loaded: Any = None
+
+    @property
+    def name(self) -> str:
+        """The problem's name."""
+        return str(self.problem.name)
+
+    @property
+    def space(self) -> Any:
+        """The problem's feature space."""
+        return self.problem.space
+
+    def config(self) -> dict[str, Any]:
+        """What the evaluations depend on (never stored: nothing keys a store)."""
+        return {"run": str(self.directory), "metric": self.metric}
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_loaded"] = None  # the network and env are rebuilt where unpickled
+        return state
+
+    def close(self) -> None:
+        """Close the env this process opened (if any)."""
+        if self._loaded is not None:
+            self._loaded[1].close()
+            self._loaded = None
+
+    def rollout(
+        self, mask: Mask, policies: Sequence[int], rollouts: Sequence[int], seed: int
+    ) -> Any:
+        """Evaluate ``mask``: one row (the network), one column per rollout index."""
+        import torch
+
+        from tscobs.problems.base import Rollouts
+        from tscobs.train.nets import pad
+        from tscobs.train.runner import learner_from_checkpoint
+
+        if self._loaded is None:
+            torch.set_num_threads(1)
+            self._loaded = learner_from_checkpoint(
+                self.problem, self.algo, self.episodes, self.run_seed, self.settings,
+                self.reward, self.directory, conditioned=self.candidates,
+            )  # fmt: skip
+        learner, env = self._loaded
+        env.set_mask(mask)
+        values = np.zeros((len(policies), len(rollouts)))
+        for j, r in enumerate(rollouts):
+            obs = pad(env.reset(eval_seed(self.run_seed, int(r))), learner.width)
+            total = 0.0
+            while True:
+                step = env.step([int(a) for a in learner.greedy(obs)])
+                total += float(np.sum(step.rewards))
+                obs = pad(step.obs, learner.width)
+                if step.done:
+                    break
+            values[:, j] = _metric_of(step, total, self.metric)
+        return Rollouts(returns=values)
+
+
 def oneshot(
     problem: Any,
     candidates: Sequence[Mask],
@@ -265,6 +354,7 @@ def oneshot(
     checkpoint_seconds: float = 30.0,
     progress: Callable[[int], None] | None = None,
     on_phase: Callable[[str], None] | None = None,
+    executor: Any = None,
 ) -> OneshotResult:
     """Train one mask-conditioned learner, then score every candidate with it.
 
@@ -287,20 +377,15 @@ def oneshot(
         checkpoint_seconds: the least time between the training's checkpoints.
         progress: called with the number of episodes just finished (1 each).
         on_phase: called with ``"train"`` and ``"evaluate"`` as each begins.
+        executor: where the masks' evaluations run (:mod:`tscobs.executors`: a name,
+            ``serial`` by default, or a runner): one task per mask, the same numbers
+            on every executor.
 
     Raises:
         SettingsError: no candidate, a candidate listed twice, or bad counts.
         RunError: the run directory holds another run.
     """
-    import torch
-
-    from tscobs.train.runner import (
-        ALGORITHMS,
-        check_study,
-        learner_from_checkpoint,
-        make_settings,
-        train,
-    )
+    from tscobs.train.runner import ALGORITHMS, check_study, make_settings, train
 
     masks = list(candidates)
     if not masks:
@@ -358,39 +443,22 @@ def oneshot(
     if todo:
         if on_phase is not None:
             on_phase("evaluate")
-        torch.set_num_threads(1)
-        learner, env = learner_from_checkpoint(
-            problem,
-            algo,
-            episodes,
-            seed,
-            settings,
-            reward,
-            directory,
-            conditioned=masks,
-        )
-        try:
-            from tscobs.train.nets import pad
+        from tscobs.executors import running
+        from tscobs.tasks import Task
 
-            for mask in todo:
-                env.set_mask(mask)
-                found: list[float] = []
-                for j in range(eval_episodes):
-                    obs = pad(env.reset(eval_seed(seed, j)), learner.width)
-                    total = 0.0
-                    while True:
-                        step = env.step([int(a) for a in learner.greedy(obs)])
-                        total += float(np.sum(step.rewards))
-                        obs = pad(step.obs, learner.width)
-                        if step.done:
-                            break
-                    found.append(_metric_of(step, total, metric))
+        shared = SharedNetwork(
+            problem, algo, episodes, seed, settings, reward, directory, masks, metric
+        )
+        tasks = [Task(m, (0,), tuple(range(eval_episodes)), int(seed)) for m in todo]
+        try:
+            with running(executor) as runner:
+                for task, result in runner.run(shared, tasks):
+                    done[task.mask.bitstring] = [float(v) for v in result.returns[0]]
+                    _write_scores(path, identity, done)
                     if progress is not None:
-                        progress(1)
-                done[mask.bitstring] = found
-                _write_scores(path, identity, done)
+                        progress(eval_episodes)
         finally:
-            env.close()
+            shared.close()
     elif progress is not None:
         progress(eval_episodes * len(masks))
     per_episode = {m: done[m.bitstring] for m in masks}

@@ -547,6 +547,9 @@ def run_study(
                 settings=make_settings(a),
                 problem_name=problem_name,
                 options=options,
+                # The masks' evaluations are tasks of the study's runner; a replay
+                # (stored) runs those its scores file lacks here.
+                executor=None if isinstance(executor, StoredOnly) else executor,
             )
             scores[f"oneshot[{a}, E={e}, k={k}]"] = result.scores()
             cost[f"oneshot[{a}, E={e}, k={k}]"] = result.cost
