@@ -218,3 +218,17 @@ def test_a_stored_return_that_is_not_a_number_is_one_line(capsys, store):
     one_line(*run(capsys, "evaluate", "gridworld", "--mask", "x", "--policies",
                   "40", "--rollouts", "1", "--db", str(store), "--executor",
                   "stored", "-q"), "not a number")  # fmt: skip
+
+
+def test_report_refuses_a_store_that_every_other_command_refuses(
+    capsys, tmp_path, store
+):
+    code, _, err = run(capsys, "search", "gridworld", "--policies", "40",
+                       "--rollouts", "1", "--db", str(store), "-q")  # fmt: skip
+    assert code == 0, err
+    with sqlite3.connect(store) as db:
+        db.execute("UPDATE meta SET value = '99' WHERE key = 'schema'")
+    one_line(*run(capsys, "report", "--db", str(store), "--out",
+                  str(tmp_path / "r.html")), "newer tscobs")  # fmt: skip
+    one_line(*run(capsys, "export", "--db", str(store), "--out", str(tmp_path)),
+             "newer tscobs")  # fmt: skip

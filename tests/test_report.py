@@ -209,7 +209,7 @@ def test_report_command(capsys, tmp_path, grid_store):
         (["--db", "{grid}", "--search", "9"], "has no search 9"),
         (["--db", "{grid}", "--runs", "{tmp}/nothing"], "does not exist"),
         (["--db", "{text}"], "cannot be read"),
-        (["--db", "{foreign}"], "is not a tscobs result store"),
+        (["--db", "{foreign}"], "of another application"),
     ],
 )
 def test_report_bad_input(capsys, tmp_path, grid_store, args, message):

@@ -87,6 +87,21 @@ class _ReadOnlyStore(Store):
                 db = sqlite3.connect(uri + "?immutable=1", uri=True)
             app_id = int(db.execute("PRAGMA application_id").fetchone()[0])
             names = {r[0] for r in db.execute("SELECT name FROM sqlite_master")}
+            # What every other command refuses, the report refuses too: a newer
+            # schema, another program's file, a damaged one.
+            try:
+                self._inspect(db)
+                check = db.execute("PRAGMA quick_check").fetchone()
+            except StoreError:
+                db.close()
+                raise
+            if check is None or check[0] != "ok":
+                db.close()
+                first = str(check[0]).splitlines()[0] if check else "?"
+                raise StoreError(
+                    f"{self.path} is damaged ({first}) and was left as it is; give "
+                    "another --db path"
+                )
         except sqlite3.Error as error:
             raise StoreError(f"{self.path} cannot be read: {error}") from None
         if app_id != APPLICATION_ID or not {"searches", "experiments"} <= names:
