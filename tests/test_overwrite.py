@@ -232,3 +232,33 @@ def test_report_refuses_a_store_that_every_other_command_refuses(
                   str(tmp_path / "r.html")), "newer tscobs")  # fmt: skip
     one_line(*run(capsys, "export", "--db", str(store), "--out", str(tmp_path)),
              "newer tscobs")  # fmt: skip
+
+
+def _small_files(limit):
+    import resource
+    import signal
+
+    def apply():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write fails instead
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    return apply
+
+
+@pytest.mark.parametrize("command", ["train", "export"])
+def test_a_full_disk_is_one_line(tmp_path, store, command):
+    import subprocess
+    import sys
+
+    args = {
+        "train": ["train", "gridworld", "--mask", "x", "--episodes", "5",
+                  "--run-dir", str(tmp_path / "run"), "-q"],
+        "export": ["export", "--db", str(store), "--out", str(tmp_path)],
+    }[command]  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, "-m", "tscobs", *args], capture_output=True, text=True,
+        preexec_fn=_small_files(2_000), timeout=300,
+    )  # fmt: skip
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
+    assert "disk full" in done.stderr

@@ -70,12 +70,19 @@ def export_command(db: str | None, fmt: str, out_dir: str) -> None:
     )
     with Store(path, readonly=True) as store:
         tables = store.tables()
-    with Outputs() as out:
-        for name, frame in tables.items():
-            target = out.temp(folder / f"{name}.{fmt}")
-            if fmt == "csv":
-                frame.to_csv(target, index=False)
-            else:
-                frame.to_parquet(target, index=False)
+    try:
+        with Outputs() as out:
+            for name, frame in tables.items():
+                target = out.temp(folder / f"{name}.{fmt}")
+                if fmt == "csv":
+                    frame.to_csv(target, index=False)
+                else:
+                    frame.to_parquet(target, index=False)
+    except OSError as error:
+        first = (str(error).strip().splitlines() or ["write failed"])[0]
+        raise OutputError(
+            f"cannot write the tables to {str(folder)!r} ({first}); is the disk "
+            "full? Nothing was written"
+        ) from None
     for name, frame in tables.items():
         click.echo(f"{folder / f'{name}.{fmt}'}: {len(frame)} rows")

@@ -34,6 +34,7 @@ import torch
 
 from tscobs import seeding
 from tscobs.errors import (
+    OutputError,
     RunError,
     SettingsError,
     TrainingError,
@@ -142,16 +143,30 @@ def episode_seed(seed: int, episode: int) -> int:
     return int(state[0] >> np.uint32(1))
 
 
+def _write_failed(path: Path, error: BaseException) -> OutputError:
+    first = (str(error).strip().splitlines() or [type(error).__name__])[0]
+    return OutputError(
+        f"cannot write {str(path)!r} ({first}); is the disk full? The run resumes "
+        "from its last checkpoint when the same command is run again"
+    )
+
+
 def _save(obj: Any, path: Path) -> None:
-    """torch.save, whole or not at all."""
-    with Outputs() as out:
-        torch.save(obj, out.temp(path))
+    """torch.save, whole or not at all (a failed write is one clear error)."""
+    try:
+        with Outputs() as out:
+            torch.save(obj, out.temp(path))
+    except (OSError, RuntimeError) as error:
+        raise _write_failed(path, error) from None
 
 
 def _write_log(rows: list[dict[str, Any]], path: Path) -> None:
     """The episode log as CSV, whole or not at all."""
-    with Outputs() as out:
-        pd.DataFrame(rows).to_csv(out.temp(path), index=False)
+    try:
+        with Outputs() as out:
+            pd.DataFrame(rows).to_csv(out.temp(path), index=False)
+    except OSError as error:
+        raise _write_failed(path, error) from None
 
 
 def _finished_log(
