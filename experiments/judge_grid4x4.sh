@@ -36,20 +36,15 @@ if problems:
     sys.exit(2)
 PY
 
-$TSCOBS validate grid4x4 --algo dqn --algo ppo --seeds 2 --episodes 100 \
-    --run-dir runs/validity/grid4x4 --no-train \
-    --family policy=softmax,temperature=50 --policies 100 --rollouts 1 \
-    --db runs/grid4x4_softmax50.sqlite --cut --executor stored \
-    --transfer runs/validity/ingolstadt7 --transfer runs/validity/cologne8 \
-    --oneshot 200:1:3 \
-    --csv docs/validity_grid4x4.csv --plot docs/validity_grid4x4_dqn.png
-$TSCOBS validate grid4x4 --algo dqn --algo ppo --seeds 2 --episodes 100 \
-    --run-dir runs/validity/grid4x4 --no-train \
-    --family policy=softmax,temperature=50 --policies 100 --rollouts 1 \
-    --db runs/grid4x4_softmax50.sqlite --cut --executor stored \
-    --transfer runs/validity/ingolstadt7 --transfer runs/validity/cologne8 \
-    --oneshot 200:1:3 \
-    --json -q > docs/validity_grid4x4.json
+# The frozen scorers of docs/validity_protocol.md, judged once.
+JUDGE=(validate grid4x4 --algo dqn --algo ppo --seeds 2 --episodes 100
+    --run-dir runs/validity/grid4x4 --no-train
+    --family policy=softmax,temperature=50 --policies 100 --rollouts 1
+    --db runs/grid4x4_softmax50.sqlite --cut --executor stored
+    --transfer runs/validity/ingolstadt7 --transfer runs/validity/cologne8
+    --oneshot 200:1:3)
+$TSCOBS "${JUDGE[@]}" --csv docs/validity_grid4x4.csv --plot docs/validity_grid4x4_dqn.png
+$TSCOBS "${JUDGE[@]}" --json -q > docs/validity_grid4x4.json
 {
     echo "["
     $PY experiments/halving_judge.py grid4x4-dqn --json

@@ -15,7 +15,7 @@ from types import TracebackType
 
 from tscobs.errors import OutputError, TscobsError
 
-__all__ = ["Outputs", "check_writable", "refuse_overwrite"]
+__all__ = ["Outputs", "check_writable", "refuse_overwrite", "same_file"]
 
 
 def check_writable(path: str | os.PathLike[str]) -> Path:
@@ -35,7 +35,7 @@ def check_writable(path: str | os.PathLike[str]) -> Path:
     return target
 
 
-def _same(a: Path, b: Path) -> bool:
+def same_file(a: str | os.PathLike[str], b: str | os.PathLike[str]) -> bool:
     """Whether two paths name one file: the same real path, or a hard link."""
     if os.path.realpath(a) == os.path.realpath(b):
         return True
@@ -72,7 +72,7 @@ def refuse_overwrite(
     named = [(f, Path(p)) for f, p in outputs.items() if p is not None]
     for flag, path in named:
         for other, source in (inputs or {}).items():
-            if source is not None and _same(path, Path(source)):
+            if source is not None and same_file(path, source):
                 raise OutputError(
                     f"{flag} {str(path)!r} is {other} {str(source)!r}, which this "
                     "command reads; writing it would destroy it: give another path"
@@ -85,7 +85,7 @@ def refuse_overwrite(
                 )
     for i, (flag, path) in enumerate(named):
         for other, other_path in named[i + 1 :]:
-            if _same(path, other_path):
+            if same_file(path, other_path):
                 raise OutputError(
                     f"{flag} and {other} both name {str(path)!r}: give each its own "
                     "path"

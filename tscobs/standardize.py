@@ -41,6 +41,7 @@ __all__ = [
     "cached_pilot",
     "check_pilot_episodes",
     "half_entropy_temperature",
+    "make_standardizer",
     "mean_entropy",
 ]
 
@@ -252,6 +253,39 @@ def cached_pilot(
     except OSError:
         pass
     return made
+
+
+def make_standardizer(
+    problem: Any,
+    base_config: Mapping[str, Any],
+    groups: Callable[[], Sequence[Mapping[str, Sequence[int]]]],
+) -> Standardizer:
+    """A problem's :class:`Standardizer`: its pilot, from the cache where it was made.
+
+    ``problem`` has ``standardize`` (the pilot's episodes), ``balance``, ``version``
+    and ``pilot_observations(episodes)``; ``base_config`` is its config without the
+    standardization; ``groups`` gives, per agent, each group's inputs (for balance).
+    """
+    # The pilot's actions are uniform: the policy family plays no part in it.
+    pilot_config = {
+        k: v for k, v in base_config.items() if k not in ("policy", "policy_options")
+    }
+    key = {
+        "config": pilot_config,
+        "version": int(getattr(problem, "version", 1)),
+        "episodes": problem.standardize,
+        "balance": problem.balance,
+    }
+
+    def compute() -> Standardizer:
+        return Standardizer.from_observations(
+            problem.pilot_observations(problem.standardize),
+            problem.standardize,
+            groups(),
+            problem.balance,
+        )
+
+    return cached_pilot(key, compute)
 
 
 # -- a temperature chosen without looking at any result --------------------------------

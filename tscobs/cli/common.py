@@ -14,7 +14,6 @@ that ``tscobs --help`` needs neither NumPy, pandas nor SciPy.
 from __future__ import annotations
 
 import math
-import os
 import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -464,12 +463,9 @@ def _check_output(path: str | None) -> None:
 
 
 def _same_file(a: str, b: str) -> bool:
-    if os.path.realpath(a) == os.path.realpath(b):
-        return True
-    try:
-        return os.path.samefile(a, b)
-    except OSError:
-        return False
+    from tscobs.outputs import same_file
+
+    return same_file(a, b)
 
 
 def _check_distinct(

@@ -326,30 +326,11 @@ class GymProblem:
         if not self.standardize:
             return None
         if self._standardizer is None:
-            from tscobs.fingerprint import problem_version
-            from tscobs.standardize import Standardizer, cached_pilot
+            from tscobs.standardize import make_standardizer
 
-            def compute() -> Standardizer:
-                return Standardizer.from_observations(
-                    self.pilot_observations(self.standardize),
-                    self.standardize,
-                    [self.groups],
-                    self.balance,
-                )
-
-            # The pilot's actions are uniform: the policy family plays no part.
-            pilot_config = {
-                k: v
-                for k, v in self._base_config().items()
-                if k not in ("policy", "policy_options")
-            }
-            key = {
-                "config": pilot_config,
-                "version": problem_version(self),
-                "episodes": self.standardize,
-                "balance": self.balance,
-            }
-            self._standardizer = cached_pilot(key, compute)
+            self._standardizer = make_standardizer(
+                self, self._base_config(), lambda: [self.groups]
+            )
         return self._standardizer
 
     def pilot_observations(self, episodes: int) -> list[np.ndarray]:

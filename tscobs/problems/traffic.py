@@ -156,29 +156,13 @@ class TrafficProblem:
         if not self.standardize:
             return None
         if self._standardizer is None:
-            from tscobs.standardize import Standardizer, cached_pilot
+            from tscobs.standardize import make_standardizer
 
-            def compute() -> Standardizer:
-                return Standardizer.from_observations(
-                    self.pilot_observations(self.standardize),
-                    self.standardize,
-                    [self.env.layout(a) for a in self.env.possible_agents],
-                    self.balance,
-                )
-
-            # The pilot's actions are uniform: the policy family plays no part.
-            pilot_config = {
-                k: v
-                for k, v in self._base_config().items()
-                if k not in ("policy", "policy_options")
-            }
-            key = {
-                "config": pilot_config,
-                "version": self.version,
-                "episodes": self.standardize,
-                "balance": self.balance,
-            }
-            self._standardizer = cached_pilot(key, compute)
+            self._standardizer = make_standardizer(
+                self,
+                self._base_config(),
+                lambda: [self.env.layout(a) for a in self.env.possible_agents],
+            )
         return self._standardizer
 
     def pilot_observations(self, episodes: int) -> list[np.ndarray]:
