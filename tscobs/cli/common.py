@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 import click
 
-from tscobs.errors import OutputError, SettingsError
+from tscobs.errors import SettingsError
 from tscobs.executors import EXECUTORS  # light: a new executor shows up here by itself
 from tscobs.outputs import Outputs, check_writable
 
@@ -462,12 +462,6 @@ def _check_output(path: str | None) -> None:
         check_writable(path)
 
 
-def _same_file(a: str, b: str) -> bool:
-    from tscobs.outputs import same_file
-
-    return same_file(a, b)
-
-
 def _check_distinct(
     run: dict[str, Any] | None, study: str | None = None, **outputs: str | None
 ) -> None:
@@ -477,23 +471,17 @@ def _check_distinct(
     Written after the work, such an output would replace the store (or the other
     output) with itself.
     """
-    named = [(f"--{k.replace('_', '-')}", v) for k, v in outputs.items() if v]
+    from tscobs.outputs import refuse_overwrite
+
+    db = None
     if run is not None and not run.get("no_store"):
         from tscobs.store import default_path
 
         db = str(run.get("db") or default_path(study))
-        for flag, path in named:
-            if _same_file(path, db):
-                raise OutputError(
-                    f"{flag} {path!r} is the result store (--db); writing it would "
-                    "destroy the stored rollouts: give another path"
-                )
-    for i, (flag, path) in enumerate(named):
-        for other, other_path in named[i + 1 :]:
-            if _same_file(path, other_path):
-                raise OutputError(
-                    f"{flag} and {other} both name {path!r}: give each its own path"
-                )
+    refuse_overwrite(
+        {f"--{k.replace('_', '-')}": v for k, v in outputs.items() if v},
+        {"the result store (--db)": db},
+    )
 
 
 def _write_csv(frame: pd.DataFrame, path: str) -> None:
