@@ -69,6 +69,25 @@ class Flaky:
         self.folder.mkdir(parents=True, exist_ok=True)
         (self.folder / f"{name}-{os.getpid()}-{os.urandom(4).hex()}").touch()
 
+    def _claim_failure(self) -> bool:
+        """Take one of the failures left, atomically across processes.
+
+        Two workers can reach the same policy at once (two masks' tasks); checking a
+        count and then marking would let both fail. Each failure is instead a numbered
+        marker created exclusively, so exactly ``failures`` tasks ever fail.
+        """
+        if self.failures < 0:
+            self._mark("fail")
+            return True
+        self.folder.mkdir(parents=True, exist_ok=True)
+        for slot in range(self.failures):
+            try:
+                (self.folder / f"fail-{slot}").touch(exist_ok=False)
+            except FileExistsError:
+                continue
+            return True
+        return False
+
     @property
     def calls(self) -> int:
         """How many tasks have completed, in all processes."""
@@ -81,9 +100,8 @@ class Flaky:
         if (
             self.policy in policies
             and self._count("done") >= self.after
-            and (self.failures < 0 or self._count("fail") < self.failures)
+            and self._claim_failure()
         ):
-            self._mark("fail")
             if self.mode == "exit":
                 os._exit(13)
             raise RuntimeError(f"injected failure on policy {self.policy}")
