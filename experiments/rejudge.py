@@ -21,9 +21,9 @@ from pathlib import Path
 from typing import Any
 
 import tscobs
-from tscobs.envs.tsc.costs import DEFAULT_SENSORS, cheapest_adequate
 from tscobs.errors import TscobsError
 from tscobs.problems.registry import make_problem
+from tscobs.studies.costs import DEFAULT_SENSORS, cheapest_adequate
 
 TAILS = (0.05, 0.15, 0.25, 0.5)
 RULES = {"old": ("welch", "none"), "new": ("paired", "holm")}
@@ -116,7 +116,7 @@ def _compare(problem: Any, masks: list[str], budget: dict[str, Any], store, runn
 
 
 def _literature(store: str) -> dict[str, Any]:
-    from tscobs.envs.tsc.literature import CATALOGUE, GROUPS, rank
+    from tscobs.studies.literature import CATALOGUE, GROUPS, rank
 
     problem = make_problem(
         "ingolstadt7",

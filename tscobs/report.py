@@ -376,9 +376,9 @@ def _chosen(result: SearchResult, figures: bool) -> str:
 
 def _costs(problem: Problem, result: SearchResult, store: Any, costs: Any) -> str:
     from tscobs.budget import Budget
-    from tscobs.envs.tsc.costs import cheapest_adequate, default_costs
     from tscobs.evaluator import Evaluator
     from tscobs.problems.traffic import TrafficProblem
+    from tscobs.studies.costs import cheapest_adequate, default_costs
 
     if costs is None and not isinstance(problem, TrafficProblem):
         return ""
@@ -589,7 +589,7 @@ def build_report(
         runs: training run directories, or folders of them (those of the same
             problem are taken), summarised as the choice's confirmation.
         validity: a validity study folder (``runs/validity/STUDY``).
-        costs: :class:`~tscobs.envs.tsc.costs.SensorCosts` for the cheapest
+        costs: :class:`~tscobs.studies.costs.SensorCosts` for the cheapest
             adequate mask (default: the default costs, for traffic problems).
         problem: the problem, where the store's record cannot rebuild it (one
             defined in Python); its fingerprint must be the search's.

@@ -289,7 +289,7 @@ _costs_option = click.option(
     "costs_path",
     type=click.Path(dir_okay=False),
     help="Sensor costs (YAML: sensors with cost and provides, free groups) "
-    "[default: loop 1, radar 3, camera 4 per approach; see tscobs/envs/tsc/costs.py].",
+    "[default: loop 1, radar 3, camera 4 per approach; see tscobs/studies/costs.py].",
 )
 
 _config_option = click.option(
@@ -509,7 +509,7 @@ def _write_tails(
 
 def _sensor_costs(path: str | None) -> Any:
     """The sensor costs of --costs FILE, else the defaults the groups declare."""
-    from tscobs.envs.tsc.costs import default_costs, load_costs
+    from tscobs.studies.costs import default_costs, load_costs
 
     return load_costs(path) if path else default_costs()
 

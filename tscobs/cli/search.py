@@ -291,7 +291,7 @@ def search_command(
             result.path_frame().to_csv(out.temp(paths_csv), index=False)
     choice = None
     if objective == "cheapest":
-        from tscobs.envs.tsc.costs import cheapest_adequate
+        from tscobs.studies.costs import cheapest_adequate
 
         assert sensor_costs is not None
         choice = cheapest_adequate(
@@ -378,10 +378,10 @@ def literature_command(
     each row is that of "the best space's tail is greater than this one's".
     Example: tscobs literature ingolstadt7 --policies 100 -o end_time=58200
     """
-    from tscobs.envs.tsc.literature import CATALOGUE, GROUPS, rank
     from tscobs.envs.tsc.network import maps
     from tscobs.evaluate import check_budget
     from tscobs.problems.traffic import TrafficProblem
+    from tscobs.studies.literature import CATALOGUE, GROUPS, rank
 
     if map_name not in maps():
         raise UnknownNameError(

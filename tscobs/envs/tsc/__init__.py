@@ -5,10 +5,10 @@
 
 The traffic room: the env (:mod:`.network`, :mod:`.signals`, :mod:`.observations` with
 each feature group and the sensors that can provide it, :mod:`.rewards`,
-:mod:`.metrics`, :mod:`.controllers`, :mod:`.env`) and the traffic-only studies
-(:mod:`.costs`: what a mask costs in sensors; :mod:`.literature`: the literature's
-observation spaces side by side). Names are imported on first use, so that importing
-a light module of this package (costs, observations) loads neither PettingZoo nor SUMO.
+:mod:`.metrics`, :mod:`.controllers`, :mod:`.env`). It knows nothing of the engine; the
+studies that use both (sensor costs, the literature's spaces) are in
+:mod:`tscobs.studies`. Names are imported on first use, so that importing a light
+module of this package (observations) loads neither PettingZoo nor SUMO.
 """
 
 from __future__ import annotations

@@ -113,7 +113,7 @@ class FeatureGroup:
         per_cell: 0 for one value per lane, else the channels per cell (the group
             gives ``per_cell * cells`` values per lane).
         sensors: the kinds of sensor that can provide it (names of
-            :data:`tscobs.envs.tsc.costs.SENSOR_PRICES`); none for a group the
+            :data:`tscobs.studies.costs.SENSOR_PRICES`); none for a group the
             controller knows itself (free). The default sensor costs derive from
             these.
     """

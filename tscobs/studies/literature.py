@@ -30,7 +30,7 @@ from tscobs.features import Mask
 from tscobs.problems.base import Problem
 
 if TYPE_CHECKING:
-    from tscobs.envs.tsc.costs import SensorCosts
+    from tscobs.studies.costs import SensorCosts
 
 __all__ = ["CATALOGUE", "GROUPS", "Entry", "RankRow", "Ranking", "rank"]
 
@@ -209,7 +209,7 @@ def rank(
         tail: the right-tail fraction (default 0.15).
         test: the test of each mask against the best.
         confidence: level of the tail-mean bootstrap intervals.
-        costs: a :class:`~tscobs.envs.tsc.costs.SensorCosts` for a cost column.
+        costs: a :class:`~tscobs.studies.costs.SensorCosts` for a cost column.
         batch_size: policies per task (default 10).
         progress: called with the number of rollouts finished.
         executor: where tasks run (as for :func:`evaluate`).

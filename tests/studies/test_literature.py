@@ -1,7 +1,7 @@
 import numpy as np
 
-from tscobs.envs.tsc.costs import DEFAULT_SENSORS
-from tscobs.envs.tsc.literature import CATALOGUE, GROUPS, rank
+from tscobs.studies.costs import DEFAULT_SENSORS
+from tscobs.studies.literature import CATALOGUE, GROUPS, rank
 
 TABLE_1 = {
     "A": {"occupancy", "wait"},

@@ -1,15 +1,15 @@
 import pytest
 
 import tscobs
-from tscobs.envs.tsc.costs import (
+from tscobs.errors import TscobsError
+from tscobs.features import FeatureSpace
+from tscobs.studies.costs import (
     DEFAULT_SENSORS,
     SensorCosts,
     cheapest_adequate,
     load_costs,
 )
-from tscobs.envs.tsc.literature import GROUPS
-from tscobs.errors import TscobsError
-from tscobs.features import FeatureSpace
+from tscobs.studies.literature import GROUPS
 
 
 def test_a_mask_costs_its_cheapest_sensor_set():
@@ -100,8 +100,8 @@ def test_default_costs_derive_from_what_each_group_declares(monkeypatch):
     import dataclasses
 
     from tscobs.envs.tsc import observations
-    from tscobs.envs.tsc.costs import default_costs
     from tscobs.errors import CostsError
+    from tscobs.studies.costs import default_costs
 
     # The built-in groups give the documented table.
     assert default_costs() == DEFAULT_SENSORS
