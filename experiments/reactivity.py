@@ -85,7 +85,7 @@ def reactivity(name: str, family: str) -> dict[str, dict[str, float]]:
 
 def tails(name: str, family: str, policies: int) -> dict[str, float]:
     """Each mask's tail mean, replayed from the committed store."""
-    from tscobs.evaluate import evaluate_many
+    from tscobs.evaluation import evaluate_many
     from tscobs.store import Store
 
     problem = make_problem(name, _options(name, family))

@@ -30,7 +30,7 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs import stats
-from tscobs.evaluate import compare
+from tscobs.evaluation import compare
 from tscobs.problems.registry import make_problem
 from tscobs.tails import tail_size
 

@@ -17,7 +17,7 @@ import tscobs
 from tscobs import seeding
 from tscobs.budget import Budget
 from tscobs.errors import SettingsError
-from tscobs.evaluate import compare, evaluate
+from tscobs.evaluation import compare, evaluate
 from tscobs.evaluator import Evaluator
 from tscobs.features import FeatureSpace, Mask
 from tscobs.problems.base import Rollouts

@@ -1,5 +1,7 @@
 import functools
 import pickle
+import subprocess
+import sys
 
 import gymnasium as gym
 import numpy as np
@@ -15,6 +17,21 @@ from tscobs.problems.base import GymProblem, MaskObservation
 @pytest.fixture
 def gridworld():
     return tscobs.make_problem("gridworld")
+
+
+def test_the_module_and_the_function_have_different_names():
+    # The module is tscobs.evaluation; tscobs.evaluate is its function, whichever is
+    # imported first (a fresh interpreter, so that nothing is loaded yet).
+    code = (
+        "import tscobs.evaluation as ev; import tscobs; "
+        "assert callable(ev.compare) and callable(ev.evaluate); "
+        "assert tscobs.evaluate is ev.evaluate and tscobs.compare is ev.compare; "
+        "print('ok')"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
+    assert done.stdout.strip() == "ok"
 
 
 def test_evaluation_shapes_and_tail(gridworld):
@@ -202,7 +219,7 @@ def test_fig3_x_plus_y_beats_every_other_mask(gridworld, seed):
 
 
 def test_evaluate_many_gives_what_evaluate_gives_mask_by_mask(gridworld, tmp_path):
-    from tscobs.evaluate import evaluate_many
+    from tscobs.evaluation import evaluate_many
 
     db = tmp_path / "s.sqlite"
     both = evaluate_many(

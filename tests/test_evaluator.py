@@ -8,7 +8,7 @@ import pytest
 import tscobs
 from tscobs.budget import Budget
 from tscobs.errors import TscobsError
-from tscobs.evaluate import compare, evaluate
+from tscobs.evaluation import compare, evaluate
 from tscobs.evaluator import Evaluator
 from tscobs.search import hill_climb
 from tscobs.store import Store

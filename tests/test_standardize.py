@@ -10,7 +10,7 @@ import pytest
 
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.errors import NotStoredError, ProblemError
-from tscobs.evaluate import evaluate
+from tscobs.evaluation import evaluate
 from tscobs.fingerprint import problem_fingerprint
 from tscobs.problems.base import GymProblem
 from tscobs.problems.registry import make_problem

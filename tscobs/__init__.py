@@ -26,7 +26,7 @@ from tscobs.lazy import lazy_names
 
 if TYPE_CHECKING:
     from tscobs.budget import Budget
-    from tscobs.evaluate import Comparison, Evaluation, compare, evaluate
+    from tscobs.evaluation import Comparison, Evaluation, compare, evaluate
     from tscobs.evaluator import Evaluator
     from tscobs.features import FeatureSpace, Mask
     from tscobs.problems import GymProblem, Problem, make_problem
@@ -55,10 +55,10 @@ __all__ = [
 _HOMES = {
     "Budget": "tscobs.budget",
     "Evaluator": "tscobs.evaluator",
-    "Comparison": "tscobs.evaluate",
-    "Evaluation": "tscobs.evaluate",
-    "compare": "tscobs.evaluate",
-    "evaluate": "tscobs.evaluate",
+    "Comparison": "tscobs.evaluation",
+    "Evaluation": "tscobs.evaluation",
+    "compare": "tscobs.evaluation",
+    "evaluate": "tscobs.evaluation",
     "FeatureSpace": "tscobs.features",
     "Mask": "tscobs.features",
     "GymProblem": "tscobs.problems",

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from tscobs.errors import MissingExtraError, OutputError, SettingsError
-from tscobs.evaluate import Evaluation
+from tscobs.evaluation import Evaluation
 from tscobs.outputs import Outputs
 
 __all__ = ["FORMATS", "check_plot_path", "plot_curves", "plot_tails", "plot_validity"]

@@ -29,7 +29,7 @@ from tscobs.errors import (
     UnknownNameError,
     unknown,
 )
-from tscobs.evaluate import Evaluation, Evaluator, Progress, evaluator_for
+from tscobs.evaluation import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
 from tscobs.sequential import DESIGNS, SequentialDesign, z_of

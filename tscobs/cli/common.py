@@ -30,7 +30,7 @@ from tscobs.outputs import Outputs, check_writable
 if TYPE_CHECKING:
     import pandas as pd
 
-    from tscobs.evaluate import Evaluation, Progress
+    from tscobs.evaluation import Evaluation, Progress
     from tscobs.problems.base import Problem
 
 F = TypeVar("F", bound=Callable[..., Any])

@@ -133,7 +133,7 @@ def evaluate_command(
 
     Example: tscobs evaluate gridworld --mask x+y --policies 1000 --rollouts 10 --seed 0
     """
-    from tscobs.evaluate import check_budget, evaluate
+    from tscobs.evaluation import check_budget, evaluate
 
     problem, n_policies, n_rollouts = _setup(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
@@ -230,7 +230,7 @@ def compare_command(
     The p-value of each row is that of "the first mask's tail is greater than this
     mask's" under --test. Example: tscobs compare gridworld x+y x y none x+y+t
     """
-    from tscobs.evaluate import check_budget, compare
+    from tscobs.evaluation import check_budget, compare
 
     problem, n_policies, n_rollouts = _setup(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
@@ -370,7 +370,7 @@ def power_command(
     configs/resco_ingolstadt7_softmax50.yaml --db runs/ingolstadt7_softmax50.sqlite
     --executor stored
     """
-    from tscobs.evaluate import check_budget
+    from tscobs.evaluation import check_budget
     from tscobs.power import measure, paired_power, policies_needed
 
     problem, n_policies, n_rollouts = _setup(
@@ -379,7 +379,7 @@ def power_command(
     parsed = [problem.space.mask(m) for m in masks]
     check_budget(n_policies, n_rollouts, tail, seed, "paired")
     total = len(set(parsed)) * n_policies * n_rollouts
-    from tscobs.evaluate import evaluate_many
+    from tscobs.evaluation import evaluate_many
 
     with (
         _runtime(run, problem.name) as (runner, db),

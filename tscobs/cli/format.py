@@ -18,7 +18,7 @@ import click
 if TYPE_CHECKING:
     import pandas as pd
 
-    from tscobs.evaluate import Evaluation
+    from tscobs.evaluation import Evaluation
     from tscobs.features import Mask
     from tscobs.problems.base import Problem
     from tscobs.search import SearchResult, Step

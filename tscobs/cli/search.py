@@ -190,7 +190,7 @@ def search_command(
         return _train_search(ctx.params)
     if scorer == "oneshot":
         return _oneshot_search(ctx.params)
-    from tscobs.evaluate import check_budget
+    from tscobs.evaluation import check_budget
     from tscobs.search import hill_climb
 
     problem, n_policies, n_rollouts = _setup(
@@ -379,7 +379,7 @@ def literature_command(
     Example: tscobs literature ingolstadt7 --policies 100 -o end_time=58200
     """
     from tscobs.envs.tsc.network import maps
-    from tscobs.evaluate import check_budget
+    from tscobs.evaluation import check_budget
     from tscobs.problems.traffic import TrafficProblem
     from tscobs.studies.literature import CATALOGUE, GROUPS, rank
 

@@ -253,7 +253,7 @@ def cheapest_adequate(
     """The cheapest evaluated mask whose tail is not significantly worse than the best.
 
     Args:
-        evaluations: mask -> its :class:`~tscobs.evaluate.Evaluation` (policy means
+        evaluations: mask -> its :class:`~tscobs.evaluation.Evaluation` (policy means
             and tail fraction are read from it).
         costs: the sensor costs.
         test: one of :data:`tscobs.stats.TESTS` (default ``paired``).

@@ -25,7 +25,7 @@ from tscobs import stats
 from tscobs.budget import Budget
 from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError, SettingsError
-from tscobs.evaluate import Evaluation, Evaluator, Progress, evaluator_for
+from tscobs.evaluation import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.features import Mask
 from tscobs.problems.base import Problem
 

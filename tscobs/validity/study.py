@@ -402,7 +402,7 @@ def run_study(
         batch_size: policies per rollout task (does not change the numbers; a
             smaller one loses less to a stop).
     """
-    from tscobs.evaluate import evaluate_many
+    from tscobs.evaluation import evaluate_many
     from tscobs.search import hill_climb
 
     if metric not in HIGHER_IS_BETTER:
@@ -416,7 +416,7 @@ def run_study(
     if train and (executor == "stored" or isinstance(executor, StoredOnly)):
         # A replay that would fail for a missing rollout fails before hours of
         # training, not after (the same reads again below cost nothing).
-        from tscobs.evaluate import evaluate_many as replay
+        from tscobs.evaluation import evaluate_many as replay
 
         for family in families:
             replay(
