@@ -21,7 +21,7 @@ import sys
 
 RANDOM = """
 import random, sys, time
-from tscobs.envs.tsc.env import TrafficSignalEnv
+from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
 env = TrafficSignalEnv(sys.argv[1], None, "phase+approach+wait+queue+speed",
                        reward="wait_norm")
 rng = random.Random(0)

@@ -33,8 +33,8 @@ def networks_group() -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 def networks_list(as_json: bool) -> None:
     """List the RESCO maps: controlled signals, lanes, green phases and timing."""
-    from tscobs.envs.tsc.env import TrafficSignalEnv
     from tscobs.envs.tsc.network import maps, scenario
+    from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
 
     rows: list[dict[str, Any]] = []
     for name in maps():

@@ -226,7 +226,7 @@ class TrafficProblem:
         return self.reward in NONPOSITIVE_REWARDS
 
     def _make_env(self, groups: Sequence[str], reward: str) -> Any:
-        from tscobs.envs.tsc.env import TrafficSignalEnv
+        from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
 
         return TrafficSignalEnv(
             self.map,

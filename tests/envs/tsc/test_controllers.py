@@ -48,7 +48,7 @@ def test_adaptive_controllers_beat_random_switching(arterial):
 
 
 def test_fixed_runs_the_networks_own_programs(arterial):
-    from tscobs.envs.tsc.env import TrafficSignalEnv
+    from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
 
     env = TrafficSignalEnv(scenario_of(arterial), keep_programs=True, end_time=100)
     try:

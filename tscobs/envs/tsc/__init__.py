@@ -5,10 +5,11 @@
 
 The traffic room: the env (:mod:`.network`, :mod:`.signals`, :mod:`.observations` with
 each feature group and the sensors that can provide it, :mod:`.rewards`,
-:mod:`.metrics`, :mod:`.controllers`, :mod:`.env`). It knows nothing of the engine; the
-studies that use both (sensor costs, the literature's spaces) are in
-:mod:`tscobs.studies`. Names are imported on first use, so that importing a light
-module of this package (observations) loads neither PettingZoo nor SUMO.
+:mod:`.metrics`, :mod:`.controllers`, :mod:`.traffic_env` and PettingZoo's
+:mod:`.constructors`). It knows nothing of the engine; the studies that use both
+(sensor costs, the literature's spaces) are in :mod:`tscobs.studies`. Names are
+imported on first use, so that importing a light module of this package
+(observations) loads neither PettingZoo nor SUMO.
 """
 
 from __future__ import annotations
@@ -18,8 +19,9 @@ from typing import TYPE_CHECKING
 from tscobs.lazy import lazy_names
 
 if TYPE_CHECKING:
-    from tscobs.envs.tsc.env import TrafficSignalEnv, env, parallel_env, raw_env
+    from tscobs.envs.tsc.constructors import env, parallel_env, raw_env
     from tscobs.envs.tsc.network import Scenario, custom, maps, scenario
+    from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
 
 __all__ = [
     "Scenario",
@@ -33,10 +35,10 @@ __all__ = [
 ]
 
 _HOMES = {
-    "TrafficSignalEnv": "tscobs.envs.tsc.env",
-    "env": "tscobs.envs.tsc.env",
-    "parallel_env": "tscobs.envs.tsc.env",
-    "raw_env": "tscobs.envs.tsc.env",
+    "TrafficSignalEnv": "tscobs.envs.tsc.traffic_env",
+    "env": "tscobs.envs.tsc.constructors",
+    "parallel_env": "tscobs.envs.tsc.constructors",
+    "raw_env": "tscobs.envs.tsc.constructors",
     "Scenario": "tscobs.envs.tsc.network",
     "custom": "tscobs.envs.tsc.network",
     "maps": "tscobs.envs.tsc.network",

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from tscobs.envs.tsc import sumo
-from tscobs.envs.tsc.env import TrafficSignalEnv
+from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
 from tscobs.errors import UnknownNameError, unknown
 
 __all__ = ["CONTROLLERS", "simulate"]

@@ -6,7 +6,8 @@ red get ``y``) for ``yellow_length`` seconds, then the new green for the rest of
 step; a signal that keeps its green keeps it all step. Signals that are not controlled
 run their own programs. An episode runs from the scenario's start to its end time
 (360 decisions on ingolstadt7) and then every agent is truncated; the last ``infos``
-carry the episode's metrics (:mod:`.metrics`).
+carry the episode's metrics (:mod:`.metrics`). PettingZoo's constructors for it
+(``parallel_env``, ``env``, ``raw_env``) are in :mod:`.constructors`.
 """
 
 from __future__ import annotations
@@ -26,19 +27,18 @@ from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
 
 from tscobs.envs.tsc import metrics as metrics_mod
 from tscobs.envs.tsc import observations, rewards, sumo
-from tscobs.envs.tsc.network import Scenario, custom, scenario
+from tscobs.envs.tsc.network import Scenario, scenario
 from tscobs.envs.tsc.observations import VEHICLES, Measurement, Tracker
 from tscobs.envs.tsc.signals import build_signal
 from tscobs.errors import (
     EnvStateError,
     ProblemError,
-    ScenarioError,
     SignalError,
     TscobsError,
     UnknownNameError,
 )
 
-__all__ = ["TrafficSignalEnv", "parallel_env"]
+__all__ = ["TrafficSignalEnv"]
 
 _LIBSUMO_OWNER: weakref.ReferenceType[TrafficSignalEnv] | None = None
 
@@ -544,63 +544,3 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
 
     def render(self) -> None:
         """SUMO's GUI draws itself (``render_mode="human"``); nothing to do here."""
-
-
-def raw_env(**kwargs: Any) -> Any:
-    """The traffic env as a PettingZoo AEC env (agents act one after another).
-
-    Made from :func:`parallel_env` (same options) with PettingZoo's converter.
-    """
-    from pettingzoo.utils.conversions import (  # type: ignore[import-untyped]
-        parallel_to_aec,
-    )
-
-    return parallel_to_aec(parallel_env(**kwargs))
-
-
-def env(**kwargs: Any) -> Any:
-    """PettingZoo's usual AEC constructor: :func:`raw_env` (order-enforced)."""
-    return raw_env(**kwargs)
-
-
-def parallel_env(
-    map: str | Scenario = "ingolstadt7",
-    controlled: Sequence[str] | None = None,
-    features: str | Sequence[str] = "resco",
-    reward: str = "wait",
-    seed: int = 0,
-    *,
-    net: str | os.PathLike[str] | None = None,
-    routes: str | os.PathLike[str] | Sequence[str | os.PathLike[str]] | None = None,
-    step_length: int = 10,
-    yellow_length: int = 3,
-    start_time: int = 0,
-    end_time: int | None = None,
-    **kwargs: Any,
-) -> TrafficSignalEnv:
-    """Make the traffic env for a RESCO map, or for any ``net`` + ``routes`` files.
-
-    Example:
-        ``parallel_env(map="ingolstadt7", features="phase+wait+queue")``;
-        ``parallel_env(net="my.net.xml", routes="my.rou.xml", end_time=1800)``.
-
-    See :class:`TrafficSignalEnv` for the other options.
-    """
-    if net is not None or routes is not None:
-        if net is None or routes is None:
-            raise ScenarioError("give both net and routes for a custom scenario")
-        route_list = (
-            [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
-        )
-        map = custom(
-            net,
-            route_list,
-            step_length=step_length,
-            yellow_length=yellow_length,
-            start_time=start_time,
-            end_time=end_time if end_time is not None else 3600,
-        )
-        end_time = None
-    return TrafficSignalEnv(
-        map, controlled, features, reward=reward, seed=seed, end_time=end_time, **kwargs
-    )

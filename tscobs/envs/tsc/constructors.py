@@ -1,0 +1,78 @@
+"""PettingZoo's constructors of the traffic env: ``parallel_env``, ``env``, ``raw_env``.
+
+:func:`parallel_env` makes a :class:`~tscobs.envs.tsc.traffic_env.TrafficSignalEnv`
+for a RESCO map or for any ``net`` + ``routes`` files; :func:`raw_env` and :func:`env`
+make the AEC form of it (agents act one after another).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from typing import Any
+
+from tscobs.envs.tsc.network import Scenario, custom
+from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
+from tscobs.errors import ScenarioError
+
+__all__ = ["env", "parallel_env", "raw_env"]
+
+
+def raw_env(**kwargs: Any) -> Any:
+    """The traffic env as a PettingZoo AEC env (agents act one after another).
+
+    Made from :func:`parallel_env` (same options) with PettingZoo's converter.
+    """
+    from pettingzoo.utils.conversions import (  # type: ignore[import-untyped]
+        parallel_to_aec,
+    )
+
+    return parallel_to_aec(parallel_env(**kwargs))
+
+
+def env(**kwargs: Any) -> Any:
+    """PettingZoo's usual AEC constructor: :func:`raw_env` (order-enforced)."""
+    return raw_env(**kwargs)
+
+
+def parallel_env(
+    map: str | Scenario = "ingolstadt7",
+    controlled: Sequence[str] | None = None,
+    features: str | Sequence[str] = "resco",
+    reward: str = "wait",
+    seed: int = 0,
+    *,
+    net: str | os.PathLike[str] | None = None,
+    routes: str | os.PathLike[str] | Sequence[str | os.PathLike[str]] | None = None,
+    step_length: int = 10,
+    yellow_length: int = 3,
+    start_time: int = 0,
+    end_time: int | None = None,
+    **kwargs: Any,
+) -> TrafficSignalEnv:
+    """Make the traffic env for a RESCO map, or for any ``net`` + ``routes`` files.
+
+    Example:
+        ``parallel_env(map="ingolstadt7", features="phase+wait+queue")``;
+        ``parallel_env(net="my.net.xml", routes="my.rou.xml", end_time=1800)``.
+
+    See :class:`TrafficSignalEnv` for the other options.
+    """
+    if net is not None or routes is not None:
+        if net is None or routes is None:
+            raise ScenarioError("give both net and routes for a custom scenario")
+        route_list = (
+            [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
+        )
+        map = custom(
+            net,
+            route_list,
+            step_length=step_length,
+            yellow_length=yellow_length,
+            start_time=start_time,
+            end_time=end_time if end_time is not None else 3600,
+        )
+        end_time = None
+    return TrafficSignalEnv(
+        map, controlled, features, reward=reward, seed=seed, end_time=end_time, **kwargs
+    )
