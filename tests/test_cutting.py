@@ -189,6 +189,28 @@ def test_cutting_where_it_is_not_exact_is_refused():
     assert all(row.evaluation.n_cut == 0 for row in result.rows)
 
 
+def test_the_capabilities_are_protocols_the_problems_satisfy(monkeypatch):
+    from tscobs.envs.tsc import rewards
+    from tscobs.problems import CuttableProblem, TrainableProblem, can_cut
+    from tscobs.problems.traffic import TrafficProblem
+
+    drain = DrainProblem()
+    assert isinstance(drain, CuttableProblem) and can_cut(drain)
+    assert not isinstance(drain, TrainableProblem)
+    grid = tscobs.make_problem("gridworld")
+    assert isinstance(grid, TrainableProblem) and not can_cut(grid)
+
+    class Declined(DrainProblem):
+        rewards_at_most_zero = False  # the capability, declared absent
+
+    assert isinstance(Declined(), CuttableProblem) and not can_cut(Declined())
+    # The traffic problem can be cut only under a reward that is never positive.
+    served = rewards.Reward("served", lambda m: 1.0, frozenset())
+    monkeypatch.setitem(rewards.REWARDS, "served", served)
+    assert can_cut(TrafficProblem("ingolstadt7", reward="wait"))
+    assert not can_cut(TrafficProblem("ingolstadt7", reward="served"))
+
+
 CUT = ["--cut"]
 
 

@@ -34,7 +34,7 @@ from tscobs import stats
 from tscobs.budget import Budget, check_budget, tasks
 from tscobs.errors import SettingsError
 from tscobs.features import Mask, MaskLike
-from tscobs.problems.base import Problem
+from tscobs.problems.base import Problem, can_cut
 from tscobs.tails import tail_size
 from tscobs.tasks import Task
 
@@ -215,7 +215,7 @@ class Evaluator:
         known: Mapping[Mask, Evaluation] | None = None,
         cut: bool | None = None,
     ) -> None:
-        can = bool(getattr(problem, "rewards_at_most_zero", False))
+        can = can_cut(problem)
         if cut and not can:
             raise SettingsError(
                 f"episodes of problem {problem.name} cannot be cut: its rewards are "

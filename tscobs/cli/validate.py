@@ -165,6 +165,7 @@ def validate_command(
     left out.
     """
     from tscobs.evaluation import check_budget
+    from tscobs.problems.base import can_cut
     from tscobs.problems.registry import make_problem
     from tscobs.validity import HIGHER_IS_BETTER, Family, run_study, trainable
 
@@ -247,7 +248,7 @@ def validate_command(
 
     # Whole episodes unless --cut is asked for: the mean scorer needs them.
     cut = bool(run.get("cut"))
-    if cut and not getattr(problem, "rewards_at_most_zero", False):
+    if cut and not can_cut(problem):
         raise SettingsError(
             f"--cut: the episodes of {problem.name} cannot be cut (its rewards are not "
             "declared to be <= 0); leave out --cut"

@@ -2,19 +2,25 @@
 
 from tscobs.problems.base import (
     BatchedEnv,
+    CuttableProblem,
     GymProblem,
     MaskObservation,
     Problem,
     Rollouts,
+    TrainableProblem,
+    can_cut,
 )
 from tscobs.problems.registry import PROBLEMS, make_problem
 
 __all__ = [
     "PROBLEMS",
     "BatchedEnv",
+    "CuttableProblem",
     "GymProblem",
     "MaskObservation",
     "Problem",
     "Rollouts",
+    "TrainableProblem",
+    "can_cut",
     "make_problem",
 ]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import gymnasium as gym
 import numpy as np
@@ -20,13 +20,19 @@ from tscobs.errors import ProblemError
 from tscobs.features import FeatureSpace, Mask, MaskLike
 from tscobs.policies import PolicyFamily, make_policy, repeat
 
+if TYPE_CHECKING:
+    from tscobs.problems.training import TrainingEnv
+
 __all__ = [
     "BatchedEnv",
+    "CuttableProblem",
     "GymProblem",
     "MaskObservation",
     "Problem",
     "Rollouts",
     "RunningEnv",
+    "TrainableProblem",
+    "can_cut",
 ]
 
 
@@ -77,18 +83,55 @@ class Problem(Protocol):
         ...
 
 
-# A problem whose rewards are never positive may say so with a class attribute
-#     rewards_at_most_zero = True
-# and accept rollout(..., cut_below=VALUE): it may then stop a policy's episodes once
-# its mean return is sure to end below VALUE, return those upper bounds, and mark the
-# policy's rows with a "cut" metric of 1 (0 on the others). The Evaluator uses this
-# to skip episodes that cannot change a tail (tscobs.evaluator).
-#
-# A problem that can also be trained has a method
-#     training_env(mask, reward=None) -> tscobs.train.envs.TrainingEnv
-# that builds its env observing the mask's groups only (tscobs.train.training_env
-# asks for it). It is not part of the Problem protocol: a problem that is only
-# searched needs none.
+@runtime_checkable
+class CuttableProblem(Problem, Protocol):
+    """A problem whose episodes the Evaluator may cut: its rewards are never positive.
+
+    Where ``rewards_at_most_zero`` is true (a class attribute or a property),
+    ``rollout(..., cut_below=VALUE)`` may stop a policy's episodes once its mean return
+    is sure to end below ``VALUE``, return those upper bounds, and mark the policy's
+    rows with a ``cut`` metric of 1 (0 on the others). The Evaluator uses this to skip
+    episodes that cannot change a tail (:mod:`tscobs.evaluator`); :func:`can_cut`
+    says whether a problem allows it.
+    """
+
+    @property
+    def rewards_at_most_zero(self) -> bool:
+        """Whether every reward is <= 0 (the return so far bounds the final one)."""
+        ...
+
+    def rollout(
+        self,
+        mask: Mask,
+        policies: Sequence[int],
+        rollouts: Sequence[int],
+        seed: int,
+        *,
+        cut_below: float | None = None,
+    ) -> Rollouts:
+        """As :meth:`Problem.rollout`; with ``cut_below``, hopeless policies are cut."""
+        ...
+
+
+def can_cut(problem: Problem) -> bool:
+    """Whether the Evaluator may cut the problem's episodes (a CuttableProblem)."""
+    return isinstance(problem, CuttableProblem) and bool(problem.rewards_at_most_zero)
+
+
+@runtime_checkable
+class TrainableProblem(Problem, Protocol):
+    """A problem that can also be trained (``tscobs train``, the validity studies).
+
+    It is not part of :class:`Problem`: a problem that is only searched needs none.
+    """
+
+    def training_env(self, mask: MaskLike, reward: str | None = None) -> TrainingEnv:
+        """Its env observing the mask's groups only, as a trainer steps it.
+
+        ``reward`` names the env's reward where the problem offers several; ``None``
+        for the problem's own (:func:`tscobs.train.training_env` asks for this).
+        """
+        ...
 
 
 class BatchedEnv(Protocol):
@@ -183,7 +226,7 @@ def _describe(env: Any) -> dict[str, Any]:
     return out
 
 
-class GymProblem:
+class GymProblem(TrainableProblem):
     """Any Gymnasium env with a Box observation and a Discrete action, as a Problem.
 
     Args:
@@ -371,7 +414,7 @@ class GymProblem:
         chosen = [i for g in m.groups for i in self.groups[g]]
         return np.array(sorted(self.fixed + chosen), dtype=np.intp)
 
-    def training_env(self, mask: MaskLike, reward: str | None = None) -> Any:
+    def training_env(self, mask: MaskLike, reward: str | None = None) -> TrainingEnv:
         """The env for a trainer: one agent that observes the mask's indices.
 
         Raises:

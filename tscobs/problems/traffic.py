@@ -23,9 +23,9 @@ import numpy as np
 from tscobs import seeding
 from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError
-from tscobs.features import FeatureSpace, Mask
+from tscobs.features import FeatureSpace, Mask, MaskLike
 from tscobs.policies import PolicyFamily, make_policy
-from tscobs.problems.base import Rollouts
+from tscobs.problems.base import CuttableProblem, Rollouts, TrainableProblem
 from tscobs.problems.training import Step, TrainingEnv
 
 __all__ = ["METRICS", "TrafficProblem", "TrafficTrainingEnv"]
@@ -37,7 +37,7 @@ NONPOSITIVE_REWARDS = ("wait", "wait_norm")
 """The env's rewards that are never positive (minus waiting time)."""
 
 
-class TrafficProblem:
+class TrafficProblem(CuttableProblem, TrainableProblem):
     """Random-policy rollouts on the traffic env.
 
     Args:
@@ -247,7 +247,7 @@ class TrafficProblem:
             self._env = self._make_env(self.groups, self.reward)
         return self._env
 
-    def training_env(self, mask: Mask | str, reward: str | None = None) -> Any:
+    def training_env(self, mask: MaskLike, reward: str | None = None) -> TrainingEnv:
         """The env for a trainer: one agent per signal, the mask's groups observed.
 
         Args:
