@@ -281,3 +281,53 @@ def test_cli_process_executor(capsys):
     rows = json.loads(capsys.readouterr().out)["rows"]
     ev = tscobs.evaluate(tscobs.make_problem("gridworld"), "x", 100, 2, 0)
     assert rows[1]["tail_mean"] == pytest.approx(ev.tail_mean)
+
+
+def test_the_package_has_one_process_pool():
+    """Every worker process of the package is started by executors.processes."""
+    import ast
+    from pathlib import Path
+
+    root = Path(tscobs.__file__).parent
+    starters = {"ProcessPoolExecutor", "Process", "Pool"}
+    found = []
+    for path in sorted(root.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Call):
+                name = getattr(node.func, "attr", getattr(node.func, "id", None))
+                if name in starters:
+                    found.append(f"{path.relative_to(root)}:{node.lineno}")
+    assert found and all(f.startswith("executors/processes.py") for f in found), found
+
+
+def test_a_job_reports_progress_from_its_worker(gridworld):
+    from tscobs.executors.base import Job
+
+    jobs = [Counting(n) for n in (3, 5)]
+    assert isinstance(jobs[0], Job)
+    seen: list[tuple[int, int]] = []
+    runner = Processes(workers=2)
+    try:
+        results = dict(
+            runner.run(gridworld, jobs, lambda job, item: seen.append((job.n, item)))
+        )
+    finally:
+        runner.close()
+    assert {job.n: r for job, r in results.items()} == {3: 3, 5: 5}
+    assert sorted(seen) == [(3, i) for i in range(3)] + [(5, i) for i in range(5)]
+
+
+class Counting:
+    """A job that reports 0..n-1 and returns n (with its worker's problem's name)."""
+
+    def __init__(self, n):
+        self.n = n
+
+    def describe(self):
+        return f"counting to {self.n}"
+
+    def run(self, problem, report):
+        assert problem.name == "gridworld"
+        for i in range(self.n):
+            report(i)
+        return self.n

@@ -168,20 +168,13 @@ class TaskFailedError(ExecutorError):
     """A task failed on every try.
 
     Args:
-        task: the :class:`~tscobs.tasks.Task` (its mask, policies and seed are named).
+        task: the :class:`~tscobs.tasks.Task` or job (its ``describe()`` names it).
         tries: how often it was tried.
         cause: the last failure.
     """
 
     def __init__(self, task: Any, tries: int, cause: BaseException | str) -> None:
-        policies = task.policies
-        span = (
-            f"{policies[0]}..{policies[-1]}" if len(policies) > 1 else str(policies[0])
-        )
-        super().__init__(
-            f"task failed {tries} times: mask {task.mask} ({task.mask.bitstring}), "
-            f"policies {span}, seed {task.seed}: {cause}"
-        )
+        super().__init__(f"task failed {tries} times: {task.describe()}: {cause}")
         self.task = task
 
 

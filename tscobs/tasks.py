@@ -28,3 +28,14 @@ class Task:
     def size(self) -> int:
         """The number of rollouts in the task."""
         return len(self.policies) * len(self.rollouts)
+
+    def describe(self) -> str:
+        """The task in words: its mask, policies and seed (for error messages)."""
+        policies = self.policies
+        span = (
+            f"{policies[0]}..{policies[-1]}" if len(policies) > 1 else str(policies[0])
+        )
+        return (
+            f"mask {self.mask} ({self.mask.bitstring}), policies {span}, "
+            f"seed {self.seed}"
+        )

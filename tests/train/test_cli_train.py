@@ -35,6 +35,35 @@ def test_train_writes_a_run_directory_and_resumes_it(capsys, tmp_path):
     pd.testing.assert_frame_equal(first, again)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("executor", ["process", "ray"])
+def test_train_on_other_executors_gives_the_serial_numbers(capsys, tmp_path, executor):
+    if executor == "ray":
+        pytest.importorskip("ray")
+    args = ["train", "gridworld", "--mask", "x+y", "--episodes", "4", "--seeds", "2"]
+    code, _, err = run(
+        capsys, *args, "--executor", "serial", "--run-dir", str(tmp_path / "here"), "-q"
+    )
+    assert code == 0, err
+    code, _, err = run(
+        capsys,
+        *args,
+        "--executor",
+        executor,
+        "--workers",
+        "2",
+        "--run-dir",
+        str(tmp_path / executor),
+        "-q",
+    )
+    assert code == 0, err
+    for seed in (0, 1):
+        here = pd.read_csv(tmp_path / "here" / f"seed-{seed}" / "log.csv")
+        there = pd.read_csv(tmp_path / executor / f"seed-{seed}" / "log.csv")
+        cols = [c for c in here.columns if c != "seconds"]
+        pd.testing.assert_frame_equal(here[cols], there[cols])
+
+
 def test_curves_table_plot_and_csv(capsys, tmp_path):
     for mask in ("x+y", "t"):
         code, _, err = run(
@@ -83,6 +112,7 @@ def test_curves_table_plot_and_csv(capsys, tmp_path):
 
 BAD = [
     (["train", "gridworld", "-m", "x+z"], "unknown feature group 'z'"),
+    (["train", "gridworld", "-m", "x", "--address", "h:1"], "--address needs --exec"),
     (["train", "gridworld", "-m", "x", "--algo", "a2c"], "'--algo'"),
     (["train", "gridworld", "-m", "x", "--set", "lr"], "'lr' is not KEY=VALUE"),
     (

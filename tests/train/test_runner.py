@@ -104,6 +104,7 @@ def test_seeds_in_worker_processes_match_seeds_run_here(grid, tmp_path):
     here = run_seeds(
         grid, "x+y", "dqn", directory=tmp_path / "a", seeds=[0, 1], episodes=8
     )
+    rows: list[tuple[int, int]] = []
     there = run_seeds(
         grid,
         "x+y",
@@ -112,7 +113,10 @@ def test_seeds_in_worker_processes_match_seeds_run_here(grid, tmp_path):
         seeds=[0, 1],
         episodes=8,
         workers=2,
+        progress=lambda seed, row: rows.append((seed, int(row["episode"]))),
     )
+    # Each episode's row comes back from its worker, once.
+    assert sorted(rows) == [(s, e) for s in (0, 1) for e in range(1, 9)]
     for seed in (0, 1):
         cols = [c for c in here[seed].columns if c != "seconds"]
         pd.testing.assert_frame_equal(here[seed][cols], there[seed][cols])

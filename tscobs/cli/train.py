@@ -86,6 +86,19 @@ TRAIN_METRICS = (
     "whichever is fewer].",
 )
 @click.option(
+    "--executor",
+    type=click.Choice(["serial", "process", "ray"]),
+    help="Where the seeds train: here, in local worker processes, or as Ray tasks "
+    "(a local cluster, or the one at --address; its workers must see --run-dir) "
+    "[default: process with several workers, else serial].",
+)
+@click.option(
+    "--address",
+    metavar="HOST:PORT",
+    help="The Ray cluster's address (with --executor ray) [default: start a local "
+    "one].",
+)
+@click.option(
     "--run-dir",
     type=click.Path(file_okay=False),
     help="Where logs, checkpoints and models go; running the same command again "
@@ -140,6 +153,8 @@ def train_command(
     n_seeds: int,
     seed: int,
     workers: int | None,
+    executor: str | None,
+    address: str | None,
     run_dir: str | None,
     sets: tuple[str, ...],
     reward: str | None,
@@ -164,6 +179,8 @@ def train_command(
     from tscobs.train import make_settings, run_seeds
     from tscobs.train.summary import curve_summary
 
+    if address is not None and executor != "ray":
+        raise SettingsError("--address needs --executor ray")
     problem, _, _ = _setup(problem_name, options, None, None, variant, controlled)
     m = problem.space.mask(mask)
     settings = make_settings(algo, _parse_options(sets, "--set"))
@@ -201,6 +218,8 @@ def train_command(
         options=parsed,
         checkpoint_seconds=checkpoint_seconds,
         progress=progress,
+        executor=executor,
+        address=address,
     )
     frame = pd.concat(
         [log.assign(seed=s) for s, log in logs.items()], ignore_index=True

@@ -15,11 +15,11 @@ is trained twice, and each run is an ordinary run directory, ``ROOT/ALGO-BITS/se
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
 import os
-import queue as queue_mod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,11 +28,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from tscobs.errors import RunError, SettingsError, TrainingError, TscobsError
+from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
-from tscobs.train.runner import Settings, _describe, check_study, make_settings, train
-from tscobs.validity.runs import HIGHER_IS_BETTER, run_dir, trainable
+from tscobs.train.logs import run_dir, trainable
+from tscobs.train.runner import Settings, check_study, describe_study, make_settings
+from tscobs.train.summary import HIGHER_IS_BETTER
 
 __all__ = [
     "HalvingResult",
@@ -270,7 +271,7 @@ def successive_halving(
         eta: the factor between rungs' episodes; a rung keeps ``floor(n / eta)``
             of its ``n`` masks, at least one.
         seeds: the seeds of every mask.
-        metric: a key of :data:`tscobs.validity.runs.HIGHER_IS_BETTER`.
+        metric: a key of :data:`tscobs.train.summary.HIGHER_IS_BETTER`.
         last: a rung's score averages its last ``min(last, episodes)`` episodes.
         settings: the learner's settings (default: :func:`make_settings`'s).
         reward: for traffic, the env's reward (default ``wait_norm``).
@@ -320,7 +321,7 @@ def successive_halving(
             "another run directory (--run-dir)"
         )
     described = {
-        m: _describe(
+        m: describe_study(
             problem_name or problem.name,
             options or {},
             problem,
@@ -342,9 +343,7 @@ def successive_halving(
 
     trained = 0
 
-    def count(_: Any = None) -> None:
-        nonlocal trained
-        trained += 1
+    def count() -> None:
         if progress is not None:
             progress(1)
 
@@ -355,34 +354,40 @@ def successive_halving(
         raise SettingsError(f"unknown executor {executor!r}; valid: process, ray")
     if address is not None and executor != "ray":
         raise SettingsError("an address is for the ray executor")
-    pool: _Pool = (
-        _RayPool(problem, workers, address)
-        if executor == "ray"
-        else _Pool(problem, workers)
-    )
-    with pool:
+    from tscobs.executors import make_executor
+    from tscobs.train.jobs import TrainJob, run_jobs
+
+    # One runner for every rung: its workers (a local pool, or Ray tasks on a
+    # cluster or a local one) live as long as the halving.
+    if executor == "ray":
+        runner = make_executor("ray", workers=max(1, workers), address=address)
+    elif workers > 1:
+        runner = make_executor("process", workers=workers)
+    else:
+        runner = make_executor("serial")
+    with contextlib.closing(runner):
         for index, (until, _) in enumerate(plan):
             if on_rung is not None:
                 on_rung(index, len(alive), until)
             jobs = [
-                (
-                    (m, seed),
-                    {
-                        "mask": m,
-                        "algo": algo,
-                        "episodes": int(max_episodes),
-                        "seed": seed,
-                        "settings": settings,
-                        "reward": reward,
-                        "directory": str(run_dir(folder, algo, m) / f"seed-{seed}"),
-                        "checkpoint_seconds": checkpoint_seconds,
-                        "until": until,
-                    },
+                TrainJob(
+                    m,
+                    algo,
+                    int(max_episodes),
+                    seed,
+                    settings,
+                    reward,
+                    str(run_dir(folder, algo, m) / f"seed-{seed}"),
+                    checkpoint_seconds,
+                    until,
                 )
                 for m in alive
                 for seed in seeds
             ]
-            pool.run(jobs, count)
+            done = run_jobs(
+                problem, jobs, executor=runner, on_episode=lambda *_: count()
+            )
+            trained += sum(done)
             window = min(last, until)
             per_seed = {
                 m: tuple(
@@ -464,183 +469,6 @@ def _score(seed_dir: Path, metric: str, until: int, window: int) -> float:
     return float(log[metric].iloc[until - window : until].mean())
 
 
-# -- a rung's runs: here, or in worker processes --------------------------------------
-
-
-def _worker(tasks: Any, messages: Any, problem: Any, parent: int) -> None:
-    import torch
-
-    from tscobs.interrupts import exit_with_parent, ignore_ctrl_c
-
-    ignore_ctrl_c()  # the parent's to handle: it stops the workers
-    exit_with_parent(parent)
-    torch.set_num_threads(1)
-    while True:
-        job = tasks.get()
-        if job is None:
-            return
-        name, kwargs = job
-
-        def report(_: Any, name: Any = name) -> None:
-            messages.put(("episode", name))
-
-        try:
-            train(problem, progress=report, **kwargs)
-        except TscobsError as error:
-            messages.put(("error", name, str(error)))
-        except BaseException as error:  # reported to the parent, which stops
-            messages.put(("error", name, f"{type(error).__name__}: {error}"))
-        else:
-            messages.put(("done", name))
-
-
-class _Pool:
-    """``workers`` processes kept for every rung of one halving (none for one)."""
-
-    def __init__(self, problem: Any, workers: int) -> None:
-        self.problem = problem
-        self.workers = int(workers)
-        self.processes: list[Any] = []
-
-    def __enter__(self) -> _Pool:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        # Done, failed, Ctrl-C or SIGTERM: no worker outlives the halving.
-        for process in self.processes:
-            if process.is_alive():
-                process.terminate()
-        for process in self.processes:
-            process.join(5.0)
-            if process.is_alive():
-                process.kill()
-                process.join()
-        if self.processes:
-            for channel in (self.tasks, self.messages):
-                channel.close()
-                channel.join_thread()
-
-    def _start(self, n: int) -> None:
-        import multiprocessing
-
-        from tscobs.interrupts import starting_workers
-
-        context = multiprocessing.get_context("spawn")
-        self.tasks, self.messages = context.Queue(), context.Queue()
-        for _ in range(n):
-            process = context.Process(
-                target=_worker,
-                args=(self.tasks, self.messages, self.problem, os.getpid()),
-                daemon=True,
-            )
-            with starting_workers():
-                process.start()
-            self.processes.append(process)
-
-    def run(
-        self, jobs: list[tuple[Any, dict[str, Any]]], count: Callable[[], None]
-    ) -> None:
-        """Train every job (name, train's keyword arguments); raise on a failure."""
-        if self.workers <= 1 or len(jobs) <= 1:
-            for _, kwargs in jobs:
-                train(self.problem, progress=lambda _: count(), **kwargs)
-            return
-        if not self.processes:
-            self._start(self.workers)
-        for job in jobs:
-            self.tasks.put(job)
-        waiting = {name for name, _ in jobs}
-        while waiting:
-            try:
-                message = self.messages.get(timeout=1.0)
-            except queue_mod.Empty:
-                dead = [p for p in self.processes if not p.is_alive()]
-                if dead:
-                    raise TrainingError(
-                        f"a training worker stopped with exit code {dead[0].exitcode}"
-                    ) from None
-                continue
-            if message[0] == "episode":
-                count()
-            elif message[0] == "error":
-                mask, seed = message[1]
-                raise TrainingError(f"training {mask} seed {seed}: {message[2]}")
-            else:
-                waiting.discard(message[1])
-
-
-def _train_job(problem: Any, kwargs: dict[str, Any]) -> int:
-    """One Ray task: train one run to its rung; returns the episodes it trained."""
-    import torch
-
-    torch.set_num_threads(1)
-    episodes = 0
-
-    def count(_: Any) -> None:
-        nonlocal episodes
-        episodes += 1
-
-    train(problem, progress=count, **kwargs)
-    return episodes
-
-
-class _RayPool(_Pool):
-    """A rung's runs as Ray tasks, one per (mask, seed), on a cluster or a local one."""
-
-    def __init__(self, problem: Any, workers: int, address: str | None) -> None:
-        super().__init__(problem, workers)
-        self.address = address
-        self.cluster: Any = None
-
-    def __enter__(self) -> _RayPool:
-        from tscobs.executors import RayExecutor
-
-        # The executor starts (and at the end stops) a local cluster, or joins one.
-        self.cluster = RayExecutor(
-            self.address, None if self.address else max(1, self.workers)
-        )
-        self.ray = self.cluster._ray
-        self.remote = self.ray.remote(max_retries=0)(_train_job)
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        if self.cluster is not None:
-            self.cluster.close()
-            self.cluster = None
-
-    def run(
-        self, jobs: list[tuple[Any, dict[str, Any]]], count: Callable[[], None]
-    ) -> None:
-        """Train every job as a Ray task; raise on the first failure."""
-        ray = self.ray
-        problem = ray.put(self.problem)
-        waiting = {self.remote.remote(problem, kwargs): name for name, kwargs in jobs}
-        try:
-            while waiting:
-                done, _ = ray.wait(list(waiting), num_returns=1)
-                name = waiting.pop(done[0])
-                try:
-                    episodes = ray.get(done[0])
-                except ray.exceptions.RayTaskError as error:
-                    cause = error.cause if error.cause is not None else error
-                    mask, seed = name
-                    text = str(cause) if isinstance(cause, TscobsError) else repr(cause)
-                    raise TrainingError(
-                        f"training {mask} seed {seed}: {text}"
-                    ) from None
-                except ray.exceptions.RayError as error:  # a lost worker or node
-                    mask, seed = name
-                    raise TrainingError(
-                        f"training {mask} seed {seed}: Ray failed: {error}"
-                    ) from None
-                for _ in range(int(episodes)):
-                    count()
-        except BaseException:
-            for ref in waiting:
-                ray.cancel(ref, force=True)
-            raise
-
-
 # -- the cheapest adequate mask, and the report -----------------------------------
 
 
@@ -649,10 +477,10 @@ def cheapest_finalist(
 ) -> dict[str, Any]:
     """The cheapest mask of the last rung whose score is within ``margin`` of the best.
 
-    ``costs`` gives ``cost(mask)`` (a :class:`~tscobs.costs.SensorCosts`). No test
-    over seeds (a few seeds cannot show two masks equal): the rule is the margin
-    alone. Ties in cost go to the better rank. Returns a JSON-ready dict: ``rule``,
-    ``best``, ``cheapest`` and every mask of the last rung with its cost, value and
+    ``costs`` is anything with ``cost(mask)`` (the sensor costs). No test over seeds
+    (a few seeds cannot show two masks equal): the rule is the margin alone. Ties in
+    cost go to the better rank. Returns a JSON-ready dict: ``rule``, ``best``,
+    ``cheapest`` and every mask of the last rung with its cost, value and
     whether it is ``adequate``.
     """
     if not (margin >= 0 and math.isfinite(margin)):

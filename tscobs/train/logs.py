@@ -1,15 +1,18 @@
-"""Reading training runs' episode logs (no torch needed)."""
+"""Where training runs live, and reading their episode logs (no torch needed)."""
 
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
 from tscobs.errors import RunError
+from tscobs.features import Mask
 
-__all__ = ["load_logs", "seed_logs"]
+__all__ = ["load_logs", "run_dir", "seed_logs", "trainable"]
 
 
 def seed_logs(directory: str | os.PathLike[str]) -> list[Path]:
@@ -45,3 +48,20 @@ def load_logs(directory: str | os.PathLike[str]) -> pd.DataFrame:
     if not frames:
         raise RunError(f"{str(folder)!r} holds no finished episode yet")
     return pd.concat(frames, ignore_index=True)
+
+
+def run_dir(root: str | os.PathLike[str], algo: str, mask: Mask) -> Path:
+    """The run directory of ``algo`` on ``mask`` in the study folder ``root``."""
+    return Path(root) / f"{algo}-{mask.bitstring}"
+
+
+def trainable(problem: Any, masks: Sequence[Mask] | None = None) -> list[Mask]:
+    """``masks`` (default: all of the problem's) less those it cannot train on.
+
+    That is the empty mask where the problem says its agents must observe something
+    (``trains_empty_mask``: a traffic agent needs at least one feature group).
+    """
+    chosen = list(problem.space.masks() if masks is None else masks)
+    if getattr(problem, "trains_empty_mask", True):
+        return chosen
+    return [m for m in chosen if not m.is_empty]

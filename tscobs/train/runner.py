@@ -22,7 +22,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
-import queue as queue_mod
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -37,8 +36,6 @@ from tscobs.errors import (
     OutputError,
     RunError,
     SettingsError,
-    TrainingError,
-    TscobsError,
     UnknownNameError,
     unknown,
 )
@@ -423,7 +420,7 @@ def learner_from_checkpoint(
 # -- several seeds -------------------------------------------------------------------
 
 
-def _describe(
+def describe_study(
     problem_name: str,
     options: Mapping[str, Any],
     problem: Any,
@@ -475,48 +472,6 @@ def check_study(folder: Path, described: Mapping[str, Any]) -> list[int]:
     return [int(s) for s in existing.get("seeds", [])]
 
 
-def _seed_worker(
-    messages: Any,
-    problem: Any,
-    mask: Mask,
-    algo: str,
-    episodes: int,
-    seed: int,
-    settings: Settings,
-    reward: str | None,
-    directory: str,
-    checkpoint_seconds: float,
-    parent: int | None = None,
-) -> None:
-    from tscobs.interrupts import exit_with_parent, ignore_ctrl_c
-
-    # Ctrl-C is the parent's to handle (it stops the seeds); a seed whose parent has
-    # died (killed, crashed) ends itself.
-    ignore_ctrl_c()
-    if parent is not None:
-        exit_with_parent(parent)
-    torch.set_num_threads(1)
-    try:
-        train(
-            problem,
-            mask,
-            algo,
-            episodes=episodes,
-            seed=seed,
-            settings=settings,
-            reward=reward,
-            directory=directory,
-            checkpoint_seconds=checkpoint_seconds,
-            progress=lambda row: messages.put(("episode", seed, row)),
-        )
-    except TscobsError as error:
-        messages.put(("error", seed, str(error)))
-    except BaseException as error:  # reported to the parent, which stops the run
-        messages.put(("error", seed, f"{type(error).__name__}: {error}"))
-    else:
-        messages.put(("done", seed, None))
-
-
 def run_seeds(
     problem: Any,
     mask: Mask | str,
@@ -532,8 +487,15 @@ def run_seeds(
     options: Mapping[str, Any] | None = None,
     checkpoint_seconds: float = 30.0,
     progress: Callable[[int, dict[str, Any]], None] | None = None,
+    executor: Any = None,
+    address: str | None = None,
 ) -> dict[int, pd.DataFrame]:
-    """Train one run per seed under ``directory``, ``workers`` processes at a time.
+    """Train one run per seed under ``directory``, ``workers`` at a time.
+
+    The seeds run on the package's runner (:func:`tscobs.train.jobs.run_jobs`):
+    ``executor`` ``serial``, ``process`` (the default with several ``workers``) or
+    ``ray`` (a local cluster, or the one at ``address``), or a runner. ``progress``
+    gets each episode's row as it ends (not from Ray workers).
 
     ``directory/settings.json`` records the study; a directory that holds another
     study (other problem, options, mask, algorithm, episodes, reward or settings) is
@@ -549,7 +511,7 @@ def run_seeds(
     if len(set(seeds)) != len(seeds):
         raise SettingsError(f"a seed is listed twice in {list(seeds)}")
     folder = Path(directory)
-    described = _describe(
+    described = describe_study(
         problem_name or problem.name,
         options or {},
         problem,
@@ -570,110 +532,33 @@ def run_seeds(
             return None
         return lambda row: progress(seed, row)
 
-    if workers <= 1 or len(seeds) == 1:
-        for seed in seeds:
-            train(
-                problem,
-                m,
-                algo,
-                episodes=episodes,
-                seed=int(seed),
-                settings=settings,
-                reward=reward,
-                directory=folder / f"seed-{int(seed)}",
-                checkpoint_seconds=checkpoint_seconds,
-                progress=report(int(seed)),
-            )
-    else:
-        _run_parallel(
-            problem,
+    from tscobs.train.jobs import TrainJob, run_jobs
+
+    jobs = [
+        TrainJob(
             m,
             algo,
-            [int(s) for s in seeds],
-            episodes,
+            int(episodes),
+            int(seed),
             settings,
             reward,
-            folder,
-            workers,
+            # Absolute: a Ray worker's working directory is not this process's.
+            str(folder.absolute() / f"seed-{int(seed)}"),
             checkpoint_seconds,
-            progress,
         )
+        for seed in seeds
+    ]
+
+    def on_episode(job: TrainJob, row: dict[str, Any] | None) -> None:
+        if progress is not None and row is not None:
+            progress(job.seed, row)
+
+    run_jobs(
+        problem,
+        jobs,
+        executor=executor,
+        workers=workers,
+        address=address,
+        on_episode=on_episode,
+    )
     return {int(s): pd.read_csv(folder / f"seed-{int(s)}" / "log.csv") for s in seeds}
-
-
-def _run_parallel(
-    problem: Any,
-    mask: Mask,
-    algo: str,
-    seeds: list[int],
-    episodes: int,
-    settings: Settings,
-    reward: str | None,
-    folder: Path,
-    workers: int,
-    checkpoint_seconds: float,
-    progress: Callable[[int, dict[str, Any]], None] | None,
-) -> None:
-    import multiprocessing
-
-    from tscobs.interrupts import starting_workers
-
-    context = multiprocessing.get_context("spawn")
-    messages = context.Queue()
-    waiting = list(seeds)
-    running: dict[int, Any] = {}
-    failure: str | None = None
-    try:
-        while (waiting or running) and failure is None:
-            while waiting and len(running) < workers:
-                seed = waiting.pop(0)
-                process = context.Process(
-                    target=_seed_worker,
-                    args=(
-                        messages,
-                        problem,
-                        mask,
-                        algo,
-                        episodes,
-                        seed,
-                        settings,
-                        reward,
-                        str(folder / f"seed-{seed}"),
-                        checkpoint_seconds,
-                        os.getpid(),
-                    ),
-                    daemon=True,
-                )
-                with starting_workers():
-                    process.start()
-                running[seed] = process
-            try:
-                kind, seed, payload = messages.get(timeout=1.0)
-            except queue_mod.Empty:
-                for seed, process in list(running.items()):
-                    if not process.is_alive():
-                        failure = (
-                            f"training seed {seed} stopped with exit code "
-                            f"{process.exitcode}"
-                        )
-                continue
-            if kind == "episode" and progress is not None:
-                progress(seed, payload)
-            elif kind == "error":
-                failure = f"training seed {seed}: {payload}"
-            elif kind == "done":
-                running.pop(seed).join()
-    finally:
-        # Stopped (done, failed, Ctrl-C or SIGTERM): no seed outlives the run.
-        for process in running.values():
-            if process.is_alive():
-                process.terminate()
-        for process in running.values():
-            process.join(5.0)
-            if process.is_alive():
-                process.kill()
-                process.join()
-        messages.close()
-        messages.join_thread()
-    if failure is not None:
-        raise TrainingError(failure)

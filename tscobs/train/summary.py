@@ -28,7 +28,7 @@ import pandas as pd
 
 from tscobs.intervals import t_interval
 
-__all__ = ["BETTER", "METRICS", "curve_summary", "run_summary"]
+__all__ = ["BETTER", "HIGHER_IS_BETTER", "METRICS", "curve_summary", "run_summary"]
 
 METRICS = {
     "return": "return",
@@ -41,12 +41,18 @@ METRICS = {
 }
 """Episode-log columns the training commands summarise, with their labels."""
 
+HIGHER_IS_BETTER: dict[str, bool] = {
+    "return": True,
+    "delay": False,
+    "waiting_time": False,
+    "trip_time": False,
+    "queue": False,
+}
+"""The metrics a mask can be judged by, and their direction (the package's one
+definition: training summaries, halving and validity studies all read it)."""
+
 BETTER: dict[str, Callable[..., Any]] = {
-    "return": max,
-    "delay": min,
-    "waiting_time": min,
-    "trip_time": min,
-    "queue": min,
+    metric: max if higher else min for metric, higher in HIGHER_IS_BETTER.items()
 }
 """How a metric's best episode is chosen (none for steps and loss)."""
 

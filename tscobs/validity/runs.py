@@ -14,7 +14,8 @@ import pandas as pd
 
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
-from tscobs.train.logs import seed_logs
+from tscobs.train.logs import run_dir, seed_logs, trainable
+from tscobs.train.summary import HIGHER_IS_BETTER
 
 __all__ = [
     "HIGHER_IS_BETTER",
@@ -27,23 +28,6 @@ __all__ = [
     "trainable",
     "training_order",
 ]
-
-
-def run_dir(root: str | os.PathLike[str], algo: str, mask: Mask) -> Path:
-    """The run directory of ``algo`` on ``mask`` in the study folder ``root``."""
-    return Path(root) / f"{algo}-{mask.bitstring}"
-
-
-def trainable(problem: Any, masks: Sequence[Mask] | None = None) -> list[Mask]:
-    """``masks`` (default: all of the problem's) less those it cannot train on.
-
-    That is the empty mask where the problem says its agents must observe something
-    (``trains_empty_mask``: a traffic agent needs at least one feature group).
-    """
-    chosen = list(problem.space.masks() if masks is None else masks)
-    if getattr(problem, "trains_empty_mask", True):
-        return chosen
-    return [m for m in chosen if not m.is_empty]
 
 
 @contextlib.contextmanager
@@ -167,10 +151,6 @@ def _finished(directory: Path, seeds: Sequence[int], episodes: int) -> bool:
 
 
 # -- the ground truth ------------------------------------------------------------------
-
-HIGHER_IS_BETTER = {"return": True, "delay": False, "waiting_time": False}
-"""The metrics a study judges masks by, and their direction."""
-
 
 @dataclass(frozen=True)
 class Truth:
