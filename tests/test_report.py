@@ -171,6 +171,44 @@ def test_softmax50_store_report(tmp_path):
     assert [s.id for s in recorded_searches(store)] == [1, 2]
 
 
+def test_a_store_made_now_replays_its_problem_by_its_record(tmp_path, monkeypatch):
+    import tscobs.report.records as records
+
+    path = tmp_path / "grid.sqlite"
+    problem = tscobs.make_problem("gridworld", {"size": "6", "policy": "linear"})
+    tscobs.hill_climb(problem, "all", n_policies=100, n_rollouts=1, store=path)
+    (record,) = recorded_searches(path)
+    assert record.recipe == {
+        "name": "gridworld",
+        "options": {"size": 6, "policy": "linear"},
+    }
+    # Rebuilt from the recipe alone: the old matching by names is not tried.
+    monkeypatch.setattr(records, "_match", lambda record: pytest.fail("matched"))
+    assert "tscobs report: gridworld, search 1" in build_report(path, figures=False)
+
+
+def test_a_store_without_recipes_still_reports_and_gets_them_when_written(
+    tmp_path, grid_store
+):
+    # An earlier version's store: no recipes table. The problem is found by its name
+    # and recorded configuration, and opening the store to read does not add one.
+    old = tmp_path / "old.sqlite"
+    shutil.copyfile(grid_store, old)
+    with sqlite3.connect(old) as db:
+        db.execute("DROP TABLE recipes")
+    db.close()
+    assert recorded_searches(old)[0].recipe is None
+    assert "tscobs report: gridworld, search 1" in build_report(old, figures=False)
+    tables = "SELECT name FROM sqlite_master WHERE type='table'"
+    with sqlite3.connect(old) as db:
+        assert "recipes" not in {r[0] for r in db.execute(tables)}
+    db.close()
+    # Evaluating into it again (a writer) adds the table and records the recipe.
+    problem = tscobs.make_problem("gridworld")
+    tscobs.hill_climb(problem, "all", n_policies=200, n_rollouts=2, store=old)
+    assert recorded_searches(old)[-1].recipe == {"name": "gridworld", "options": {}}
+
+
 def test_a_store_without_searches_and_a_missing_search(tmp_path, fixed_grid_store):
     empty = tmp_path / "empty.sqlite"
     Store(empty).close()
@@ -208,7 +246,7 @@ def test_report_command(capsys, tmp_path, grid_store):
         (["--db", "{empty}"], "holds no recorded search"),
         (["--db", "{grid}", "--search", "9"], "has no search 9"),
         (["--db", "{grid}", "--runs", "{tmp}/nothing"], "does not exist"),
-        (["--db", "{text}"], "cannot be read"),
+        (["--db", "{text}"], "not an SQLite database"),
         (["--db", "{foreign}"], "of another application"),
     ],
 )

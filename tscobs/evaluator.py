@@ -261,6 +261,7 @@ class Evaluator:
             self._db = self._stack.enter_context(opened_store(self._store_spec))
             self._store_open = True
             if self._db is not None:
+                from tscobs.problems.registry import recipe
                 from tscobs.store import problem_fingerprint, problem_version
 
                 self._fp = problem_fingerprint(self.problem, self.budget.seed)
@@ -268,6 +269,7 @@ class Evaluator:
                     self._fp,
                     self.problem.name,
                     {**self.problem.config(), "version": problem_version(self.problem)},
+                    recipe(self.problem),
                 )
         return self._db
 

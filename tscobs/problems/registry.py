@@ -6,8 +6,11 @@ arguments are the problem's options (``tscobs ... -o size=8``).
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import inspect
+import json
+import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -22,6 +25,7 @@ __all__ = [
     "make_problem",
     "problem_names",
     "problem_options",
+    "recipe",
     "spec",
 ]
 
@@ -312,8 +316,39 @@ def make_problem(name: str, options: Mapping[str, Any] | None = None) -> Problem
         family = str(kwargs.get("policy", defaults["policy"]))
         kwargs["policy_options"] = options_of(family, {**shared, **chosen})
     try:
-        return spec.factory(**kwargs)
+        problem = spec.factory(**kwargs)
     except ValueError as error:
         if isinstance(error, ProblemError):
             raise
         raise ProblemError(f"problem {name}: {error}") from None
+    given = {k: v for k, v in kwargs.items() if k != "policy_options"}
+    _remember(problem, {"name": name, "options": {**given, **chosen}})
+    return problem
+
+
+_RECIPES: weakref.WeakKeyDictionary[Any, str] = weakref.WeakKeyDictionary()
+"""Each problem :func:`make_problem` made -> its recipe, as JSON."""
+
+
+def _remember(problem: Problem, made: dict[str, Any]) -> None:
+    try:
+        text = json.dumps(made, sort_keys=True, allow_nan=False)
+    except (TypeError, ValueError):
+        return  # an option that is not JSON (a Python object): no recipe
+    with contextlib.suppress(TypeError):  # a problem that cannot be weakly referenced
+        _RECIPES[problem] = text
+
+
+def recipe(problem: Problem) -> dict[str, Any] | None:
+    """How :func:`make_problem` made ``problem``: ``{"name": NAME, "options": {...}}``.
+
+    ``make_problem(**recipe)`` makes it again (with the options as given, converted
+    to their types). ``None`` for a problem made otherwise, or with an option that is
+    not JSON. The store records it with each experiment (``tscobs report`` rebuilds
+    the problem from it).
+    """
+    try:
+        text = _RECIPES.get(problem)
+    except TypeError:
+        return None
+    return None if text is None else dict(json.loads(text))

@@ -2,15 +2,15 @@
 
 :func:`~tscobs.search.hill_climb` records each finished search in its store's
 ``searches`` table. :func:`build_report` picks one (the last by default), rebuilds its
-problem from the store's record, replays it with the ``stored`` executor (nothing is
-simulated; a missing rollout raises :class:`~tscobs.errors.NotStoredError`) and writes
-the settings, each climb's path with its tails, p-values, adjusted p-values and
-intervals, the tail histograms, the chosen mask, the cheapest adequate mask with its
-sensor bill, and, where given, training runs and a validity study's trained masks.
-Figures are embedded as base64 PNG and every text is escaped. The store is opened
-read-only (an SQLite file in WAL mode may still get empty ``-wal``/``-shm`` files).
-Searches recorded before issue 13 and 16 lack ``correction`` and ``design``: they are
-replayed as they ran, without correction, in the fixed design.
+problem from the store's record and replays it from the store alone
+(:mod:`tscobs.report.records`), then writes the settings, each climb's path with its
+tails, p-values, adjusted p-values and intervals, the tail histograms, the chosen
+mask, the cheapest adequate mask with its sensor bill, and, where given, training runs
+and a validity study's trained masks. Figures are embedded as base64 PNG and every
+text is escaped. The store is opened read-only (an SQLite file in WAL mode may still
+get empty ``-wal``/``-shm`` files). Searches recorded before issue 13 and 16 lack
+``correction`` and ``design``: they are replayed as they ran, without correction, in
+the fixed design.
 """
 
 from __future__ import annotations
@@ -20,10 +20,8 @@ import html
 import json
 import math
 import os
-import sqlite3
 import tempfile
-from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -31,177 +29,23 @@ from tscobs.errors import (
     MissingExtraError,
     NotStoredError,
     RunError,
-    SettingsError,
     StoreError,
     TscobsError,
 )
 from tscobs.features import Mask
 from tscobs.problems.base import Problem
+from tscobs.report.records import (
+    PathLike,
+    RecordedSearch,
+    pick,
+    rebuild,
+    recorded_searches,
+    replay,
+)
 from tscobs.search import SearchResult
-from tscobs.store import APPLICATION_ID, Store, problem_fingerprint
+from tscobs.store import Store, problem_fingerprint
 
 __all__ = ["RecordedSearch", "build_report", "recorded_searches", "replay"]
-
-PathLike = str | os.PathLike[str]
-
-
-@dataclass(frozen=True)
-class RecordedSearch:
-    """A search recorded in a store.
-
-    Attributes:
-        id: its id in the store's ``searches`` table (``tscobs report --search``).
-        fingerprint: the problem and seed its rollouts are stored under.
-        created: when it finished (UTC, as SQLite wrote it).
-        settings: its settings (budget, seed, tail, alpha, test, strategy, starts).
-        result: its summary (the mask returned, each climb's path).
-        problem: the problem's name, as the store records it.
-        config: the problem's configuration, as the store records it.
-    """
-
-    id: int
-    fingerprint: str
-    created: str
-    settings: dict[str, Any]
-    result: dict[str, Any]
-    problem: str
-    config: dict[str, Any]
-
-
-class _ReadOnlyStore(Store):
-    """A store opened read-only: rollouts are read, nothing is ever written."""
-
-    def __init__(self, path: PathLike) -> None:
-        self.path = Path(path)
-        if not self.path.is_file():
-            raise StoreError(f"no result store at {str(self.path)!r}")
-        uri = self.path.absolute().as_uri()
-        try:
-            try:
-                db = sqlite3.connect(uri + "?mode=ro", uri=True, timeout=60.0)
-                db.execute("SELECT count(*) FROM sqlite_master").fetchone()
-            except sqlite3.OperationalError:
-                if Path(f"{self.path}-wal").exists():
-                    raise
-                # A read-only folder: without a WAL to read, the file is all there is.
-                db = sqlite3.connect(uri + "?immutable=1", uri=True)
-            app_id = int(db.execute("PRAGMA application_id").fetchone()[0])
-            names = {r[0] for r in db.execute("SELECT name FROM sqlite_master")}
-            # What every other command refuses, the report refuses too: a newer
-            # schema, another program's file, a damaged one.
-            try:
-                self._inspect(db)
-                check = db.execute("PRAGMA quick_check").fetchone()
-            except StoreError:
-                db.close()
-                raise
-            if check is None or check[0] != "ok":
-                db.close()
-                first = str(check[0]).splitlines()[0] if check else "?"
-                raise StoreError(
-                    f"{self.path} is damaged ({first}) and was left as it is; give "
-                    "another --db path"
-                )
-        except sqlite3.Error as error:
-            raise StoreError(f"{self.path} cannot be read: {error}") from None
-        if app_id != APPLICATION_ID or not {"searches", "experiments"} <= names:
-            db.close()
-            raise StoreError(f"{self.path} is not a tscobs result store")
-        self._db = db
-
-    def register(self, fp: str, problem: str, config: Mapping[str, Any]) -> None:
-        """Nothing: the report does not write."""
-
-    def save_search(self, fp: str, settings: Mapping[str, Any], result: Any) -> int:
-        """Nothing: the replay is not recorded."""
-        return 0
-
-
-def recorded_searches(db: PathLike) -> list[RecordedSearch]:
-    """The searches recorded in the store ``db``, oldest first (read-only)."""
-    with _ReadOnlyStore(db) as store:
-        rows = store._db.execute(
-            "SELECT s.id, s.fingerprint, s.created, s.settings, s.result, e.problem, "
-            "e.config FROM searches s LEFT JOIN experiments e USING (fingerprint) "
-            "ORDER BY s.id"
-        ).fetchall()
-    found = []
-    for i, fp, created, settings, result, name, config in rows:
-        try:
-            s, r, c = (json.loads(text or "{}") for text in (settings, result, config))
-        except (TypeError, ValueError):
-            raise StoreError(
-                f"{os.fspath(db)}: recorded search {i} is damaged (its settings, "
-                "result or experiment are not valid JSON); give another --search"
-            ) from None
-        found.append(RecordedSearch(int(i), fp, str(created), s, r, name or "", c))
-    return found
-
-
-def _pick(db: PathLike, number: int | None) -> RecordedSearch:
-    found, where = recorded_searches(db), os.fspath(db)
-    if not found:
-        raise StoreError(f"{where} holds no recorded search (tscobs search records)")
-    chosen = [s for s in found if number is None or s.id == number]
-    if not chosen:
-        ids = ", ".join(str(s.id) for s in found)
-        raise SettingsError(f"{where} has no search {number}; its searches: {ids}")
-    return chosen[-1]
-
-
-def _rebuild(record: RecordedSearch) -> Problem:
-    """The named problem whose configuration and seed give the record's fingerprint."""
-    from tscobs.problems.registry import make_problem, problem_names, problem_options
-
-    config, seed = record.config, int(record.settings.get("seed", 0))
-    names = [record.problem, record.settings.get("problem"), config.get("map")]
-    names.append(config.get("name"))
-    known = problem_names()
-    for name in dict.fromkeys(n for c in names if c for n in (c, c.split("-")[0])):
-        if name not in known:
-            continue
-        allowed, options = problem_options(name), {}
-        for key, value in [*config.items(), *config.get("policy_options", {}).items()]:
-            if key in allowed and value is not None:
-                joiner = "+" if key == "groups" else ","
-                options[key] = joiner.join(value) if isinstance(value, list) else value
-        try:
-            problem = make_problem(name, options)
-        except TscobsError:
-            continue
-        if problem_fingerprint(problem, seed) == record.fingerprint:
-            return problem
-    raise StoreError(
-        f"the problem of search {record.id} ({record.problem or '?'}) cannot be "
-        "rebuilt from the store's record (another problem version, or one defined in "
-        "Python): call tscobs.report.build_report(..., problem=PROBLEM)"
-    )
-
-
-def replay(
-    problem: Problem, record: RecordedSearch, store: Any, executor: Any = "stored"
-) -> SearchResult:
-    """Run a recorded search again with its settings, from ``store`` (never computing).
-
-    Raises:
-        NotStoredError: the store lacks a rollout the search needs.
-    """
-    from tscobs.search import hill_climb
-    from tscobs.sequential import SequentialDesign
-
-    s = record.settings
-    design = str(s.get("design", "fixed"))
-    race = None
-    if design == "sequential" and "batch" in s:
-        race = SequentialDesign(batch=int(s["batch"]), futility=float(s["futility"]))
-    return hill_climb(
-        problem, list(s["starts"]), n_policies=int(s["n_policies"]),
-        n_rollouts=int(s["n_rollouts"]), seed=int(s["seed"]), tail=float(s["tail"]),
-        alpha=float(s["alpha"]),
-        test=str(s.get("test", "welch")), correction=str(s.get("correction", "none")),
-        strategy=s.get("strategy", "best"), design=design, sequential=race,
-        executor=executor, store=store,
-    )  # fmt: skip
 
 
 # -- HTML ------------------------------------------------------------------------------
@@ -600,13 +444,13 @@ def build_report(
         SettingsError: no search ``search`` in the store.
         NotStoredError: the store lacks a rollout the replay needs.
     """
-    record = _pick(db, search)
+    record = pick(db, search)
     if problem is None:
-        problem = _rebuild(record)
+        problem = rebuild(record)
     seed = int(record.settings["seed"])
     if problem_fingerprint(problem, seed) != record.fingerprint:
         raise StoreError(f"search {record.id} was not made on problem {problem.name}")
-    with _ReadOnlyStore(db) as store:
+    with Store(db, readonly=True) as store:
         result = replay(problem, record, store)
         sections = [
             _settings(record, db, result),
