@@ -1,9 +1,9 @@
 """What the commands share: options, the config file, problem setup, run and outputs.
 
-The option decorators (:func:`_budget_options`, :func:`_alpha_option`,
-``_test_option``, ``_config_option``, ``_costs_option``), the ``--config`` loader
+The option decorators (:func:`budget_options`, :func:`alpha_option`,
+``test_option``, ``config_option``, ``costs_option``), the ``--config`` loader
 (:data:`CONFIG_KEYS`), ``-o KEY=VALUE`` parsing, building a command's problem, its
-executor and store (:func:`_runtime`), the progress bar, and the checks and writes of
+executor and store (:func:`runtime`), the progress bar, and the checks and writes of
 output files.
 
 Only click and light modules are imported here: the choices that the options offer
@@ -49,7 +49,7 @@ STRATEGIES = ("best", "first")
 """The search's move strategies (:data:`tscobs.search.STRATEGIES`)."""
 
 
-def _not_nan(ctx: click.Context, param: click.Parameter, value: Any) -> Any:
+def not_nan(ctx: click.Context, param: click.Parameter, value: Any) -> Any:
     """Refuse NaN and infinity where a finite number is meant (every float option)."""
     for item in value if isinstance(value, tuple) else (value,):
         if isinstance(item, float) and not math.isfinite(item):
@@ -59,7 +59,7 @@ def _not_nan(ctx: click.Context, param: click.Parameter, value: Any) -> Any:
     return value
 
 
-def _budget_options(func: F) -> F:
+def budget_options(func: F) -> F:
     """The options every evaluating command shares."""
     decorators = [
         click.option(
@@ -87,7 +87,7 @@ def _budget_options(func: F) -> F:
             type=click.FloatRange(0.0, 1.0, min_open=True),
             default=0.15,
             show_default=True,
-            callback=_not_nan,
+            callback=not_nan,
             help="Fraction of the best policies kept (the right tail), in (0, 1].",
         ),
         click.option(
@@ -166,7 +166,7 @@ def _budget_options(func: F) -> F:
     return func
 
 
-_test_option = click.option(
+test_option = click.option(
     "--test",
     type=click.Choice(TESTS),
     default=DEFAULT_TEST,
@@ -177,13 +177,14 @@ _test_option = click.option(
 )
 
 
-def _alpha_option(help_text: str) -> Callable[[F], F]:
+def alpha_option(help_text: str) -> Callable[[F], F]:
+    """The ``--alpha`` option, with this help text."""
     return click.option(
         "--alpha",
         type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
         default=0.05,
         show_default=True,
-        callback=_not_nan,
+        callback=not_nan,
         help=help_text,
     )
 
@@ -264,7 +265,7 @@ def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) 
                 raise click.BadParameter(
                     f"'options' in {value!r} must be a mapping", ctx, param
                 )
-            # Merged with -o flags in _setup (a flag wins for its own key).
+            # Merged with -o flags in setup_problem (a flag wins for its own key).
             ctx.meta["config_options"] = tuple(f"{k}={v}" for k, v in item.items())
             continue
         kind = next(p.type for p in ctx.command.params if p.name == target)
@@ -284,7 +285,7 @@ def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) 
     ctx.default_map = {**(ctx.default_map or {}), **defaults}
 
 
-_costs_option = click.option(
+costs_option = click.option(
     "--costs",
     "costs_path",
     type=click.Path(dir_okay=False),
@@ -292,7 +293,7 @@ _costs_option = click.option(
     "[default: loop 1, radar 3, camera 4 per approach; see tscobs/studies/costs.py].",
 )
 
-_config_option = click.option(
+config_option = click.option(
     "--config",
     type=click.Path(dir_okay=False),
     callback=_load_config,
@@ -302,7 +303,7 @@ _config_option = click.option(
 )
 
 
-def _parse_options(options: Sequence[str], flag: str = "-o") -> dict[str, str]:
+def parse_options(options: Sequence[str], flag: str = "-o") -> dict[str, str]:
     """KEY=VALUE items (of ``flag``) as a mapping; a malformed item is a usage error."""
     parsed: dict[str, str] = {}
     for item in options:
@@ -315,13 +316,13 @@ def _parse_options(options: Sequence[str], flag: str = "-o") -> dict[str, str]:
     return parsed
 
 
-def _problem_options(
+def gather_problem_options(
     options: Sequence[str], variant: str | None, controlled: str | None
 ) -> dict[str, str]:
     """The problem options of a command: its --config file's, then -o, then flags."""
     ctx = click.get_current_context(silent=True)
     from_config = ctx.meta.get("config_options", ()) if ctx is not None else ()
-    parsed = _parse_options((*from_config, *options))
+    parsed = parse_options((*from_config, *options))
     if variant is not None:
         parsed["variant"] = variant
     if controlled is not None:
@@ -329,7 +330,7 @@ def _problem_options(
     return parsed
 
 
-def _setup(
+def setup_problem(
     name: str,
     options: Sequence[str],
     n_policies: int | None,
@@ -337,11 +338,12 @@ def _setup(
     variant: str | None = None,
     controlled: str | None = None,
 ) -> tuple[Problem, int, int]:
+    """The named problem with the command's options, and its budget's numbers."""
     from tscobs.problems.registry import make_problem, spec
 
     if not name:
         raise SettingsError("give a PROBLEM (or a --config file that names one)")
-    problem = make_problem(name, _problem_options(options, variant, controlled))
+    problem = make_problem(name, gather_problem_options(options, variant, controlled))
     defaults = spec(name)
     return (
         problem,
@@ -351,9 +353,7 @@ def _setup(
 
 
 @contextmanager
-def _runtime(
-    run: dict[str, Any], study: str | None = None
-) -> Iterator[tuple[Any, Any]]:
+def runtime(run: dict[str, Any], study: str | None = None) -> Iterator[tuple[Any, Any]]:
     """The executor and the store that the run options ask for, closed afterwards.
 
     ``study`` (the problem's name) picks the default store when ``--db`` is not given
@@ -397,7 +397,7 @@ PLAIN_PROGRESS_SECONDS = 60.0
 
 
 @contextmanager
-def _progress(
+def progress_reporter(
     total: int | None, quiet: bool, unit: str = "rollout"
 ) -> Iterator[Progress]:
     """Progress on stderr: a tqdm bar on a terminal, else a plain line now and then.
@@ -457,12 +457,13 @@ def _duration(seconds: float) -> str:
     return f"{seconds / 3600:.1f} h"
 
 
-def _check_output(path: str | None) -> None:
+def check_output(path: str | None) -> None:
+    """Refuse an output path that cannot be written (``None``: no output)."""
     if path is not None:
         check_writable(path)
 
 
-def _check_distinct(
+def check_distinct(
     run: dict[str, Any] | None, study: str | None = None, **outputs: str | None
 ) -> None:
     """Refuse an output that names the result store or another output of the command.
@@ -484,13 +485,13 @@ def _check_distinct(
     )
 
 
-def _write_csv(frame: pd.DataFrame, path: str) -> None:
+def write_csv(frame: pd.DataFrame, path: str) -> None:
     """Write a CSV whole or not at all."""
     with Outputs() as out:
         frame.to_csv(out.temp(path), index=False)
 
 
-def _write_tails(
+def write_tails(
     evaluations: Sequence[Evaluation],
     frame: pd.DataFrame,
     plot_path: str | None,
@@ -507,14 +508,14 @@ def _write_tails(
             frame.to_csv(out.temp(csv_path), index=False)
 
 
-def _sensor_costs(path: str | None) -> Any:
+def load_sensor_costs(path: str | None) -> Any:
     """The sensor costs of --costs FILE, else the defaults the groups declare."""
     from tscobs.studies.costs import default_costs, load_costs
 
     return load_costs(path) if path else default_costs()
 
 
-def _refuse_overwrite(
+def refuse_to_overwrite(
     outputs: dict[str, Any],
     inputs: dict[str, Any] | None = None,
     folders: dict[str, Any] | None = None,
@@ -525,3 +526,18 @@ def _refuse_overwrite(
     ctx = click.get_current_context(silent=True)
     config = ctx.meta.get("config_path") if ctx is not None else None
     refuse_overwrite(outputs, {**(inputs or {}), "--config": config}, folders)
+
+
+# The former names, which cli/halving.py and cli/train.py still import (issue 31):
+# remove each once no module imports it.
+_check_distinct = check_distinct
+_check_output = check_output
+_config_option = config_option
+_not_nan = not_nan
+_parse_options = parse_options
+_problem_options = gather_problem_options
+_progress = progress_reporter
+_refuse_overwrite = refuse_to_overwrite
+_sensor_costs = load_sensor_costs
+_setup = setup_problem
+_write_csv = write_csv

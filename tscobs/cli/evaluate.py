@@ -11,27 +11,27 @@ from typing import Any
 import click
 
 from tscobs.cli.common import (
-    _alpha_option,
-    _budget_options,
-    _check_distinct,
-    _check_output,
-    _config_option,
-    _not_nan,
-    _progress,
-    _runtime,
-    _setup,
-    _test_option,
-    _write_csv,
-    _write_tails,
+    alpha_option,
+    budget_options,
+    check_distinct,
+    check_output,
+    config_option,
+    not_nan,
+    progress_reporter,
+    runtime,
+    setup_problem,
+    test_option,
+    write_csv,
+    write_tails,
 )
 from tscobs.cli.format import (
-    _fmt,
-    _header,
-    _json,
-    _marked,
-    _mask_json,
-    _returns_frame,
-    _table,
+    budget_header,
+    fmt_number,
+    mark_significant,
+    mask_json,
+    print_json,
+    returns_frame,
+    text_table,
 )
 from tscobs.errors import InvalidMaskError, TscobsError
 
@@ -62,12 +62,12 @@ def problems_command(as_json: bool) -> None:
             }
         )
     if as_json:
-        _json({"problems": rows})
+        print_json({"problems": rows})
         return
     import textwrap
 
     click.echo(
-        _table(
+        text_table(
             ["problem", "groups", "policies x rollouts", "description"],
             [
                 [
@@ -105,9 +105,9 @@ def problems_command(as_json: bool) -> None:
 
 @click.command("evaluate")
 @click.argument("problem_name", metavar="PROBLEM")
-@_config_option
+@config_option
 @click.option("--mask", "-m", required=True, help="The mask, e.g. x+y, 110, all.")
-@_budget_options
+@budget_options
 @click.option(
     "--csv",
     "csv_path",
@@ -135,16 +135,16 @@ def evaluate_command(
     """
     from tscobs.evaluation import check_budget, evaluate
 
-    problem, n_policies, n_rollouts = _setup(
+    problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
     m = problem.space.mask(mask)
     check_budget(n_policies, n_rollouts, tail, seed)
-    _check_output(csv_path)
-    _check_distinct(run, problem.name, csv=csv_path)
+    check_output(csv_path)
+    check_distinct(run, problem.name, csv=csv_path)
     with (
-        _runtime(run, problem.name) as (runner, db),
-        _progress(n_policies * n_rollouts, quiet) as progress,
+        runtime(run, problem.name) as (runner, db),
+        progress_reporter(n_policies * n_rollouts, quiet) as progress,
     ):
         ev = evaluate(
             problem,
@@ -160,10 +160,10 @@ def evaluate_command(
             cut=run.get("cut"),
         )
     if csv_path:
-        _write_csv(_returns_frame(ev), csv_path)
+        write_csv(returns_frame(ev), csv_path)
     summary = ev.summary()
     if as_json:
-        _json(
+        print_json(
             {
                 "command": "evaluate",
                 "problem": problem.name,
@@ -173,18 +173,18 @@ def evaluate_command(
             }
         )
         return
-    click.echo(_header(problem, n_policies, n_rollouts, seed, tail))
+    click.echo(budget_header(problem, n_policies, n_rollouts, seed, tail))
     click.echo(
-        _table(
+        text_table(
             ["mask", "bits", "tail mean", "tail size", "mean", "best"],
             [
                 [
                     str(ev.mask),
                     ev.mask.bitstring,
-                    _fmt(ev.tail_mean),
+                    fmt_number(ev.tail_mean),
                     str(summary["tail_size"]),
-                    _fmt(summary["mean"]),
-                    _fmt(summary["best"]),
+                    fmt_number(summary["mean"]),
+                    fmt_number(summary["best"]),
                 ]
             ],
         )
@@ -193,11 +193,11 @@ def evaluate_command(
 
 @click.command("compare")
 @click.argument("problem_name", metavar="PROBLEM")
-@_config_option
+@config_option
 @click.argument("masks", nargs=-1, required=True)
-@_budget_options
-@_test_option
-@_alpha_option("Significance level: rows with p < alpha are marked significant.")
+@budget_options
+@test_option
+@alpha_option("Significance level: rows with p < alpha are marked significant.")
 @click.option(
     "--plot",
     "plot_path",
@@ -232,7 +232,7 @@ def compare_command(
     """
     from tscobs.evaluation import check_budget, compare
 
-    problem, n_policies, n_rollouts = _setup(
+    problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
     parsed = [problem.space.mask(m) for m in masks]
@@ -242,13 +242,13 @@ def compare_command(
         from tscobs.plots import check_plot_path
 
         check_plot_path(plot_path)
-    _check_output(csv_path)
-    _check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
+    check_output(csv_path)
+    check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
     check_budget(n_policies, n_rollouts, tail, seed, test)
     total = len(set(parsed)) * n_policies * n_rollouts
     with (
-        _runtime(run, problem.name) as (runner, db),
-        _progress(total, quiet) as progress,
+        runtime(run, problem.name) as (runner, db),
+        progress_reporter(total, quiet) as progress,
     ):
         result = compare(
             problem,
@@ -264,8 +264,8 @@ def compare_command(
             store=db,
             cut=run.get("cut"),
         )
-    frame = _marked(result.to_frame(), [r.p_value for r in result.rows], alpha)
-    _write_tails(
+    frame = mark_significant(result.to_frame(), [r.p_value for r in result.rows], alpha)
+    write_tails(
         [r.evaluation for r in result.rows],
         frame,
         plot_path,
@@ -274,7 +274,7 @@ def compare_command(
         f"policies, {n_rollouts} rollouts, seed {seed})",
     )
     if as_json:
-        _json(
+        print_json(
             {
                 "command": "compare",
                 "problem": problem.name,
@@ -293,23 +293,23 @@ def compare_command(
         )
         return
     click.echo(
-        _header(problem, n_policies, n_rollouts, seed, tail)
+        budget_header(problem, n_policies, n_rollouts, seed, tail)
         + f"; {test} test, H1: {result.reference} has the greater tail"
         + f" (* p < {alpha:g})"
     )
     click.echo(
-        _table(
+        text_table(
             ["mask", "bits", "tail mean", "diff vs first", "95% CI", "p-value", "sig"],
             [
                 [
                     str(r.mask),
                     r.mask.bitstring,
-                    _fmt(r.tail_mean),
-                    "-" if r.test is None else _fmt(r.test.difference),
+                    fmt_number(r.tail_mean),
+                    "-" if r.test is None else fmt_number(r.test.difference),
                     "-"
                     if r.test is None
-                    else f"[{_fmt(r.test.ci_low)}, {_fmt(r.test.ci_high)}]",
-                    _fmt(r.p_value, 4),
+                    else f"[{fmt_number(r.test.ci_low)}, {fmt_number(r.test.ci_high)}]",
+                    fmt_number(r.p_value, 4),
                     "*" if r.p_value is not None and r.p_value < alpha else "",
                 ]
                 for r in result.rows
@@ -322,15 +322,15 @@ def compare_command(
 
 @click.command("power")
 @click.argument("problem_name", metavar="PROBLEM")
-@_config_option
+@config_option
 @click.argument("masks", nargs=2)
-@_budget_options
-@_alpha_option("The paired test's level (one-sided).")
+@budget_options
+@alpha_option("The paired test's level (one-sided).")
 @click.option(
     "--power",
     "target",
     type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
-    callback=_not_nan,
+    callback=not_nan,
     default=0.8,
     show_default=True,
     help="The power wanted.",
@@ -339,7 +339,7 @@ def compare_command(
     "--effect",
     "effects",
     type=click.FloatRange(min=0.0, min_open=True),
-    callback=_not_nan,
+    callback=not_nan,
     multiple=True,
     help="A tail-mean difference to size for, in return units (repeatable) "
     "[default: the observed one, and 1 %, 2 % and 5 % of the first mask's tail].",
@@ -373,7 +373,7 @@ def power_command(
     from tscobs.evaluation import check_budget
     from tscobs.power import measure, paired_power, policies_needed
 
-    problem, n_policies, n_rollouts = _setup(
+    problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
     parsed = [problem.space.mask(m) for m in masks]
@@ -382,8 +382,8 @@ def power_command(
     from tscobs.evaluation import evaluate_many
 
     with (
-        _runtime(run, problem.name) as (runner, db),
-        _progress(total, quiet) as progress,
+        runtime(run, problem.name) as (runner, db),
+        progress_reporter(total, quiet) as progress,
     ):
         done = evaluate_many(
             problem,
@@ -421,7 +421,7 @@ def power_command(
     report = {
         "command": "power",
         "problem": problem.name,
-        "masks": [_mask_json(m) for m in parsed],
+        "masks": [mask_json(m) for m in parsed],
         "n_policies": n_policies,
         "n_rollouts": n_rollouts,
         "seed": seed,
@@ -435,24 +435,25 @@ def power_command(
         "rows": rows,
     }
     if as_json:
-        _json(report)
+        print_json(report)
         return
     a, b = parsed
     click.echo(
-        _header(problem, n_policies, n_rollouts, seed, tail)
+        budget_header(problem, n_policies, n_rollouts, seed, tail)
         + f"; paired test, alpha {alpha:g} (one-sided), power {target:g}"
     )
     click.echo(
         f"pilot: {a} [{a.bitstring}] - {b} [{b.bitstring}]: tail-mean difference "
-        f"{_fmt(pilot.difference)}; paired sd {_fmt(pilot.sd)}; correlation "
-        f"{_fmt(pilot.rho, 3)} (Spearman of the means {_fmt(pilot.spearman, 3)})"
+        f"{fmt_number(pilot.difference)}; paired sd {fmt_number(pilot.sd)}; "
+        f"correlation {fmt_number(pilot.rho, 3)} (Spearman of the means "
+        f"{fmt_number(pilot.spearman, 3)})"
     )
     click.echo(
-        _table(
+        text_table(
             ["effect", "of tail", f"power at {n_policies}", "policies needed"],
             [
                 [
-                    _fmt(r["effect"]),
+                    fmt_number(r["effect"]),
                     "-" if r["relative"] is None else f"{r['relative']:.1%}",
                     f"{r['power_now']:.2f}",
                     "> 10,000,000"

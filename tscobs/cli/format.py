@@ -1,7 +1,7 @@
 """How the commands print: tables, numbers, JSON, and the lines of a search.
 
-:func:`_table` and :func:`_fmt` make the text tables, :func:`_json` the ``--json``
-objects (non-finite numbers as null); the rest turn the library's results (an
+:func:`text_table` and :func:`fmt_number` make the text tables, :func:`print_json` the
+``--json`` objects (non-finite numbers as null); the rest turn the library's results (an
 evaluation's returns, a search's climbs, a cheapest-mask choice, a training run's
 summary) into rows, lines or JSON. Heavy modules are imported only where used.
 """
@@ -24,7 +24,8 @@ if TYPE_CHECKING:
     from tscobs.search import SearchResult, Step
 
 
-def _fmt(value: float | None, digits: int = 3) -> str:
+def fmt_number(value: float | None, digits: int = 3) -> str:
+    """A number with ``digits`` decimals (``-`` for none or NaN; tiny ones as 1e-5)."""
     if value is None or (isinstance(value, float) and math.isnan(value)):
         return "-"
     if abs(value) < 10.0 ** (-digits) and value != 0.0:
@@ -32,7 +33,8 @@ def _fmt(value: float | None, digits: int = 3) -> str:
     return f"{value:.{digits}f}"
 
 
-def _table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+def text_table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """A plain text table: the headers, a rule, the rows, in padded columns."""
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(headers)]
     lines = ["  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True))]
     lines.append("  ".join("-" * w for w in widths))
@@ -42,7 +44,9 @@ def _table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
     return "\n".join(line.rstrip() for line in lines)
 
 
-def _json(obj: dict[str, Any]) -> None:
+def print_json(obj: dict[str, Any]) -> None:
+    """Print ``obj`` as indented JSON (``--json``), infinities and NaN as null."""
+
     def clean(x: Any) -> Any:
         if isinstance(x, float) and not math.isfinite(x):
             return None
@@ -55,16 +59,18 @@ def _json(obj: dict[str, Any]) -> None:
     click.echo(json.dumps(clean(obj), indent=2))
 
 
-def _header(
+def budget_header(
     problem: Problem, n_policies: int, n_rollouts: int, seed: int, tail: float
 ) -> str:
+    """The line that heads a command's output: the problem and the budget."""
     return (
         f"{problem.name}: {n_policies} policies x {n_rollouts} rollouts, "
         f"seed {seed}, tail {tail:g}"
     )
 
 
-def _returns_frame(ev: Evaluation) -> pd.DataFrame:
+def returns_frame(ev: Evaluation) -> pd.DataFrame:
+    """Every rollout's return of an evaluation, one row each (``--returns-csv``)."""
     import pandas as pd
 
     n_p, n_r = ev.returns.shape
@@ -81,7 +87,7 @@ def _returns_frame(ev: Evaluation) -> pd.DataFrame:
     return frame
 
 
-def _marked(
+def mark_significant(
     frame: pd.DataFrame, p_values: Sequence[float | None], alpha: float
 ) -> pd.DataFrame:
     """The table with a ``significant`` column (``None`` for the reference row)."""
@@ -89,28 +95,30 @@ def _marked(
     return frame
 
 
-def _mask_json(mask: Mask) -> dict[str, str]:
+def mask_json(mask: Mask) -> dict[str, str]:
+    """A mask for JSON: its name and its bits."""
     return {"mask": str(mask), "bits": mask.bitstring}
 
 
-def _choice_json(choice: Any, result: SearchResult) -> dict[str, Any]:
+def choice_json(choice: Any, result: SearchResult) -> dict[str, Any]:
+    """The cheapest adequate mask of a search, for JSON (``--objective cheapest``)."""
     return {
         "objective": "cheapest",
         "rule": _choice_rule(choice),
         "best": {
-            **_mask_json(choice.best),
+            **mask_json(choice.best),
             "cost": choice.costs[choice.best],
             "tail_mean": result.evaluations[choice.best].tail_mean,
         },
         "cheapest": {
-            **_mask_json(choice.cheapest),
+            **mask_json(choice.cheapest),
             "cost": choice.costs[choice.cheapest],
             "tail_mean": result.evaluations[choice.cheapest].tail_mean,
             "p_value": choice.p_values[choice.cheapest],
         },
         "masks": [
             {
-                **_mask_json(m),
+                **mask_json(m),
                 "cost": choice.costs[m],
                 "tail_mean": result.evaluations[m].tail_mean,
                 "p_value": choice.p_values[m],
@@ -129,36 +137,38 @@ def _choice_rule(choice: Any) -> str:
     )
 
 
-def _print_choice(choice: Any, result: SearchResult) -> None:
+def print_choice(choice: Any, result: SearchResult) -> None:
+    """Print the cheapest adequate mask against the search's best."""
     best, cheap = choice.best, choice.cheapest
     click.echo(
         f"search's mask: {best} [{best.bitstring}] cost {choice.costs[best]:g}, "
-        f"tail mean {_fmt(result.evaluations[best].tail_mean)}"
+        f"tail mean {fmt_number(result.evaluations[best].tail_mean)}"
     )
     p = choice.p_values[cheap]
     click.echo(
         f"cheapest mask: {cheap} [{cheap.bitstring}] cost {choice.costs[cheap]:g}, "
-        f"tail mean {_fmt(result.evaluations[cheap].tail_mean)}"
-        + (f", p = {_fmt(p, 4)} against it" if p is not None else " (the same)")
+        f"tail mean {fmt_number(result.evaluations[cheap].tail_mean)}"
+        + (f", p = {fmt_number(p, 4)} against it" if p is not None else " (the same)")
     )
     click.echo(f"  rule: {_choice_rule(choice)}; among {len(choice.costs)} masks")
 
 
-def _mask_width(space: Any) -> int:
+def mask_width(space: Any) -> int:
     """Column width for mask names: the longest mask of the space, at least 24."""
     return max(24, len("+".join(space.groups)))
 
 
-def _step_lines(index: int, step: Step, nxt: Mask | None, width: int) -> list[str]:
+def step_lines(index: int, step: Step, nxt: Mask | None, width: int) -> list[str]:
     """The lines of one step of a climb: the mask stood on and its neighbours."""
     moved = (
-        f" (moved in, p = {_fmt(step.p_value, 4)}, adjusted {_fmt(step.p_adjusted, 4)})"
+        f" (moved in, p = {fmt_number(step.p_value, 4)}, "
+        f"adjusted {fmt_number(step.p_adjusted, 4)})"
         if step.p_value is not None
         else " (start)"
     )
     lines = [
         f"step {index}: {step.mask} [{step.mask.bitstring}] "
-        f"tail mean {_fmt(step.tail_mean)}{moved}"
+        f"tail mean {fmt_number(step.tail_mean)}{moved}"
     ]
     for trial in step.trials:
         mark = "  <- move" if trial.mask == nxt else ""
@@ -166,18 +176,19 @@ def _step_lines(index: int, step: Step, nxt: Mask | None, width: int) -> list[st
             f"  [{trial.stop} at {trial.n_policies}]" if trial.stop is not None else ""
         )
         lines.append(
-            f"    {trial.mask!s:<{width}} tail mean {_fmt(trial.tail_mean):>8}"
-            f"  p = {_fmt(trial.p_value, 4)}  adjusted "
-            f"{_fmt(trial.p_adjusted, 4)}{raced}{mark}"
+            f"    {trial.mask!s:<{width}} tail mean {fmt_number(trial.tail_mean):>8}"
+            f"  p = {fmt_number(trial.p_value, 4)}  adjusted "
+            f"{fmt_number(trial.p_adjusted, 4)}{raced}{mark}"
         )
     return lines
 
 
-def _print_best(result: SearchResult) -> None:
+def print_best(result: SearchResult) -> None:
+    """Print a single climb's mask, its tail mean and the episodes it took."""
     ev = result.evaluations[result.best]
     click.echo(
         f"best: {result.best} [{result.best.bitstring}] tail mean "
-        f"{_fmt(ev.tail_mean)}; {result.n_evaluated} masks evaluated"
+        f"{fmt_number(ev.tail_mean)}; {result.n_evaluated} masks evaluated"
     )
     _print_episodes(result)
 
@@ -195,17 +206,18 @@ def _n_cut(result: SearchResult) -> int:
     return sum(ev.n_cut for ev in result.evaluations.values())
 
 
-def _print_multistart(result: SearchResult) -> None:
+def print_multistart(result: SearchResult) -> None:
+    """Print a multi-start search: each returned mask, how often, and the best."""
     rows = [
         [
             str(mask),
             mask.bitstring,
             str(count),
-            _fmt(result.evaluations[mask].tail_mean),
+            fmt_number(result.evaluations[mask].tail_mean),
         ]
         for mask, count in result.counts.items()
     ]
-    click.echo(_table(["returned mask", "bits", "starts", "tail mean"], rows))
+    click.echo(text_table(["returned mask", "bits", "starts", "tail mean"], rows))
     click.echo(
         f"{len(result.climbs)} starts, {result.n_moved} of them moved; "
         f"{result.mean_evaluated:.2f} distinct masks evaluated per start on "
@@ -215,7 +227,8 @@ def _print_multistart(result: SearchResult) -> None:
     _print_episodes(result)
 
 
-def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
+def search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
+    """A search for JSON: its settings, every trial of every step, the result."""
     rows = []
     for i, climb in enumerate(result.climbs):
         for j, step in enumerate(climb.path):
@@ -226,7 +239,7 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
                         "climb": i,
                         "step": j,
                         "from": str(step.mask),
-                        **_mask_json(trial.mask),
+                        **mask_json(trial.mask),
                         "tail_mean": trial.tail_mean,
                         "p_value": trial.p_value,
                         "p_adjusted": trial.p_adjusted,
@@ -264,7 +277,7 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
             for j, s in enumerate(c.path)
         ],
         "counts": [
-            {**_mask_json(m), "count": c, "tail_mean": result.evaluations[m].tail_mean}
+            {**mask_json(m), "count": c, "tail_mean": result.evaluations[m].tail_mean}
             for m, c in result.counts.items()
         ],
         "climbs": [
@@ -275,7 +288,7 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
                 "moved": c.moved,
                 "path": [
                     {
-                        **_mask_json(s.mask),
+                        **mask_json(s.mask),
                         "tail_mean": s.tail_mean,
                         "p_value": s.p_value,
                         "p_adjusted": s.p_adjusted,
@@ -290,32 +303,34 @@ def _search_json(problem: Problem, result: SearchResult) -> dict[str, Any]:
     }
 
 
-def _episode_line(seed: int, row: dict[str, Any], episodes: int) -> str:
+def episode_line(seed: int, row: dict[str, Any], episodes: int) -> str:
+    """One training episode's progress line (return, delay, waiting time, ...)."""
     parts = [f"seed {seed}: episode {row['episode']}/{episodes}"]
-    parts.append(f"return {_fmt(row['return'], 2)}")
+    parts.append(f"return {fmt_number(row['return'], 2)}")
     for key in ("delay", "waiting_time"):
         if key in row:
-            parts.append(f"{key} {_fmt(row[key], 1)} s")
+            parts.append(f"{key} {fmt_number(row[key], 1)} s")
     if "epsilon" in row:
-        parts.append(f"epsilon {_fmt(row['epsilon'], 2)}")
+        parts.append(f"epsilon {fmt_number(row['epsilon'], 2)}")
     return ", ".join(parts) + f" ({row['seconds']:.1f} s)"
 
 
-def _print_curve_summary(summary: dict[str, dict[str, float]], last: int) -> None:
+def print_curve_summary(summary: dict[str, dict[str, float]], last: int) -> None:
+    """Print each metric's first episode, last episodes' mean with its CI, best."""
     from tscobs.train.summary import METRICS
 
     rows = [
         [
             METRICS[key],
-            _fmt(v["first_episode"], 2),
-            _fmt(v["last_mean"], 2),
-            f"[{_fmt(v['ci_low'], 2)}, {_fmt(v['ci_high'], 2)}]",
-            _fmt(v["best"], 2),
+            fmt_number(v["first_episode"], 2),
+            fmt_number(v["last_mean"], 2),
+            f"[{fmt_number(v['ci_low'], 2)}, {fmt_number(v['ci_high'], 2)}]",
+            fmt_number(v["best"], 2),
         ]
         for key, v in summary.items()
     ]
     click.echo(
-        _table(
+        text_table(
             [
                 "metric",
                 "episode 1",
@@ -326,3 +341,13 @@ def _print_curve_summary(summary: dict[str, dict[str, float]], last: int) -> Non
             rows,
         )
     )
+
+
+# The former names, which cli/halving.py and cli/train.py still import (issue 31):
+# remove each once no module imports it.
+_episode_line = episode_line
+_fmt = fmt_number
+_json = print_json
+_mask_json = mask_json
+_print_curve_summary = print_curve_summary
+_table = text_table

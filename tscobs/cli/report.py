@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from tscobs.cli.common import _check_output, _costs_option, _sensor_costs
+from tscobs.cli.common import check_output, costs_option, load_sensor_costs
 from tscobs.errors import RunError, StoreError
 from tscobs.outputs import Outputs
 
@@ -39,7 +39,7 @@ from tscobs.outputs import Outputs
     type=click.Path(file_okay=False),
     help="A validity study folder (runs/validity/STUDY): how its trained masks rank.",
 )
-@_costs_option
+@costs_option
 @click.option(
     "--out",
     "out_path",
@@ -66,7 +66,7 @@ def report_command(
     """
     if not Path(db).is_file():
         raise StoreError(f"no result store at {db!r}")
-    _check_output(out_path)
+    check_output(out_path)
     for folder in (*run_dirs, *([validity_dir] if validity_dir else [])):
         if not Path(folder).is_dir():
             raise RunError(f"folder {folder!r} does not exist")
@@ -82,7 +82,7 @@ def report_command(
     )
     from tscobs.report import build_report
 
-    costs = _sensor_costs(costs_path) if costs_path else None
+    costs = load_sensor_costs(costs_path) if costs_path else None
     page = build_report(
         db, search=search_id, runs=run_dirs, validity=validity_dir, costs=costs
     )

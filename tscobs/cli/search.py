@@ -13,34 +13,34 @@ import click
 from tscobs.cli.common import (
     CORRECTIONS,
     STRATEGIES,
-    _alpha_option,
-    _budget_options,
-    _check_distinct,
-    _check_output,
-    _config_option,
-    _costs_option,
-    _not_nan,
-    _progress,
-    _refuse_overwrite,
-    _runtime,
-    _sensor_costs,
-    _setup,
-    _test_option,
-    _write_tails,
+    alpha_option,
+    budget_options,
+    check_distinct,
+    check_output,
+    config_option,
+    costs_option,
+    load_sensor_costs,
+    not_nan,
+    progress_reporter,
+    refuse_to_overwrite,
+    runtime,
+    setup_problem,
+    test_option,
+    write_tails,
 )
 from tscobs.cli.format import (
-    _choice_json,
-    _fmt,
-    _header,
-    _json,
-    _marked,
-    _mask_width,
-    _print_best,
-    _print_choice,
-    _print_multistart,
-    _search_json,
-    _step_lines,
-    _table,
+    budget_header,
+    choice_json,
+    fmt_number,
+    mark_significant,
+    mask_width,
+    print_best,
+    print_choice,
+    print_json,
+    print_multistart,
+    search_json,
+    step_lines,
+    text_table,
 )
 from tscobs.cli.halving import (
     ONLY_FOR,
@@ -60,7 +60,7 @@ if TYPE_CHECKING:
 
 @click.command("search")
 @click.argument("problem_name", metavar="PROBLEM", required=False)
-@_config_option
+@config_option
 @click.option(
     "--start",
     "starts",
@@ -70,8 +70,8 @@ if TYPE_CHECKING:
     help="Start mask (repeatable), 'all' (the full space) or 'every' "
     "(one climb from each mask).",
 )
-@_alpha_option("Significance level of a move.")
-@_test_option
+@alpha_option("Significance level of a move.")
+@test_option
 @click.option(
     "--correction",
     type=click.Choice(CORRECTIONS),
@@ -103,7 +103,7 @@ if TYPE_CHECKING:
     show_default=True,
     help="best: move to the best significant neighbour; first: to the first.",
 )
-@_budget_options
+@budget_options
 @click.option(
     "--csv",
     "csv_path",
@@ -126,13 +126,13 @@ if TYPE_CHECKING:
     "significantly worse than the search's mask (--test, --alpha, --margin; sensor "
     "costs from --costs).",
 )
-@_costs_option
+@costs_option
 @click.option(
     "--margin",
     type=click.FloatRange(min=0.0),
     default=0.0,
     show_default=True,
-    callback=_not_nan,
+    callback=not_nan,
     help="With --objective cheapest: return (--metric) units the best may exceed a "
     "mask by and the mask still count as not worse.",
 )
@@ -193,12 +193,12 @@ def search_command(
     from tscobs.evaluation import check_budget
     from tscobs.search import hill_climb
 
-    problem, n_policies, n_rollouts = _setup(
+    problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
     sensor_costs = None
     if objective == "cheapest" or costs_path:
-        sensor_costs = _sensor_costs(costs_path)
+        sensor_costs = load_sensor_costs(costs_path)
         sensor_costs.check(problem.space)
     start: Any
     if any(s.strip().lower() == "every" for s in starts):
@@ -207,10 +207,10 @@ def search_command(
         start = "every"
     else:
         start = [problem.space.mask(s) for s in starts]
-    _check_output(csv_path)
-    _check_output(paths_csv)
-    _check_distinct(run, problem.name, csv=csv_path, paths_csv=paths_csv)
-    _refuse_overwrite(
+    check_output(csv_path)
+    check_output(paths_csv)
+    check_distinct(run, problem.name, csv=csv_path, paths_csv=paths_csv)
+    refuse_to_overwrite(
         {"--csv": csv_path, "--paths-csv": paths_csv}, {"--costs": costs_path}
     )
     check_budget(n_policies, n_rollouts, tail, seed, test)
@@ -230,7 +230,7 @@ def search_command(
     race = SequentialDesign(batch=look_every)
     check_design(design, race, test, strategy, n_policies, tail)
     header = (
-        _header(problem, n_policies, n_rollouts, seed, tail)
+        budget_header(problem, n_policies, n_rollouts, seed, tail)
         + f"; {test} test, {correction} correction, alpha {alpha:g}, "
         f"strategy {strategy}, "
         + (
@@ -243,8 +243,11 @@ def search_command(
     live = not as_json and single
     if live:
         click.echo(header)
-    width = _mask_width(problem.space)
-    with _runtime(run, problem.name) as (runner, db), _progress(0, quiet) as progress:
+    width = mask_width(problem.space)
+    with (
+        runtime(run, problem.name) as (runner, db),
+        progress_reporter(0, quiet) as progress,
+    ):
         bar = progress.bar  # type: ignore[attr-defined]
 
         def on_plan(climb: int, step: int, n_masks: int) -> None:
@@ -258,7 +261,7 @@ def search_command(
 
         def on_step(climb: int, index: int, step: Step, nxt: Mask | None) -> None:
             if live:
-                for line in _step_lines(index, step, nxt, width):
+                for line in step_lines(index, step, nxt, width):
                     bar.write(line, file=sys.stdout)
 
         result_starts = problem.space.masks() if start == "every" else start
@@ -303,23 +306,23 @@ def search_command(
             best=result.best,
         )
     if as_json:
-        report = _search_json(problem, result)
+        report = search_json(problem, result)
         if choice is not None:
-            report["objective"] = _choice_json(choice, result)
-        _json(report)
+            report["objective"] = choice_json(choice, result)
+        print_json(report)
         return
     if len(result.climbs) == 1:
-        _print_best(result)
+        print_best(result)
     else:
         click.echo(header)
-        _print_multistart(result)
+        print_multistart(result)
     from tscobs.validity import measured
 
     note = measured(problem.name)
     if note is not None:
         click.echo(note)
     if choice is not None:
-        _print_choice(choice, result)
+        print_choice(choice, result)
 
 
 LITERATURE_COLUMNS = [
@@ -337,11 +340,11 @@ LITERATURE_COLUMNS = [
 
 @click.command("literature")
 @click.argument("map_name", metavar="MAP")
-@_config_option
-@_budget_options
-@_test_option
-@_alpha_option("Significance level: rows with p < alpha are marked significant.")
-@_costs_option
+@config_option
+@budget_options
+@test_option
+@alpha_option("Significance level: rows with p < alpha are marked significant.")
+@costs_option
 @click.option(
     "--plot",
     "plot_path",
@@ -392,7 +395,7 @@ def literature_command(
         raise SettingsError(
             "tscobs literature sets the groups itself (" + "+".join(GROUPS) + ")"
         )
-    problem, n_policies, n_rollouts = _setup(
+    problem, n_policies, n_rollouts = setup_problem(
         map_name,
         (*options, "groups=" + "+".join(GROUPS)),
         n_policies,
@@ -401,20 +404,20 @@ def literature_command(
         run.pop("controlled"),
     )
     assert isinstance(problem, TrafficProblem)
-    sensor_costs = _sensor_costs(costs_path)
+    sensor_costs = load_sensor_costs(costs_path)
     sensor_costs.check(problem.space)
     if plot_path:
         from tscobs.plots import check_plot_path
 
         check_plot_path(plot_path)
-    _check_output(csv_path)
-    _check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
+    check_output(csv_path)
+    check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
     n_masks = len({problem.space.mask(e.spec) for e in CATALOGUE})
     check_budget(n_policies, n_rollouts, tail, seed, test)
     total = n_masks * n_policies * n_rollouts
     with (
-        _runtime(run, problem.name) as (runner, db),
-        _progress(total, quiet) as progress,
+        runtime(run, problem.name) as (runner, db),
+        progress_reporter(total, quiet) as progress,
     ):
         ranking = rank(
             problem,
@@ -431,8 +434,9 @@ def literature_command(
             store=db,
             cut=run.get("cut"),
         )
-    frame = _marked(ranking.to_frame(), [r.p_value for r in ranking.rows], alpha)
-    _write_tails(
+    p_values = [r.p_value for r in ranking.rows]
+    frame = mark_significant(ranking.to_frame(), p_values, alpha)
+    write_tails(
         [ranking.evaluations[r.mask] for r in ranking.rows],
         frame,
         plot_path,
@@ -441,7 +445,7 @@ def literature_command(
         f"({tail:.0%} of {n_policies} policies, seed {seed})",
     )
     if as_json:
-        _json(
+        print_json(
             {
                 "command": "literature",
                 "problem": problem.name,
@@ -458,11 +462,11 @@ def literature_command(
         )
         return
     click.echo(
-        _header(problem, n_policies, n_rollouts, seed, tail)
+        budget_header(problem, n_policies, n_rollouts, seed, tail)
         + f"; {test} test, H1: the best has the greater tail (* p < {alpha:g})"
     )
     click.echo(
-        _table(
+        text_table(
             LITERATURE_COLUMNS,
             [
                 [
@@ -470,9 +474,9 @@ def literature_command(
                     ",".join(r.keys),
                     str(r.mask),
                     str(r.n_groups),
-                    _fmt(r.tail_mean),
-                    f"[{_fmt(r.ci_low)}, {_fmt(r.ci_high)}]",
-                    _fmt(r.p_value, 4),
+                    fmt_number(r.tail_mean),
+                    f"[{fmt_number(r.ci_low)}, {fmt_number(r.ci_high)}]",
+                    fmt_number(r.p_value, 4),
                     "*" if r.p_value is not None and r.p_value < alpha else "",
                     "-" if r.cost is None else f"{r.cost:g}",
                 ]

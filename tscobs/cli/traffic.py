@@ -10,8 +10,8 @@ from typing import Any
 
 import click
 
-from tscobs.cli.common import _not_nan
-from tscobs.cli.format import _json, _table
+from tscobs.cli.common import not_nan
+from tscobs.cli.format import print_json, text_table
 from tscobs.errors import SettingsError
 
 
@@ -62,10 +62,10 @@ def networks_list(as_json: bool) -> None:
         finally:
             env.close()
     if as_json:
-        _json({"maps": rows})
+        print_json({"maps": rows})
         return
     click.echo(
-        _table(
+        text_table(
             [
                 "map",
                 "signals",
@@ -111,7 +111,7 @@ def networks_list(as_json: bool) -> None:
 @click.option(
     "--length",
     type=click.FloatRange(min=1.0),
-    callback=_not_nan,
+    callback=not_nan,
     default=200.0,
     show_default=True,
     help="Metres between junctions.",
@@ -119,7 +119,7 @@ def networks_list(as_json: bool) -> None:
 @click.option(
     "--demand",
     type=click.FloatRange(min=0.0, min_open=True),
-    callback=_not_nan,
+    callback=not_nan,
     default=600.0,
     show_default=True,
     help="Vehicles per hour.",
@@ -211,7 +211,7 @@ def simulate_command(
     sc: Any = find_scenario(map_name, end_time=end_time)
     result = simulate(sc, controller, seed, controlled=_split_ids(controlled))
     if as_json:
-        _json(
+        print_json(
             {
                 "command": "simulate",
                 "map": sc.name,

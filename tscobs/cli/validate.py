@@ -8,18 +8,18 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from tscobs.cli.common import (
-    _budget_options,
-    _check_distinct,
-    _check_output,
-    _config_option,
-    _parse_options,
-    _problem_options,
-    _progress,
-    _refuse_overwrite,
-    _runtime,
-    _setup,
+    budget_options,
+    check_distinct,
+    check_output,
+    config_option,
+    gather_problem_options,
+    parse_options,
+    progress_reporter,
+    refuse_to_overwrite,
+    runtime,
+    setup_problem,
 )
-from tscobs.cli.format import _json, _table
+from tscobs.cli.format import print_json, text_table
 from tscobs.errors import SettingsError
 from tscobs.outputs import Outputs
 
@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 
 @click.command("validate")
 @click.argument("problem_name", metavar="PROBLEM", required=False)
-@_config_option
+@config_option
 @click.option(
     "--masks",
     "mask_specs",
@@ -123,7 +123,7 @@ if TYPE_CHECKING:
     type=click.Path(dir_okay=False),
     help="Scatter plots of each score against trained performance (first learner).",
 )
-@_budget_options
+@budget_options
 def validate_command(
     problem_name: str | None,
     mask_specs: tuple[str, ...],
@@ -170,7 +170,7 @@ def validate_command(
     from tscobs.validity import HIGHER_IS_BETTER, Family, run_study, trainable
 
     controlled = run.pop("controlled")
-    problem, n_policies, n_rollouts = _setup(
+    problem, n_policies, n_rollouts = setup_problem(
         problem_name or "", options, n_policies, n_rollouts, variant, controlled
     )
     assert problem_name is not None
@@ -191,7 +191,7 @@ def validate_command(
         raise SettingsError("a validity study needs at least 3 distinct masks")
     learners = list(dict.fromkeys(algos or ("dqn",)))
     check_budget(n_policies, n_rollouts, tail, seed, "paired")
-    base = _problem_options(options, variant, controlled)
+    base = gather_problem_options(options, variant, controlled)
     fams = [
         Family(
             f"{problem.name}, {n_policies} x {n_rollouts}",
@@ -202,7 +202,7 @@ def validate_command(
         )
     ]
     for spec_text in families:
-        extra = _parse_options(spec_text.split(","), "--family")
+        extra = parse_options(spec_text.split(","), "--family")
         fam_problem = make_problem(problem_name, {**base, **extra})
         label = ",".join(f"{k}={v}" for k, v in extra.items())
         fams.append(Family(label, fam_problem, n_policies, n_rollouts, tail))
@@ -224,13 +224,13 @@ def validate_command(
         if name in transfer:
             raise SettingsError(f"--transfer: two study folders are named {name!r}")
         transfer[name] = path
-    _check_output(csv_path)
+    check_output(csv_path)
     if plot_path:
         from tscobs.plots import check_plot_path
 
         check_plot_path(plot_path)
-    _check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
-    _refuse_overwrite(
+    check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
+    refuse_to_overwrite(
         {"--csv": csv_path, "--plot": plot_path},
         {},
         {
@@ -254,8 +254,8 @@ def validate_command(
             "declared to be <= 0); leave out --cut"
         )
     with (
-        _runtime(run, problem.name) as (runner, db),
-        _progress(None, quiet) as progress,
+        runtime(run, problem.name) as (runner, db),
+        progress_reporter(None, quiet) as progress,
     ):
         study = run_study(
             problem,
@@ -308,7 +308,7 @@ def validate_command(
             title=f"{problem.name}: scores against trained {first}",
         )
     if as_json:
-        _json(
+        print_json(
             {
                 "command": "validate",
                 "problem": problem.name,
@@ -343,7 +343,7 @@ def validate_command(
             click.echo("  fewer than 3 masks trained: nothing to judge yet")
             continue
         click.echo(
-            _table(
+            text_table(
                 [
                     "scorer",
                     "Spearman [95% CI]",
