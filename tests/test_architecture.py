@@ -207,3 +207,26 @@ def test_no_module_is_over_600_lines():
         if (n := len(path.read_text(encoding="utf-8").splitlines())) > MAX_LINES
     }
     assert not long, f"modules over {MAX_LINES} lines: {long}"
+
+
+def test_a_lazy_name_may_not_be_a_submodule(tmp_path, monkeypatch):
+    # The import system sets a package's attribute to each submodule it loads, which
+    # would replace a lazy name of the same (tscobs.evaluate once): refused at once.
+    import importlib
+    import sys
+
+    import pytest
+
+    from tscobs.lazy import lazy_names
+
+    package = tmp_path / "lazy_clash"
+    package.mkdir()
+    (package / "__init__.py").write_text("")
+    (package / "thing.py").write_text("def thing():\n    return 1\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    # Set in sys.modules through monkeypatch, so that it is gone after the test.
+    clash = importlib.import_module("lazy_clash")
+    monkeypatch.setitem(sys.modules, "lazy_clash", clash)
+    with pytest.raises(ValueError, match="both a lazy name and a submodule"):
+        lazy_names("lazy_clash", {"thing": "lazy_clash.thing"})
+    lazy_names("lazy_clash", {"other": "lazy_clash.thing"})  # another name is fine
