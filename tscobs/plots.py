@@ -17,7 +17,14 @@ from tscobs.errors import MissingExtraError, OutputError, SettingsError
 from tscobs.evaluation import Evaluation
 from tscobs.outputs import Outputs
 
-__all__ = ["FORMATS", "check_plot_path", "plot_curves", "plot_tails", "plot_validity"]
+__all__ = [
+    "FORMATS",
+    "check_plot_path",
+    "plot_curves",
+    "plot_pareto",
+    "plot_tails",
+    "plot_validity",
+]
 
 FORMATS = ("png", "pdf", "svg")
 """File types a figure can be written as (by the path's suffix)."""
@@ -211,4 +218,77 @@ def plot_validity(
     if title:
         fig.suptitle(title, fontsize=9)
     fig.tight_layout()
+    return _save(plt, fig, target)
+
+
+def plot_pareto(
+    rows: Sequence[Mapping[str, Any]],
+    path: str | os.PathLike[str],
+    *,
+    ylabel: str,
+    title: str = "",
+    marked: Mapping[str, str] | None = None,
+) -> Path:
+    """Cost against trained value of every mask, the Pareto front joined by a line.
+
+    Args:
+        rows: dicts with ``mask``, ``cost``, ``value`` and ``front``
+            (:func:`tscobs.train.choice.pareto_front`).
+        path: where to write it (.png, .pdf or .svg).
+        ylabel: the metric's label.
+        title: the figure's title.
+        marked: mask -> a label to circle it with (e.g. "chosen", "cheapest").
+    """
+    target = check_plot_path(path)
+    plt = _pyplot()
+    if not rows:
+        raise SettingsError("no mask to plot")
+    fig, ax = plt.subplots(figsize=(5.0, 3.6))
+    ax.scatter(
+        [r["cost"] for r in rows],
+        [r["value"] for r in rows],
+        s=14,
+        color="0.6",
+        label="mask",
+    )
+    front = [r for r in rows if r["front"]]
+    ax.plot(
+        [r["cost"] for r in front],
+        [r["value"] for r in front],
+        "o-",
+        ms=5,
+        label="Pareto front",
+    )
+    for r in front:
+        ax.annotate(
+            r["mask"],
+            (r["cost"], r["value"]),
+            fontsize=7,
+            textcoords="offset points",
+            xytext=(4, 4),
+        )
+    for mask, label in (marked or {}).items():
+        hit = [r for r in rows if r["mask"] == mask]
+        if hit:
+            ax.scatter(
+                [hit[0]["cost"]],
+                [hit[0]["value"]],
+                s=120,
+                facecolors="none",
+                edgecolors="C3",
+            )
+            ax.annotate(
+                label,
+                (hit[0]["cost"], hit[0]["value"]),
+                fontsize=7,
+                color="C3",
+                textcoords="offset points",
+                xytext=(4, -10),
+            )
+    ax.set_xlabel("sensor cost", fontsize=8)
+    ax.set_ylabel(ylabel, fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.legend(fontsize=7)
+    if title:
+        ax.set_title(title, fontsize=9)
     return _save(plt, fig, target)

@@ -475,42 +475,47 @@ def _score(seed_dir: Path, metric: str, until: int, window: int) -> float:
 def cheapest_finalist(
     result: HalvingResult, costs: Any, margin: float = 0.0
 ) -> dict[str, Any]:
-    """The cheapest mask of the last rung whose score is within ``margin`` of the best.
+    """The cheapest mask of the last rung not worse than the best by over ``margin``.
 
-    ``costs`` is anything with ``cost(mask)`` (the sensor costs). No test over seeds
-    (a few seeds cannot show two masks equal): the rule is the margin alone. Ties in
-    cost go to the better rank. Returns a JSON-ready dict: ``rule``, ``best``,
-    ``cheapest`` and every mask of the last rung with its cost, value and
-    whether it is ``adequate``.
+    Judged on the interval over seeds of each mask's difference from the best
+    (:func:`tscobs.train.choice.cheapest_adequate`), among the masks trained to the
+    last rung. Also the Pareto front of every mask the halving trained
+    (:func:`pareto`), under ``pareto``.
     """
-    if not (margin >= 0 and math.isfinite(margin)):
-        raise SettingsError(f"margin must be a number >= 0, got {margin}")
-    scores = result.rungs[-1].scores  # best first
-    target = scores[result.best]
-    higher = result.settings["higher_is_better"]
-    rows = {
-        m: {
-            "mask": str(m),
-            "bits": m.bitstring,
-            "cost": float(costs.cost(m)),
-            "value": v,
-            "adequate": bool(v + margin >= target if higher else v - margin <= target),
-        }
-        for m, v in scores.items()
-    }
-    order = list(scores)
-    chosen = min(
-        (m for m in order if rows[m]["adequate"]),
-        key=lambda m: (rows[m]["cost"], order.index(m)),
+    from tscobs.train.choice import cheapest_adequate
+
+    last = result.rungs[-1]
+    choice = cheapest_adequate(
+        {m: last.per_seed[m] for m in last.scores},
+        result.best,
+        costs,
+        margin=margin,
+        higher_is_better=result.settings["higher_is_better"],
+        episodes=last.episodes,
     )
-    return {
-        "objective": "cheapest",
-        "rule": f"the cheapest of the last rung's {len(order)} masks whose value is "
-        f"within {margin:g} of the best's",
-        "best": rows[result.best],
-        "cheapest": rows[chosen],
-        "masks": list(rows.values()),
-    }
+    return {**choice, "pareto": pareto(result, costs)}
+
+
+def pareto(result: HalvingResult, costs: Any) -> list[dict[str, Any]]:
+    """Cost against value of every mask the halving trained, at its last rung.
+
+    Each row also gives the ``episodes`` its value was trained for (a mask dropped
+    early has fewer), and ``front``: no mask costs less and scores better.
+    """
+    from tscobs.train.choice import pareto_front
+
+    reached: dict[Mask, Rung] = {}
+    for rung in result.rungs:
+        for m in rung.scores:
+            reached[m] = rung
+    rows = pareto_front(
+        {m: (float(costs.cost(m)), r.scores[m]) for m, r in reached.items()},
+        higher_is_better=result.settings["higher_is_better"],
+    )
+    episodes = {m.bitstring: r.episodes for m, r in reached.items()}
+    for row in rows:
+        row["episodes"] = episodes[row["bits"]]
+    return rows
 
 
 def report(result: HalvingResult, choice: Mapping[str, Any] | None = None) -> str:
@@ -553,9 +558,19 @@ def report(result: HalvingResult, choice: Mapping[str, Any] | None = None) -> st
         cheap, ref = choice["cheapest"], choice["best"]
         lines.append(
             f"cheapest mask: {cheap['mask']} [{cheap['bits']}] cost "
-            f"{cheap['cost']:g}, {metric} {cheap['value']:.2f} (best's cost "
-            f"{ref['cost']:g}); rule: {choice['rule']}"
+            f"{cheap['cost']:g}, {metric} {cheap['value']:.2f}, difference "
+            f"{cheap['diff']:+.2f} [{cheap['diff_low']:+.2f}, "
+            f"{cheap['diff_high']:+.2f}] (best's cost {ref['cost']:g}); "
+            f"rule: {choice['rule']}"
         )
+        front = [r for r in choice.get("pareto", []) if r["front"]]
+        if front:
+            lines.append(
+                "Pareto front (cost: value): "
+                + ", ".join(
+                    f"{r['mask']} {r['cost']:g}: {r['value']:.2f}" for r in front
+                )
+            )
     return "\n".join(lines)
 
 

@@ -1,0 +1,135 @@
+"""What a learner-aware search's trained scores say about sensors: cost against value.
+
+:func:`cheapest_adequate` is the buyer's question, the cheapest mask whose trained
+metric is not worse than the chosen mask's by more than a margin. It is judged on an
+interval over seeds (or evaluation episodes), paired by index: seed ``s`` of every
+mask trains on the same environment seeds. A mask is *adequate* when the whole
+confidence interval of its difference from the chosen mask lies above ``-margin``
+(in the better direction): the data show it no worse by more than the margin. With
+one seed there is no interval, and the point difference decides (said in the rule).
+
+:func:`pareto_front` is every mask the search scored, at the most episodes it
+reached, whose value no cheaper-or-equal mask beats.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from tscobs.errors import SettingsError
+from tscobs.features import Mask
+from tscobs.intervals import t_interval
+
+__all__ = ["cheapest_adequate", "pareto_front"]
+
+
+def cheapest_adequate(
+    values: Mapping[Mask, Sequence[float]],
+    chosen: Mask,
+    costs: Any,
+    *,
+    margin: float = 0.0,
+    higher_is_better: bool = True,
+    confidence: float = 0.95,
+    episodes: int | None = None,
+) -> dict[str, Any]:
+    """The cheapest of ``values``' masks that is adequate next to ``chosen``.
+
+    Args:
+        values: mask -> its scores, one per seed (the same seeds, in the same order,
+            for every mask).
+        chosen: the search's mask (a key of ``values``).
+        costs: anything with ``cost(mask)`` (the sensor costs).
+        margin: metric units a mask may be worse than ``chosen`` by.
+        higher_is_better: the metric's direction.
+        confidence: the interval's coverage.
+        episodes: the episodes the scores were trained for (reported).
+
+    Returns:
+        A JSON-ready dict: ``rule``, ``best`` (the chosen mask's row), ``cheapest``
+        and every mask's row (``cost``, ``value``, ``diff`` = its mean minus the
+        chosen mask's, in the better direction, ``diff_low``/``diff_high``,
+        ``seeds``, ``adequate``). Ties in cost go to the better value.
+    """
+    if not (margin >= 0 and math.isfinite(margin)):
+        raise SettingsError(f"margin must be a number >= 0, got {margin}")
+    if chosen not in values:
+        raise SettingsError(f"the chosen mask {chosen} has no scores")
+    sign = 1.0 if higher_is_better else -1.0
+    ref = np.asarray(values[chosen], dtype=float)
+    rows: dict[Mask, dict[str, Any]] = {}
+    for m, v in values.items():
+        x = np.asarray(v, dtype=float)
+        if x.shape != ref.shape:
+            raise SettingsError(
+                f"{m} has {x.size} scores and {chosen} {ref.size}: the masks must "
+                "share their seeds"
+            )
+        d = sign * (x - ref)
+        if len(d) >= 2:
+            mean, low, high = (float(a[0]) for a in t_interval(d[:, None], confidence))
+        else:
+            mean = low = high = float(d[0])
+        rows[m] = {
+            "mask": str(m),
+            "bits": m.bitstring,
+            "cost": float(costs.cost(m)),
+            "value": float(np.mean(x)),
+            "diff": mean,
+            "diff_low": low,
+            "diff_high": high,
+            "seeds": len(d),
+            "adequate": bool(m == chosen or low >= -margin),
+        }
+    order = sorted(values, key=lambda m: (-sign * rows[m]["value"], m.bitstring))
+    cheapest = min(
+        (m for m in order if rows[m]["adequate"]),
+        key=lambda m: (rows[m]["cost"], order.index(m)),
+    )
+    n = rows[chosen]["seeds"]
+    judged = (
+        f"the {confidence:.0%} interval over {n} seeds of its difference"
+        if n >= 2
+        else "its difference (one seed: no interval, the point decides)"
+    )
+    at = f" after {episodes} episodes" if episodes else ""
+    return {
+        "objective": "cheapest",
+        "rule": f"the cheapest of {len(values)} masks whose trained value{at} is "
+        f"not worse than {chosen}'s by more than {margin:g}: {judged} from it lies "
+        f"above -{margin:g}",
+        "confidence": confidence,
+        "margin": margin,
+        "best": rows[chosen],
+        "cheapest": rows[cheapest],
+        "masks": [rows[m] for m in order],
+    }
+
+
+def pareto_front(
+    points: Mapping[Mask, tuple[float, float]], *, higher_is_better: bool = True
+) -> list[dict[str, Any]]:
+    """Every mask's (cost, value), marked ``front`` where no other dominates it.
+
+    A mask is dominated when another costs no more and is at least as good, and is
+    cheaper or better. Rows come in order of cost, then value.
+    """
+    sign = 1.0 if higher_is_better else -1.0
+    items = [(m, float(c), float(v)) for m, (c, v) in points.items()]
+    rows = []
+    for m, c, v in items:
+        dominated = any(
+            c2 <= c and sign * v2 >= sign * v and (c2 < c or sign * v2 > sign * v)
+            for m2, c2, v2 in items
+            if m2 != m
+        )
+        rows.append(
+            {"mask": str(m), "bits": m.bitstring, "cost": c, "value": v,
+             "front": not dominated}
+        )  # fmt: skip
+    rows.sort(key=lambda r: (r["cost"], -sign * r["value"], r["bits"]))
+    return rows

@@ -1,0 +1,150 @@
+"""How far docs/validity.md says to trust each scorer, per kind of problem.
+
+These are the measured figures the search prints beside its answer, and the rule that
+picks the scorer ``tscobs search`` uses when none is named: the one the studies trust
+most for that kind of problem. ``tests/test_trust.py`` checks every figure here
+against docs/validity.md's table, so the two cannot drift apart.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = ["DEFAULT_SCORER", "TRUST", "default_scorer", "trust"]
+
+DEFAULT_SCORER: dict[str, tuple[str, str | None]] = {
+    # kind of problem: (scorer, learner) that docs/validity.md trusts most there
+    "traffic": ("oneshot", "dqn"),
+    "gridworld": ("tail", None),
+    "paddle": ("train", "dqn"),
+}
+"""The scorer (and learner) ``search`` uses when none is named. Elsewhere: ``train``
+with DQN, the one scorer that chose well on every kind of problem studied."""
+
+_TRAFFIC = "ingolstadt7 and cologne8 (held out)"
+
+TRUST: dict[tuple[str, str, str | None], dict[str, Any]] = {
+    ("traffic", "oneshot", "dqn"): {
+        "studies": _TRAFFIC,
+        "rows": ["ingolstadt7, IDQN", "cologne8 (held out), IDQN"],
+        "spearman": [0.69, 0.67],
+        "regret": ["2.3 %", "7.6 %"],
+        "cost_share": 0.048,
+        "settings": "one shared training of 200 episodes, 1 greedy episode per "
+        "mask, then halving of the 3 best",
+    },
+    ("traffic", "oneshot", "ppo"): {
+        "studies": _TRAFFIC,
+        "rows": ["ingolstadt7, IPPO", "cologne8 (held out), IPPO"],
+        "spearman": [0.86, 0.86],
+        "regret": ["4.7 %", "1.3 %"],
+        "cost_share": 0.048,
+        "settings": "one shared training of 200 episodes, 1 greedy episode per "
+        "mask, then halving of the 3 best",
+    },
+    ("traffic", "train", "dqn"): {
+        "studies": _TRAFFIC,
+        "rows": ["ingolstadt7, IDQN", "cologne8 (held out), IDQN"],
+        "spearman": [0.79, 0.91],
+        "regret": ["0-2.3 %", "0 %"],
+        "cost_share": "0.14-0.24",
+        "settings": "successive halving from 11 episodes, eta 3, 2 seeds",
+    },
+    ("traffic", "train", "ppo"): {
+        "studies": _TRAFFIC,
+        "rows": ["ingolstadt7, IPPO", "cologne8 (held out), IPPO"],
+        "spearman": [0.82, 0.68],
+        "regret": ["0.3-5.2 %", "0-6.5 %"],
+        "cost_share": "0.14-0.24",
+        "settings": "successive halving from 11 episodes, eta 3, 2 seeds",
+    },
+    ("traffic", "tail", None): {
+        "studies": _TRAFFIC,
+        "rows": ["ingolstadt7, IDQN", "cologne8 (held out), IDQN"],
+        "spearman": [-0.30, -0.03],
+        "regret": ["1,072 %", "2,353 %"],
+        "cost_share": None,
+        "warning": "on traffic the random-policy tail does not predict trained "
+        "agents (it is anti-correlated with IPPO); use it to reproduce the paper, "
+        "not to choose sensors",
+    },
+    ("gridworld", "tail", None): {
+        "studies": "the grid world",
+        "rows": ["grid world, DQN", "grid world, PPO"],
+        "spearman": [0.95, 0.90],
+        "regret": ["0", "0"],
+        "cost_share": None,
+    },
+    ("gridworld", "train", "dqn"): {
+        "studies": "the grid world",
+        "rows": ["grid world, DQN"],
+        "spearman": [0.59],
+        "regret": ["0"],
+        "cost_share": 0.25,
+    },
+    ("paddle", "train", "dqn"): {
+        "studies": "Paddle hard",
+        "rows": ["Paddle hard, DQN"],
+        "spearman": [0.23],
+        "regret": ["0.09"],
+        "cost_share": 0.24,
+        "settings": "successive halving, eta 3",
+    },
+    ("paddle", "tail", None): {
+        "studies": "Paddle hard",
+        "rows": ["Paddle hard, DQN"],
+        "spearman": [0.02],
+        "regret": ["2.62"],
+        "cost_share": None,
+        "warning": "on Paddle the random-policy tail does not predict trained agents",
+    },
+}
+"""(kind, scorer, learner or None for the tail): what docs/validity.md measured.
+``spearman`` is the rank correlation with trained agents per study (for ``train``,
+that of the best short training), ``regret`` the chosen mask's shortfall from the
+best trained mask, ``cost_share`` the training spent over training every mask."""
+
+
+def default_scorer(kind: str) -> tuple[str, str | None]:
+    """The scorer and learner ``search`` uses on a kind of problem by default."""
+    return DEFAULT_SCORER.get(kind, ("train", "dqn"))
+
+
+def trust(kind: str, scorer: str, algo: str | None) -> dict[str, Any]:
+    """What the validity studies measured for this scorer on this kind of problem.
+
+    A JSON-ready dict; ``validated`` is false (with a note) where no study judged it.
+    """
+    key = (kind, scorer, None if scorer == "tail" else algo)
+    found = TRUST.get(key)
+    if found is None:
+        return {
+            "validated": False,
+            "note": f"no validity study judged --scorer {scorer}"
+            + (f" with {algo}" if algo and scorer != "tail" else "")
+            + f" on {kind} problems (docs/validity.md)",
+        }
+    return {
+        "validated": True,
+        "source": "docs/validity.md",
+        **{k: v for k, v in found.items() if k != "rows"},
+    }
+
+
+def trust_line(kind: str, scorer: str, algo: str | None, chosen_by: str) -> str:
+    """One line for the text output: the scorer, why, and how far to trust it."""
+    found = trust(kind, scorer, algo)
+    who = f"{scorer}" + (f" ({algo})" if algo and scorer != "tail" else "")
+    head = f"scorer: {who}, {chosen_by}"
+    if not found["validated"]:
+        return f"{head}; {found['note']}"
+    rho = ", ".join(f"{r:+.2f}" for r in found["spearman"])
+    line = (
+        f"{head}; docs/validity.md measured on {found['studies']}: Spearman {rho} "
+        f"with trained agents, regret {', '.join(found['regret'])}"
+    )
+    if found.get("cost_share") is not None:
+        line += f", cost {found['cost_share']} of training every mask"
+    if found.get("warning"):
+        line += f". Warning: {found['warning']}"
+    return line
