@@ -10,6 +10,7 @@ import itertools
 import json
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -217,20 +218,35 @@ def test_objective_cheapest_takes_the_cheapest_adequate_finalist(capsys, tmp_pat
         "sensors:\n  gps: {cost: 5, provides: [x, y]}\n"
         "  clock: {cost: 1, provides: [t]}\n"
     )
-    args = [*BASE, *TINY, *FOUR, "--run-dir", str(tmp_path / "r"), "--json"]
+    pareto = tmp_path / "pareto.csv"
+    args = [*BASE, *TINY[:-1], "2", *FOUR, "--run-dir", str(tmp_path / "r"), "--json"]
     args += ["--objective", "cheapest", "--costs", str(costs), "-q"]
-    code, out, err = run(capsys, *args, "--margin", "1000")
+    code, out, err = run(capsys, *args, "--margin", "1000", "--pareto-csv", str(pareto))
     assert code == 0, err
-    choice = json.loads(out)["objective"]
-    finalists = json.loads(out)["rungs"][-1]["masks"]
+    report = json.loads(out)
+    choice, finalists = report["objective"], report["rungs"][-1]["masks"]
     assert [m["mask"] for m in choice["masks"]] == [m["mask"] for m in finalists]
     assert all(m["adequate"] for m in choice["masks"])  # within a margin of 1000
     assert choice["cheapest"]["cost"] == min(m["cost"] for m in choice["masks"])
-    assert "within 1000 of the best's" in choice["rule"]
+    assert "95% interval over 2 seeds" in choice["rule"]
+    # The interval is over seeds, paired: each mask's difference from the best.
+    per_seed = {m["mask"]: m["per_seed"] for m in finalists}
+    for row in choice["masks"]:
+        d = np.subtract(per_seed[row["mask"]], per_seed[report["best"]])
+        assert row["diff"] == pytest.approx(d.mean())
+        half = 12.7062 * d.std(ddof=1) / np.sqrt(2)  # t(0.975, 1 df)
+        assert row["diff_low"] == pytest.approx(d.mean() - half, rel=1e-4, abs=1e-9)
+    # The Pareto front: every mask trained, none on it dominated by another.
+    front = pd.read_csv(pareto)
+    assert set(front["mask"]) == {"x+y", "x", "t", "none"}
+    on = front[front["front"]]
+    for _, r in on.iterrows():
+        assert not ((front["cost"] <= r["cost"]) & (front["value"] > r["value"])).any()
     code, out, _ = run(capsys, *args, "--margin", "0")
     assert code == 0
-    best = json.loads(out)["objective"]["best"]
-    assert best["mask"] == json.loads(out)["best"]
+    choice = json.loads(out)["objective"]
+    assert choice["best"]["mask"] == json.loads(out)["best"]
+    assert all(m["diff_low"] >= 0 for m in choice["masks"] if m["adequate"])
 
 
 BAD = [

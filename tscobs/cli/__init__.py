@@ -46,8 +46,9 @@ def cli() -> None:
     method, no training), by the learner's own short training (--scorer train:
     successive halving), or by one mask-conditioned training (--scorer oneshot), and
     validate judges each against fully trained agents: on the traffic maps only the
-    learner-aware ones predict them (docs/validity.md). Masks are written x+y, as
-    bits (110), none or all.
+    learner-aware ones predict them (docs/validity.md). `search PROBLEM` with no
+    --scorer uses the one measured best for the problem (oneshot on traffic) and
+    says how far to trust it. Masks are written x+y, as bits (110), none or all.
     """
 
 

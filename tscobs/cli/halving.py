@@ -3,7 +3,7 @@
 ``train`` is successive halving of short training runs (:mod:`tscobs.train.halving`);
 ``oneshot`` one mask-conditioned training that scores every mask
 (:mod:`tscobs.train.oneshot`). ``search`` (in :mod:`tscobs.cli.search`) hands over to
-:func:`_train_search` or :func:`_oneshot_search`. Their defaults are the settings
+:func:`train_search` or :func:`oneshot_search`. Their defaults are the settings
 docs/validity.md validates for each problem (:data:`TRAIN_DEFAULTS`,
 :data:`ONESHOT_DEFAULTS`).
 """
@@ -16,15 +16,15 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from tscobs.cli.common import (
-    _check_output,
-    _not_nan,
-    _progress,
-    _refuse_overwrite,
-    _sensor_costs,
-    _setup,
+    check_output,
+    load_sensor_costs,
+    not_nan,
+    progress_reporter,
+    refuse_to_overwrite,
+    setup_problem,
 )
 from tscobs.cli.format import (
-    _json,
+    print_json,
 )
 from tscobs.errors import SettingsError
 
@@ -61,6 +61,81 @@ ONESHOT_DEFAULTS: dict[tuple[str, str], dict[str, int]] = {
 """The one-training scorer's defaults (else 200 episodes, 5 evaluation episodes)."""
 
 
+def resolve_scorer(ctx: Any, run: dict[str, Any]) -> None:
+    """Fill in ``--scorer`` (and its learner) where the user named none.
+
+    The default is the scorer docs/validity.md trusts most for the problem's kind
+    (:func:`tscobs.validity.trust.default_scorer`); ``chosen_by`` says which rule
+    chose it, for the output.
+    """
+    params = ctx.params
+    if params["scorer"] is not None:
+        params["chosen_by"] = "named with --scorer"
+        return
+    if not params.get("problem_name"):  # a --config file: the paper's method
+        params["scorer"], params["chosen_by"] = "tail", "the default with --config"
+        return
+    from tscobs.validity.trust import default_scorer
+
+    problem, _, _ = setup_problem(
+        params["problem_name"],
+        params["options"],
+        None,
+        None,
+        params["variant"],
+        run.get("controlled"),
+    )
+    kind = _kind(problem)
+    scorer, algo = default_scorer(kind)
+    params["scorer"] = scorer
+    params["chosen_by"] = (
+        f"the default on {kind} problems, the scorer docs/validity.md trusts most "
+        "there (another: --scorer)"
+    )
+    given = [
+        p.opts[0]
+        for p in ctx.command.params
+        if p.name in TAIL_ONLY
+        and ctx.get_parameter_source(p.name) == click.core.ParameterSource.COMMANDLINE
+    ]
+    if given and scorer != "tail":  # the paper's options name the paper's method
+        params["scorer"] = "tail"
+        params["chosen_by"] = (
+            f"the random-policy tail, whose options ({', '.join(given)}) were given; "
+            f"docs/validity.md trusts --scorer {scorer} most on {kind} problems"
+        )
+        return
+    if scorer != "tail" and params["algo"] is None:
+        params["algo"] = algo
+    if scorer == "oneshot" and params["finalists"] is None:
+        params["finalists"] = 3  # the validated setting: + halving of 3 finalists
+
+
+def scorer_json(opts: dict[str, Any], problem: Any) -> dict[str, Any]:
+    """Which scorer ran, why, and what docs/validity.md measured for it there."""
+    from tscobs.validity.trust import trust
+
+    scorer = opts["scorer"]
+    algo = None if scorer == "tail" else opts.get("algo")
+    return {
+        "scorer": scorer,
+        "algo": algo,
+        "chosen_by": opts.get("chosen_by", "named with --scorer"),
+        "trust": trust(_kind(problem), scorer, algo),
+    }
+
+
+def scorer_line(opts: dict[str, Any], problem: Any) -> str:
+    """The same as one line of text."""
+    from tscobs.validity.trust import trust_line
+
+    scorer = opts["scorer"]
+    algo = None if scorer == "tail" else opts.get("algo")
+    return trust_line(
+        _kind(problem), scorer, algo, opts.get("chosen_by", "named with --scorer")
+    )
+
+
 def _kind(problem: Any) -> str:
     from tscobs.problems.traffic import TrafficProblem
 
@@ -73,11 +148,12 @@ _TRAIN_OPTIONS = [
     click.option(
         "--scorer",
         type=click.Choice(["tail", "train", "oneshot"]),
-        default="tail",
-        show_default=True,
-        help="tail: the climb on random policies' tails; train: successive halving "
-        "of short training runs (docs/halving.md); oneshot: one mask-conditioned "
-        "training scores every mask.",
+        help="tail: the paper's climb on random policies' tails; train: successive "
+        "halving of short training runs (docs/halving.md); oneshot: one "
+        "mask-conditioned training scores every mask [default: the one "
+        "docs/validity.md trusts most for the problem: oneshot with DQN and 3 "
+        "finalists on traffic, tail on gridworld, train with DQN on Paddle and "
+        "elsewhere].",
     ),
     click.option(
         "--algo", type=click.Choice(["dqn", "ppo"]), help="train, oneshot: learner."
@@ -98,7 +174,7 @@ _TRAIN_OPTIONS = [
     click.option(
         "--eta",
         type=click.FloatRange(min=1.0, min_open=True),
-        callback=_not_nan,
+        callback=not_nan,
         help="train: episodes grow, masks shrink by this factor per rung "
         "[default: 3 on traffic and Paddle, else 2].",
     ),
@@ -136,6 +212,18 @@ _TRAIN_OPTIONS = [
         help="train, oneshot: where the runs go [default: results/halving/PROBLEM, "
         "results/oneshot/PROBLEM-ALGO].",
     ),
+    click.option(
+        "--pareto-csv",
+        type=click.Path(dir_okay=False),
+        help="train, oneshot: write every scored mask's sensor cost and trained "
+        "value, marking the Pareto front, as CSV (costs from --costs).",
+    ),
+    click.option(
+        "--pareto-plot",
+        type=click.Path(dir_okay=False),
+        help="train, oneshot: plot cost against trained value with the Pareto "
+        "front (.png, .pdf, .svg).",
+    ),
 ]
 TAIL_ONLY = (
     *("starts", "alpha", "test", "correction", "design", "look_every", "strategy"),
@@ -145,6 +233,7 @@ TAIL_ONLY = (
 TRAIN_ONLY = (
     *("algo", "masks", "min_episodes", "max_episodes", "eta", "n_seeds"),
     *("metric", "last", "run_dir", "shared_episodes", "eval_episodes", "finalists"),
+    *("pareto_csv", "pareto_plot"),
 )
 """Options of the learner-aware scorers."""
 ONLY_FOR = {
@@ -154,18 +243,19 @@ ONLY_FOR = {
 """Options of one learner-aware scorer only."""
 
 
-def _train_options(func: Any) -> Any:
+def train_options(func: Any) -> Any:
+    """Add the learner-aware scorers' options to a command."""
     for decorator in reversed(_TRAIN_OPTIONS):
         func = decorator(func)
     return func
 
 
-def _train_search(opts: dict[str, Any]) -> None:
+def train_search(opts: dict[str, Any]) -> None:
     """The search by successive halving of training runs (docs/halving.md)."""
     import os
     from pathlib import Path
 
-    from tscobs.cli.common import _problem_options
+    from tscobs.cli.common import gather_problem_options
     from tscobs.train import make_settings  # without torch: one line, exit 2
 
     if opts["algo"] is None:
@@ -178,7 +268,7 @@ def _train_search(opts: dict[str, Any]) -> None:
     if opts.get("address") and opts["executor"] != "ray":
         raise SettingsError("--address needs --executor ray")
     options, variant, controlled = opts["options"], opts["variant"], opts["controlled"]
-    problem, _, _ = _setup(
+    problem, _, _ = setup_problem(
         opts["problem_name"], options, None, None, variant, controlled
     )
     from tscobs.train import halving
@@ -197,14 +287,10 @@ def _train_search(opts: dict[str, Any]) -> None:
     masks = [problem.space.mask(m) for m in opts["masks"]]
     budget = (opts["min_episodes"], opts["max_episodes"], opts["eta"])
     plan = halving.schedule(len(masks) or 2 ** len(problem.space), *budget)
-    sensor_costs = None
-    if opts["objective"] == "cheapest" or opts["costs_path"]:
-        sensor_costs = _sensor_costs(opts["costs_path"])
-        sensor_costs.check(problem.space)
-    _check_output(opts["csv_path"])
+    sensor_costs = _pareto_setup(opts, problem)
     root = Path(opts["run_dir"] or f"results/halving/{problem.name}")
-    _refuse_overwrite(
-        {"--csv": opts["csv_path"]},
+    refuse_to_overwrite(
+        {"--csv": opts["csv_path"], **_pareto_outputs(opts)},
         {"--costs": opts["costs_path"]},
         {"the run directory (--run-dir)": root},
     )
@@ -215,7 +301,7 @@ def _train_search(opts: dict[str, Any]) -> None:
     serial = opts["executor"] == "serial"
     workers = 1 if serial else opts["workers"] or os.cpu_count() or 1
     cost = halving.halving_cost(plan[0][1], len(seeds), *budget)
-    with _progress(cost, opts["quiet"], "episode") as progress:
+    with progress_reporter(cost, opts["quiet"], "episode") as progress:
         bar = progress.bar  # type: ignore[attr-defined]
 
         def on_rung(index: int, n_masks: int, episodes: int) -> None:
@@ -237,7 +323,7 @@ def _train_search(opts: dict[str, Any]) -> None:
             last=opts["last"],
             settings=make_settings(opts["algo"]),
             problem_name=opts["problem_name"],
-            options=_problem_options(options, variant, controlled),
+            options=gather_problem_options(options, variant, controlled),
             workers=workers,
             progress=progress,
             on_rung=on_rung,
@@ -247,15 +333,65 @@ def _train_search(opts: dict[str, Any]) -> None:
     if opts["csv_path"]:
         halving.write_csv(result, opts["csv_path"])
     choice = None
-    if sensor_costs is not None and opts["objective"] == "cheapest":
+    if sensor_costs is not None:
         choice = halving.cheapest_finalist(result, sensor_costs, opts["margin"])
+        _write_pareto(opts, choice, result.best)
+        if opts["objective"] != "cheapest":
+            choice = None
+    about = scorer_json(opts, problem)
     if opts["as_json"]:
         extra = {"objective": choice} if choice is not None else {}
-        _json(
-            {"command": "search", "problem": problem.name, **result.to_dict(), **extra}
+        print_json(
+            {
+                "command": "search",
+                "problem": problem.name,
+                "scorer_choice": about,
+                **result.to_dict(),
+                **extra,
+            }
         )
     else:
+        click.echo(scorer_line(opts, problem))
         click.echo(f"{problem.name}: " + halving.report(result, choice))
+
+
+def _pareto_outputs(opts: dict[str, Any]) -> dict[str, Any]:
+    return {"--pareto-csv": opts["pareto_csv"], "--pareto-plot": opts["pareto_plot"]}
+
+
+def _pareto_setup(opts: dict[str, Any], problem: Any) -> Any:
+    """The sensor costs, where the objective or a Pareto output needs them."""
+    from tscobs.plots import check_plot_path
+
+    for path in (opts["csv_path"], opts["pareto_csv"]):
+        check_output(path)
+    if opts["pareto_plot"]:
+        check_plot_path(opts["pareto_plot"])
+    wanted = opts["objective"] == "cheapest" or opts["pareto_csv"]
+    if not (wanted or opts["pareto_plot"] or opts["costs_path"]):
+        return None
+    sensor_costs = load_sensor_costs(opts["costs_path"])
+    sensor_costs.check(problem.space)
+    return sensor_costs
+
+
+def _write_pareto(opts: dict[str, Any], choice: dict[str, Any], best: Any) -> None:
+    """Write the Pareto front's CSV and plot, where asked for."""
+    rows = choice["pareto"]
+    if opts["pareto_csv"]:
+        import pandas as pd
+
+        from tscobs.cli.common import write_csv
+
+        write_csv(pd.DataFrame(rows), opts["pareto_csv"])
+    if opts["pareto_plot"]:
+        from tscobs.plots import plot_pareto
+
+        marked = {str(best): "chosen"}
+        cheap = choice["cheapest"]["mask"]
+        if opts["objective"] == "cheapest" and cheap != str(best):
+            marked[cheap] = "cheapest"
+        plot_pareto(rows, opts["pareto_plot"], ylabel=opts["metric"], marked=marked)
 
 
 def _closing(runner: Any) -> Any:
@@ -264,11 +400,11 @@ def _closing(runner: Any) -> Any:
     return contextlib.closing(runner)
 
 
-def _oneshot_search(opts: dict[str, Any]) -> None:
+def oneshot_search(opts: dict[str, Any]) -> None:
     """The search by one mask-conditioned training (tscobs.train.oneshot)."""
     from pathlib import Path
 
-    from tscobs.cli.common import _problem_options
+    from tscobs.cli.common import gather_problem_options
     from tscobs.train import make_settings  # without torch: one line, exit 2
 
     if opts["algo"] is None:
@@ -279,7 +415,7 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
             "process or serial)"
         )
     options, variant, controlled = opts["options"], opts["variant"], opts["controlled"]
-    problem, _, _ = _setup(
+    problem, _, _ = setup_problem(
         opts["problem_name"], options, None, None, variant, controlled
     )
     from tscobs.train.oneshot import oneshot
@@ -293,10 +429,12 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
     if metric != "return" and kind != "traffic":
         raise SettingsError(f"--metric {metric} is for traffic problems; use return")
     masks = [problem.space.mask(m) for m in opts["masks"]] or trainable(problem)
-    _check_output(opts["csv_path"])
+    sensor_costs = _pareto_setup(opts, problem)
     root = Path(opts["run_dir"] or f"results/oneshot/{problem.name}-{opts['algo']}")
-    _refuse_overwrite(
-        {"--csv": opts["csv_path"]}, {}, {"the run directory (--run-dir)": root}
+    refuse_to_overwrite(
+        {"--csv": opts["csv_path"], **_pareto_outputs(opts)},
+        {"--costs": opts["costs_path"]},
+        {"the run directory (--run-dir)": root},
     )
     import torch
 
@@ -310,7 +448,9 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
     )
     with (
         _closing(runner),
-        _progress(episodes + k * len(masks), opts["quiet"], "episode") as progress,
+        progress_reporter(
+            episodes + k * len(masks), opts["quiet"], "episode"
+        ) as progress,
     ):
         bar = progress.bar  # type: ignore[attr-defined]
 
@@ -336,13 +476,14 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
             higher_is_better=HIGHER_IS_BETTER[metric],
             settings=make_settings(opts["algo"]),
             problem_name=opts["problem_name"],
-            options=_problem_options(options, variant, controlled),
+            options=gather_problem_options(options, variant, controlled),
             progress=progress,
             on_phase=on_phase,
             executor=runner,
         )
     summary = result.to_dict(full_episodes=full)
     if opts["finalists"] and opts["finalists"] > 1:
+        from tscobs.train import halving
         from tscobs.train.halving import successive_halving, validated_schedule
 
         low, eta = validated_schedule(problem, opts["algo"], full)
@@ -359,21 +500,46 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
             metric=metric,
             settings=make_settings(opts["algo"]),
             problem_name=opts["problem_name"],
-            options=_problem_options(options, variant, controlled),
+            options=gather_problem_options(options, variant, controlled),
         )
         summary["finalists"] = {
             **halved.to_dict(),
             "run_dir": str(halved.root),
         }
+        if sensor_costs is not None:
+            summary["objective"] = halving.cheapest_finalist(
+                halved, sensor_costs, opts["margin"]
+            )
         summary["best"], summary["best_bits"] = str(halved.best), halved.best.bitstring
         summary["episodes_spent"] += halved.episodes
         summary["cost_share"] = summary["episodes_spent"] / summary["episodes_full"]
+    if sensor_costs is not None and "objective" not in summary:
+        from tscobs.train.choice import cheapest_adequate, pareto_front
+
+        summary["objective"] = {
+            **cheapest_adequate(
+                result.per_episode,
+                result.best,
+                sensor_costs,
+                margin=opts["margin"],
+                higher_is_better=HIGHER_IS_BETTER[metric],
+            ),
+            "pareto": pareto_front(
+                {m: (sensor_costs.cost(m), v) for m, v in result.values.items()},
+                higher_is_better=HIGHER_IS_BETTER[metric],
+            ),
+        }
+    if sensor_costs is not None:
+        _write_pareto(opts, summary["objective"], summary["best"])
+        if opts["objective"] != "cheapest":
+            summary.pop("objective")
+    summary["scorer_choice"] = scorer_json(opts, problem)
     if opts["csv_path"]:
         import pandas as pd
 
-        from tscobs.cli.common import _write_csv
+        from tscobs.cli.common import write_csv
 
-        _write_csv(
+        write_csv(
             pd.DataFrame(
                 [{k: v for k, v in m.items() if k != "per_episode"}
                  for m in summary["masks"]]
@@ -381,16 +547,17 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
             opts["csv_path"],
         )  # fmt: skip
     if opts["as_json"]:
-        _json({"command": "search", "problem": problem.name, **summary})
+        print_json({"command": "search", "problem": problem.name, **summary})
         return
-    from tscobs.cli.format import _table
+    from tscobs.cli.format import text_table
 
+    click.echo(scorer_line(opts, problem))
     click.echo(
         f"{problem.name}: one {opts['algo']} learner trained {episodes} episodes "
         f"with a random mask each, then every mask scored by {k} greedy episodes"
     )
     click.echo(
-        _table(
+        text_table(
             ["rank", "mask", "bits", metric],
             [
                 [str(i + 1), m["mask"], m["bits"], f"{m[metric]:.4g}"]
@@ -405,6 +572,14 @@ def _oneshot_search(opts: dict[str, Any]) -> None:
                 f"{m['mask']} {m['value']:.4g}"
                 for m in summary["finalists"]["rungs"][-1]["masks"]
             )
+        )
+    if "objective" in summary:
+        cheap = summary["objective"]["cheapest"]
+        click.echo(
+            f"cheapest mask: {cheap['mask']} [{cheap['bits']}] cost {cheap['cost']:g}, "
+            f"{metric} {cheap['value']:.4g}, difference {cheap['diff']:+.4g} "
+            f"[{cheap['diff_low']:+.4g}, {cheap['diff_high']:+.4g}]; rule: "
+            f"{summary['objective']['rule']}"
         )
     click.echo(
         f"best mask: {summary['best']} [{summary['best_bits']}]; episodes: "

@@ -46,9 +46,12 @@ from tscobs.cli.halving import (
     ONLY_FOR,
     TAIL_ONLY,
     TRAIN_ONLY,
-    _oneshot_search,
-    _train_options,
-    _train_search,
+    oneshot_search,
+    resolve_scorer,
+    scorer_json,
+    scorer_line,
+    train_options,
+    train_search,
 )
 from tscobs.errors import SettingsError, UnknownNameError
 from tscobs.outputs import Outputs
@@ -122,9 +125,10 @@ if TYPE_CHECKING:
     type=click.Choice(["best", "cheapest"]),
     default="best",
     show_default=True,
-    help="cheapest: also report the cheapest evaluated mask whose tail is not "
-    "significantly worse than the search's mask (--test, --alpha, --margin; sensor "
-    "costs from --costs).",
+    help="cheapest: also report the cheapest mask not worse than the search's: "
+    "with --scorer train/oneshot, on the interval over seeds of its trained "
+    "difference (--margin); with tail, whose tail is not significantly worse "
+    "(--test, --alpha, --margin). Sensor costs from --costs.",
 )
 @costs_option
 @click.option(
@@ -133,10 +137,11 @@ if TYPE_CHECKING:
     default=0.0,
     show_default=True,
     callback=not_nan,
-    help="With --objective cheapest: return (--metric) units the best may exceed a "
-    "mask by and the mask still count as not worse.",
+    help="With --objective cheapest: metric units (return for tail, --metric "
+    "otherwise) the best may exceed a mask by and the mask still count as not "
+    "worse.",
 )
-@_train_options
+@train_options
 def search_command(
     problem_name: str,
     starts: tuple[str, ...],
@@ -162,7 +167,13 @@ def search_command(
     margin: float,
     **run: Any,
 ) -> None:
-    """Hill Climbing over masks: move to a significantly better neighbour until none is.
+    """Choose a mask with the scorer docs/validity.md trusts most for the problem.
+
+    With no --scorer: one shared training (oneshot, DQN, 3 finalists) on traffic,
+    the random-policy tail on gridworld, successive halving (train, DQN) elsewhere;
+    the output names the scorer and what docs/validity.md measured for it. --scorer
+    tail is the paper's Hill Climbing: move to a significantly better neighbour
+    until none is.
 
     Example: tscobs search gridworld --start all ; tscobs search gridworld --start every
     ; tscobs search ingolstadt7 --objective cheapest ; tscobs search gridworld
@@ -171,6 +182,7 @@ def search_command(
     for key in (*TRAIN_ONLY, "scorer"):
         run.pop(key)
     ctx = click.get_current_context()
+    resolve_scorer(ctx, run)
     scorer = ctx.params["scorer"]
     learner = scorer in ("train", "oneshot")
     other = {"train": "oneshot", "oneshot": "train"}.get(scorer)
@@ -187,9 +199,9 @@ def search_command(
                 + ("" if learner else f" --scorer {needs}")
             )
     if scorer == "train":
-        return _train_search(ctx.params)
+        return train_search(ctx.params)
     if scorer == "oneshot":
-        return _oneshot_search(ctx.params)
+        return oneshot_search(ctx.params)
     from tscobs.evaluation import check_budget
     from tscobs.search import hill_climb
 
@@ -307,10 +319,12 @@ def search_command(
         )
     if as_json:
         report = search_json(problem, result)
+        report["scorer_choice"] = scorer_json(ctx.params, problem)
         if choice is not None:
             report["objective"] = choice_json(choice, result)
         print_json(report)
         return
+    click.echo(scorer_line(ctx.params, problem))
     if len(result.climbs) == 1:
         print_best(result)
     else:

@@ -13,21 +13,21 @@ from typing import Any
 import click
 
 from tscobs.cli.common import (
-    _check_distinct,
-    _check_output,
-    _config_option,
-    _not_nan,
-    _parse_options,
-    _problem_options,
-    _setup,
+    check_distinct,
+    check_output,
+    config_option,
+    gather_problem_options,
+    not_nan,
+    parse_options,
+    setup_problem,
 )
 from tscobs.cli.format import (
-    _episode_line,
-    _fmt,
-    _json,
-    _mask_json,
-    _print_curve_summary,
-    _table,
+    episode_line,
+    fmt_number,
+    mask_json,
+    print_curve_summary,
+    print_json,
+    text_table,
 )
 from tscobs.errors import OutputError, RunError, SettingsError
 from tscobs.outputs import Outputs
@@ -46,7 +46,7 @@ TRAIN_METRICS = (
 
 @click.command("train")
 @click.argument("problem_name", metavar="PROBLEM")
-@_config_option
+@config_option
 @click.option(
     "--mask", "-m", required=True, help="The observed groups, e.g. phase+wait+queue."
 )
@@ -138,7 +138,7 @@ TRAIN_METRICS = (
 @click.option(
     "--checkpoint-seconds",
     type=click.FloatRange(min=0.0),
-    callback=_not_nan,
+    callback=not_nan,
     default=30.0,
     show_default=True,
     help="Least time between checkpoints (one is always written at the end).",
@@ -181,9 +181,11 @@ def train_command(
 
     if address is not None and executor != "ray":
         raise SettingsError("--address needs --executor ray")
-    problem, _, _ = _setup(problem_name, options, None, None, variant, controlled)
+    problem, _, _ = setup_problem(
+        problem_name, options, None, None, variant, controlled
+    )
     m = problem.space.mask(mask)
-    settings = make_settings(algo, _parse_options(sets, "--set"))
+    settings = make_settings(algo, parse_options(sets, "--set"))
     from tscobs.problems.traffic import TrafficProblem
 
     if reward is not None and not isinstance(problem, TrafficProblem):
@@ -195,11 +197,11 @@ def train_command(
         raise RunError(f"cannot use {str(directory)!r} as a run directory: a file")
     seeds = list(range(seed, seed + n_seeds))
     n_workers = workers or min(n_seeds, os.cpu_count() or 1)
-    parsed = _problem_options(options, variant, controlled)
+    parsed = gather_problem_options(options, variant, controlled)
 
     def progress(s: int, row: dict[str, Any]) -> None:
         if not quiet:
-            click.echo(_episode_line(s, row, episodes), err=True)
+            click.echo(episode_line(s, row, episodes), err=True)
 
     import torch
 
@@ -226,10 +228,10 @@ def train_command(
     )
     summary = curve_summary(frame, min(10, episodes))
     if as_json:
-        _json(
+        print_json(
             {
                 "problem": problem.name,
-                "mask": _mask_json(m),
+                "mask": mask_json(m),
                 "algo": algo,
                 "episodes": episodes,
                 "seeds": seeds,
@@ -242,7 +244,7 @@ def train_command(
         f"{problem.name}: {algo} on {m} [{m.bitstring}], {episodes} episodes x "
         f"{len(seeds)} seeds"
     )
-    _print_curve_summary(summary, min(10, episodes))
+    print_curve_summary(summary, min(10, episodes))
     click.echo(f"logs, checkpoints and models in {directory}")
 
 
@@ -306,8 +308,8 @@ def curves_command(
         )
     if plot_path:
         check_plot_path(plot_path)
-    _check_output(csv_path)
-    _check_distinct(None, csv=csv_path, plot=plot_path)
+    check_output(csv_path)
+    check_distinct(None, csv=csv_path, plot=plot_path)
     for flag, path in (("--csv", csv_path), ("--plot", plot_path)):
         target = Path(path).resolve() if path else None
         for directory in run_dirs:
@@ -345,10 +347,10 @@ def curves_command(
                 label,
                 str(r["seeds"]),
                 str(r["episodes"]),
-                _fmt(r["first_episode"], 2),
-                _fmt(r["last_mean"], 2),
-                f"[{_fmt(r['ci_low'], 2)}, {_fmt(r['ci_high'], 2)}]",
-                _fmt(r["best"], 2),
+                fmt_number(r["first_episode"], 2),
+                fmt_number(r["last_mean"], 2),
+                f"[{fmt_number(r['ci_low'], 2)}, {fmt_number(r['ci_high'], 2)}]",
+                fmt_number(r["best"], 2),
             ]
         )
     with Outputs() as out:
@@ -359,10 +361,10 @@ def curves_command(
     if plot_path:
         plot_curves(curves, plot_path, ylabel=METRICS[metric])
     if as_json:
-        _json({"metric": metric, "last": last, "runs": report})
+        print_json({"metric": metric, "last": last, "runs": report})
         return
     click.echo(
-        _table(
+        text_table(
             [
                 "run",
                 "seeds",

@@ -1,0 +1,95 @@
+"""The scorer `search` uses by default, and the validity figures it reports."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from tscobs.cli import main
+from tscobs.validity.trust import DEFAULT_SCORER, TRUST, default_scorer, trust
+
+TABLE = Path(__file__).parents[1] / "docs" / "validity.md"
+
+
+def _row(name):
+    """The cells of docs/validity.md's one table whose first cell is ``name``."""
+    for line in TABLE.read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("|") and cells[0] == name:
+            return cells
+    raise AssertionError(f"docs/validity.md has no row {name!r}")
+
+
+COLUMN = {"tail": (2, 3), "train": (5, 6), "oneshot": (7, 7)}
+
+
+@pytest.mark.parametrize("key", list(TRUST), ids=lambda k: "-".join(map(str, k)))
+def test_every_figure_is_the_one_docs_validity_md_gives(key):
+    _, scorer, _ = key
+    found = TRUST[key]
+    rho_col, regret_col = COLUMN[scorer]
+    for i, name in enumerate(found["rows"]):
+        cells = _row(name)
+        assert f"{found['spearman'][i]:+.2f}" in cells[rho_col], (name, cells[rho_col])
+        assert found["regret"][i] in cells[regret_col], (name, cells[regret_col])
+        if isinstance(found["cost_share"], float):
+            assert f"{found['cost_share']:g}" in cells[regret_col], name
+
+
+def test_each_default_is_a_validated_scorer_the_studies_did_not_warn_about():
+    for kind, (scorer, algo) in DEFAULT_SCORER.items():
+        chosen = trust(kind, scorer, algo)
+        assert chosen["validated"] and "warning" not in chosen, kind
+    # Traffic: the one training costs under a third of halving's cheapest share.
+    assert TRUST["traffic", "oneshot", "dqn"]["cost_share"] < 0.14 / 2
+    assert TRUST["traffic", "train", "dqn"]["cost_share"].startswith("0.14")
+    # The grid world: the tail correlates best with trained agents.
+    assert min(TRUST["gridworld", "tail", None]["spearman"]) > max(
+        TRUST["gridworld", "train", "dqn"]["spearman"]
+    )
+    assert default_scorer("my-gym-env") == ("train", "dqn")
+    assert not trust("my-gym-env", "train", "dqn")["validated"]
+
+
+def test_search_without_a_scorer_names_it_and_its_figures(capsys):
+    code = main(
+        ["search", "gridworld", "--policies", "40", "--rollouts", "2", "--json"]
+    )
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    about = json.loads(out)["scorer_choice"]
+    assert about["scorer"] == "tail" and "default on gridworld" in about["chosen_by"]
+    assert about["trust"]["spearman"] == [0.95, 0.90]
+    code = main(["search", "gridworld", "--policies", "40", "--rollouts", "2"])
+    out, _ = capsys.readouterr()
+    assert "scorer: tail, the default on gridworld" in out and "+0.95" in out
+
+
+def test_a_named_scorer_says_so_and_warns_where_it_was_not_trusted(capsys):
+    code = main(
+        ["search", "paddle", "--scorer", "tail", "--policies", "40", "--rollouts", "1",
+         "-o", "max_steps=50",
+         "--json"]
+    )  # fmt: skip
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    about = json.loads(out)["scorer_choice"]
+    assert about["chosen_by"] == "named with --scorer"
+    assert "does not predict trained agents" in about["trust"]["warning"]
+
+
+@pytest.mark.slow
+def test_the_default_on_traffic_is_the_one_training_with_dqn(capsys, tmp_path):
+    code = main(
+        ["search", "ingolstadt7", "-o", "end_time=57700", "--masks", "phase",
+         "--masks", "phase+wait", "--shared-episodes", "2", "--eval-episodes", "1",
+         "--finalists", "1", "--run-dir", str(tmp_path / "os"), "--json", "-q"]
+    )  # fmt: skip
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    report = json.loads(out)
+    about = report["scorer_choice"]
+    assert about["scorer"] == "oneshot" and about["algo"] == "dqn"
+    assert "default on traffic" in about["chosen_by"]
+    assert about["trust"]["spearman"] == [0.69, 0.67]
+    assert report["episodes"] == 2 and report["best"] in ("phase", "phase+wait")
