@@ -80,6 +80,11 @@ def problems_command(as_json: bool) -> None:
             ],
         )
     )
+    click.echo(
+        "\nyour own network: a folder holding one .net.xml and .rou.xml files (as\n"
+        "`tscobs networks generate` writes) is a problem like a RESCO map, named\n"
+        "after the folder, with a map's options (end_time default 3600)."
+    )
     click.echo("\noptions (-o KEY=VALUE), with their defaults:")
     shared: dict[str, list[str]] = {}
     for r in rows:

@@ -7,16 +7,18 @@ arguments are the problem's options (``tscobs ... -o size=8``).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import functools
 import inspect
 import json
 import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from tscobs.envs.tsc.observations import RESCO_GROUPS
-from tscobs.errors import ProblemError, UnknownNameError, unknown
+from tscobs.errors import ProblemError, ScenarioError, UnknownNameError, unknown
 from tscobs.problems.base import GymProblem, Problem
 
 __all__ = [
@@ -167,11 +169,15 @@ def traffic(
     of N uniform-random pilot episodes (0: the ``scale`` alone); ``balance``: with
     it, every group carries the same input variance whatever its number of lanes.
     """
+    from tscobs.envs.tsc.network import maps
     from tscobs.problems.traffic import TrafficProblem
 
+    where: Any = map
+    if map not in maps():  # a folder of one's own: the problem is named after it
+        where = _folder_scenario(map, end_time)
     ids = _controlled_ids(map, controlled)
     return TrafficProblem(
-        map,
+        where,
         [g.strip() for g in groups.split("+") if g.strip()],
         ids or None,
         policy,
@@ -184,6 +190,27 @@ def traffic(
         standardize=standardize,
         balance=balance,
     )
+
+
+def _folder_scenario(folder: str, end_time: int) -> Any:
+    """The scenario in ``folder``, checked: its files, and that it has signals."""
+    import xml.etree.ElementTree as ET
+
+    from tscobs.envs.tsc.network import find_scenario, signal_ids
+
+    sc = find_scenario(folder, end_time=end_time or None)
+    sc = dataclasses.replace(sc, name=Path(folder).resolve().name)
+    try:
+        lights = signal_ids(sc.net)
+    except ET.ParseError as error:
+        raise ScenarioError(f"cannot read net file {str(sc.net)!r}: {error}") from None
+    if not lights:
+        raise ScenarioError(
+            f"net file {str(sc.net)!r} has no traffic lights (no tlLogic): there is "
+            "no signal to control; build it with netconvert --tls.guess, or generate "
+            "one with `tscobs networks generate`"
+        )
+    return sc
 
 
 def _controlled_ids(map_name: str, controlled: str) -> list[str]:
@@ -200,9 +227,9 @@ def _controlled_ids(map_name: str, controlled: str) -> list[str]:
             f"controlled={controlled!r} has an empty signal id; give ids separated "
             "by commas, e.g. controlled=ID1,ID2"
         )
-    from tscobs.envs.tsc.network import scenario, signal_ids
+    from tscobs.envs.tsc.network import find_scenario, signal_ids
 
-    known = signal_ids(scenario(map_name).net)
+    known = signal_ids(find_scenario(map_name).net)
     unknown_ids = [i for i in ids if i not in known]
     if unknown_ids:
         shown = ", ".join(known[:30]) + (" ..." if len(known) > 30 else "")
@@ -257,7 +284,15 @@ def _spec(name: str) -> ProblemSpec:
 
     if name in maps():
         return _traffic_spec(name)
-    raise UnknownNameError(unknown("problem", name, problem_names()))
+    if Path(name).is_dir():
+        return ProblemSpec(
+            functools.partial(traffic, name), "your SUMO network (a folder)", 500, 1
+        )
+    raise UnknownNameError(
+        unknown("problem", name, problem_names())
+        + " (or a folder holding one .net.xml and .rou.xml files: your own network, "
+        "e.g. from `tscobs networks generate`)"
+    )
 
 
 def spec(name: str) -> ProblemSpec:
