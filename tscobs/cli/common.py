@@ -526,18 +526,3 @@ def refuse_to_overwrite(
     ctx = click.get_current_context(silent=True)
     config = ctx.meta.get("config_path") if ctx is not None else None
     refuse_overwrite(outputs, {**(inputs or {}), "--config": config}, folders)
-
-
-# The former names, which cli/halving.py and cli/train.py still import (issue 31):
-# remove each once no module imports it.
-_check_distinct = check_distinct
-_check_output = check_output
-_config_option = config_option
-_not_nan = not_nan
-_parse_options = parse_options
-_problem_options = gather_problem_options
-_progress = progress_reporter
-_refuse_overwrite = refuse_to_overwrite
-_sensor_costs = load_sensor_costs
-_setup = setup_problem
-_write_csv = write_csv

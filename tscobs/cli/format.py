@@ -341,13 +341,3 @@ def print_curve_summary(summary: dict[str, dict[str, float]], last: int) -> None
             rows,
         )
     )
-
-
-# The former names, which cli/halving.py and cli/train.py still import (issue 31):
-# remove each once no module imports it.
-_episode_line = episode_line
-_fmt = fmt_number
-_json = print_json
-_mask_json = mask_json
-_print_curve_summary = print_curve_summary
-_table = text_table
