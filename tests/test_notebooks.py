@@ -39,6 +39,7 @@ def test_the_notebooks():
         "02_sensors_on_a_resco_map.ipynb",
         "03_paper_figures.ipynb",
         "04_validity.ipynb",
+        "05_your_network.ipynb",
     ]
 
 
