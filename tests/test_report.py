@@ -135,6 +135,7 @@ def test_grid_world_report_with_training_runs(fixed_grid_store):
     assert page.images == []
 
 
+@pytest.mark.slow
 def test_validity_numbers(grid_store):
     text = build_report(
         grid_store, validity=ROOT / "runs/validity/gridworld", figures=False
@@ -146,6 +147,7 @@ def test_validity_numbers(grid_store):
     assert "trained rank: 1 of 8" in page.text  # x+y is the best trained mask
 
 
+@pytest.mark.slow
 def test_softmax50_store_report(tmp_path):
     # The committed store is only copied: reading SQLite in WAL mode may add files.
     before = _digest(SOFTMAX50)
@@ -282,6 +284,7 @@ def test_report_refuses_to_overwrite_the_store(capsys, grid_store):
     assert _digest(grid_store) == before
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="no chromium on PATH")
 def test_a_headless_browser_renders_the_page(tmp_path, grid_store):
     from PIL import Image
@@ -311,3 +314,45 @@ def test_a_headless_browser_renders_the_page(tmp_path, grid_store):
         assert high - low > 100  # not blank: text and figures were drawn
         # Many distinct shades: the embedded figures decoded and were painted.
         assert len(gray.getcolors(maxcolors=256 * 256) or []) > 20
+
+
+def test_a_learner_aware_search_has_its_report_page(capsys, tmp_path):
+    """The rungs, curves, Pareto front and cheapest mask of search --scorer train."""
+    pytest.importorskip("torch")
+    root = tmp_path / "halving"
+    costs = tmp_path / "costs.yaml"
+    costs.write_text(
+        "sensors:\n  gps: {cost: 5, provides: [x, y]}\n"
+        "  clock: {cost: 1, provides: [t]}\n"
+    )
+    args = ["search", "gridworld", "--scorer", "train", "--algo", "dqn", "-q"]
+    args += ["--costs", str(costs)]
+    args += ["--masks", "x+y", "--masks", "x", "--masks", "t", "--masks", "none"]
+    args += ["--min-episodes", "3", "--max-episodes", "6", "--eta", "2"]
+    args += ["--seeds", "2", "--objective", "cheapest", "--margin", "5"]
+    args += ["--run-dir", str(root)]
+    assert main(args) == 0, capsys.readouterr().err
+    out = tmp_path / "page.html"
+    code = main(["report", "--run-dir", str(root), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    page = out.read_text()
+    if shutil.which("chromium") is not None:  # a real browser renders it
+        dom = subprocess.run(
+            ["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--dump-dom",
+             out.as_uri()],
+            check=True, capture_output=True, text=True, timeout=120,
+        ).stdout  # fmt: skip
+        assert "learner-aware search</title>" in dom and dom.count("<img") == 2
+    assert page.count("data:image/png;base64,") == 2  # curves and the Pareto front
+    assert "Rung 1: 3 episodes" in page and "Rung 2: 6 episodes" in page
+    assert "Pareto front" in page and "The cheapest adequate mask" in page
+    assert "default on" not in page and "named with --scorer" in page
+    assert "http://" not in page and "https://" not in page
+    # Asking for it twice, or for a folder without a search, is one line and exit 2.
+    code = main(["report", "--run-dir", str(root), "--db", "x", "--out", str(out)])
+    assert code == 2 and "not both" in capsys.readouterr().err
+    (tmp_path / "empty").mkdir()
+    code = main(["report", "--run-dir", str(tmp_path / "empty"), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and "holds no learner-aware search" in err, err

@@ -26,6 +26,8 @@ from tscobs.cli.common import (
 from tscobs.cli.format import (
     print_json,
 )
+from tscobs.cli.scorers import TAIL_OPTIONS, scorer_json, scorer_line
+from tscobs.cli.scorers import kind_of as _kind
 from tscobs.errors import SettingsError
 
 if TYPE_CHECKING:
@@ -59,89 +61,6 @@ ONESHOT_DEFAULTS: dict[tuple[str, str], dict[str, int]] = {
     ("traffic", "ppo"): {"episodes": 200, "eval": 1},
 }
 """The one-training scorer's defaults (else 200 episodes, 5 evaluation episodes)."""
-
-
-def resolve_scorer(ctx: Any, run: dict[str, Any]) -> None:
-    """Fill in ``--scorer`` (and its learner) where the user named none.
-
-    The default is the scorer docs/validity.md trusts most for the problem's kind
-    (:func:`tscobs.validity.trust.default_scorer`); ``chosen_by`` says which rule
-    chose it, for the output.
-    """
-    params = ctx.params
-    if params["scorer"] is not None:
-        params["chosen_by"] = "named with --scorer"
-        return
-    if not params.get("problem_name"):  # a --config file: the paper's method
-        params["scorer"], params["chosen_by"] = "tail", "the default with --config"
-        return
-    from tscobs.validity.trust import default_scorer
-
-    problem, _, _ = setup_problem(
-        params["problem_name"],
-        params["options"],
-        None,
-        None,
-        params["variant"],
-        run.get("controlled"),
-    )
-    kind = _kind(problem)
-    scorer, algo = default_scorer(kind)
-    params["scorer"] = scorer
-    params["chosen_by"] = (
-        f"the default on {kind} problems, the scorer docs/validity.md trusts most "
-        "there (another: --scorer)"
-    )
-    given = [
-        p.opts[0]
-        for p in ctx.command.params
-        if p.name in TAIL_ONLY
-        and ctx.get_parameter_source(p.name) == click.core.ParameterSource.COMMANDLINE
-    ]
-    if given and scorer != "tail":  # the paper's options name the paper's method
-        params["scorer"] = "tail"
-        params["chosen_by"] = (
-            f"the random-policy tail, whose options ({', '.join(given)}) were given; "
-            f"docs/validity.md trusts --scorer {scorer} most on {kind} problems"
-        )
-        return
-    if scorer != "tail" and params["algo"] is None:
-        params["algo"] = algo
-    if scorer == "oneshot" and params["finalists"] is None:
-        params["finalists"] = 3  # the validated setting: + halving of 3 finalists
-
-
-def scorer_json(opts: dict[str, Any], problem: Any) -> dict[str, Any]:
-    """Which scorer ran, why, and what docs/validity.md measured for it there."""
-    from tscobs.validity.trust import trust
-
-    scorer = opts["scorer"]
-    algo = None if scorer == "tail" else opts.get("algo")
-    return {
-        "scorer": scorer,
-        "algo": algo,
-        "chosen_by": opts.get("chosen_by", "named with --scorer"),
-        "trust": trust(_kind(problem), scorer, algo),
-    }
-
-
-def scorer_line(opts: dict[str, Any], problem: Any) -> str:
-    """The same as one line of text."""
-    from tscobs.validity.trust import trust_line
-
-    scorer = opts["scorer"]
-    algo = None if scorer == "tail" else opts.get("algo")
-    return trust_line(
-        _kind(problem), scorer, algo, opts.get("chosen_by", "named with --scorer")
-    )
-
-
-def _kind(problem: Any) -> str:
-    from tscobs.problems.traffic import TrafficProblem
-
-    if isinstance(problem, TrafficProblem):
-        return "traffic"
-    return str(problem.name).split("-")[0]
 
 
 _TRAIN_OPTIONS = [
@@ -225,11 +144,7 @@ _TRAIN_OPTIONS = [
         "front (.png, .pdf, .svg).",
     ),
 ]
-TAIL_ONLY = (
-    *("starts", "alpha", "test", "correction", "design", "look_every", "strategy"),
-    *("n_policies", "n_rollouts", "tail", "batch_size", "paths_csv", "db"),
-    *("no_store",),
-)
+TAIL_ONLY = TAIL_OPTIONS
 TRAIN_ONLY = (
     *("algo", "masks", "min_episodes", "max_episodes", "eta", "n_seeds"),
     *("metric", "last", "run_dir", "shared_episodes", "eval_episodes", "finalists"),
@@ -333,26 +248,43 @@ def train_search(opts: dict[str, Any]) -> None:
     if opts["csv_path"]:
         halving.write_csv(result, opts["csv_path"])
     choice = None
+    front = None
     if sensor_costs is not None:
         choice = halving.cheapest_finalist(result, sensor_costs, opts["margin"])
         _write_pareto(opts, choice, result.best)
+        front = choice["pareto"]
         if opts["objective"] != "cheapest":
             choice = None
     about = scorer_json(opts, problem)
+    extra = {"objective": choice} if choice is not None else {}
+    summary = {
+        "command": "search",
+        "problem": problem.name,
+        "scorer_choice": about,
+        **result.to_dict(),
+        **extra,
+    }
+    record_search(root, {**summary, "pareto": front})
     if opts["as_json"]:
-        extra = {"objective": choice} if choice is not None else {}
-        print_json(
-            {
-                "command": "search",
-                "problem": problem.name,
-                "scorer_choice": about,
-                **result.to_dict(),
-                **extra,
-            }
-        )
+        print_json(summary)
     else:
         click.echo(scorer_line(opts, problem))
         click.echo(f"{problem.name}: " + halving.report(result, choice))
+
+
+def record_search(root: Any, summary: dict[str, Any]) -> None:
+    """Write the search's JSON result into its run directory, whole or not at all.
+
+    ``tscobs report --run-dir`` reads it (:mod:`tscobs.report.learner`).
+    """
+    import json
+    from pathlib import Path
+
+    from tscobs.outputs import Outputs
+    from tscobs.report.learner import RECORD
+
+    with Outputs() as out:
+        out.temp(Path(root) / RECORD).write_text(json.dumps(summary, indent=1))
 
 
 def _pareto_outputs(opts: dict[str, Any]) -> dict[str, Any]:
@@ -531,6 +463,7 @@ def oneshot_search(opts: dict[str, Any]) -> None:
         }
     if sensor_costs is not None:
         _write_pareto(opts, summary["objective"], summary["best"])
+        summary["pareto"] = summary["objective"]["pareto"]
         if opts["objective"] != "cheapest":
             summary.pop("objective")
     summary["scorer_choice"] = scorer_json(opts, problem)
@@ -546,8 +479,10 @@ def oneshot_search(opts: dict[str, Any]) -> None:
             ),
             opts["csv_path"],
         )  # fmt: skip
+    summary = {"command": "search", "problem": problem.name, **summary}
+    record_search(root, summary)
     if opts["as_json"]:
-        print_json({"command": "search", "problem": problem.name, **summary})
+        print_json(summary)
         return
     from tscobs.cli.format import text_table
 

@@ -7,16 +7,23 @@ from pathlib import Path
 import click
 
 from tscobs.cli.common import check_output, costs_option, load_sensor_costs
-from tscobs.errors import RunError, StoreError
+from tscobs.errors import RunError, SettingsError, StoreError
 from tscobs.outputs import Outputs
 
 
 @click.command("report")
 @click.option(
     "--db",
-    required=True,
     type=click.Path(dir_okay=False),
-    help="The result store holding the search (read only; nothing is simulated).",
+    help="The result store holding a random-policy search (read only; nothing is "
+    "simulated).",
+)
+@click.option(
+    "--run-dir",
+    "search_dir",
+    type=click.Path(file_okay=False),
+    help="Instead of --db: the run directory of a learner-aware search (search "
+    "--scorer train|oneshot): its rungs or scores, curves, Pareto front and choice.",
 )
 @click.option(
     "--search",
@@ -48,7 +55,8 @@ from tscobs.outputs import Outputs
     help="The HTML file to write (whole or not at all).",
 )
 def report_command(
-    db: str,
+    db: str | None,
+    search_dir: str | None,
     search_id: int | None,
     run_dirs: tuple[str, ...],
     validity_dir: str | None,
@@ -61,12 +69,22 @@ def report_command(
     computed): its settings, each step's tails, p-values, adjusted p-values and
     intervals, the tail histograms, the chosen mask, the cheapest adequate mask and
     its sensor bill (traffic problems), and the training runs given with --runs.
+    With --run-dir instead, the page of a learner-aware search (search --scorer
+    train|oneshot) from its run directory.
+
     Example: tscobs report --db runs/ingolstadt7_softmax50.sqlite --runs runs/train
-    --out report.html
+    --out report.html ; tscobs report --run-dir results/halving/gridworld --out
+    halving.html
     """
+    if (db is None) == (search_dir is None):
+        raise SettingsError("give --db (a random-policy search) or --run-dir (a "
+                            "learner-aware one), not both")  # fmt: skip
+    check_output(out_path)
+    if search_dir is not None:
+        return _learner_report(search_dir, out_path, run_dirs, validity_dir)
+    assert db is not None
     if not Path(db).is_file():
         raise StoreError(f"no result store at {db!r}")
-    check_output(out_path)
     for folder in (*run_dirs, *([validity_dir] if validity_dir else [])):
         if not Path(folder).is_dir():
             raise RunError(f"folder {folder!r} does not exist")
@@ -86,6 +104,27 @@ def report_command(
     page = build_report(
         db, search=search_id, runs=run_dirs, validity=validity_dir, costs=costs
     )
+    with Outputs() as out:
+        out.temp(out_path).write_text(page, encoding="utf-8")
+    click.echo(f"report written to {out_path}")
+
+
+def _learner_report(
+    search_dir: str, out_path: str, run_dirs: tuple[str, ...], validity: str | None
+) -> None:
+    from tscobs.outputs import refuse_overwrite
+    from tscobs.report.learner import RECORD, build_learner_report
+
+    if run_dirs or validity:
+        raise SettingsError("--runs and --validity go with --db")
+    if not Path(search_dir).is_dir():
+        raise RunError(f"folder {search_dir!r} does not exist")
+    refuse_overwrite(
+        {"--out": out_path},
+        {"the search's record": str(Path(search_dir) / RECORD)},
+        {"the run directory (--run-dir)": search_dir},
+    )
+    page = build_learner_report(search_dir)
     with Outputs() as out:
         out.temp(out_path).write_text(page, encoding="utf-8")
     click.echo(f"report written to {out_path}")

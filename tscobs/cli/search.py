@@ -47,12 +47,10 @@ from tscobs.cli.halving import (
     TAIL_ONLY,
     TRAIN_ONLY,
     oneshot_search,
-    resolve_scorer,
-    scorer_json,
-    scorer_line,
     train_options,
     train_search,
 )
+from tscobs.cli.scorers import resolve_scorer, scorer_json, scorer_line
 from tscobs.errors import SettingsError, UnknownNameError
 from tscobs.outputs import Outputs
 

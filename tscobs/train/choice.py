@@ -120,7 +120,7 @@ def pareto_front(
     """
     sign = 1.0 if higher_is_better else -1.0
     items = [(m, float(c), float(v)) for m, (c, v) in points.items()]
-    rows = []
+    rows: list[dict[str, Any]] = []
     for m, c, v in items:
         dominated = any(
             c2 <= c and sign * v2 >= sign * v and (c2 < c or sign * v2 > sign * v)
@@ -131,5 +131,7 @@ def pareto_front(
             {"mask": str(m), "bits": m.bitstring, "cost": c, "value": v,
              "front": not dominated}
         )  # fmt: skip
-    rows.sort(key=lambda r: (r["cost"], -sign * r["value"], r["bits"]))
+    rows.sort(
+        key=lambda r: (float(r["cost"]), -sign * float(r["value"]), str(r["bits"]))
+    )
     return rows
