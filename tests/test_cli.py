@@ -360,6 +360,7 @@ def test_outputs_respect_the_umask(capsys, tmp_path):
     assert csv.stat().st_mode & 0o044  # readable by others, unlike a bare mkstemp file
 
 
+@pytest.mark.slow
 def test_console_script_exit_code_and_stderr():
     done = subprocess.run(
         [sys.executable, "-m", "tscobs", "evaluate", "gridworld", "-m", "w"],
@@ -545,6 +546,7 @@ def test_search_cheapest_needs_a_cost_for_every_group(capsys, tmp_path):
     assert "no sensor provides feature group 'b'" in err and err.count("\n") == 1
 
 
+@pytest.mark.slow
 @pytest.mark.sumo
 def test_literature_ranks_the_catalogue_on_sumo(capsys, tmp_path):
     csv = tmp_path / "lit.csv"
@@ -612,6 +614,7 @@ def test_problems_fits_a_terminal_and_lists_each_problems_options(capsys):
     assert "cologne1 ... arterial4x4: groups=" in out  # the maps share one line
 
 
+@pytest.mark.slow
 def test_train_writes_outside_the_committed_runs_by_default(
     capsys, tmp_path, monkeypatch
 ):

@@ -131,6 +131,7 @@ def test_every_look_of_a_race_is_exact_and_the_climb_decides_the_same():
     assert cut_problem.steps < whole_problem.steps
 
 
+@pytest.mark.slow
 def test_the_same_seed_cuts_the_same_episodes_on_any_runner():
     problem = DrainProblem()
     serial = evaluate(problem, "a+b", 120, 1, seed=1, batch_size=10, cut=True)

@@ -77,6 +77,7 @@ def test_dask_local_cluster_executor_gives_the_same_numbers(gridworld, reference
     np.testing.assert_array_equal(ev.returns, reference)
 
 
+@pytest.mark.slow
 def test_search_is_the_same_on_processes(gridworld):
     serial = tscobs.hill_climb(gridworld, "every", n_policies=200, n_rollouts=3)
     runner = Processes(workers=2)
@@ -89,6 +90,7 @@ def test_search_is_the_same_on_processes(gridworld):
     assert serial.path_frame().equals(parallel.path_frame())
 
 
+@pytest.mark.slow
 def test_a_killed_worker_is_retried_and_the_search_finishes(gridworld, tmp_path):
     flaky = Flaky(gridworld, tmp_path / "marks", policy=60, failures=2, mode="exit")
     expected = tscobs.hill_climb(gridworld, "all", n_policies=120, n_rollouts=2)
@@ -257,6 +259,7 @@ def test_cli_resume_and_export(capsys, tmp_path):
     assert len(pd.read_parquet(tmp_path / "rollouts.parquet")) == len(rollouts)
 
 
+@pytest.mark.slow
 def test_cli_process_executor(capsys):
     code = main(
         [
@@ -300,6 +303,7 @@ def test_the_package_has_one_process_pool():
     assert found and all(f.startswith("executors/processes.py") for f in found), found
 
 
+@pytest.mark.slow
 def test_a_job_reports_progress_from_its_worker(gridworld):
     from tscobs.executors.base import Job
 

@@ -64,7 +64,15 @@ def test_every_named_problem_has_golden_returns():
     assert set(GOLDEN) == set(problem_names())
 
 
-@pytest.mark.parametrize("name", sorted(GOLDEN))
+@pytest.mark.parametrize(
+    "name",
+    [  # one SUMO map in the fast loop (-m "not slow"), every map in CI
+        n
+        if n in GYM_BUDGET or n == "ingolstadt1"
+        else pytest.param(n, marks=pytest.mark.slow)
+        for n in sorted(GOLDEN)
+    ],
+)
 def test_golden_returns_of_the_current_version(name):
     if name not in GYM_BUDGET:
         pytest.importorskip("libsumo")

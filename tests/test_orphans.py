@@ -201,6 +201,7 @@ def test_search_workers_end_when_the_run_is_killed(tmp_path):
     assert seconds < GONE_WITHIN
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "signum, group",
     [(signal.SIGTERM, False), (signal.SIGINT, True)],
@@ -222,6 +223,7 @@ def test_an_interrupted_search_keeps_its_rollouts_and_stops_its_workers(
     assert seconds < GONE_WITHIN
 
 
+@pytest.mark.slow
 def test_sigterm_stops_busy_workers_without_waiting_for_their_tasks(tmp_path):
     # Two tasks of 200000 policies each: each takes far longer than GONE_WITHIN.
     run = Run(
@@ -240,6 +242,7 @@ def test_sigterm_stops_busy_workers_without_waiting_for_their_tasks(tmp_path):
     assert seconds < 5.0
 
 
+@pytest.mark.slow
 def test_the_tscobs_command_stops_on_sigterm_as_on_ctrl_c(tmp_path):
     db = tmp_path / "runs.db"
     run = Run(
@@ -258,6 +261,7 @@ def test_the_tscobs_command_stops_on_sigterm_as_on_ctrl_c(tmp_path):
 # -- training ------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_training_seeds_end_when_the_run_is_killed(tmp_path):
     folder = tmp_path / "run"
     run = Run(
@@ -282,6 +286,7 @@ def test_training_seeds_end_when_the_run_is_killed(tmp_path):
 # -- traffic -------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.sumo
 @pytest.mark.parametrize(
     "signum", [signal.SIGKILL, signal.SIGTERM], ids=["sigkill", "sigterm"]

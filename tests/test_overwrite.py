@@ -245,7 +245,9 @@ def _small_files(limit):
     return apply
 
 
-@pytest.mark.parametrize("command", ["train", "export"])
+@pytest.mark.parametrize(
+    "command", [pytest.param("train", marks=pytest.mark.slow), "export"]
+)
 def test_a_full_disk_is_one_line(tmp_path, store, command):
     import subprocess
     import sys

@@ -316,6 +316,7 @@ def test_a_headless_browser_renders_the_page(tmp_path, grid_store):
         assert len(gray.getcolors(maxcolors=256 * 256) or []) > 20
 
 
+@pytest.mark.slow
 def test_a_learner_aware_search_has_its_report_page(capsys, tmp_path):
     """The rungs, curves, Pareto front and cheapest mask of search --scorer train."""
     pytest.importorskip("torch")

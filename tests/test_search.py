@@ -118,7 +118,9 @@ def test_sanity_keeps_informative_groups_and_drops_noise(seed, start):
     assert str(result.best) == "a+b"
 
 
-@pytest.mark.parametrize("test", ["mannwhitney", "permutation"])
+@pytest.mark.parametrize(
+    "test", ["mannwhitney", pytest.param("permutation", marks=pytest.mark.slow)]
+)
 def test_sanity_with_other_tests(test):
     result = tscobs.hill_climb(
         planted_problem(),
@@ -132,6 +134,7 @@ def test_sanity_with_other_tests(test):
     assert str(result.best) == "a+b"
 
 
+@pytest.mark.slow
 def test_sanity_through_the_plain_gymnasium_loop_with_mlp_policies():
     problem = planted_problem(policy="mlp", batched=False)
     result = tscobs.hill_climb(problem, "all", n_policies=500, n_rollouts=2, seed=3)

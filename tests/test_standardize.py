@@ -87,6 +87,7 @@ def test_balance_gives_every_group_the_same_input_variance():
     assert wide == pytest.approx(narrow, rel=0.02)
 
 
+@pytest.mark.slow
 def test_the_same_seed_gives_the_same_pilot_in_any_process_and_executor(tmp_path):
     problem = make_problem("gridworld", {"standardize": 5})
     here = problem.standardizer.digest()

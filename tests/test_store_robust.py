@@ -174,6 +174,7 @@ def _create_and_write(path: str, index: int, barrier, results) -> None:
         results.put((index, f"{type(error).__name__}: {error}"))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("start", ["missing", "empty file", "new folder"])
 def test_processes_creating_the_same_store_at_once_all_succeed(tmp_path, start):
     n = 6
@@ -213,6 +214,7 @@ def _create_until_killed(path: str, ready, go) -> None:
         pass  # the CLI's way: close what is open and leave
 
 
+@pytest.mark.slow
 def test_a_creation_interrupted_at_any_point_leaves_a_usable_store(tmp_path):
     shared = tmp_path / "shared.sqlite"
     delays = [0, 0, 0.0002, 0.0005, 0.001, 0.002, 0.003, 0.005, 0.008, 0.012, 0.02]

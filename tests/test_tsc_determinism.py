@@ -91,6 +91,7 @@ def _run(cases: list[dict], hash_seed: int) -> subprocess.Popen[str]:
     )
 
 
+@pytest.mark.slow
 def test_returns_and_metrics_depend_on_the_seed_only(tmp_path):
     grid = generate("grid", tmp_path / "grid", size=2, end=300, demand=1800)
     cologne = [10, 13, 14, 21]
@@ -146,6 +147,7 @@ def test_returns_and_metrics_depend_on_the_seed_only(tmp_path):
         assert all(t > 0 for t in d["metrics"]["trips"])
 
 
+@pytest.mark.slow
 def test_every_executor_gives_the_same_traffic_rollouts():
     # The cologne1 policies whose episodes flipped under the in-process backend, on
     # each executor: here, two worker processes, and a local Ray cluster.

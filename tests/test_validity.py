@@ -230,6 +230,7 @@ def test_a_held_run_finished_meanwhile_is_not_reported(tmp_path):
     assert skipped == []
 
 
+@pytest.mark.slow
 def test_validate_gridworld_end_to_end_and_resumes(capsys, tmp_path):
     args = [
         "validate",
@@ -403,6 +404,7 @@ def test_relevance_scores_are_kept_in_the_study_folder(tmp_path, monkeypatch):
     assert len(calls) == 3 and len(list(tmp_path.glob("relevance-*.json"))) == 2
 
 
+@pytest.mark.slow
 def test_with_two_learners_each_is_judged_by_the_others_trained_ranking(
     capsys, tmp_path
 ):
@@ -440,6 +442,7 @@ def test_every_measured_reminder_belongs_to_a_problem_search_can_name():
         assert re.match(rf"validity \(docs/validity\.md\): on {re.escape(key)}\b", line)
 
 
+@pytest.mark.slow
 def test_transfer_scores_a_mask_by_what_the_same_learner_reached_elsewhere(
     capsys, tmp_path
 ):

@@ -175,6 +175,7 @@ def _follow(obs):
     return np.where(gap > 0.2, RIGHT, np.where(gap < -0.2, LEFT, STAY))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", ["baseline", "hard"])
 def test_advance_and_keep_replay_single_envs_with_hits(variant):
     # Rows are dropped at odd moments; the kept ones go on exactly as single envs.
@@ -213,6 +214,7 @@ def test_advance_and_keep_replay_single_envs_with_hits(variant):
     assert hits > 50  # the hit and miss tests were exercised, not skipped
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", ["baseline", "hard"])
 @pytest.mark.parametrize(("n_policies", "n_rollouts"), [(7, 3), (40, 2)])
 def test_batched_returns_are_the_plain_loops(variant, n_policies, n_rollouts):

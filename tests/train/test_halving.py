@@ -62,6 +62,7 @@ def test_the_schedule_and_its_cost():
         rung_episodes(5, 20, 1.0)
 
 
+@pytest.mark.slow
 def test_halving_keeps_the_best_half_per_rung_and_resumes_for_free(
     capsys, tmp_path, grid
 ):
@@ -123,6 +124,7 @@ def test_halving_keeps_the_best_half_per_rung_and_resumes_for_free(
     pd.testing.assert_frame_equal(part, whole.iloc[: len(part)], check_dtype=False)
 
 
+@pytest.mark.slow
 def test_the_same_seed_gives_the_same_output(capsys, tmp_path):
     outs = []
     for name in ("a", "b"):
@@ -141,6 +143,7 @@ def test_the_same_seed_gives_the_same_output(capsys, tmp_path):
     assert all(len(m["per_seed"]) == 2 for m in outs[0]["rungs"][0]["masks"])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("executor", ["process", "ray"])
 def test_other_executors_give_the_numbers_of_a_serial_run(capsys, tmp_path, executor):
     # Worker processes, or a real Ray cluster started here with two CPUs (every
@@ -212,6 +215,7 @@ def test_a_rung_is_the_prefix_of_the_validity_studys_run(grid, tmp_path):
     pd.testing.assert_frame_equal(part[cols], truth[cols].iloc[:6], check_dtype=False)
 
 
+@pytest.mark.slow
 def test_objective_cheapest_takes_the_cheapest_adequate_finalist(capsys, tmp_path):
     costs = tmp_path / "costs.yaml"
     costs.write_text(
@@ -297,6 +301,7 @@ def test_a_run_directory_of_another_study_is_refused(capsys, tmp_path, grid):
     assert sorted(p.name for p in root.iterdir()) == ["dqn-001"]
 
 
+@pytest.mark.slow
 def test_a_rung_keeps_every_mask_tied_at_its_cut(capsys, tmp_path):
     # Grid world DQN after 5 episodes: most masks score the same floor, so the cut
     # falls inside a tie; every mask tied with the last one kept must go on.

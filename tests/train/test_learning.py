@@ -18,6 +18,7 @@ def grid():
     return make_problem("gridworld")
 
 
+@pytest.mark.slow
 def test_dqn_learns_the_grid_world(grid):
     log = train(grid, "x+y", "dqn", episodes=300, seed=0)
     assert log["return"].iloc[:30].mean() < 0  # random at first
@@ -25,6 +26,7 @@ def test_dqn_learns_the_grid_world(grid):
     assert log["epsilon"].iloc[0] == 1.0 and log["epsilon"].iloc[-1] == 0.0
 
 
+@pytest.mark.slow
 def test_dqn_cannot_learn_what_the_mask_hides(grid):
     # With only the time step observed the goal's direction is unknown.
     log = train(grid, "t", "dqn", episodes=300, seed=0)
@@ -34,6 +36,7 @@ def test_dqn_cannot_learn_what_the_mask_hides(grid):
 PPO_FAST = {"update_every": "256", "minibatch": "64", "lr": "3e-3"}
 
 
+@pytest.mark.slow
 def test_ppo_learns_the_grid_world(grid):
     log = train(
         grid, "x+y", "ppo", episodes=600, settings=make_settings("ppo", PPO_FAST)
@@ -42,7 +45,7 @@ def test_ppo_learns_the_grid_world(grid):
     assert log["return"].iloc[-50:].mean() >= NEAR_OPTIMAL
 
 
-@pytest.mark.parametrize("algo", ["dqn", "ppo"])
+@pytest.mark.parametrize("algo", [pytest.param("dqn", marks=pytest.mark.slow), "ppo"])
 def test_the_same_seed_gives_the_same_curve(grid, algo):
     settings = make_settings(algo, PPO_FAST if algo == "ppo" else {})
     runs = [

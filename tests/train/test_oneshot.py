@@ -69,6 +69,7 @@ def _scores(root, grid, **kw):
     return {m.bitstring: v for m, v in result.values.items()}, result
 
 
+@pytest.mark.slow
 def test_the_same_seed_gives_the_same_scores_in_any_process(grid, tmp_path):
     here, result = _scores(tmp_path / "a", grid)
     assert result.cost == 60 + 3 * 8
@@ -91,6 +92,7 @@ def test_the_same_seed_gives_the_same_scores_in_any_process(grid, tmp_path):
     assert json.loads(out.stdout) == here
 
 
+@pytest.mark.slow
 def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path):
     whole, _ = _scores(tmp_path / "whole", grid)
 
@@ -120,6 +122,7 @@ def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path):
     assert again == whole
 
 
+@pytest.mark.slow
 def test_a_run_directory_of_another_run_is_refused(grid, tmp_path):
     _scores(tmp_path / "r", grid)
     with pytest.raises(Exception, match="holds another training study"):
@@ -156,6 +159,7 @@ def test_oneshot_options_are_checked_before_any_work(capsys, tmp_path):
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_finalists_are_the_shared_networks_best_and_halving_chooses_among_them(
     capsys, tmp_path
 ):
@@ -174,6 +178,7 @@ def test_finalists_are_the_shared_networks_best_and_halving_chooses_among_them(
     assert report["episodes_spent"] == 60 + 3 * 8 + halved["episodes"]
 
 
+@pytest.mark.slow
 def test_the_evaluations_are_the_same_with_worker_processes(grid, tmp_path):
     # The masks' evaluations run as executor tasks: serial and in worker processes
     # they give the same scores (the shared training is the same run, copied).

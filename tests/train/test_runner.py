@@ -31,6 +31,7 @@ def _stop_after(n):
     return progress
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algo", ["dqn", "ppo"])
 def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path, algo):
     settings = make_settings(algo, PPO_SMALL if algo == "ppo" else {})
@@ -100,6 +101,7 @@ def test_a_checkpoint_of_another_run_is_refused(grid, tmp_path):
         train(grid, "x", "dqn", episodes=2, seed=0, directory=tmp_path)
 
 
+@pytest.mark.slow
 def test_seeds_in_worker_processes_match_seeds_run_here(grid, tmp_path):
     here = run_seeds(
         grid, "x+y", "dqn", directory=tmp_path / "a", seeds=[0, 1], episodes=8

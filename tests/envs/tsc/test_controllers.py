@@ -32,6 +32,7 @@ def scenario_of(g):
     return custom(g.net, g.routes, end_time=g.end_time)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("controller", list(CONTROLLERS))
 def test_every_controller_runs_and_is_deterministic(arterial, controller):
     a = simulate(scenario_of(arterial), controller, seed=1)
@@ -40,6 +41,7 @@ def test_every_controller_runs_and_is_deterministic(arterial, controller):
     assert a["trips"] > 50 and np.isfinite(a["delay"])
 
 
+@pytest.mark.slow
 def test_adaptive_controllers_beat_random_switching(arterial):
     sc = scenario_of(arterial)
     delay = {c: simulate(sc, c, seed=0)["delay"] for c in CONTROLLERS}
@@ -73,6 +75,7 @@ def test_unknown_controller():
         simulate("ingolstadt7", "smart")
 
 
+@pytest.mark.slow
 def test_generate_is_reproducible(tmp_path):
     a = generate("grid", tmp_path / "a", size=2, end=300, seed=5)
     b = generate("grid", tmp_path / "b", size=2, end=300, seed=5)
@@ -82,6 +85,7 @@ def test_generate_is_reproducible(tmp_path):
     assert a.routes.read_bytes() != c.routes.read_bytes()
 
 
+@pytest.mark.slow
 def test_generate_demand_level(tmp_path):
     low = generate("single", tmp_path / "low", end=600, demand=300)
     high = generate("single", tmp_path / "high", end=600, demand=1200)
@@ -96,6 +100,7 @@ def test_generate_bad_layout(tmp_path):
         generate("grid", tmp_path, demand=0)
 
 
+@pytest.mark.slow
 def test_cli_simulate_and_networks(capsys, tmp_path):
     out_dir = tmp_path / "single"
     assert main(["networks", "generate", "single", str(out_dir), "--end", "300"]) == 0
@@ -113,6 +118,7 @@ def test_cli_simulate_and_networks(capsys, tmp_path):
     assert re.search(r"^  trips +\d+$", out, re.MULTILINE), out
 
 
+@pytest.mark.slow
 def test_cli_networks_list(capsys):
     assert main(["networks", "list", "--json"]) == 0
     rows = {r["map"]: r for r in json.loads(capsys.readouterr().out)["maps"]}
@@ -123,6 +129,7 @@ def test_cli_networks_list(capsys):
     assert rows["arterial4x4"]["step_length"] == 5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("args", "message"),
     [

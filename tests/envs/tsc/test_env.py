@@ -44,12 +44,14 @@ def hold(phase):
     return lambda env: {a: phase for a in env.agents}
 
 
+@pytest.mark.slow
 def test_parallel_api(make, grid):
     parallel_api_test(
         make(net=grid.net, routes=grid.routes, end_time=300), num_cycles=40
     )
 
 
+@pytest.mark.slow
 def test_parallel_seed(grid):
     def fn():
         return parallel_env(net=grid.net, routes=grid.routes, end_time=200)
@@ -57,6 +59,7 @@ def test_parallel_seed(grid):
     parallel_seed_test(fn, num_cycles=20)
 
 
+@pytest.mark.slow
 def test_same_seed_same_episode(make, grid):
     rng_policy = lambda env: {  # noqa: E731
         a: (env._time // 10) % env.action_space(a).n for a in env.agents
@@ -167,6 +170,7 @@ def test_drq_preset_reproduces_the_phase_quirk(make, single):
     assert env.feature_names == ("drq_phase", "approach", "wait", "queue", "speed")
 
 
+@pytest.mark.slow
 def test_drq_norm_scaling(make, planted):
     net, routes = planted
     raw = make(net=net, routes=routes, end_time=60, features="drq")
@@ -303,6 +307,7 @@ def test_ingolstadt7_resco_setup(make):
     assert len(rewards) == 10
 
 
+@pytest.mark.slow
 def test_subset_of_ingolstadt21(make):
     seven = list(scenario("ingolstadt21").lights)[:7]
     env = make("ingolstadt21", controlled=seven, end_time=57630)
@@ -353,6 +358,7 @@ def test_actions_are_checked(make, single):
         env.step({})
 
 
+@pytest.mark.slow
 def test_traci_backend_gives_the_same_episode(make, grid):
     policy = lambda env: {  # noqa: E731
         a: (env._time // 20) % env.action_space(a).n for a in env.agents
@@ -441,6 +447,7 @@ def test_position_and_spatial_cells_against_libsumo(make, planted):
     assert seen_moving and seen_stopped
 
 
+@pytest.mark.slow
 def test_spatial_speed_is_scaled_under_drq_norm(make, planted):
     net, routes = planted
     kwargs = dict(net=net, routes=routes, end_time=30, features="spatial")

@@ -40,6 +40,7 @@ def test_a_folder_is_a_traffic_problem_named_after_it(folder):
     assert (first.returns == again.returns).all() and (first.returns < 0).all()
 
 
+@pytest.mark.slow
 def test_compare_and_evaluate_take_the_folder(capsys, folder):
     code, out, err = run(
         capsys, "compare", folder, "phase", "phase+queue", "--policies", "10",

@@ -72,6 +72,7 @@ def test_softmax_policies_replay_exactly(ingolstadt7):
         problem.env.close()
 
 
+@pytest.mark.slow
 def test_end_to_end_search_on_a_generated_network(grid):
     sc = custom(grid.net, grid.routes, end_time=300)
     problem = TrafficProblem(sc, groups=("phase", "queue", "speed"))
@@ -86,6 +87,7 @@ def test_end_to_end_search_on_a_generated_network(grid):
         problem.env.close()
 
 
+@pytest.mark.slow
 def test_traffic_problem_runs_in_worker_processes(grid):
     from tscobs.executors import Processes
 
@@ -104,6 +106,7 @@ def test_traffic_problem_runs_in_worker_processes(grid):
     np.testing.assert_array_equal(serial.metrics["delay"], parallel.metrics["delay"])
 
 
+@pytest.mark.slow
 def test_cli_controlled_subset_of_ingolstadt21(capsys):
     import json
 
@@ -162,6 +165,7 @@ def test_cli_controlled_subset_of_ingolstadt21(capsys):
     assert code == 2 and "unknown signal 'nowhere' on ingolstadt21" in err
 
 
+@pytest.mark.slow
 def test_cut_traffic_episodes_leave_tails_and_tests_unchanged():
     # Traffic rewards are minus waiting time: a running return bounds the final one,
     # so episodes below every tail the budget can see stop early (issue 16).
@@ -183,6 +187,7 @@ def test_cut_traffic_episodes_leave_tails_and_tests_unchanged():
     assert np.isnan(first.metrics["delay"][first.cut]).all()
 
 
+@pytest.mark.slow
 def test_standardized_traffic_policies_see_every_group_on_one_scale():
     # A real SUMO pilot (two short uniform-random episodes): after the transform the
     # pilot's inputs have mean 0 and spread 1 per input (constant ones 0), whatever

@@ -13,6 +13,7 @@ pytestmark = pytest.mark.sumo
 pytest.importorskip("torch")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algo", ["dqn", "ppo"])
 def test_multi_agent_smoke_run_on_a_generated_grid(grid, algo):
     sc = custom(grid.net, grid.routes, end_time=200)
