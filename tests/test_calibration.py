@@ -61,8 +61,17 @@ def _shaped(z: np.ndarray, kind: str) -> np.ndarray:
     return np.where(u < 0.7, jam, flow)
 
 
-@pytest.mark.parametrize("kind", ["normal", "heavy", "bimodal"])
-@pytest.mark.parametrize("rho", [0.0, 0.5, 0.9])
+@pytest.mark.parametrize(
+    ("kind", "rho"),
+    [
+        # normal at both ends and jam-or-flow at 0.9 in the fast loop, the rest in CI
+        (kind, rho)
+        if (kind, rho) in {("normal", 0.0), ("normal", 0.9), ("bimodal", 0.9)}
+        else pytest.param(kind, rho, marks=pytest.mark.slow)
+        for rho in (0.0, 0.5, 0.9)
+        for kind in ("normal", "heavy", "bimodal")
+    ],
+)
 def test_paired_test_false_positive_rate(kind, rho):
     x, y = _null_samples(kind, rho, 500, seed=int(rho * 10) + len(kind))
     rate = float(np.mean(_paired_p(x, y, 0.15) < 0.05))
