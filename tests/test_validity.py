@@ -354,7 +354,8 @@ def test_search_reminds_of_the_measured_agreement(capsys):
     code, out, _ = run(
         capsys, "search", "planted", "--policies", "200", "--no-store", "-q"
     )
-    assert "validity" not in out  # no study of planted
+    assert "validity (docs/validity.md): on" not in out  # no study of planted
+    assert "no validity study judged --scorer tail on planted" in out
 
 
 def test_a_traffic_study_leaves_out_the_empty_mask():

@@ -42,7 +42,7 @@ def resolve_scorer(ctx: Any, run: dict[str, Any]) -> None:
     if not params.get("problem_name"):  # a --config file: the paper's method
         params["scorer"], params["chosen_by"] = "tail", "the default with --config"
         return
-    from tscobs.validity.trust import default_scorer
+    from tscobs.validity.trust import DEFAULT_SCORER, default_scorer
 
     problem, _, _ = setup_problem(
         params["problem_name"],
@@ -55,9 +55,13 @@ def resolve_scorer(ctx: Any, run: dict[str, Any]) -> None:
     kind = kind_of(problem)
     scorer, algo = default_scorer(kind)
     params["scorer"] = scorer
+    studied = kind in DEFAULT_SCORER
     params["chosen_by"] = (
         f"the default on {kind} problems, the scorer docs/validity.md trusts most "
         "there (another: --scorer)"
+        if studied
+        else "the default where no study judged the problem: successive halving, "
+        "which chose well on every kind of problem studied (another: --scorer)"
     )
     given = [
         p.opts[0]
@@ -67,9 +71,13 @@ def resolve_scorer(ctx: Any, run: dict[str, Any]) -> None:
     ]
     if given and scorer != "tail":  # the paper's options name the paper's method
         params["scorer"] = "tail"
-        params["chosen_by"] = (
-            f"the random-policy tail, whose options ({', '.join(given)}) were given; "
-            f"docs/validity.md trusts --scorer {scorer} most on {kind} problems"
+        params["chosen_by"] = "the random-policy tail, whose options " + (
+            f"({', '.join(given)}) were given"
+            + (
+                f"; docs/validity.md trusts --scorer {scorer} most on {kind} problems"
+                if studied
+                else ""
+            )
         )
         return
     if scorer != "tail" and params["algo"] is None:
