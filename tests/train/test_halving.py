@@ -263,7 +263,7 @@ BAD = [
     ([*BASE, "--start", "x"], "--start does not apply to --scorer train"),
     ([*BASE, "--executor", "stored"], "--executor stored does not apply"),
     ([*BASE, "--address", "127.0.0.1:1"], "--address needs --executor ray"),
-    ([*BASE, "--metric", "delay"], "the metric delay is for traffic"),
+    ([*BASE, "--metric", "delay"], "problem gridworld logs no delay (it has: return)"),
     ([*BASE, "--masks", "x+z"], "unknown feature group 'z'"),
     ([*BASE, "--masks", "x", "--masks", "x"], "listed twice"),
     ([*BASE, "--objective", "cheapest"], "no sensor provides feature group 'x'"),
@@ -332,3 +332,10 @@ def test_search_train_with_its_defaults_returns_x_plus_y(capsys, tmp_path):
     report = json.loads(out)
     assert report["best"] == "x+y"
     assert report["settings"]["seeds"] == [0, 1, 2, 3, 4]
+
+
+def test_the_metric_choices_are_the_metrics_with_a_direction():
+    from tscobs.cli.halving import METRIC_CHOICES
+    from tscobs.train.summary import HIGHER_IS_BETTER
+
+    assert sorted(METRIC_CHOICES) == sorted(HIGHER_IS_BETTER)

@@ -43,6 +43,10 @@ def _maybe(flag: str, text: str, *name: str) -> Any:
     return click.option(flag, *name, type=click.IntRange(min=1), help=text)
 
 
+METRIC_CHOICES = ("return", "waiting_time", "delay", "trip_time", "queue")
+"""--metric's choices: those of :data:`tscobs.train.summary.HIGHER_IS_BETTER` (kept
+here so that the command line imports no pandas; a test checks they agree)."""
+
 TRAIN_DEFAULTS: dict[tuple[str, str], dict[str, Any]] = {
     # (problem kind, learner): the halving docs/validity.md validates there.
     ("gridworld", "dqn"): {"min": 25, "max": 200, "eta": 2.0, "seeds": 5},
@@ -105,9 +109,9 @@ _TRAIN_OPTIONS = [
     ),
     click.option(
         "--metric",
-        type=click.Choice(["return", "waiting_time", "delay"]),
+        type=click.Choice(list(METRIC_CHOICES)),
         help="train, oneshot: what ranks masks [default: waiting_time on traffic, "
-        "else return; waiting_time and delay: lower wins].",
+        "else return; every traffic metric but return: lower wins].",
     ),
     _count("--last", 10, "train: a rung scores the mean of its last N episodes."),
     _maybe(

@@ -21,11 +21,9 @@ TAIL_OPTIONS = (
 
 def kind_of(problem: Any) -> str:
     """The kind of problem the validity studies group by: traffic, gridworld, ..."""
-    from tscobs.problems.traffic import TrafficProblem
+    from tscobs.problems.base import problem_kind
 
-    if isinstance(problem, TrafficProblem):
-        return "traffic"
-    return str(problem.name).split("-")[0]
+    return problem_kind(problem)
 
 
 def resolve_scorer(ctx: Any, run: dict[str, Any]) -> None:

@@ -65,6 +65,11 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
             fingerprint.
     """
 
+    kind = "traffic"
+    """The kind of problem (:func:`tscobs.problems.base.problem_kind`)."""
+    episode_metrics = ("delay", "waiting_time", "trip_time", "queue")
+    """The episode metrics its training logs hold besides the return."""
+
     trains_empty_mask = False
     """A traffic agent must observe some group (:meth:`training_env`)."""
 

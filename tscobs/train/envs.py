@@ -39,11 +39,12 @@ def training_env(problem: Any, mask: Mask, reward: str | None = None) -> Trainin
     """
     if mask.space != problem.space:
         raise ProblemError(f"mask {mask} is not a mask of {problem.space!r}")
-    make = getattr(problem, "training_env", None)
-    if make is None:
+    from tscobs.problems.base import TrainableProblem
+
+    if not isinstance(problem, TrainableProblem):
         raise ProblemError(
             f"cannot train on problem {getattr(problem, 'name', problem)!r}: it has "
             "no training_env(mask, reward) method to build its env"
         )
-    env: TrainingEnv = make(mask, reward)
+    env: TrainingEnv = problem.training_env(mask, reward)
     return env

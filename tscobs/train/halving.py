@@ -64,13 +64,9 @@ def validated_schedule(problem: Any, algo: str, max_episodes: int) -> tuple[int,
     Grid world PPO starts at an eighth of its runs (125 of 1,000); elsewhere the
     table's minimum, capped at ``max_episodes``.
     """
-    from tscobs.problems.traffic import TrafficProblem
+    from tscobs.problems.base import problem_kind
 
-    kind = (
-        "traffic"
-        if isinstance(problem, TrafficProblem)
-        else str(problem.name).split("-")[0]
-    )
+    kind = problem_kind(problem)
     if kind == "gridworld" and algo == "ppo":
         return max(1, max_episodes // 8), 2.0
     low, eta = VALIDATED.get(kind, (25, 2.0))
@@ -305,10 +301,13 @@ def successive_halving(
         )
     if last < 1:
         raise SettingsError(f"last must be at least 1, got {last}")
-    from tscobs.problems.traffic import TrafficProblem
+    from tscobs.problems.base import episode_metrics
 
-    if metric != "return" and not isinstance(problem, TrafficProblem):
-        raise SettingsError(f"the metric {metric} is for traffic problems")
+    if metric != "return" and metric not in episode_metrics(problem):
+        raise SettingsError(
+            f"problem {problem.name} logs no {metric} (it has: "
+            f"{', '.join(('return', *episode_metrics(problem)))})"
+        )
     plan = schedule(len(candidates), min_episodes, max_episodes, eta)
     settings = settings if settings is not None else make_settings(algo)
     # Absolute: a Ray worker's working directory is not this process's.
