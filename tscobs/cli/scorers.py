@@ -21,7 +21,7 @@ TAIL_OPTIONS = (
 
 def kind_of(problem: Any) -> str:
     """The kind of problem the validity studies group by: traffic, gridworld, ..."""
-    from tscobs.problems.base import problem_kind
+    from tscobs.problems.kind import problem_kind
 
     return problem_kind(problem)
 

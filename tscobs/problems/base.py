@@ -33,8 +33,6 @@ __all__ = [
     "RunningEnv",
     "TrainableProblem",
     "can_cut",
-    "episode_metrics",
-    "problem_kind",
 ]
 
 
@@ -118,25 +116,6 @@ class CuttableProblem(Problem, Protocol):
 def can_cut(problem: Problem) -> bool:
     """Whether the Evaluator may cut the problem's episodes (a CuttableProblem)."""
     return isinstance(problem, CuttableProblem) and bool(problem.rewards_at_most_zero)
-
-
-def problem_kind(problem: Problem) -> str:
-    """The kind of problem the validity studies are grouped by.
-
-    A problem's ``kind`` where it declares one (every traffic problem: ``traffic``),
-    else its name up to the first ``-`` (``gridworld``, ``paddle``, a Gym id's stem).
-    """
-    declared = getattr(problem, "kind", None)
-    return str(declared) if declared else str(problem.name).split("-")[0]
-
-
-def episode_metrics(problem: Problem) -> tuple[str, ...]:
-    """The episode metrics besides the return that the problem's training logs hold.
-
-    Declared by the problem as ``episode_metrics`` (traffic: delay, waiting time, trip
-    time, queue); none for a plain Gymnasium env.
-    """
-    return tuple(getattr(problem, "episode_metrics", ()))
 
 
 @runtime_checkable

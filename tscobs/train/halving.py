@@ -64,7 +64,7 @@ def validated_schedule(problem: Any, algo: str, max_episodes: int) -> tuple[int,
     Grid world PPO starts at an eighth of its runs (125 of 1,000); elsewhere the
     table's minimum, capped at ``max_episodes``.
     """
-    from tscobs.problems.base import problem_kind
+    from tscobs.problems.kind import problem_kind
 
     kind = problem_kind(problem)
     if kind == "gridworld" and algo == "ppo":
@@ -301,7 +301,7 @@ def successive_halving(
         )
     if last < 1:
         raise SettingsError(f"last must be at least 1, got {last}")
-    from tscobs.problems.base import episode_metrics
+    from tscobs.problems.kind import episode_metrics
 
     if metric != "return" and metric not in episode_metrics(problem):
         raise SettingsError(
