@@ -357,3 +357,17 @@ def test_a_learner_aware_search_has_its_report_page(capsys, tmp_path):
     code = main(["report", "--run-dir", str(tmp_path / "empty"), "--out", str(out)])
     err = capsys.readouterr().err
     assert code == 2 and "holds no learner-aware search" in err, err
+
+
+def test_a_one_training_search_has_its_report_page(capsys, tmp_path):
+    """The shared network's scores of every mask and its learning curve."""
+    pytest.importorskip("torch")
+    root = tmp_path / "oneshot"
+    args = ["search", "gridworld", "--scorer", "oneshot", "--algo", "dqn", "-q"]
+    args += ["--shared-episodes", "20", "--eval-episodes", "2"]
+    assert main([*args, "--run-dir", str(root)]) == 0, capsys.readouterr().err
+    out = tmp_path / "page.html"
+    assert main(["report", "--run-dir", str(root), "--out", str(out)]) == 0
+    page = out.read_text()
+    assert "The shared network's scores" in page and page.count("<img") == 1
+    assert page.count("<tr>") == 1 + 8  # a header and the grid world's 8 masks

@@ -92,24 +92,27 @@ def _curves(root: Path, found: dict[str, Any], metric: str) -> str:
     from tscobs.train.logs import load_logs
 
     halving = found.get("finalists", found)
-    if "rungs" not in halving:
-        return ""
-    folder = Path(halving.get("run_dir", root))
-    algo = found.get("algo") or halving["settings"]["algo"]
     curves: dict[str, np.ndarray] = {}
-    for m in halving["rungs"][-1]["masks"]:
-        run = folder / f"{algo}-{m['bits']}"
+    runs: dict[str, Path] = {}
+    if "rungs" not in found:  # the one-training scorer: its shared run, in root
+        runs["shared network (every mask)"] = root
+    if "rungs" in halving:
+        folder = Path(halving.get("run_dir", root))
+        algo = found.get("algo") or halving["settings"]["algo"]
+        for m in halving["rungs"][-1]["masks"]:
+            runs[m["mask"]] = folder / f"{algo}-{m['bits']}"
+    for label, run in runs.items():
         try:
             logs = load_logs(run)
         except RunError:
             continue
         if metric in logs:
-            curves[m["mask"]] = logs.pivot(
+            curves[label] = logs.pivot(
                 index="seed", columns="episode", values=metric
             ).to_numpy()
     if not curves:
         return ""
-    return "<h2>Learning curves of the last rung</h2>" + figure(
+    return "<h2>Learning curves</h2>" + figure(
         lambda path: plot_curves(curves, path, ylabel=metric), "learning curves"
     )
 

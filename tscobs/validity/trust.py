@@ -145,6 +145,8 @@ def trust_line(kind: str, scorer: str, algo: str | None, chosen_by: str) -> str:
     )
     if found.get("cost_share") is not None:
         line += f", cost {found['cost_share']} of training every mask"
+    if found.get("settings"):
+        line += f" (with {found['settings']})"
     if found.get("warning"):
         line += f". Warning: {found['warning']}"
     return line
