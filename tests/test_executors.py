@@ -321,6 +321,24 @@ def test_a_job_reports_progress_from_its_worker(gridworld):
     assert sorted(seen) == [(3, i) for i in range(3)] + [(5, i) for i in range(5)]
 
 
+def test_progress_nobody_reads_does_not_stop_the_workers(gridworld):
+    """Unread, a job's reports would fill the pipe and block its worker for good."""
+    import threading
+
+    runner = Processes(workers=1)
+    done: list = []
+    thread = threading.Thread(
+        target=lambda: done.extend(runner.run(gridworld, [Counting(200_000)])),
+        daemon=True,
+    )
+    try:
+        thread.start()
+        thread.join(60)
+        assert [r for _, r in done] == [200_000]
+    finally:
+        runner.close()
+
+
 class Counting:
     """A job that reports 0..n-1 and returns n (with its worker's problem's name)."""
 

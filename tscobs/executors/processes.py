@@ -52,8 +52,10 @@ def _init_worker(
     _CHANNEL[:] = [channel]
 
 
-def _run_in_worker(key: str, run: int, index: int, task: Any) -> Any:
-    channel = _CHANNEL[0] if _CHANNEL else None
+def _run_in_worker(key: str, run: int, index: int, task: Any, wanted: bool) -> Any:
+    # Progress goes back only where the parent reads it: unread, it would fill the
+    # pipe and stop the worker.
+    channel = _CHANNEL[0] if _CHANNEL and wanted else None
 
     def report(item: Any) -> None:
         if channel is not None:
@@ -123,9 +125,11 @@ class Processes:
             _terminate(pool)
         self._drop_channel()
 
-    def _submit(self, key: str, run: int, index: int, task: Any) -> cf.Future[Any]:
+    def _submit(
+        self, key: str, run: int, index: int, task: Any, wanted: bool
+    ) -> cf.Future[Any]:
         with starting_workers():  # the pool starts its workers as jobs come
-            future = self._start().submit(_run_in_worker, key, run, index, task)
+            future = self._start().submit(_run_in_worker, key, run, index, task, wanted)
         self._busy.add(future)
         future.add_done_callback(self._busy.discard)
         return future
@@ -153,7 +157,7 @@ class Processes:
         run = next(self._runs)
 
         def submit(index: int, task: Any) -> cf.Future[Any]:
-            return self._submit(key, run, index, task)
+            return self._submit(key, run, index, task, progress is not None)
 
         def poll() -> None:
             if progress is not None:
