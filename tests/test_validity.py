@@ -3,6 +3,7 @@
 import contextlib
 import json
 import re
+import shutil
 import subprocess
 import sys
 
@@ -519,3 +520,53 @@ def test_transfer_from_a_study_of_other_groups_is_one_line(capsys, tmp_path):
         assert code == 2 and out == "" and err.count("\n") == 1, err
         assert message in err, err
     assert not any((tmp_path / "here").iterdir())  # nothing trained
+
+
+@pytest.mark.slow
+def test_prepare_runs_the_scorers_without_the_truth_and_the_judgment_replays_them(
+    capsys, tmp_path
+):
+    study, db = tmp_path / "study", str(tmp_path / "store.sqlite")
+    common = [
+        "validate", "gridworld", "--episodes", "12", "--seeds", "2", "--last", "4",
+        "--run-dir", str(study), "--policies", "100", "--rollouts", "2",
+        "--relevance-episodes", "5", "--oneshot", "20:2", "--db", db, "-q",
+    ]  # fmt: skip
+    # A truth that cannot be read: judging fails on it, preparing never opens it.
+    planted = study / "dqn-111" / "seed-0" / "log.csv"
+    planted.parent.mkdir(parents=True)
+    planted.write_text("this is not a training log\n")
+    code, _, err = run(capsys, *common, "--no-train", "--executor", "serial")
+    assert code == 2 and "dqn-111" in err, err
+    code, out, err = run(capsys, *common, "--prepare", "--json")
+    assert code == 0, err
+    report = json.loads(out)
+    assert report["truth_read"] is False
+    prepared = report["prepared"]
+    tail = [name for name in prepared if name.startswith("tail[")]
+    assert len(tail) == 1 and prepared[tail[0]] == 8 * 100 * 2
+    assert prepared["relevance"] == 5
+    assert prepared["oneshot[dqn, E=20, k=2]"] == 20 + 8 * 2
+    assert [p.name for p in study.iterdir()] != []
+    assert not [p for p in study.glob("dqn-*") if p.name != "dqn-111"]  # no training
+    shutil.rmtree(planted.parent.parent)
+    # (settings.json is written again, the same; the scores are not made again)
+    made = [*study.glob("relevance-*.json"), *study.rglob("oneshot/**/scores-*.json")]
+    assert len(made) == 2
+    kept = {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in made}
+    # The judgment trains the truth, and replays the rollouts (stored: none is run)
+    # and the one training (its files untouched).
+    code, out, err = run(capsys, *common, "--executor", "stored", "--json")
+    assert code == 0, err
+    names = {r["scorer"] for r in json.loads(out)["scorers"]}
+    assert {"relevance", tail[0], "oneshot[dqn, E=20, k=2]"} <= names
+    assert {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in kept} == kept
+
+
+def test_prepare_with_an_output_to_judge_is_one_line(capsys, tmp_path):
+    code, out, err = run(
+        capsys, "validate", "gridworld", "--prepare", "--csv", str(tmp_path / "t.csv"),
+        "--run-dir", str(tmp_path / "s"), "--no-store",
+    )  # fmt: skip
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "--prepare judges nothing" in err and not (tmp_path / "s").exists()

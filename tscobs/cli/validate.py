@@ -115,6 +115,14 @@ if TYPE_CHECKING:
     help="Train what is missing first, or judge only the finished seeds.",
 )
 @click.option(
+    "--prepare",
+    is_flag=True,
+    help="Only run what the scorers need (random-policy rollouts, relevance "
+    "episodes, one-training runs), and neither train nor read the study's runs: "
+    "for a study judged blind while its truth is trained. The same command without "
+    "--prepare then judges from what it stored.",
+)
+@click.option(
     "--csv", "csv_path", type=click.Path(dir_okay=False), help="Write the table."
 )
 @click.option(
@@ -138,6 +146,7 @@ def validate_command(
     transfer_dirs: tuple[str, ...],
     oneshot_specs: tuple[str, ...],
     train: bool,
+    prepare: bool,
     csv_path: str | None,
     plot_path: str | None,
     n_policies: int | None,
@@ -224,6 +233,11 @@ def validate_command(
         if name in transfer:
             raise SettingsError(f"--transfer: two study folders are named {name!r}")
         transfer[name] = path
+    if prepare and (csv_path or plot_path):
+        raise SettingsError(
+            "--prepare judges nothing, so --csv and --plot do not apply: leave them "
+            "out (or leave out --prepare)"
+        )
     check_output(csv_path)
     if plot_path:
         from tscobs.plots import check_plot_path
@@ -253,6 +267,12 @@ def validate_command(
             f"--cut: the episodes of {problem.name} cannot be cut (its rewards are not "
             "declared to be <= 0); leave out --cut"
         )
+    if prepare:
+        _prepare(
+            problem, masks, learners, root, fams, relevance_episodes, seed, run,
+            problem_name, base, metric, cut, oneshot, batch_size, as_json, quiet,
+        )  # fmt: skip
+        return
     with (
         runtime(run, problem.name) as (runner, db),
         progress_reporter(None, quiet) as progress,
@@ -374,6 +394,62 @@ def validate_command(
         )
     if plot_path:
         click.echo(f"figure written to {plot_path}")
+
+
+def _prepare(
+    problem: Any,
+    masks: list[Mask],
+    learners: list[str],
+    root: Path,
+    fams: list[Any],
+    relevance_episodes: int,
+    seed: int,
+    run: dict[str, Any],
+    problem_name: str,
+    base: dict[str, Any],
+    metric: str,
+    cut: bool,
+    oneshot: list[tuple[int, ...]],
+    batch_size: int,
+    as_json: bool,
+    quiet: bool,
+) -> None:
+    """``validate --prepare``: the scorers' own runs, and not a look at the truth."""
+    from tscobs.validity import prepare_study
+
+    with (
+        runtime(run, problem.name) as (runner, db),
+        progress_reporter(None, quiet) as progress,
+    ):
+        spent = prepare_study(
+            problem, masks, learners, root, families=fams,
+            relevance_episodes=relevance_episodes, seed=seed, executor=runner,
+            store=db, problem_name=problem_name, options=base, metric=metric,
+            progress=progress, cut=cut, oneshot=oneshot, batch_size=batch_size,
+        )  # fmt: skip
+    waiting = sorted({spec[2] for spec in oneshot if len(spec) > 2})
+    if as_json:
+        print_json(
+            {
+                "command": "validate",
+                "problem": problem.name,
+                "prepared": spent,
+                "run_dir": str(root),
+                "truth_read": False,
+            }
+        )
+        return
+    click.echo(
+        f"{problem.name}: prepared for judging, without reading {root}'s runs "
+        "(episodes each scorer spent, a cut one counting whole):"
+    )
+    for name, episodes in spent.items():
+        click.echo(f"  {name}: {episodes:,}")
+    if waiting:
+        click.echo(
+            "  the halving of a one-training scorer's finalists replays the study's "
+            "runs, so it waits for the judgment"
+        )
 
 
 def _oneshot_spec(text: str) -> tuple[int, ...]:

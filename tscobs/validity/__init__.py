@@ -27,7 +27,13 @@ from tscobs.validity.scorers import (
     relevance,
     uniform_rollouts,
 )
-from tscobs.validity.study import Family, Study, run_study, score_random_policies
+from tscobs.validity.study import (
+    Family,
+    Study,
+    prepare_study,
+    run_study,
+    score_random_policies,
+)
 
 
 def measured(problem_name: str) -> str | None:
@@ -55,6 +61,7 @@ __all__ = [
     "judge",
     "measured",
     "observed_indices",
+    "prepare_study",
     "relevance",
     "run_dir",
     "run_study",

@@ -36,6 +36,7 @@ from tscobs.validity.transfer import check_transfer, study_groups, transfer_scor
 __all__ = [
     "Family",
     "Study",
+    "prepare_study",
     "relevance_scores",
     "run_study",
     "score_random_policies",
@@ -251,6 +252,95 @@ class Family:
     tail: float
 
 
+def _one_training(
+    problem: Any,
+    masks: Sequence[Mask],
+    algo: str,
+    root: str | os.PathLike[str],
+    episodes: int,
+    eval_episodes: int,
+    *,
+    seed: int,
+    metric: str,
+    problem_name: str | None,
+    options: Mapping[str, Any] | None,
+    executor: Any,
+) -> Any:
+    """The one-training scorer's run, in ``root/oneshot/ALGO-E`` (resumed)."""
+    from tscobs.executors import StoredOnly
+    from tscobs.train.oneshot import oneshot as one_training
+    from tscobs.train.runner import make_settings
+
+    return one_training(
+        problem,
+        training_order(problem, masks),
+        algo,
+        root=Path(root) / "oneshot" / f"{algo}-{episodes}",
+        episodes=episodes,
+        eval_episodes=eval_episodes,
+        seed=seed,
+        metric=metric,
+        higher_is_better=HIGHER_IS_BETTER[metric],
+        settings=make_settings(algo),
+        problem_name=problem_name,
+        options=options,
+        # Evaluations run on the study's runner; a replay (stored) runs them here.
+        executor=None if isinstance(executor, StoredOnly) else executor,
+    )
+
+
+def prepare_study(
+    problem: Any,
+    masks: Sequence[Mask],
+    algos: Sequence[str],
+    root: str | os.PathLike[str],
+    *,
+    families: Sequence[Family] = (),
+    relevance_episodes: int = 100,
+    seed: int = 0,
+    executor: Any = None,
+    store: Any = None,
+    problem_name: str | None = None,
+    options: Mapping[str, Any] | None = None,
+    metric: str = "return",
+    progress: Any = None,
+    cut: bool = False,
+    oneshot: Sequence[tuple[int, ...]] = (),
+    batch_size: int | None = None,
+) -> dict[str, int]:
+    """What :func:`run_study` computes for its scorers, and no truth (a blind study).
+
+    The same keys and folders, so a later :func:`run_study` replays it: the
+    random-policy rollouts (into ``store``), the relevance episodes and the
+    one-training runs (``metric`` ranks them; into ``root``). It neither trains nor
+    reads the study's runs; the finalists' halving of a one-training scorer replays
+    them, so it waits for the judgment. Returns scorer -> episodes spent.
+    """
+    from tscobs.evaluation import evaluate_many
+
+    scored = list(dict.fromkeys([*masks, *_untrainable_neighbours(problem, masks)]))
+    spent: dict[str, int] = {}
+    for family in families:
+        evaluate_many(
+            family.problem, dict.fromkeys(scored, family.n_policies),
+            family.n_rollouts, seed, family.tail, executor=executor, store=store,
+            progress=progress, cut=cut, batch_size=batch_size,
+        )  # fmt: skip
+        budget = family.n_policies * family.n_rollouts
+        spent[f"tail[{family.label}]"] = len(scored) * budget
+    if relevance_episodes > 0:
+        relevance_scores(problem, masks, relevance_episodes, seed, root)
+        spent["relevance"] = relevance_episodes
+    for a in algos:
+        for spec in oneshot:
+            result = _one_training(
+                problem, masks, a, root, spec[0], spec[1], seed=seed, metric=metric,
+                problem_name=problem_name, options=options, executor=executor,
+            )  # fmt: skip
+            spent[f"oneshot[{a}, E={spec[0]}, k={spec[1]}]"] = result.cost
+    return spent
+
+
 def run_study(
     problem: Any,
     masks: Sequence[Mask],
@@ -448,26 +538,10 @@ def run_study(
         for spec in oneshot:
             e, k = spec[0], spec[1]
             finalists = spec[2] if len(spec) > 2 else 0
-            from tscobs.train.oneshot import oneshot as one_training
-            from tscobs.train.runner import make_settings
-
-            result = one_training(
-                problem,
-                training_order(problem, masks),
-                a,
-                root=Path(root) / "oneshot" / f"{a}-{e}",
-                episodes=e,
-                eval_episodes=k,
-                seed=seed,
-                metric=metric,
-                higher_is_better=HIGHER_IS_BETTER[metric],
-                settings=make_settings(a),
-                problem_name=problem_name,
-                options=options,
-                # The masks' evaluations are tasks of the study's runner; a replay
-                # (stored) runs those its scores file lacks here.
-                executor=None if isinstance(executor, StoredOnly) else executor,
-            )
+            result = _one_training(
+                problem, masks, a, root, e, k, seed=seed, metric=metric,
+                problem_name=problem_name, options=options, executor=executor,
+            )  # fmt: skip
             scores[f"oneshot[{a}, E={e}, k={k}]"] = result.scores()
             cost[f"oneshot[{a}, E={e}, k={k}]"] = result.cost
             if finalists:
