@@ -44,19 +44,26 @@ if [[ $what == truth || $what == all ]]; then
     done
 fi
 if [[ $what == scores ]]; then
-    # 2. grid4x4's random-policy scores (docs/validity_protocol.md, scorer 1): softmax
-    #    T=50, 100 policies per mask, cut, all 32 masks, into the committed store. Its
-    #    keys are those `tscobs validate` reads, and it reads no truth. Started by
-    #    hand once the truth is done (it would slow the truth): lowest priority.
-    #    The ingolstadt7 and cologne8 scores are complete.
-    if pgrep -f "tscobs compare grid4x4" > /dev/null; then
+    # 2. grid4x4's scorers' own runs (docs/validity_protocol.md): the judging
+    #    commands of scorers 1 (softmax T=50, 100 policies, with the relevance
+    #    episodes and the one training of scorer 3) and 2 (standardized, 50
+    #    policies) with --prepare, which neither trains nor reads the truth. Their
+    #    keys and folders are the judgment's, which replays them. One command after
+    #    the other, lowest priority: started by hand (it would slow the truth).
+    if pgrep -f "validate grid4x4.*--prepare" > /dev/null; then
         echo "already running: scores"
     else
-        masks=$($PY -c "print(' '.join(f'{i:05b}' for i in range(32)))")
-        nohup nice -n 19 $TSCOBS compare grid4x4 $masks -o policy=softmax \
-            -o temperature=50 --policies 100 --rollouts 1 --cut \
-            --db runs/grid4x4_softmax50.sqlite --workers "${SCORE_WORKERS:-1}" \
-            --batch-size 10 --json -q > /dev/null 2>> "$LOGS/scores.log" &
+        nohup nice -n 19 bash -c '
+            study="--algo dqn --algo ppo --seeds 2 --episodes 100
+                --run-dir runs/validity/grid4x4 --no-train --rollouts 1 --cut
+                --executor process --workers '"${SCORE_WORKERS:-1}"' --batch-size 5 -q"
+            '"$TSCOBS"' validate grid4x4 --prepare $study \
+                --family policy=softmax,temperature=50 --policies 100 \
+                --db runs/grid4x4_softmax50.sqlite --oneshot 200:1:3 &&
+            '"$TSCOBS"' validate grid4x4 --prepare $study --relevance-episodes 0 \
+                --family policy=softmax,temperature=1.47,standardize=3 \
+                --policies 50 --db runs/grid4x4_standardized.sqlite' \
+            >> "$LOGS/scores.log" 2>&1 &
         echo "started scores (log $LOGS/scores.log)"
     fi
 fi

@@ -28,8 +28,16 @@ for algo in ("dqn", "ppo"):
 protocol = Path("docs/validity_protocol.md").read_text()
 if "<!-- not frozen -" + "->" in protocol:
     problems.append("docs/validity_protocol.md still marks a scorer 'not yet frozen'")
-if not Path("runs/grid4x4_softmax50.sqlite").is_file():
-    problems.append("runs/grid4x4_softmax50.sqlite does not exist")
+for store in ("runs/grid4x4_softmax50.sqlite", "runs/grid4x4_standardized.sqlite"):
+    if not Path(store).is_file():
+        problems.append(f"{store} does not exist (experiments/background.sh scores)")
+# What --prepare made, so that the judgment trains and rolls out nothing.
+for algo in ("dqn", "ppo"):
+    scores = study / "oneshot" / f"{algo}-200" / "seed-0" / "scores-waiting_time-k1.json"
+    if not scores.is_file():
+        problems.append(f"{scores} does not exist (experiments/background.sh scores)")
+if not list(study.glob("relevance-*-100.json")):
+    problems.append("the relevance scores are missing (experiments/background.sh scores)")
 if problems:
     print(f"judge_grid4x4: not yet: {problems[0]} ({len(problems)} problems)",
           file=sys.stderr)
@@ -52,5 +60,12 @@ $TSCOBS "${JUDGE[@]}" --json -q > docs/validity_grid4x4.json
     $PY experiments/halving_judge.py grid4x4-ppo --json
     echo "]"
 } > docs/validity_grid4x4_halving.json
+# Scorer 2, the standardized tail, from its own store (its budget differs).
+STANDARDIZED=(validate grid4x4 --algo dqn --algo ppo --seeds 2 --episodes 100
+    --run-dir runs/validity/grid4x4 --no-train --relevance-episodes 0
+    --family policy=softmax,temperature=1.47,standardize=3 --policies 50 --rollouts 1
+    --db runs/grid4x4_standardized.sqlite --cut --executor stored)
+$TSCOBS "${STANDARDIZED[@]}" --csv docs/validity_grid4x4_standardized.csv
+$TSCOBS "${STANDARDIZED[@]}" --json -q > docs/validity_grid4x4_standardized.json
 $PY experiments/halving_judge.py grid4x4-dqn
 $PY experiments/halving_judge.py grid4x4-ppo
