@@ -69,3 +69,6 @@ $TSCOBS "${STANDARDIZED[@]}" --csv docs/validity_grid4x4_standardized.csv
 $TSCOBS "${STANDARDIZED[@]}" --json -q > docs/validity_grid4x4_standardized.json
 $PY experiments/halving_judge.py grid4x4-dqn
 $PY experiments/halving_judge.py grid4x4-ppo
+# Every prediction held or missed, by the protocol's rules (no judgment left to make).
+$PY experiments/predictions_grid4x4.py --json > docs/validity_grid4x4_predictions.json
+$PY experiments/predictions_grid4x4.py

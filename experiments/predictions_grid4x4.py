@@ -1,0 +1,265 @@
+"""Mark every prediction of docs/validity_protocol.md held or missed, by its rules.
+
+The protocol's section "How each prediction is read" turns each written prediction
+into arithmetic on the judge script's outputs, so that marking them is not a
+judgment made after the results are seen. This applies those rules and prints each
+prediction, held or missed, with the numbers behind it.
+
+usage: python experiments/predictions_grid4x4.py [--validate FILE] [--standardized FILE]
+           [--halving FILE] [--json]
+  defaults: docs/validity_grid4x4.json, docs/validity_grid4x4_standardized.json,
+  docs/validity_grid4x4_halving.json (what experiments/judge_grid4x4.sh writes).
+  A rehearsal on another study's outputs needs the same scorers (a missing one makes
+  its prediction "not judged", never held).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+LEARNERS = ("dqn", "ppo")
+TAIL = "tail[policy=softmax,temperature=50]"
+STANDARDIZED = "tail[policy=softmax,temperature=1.47,standardize=3]"
+TRANSFER = "trained[{a}, ingolstadt7+cologne8]"
+SHORT = "short-20[{a}]"
+ONESHOT = "oneshot[{a}, E=200, k=1]"
+FINALISTS = "oneshot[{a}, E=200, k=1] + halving of 3"
+FULL = "phase+approach+wait+queue+speed"
+
+
+class NotJudgedError(Exception):
+    """A scorer or learner a prediction needs is not in the outputs."""
+
+
+def _row(study: Mapping[str, Any], learner: str, scorer: str) -> Mapping[str, Any]:
+    for row in study["scorers"]:
+        if row["learner"] == learner and row["scorer"] == scorer:
+            return row
+    raise NotJudgedError(f"no row for {scorer} judged against {learner}")
+
+
+def _rho(study: Mapping[str, Any], learner: str, scorer: str) -> float:
+    return float(_row(study, learner, scorer)["spearman"][0])
+
+
+def _truth(study: Mapping[str, Any], learner: str) -> dict[str, float]:
+    found = {
+        r["mask"]: float(r[study["metric"]])
+        for r in study["truth"]
+        if r["learner"] == learner
+    }
+    if not found:
+        raise NotJudgedError(f"no truth for {learner}")
+    return found
+
+
+def _groups(mask: str) -> set[str]:
+    return set(mask.split("+"))
+
+
+def _behind(value: float, best: float) -> float:
+    return (value - best) / abs(best)
+
+
+def fewest_to_leave_out(with_: Sequence[float], without: Sequence[float]) -> int:
+    """The fewest masks to leave out so that every `with` value is below every other.
+
+    Lower is better; for a threshold t, the `with` masks at t or above and the
+    `without` masks below t must go (ties at t count against the split).
+    """
+    cuts = sorted({*with_, *without, float("inf")})
+    return min(sum(v >= t for v in with_) + sum(v < t for v in without) for t in cuts)
+
+
+def check(
+    study: Mapping[str, Any],
+    standardized: Mapping[str, Any] | None,
+    halving: Sequence[Mapping[str, Any]] | None,
+) -> list[dict[str, Any]]:
+    """Every prediction as {number, held (True/False/None), measured}."""
+    out: list[dict[str, Any]] = []
+
+    def judged(number: str, rule: Callable[[], tuple[bool, str]]) -> None:
+        try:
+            held, measured = rule()
+        except NotJudgedError as missing:
+            out.append({"number": number, "held": None, "measured": str(missing)})
+            return
+        out.append({"number": number, "held": bool(held), "measured": measured})
+
+    def p1a() -> tuple[bool, str]:
+        rows = {a: _row(study, a, TAIL)["spearman"] for a in LEARNERS}
+        inside = {"dqn": (-0.6, 0.3), "ppo": (-0.95, 0.0)}
+        return all(r[1] <= 0 for r in rows.values()), "; ".join(
+            f"{a} {r[0]:+.2f} [{r[1]:+.2f}, {r[2]:+.2f}] "
+            f"({'inside' if inside[a][0] <= r[0] <= inside[a][1] else 'outside'} "
+            f"the expected {inside[a][0]:+.2f} to {inside[a][1]:+.2f})"
+            for a, r in rows.items()
+        )
+
+    def p1b() -> tuple[bool, str]:
+        scores = study["scores"].get(TAIL)
+        if scores is None:
+            raise NotJudgedError(f"no scores of {TAIL}")
+        masks = _truth(study, "dqn")
+        bits = {r["mask"]: r["bits"] for r in study["truth"]}
+        tail = {m: scores[bits[m]] for m in masks}
+        with_ = [v for m, v in tail.items() if "wait" in _groups(m)]
+        without = [v for m, v in tail.items() if "wait" not in _groups(m)]
+        pairs = [(w, o) for w in with_ for o in without]
+        share = sum(w < o for w, o in pairs) / len(pairs)
+        return share >= 0.9, f"{share:.0%} of {len(pairs)} pairs score `wait` lower"
+
+    def p2() -> tuple[bool, str]:
+        rows = {a: _row(study, a, TRANSFER.format(a=a)) for a in LEARNERS}
+        return all(
+            r["spearman"][0] >= 0.5 and r["regret_share"] <= 0.10 for r in rows.values()
+        ), "; ".join(
+            f"{a} {r['spearman'][0]:+.2f}, top {r['top']} {r['regret_share']:.1%} "
+            "behind"
+            for a, r in rows.items()
+        )
+
+    def p3() -> tuple[bool, str]:
+        rho = {a: _rho(study, a, SHORT.format(a=a)) for a in LEARNERS}
+        return all(v >= 0.5 for v in rho.values()), _pair(rho)
+
+    def p4() -> tuple[bool, str]:
+        if not halving:
+            raise NotJudgedError("no halving judgment")
+        rows = [h for study_ in halving for h in study_["halvings"]]
+        good = [h for h in rows if h["regret_share"] <= 0.05 and h["cost"] <= 0.25]
+        return len(good) >= 4, f"{len(good)} of {len(rows)}: " + ", ".join(
+            f"{h['min_episodes']}/{h['eta']:g} {h['regret_share']:.1%} at "
+            f"{h['cost']:.2f}"
+            for h in rows
+        )
+
+    def beats(scorer: str) -> Callable[[], tuple[bool, str]]:
+        def rule() -> tuple[bool, str]:
+            source = study if scorer == TAIL else standardized
+            if source is None:
+                raise NotJudgedError(f"no outputs of {scorer}")
+            mine = {a: _rho(study, a, TRANSFER.format(a=a)) for a in LEARNERS}
+            theirs = {a: _rho(source, a, scorer) for a in LEARNERS}
+            return all(mine[a] > theirs[a] for a in LEARNERS), (
+                f"transfer {_pair(mine)}; {scorer} {_pair(theirs)}"
+            )
+
+        return rule
+
+    def p6() -> tuple[bool, str]:
+        truth = _truth(study, "ppo")
+        with_ = [v for m, v in truth.items() if "wait" in _groups(m)]
+        without = [v for m, v in truth.items() if "wait" not in _groups(m)]
+        n = fewest_to_leave_out(with_, without)
+        return n <= 2, f"{n} of {len(truth)} masks to leave out"
+
+    def p7a() -> tuple[bool, str]:
+        truth = _truth(study, "dqn")
+        best = sorted(truth, key=truth.__getitem__)[:5]
+        return all(_groups(m) & {"approach", "queue"} for m in best), ", ".join(best)
+
+    def p7b() -> tuple[bool, str]:
+        truth = _truth(study, "dqn")
+        order = sorted(truth, key=truth.__getitem__)
+        worst = set(order[-8:])
+        named = ("speed", "approach", "approach+speed")
+        return all(m in worst for m in named), ", ".join(
+            f"{m} {order.index(m) + 1} of {len(order)}" for m in named
+        )
+
+    def p8() -> tuple[bool, str]:
+        rho = {"dqn": _rho(study, "dqn", "trained[ppo]")}
+        rho["ppo"] = _rho(study, "ppo", "trained[dqn]")
+        return all(v < 0.5 for v in rho.values()), _pair(rho)
+
+    def p9() -> tuple[bool, str]:
+        rho = {a: _rho(study, a, "relevance") for a in LEARNERS}
+        return rho["dqn"] > rho["ppo"], _pair(rho)
+
+    def p10() -> tuple[bool, str]:
+        gap = {}
+        for a in LEARNERS:
+            truth = _truth(study, a)
+            if FULL not in truth:
+                raise NotJudgedError(f"the full space is not trained for {a}")
+            gap[a] = _behind(truth[FULL], min(truth.values()))
+        return gap["ppo"] <= 0.05 < gap["dqn"], "; ".join(
+            f"{a} {v:.1%} behind the best" for a, v in gap.items()
+        )
+
+    def p11() -> tuple[bool, str]:
+        mine = {a: _rho(study, a, ONESHOT.format(a=a)) for a in LEARNERS}
+        tail = {a: _rho(study, a, TAIL) for a in LEARNERS}
+        return all(mine[a] >= 0.5 and mine[a] > tail[a] for a in LEARNERS), (
+            f"one training {_pair(mine)}; tail {_pair(tail)}"
+        )
+
+    def p12() -> tuple[bool, str]:
+        rows = {a: _row(study, a, FINALISTS.format(a=a)) for a in LEARNERS}
+        return any(
+            r["regret_share"] <= 0.05 and r["cost_ratio"] <= 0.05 for r in rows.values()
+        ), "; ".join(
+            f"{a} {r['top']} {r['regret_share']:.1%} behind at {r['cost_ratio']:.3f}"
+            for a, r in rows.items()
+        )
+
+    def p13a() -> tuple[bool, str]:
+        if standardized is None:
+            raise NotJudgedError("no outputs of the standardized tail")
+        rows = {a: _row(standardized, a, STANDARDIZED)["spearman"] for a in LEARNERS}
+        inside = {"dqn": (-0.5, 0.3), "ppo": (-0.9, 0.0)}
+        return all(r[1] <= 0 for r in rows.values()), "; ".join(
+            f"{a} {r[0]:+.2f} [{r[1]:+.2f}, {r[2]:+.2f}] "
+            f"({'inside' if inside[a][0] <= r[0] <= inside[a][1] else 'outside'} "
+            f"the expected {inside[a][0]:+.2f} to {inside[a][1]:+.2f})"
+            for a, r in rows.items()
+        )
+
+    for number, rule in [
+        ("1a", p1a), ("1b", p1b), ("2", p2), ("3", p3), ("4", p4),
+        ("5", beats(TAIL)), ("6", p6), ("7a", p7a), ("7b", p7b), ("8", p8),
+        ("9", p9), ("10", p10), ("11", p11), ("12", p12), ("13a", p13a),
+        ("13b", beats(STANDARDIZED)),
+    ]:  # fmt: skip
+        judged(number, rule)
+    return out
+
+
+def _pair(values: Mapping[str, float]) -> str:
+    return ", ".join(f"{a} {v:+.2f}" for a, v in values.items())
+
+
+def _load(path: str) -> Any:
+    file = Path(path)
+    return json.loads(file.read_text()) if file.is_file() else None
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--validate", default="docs/validity_grid4x4.json")
+    parser.add_argument(
+        "--standardized", default="docs/validity_grid4x4_standardized.json"
+    )
+    parser.add_argument("--halving", default="docs/validity_grid4x4_halving.json")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    study = _load(args.validate)
+    if study is None:
+        parser.exit(2, f"predictions: no judgment at {args.validate!r}\n")
+    marks = check(study, _load(args.standardized), _load(args.halving))
+    if args.json:
+        print(json.dumps(marks, indent=2))
+        return
+    for mark in marks:
+        word = {True: "held", False: "MISSED", None: "not judged"}[mark["held"]]
+        print(f"{mark['number']:>4}  {word:<10}  {mark['measured']}")
+
+
+if __name__ == "__main__":
+    main()
