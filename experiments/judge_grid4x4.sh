@@ -72,3 +72,5 @@ $PY experiments/halving_judge.py grid4x4-ppo
 # Every prediction held or missed, by the protocol's rules (no judgment left to make).
 $PY experiments/predictions_grid4x4.py --json > docs/validity_grid4x4_predictions.json
 $PY experiments/predictions_grid4x4.py
+# docs/validity.md's one-table rows for grid4x4, to paste in.
+$PY experiments/predictions_grid4x4.py --rows "grid4x4 (judged blind)"

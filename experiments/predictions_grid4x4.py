@@ -6,7 +6,9 @@ judgment made after the results are seen. This applies those rules and prints ea
 prediction, held or missed, with the numbers behind it.
 
 usage: python experiments/predictions_grid4x4.py [--validate FILE] [--standardized FILE]
-           [--halving FILE] [--json]
+           [--halving FILE] [--json | --rows NAME]
+  --rows NAME: instead, the study's rows of docs/validity.md's one table, NAME in
+  its first column (e.g. "grid4x4 (judged blind)").
   defaults: docs/validity_grid4x4.json, docs/validity_grid4x4_standardized.json,
   docs/validity_grid4x4_halving.json (what experiments/judge_grid4x4.sh writes).
   A rehearsal on another study's outputs needs the same scorers (a missing one makes
@@ -231,6 +233,78 @@ def check(
     return out
 
 
+def _seconds(x: float) -> str:
+    return "0 s" if abs(x) < 0.005 else f"{x:.2f} s" if abs(x) < 1 else f"{x:.3g} s"
+
+
+def _share(x: float) -> str:
+    return f"{100 * x:,.0f} %" if abs(x) >= 1 else f"{100 * x:.1f} %"
+
+
+def table_rows(
+    study: Mapping[str, Any],
+    standardized: Mapping[str, Any] | None,
+    halving: Sequence[Mapping[str, Any]] | None,
+    name: str,
+) -> list[str]:
+    """The study's rows of docs/validity.md's one table (a cell is blank without data).
+
+    The tail is the softmax-50 one, short training is short-20 (the protocol's), the
+    halving cell the range over its schedules, the one-training cell the scorer and
+    its choice with 3 finalists, transfer the combined city maps' ranking.
+    """
+    other = standardized or {"scorers": []}
+
+    def rho(row: Mapping[str, Any]) -> str:
+        r = row["spearman"]
+        return f"{r[0]:+.2f} [{r[1]:+.2f}, {r[2]:+.2f}]"
+
+    def regret(row: Mapping[str, Any]) -> str:
+        return f"{_seconds(row['regret'])} ({_share(row['regret_share'])})"
+
+    def halvings(a: str) -> str:
+        rows = next(h for h in halving or () if h["learner"] == a)["halvings"]
+        seconds = sorted(h["regret"] for h in rows)
+        shares = sorted(h["regret_share"] for h in rows)
+        costs = sorted(h["cost"] for h in rows)
+        spread = f"{_share(shares[0])}-{_share(shares[-1])}"
+        return (
+            f"{_seconds(seconds[0])}-{_seconds(seconds[-1])} ({spread}), "
+            f"{costs[0]:.2f}-{costs[-1]:.2f}"
+        )
+
+    def oneshot(a: str) -> str:
+        chosen = _row(study, a, FINALISTS.format(a=a))
+        return (
+            f"{rho(_row(study, a, ONESHOT.format(a=a)))}; {regret(chosen)}, "
+            f"{chosen['cost_ratio']:.3f}"
+        )
+
+    def transfer(a: str) -> str:
+        row = _row(study, a, TRANSFER.format(a=a))
+        return f"{row['spearman'][0]:+.2f}, {_share(row['regret_share'])}"
+
+    cells: list[Callable[[str], str]] = [
+        lambda a: rho(_row(study, a, TAIL)),
+        lambda a: regret(_row(study, a, TAIL)),
+        lambda a: rho(_row(other, a, STANDARDIZED)),
+        lambda a: "short-20 " + rho(_row(study, a, SHORT.format(a=a))),
+        halvings,
+        oneshot,
+        transfer,
+    ]
+    out = []
+    for a, label in (("dqn", "IDQN"), ("ppo", "IPPO")):
+        row = [f"{name}, {label}", str(len(_truth(study, a)))]
+        for make in cells:
+            try:
+                row.append(make(a))
+            except (NotJudgedError, StopIteration):
+                row.append("")
+        out.append("| " + " | ".join(row) + " |")
+    return out
+
+
 def _pair(values: Mapping[str, float]) -> str:
     return ", ".join(f"{a} {v:+.2f}" for a, v in values.items())
 
@@ -248,11 +322,16 @@ def main() -> None:
     )
     parser.add_argument("--halving", default="docs/validity_grid4x4_halving.json")
     parser.add_argument("--json", action="store_true")
+    parser.add_argument("--rows", metavar="NAME")
     args = parser.parse_args()
     study = _load(args.validate)
     if study is None:
         parser.exit(2, f"predictions: no judgment at {args.validate!r}\n")
-    marks = check(study, _load(args.standardized), _load(args.halving))
+    standardized, halving = _load(args.standardized), _load(args.halving)
+    if args.rows:
+        print("\n".join(table_rows(study, standardized, halving, args.rows)))
+        return
+    marks = check(study, standardized, halving)
     if args.json:
         print(json.dumps(marks, indent=2))
         return

@@ -44,7 +44,7 @@ def _study(ppo_truth, tail_rho=(-0.1, -0.5, 0.2)):
     ]  # fmt: skip
     rows = [
         {"learner": a, "scorer": predictions.TAIL, "spearman": list(tail_rho),
-         "regret_share": 0.5, "cost_ratio": 1.0, "top": "00001"}
+         "regret": 0.0, "regret_share": 0.5, "cost_ratio": 1.0, "top": "00001"}
         for a in ("dqn", "ppo")
     ]  # fmt: skip
     tail = {bits[m]: (-5.0 if "wait" in m else 0.0) for m in masks}
@@ -81,3 +81,17 @@ def test_a_prediction_is_held_or_missed_by_its_rule_and_not_judged_without_its_d
     assert marks["1a"]["held"] is False
     assert marks["10"]["held"] is False  # IPPO's best is now 0.5: 100 % behind
     json.dumps(marks)  # what the judge script writes
+
+
+def test_the_table_rows_leave_a_cell_blank_without_its_data():
+    def needs_wait(masks):
+        return {m: (1.0 if "wait" in m else 2.0) for m in masks}
+
+    study = _study(needs_wait)
+    rows = predictions.table_rows(study, None, None, "grid4x4 (judged blind)")
+    assert len(rows) == 2 and rows[0].startswith(
+        "| grid4x4 (judged blind), IDQN | 31 |"
+    )
+    cells = [c.strip() for c in rows[1].split("|")[1:-1]]
+    assert cells[2] == "-0.10 [-0.50, +0.20]" and cells[3] == "0 s (50.0 %)"
+    assert cells[4:] == [""] * 5  # no standardized, short, halving, one training
