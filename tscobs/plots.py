@@ -229,57 +229,69 @@ def plot_pareto(
     title: str = "",
     marked: Mapping[str, str] | None = None,
 ) -> Path:
-    """Cost against trained value of every mask, the Pareto front joined by a line.
+    """Cost against trained value of every mask, each stage's Pareto front joined.
 
     Args:
-        rows: dicts with ``mask``, ``cost``, ``value`` and ``front``
-            (:func:`tscobs.train.choice.pareto_front`).
+        rows: dicts with ``mask``, ``cost``, ``value`` and ``front``, and where a
+            search has stages (rungs), ``stage`` and ``episodes``
+            (:func:`tscobs.train.choice.pareto_stages`): each stage gets its colour
+            and its front, and the masks of the last stage's front are named.
         path: where to write it (.png, .pdf or .svg).
         ylabel: the metric's label.
         title: the figure's title.
-        marked: mask -> a label to circle it with (e.g. "chosen", "cheapest").
+        marked: mask -> a label to circle it with (e.g. "chosen", "cheapest"), at
+            the last stage that has it.
     """
     target = check_plot_path(path)
     plt = _pyplot()
     if not rows:
         raise SettingsError("no mask to plot")
+    stages = list(dict.fromkeys(r.get("stage") for r in rows))
     fig, ax = plt.subplots(figsize=(5.0, 3.6))
-    ax.scatter(
-        [r["cost"] for r in rows],
-        [r["value"] for r in rows],
-        s=14,
-        color="0.6",
-        label="mask",
-    )
-    front = [r for r in rows if r["front"]]
-    ax.plot(
-        [r["cost"] for r in front],
-        [r["value"] for r in front],
-        "o-",
-        ms=5,
-        label="Pareto front",
-    )
-    for r in front:
-        ax.annotate(
-            r["mask"],
-            (r["cost"], r["value"]),
-            fontsize=7,
-            textcoords="offset points",
-            xytext=(4, 4),
+    for i, stage in enumerate(stages):
+        mine = [r for r in rows if r.get("stage") == stage]
+        colour = f"C{i % 10}"
+        named = "mask" if stage is None else f"{stage}, {mine[0]['episodes']} episodes"
+        ax.scatter(
+            [r["cost"] for r in mine],
+            [r["value"] for r in mine],
+            s=14,
+            color="0.6" if len(stages) == 1 else colour,
+            alpha=1.0 if len(stages) == 1 else 0.5,
+            label=named,
         )
+        front = [r for r in mine if r["front"]]
+        ax.plot(
+            [r["cost"] for r in front],
+            [r["value"] for r in front],
+            "o-",
+            ms=5,
+            color=colour,
+            label="Pareto front" if len(stages) == 1 else None,
+        )
+        if stage != stages[-1]:
+            continue
+        for r in front:
+            ax.annotate(
+                r["mask"],
+                (r["cost"], r["value"]),
+                fontsize=7,
+                textcoords="offset points",
+                xytext=(4, 4),
+            )
     for mask, label in (marked or {}).items():
         hit = [r for r in rows if r["mask"] == mask]
         if hit:
             ax.scatter(
-                [hit[0]["cost"]],
-                [hit[0]["value"]],
+                [hit[-1]["cost"]],
+                [hit[-1]["value"]],
                 s=120,
                 facecolors="none",
                 edgecolors="C3",
             )
             ax.annotate(
                 label,
-                (hit[0]["cost"], hit[0]["value"]),
+                (hit[-1]["cost"], hit[-1]["value"]),
                 fontsize=7,
                 color="C3",
                 textcoords="offset points",

@@ -240,12 +240,20 @@ def test_objective_cheapest_takes_the_cheapest_adequate_finalist(capsys, tmp_pat
         assert row["diff"] == pytest.approx(d.mean())
         half = 12.7062 * d.std(ddof=1) / np.sqrt(2)  # t(0.975, 1 df)
         assert row["diff_low"] == pytest.approx(d.mean() - half, rel=1e-4, abs=1e-9)
-    # The Pareto front: every mask trained, none on it dominated by another.
-    front = pd.read_csv(pareto)
-    assert set(front["mask"]) == {"x+y", "x", "t", "none"}
-    on = front[front["front"]]
-    for _, r in on.iterrows():
-        assert not ((front["cost"] <= r["cost"]) & (front["value"] > r["value"])).any()
+    # A Pareto front per rung: each compares masks trained as long, the first
+    # every mask, the last the finalists; none on a front is dominated in its rung.
+    rows = pd.read_csv(pareto)
+    stages = list(dict.fromkeys(rows["stage"]))
+    assert stages == [f"rung {i + 1}" for i in range(len(report["rungs"]))]
+    for stage, rung in zip(stages, report["rungs"], strict=True):
+        mine = rows[rows["stage"] == stage]
+        assert set(mine["mask"]) == {m["mask"] for m in rung["masks"]}
+        assert set(mine["episodes"]) == {rung["episodes"]}
+        for _, r in mine[mine["front"]].iterrows():
+            better = (mine["cost"] <= r["cost"]) & (mine["value"] > r["value"])
+            assert not better.any()
+    assert set(rows[rows["stage"] == "rung 1"]["mask"]) == {"x+y", "x", "t", "none"}
+    assert len(stages) > 1  # so that the per-rung split is exercised
     code, out, _ = run(capsys, *args, "--margin", "0")
     assert code == 0
     choice = json.loads(out)["objective"]

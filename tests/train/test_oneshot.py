@@ -163,10 +163,16 @@ def test_oneshot_options_are_checked_before_any_work(capsys, tmp_path):
 def test_finalists_are_the_shared_networks_best_and_halving_chooses_among_them(
     capsys, tmp_path
 ):
+    costs = tmp_path / "costs.yaml"
+    costs.write_text(
+        "sensors:\n  gps: {cost: 5, provides: [x, y]}\n"
+        "  clock: {cost: 1, provides: [t]}\n"
+    )
     code = main(
         ["search", "gridworld", "--scorer", "oneshot", "--algo", "dqn",
          "--shared-episodes", "60", "--eval-episodes", "3", "--finalists", "2",
-         "--run-dir", str(tmp_path / "os"), "--json", "-q"]
+         "--run-dir", str(tmp_path / "os"), "--json", "-q", "--objective",
+         "cheapest", "--costs", str(costs), "--margin", "1000"]
     )  # fmt: skip
     out, err = capsys.readouterr()
     assert code == 0, err
@@ -176,6 +182,19 @@ def test_finalists_are_the_shared_networks_best_and_halving_chooses_among_them(
     assert sorted(halved["settings"]["masks"]) == sorted(top2)
     assert report["best"] == halved["best"] and report["best"] in top2
     assert report["episodes_spent"] == 60 + 3 * 8 + halved["episodes"]
+    # The cheapest adequate mask is a finalist; the Pareto rows are every mask as
+    # the shared network scored it, then each of the finalists' rungs, a front each.
+    assert report["objective"]["cheapest"]["mask"] in top2
+    rows = report["objective"]["pareto"]
+    stages = list(dict.fromkeys(r["stage"] for r in rows))
+    assert stages[0] == "one training" and len(stages) == 1 + len(halved["rungs"])
+    shared = [r for r in rows if r["stage"] == "one training"]
+    assert {r["mask"] for r in shared} == {m["mask"] for m in report["masks"]}
+    assert {r["value"] for r in shared} == {
+        m[report["metric"]] for m in report["masks"]
+    }
+    for stage in stages[1:]:
+        assert {r["mask"] for r in rows if r["stage"] == stage} <= set(top2)
 
 
 @pytest.mark.slow

@@ -330,6 +330,19 @@ def _write_pareto(opts: dict[str, Any], choice: dict[str, Any], best: Any) -> No
         plot_pareto(rows, opts["pareto_plot"], ylabel=opts["metric"], marked=marked)
 
 
+def _shared_front(
+    result: Any, costs: Any, episodes: int, metric: str
+) -> list[dict[str, Any]]:
+    """The Pareto rows of one training: every mask scored by the same network."""
+    from tscobs.train.choice import pareto_stages
+    from tscobs.train.summary import HIGHER_IS_BETTER
+
+    points = {m: (float(costs.cost(m)), v) for m, v in result.values.items()}
+    return pareto_stages(
+        [("one training", episodes, points)], higher_is_better=HIGHER_IS_BETTER[metric]
+    )
+
+
 def _closing(runner: Any) -> Any:
     import contextlib
 
@@ -446,11 +459,16 @@ def oneshot_search(opts: dict[str, Any]) -> None:
             summary["objective"] = halving.cheapest_finalist(
                 halved, sensor_costs, opts["margin"]
             )
+            # Every mask as the shared network scored it, then the finalists' rungs.
+            summary["objective"]["pareto"] = [
+                *_shared_front(result, sensor_costs, episodes, metric),
+                *summary["objective"]["pareto"],
+            ]
         summary["best"], summary["best_bits"] = str(halved.best), halved.best.bitstring
         summary["episodes_spent"] += halved.episodes
         summary["cost_share"] = summary["episodes_spent"] / summary["episodes_full"]
     if sensor_costs is not None and "objective" not in summary:
-        from tscobs.train.choice import cheapest_adequate, pareto_front
+        from tscobs.train.choice import cheapest_adequate
 
         summary["objective"] = {
             **cheapest_adequate(
@@ -460,10 +478,7 @@ def oneshot_search(opts: dict[str, Any]) -> None:
                 margin=opts["margin"],
                 higher_is_better=HIGHER_IS_BETTER[metric],
             ),
-            "pareto": pareto_front(
-                {m: (sensor_costs.cost(m), v) for m, v in result.values.items()},
-                higher_is_better=HIGHER_IS_BETTER[metric],
-            ),
+            "pareto": _shared_front(result, sensor_costs, episodes, metric),
         }
     if sensor_costs is not None:
         _write_pareto(opts, summary["objective"], summary["best"])

@@ -135,9 +135,10 @@ def _pareto(found: dict[str, Any], metric: str) -> str:
             "Pareto front",
         )
         + table(
-            f"mask|bits|cost|{metric}|episodes|on the front",
+            f"stage|mask|bits|cost|{metric}|episodes|on its stage's front",
             [
                 [
+                    r.get("stage", ""),
                     r["mask"],
                     r["bits"],
                     float(r["cost"]),

@@ -8,8 +8,10 @@ confidence interval of its difference from the chosen mask lies above ``-margin`
 (in the better direction): the data show it no worse by more than the margin. With
 one seed there is no interval, and the point difference decides (said in the rule).
 
-:func:`pareto_front` is every mask the search scored, at the most episodes it
-reached, whose value no cheaper-or-equal mask beats.
+:func:`pareto_front` marks the masks whose value no cheaper-or-equal mask beats;
+:func:`pareto_stages` does so within each stage of a search (a rung of successive
+halving, the shared network of one training), so that a mask is only ever compared
+with masks trained as long.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from tscobs.errors import SettingsError
 from tscobs.features import Mask
 from tscobs.intervals import t_interval
 
-__all__ = ["cheapest_adequate", "pareto_front"]
+__all__ = ["cheapest_adequate", "last_front", "pareto_front", "pareto_stages"]
 
 
 def cheapest_adequate(
@@ -135,3 +137,31 @@ def pareto_front(
         key=lambda r: (float(r["cost"]), -sign * float(r["value"]), str(r["bits"]))
     )
     return rows
+
+
+def pareto_stages(
+    stages: Sequence[tuple[str, int, Mapping[Mask, tuple[float, float]]]],
+    *,
+    higher_is_better: bool = True,
+) -> list[dict[str, Any]]:
+    """:func:`pareto_front` within each stage: (label, episodes, mask -> (cost, value)).
+
+    A successive halving trains masks for unequal episodes (those dropped early for
+    fewer), so one front over every mask would set a mask trained for 6 episodes
+    against one trained for 100. Each row carries its stage's ``stage`` label and
+    ``episodes`` (per mask), and ``front`` says whether it is on its stage's front.
+    Rows come stage by stage, in the order given.
+    """
+    rows: list[dict[str, Any]] = []
+    for label, episodes, points in stages:
+        for row in pareto_front(points, higher_is_better=higher_is_better):
+            rows.append({**row, "stage": label, "episodes": int(episodes)})
+    return rows
+
+
+def last_front(rows: Sequence[Mapping[str, Any]]) -> list[Mapping[str, Any]]:
+    """The front of the last stage of :func:`pareto_stages`' rows (all, if unstaged)."""
+    if not rows:
+        return []
+    last = rows[-1].get("stage")
+    return [r for r in rows if r["front"] and r.get("stage") == last]

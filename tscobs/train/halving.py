@@ -478,8 +478,7 @@ def cheapest_finalist(
 
     Judged on the interval over seeds of each mask's difference from the best
     (:func:`tscobs.train.choice.cheapest_adequate`), among the masks trained to the
-    last rung. Also the Pareto front of every mask the halving trained
-    (:func:`pareto`), under ``pareto``.
+    last rung. Also every rung's Pareto front (:func:`pareto`), under ``pareto``.
     """
     from tscobs.train.choice import cheapest_adequate
 
@@ -496,25 +495,25 @@ def cheapest_finalist(
 
 
 def pareto(result: HalvingResult, costs: Any) -> list[dict[str, Any]]:
-    """Cost against value of every mask the halving trained, at its last rung.
+    """Cost against value of every mask at every rung it reached, a front per rung.
 
-    Each row also gives the ``episodes`` its value was trained for (a mask dropped
-    early has fewer), and ``front``: no mask costs less and scores better.
+    Within a rung every mask was trained as long (``episodes``), so each rung has
+    its own front (:func:`tscobs.train.choice.pareto_stages`): the first over every
+    candidate, trained briefly; the last over the finalists, trained longest.
     """
-    from tscobs.train.choice import pareto_front
+    from tscobs.train.choice import pareto_stages
 
-    reached: dict[Mask, Rung] = {}
-    for rung in result.rungs:
-        for m in rung.scores:
-            reached[m] = rung
-    rows = pareto_front(
-        {m: (float(costs.cost(m)), r.scores[m]) for m, r in reached.items()},
+    return pareto_stages(
+        [
+            (
+                f"rung {r.index + 1}",
+                r.episodes,
+                {m: (float(costs.cost(m)), v) for m, v in r.scores.items()},
+            )
+            for r in result.rungs
+        ],
         higher_is_better=result.settings["higher_is_better"],
     )
-    episodes = {m.bitstring: r.episodes for m, r in reached.items()}
-    for row in rows:
-        row["episodes"] = episodes[row["bits"]]
-    return rows
 
 
 def report(result: HalvingResult, choice: Mapping[str, Any] | None = None) -> str:
@@ -562,10 +561,12 @@ def report(result: HalvingResult, choice: Mapping[str, Any] | None = None) -> st
             f"{cheap['diff_high']:+.2f}] (best's cost {ref['cost']:g}); "
             f"rule: {choice['rule']}"
         )
-        front = [r for r in choice.get("pareto", []) if r["front"]]
+        from tscobs.train.choice import last_front
+
+        front = last_front(choice.get("pareto", []))
         if front:
             lines.append(
-                "Pareto front (cost: value): "
+                f"Pareto front at {front[0].get('stage', 'the end')} (cost: value): "
                 + ", ".join(
                     f"{r['mask']} {r['cost']:g}: {r['value']:.2f}" for r in front
                 )
