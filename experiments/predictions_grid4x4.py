@@ -93,14 +93,25 @@ def check(
             return
         out.append({"number": number, "held": bool(held), "measured": measured})
 
-    def p1a() -> tuple[bool, str]:
-        rows = {a: _row(study, a, TAIL)["spearman"] for a in LEARNERS}
-        inside = {"dqn": (-0.6, 0.3), "ppo": (-0.95, 0.0)}
+    def no_better_than_zero(
+        source: Mapping[str, Any] | None,
+        scorer: str,
+        expected: Mapping[str, tuple[float, float]],
+    ) -> tuple[bool, str]:
+        """Each learner's interval reaches 0 or below; the expected ranges told."""
+        if source is None:
+            raise NotJudgedError(f"no outputs of {scorer}")
+        rows = {a: _row(source, a, scorer)["spearman"] for a in LEARNERS}
         return all(r[1] <= 0 for r in rows.values()), "; ".join(
-            f"{a} {r[0]:+.2f} [{r[1]:+.2f}, {r[2]:+.2f}] "
-            f"({'inside' if inside[a][0] <= r[0] <= inside[a][1] else 'outside'} "
-            f"the expected {inside[a][0]:+.2f} to {inside[a][1]:+.2f})"
+            f"{a} {r[0]:+.2f} [{r[1]:+.2f}, {r[2]:+.2f}] ("
+            f"{'inside' if expected[a][0] <= r[0] <= expected[a][1] else 'outside'} "
+            f"the expected {expected[a][0]:+.2f} to {expected[a][1]:+.2f})"
             for a, r in rows.items()
+        )
+
+    def p1a() -> tuple[bool, str]:
+        return no_better_than_zero(
+            study, TAIL, {"dqn": (-0.6, 0.3), "ppo": (-0.95, 0.0)}
         )
 
     def p1b() -> tuple[bool, str]:
@@ -212,15 +223,8 @@ def check(
         )
 
     def p13a() -> tuple[bool, str]:
-        if standardized is None:
-            raise NotJudgedError("no outputs of the standardized tail")
-        rows = {a: _row(standardized, a, STANDARDIZED)["spearman"] for a in LEARNERS}
-        inside = {"dqn": (-0.5, 0.3), "ppo": (-0.9, 0.0)}
-        return all(r[1] <= 0 for r in rows.values()), "; ".join(
-            f"{a} {r[0]:+.2f} [{r[1]:+.2f}, {r[2]:+.2f}] "
-            f"({'inside' if inside[a][0] <= r[0] <= inside[a][1] else 'outside'} "
-            f"the expected {inside[a][0]:+.2f} to {inside[a][1]:+.2f})"
-            for a, r in rows.items()
+        return no_better_than_zero(
+            standardized, STANDARDIZED, {"dqn": (-0.5, 0.3), "ppo": (-0.9, 0.0)}
         )
 
     for number, rule in [
