@@ -74,3 +74,5 @@ $PY experiments/predictions_grid4x4.py --json > docs/validity_grid4x4_prediction
 $PY experiments/predictions_grid4x4.py
 # docs/validity.md's one-table rows for grid4x4, to paste in.
 $PY experiments/predictions_grid4x4.py --rows "grid4x4 (judged blind)"
+# ... and every scorer judged, for grid4x4's own section.
+$PY experiments/predictions_grid4x4.py --scorers

@@ -6,9 +6,10 @@ judgment made after the results are seen. This applies those rules and prints ea
 prediction, held or missed, with the numbers behind it.
 
 usage: python experiments/predictions_grid4x4.py [--validate FILE] [--standardized FILE]
-           [--halving FILE] [--json | --rows NAME]
+           [--halving FILE] [--json | --rows NAME | --scorers]
   --rows NAME: instead, the study's rows of docs/validity.md's one table, NAME in
-  its first column (e.g. "grid4x4 (judged blind)").
+  its first column (e.g. "grid4x4 (judged blind)");
+  --scorers: instead, a table of every scorer judged, per learner.
   defaults: docs/validity_grid4x4.json, docs/validity_grid4x4_standardized.json,
   docs/validity_grid4x4_halving.json (what experiments/judge_grid4x4.sh writes).
   A rehearsal on another study's outputs needs the same scorers (a missing one makes
@@ -309,6 +310,29 @@ def table_rows(
     return out
 
 
+def scorer_table(studies: Sequence[Mapping[str, Any] | None]) -> list[str]:
+    """A markdown table of every scorer the studies' outputs judged, per learner."""
+    lines = [
+        "| learner | scorer | Spearman [95 % CI] | Kendall | top mask (regret) "
+        "| climb (rank) | cost |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for learner in LEARNERS:
+        for study in studies:
+            for r in (study or {}).get("scorers", []):
+                if r["learner"] != learner:
+                    continue
+                rho = r["spearman"]
+                climb = f"{r['climb']} ({r['climb_rank']})" if r["climb"] else ""
+                lines.append(
+                    f"| {learner} | {r['scorer']} | {rho[0]:+.2f} [{rho[1]:+.2f}, "
+                    f"{rho[2]:+.2f}] | {r['kendall'][0]:+.2f} | {r['top']} "
+                    f"({_seconds(r['regret'])}, {_share(r['regret_share'])}) | "
+                    f"{climb} | {r['cost_ratio']:.3f} |"
+                )
+    return lines
+
+
 def _pair(values: Mapping[str, float]) -> str:
     return ", ".join(f"{a} {v:+.2f}" for a, v in values.items())
 
@@ -327,11 +351,15 @@ def main() -> None:
     parser.add_argument("--halving", default="docs/validity_grid4x4_halving.json")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--rows", metavar="NAME")
+    parser.add_argument("--scorers", action="store_true")
     args = parser.parse_args()
     study = _load(args.validate)
     if study is None:
         parser.exit(2, f"predictions: no judgment at {args.validate!r}\n")
     standardized, halving = _load(args.standardized), _load(args.halving)
+    if args.scorers:
+        print("\n".join(scorer_table([study, standardized])))
+        return
     if args.rows:
         print("\n".join(table_rows(study, standardized, halving, args.rows)))
         return

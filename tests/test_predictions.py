@@ -95,3 +95,11 @@ def test_the_table_rows_leave_a_cell_blank_without_its_data():
     cells = [c.strip() for c in rows[1].split("|")[1:-1]]
     assert cells[2] == "-0.10 [-0.50, +0.20]" and cells[3] == "0 s (50.0 %)"
     assert cells[4:] == [""] * 5  # no standardized, short, halving, one training
+
+
+def test_the_scorer_table_has_a_row_per_learner_and_scorer_judged():
+    study = _study(lambda masks: {m: 1.0 for m in masks})
+    lines = predictions.scorer_table([study, None])
+    assert len(lines) == 2 + 2  # header, rule, the tail for each learner
+    assert lines[2].startswith(f"| dqn | {predictions.TAIL} | -0.10 [-0.50, +0.20] |")
+    assert lines[3].startswith("| ppo |")
