@@ -44,7 +44,8 @@ def _study(ppo_truth, tail_rho=(-0.1, -0.5, 0.2)):
     ]  # fmt: skip
     rows = [
         {"learner": a, "scorer": predictions.TAIL, "spearman": list(tail_rho),
-         "regret": 0.0, "regret_share": 0.5, "cost_ratio": 1.0, "top": "00001"}
+         "regret": 0.0, "regret_share": 0.5, "cost_ratio": 1.0, "top": "00001",
+         "kendall": [0.0, -0.3, 0.3], "climb": None, "climb_rank": None}
         for a in ("dqn", "ppo")
     ]  # fmt: skip
     tail = {bits[m]: (-5.0 if "wait" in m else 0.0) for m in masks}
