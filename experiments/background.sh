@@ -9,6 +9,7 @@
 #
 # usage: experiments/background.sh [truth|scores|standardized|oneshot|climbs|all]
 #   (default: all = truth)
+#   How far each has come (counts only, nothing read): python experiments/status.py
 #   SCORE_WORKERS=2 experiments/background.sh scores: grid4x4's scores on both cores,
 #   once the truth is done (the number of workers does not change the numbers).
 set -euo pipefail
