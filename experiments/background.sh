@@ -8,7 +8,7 @@
 # its WAL in: python -c "import sqlite3; sqlite3.connect('runs/X.sqlite').execute('PRAGMA wal_checkpoint(PASSIVE)')"
 #
 # usage: experiments/background.sh [truth|scores|standardized|oneshot|climbs|all]
-#   (default: all = truth)
+#   (default: all = truth, then scores and standardized at the lowest priority)
 #   How far each has come (counts only, nothing read): python experiments/status.py
 #   SCORE_WORKERS=2 experiments/background.sh scores: grid4x4's scores on both cores,
 #   once the truth is done (the number of workers does not change the numbers).
@@ -44,13 +44,13 @@ if [[ $what == truth || $what == all ]]; then
         fi
     done
 fi
-if [[ $what == scores ]]; then
+if [[ $what == scores || $what == all ]]; then
     # 2. grid4x4's scorers' own runs (docs/validity_protocol.md): the judging
     #    commands of scorers 1 (softmax T=50, 100 policies, with the relevance
     #    episodes and the one training of scorer 3) and 2 (standardized, 50
     #    policies) with --prepare, which neither trains nor reads the truth. Their
     #    keys and folders are the judgment's, which replays them. One command after
-    #    the other, lowest priority: started by hand (it would slow the truth).
+    #    the other, at the lowest priority (below the truth).
     if pgrep -f "validate grid4x4.*--prepare" > /dev/null; then
         echo "already running: scores"
     else
@@ -68,15 +68,15 @@ if [[ $what == scores ]]; then
         echo "started scores (log $LOGS/scores.log)"
     fi
 fi
-if [[ $what == standardized ]]; then
+if [[ $what == standardized || $what == all ]]; then
     # 2b. Issue 28: the standardized tail on the two city maps (the rule in
     #     docs/validity_protocol.md, scorer 2): 50 softmax policies per mask at the
     #     half-entropy temperature, cut, one map after the other, into the
     #     committed stores. Judged by the same command with --executor stored.
-    if pgrep -f "standardize=3" > /dev/null; then
+    if pgrep -f "ingolstadt7:1.37 cologne8:0.850" > /dev/null; then
         echo "already running: standardized"
     else
-        nohup nice -n 15 bash -c '
+        nohup nice -n 19 bash -c '
             for spec in ingolstadt7:1.37 cologne8:0.850; do
                 map=${spec%%:*}; t=${spec##*:}
                 '"$TSCOBS"' validate $map --algo dqn --algo ppo --seeds 2 \
