@@ -268,10 +268,19 @@ def validate_command(
             "declared to be <= 0); leave out --cut"
         )
     if prepare:
-        _prepare(
-            problem, masks, learners, root, fams, relevance_episodes, seed, run,
-            problem_name, base, metric, cut, oneshot, batch_size, as_json, quiet,
-        )  # fmt: skip
+        from tscobs.validity import prepare_study
+
+        with (
+            runtime(run, problem.name) as (runner, db),
+            progress_reporter(None, quiet) as progress,
+        ):
+            spent = prepare_study(
+                problem, masks, learners, root, families=fams,
+                relevance_episodes=relevance_episodes, seed=seed, executor=runner,
+                store=db, problem_name=problem_name, options=base, metric=metric,
+                progress=progress, cut=cut, oneshot=oneshot, batch_size=batch_size,
+            )  # fmt: skip
+        _print_prepared(problem.name, root, spent, oneshot, as_json)
         return
     with (
         runtime(run, problem.name) as (runner, db),
@@ -396,43 +405,19 @@ def validate_command(
         click.echo(f"figure written to {plot_path}")
 
 
-def _prepare(
-    problem: Any,
-    masks: list[Mask],
-    learners: list[str],
+def _print_prepared(
+    name: str,
     root: Path,
-    fams: list[Any],
-    relevance_episodes: int,
-    seed: int,
-    run: dict[str, Any],
-    problem_name: str,
-    base: dict[str, Any],
-    metric: str,
-    cut: bool,
+    spent: dict[str, int],
     oneshot: list[tuple[int, ...]],
-    batch_size: int,
     as_json: bool,
-    quiet: bool,
 ) -> None:
-    """``validate --prepare``: the scorers' own runs, and not a look at the truth."""
-    from tscobs.validity import prepare_study
-
-    with (
-        runtime(run, problem.name) as (runner, db),
-        progress_reporter(None, quiet) as progress,
-    ):
-        spent = prepare_study(
-            problem, masks, learners, root, families=fams,
-            relevance_episodes=relevance_episodes, seed=seed, executor=runner,
-            store=db, problem_name=problem_name, options=base, metric=metric,
-            progress=progress, cut=cut, oneshot=oneshot, batch_size=batch_size,
-        )  # fmt: skip
-    waiting = sorted({spec[2] for spec in oneshot if len(spec) > 2})
+    """``validate --prepare``'s report: what each scorer spent, and no truth."""
     if as_json:
         print_json(
             {
                 "command": "validate",
-                "problem": problem.name,
+                "problem": name,
                 "prepared": spent,
                 "run_dir": str(root),
                 "truth_read": False,
@@ -440,12 +425,12 @@ def _prepare(
         )
         return
     click.echo(
-        f"{problem.name}: prepared for judging, without reading {root}'s runs "
+        f"{name}: prepared for judging, without reading {root}'s runs "
         "(episodes each scorer spent, a cut one counting whole):"
     )
-    for name, episodes in spent.items():
-        click.echo(f"  {name}: {episodes:,}")
-    if waiting:
+    for scorer, episodes in spent.items():
+        click.echo(f"  {scorer}: {episodes:,}")
+    if any(len(spec) > 2 for spec in oneshot):
         click.echo(
             "  the halving of a one-training scorer's finalists replays the study's "
             "runs, so it waits for the judgment"
