@@ -6,7 +6,10 @@ Several studies are trained one after the other, so a core stays busy when the f
 is done.
 
 Resumable: finished seeds are skipped and part-way seeds resume from their checkpoints,
-so the same command continues a stopped study. Run it niced in the background, e.g.
+so the same command continues a stopped study. A part-way seed with no checkpoint
+(checkpoints are not committed, so a fresh checkout has them) is moved to
+runs/validity/STUDY/.orphaned/ and trained again from its first episode.
+Run it niced in the background, e.g.
 ``nohup nice -n 10 python experiments/validity_train.py ingolstadt7 &``. Its runs are
 ordinary ``tscobs train`` run directories under runs/validity/STUDY/ALGO-BITS.
 
@@ -51,6 +54,14 @@ def main(name: str) -> None:
             flush=True,
         )
 
+    def on_orphan(old: object, moved: object) -> None:
+        print(
+            f"[{time.monotonic() - started:8.0f} s] {name}: {old} stopped part-way "
+            f"with no checkpoint (a fresh checkout); moved to {moved}, training it "
+            "again from its first episode",
+            flush=True,
+        )
+
     skipped = train_study(
         problem,
         problem.space.masks(),
@@ -61,6 +72,8 @@ def main(name: str) -> None:
         problem_name=problem_name,
         options=options,
         on_run=on_run,
+        restart_orphans=True,
+        on_orphan=on_orphan,
     )
     left = ", ".join(f"{algo} on {mask}" for algo, mask in skipped)
     print(

@@ -1,6 +1,7 @@
 """The validity study: scorer arithmetic by hand, and the command end to end."""
 
 import contextlib
+import io
 import json
 import re
 import shutil
@@ -8,6 +9,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from tscobs.cli import main
@@ -229,6 +231,45 @@ def test_a_held_run_finished_meanwhile_is_not_reported(tmp_path):
     with _held(run_dir(tmp_path, "dqn", masks[0]), episodes=3):
         skipped = train_study(problem, masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
     assert skipped == []
+
+
+def test_a_part_way_seed_without_checkpoint_is_moved_aside_and_trained_again(tmp_path):
+    # A fresh checkout of a study stopped part-way: the log is committed, the
+    # checkpoint (ignored by git) is not. Training refuses it unless asked to restart
+    # orphans; then the old folder is kept under .orphaned/ and the seed trained from
+    # its first episode gives the numbers of an uninterrupted run.
+    from tscobs.errors import RunError
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import train_study
+    from tscobs.validity.runs import run_dir
+
+    problem = make_problem("gridworld")
+    masks = [problem.space.mask("x")]
+    train_study(problem, masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3)
+    folder = run_dir(tmp_path, "dqn", masks[0])
+    whole = (folder / "seed-0" / "log.csv").read_text()
+    untouched = (folder / "seed-1" / "log.csv").read_text()
+    lines = whole.splitlines(keepends=True)
+    (folder / "seed-0" / "log.csv").write_text("".join(lines[:3]))  # 2 of 3 episodes
+    (folder / "seed-0" / "checkpoint.pt").unlink()
+    (folder / "seed-0" / "model.pt").unlink()
+    (folder / "seed-1" / "checkpoint.pt").unlink()  # finished: never an orphan
+    with pytest.raises(RunError, match="no checkpoint"):
+        train_study(problem, masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3)
+    told = []
+    train_study(
+        problem, masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3,
+        restart_orphans=True, on_orphan=lambda old, new: told.append((old, new)),
+    )
+    moved = tmp_path / ".orphaned" / folder.name / "seed-0.0"
+    assert told == [(folder / "seed-0", moved)]
+    assert (moved / "log.csv").read_text() == "".join(lines[:3])
+    trained = pd.read_csv(folder / "seed-0" / "log.csv")
+    expected = pd.read_csv(io.StringIO(whole))
+    pd.testing.assert_frame_equal(
+        trained.drop(columns="seconds"), expected.drop(columns="seconds")
+    )
+    assert (folder / "seed-1" / "log.csv").read_text() == untouched
 
 
 @pytest.mark.slow

@@ -94,6 +94,8 @@ def train_study(
     options: Mapping[str, Any] | None = None,
     workers: int = 1,
     on_run: Callable[[str, Mask], None] | None = None,
+    restart_orphans: bool = False,
+    on_orphan: Callable[[Path, Path], None] | None = None,
 ) -> list[tuple[str, Mask]]:
     """Train every (mask, learner) pair over ``seeds``; finished seeds are skipped.
 
@@ -106,6 +108,14 @@ def train_study(
 
     Returns the (learner, mask) runs skipped because another process held them and
     still unfinished at the end (a run another process finished meanwhile is done).
+
+    A seed's log shorter than ``episodes`` with no checkpoint beside it cannot be
+    resumed (checkpoints are not committed, so every fresh checkout of a study
+    stopped part-way has such logs), and training refuses it. With
+    ``restart_orphans`` such a seed folder is moved to ``root/.orphaned/`` (kept,
+    never deleted) and the seed trained again from its first episode, which gives
+    the numbers the interrupted run would have; ``on_orphan(old, moved_to)`` is
+    told of each. Only folders of runs this process holds are touched.
     """
     from tscobs.train.runner import make_settings, run_seeds
 
@@ -117,6 +127,10 @@ def train_study(
                 if not mine:
                     skipped.append((algo, mask))
                     continue
+                if restart_orphans:
+                    for old, moved in _move_orphans(directory, seeds, episodes, root):
+                        if on_orphan is not None:
+                            on_orphan(old, moved)
                 if on_run is not None:
                     on_run(algo, mask)
                 run_seeds(
@@ -138,15 +152,48 @@ def train_study(
     ]
 
 
+def _episodes_logged(log: Path) -> int:
+    """How many episodes ``log`` holds, by counting its lines (no value is read)."""
+    with log.open() as f:
+        return sum(1 for _ in f) - 1  # the header is not an episode
+
+
+def _move_orphans(
+    directory: Path,
+    seeds: Sequence[int],
+    episodes: int,
+    root: str | os.PathLike[str],
+) -> list[tuple[Path, Path]]:
+    """Move the seed folders of ``directory`` that cannot resume to root/.orphaned/.
+
+    A seed folder cannot resume when its log holds fewer than ``episodes`` episodes
+    and no checkpoint lies beside it (a run saves its checkpoint before it writes
+    its log, so a run still in progress always has one). Returns (old, new) paths.
+    """
+    moved: list[tuple[Path, Path]] = []
+    for seed in seeds:
+        folder = directory / f"seed-{seed}"
+        log = folder / "log.csv"
+        if not log.is_file() or (folder / "checkpoint.pt").is_file():
+            continue
+        if _episodes_logged(log) >= episodes:
+            continue
+        target = Path(root) / ".orphaned" / directory.name / folder.name
+        n = 0
+        while (found := target.with_name(f"{folder.name}.{n}")).exists():
+            n += 1
+        found.parent.mkdir(parents=True, exist_ok=True)
+        folder.rename(found)
+        moved.append((folder, found))
+    return moved
+
+
 def _finished(directory: Path, seeds: Sequence[int], episodes: int) -> bool:
     """Whether every seed's log in ``directory`` holds ``episodes`` episodes."""
     for seed in seeds:
         log = directory / f"seed-{seed}" / "log.csv"
-        if not log.is_file():
+        if not log.is_file() or _episodes_logged(log) < episodes:
             return False
-        with log.open() as f:
-            if sum(1 for _ in f) - 1 < episodes:  # the header is not an episode
-                return False
     return True
 
 
