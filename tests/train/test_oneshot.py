@@ -123,6 +123,47 @@ def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path):
 
 
 @pytest.mark.slow
+def test_a_fresh_checkout_without_checkpoints_gives_the_same_scores(grid, tmp_path):
+    # Checkpoints are not committed. A checkout of a run whose evaluation stopped
+    # part-way evaluates the rest from the committed model.pt; one whose training
+    # stopped part-way moves it to .orphaned/ and trains it again. Both give the
+    # uninterrupted run's scores.
+    whole, _ = _scores(tmp_path / "whole", grid)
+
+    class StopRunError(Exception):
+        pass
+
+    def stop_after(n):
+        seen = 0
+
+        def progress(k):
+            nonlocal seen
+            seen += k
+            if seen >= n:
+                raise StopRunError
+
+        return progress
+
+    evaluating = tmp_path / "evaluating"
+    with pytest.raises(StopRunError):
+        _scores(evaluating, grid, progress=stop_after(60 + 12))  # 4 of 8 masks
+    (evaluating / "seed-0" / "checkpoint.pt").unlink()
+    assert (evaluating / "seed-0" / "model.pt").is_file()
+    again, _ = _scores(evaluating, grid)
+    assert again == whole
+    assert not (evaluating / ".orphaned").exists()
+
+    training = tmp_path / "training"
+    with pytest.raises(StopRunError):
+        _scores(training, grid, progress=stop_after(30), checkpoint_seconds=0.0)
+    (training / "seed-0" / "checkpoint.pt").unlink()
+    again, _ = _scores(training, grid)
+    assert again == whole
+    moved = training / ".orphaned" / "seed-0.0" / "log.csv"
+    assert len(moved.read_text().splitlines()) == 1 + 30
+
+
+@pytest.mark.slow
 def test_a_run_directory_of_another_run_is_refused(grid, tmp_path):
     _scores(tmp_path / "r", grid)
     with pytest.raises(Exception, match="holds another training study"):

@@ -250,3 +250,8 @@ class DQN:
     def policy_state(self) -> dict[str, Any]:
         """The trained Q-network alone (for a final model file)."""
         return {"q": self.q.state_dict()}
+
+    def load_policy(self, state: dict[str, Any]) -> None:
+        """Restore a :meth:`policy_state`: enough to act greedily, not to train on."""
+        self.q.load_state_dict(state["q"])
+        self.target.load_state_dict(state["q"])

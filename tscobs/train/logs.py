@@ -12,7 +12,14 @@ import pandas as pd
 from tscobs.errors import RunError
 from tscobs.features import Mask
 
-__all__ = ["load_logs", "run_dir", "seed_logs", "trainable"]
+__all__ = [
+    "load_logs",
+    "logged_episodes",
+    "move_orphan",
+    "run_dir",
+    "seed_logs",
+    "trainable",
+]
 
 
 def seed_logs(directory: str | os.PathLike[str]) -> list[Path]:
@@ -65,3 +72,36 @@ def trainable(problem: Any, masks: Sequence[Mask] | None = None) -> list[Mask]:
     if getattr(problem, "trains_empty_mask", True):
         return chosen
     return [m for m in chosen if not m.is_empty]
+
+
+def logged_episodes(log: str | os.PathLike[str]) -> int:
+    """How many episodes a seed's ``log.csv`` holds, counting lines (no value read)."""
+    with open(log) as f:
+        return sum(1 for _ in f) - 1  # the header is not an episode
+
+
+def move_orphan(
+    folder: str | os.PathLike[str], episodes: int, into: str | os.PathLike[str]
+) -> Path | None:
+    """Move a seed folder that cannot resume into ``into``; return where it went.
+
+    A seed folder cannot resume when its log holds fewer than ``episodes`` episodes
+    and no checkpoint lies beside it: checkpoints are not committed, so a fresh
+    checkout of a run stopped part-way has such folders, and training refuses them.
+    A run saves its checkpoint before it writes its log, so a run still in
+    progress always has one and is never moved. The folder is kept, as
+    ``into/NAME.N`` (the first N free), never deleted. Returns None when there was
+    nothing to move.
+    """
+    folder = Path(folder)
+    log = folder / "log.csv"
+    if not log.is_file() or (folder / "checkpoint.pt").is_file():
+        return None
+    if logged_episodes(log) >= episodes:
+        return None
+    n = 0
+    while (target := Path(into) / f"{folder.name}.{n}").exists():
+        n += 1
+    target.parent.mkdir(parents=True, exist_ok=True)
+    folder.rename(target)
+    return target

@@ -17,17 +17,23 @@ A run directory holds::
     RUN_DIR/settings.json          the study (problem, candidates, learner, settings)
     RUN_DIR/seed-S/log.csv         the shared training's episodes (with each one's mask)
     RUN_DIR/seed-S/checkpoint.pt   its state (resumes exactly)
+    RUN_DIR/seed-S/model.pt        the trained networks (the evaluations need only
+                                   these, so a fresh checkout that has the model
+                                   but not the checkpoint goes on evaluating)
     RUN_DIR/seed-S/scores-METRIC-kK.json   each mask's evaluation (K episodes),
                                    written as it is made
 
 so running the same command again resumes the training and evaluates only the masks
-not yet evaluated: an interrupted run gives the numbers an uninterrupted one would.
+not yet evaluated: an interrupted run gives the numbers an uninterrupted one would. A
+training stopped part-way whose checkpoint is gone (checkpoints are not committed) is
+moved to RUN_DIR/.orphaned/ and trained again from its first episode.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import logging
 import math
 import os
 from collections.abc import Callable, Mapping, Sequence
@@ -42,6 +48,7 @@ from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
 from tscobs.problems.training import Step, TrainingEnv
+from tscobs.train.logs import move_orphan
 
 __all__ = [
     "MaskConditionedEnv",
@@ -415,6 +422,14 @@ def oneshot(
         json.dumps({**described, "seeds": [int(seed)]}, indent=2)
     )
     directory = folder / f"seed-{int(seed)}"
+    moved = move_orphan(directory, episodes, folder / ".orphaned")
+    if moved is not None:
+        # A fresh checkout of a training stopped part-way: it cannot resume, so it
+        # is trained again from its first episode (the same numbers).
+        logging.getLogger("tscobs").warning(
+            "%s stopped part-way with no checkpoint to resume from; moved to %s and "
+            "training it again from its first episode", directory, moved
+        )
     if on_phase is not None:
         on_phase("train")
     train(

@@ -278,3 +278,8 @@ class PPO:
     def policy_state(self) -> dict[str, Any]:
         """The trained networks alone (for a final model file)."""
         return {"actor": self.actor.state_dict(), "critic": self.critic.state_dict()}
+
+    def load_policy(self, state: dict[str, Any]) -> None:
+        """Restore a :meth:`policy_state`: enough to act greedily, not to train on."""
+        self.actor.load_state_dict(state["actor"])
+        self.critic.load_state_dict(state["critic"])

@@ -396,12 +396,20 @@ def learner_from_checkpoint(
 ) -> tuple[Any, Any]:
     """A trained learner back from its run's checkpoint, and a fresh env for it.
 
+    Where the checkpoint is gone but the finished run's ``model.pt`` is there (a
+    fresh checkout: checkpoints are not committed, a one-training run's model is),
+    the learner gets its networks from the model: enough to act greedily, which is
+    all an evaluation does, and the same actions as from the checkpoint.
+
     Raises:
-        RunError: the directory holds no readable checkpoint.
+        RunError: the directory holds neither a readable checkpoint nor a model.
     """
     path = Path(directory) / "checkpoint.pt"
+    model = Path(directory) / "model.pt"
+    if not path.is_file() and model.is_file():
+        path = model
     try:
-        checkpoint = torch.load(path, weights_only=False)
+        saved = torch.load(path, weights_only=False)
     except Exception as error:
         raise RunError(
             f"cannot read checkpoint {str(path)!r} ({type(error).__name__}); remove "
@@ -413,7 +421,10 @@ def learner_from_checkpoint(
     learner = learner_cls(
         env.n_inputs, env.n_actions, settings, episodes, rng, generator
     )
-    learner.load(checkpoint["learner"])
+    if path == model:
+        learner.load_policy(saved["networks"])
+    else:
+        learner.load(saved["learner"])
     return learner, env
 
 

@@ -14,7 +14,13 @@ import pandas as pd
 
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
-from tscobs.train.logs import run_dir, seed_logs, trainable
+from tscobs.train.logs import (
+    logged_episodes,
+    move_orphan,
+    run_dir,
+    seed_logs,
+    trainable,
+)
 from tscobs.train.summary import HIGHER_IS_BETTER
 
 __all__ = [
@@ -128,9 +134,13 @@ def train_study(
                     skipped.append((algo, mask))
                     continue
                 if restart_orphans:
-                    for old, moved in _move_orphans(directory, seeds, episodes, root):
-                        if on_orphan is not None:
-                            on_orphan(old, moved)
+                    for seed in seeds:
+                        folder = directory / f"seed-{seed}"
+                        moved = move_orphan(
+                            folder, episodes, Path(root) / ".orphaned" / directory.name
+                        )
+                        if moved is not None and on_orphan is not None:
+                            on_orphan(folder, moved)
                 if on_run is not None:
                     on_run(algo, mask)
                 run_seeds(
@@ -152,47 +162,11 @@ def train_study(
     ]
 
 
-def _episodes_logged(log: Path) -> int:
-    """How many episodes ``log`` holds, by counting its lines (no value is read)."""
-    with log.open() as f:
-        return sum(1 for _ in f) - 1  # the header is not an episode
-
-
-def _move_orphans(
-    directory: Path,
-    seeds: Sequence[int],
-    episodes: int,
-    root: str | os.PathLike[str],
-) -> list[tuple[Path, Path]]:
-    """Move the seed folders of ``directory`` that cannot resume to root/.orphaned/.
-
-    A seed folder cannot resume when its log holds fewer than ``episodes`` episodes
-    and no checkpoint lies beside it (a run saves its checkpoint before it writes
-    its log, so a run still in progress always has one). Returns (old, new) paths.
-    """
-    moved: list[tuple[Path, Path]] = []
-    for seed in seeds:
-        folder = directory / f"seed-{seed}"
-        log = folder / "log.csv"
-        if not log.is_file() or (folder / "checkpoint.pt").is_file():
-            continue
-        if _episodes_logged(log) >= episodes:
-            continue
-        target = Path(root) / ".orphaned" / directory.name / folder.name
-        n = 0
-        while (found := target.with_name(f"{folder.name}.{n}")).exists():
-            n += 1
-        found.parent.mkdir(parents=True, exist_ok=True)
-        folder.rename(found)
-        moved.append((folder, found))
-    return moved
-
-
 def _finished(directory: Path, seeds: Sequence[int], episodes: int) -> bool:
     """Whether every seed's log in ``directory`` holds ``episodes`` episodes."""
     for seed in seeds:
         log = directory / f"seed-{seed}" / "log.csv"
-        if not log.is_file() or _episodes_logged(log) < episodes:
+        if not log.is_file() or logged_episodes(log) < episodes:
             return False
     return True
 
