@@ -4,17 +4,27 @@ Counts only: episodes in logs, rows in stores, files present. It reads no return
 no trained value, so it is safe on a study judged blind (grid4x4) before its
 judgment.
 
+Each call appends its counts, with the time, to ${LOGS:-/tmp/logs}/status.jsonl, and
+prints beside each count how much it grew since the first call recorded there and,
+at that rate, how long the rest would take (a rough guide: the jobs share two cores
+and each other's priorities).
+
 usage: python experiments/status.py
 """
 
 from __future__ import annotations
 
+import json
+import os
 import sqlite3
+import time
 from collections import Counter
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "runs"
+STUDY = RUNS / "validity" / "grid4x4"
+HISTORY = Path(os.environ.get("LOGS", "/tmp/logs")) / "status.jsonl"
 
 # store: (rows per mask, masks) at its budget (docs/validity_protocol.md, issue 28)
 STORES = {
@@ -25,23 +35,32 @@ STORES = {
 }
 
 
-def truth(study: Path, seeds: int = 2, episodes: int = 100) -> str:
-    done = total = 0
+def _lines(path: Path) -> int:
+    """Rows of a CSV file, its header left out (0 when there is no file)."""
+    if not path.is_file():
+        return 0
+    with path.open() as handle:
+        return max(sum(1 for _ in handle) - 1, 0)
+
+
+def truth(study: Path, seeds: int = 2, episodes: int = 100) -> dict[str, int]:
+    """Seed runs complete, and episodes logged (part-way runs included)."""
+    runs = logged = total = 0
     for algo in ("dqn", "ppo"):
         for bits in range(1, 32):
             for seed in range(seeds):
                 total += 1
-                log = study / f"{algo}-{bits:05b}" / f"seed-{seed}" / "log.csv"
-                if log.is_file():
-                    with log.open() as handle:
-                        done += sum(1 for _ in handle) - 1 >= episodes
-    return f"{study.name} truth: {done} of {total} seed runs complete"
+                n = _lines(study / f"{algo}-{bits:05b}" / f"seed-{seed}" / "log.csv")
+                runs += n >= episodes
+                logged += min(n, episodes)
+    return {"runs": runs, "of": total, "episodes": logged, "budget": total * episodes}
 
 
-def store(name: str, per_mask: int, masks: int) -> str:
+def store(name: str, per_mask: int, masks: int) -> dict[str, int] | None:
+    """Rollouts stored (up to the budget per mask) and masks complete."""
     path = RUNS / name
     if not path.is_file():
-        return f"{name}: not started"
+        return None
     connection = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
     try:
         counts = Counter(
@@ -49,25 +68,92 @@ def store(name: str, per_mask: int, masks: int) -> str:
         )
     finally:
         connection.close()
-    rows = sum(min(n, per_mask) for n in counts.values())
-    full = sum(n >= per_mask for n in counts.values())
-    return (
-        f"{name}: {rows:,} of {per_mask * masks:,} rollouts, "
-        f"{full} of {masks} masks complete"
-    )
+    return {
+        "rows": sum(min(n, per_mask) for n in counts.values()),
+        "budget": per_mask * masks,
+        "masks": sum(n >= per_mask for n in counts.values()),
+        "of": masks,
+    }
+
+
+def oneshot(algo: str, episodes: int = 200, masks: int = 31) -> dict[str, int]:
+    """The one training's episodes and the masks its network has scored."""
+    seed = STUDY / "oneshot" / f"{algo}-{episodes}" / "seed-0"
+    scores = seed / "scores-waiting_time-k1.json"
+    scored = len(json.loads(scores.read_text())["masks"]) if scores.is_file() else 0
+    return {
+        "episodes": min(_lines(seed / "log.csv"), episodes),
+        "of": episodes,
+        "scored": scored,
+        "masks": masks,
+    }
+
+
+def counts() -> dict[str, dict[str, int] | None]:
+    found: dict[str, dict[str, int] | None] = {"grid4x4 truth": truth(STUDY)}
+    for name, (per_mask, masks) in STORES.items():
+        found[name] = store(name, per_mask, masks)
+    for algo in ("dqn", "ppo"):
+        found[f"grid4x4 one training, {algo}"] = oneshot(algo)
+    found["grid4x4 relevance"] = {
+        "files": len(list(STUDY.glob("relevance-*-100.json")))
+    }
+    return found
+
+
+def _pace(now: dict, first: dict | None, key: str, budget: str, hours: float) -> str:
+    """'+N in H h, about R h left' from the first recorded count of this job."""
+    if first is None or hours < 0.05:
+        return ""
+    gained = now[key] - first[key]
+    left = now[budget] - now[key]
+    if left <= 0:
+        return ""
+    if gained <= 0:
+        return f" (none in {hours:.1f} h)"
+    rest = left / gained * hours
+    return f" (+{gained:,} in {hours:.1f} h; at that rate {rest:.1f} h left)"
 
 
 def main() -> None:
-    print(truth(RUNS / "validity" / "grid4x4"))
-    for name, (per_mask, masks) in STORES.items():
-        print(store(name, per_mask, masks))
-    study = RUNS / "validity" / "grid4x4"
-    for algo in ("dqn", "ppo"):
-        scores = study / "oneshot" / f"{algo}-200" / "seed-0"
-        done = (scores / "scores-waiting_time-k1.json").is_file()
-        print(f"grid4x4 one training, {algo}: {'done' if done else 'not yet'}")
-    relevance = list(study.glob("relevance-*-100.json"))
-    print(f"grid4x4 relevance: {'done' if relevance else 'not yet'}")
+    now = counts()
+    history: list[dict] = []
+    if HISTORY.is_file():
+        lines = HISTORY.read_text().splitlines()
+        history = [json.loads(line) for line in lines if line]
+    HISTORY.parent.mkdir(parents=True, exist_ok=True)
+    with HISTORY.open("a") as handle:
+        handle.write(json.dumps({"time": time.time(), "counts": now}) + "\n")
+
+    def first(name: str) -> tuple[dict | None, float]:
+        for record in history:
+            if record["counts"].get(name) is not None:
+                return record["counts"][name], (time.time() - record["time"]) / 3600
+        return None, 0.0
+
+    for name, found in now.items():
+        before, hours = first(name)
+        if found is None:
+            print(f"{name}: not started")
+        elif name == "grid4x4 truth":
+            print(
+                f"{name}: {found['runs']} of {found['of']} seed runs complete, "
+                f"{found['episodes']:,} of {found['budget']:,} episodes"
+                + _pace(found, before, "episodes", "budget", hours)
+            )
+        elif name.endswith(".sqlite"):
+            print(
+                f"{name}: {found['rows']:,} of {found['budget']:,} rollouts, "
+                f"{found['masks']} of {found['of']} masks complete"
+                + _pace(found, before, "rows", "budget", hours)
+            )
+        elif "one training" in name:
+            print(
+                f"{name}: {found['episodes']} of {found['of']} training episodes, "
+                f"{found['scored']} of {found['masks']} masks scored"
+            )
+        else:
+            print(f"{name}: {'done' if found['files'] else 'not yet'}")
 
 
 if __name__ == "__main__":
