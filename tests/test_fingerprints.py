@@ -8,6 +8,7 @@ fails here.
 """
 
 import hashlib
+import importlib.metadata
 import shutil
 
 import gymnasium as gym
@@ -125,6 +126,25 @@ def test_a_map_edited_in_place_is_not_served_its_old_rollouts(tmp_path, monkeypa
     _copy_map(tmp_path / "edited", "cologne1", edit=lambda t: t + "\n<!-- edit -->")
     monkeypatch.setenv("TSCOBS_DATA", str(tmp_path / "edited"))
     assert problem_fingerprint(make_problem("cologne1"), 0) != shipped
+
+
+def test_another_sumo_release_gets_other_keys(monkeypatch):
+    # The simulator determines the returns too: rollouts of another SUMO release are
+    # never served as this one's, while the release the committed stores were made
+    # with keeps the keys it always had (the test below).
+    from tscobs.envs.tsc import sumo
+
+    assert sumo.installed_version() == importlib.metadata.version("libsumo")
+    made = make_problem("cologne1")
+    assert "sumo" not in made.config()
+    monkeypatch.setattr(sumo, "installed_version", lambda: "1.29.0")
+    other = make_problem("cologne1")
+    assert other.config()["sumo"] == "1.29.0"
+    assert problem_fingerprint(other, 0) != problem_fingerprint(made, 0)
+    monkeypatch.setattr(sumo, "installed_version", lambda: sumo.STORES_MADE_WITH)
+    assert problem_fingerprint(make_problem("cologne1"), 0) == problem_fingerprint(
+        made, 0
+    )
 
 
 def test_the_committed_stores_keep_their_fingerprints():

@@ -18,6 +18,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from tscobs.envs.tsc import sumo
 from tscobs.errors import ScenarioError, UnknownNameError, unknown
 
 __all__ = [
@@ -105,6 +106,10 @@ class Scenario:
         The one exception keeps the committed stores readable: a RESCO map whose
         files are byte for byte the ones shipped (:data:`RESCO_FILES`) has the
         fingerprint it always had, names only.
+
+        The SUMO release simulates them too, so it is named (``sumo``) where it is
+        not the one the committed stores were made with
+        (:data:`~.sumo.STORES_MADE_WITH`, which has the keys it always had).
         """
         out: dict[str, Any] = {
             "map": self.name,
@@ -115,6 +120,9 @@ class Scenario:
             "start_time": self.start_time,
             "end_time": self.end_time,
         }
+        release = sumo.installed_version()
+        if release is not None and release != sumo.STORES_MADE_WITH:
+            out["sumo"] = release
         digests = {
             "net": file_digest(self.net),
             "routes": [file_digest(r) for r in self.routes],

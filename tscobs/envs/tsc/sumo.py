@@ -21,7 +21,9 @@ needed: the ``eclipse-sumo`` wheel ships the binaries and tools.
 from __future__ import annotations
 
 import contextlib
+import functools
 import importlib
+import importlib.metadata
 import itertools
 import os
 import pickle
@@ -53,11 +55,17 @@ __all__ = [
     "backend",
     "binary",
     "call_many",
+    "installed_version",
     "sumo_home",
     "tool",
 ]
 
 BACKENDS = ("libsumo", "traci", "libsumo-inprocess")
+
+# The SUMO release every committed store and run was made with. A scenario's
+# fingerprint names the installed release only when it is another one, so those keys
+# stay as they were and another SUMO never reads their rollouts (nor theirs its).
+STORES_MADE_WITH = "1.28.0"
 INPROCESS = "libsumo-inprocess"
 INSTALL = "pip install 'tscobs[sumo]' (eclipse-sumo, libsumo, sumolib, traci)"
 
@@ -77,6 +85,22 @@ def backend(name: str = "libsumo") -> ModuleType:
             return importlib.import_module(name)
     except ImportError:
         raise SumoNotFoundError(f"SUMO's {name} module is missing: {INSTALL}") from None
+
+
+@functools.cache
+def installed_version() -> str | None:
+    """The release of SUMO's wheels installed here (libsumo's, else eclipse-sumo's).
+
+    None where neither wheel is installed: then nothing can be simulated, and a store
+    can only be replayed. A libsumo built from source and found on ``SUMO_HOME`` has
+    no wheel metadata and is not told apart either.
+    """
+    for wheel in ("libsumo", "eclipse-sumo"):
+        try:
+            return importlib.metadata.version(wheel)
+        except importlib.metadata.PackageNotFoundError:
+            continue
+    return None
 
 
 def _homes() -> list[Path]:
