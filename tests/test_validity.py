@@ -272,6 +272,36 @@ def test_a_part_way_seed_without_checkpoint_is_moved_aside_and_trained_again(tmp
     assert (folder / "seed-1" / "log.csv").read_text() == untouched
 
 
+def test_a_truth_read_without_training_must_be_this_studys(capsys, tmp_path):
+    # validate --no-train used to read any run folder's logs as the truth: another
+    # problem's runs, or longer runs read as their first episodes. Now each is
+    # refused in one line, naming the first setting that differs.
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import train_study
+
+    hard = make_problem("paddle", {"variant": "hard"})
+    masks = [hard.space.mask(b) for b in ("10000", "01000", "00100")]
+    train_study(
+        hard, masks, ["dqn"], tmp_path / "hard", seeds=(0,), episodes=2,
+        problem_name="paddle", options={"variant": "hard"},
+    )  # fmt: skip
+    judged = [
+        "validate", "paddle", "--algo", "dqn", "--seeds", "1", "--last", "1",
+        "--no-train", "--no-store", "--policies", "34", "--rollouts", "1",
+        "--relevance-episodes", "0", "-q", "--run-dir", str(tmp_path / "hard"),
+    ]  # fmt: skip
+    for extra, message in [
+        (["--episodes", "2"], "(config.name is 'paddle-hard', not 'paddle')"),
+        (["--variant", "hard", "--episodes", "1"], "(episodes is 2, not 1)"),
+    ]:
+        code, out, err = run(capsys, *judged, *extra)
+        assert code == 2 and out == "" and err.count("\n") == 1, err
+        assert message in err and "/hard/dqn-" in err, err
+    # The same study is read (options naming the default variant or not).
+    code, out, err = run(capsys, *judged, "--variant", "hard", "--episodes", "2")
+    assert code == 0, err
+
+
 @pytest.mark.slow
 def test_validate_gridworld_end_to_end_and_resumes(capsys, tmp_path):
     args = [

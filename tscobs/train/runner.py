@@ -475,12 +475,28 @@ def check_study(folder: Path, described: Mapping[str, Any]) -> list[int]:
         ) from None
     for key, value in described.items():
         if existing.get(key) != value:
+            where, theirs, ours = _first_difference(key, existing.get(key), value)
             raise RunError(
-                f"{str(folder)!r} holds another training study ({key} is "
-                f"{existing.get(key)!r}, not {value!r}); use another run directory "
-                "(--run-dir)"
+                f"{str(folder)!r} holds another training study ({where} is "
+                f"{theirs!r}, not {ours!r}); use another run directory (--run-dir)"
             )
     return [int(s) for s in existing.get("seeds", [])]
+
+
+def _first_difference(where: str, theirs: Any, ours: Any) -> tuple[str, Any, Any]:
+    """Where two recorded settings first differ: a dotted path and both values.
+
+    So that a map's configuration, a dict of dozens of entries, is named by the one
+    entry that differs (``config.name``), not written out whole.
+    """
+    while isinstance(theirs, dict) and isinstance(ours, dict):
+        keys = [*theirs, *(k for k in ours if k not in theirs)]
+        differing = [k for k in keys if theirs.get(k) != ours.get(k)]
+        if not differing:
+            break
+        key = differing[0]
+        where, theirs, ours = f"{where}.{key}", theirs.get(key), ours.get(key)
+    return where, theirs, ours
 
 
 def run_seeds(

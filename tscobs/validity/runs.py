@@ -26,6 +26,7 @@ from tscobs.train.summary import HIGHER_IS_BETTER
 __all__ = [
     "HIGHER_IS_BETTER",
     "Truth",
+    "check_runs",
     "ground_truth",
     "run_dir",
     "short_training",
@@ -160,6 +161,51 @@ def train_study(
         for algo, mask in skipped
         if not _finished(run_dir(root, algo, mask), seeds, episodes)
     ]
+
+
+def check_runs(
+    problem: Any,
+    masks: Sequence[Mask],
+    algos: Sequence[str],
+    root: str | os.PathLike[str],
+    *,
+    episodes: int,
+    problem_name: str | None = None,
+    options: Mapping[str, Any] | None = None,
+    same_problem: bool = True,
+) -> None:
+    """Refuse a study folder whose runs were trained as another study.
+
+    Every (learner, mask) run folder there must record what :func:`train_study`
+    would train into it: this problem (its name and configuration, so the map's
+    files and the SUMO release), the mask, the learner at its default settings, and
+    ``episodes``. Training checks this before it trains; reading a truth without
+    training (``validate --no-train``) did not, so another map's runs, or runs of
+    another length, were read as this study's truth. Reads settings files only.
+    With ``same_problem`` false (another map's runs, read by the transfer scorer),
+    the problem is not compared: only the mask, the learner and its settings, and
+    ``episodes``.
+
+    Raises:
+        RunError: naming the run folder and the first setting that differs.
+    """
+    from tscobs.train.runner import check_study, describe_study, make_settings
+
+    for algo in algos:
+        settings = make_settings(algo)
+        for mask in masks:
+            folder = run_dir(root, algo, mask)
+            if folder.exists():
+                described = describe_study(
+                    problem_name or problem.name, options or {}, problem, mask, algo,
+                    episodes, settings, None,
+                )  # fmt: skip
+                # The options only name the problem (paddle's default variant given
+                # or not); its configuration is what determines a return.
+                del described["options"]
+                if not same_problem:
+                    del described["problem"], described["config"]
+                check_study(folder, described)
 
 
 def _finished(directory: Path, seeds: Sequence[int], episodes: int) -> bool:

@@ -18,6 +18,7 @@ from tscobs.features import Mask
 from tscobs.validity.runs import (
     HIGHER_IS_BETTER,
     Truth,
+    check_runs,
     ground_truth,
     run_dir,
     short_training,
@@ -445,6 +446,12 @@ def run_study(
             workers=workers,
             on_run=on_run,
         )
+    # Training checked the runs it trained; a run skipped or not trained here must
+    # also be this study's before its logs are read as its truth.
+    check_runs(
+        problem, masks, algos, root, episodes=episodes, problem_name=problem_name,
+        options=options,
+    )  # fmt: skip
     truth = {
         a: ground_truth(root, a, masks, metric=metric, episodes=episodes, last=last)
         for a in algos

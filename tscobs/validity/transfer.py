@@ -18,7 +18,7 @@ import numpy as np
 
 from tscobs.errors import SettingsError
 from tscobs.features import Mask
-from tscobs.validity.runs import HIGHER_IS_BETTER, ground_truth
+from tscobs.validity.runs import HIGHER_IS_BETTER, check_runs, ground_truth
 
 __all__ = ["check_transfer", "study_groups", "transfer_scores"]
 
@@ -88,6 +88,7 @@ def transfer_scores(
     check_transfer(problem, studies)
     per_study: dict[str, dict[Mask, float]] = {}
     for name, root in studies.items():
+        check_runs(problem, masks, [algo], root, episodes=episodes, same_problem=False)
         truth = ground_truth(
             root, algo, masks, metric=metric, episodes=episodes, last=last
         )
