@@ -92,23 +92,26 @@ def test_the_same_seed_gives_the_same_scores_in_any_process(grid, tmp_path):
     assert json.loads(out.stdout) == here
 
 
+class StopRunError(Exception):
+    """Raised by :func:`stop_after`'s progress callback: a run stopped part-way."""
+
+
+def stop_after(n):
+    """A progress callback that stops the run once ``n`` episodes are done."""
+    seen = 0
+
+    def progress(k):
+        nonlocal seen
+        seen += k
+        if seen >= n:
+            raise StopRunError
+
+    return progress
+
+
 @pytest.mark.slow
 def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path):
     whole, _ = _scores(tmp_path / "whole", grid)
-
-    class StopRunError(Exception):
-        pass
-
-    def stop_after(n):
-        seen = 0
-
-        def progress(k):
-            nonlocal seen
-            seen += k
-            if seen >= n:
-                raise StopRunError
-
-        return progress
 
     # Stopped in the training (episode 30 of 60), then in the evaluation (after
     # the 30 left and 12 more: four of the eight masks scored), then to the end.
@@ -129,20 +132,6 @@ def test_a_fresh_checkout_without_checkpoints_gives_the_same_scores(grid, tmp_pa
     # stopped part-way moves it to .orphaned/ and trains it again. Both give the
     # uninterrupted run's scores.
     whole, _ = _scores(tmp_path / "whole", grid)
-
-    class StopRunError(Exception):
-        pass
-
-    def stop_after(n):
-        seen = 0
-
-        def progress(k):
-            nonlocal seen
-            seen += k
-            if seen >= n:
-                raise StopRunError
-
-        return progress
 
     evaluating = tmp_path / "evaluating"
     with pytest.raises(StopRunError):
