@@ -4,8 +4,8 @@
 # this again after a stop loses at most a task or a checkpoint interval. Stop them
 # with SIGTERM (not SIGINT: background jobs ignore it):
 #   pkill -TERM -f 'validity_train.py|tscobs validate|tscobs compare|tscobs search'
-# Logs go to ${LOGS:-/tmp/logs}. Before committing a store a job is writing, fold
-# its WAL in: python -c "import sqlite3; sqlite3.connect('runs/X.sqlite').execute('PRAGMA wal_checkpoint(PASSIVE)')"
+# Logs go to ${LOGS:-/tmp/logs}. To commit what they have made (the WAL of each store
+# folded in, counts only in the message, no log value shown): experiments/commit_progress.sh
 #
 # usage: experiments/background.sh [truth|scores|standardized|oneshot|climbs|all]
 #   (default: all = truth, then scores and standardized at the lowest priority)
