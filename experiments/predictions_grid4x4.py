@@ -6,20 +6,26 @@ judgment made after the results are seen. This applies those rules and prints ea
 prediction, held or missed, with the numbers behind it.
 
 usage: python experiments/predictions_grid4x4.py [--validate FILE] [--standardized FILE]
-           [--halving FILE] [--json | --rows NAME | --scorers]
+           [--halving FILE] [--json | --rows NAME | --scorers] [--require-all]
+  --require-all: exit 1 when a prediction could not be judged (a scorer, learner or
+  mask missing from the outputs), after printing the marks; the judge script uses it
+  before it writes anything into docs/.
   --rows NAME: instead, the study's rows of docs/validity.md's one table, NAME in
   its first column (e.g. "grid4x4 (judged blind)");
   --scorers: instead, a table of every scorer judged, per learner.
   defaults: docs/validity_grid4x4.json, docs/validity_grid4x4_standardized.json,
   docs/validity_grid4x4_halving.json (what experiments/judge_grid4x4.sh writes).
   A rehearsal on another study's outputs needs the same scorers (a missing one makes
-  its prediction "not judged", never held).
+  its prediction "not judged", never held). A prediction in parts (1, 7, 13) is
+  marked part by part and as a whole: held only if every part holds.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -45,8 +51,24 @@ def _row(study: Mapping[str, Any], learner: str, scorer: str) -> Mapping[str, An
     raise NotJudgedError(f"no row for {scorer} judged against {learner}")
 
 
+def _finite(value: Any, what: str) -> float:
+    """``value`` as a float; a NaN or infinity cannot be judged."""
+    number = float(value)
+    if not math.isfinite(number):
+        raise NotJudgedError(f"{what} is {number}")
+    return number
+
+
 def _rho(study: Mapping[str, Any], learner: str, scorer: str) -> float:
-    return float(_row(study, learner, scorer)["spearman"][0])
+    return _finite(
+        _row(study, learner, scorer)["spearman"][0], f"{scorer}'s Spearman ({learner})"
+    )
+
+
+def _expected(value: float, low: float, high: float) -> str:
+    """Whether a point estimate lies in its expected range (reported, not decisive)."""
+    inside = "inside" if low <= value <= high else "outside"
+    return f"{inside} the expected {low:+.2f} to {high:+.2f}"
 
 
 def _truth(study: Mapping[str, Any], learner: str) -> dict[str, float]:
@@ -92,7 +114,29 @@ def check(
         except NotJudgedError as missing:
             out.append({"number": number, "held": None, "measured": str(missing)})
             return
+        except (KeyError, IndexError, ValueError, TypeError) as unreadable:
+            # An output without a field or mask a rule reads: not judged, said so.
+            out.append({
+                "number": number, "held": None,
+                "measured": f"could not be read ({type(unreadable).__name__}: "
+                f"{unreadable})",
+            })  # fmt: skip
+            return
         out.append({"number": number, "held": bool(held), "measured": measured})
+
+    def whole(number: str, parts: Sequence[str]) -> None:
+        """A prediction in parts: missed if a part missed, held if every part held."""
+        marks = [m for m in out if m["number"] in parts]
+        held = [m["held"] for m in marks]
+        verdict = False if False in held else None if None in held or not held else True
+        out.append({
+            "number": number, "held": verdict,
+            "measured": "; ".join(
+                f"{m['number']} "
+                f"{ {True: 'held', False: 'missed', None: 'not judged'}[m['held']]}"
+                for m in marks
+            ),
+        })  # fmt: skip
 
     def no_better_than_zero(
         source: Mapping[str, Any] | None,
@@ -102,11 +146,16 @@ def check(
         """Each learner's interval reaches 0 or below; the expected ranges told."""
         if source is None:
             raise NotJudgedError(f"no outputs of {scorer}")
-        rows = {a: _row(source, a, scorer)["spearman"] for a in LEARNERS}
+        rows = {
+            a: [
+                _finite(v, f"{scorer}'s interval ({a})")
+                for v in _row(source, a, scorer)["spearman"]
+            ]
+            for a in LEARNERS
+        }
         return all(r[1] <= 0 for r in rows.values()), "; ".join(
-            f"{a} {r[0]:+.2f} [{r[1]:+.2f}, {r[2]:+.2f}] ("
-            f"{'inside' if expected[a][0] <= r[0] <= expected[a][1] else 'outside'} "
-            f"the expected {expected[a][0]:+.2f} to {expected[a][1]:+.2f})"
+            f"{a} {r[0]:+.2f} [{r[1]:+.2f}, {r[2]:+.2f}] "
+            f"({_expected(r[0], *expected[a])})"
             for a, r in rows.items()
         )
 
@@ -121,7 +170,7 @@ def check(
             raise NotJudgedError(f"no scores of {TAIL}")
         masks = _truth(study, "dqn")
         bits = {r["mask"]: r["bits"] for r in study["truth"]}
-        tail = {m: scores[bits[m]] for m in masks}
+        tail = {m: _finite(scores[bits[m]], f"{TAIL}'s score of {m}") for m in masks}
         with_ = [v for m, v in tail.items() if "wait" in _groups(m)]
         without = [v for m, v in tail.items() if "wait" not in _groups(m)]
         pairs = [(w, o) for w in with_ for o in without]
@@ -129,28 +178,33 @@ def check(
         return share >= 0.9, f"{share:.0%} of {len(pairs)} pairs score `wait` lower"
 
     def p2() -> tuple[bool, str]:
+        rho = {a: _rho(study, a, TRANSFER.format(a=a)) for a in LEARNERS}
         rows = {a: _row(study, a, TRANSFER.format(a=a)) for a in LEARNERS}
-        return all(
-            r["spearman"][0] >= 0.5 and r["regret_share"] <= 0.10 for r in rows.values()
-        ), "; ".join(
-            f"{a} {r['spearman'][0]:+.2f}, top {r['top']} {r['regret_share']:.1%} "
-            "behind"
+        share = {
+            a: _finite(r["regret_share"], f"transfer's regret ({a})")
             for a, r in rows.items()
+        }
+        return all(rho[a] >= 0.5 and share[a] <= 0.10 for a in LEARNERS), "; ".join(
+            f"{a} {rho[a]:+.2f} ({_expected(rho[a], 0.5, 0.9)}), top {rows[a]['top']} "
+            f"{share[a]:.2%} behind"
+            for a in LEARNERS
         )
 
     def p3() -> tuple[bool, str]:
         rho = {a: _rho(study, a, SHORT.format(a=a)) for a in LEARNERS}
-        return all(v >= 0.5 for v in rho.values()), _pair(rho)
+        return all(v >= 0.5 for v in rho.values()), "; ".join(
+            f"{a} {v:+.2f} ({_expected(v, 0.5, 0.9)})" for a, v in rho.items()
+        )
 
     def p4() -> tuple[bool, str]:
         if not halving:
             raise NotJudgedError("no halving judgment")
-        rows = [h for study_ in halving for h in study_["halvings"]]
-        good = [h for h in rows if h["regret_share"] <= 0.05 and h["cost"] <= 0.25]
+        rows = [(s["learner"], h) for s in halving for h in s["halvings"]]
+        good = [h for _, h in rows if h["regret_share"] <= 0.05 and h["cost"] <= 0.25]
         return len(good) >= 4, f"{len(good)} of {len(rows)}: " + ", ".join(
-            f"{h['min_episodes']}/{h['eta']:g} {h['regret_share']:.1%} at "
-            f"{h['cost']:.2f}"
-            for h in rows
+            f"{a} {h['min_episodes']}/{h['eta']:g} {h['regret_share']:.2%} "
+            f"at {h['cost']:.3f}"
+            for a, h in rows
         )
 
     def beats(scorer: str) -> Callable[[], tuple[bool, str]]:
@@ -183,6 +237,9 @@ def check(
         order = sorted(truth, key=truth.__getitem__)
         worst = set(order[-8:])
         named = ("speed", "approach", "approach+speed")
+        for m in named:
+            if m not in truth:
+                raise NotJudgedError(f"{m} is not trained for dqn")
         return all(m in worst for m in named), ", ".join(
             f"{m} {order.index(m) + 1} of {len(order)}" for m in named
         )
@@ -204,24 +261,41 @@ def check(
                 raise NotJudgedError(f"the full space is not trained for {a}")
             gap[a] = _behind(truth[FULL], min(truth.values()))
         return gap["ppo"] <= 0.05 < gap["dqn"], "; ".join(
-            f"{a} {v:.1%} behind the best" for a, v in gap.items()
+            f"{a} {v:.2%} behind the best" for a, v in gap.items()
         )
 
     def p11() -> tuple[bool, str]:
         mine = {a: _rho(study, a, ONESHOT.format(a=a)) for a in LEARNERS}
         tail = {a: _rho(study, a, TAIL) for a in LEARNERS}
         return all(mine[a] >= 0.5 and mine[a] > tail[a] for a in LEARNERS), (
-            f"one training {_pair(mine)}; tail {_pair(tail)}"
+            "one training "
+            + ", ".join(
+                f"{a} {v:+.2f} ({_expected(v, 0.5, 0.9)})" for a, v in mine.items()
+            )
+            + f"; tail {_pair(tail)}"
         )
 
     def p12() -> tuple[bool, str]:
-        rows = {a: _row(study, a, FINALISTS.format(a=a)) for a in LEARNERS}
-        return any(
-            r["regret_share"] <= 0.05 and r["cost_ratio"] <= 0.05 for r in rows.values()
-        ), "; ".join(
-            f"{a} {r['top']} {r['regret_share']:.1%} behind at {r['cost_ratio']:.3f}"
-            for a, r in rows.items()
-        )
+        # "For at least one learner": one learner that holds is enough, and a
+        # learner's row missing leaves it not judged only if no other holds.
+        rows, missing = {}, []
+        for a in LEARNERS:
+            try:
+                row = _row(study, a, FINALISTS.format(a=a))
+                rows[a] = (
+                    _finite(row["regret_share"], f"the choice's regret ({a})"),
+                    _finite(row["cost_ratio"], f"the choice's cost ({a})"),
+                    row["top"],
+                )
+            except NotJudgedError as error:
+                missing.append(str(error))
+        held = any(share <= 0.05 and cost <= 0.05 for share, cost, _ in rows.values())
+        if not held and missing:
+            raise NotJudgedError("; ".join(missing))
+        return held, "; ".join(
+            f"{a} {top} {share:.2%} behind at {cost:.3f}"
+            for a, (share, cost, top) in rows.items()
+        ) + "".join(f"; {m}" for m in missing)
 
     def p13a() -> tuple[bool, str]:
         return no_better_than_zero(
@@ -235,7 +309,14 @@ def check(
         ("13b", beats(STANDARDIZED)),
     ]:  # fmt: skip
         judged(number, rule)
-    return out
+    for number, parts in (("1", ("1a", "1b")), ("7", ("7a", "7b")),
+                          ("13", ("13a", "13b"))):  # fmt: skip
+        whole(number, parts)
+    order = {n: i for i, n in enumerate(
+        ["1", "1a", "1b", "2", "3", "4", "5", "6", "7", "7a", "7b", "8", "9", "10",
+         "11", "12", "13", "13a", "13b"]
+    )}  # fmt: skip
+    return sorted(out, key=lambda m: order[m["number"]])
 
 
 def _seconds(x: float) -> str:
@@ -352,6 +433,7 @@ def main() -> None:
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--rows", metavar="NAME")
     parser.add_argument("--scorers", action="store_true")
+    parser.add_argument("--require-all", action="store_true")
     args = parser.parse_args()
     study = _load(args.validate)
     if study is None:
@@ -366,10 +448,18 @@ def main() -> None:
     marks = check(study, standardized, halving)
     if args.json:
         print(json.dumps(marks, indent=2))
-        return
-    for mark in marks:
-        word = {True: "held", False: "MISSED", None: "not judged"}[mark["held"]]
-        print(f"{mark['number']:>4}  {word:<10}  {mark['measured']}")
+    else:
+        for mark in marks:
+            word = {True: "held", False: "MISSED", None: "not judged"}[mark["held"]]
+            print(f"{mark['number']:>4}  {word:<10}  {mark['measured']}")
+    unjudged = [m["number"] for m in marks if m["held"] is None]
+    if args.require_all and unjudged:
+        print(
+            f"predictions: not judged: {', '.join(unjudged)} (a scorer, learner or "
+            "mask is missing from the outputs)",
+            file=sys.stderr,
+        )
+        sys.exit(1)
 
 
 if __name__ == "__main__":

@@ -60,7 +60,7 @@ def test_a_prediction_is_held_or_missed_by_its_rule_and_not_judged_without_its_d
     marks = {m["number"]: m for m in predictions.check(_study(needs_wait), None, None)}
     assert marks["1a"]["held"] is True and marks["1b"]["held"] is True
     assert marks["6"]["held"] is True
-    # the full space (index 30: 31.0) is far behind IDQN's best (10.0); IPPO's
+    # the full space (index 30: 40.0) is far behind IDQN's best (10.0); IPPO's
     # best is 1.0 and the full space holds wait: 0 % behind
     assert marks["10"]["held"] is True
     assert marks["2"]["held"] is None and marks["13a"]["held"] is None
@@ -104,3 +104,223 @@ def test_the_scorer_table_has_a_row_per_learner_and_scorer_judged():
     assert len(lines) == 2 + 2  # header, rule, the tail for each learner
     assert lines[2].startswith(f"| dqn | {predictions.TAIL} | -0.10 [-0.50, +0.20] |")
     assert lines[3].startswith("| ppo |")
+
+
+# -- every rule, held and missed at its boundary -------------------------------------
+
+MASKS = [
+    "+".join(g for i, g in enumerate(GROUPS) if bits >> (4 - i) & 1)
+    for bits in range(1, 32)
+]
+
+
+def _row(learner, scorer, rho, share=0.0, cost=1.0, top="00001"):
+    return {"learner": learner, "scorer": scorer, "spearman": [rho[0], rho[1], rho[2]],
+            "regret": 0.0, "regret_share": share, "cost_ratio": cost, "top": top,
+            "kendall": [0.0, -0.3, 0.3], "climb": None, "climb_rank": None}  # fmt: skip
+
+
+def _judged(rows=(), dqn=None, ppo=None, tail_scores=None, standardized=(),
+            halving=None):  # fmt: skip
+    """The marks of a synthetic judgment: the rows given, every other scorer absent."""
+    bits = {m: f"{b:05b}" for b, m in enumerate(MASKS, start=1)}
+    dqn = dqn or {m: 10.0 + i for i, m in enumerate(MASKS)}
+    ppo = ppo or {m: 10.0 + i for i, m in enumerate(MASKS)}
+    truth = [
+        {"learner": a, "mask": m, "bits": bits[m], "waiting_time": v}
+        for a, values in (("dqn", dqn), ("ppo", ppo))
+        for m, v in values.items()
+    ]
+    study = {"metric": "waiting_time", "truth": truth, "scorers": list(rows),
+             "scores": {}}  # fmt: skip
+    if tail_scores is not None:
+        study["scores"][predictions.TAIL] = {bits[m]: v for m, v in tail_scores.items()}
+    other = {"scorers": list(standardized)} if standardized else None
+    marks = predictions.check(study, other, halving)
+    return {m["number"]: m["held"] for m in marks}
+
+
+def _both(scorer, rho, **kw):
+    return [_row(a, scorer.format(a=a), rho, **kw) for a in predictions.LEARNERS]
+
+
+def test_prediction_1a_reads_the_intervals_lower_end():
+    tail = predictions.TAIL
+    assert _judged(_both(tail, (0.1, -0.2, 0.4)))["1a"] is True  # point above 0
+    assert _judged(_both(tail, (0.1, 0.0, 0.4)))["1a"] is True  # at most 0
+    assert _judged(_both(tail, (-0.1, 0.01, 0.4)))["1a"] is False
+    assert _judged(_both(tail, (0.1, float("nan"), 0.4)))["1a"] is None
+
+
+def test_prediction_1b_counts_the_pairs_the_wait_masks_score_lower():
+    def scores(above):  # `wait` masks at -5, others at 0; `above` of the `wait` at 1
+        out = {m: (-5.0 if "wait" in m else 0.0) for m in MASKS}
+        for m in [m for m in MASKS if "wait" in m][:above]:
+            out[m] = 1.0
+        return out
+
+    assert _judged(tail_scores=scores(0))["1b"] is True
+    assert _judged(tail_scores=scores(1))["1b"] is True  # 225 of 240 pairs
+    assert _judged(tail_scores=scores(2))["1b"] is False  # 210 of 240
+    tied = dict.fromkeys(MASKS, 0.0)
+    assert _judged(tail_scores=tied)["1b"] is False  # a tie is not lower
+
+
+def test_predictions_2_3_11_need_plus_one_half_and_2_a_near_best_top():
+    transfer, short = predictions.TRANSFER, predictions.SHORT
+    assert _judged(_both(transfer, (0.5, 0.2, 0.8), share=0.10))["2"] is True
+    assert _judged(_both(transfer, (0.49, 0.2, 0.8), share=0.0))["2"] is False
+    assert _judged(_both(transfer, (0.9, 0.2, 0.95), share=0.11))["2"] is False
+    assert _judged(_both(short, (0.5, 0.2, 0.8)))["3"] is True
+    assert _judged(_both(short, (0.49, 0.2, 0.8)))["3"] is False
+    tail = _both(predictions.TAIL, (0.1, -0.2, 0.4))
+    one = predictions.ONESHOT
+    assert _judged([*tail, *_both(one, (0.5, 0.2, 0.8))])["11"] is True
+    assert _judged([*tail, *_both(one, (0.49, 0.2, 0.8))])["11"] is False
+    high_tail = _both(predictions.TAIL, (0.6, 0.3, 0.8))
+    assert _judged([*high_tail, *_both(one, (0.55, 0.2, 0.8))])["11"] is False
+
+
+def test_predictions_5_and_13b_need_transfer_strictly_above():
+    transfer = _both(predictions.TRANSFER, (0.3, 0.0, 0.6))
+    for number, scorer, where in (("5", predictions.TAIL, "rows"),
+                                  ("13b", predictions.STANDARDIZED, "standardized")):
+        for theirs, held in ((0.29, True), (0.3, False), (0.5, False)):
+            rows = _both(scorer, (theirs, -0.2, 0.6))
+            marks = _judged(
+                [*transfer, *rows] if where == "rows" else transfer,
+                standardized=rows if where == "standardized" else (),
+            )
+            assert marks[number] is held, (number, theirs)
+
+
+def test_prediction_4_needs_four_of_six_halvings_near_the_best_and_cheap():
+    def halving(good, share=0.05, cost=0.25):
+        rows = [{"min_episodes": 6, "eta": 2.0, "regret_share": share, "cost": cost}
+                for _ in range(good)]  # fmt: skip
+        rows += [{"min_episodes": 6, "eta": 2.0, "regret_share": 0.2, "cost": 0.1}
+                 for _ in range(6 - good)]  # fmt: skip
+        return [{"learner": "dqn", "halvings": rows[:3]},
+                {"learner": "ppo", "halvings": rows[3:]}]  # fmt: skip
+
+    assert _judged(halving=halving(4))["4"] is True
+    assert _judged(halving=halving(3))["4"] is False
+    assert _judged(halving=halving(6, cost=0.26))["4"] is False
+    assert _judged(halving=halving(6, share=0.051))["4"] is False
+
+
+def test_prediction_7_reads_idqns_best_five_and_worst_eight():
+    good = {m: 50.0 for m in MASKS}
+    for i, m in enumerate(["approach", "queue", "approach+queue", "phase+queue",
+                           "queue+speed"]):  # fmt: skip
+        good[m] = 1.0 + i
+    for i, m in enumerate(["speed", "approach+speed", "phase+speed"]):
+        good[m] = 90.0 + i
+    good["approach"] = 95.0  # among the worst, so the best five need another
+    good["phase+approach"] = 5.5
+    marks = _judged(dqn=good)
+    assert marks["7a"] is True and marks["7b"] is True and marks["7"] is True
+    bad_best = dict(good, phase=0.5)  # `phase` alone among the five best
+    marks = _judged(dqn=bad_best)
+    assert marks["7a"] is False and marks["7"] is False
+    speed_good = dict(good, speed=0.1)  # speed alone no longer among the worst
+    marks = _judged(dqn=speed_good)
+    assert marks["7b"] is False and marks["7"] is False
+    missing = {m: v for m, v in good.items() if m != "approach+speed"}
+    assert _judged(dqn=missing)["7b"] is None
+
+
+def test_predictions_8_and_9_compare_the_learners():
+    def other(rho_dqn, rho_ppo):
+        return [_row("dqn", "trained[ppo]", (rho_dqn, 0.0, 0.8)),
+                _row("ppo", "trained[dqn]", (rho_ppo, 0.0, 0.8))]  # fmt: skip
+
+    assert _judged(other(0.49, 0.49))["8"] is True
+    assert _judged(other(0.5, 0.2))["8"] is False
+    relevance = [_row("dqn", "relevance", (0.3, 0.0, 0.6)),
+                 _row("ppo", "relevance", (0.2, 0.0, 0.6))]  # fmt: skip
+    assert _judged(relevance)["9"] is True
+    relevance[1]["spearman"][0] = 0.3
+    assert _judged(relevance)["9"] is False
+
+
+def test_prediction_12_holds_for_one_learner_of_two():
+    name = predictions.FINALISTS
+    near = _row("dqn", name.format(a="dqn"), (0.5, 0.2, 0.8), share=0.05, cost=0.05)
+    far = _row("ppo", name.format(a="ppo"), (0.5, 0.2, 0.8), share=0.3, cost=0.05)
+    assert _judged([near, far])["12"] is True
+    assert _judged([near])["12"] is True  # one learner that holds is enough
+    dear = dict(near, cost_ratio=0.051)
+    assert _judged([dear, far])["12"] is False
+    assert _judged([far])["12"] is None  # the other learner might have held
+
+
+def test_a_prediction_in_parts_holds_only_if_every_part_holds():
+    tail = predictions.TAIL
+    wait_lower = {m: (-5.0 if "wait" in m else 0.0) for m in MASKS}
+    both = _judged(_both(tail, (0.1, -0.2, 0.4)), tail_scores=wait_lower)
+    assert (both["1a"], both["1b"], both["1"]) == (True, True, True)
+    one = _judged(_both(tail, (0.3, 0.1, 0.4)), tail_scores=wait_lower)
+    assert (one["1a"], one["1b"], one["1"]) == (False, True, False)
+    unread = _judged(_both(tail, (0.1, -0.2, 0.4)))  # no scores: 1b not judged
+    assert (unread["1a"], unread["1b"], unread["1"]) == (True, None, None)
+
+
+def test_require_all_fails_when_a_prediction_cannot_be_judged(tmp_path):
+    import subprocess
+    import sys
+
+    path = tmp_path / "judgment.json"
+    path.write_text(json.dumps(_study(lambda masks: {m: 1.0 for m in masks})))
+    args = [sys.executable, str(SCRIPT), "--validate", str(path), "--standardized",
+            str(tmp_path / "none.json"), "--halving", str(tmp_path / "none.json")]
+    plain = subprocess.run(args, capture_output=True, text=True)
+    assert plain.returncode == 0, plain.stderr
+    strict = subprocess.run([*args, "--require-all"], capture_output=True, text=True)
+    assert strict.returncode == 1 and "not judged: 2" in strict.stderr, strict.stderr
+    assert strict.stdout == plain.stdout  # the marks are printed either way
+
+
+@pytest.mark.slow
+def test_the_scorer_names_are_those_validate_writes(tmp_path):
+    # The names the rules look up, against a real judgment's output: on the grid
+    # world, with the protocol's families, one-training settings and transfer
+    # folders named as the city maps are.
+    import shutil
+
+    from tscobs.cli import main
+
+    study = tmp_path / "study"
+    common = [
+        "validate", "gridworld", "--algo", "dqn", "--algo", "ppo", "--seeds", "1",
+        "--episodes", "20", "--last", "4", "--run-dir", str(study), "--policies",
+        "34", "--rollouts", "1", "--relevance-episodes", "5", "--no-store", "-q",
+        "--family", "policy=softmax,temperature=50",
+        "--family", "policy=softmax,temperature=1.47,standardize=3",
+    ]  # fmt: skip
+    assert main(common) == 0
+    for name in ("ingolstadt7", "cologne8"):
+        shutil.copytree(study, tmp_path / name)
+    out = tmp_path / "judgment.json"
+    import contextlib
+    import io
+
+    buffer = io.StringIO()
+    with contextlib.redirect_stdout(buffer):
+        code = main([
+            *common, "--no-train", "--transfer", str(tmp_path / "ingolstadt7"),
+            "--transfer", str(tmp_path / "cologne8"), "--oneshot", "200:1:3", "--json",
+        ])  # fmt: skip
+    assert code == 0
+    out.write_text(buffer.getvalue())
+    report = json.loads(out.read_text())
+    names = {(r["learner"], r["scorer"]) for r in report["scorers"]}
+    for a in predictions.LEARNERS:
+        other = "ppo" if a == "dqn" else "dqn"
+        for scorer in (
+            predictions.TAIL, predictions.STANDARDIZED, predictions.TRANSFER,
+            predictions.SHORT, predictions.ONESHOT, predictions.FINALISTS,
+            "relevance", f"trained[{other}]",
+        ):  # fmt: skip
+            assert (a, scorer.format(a=a)) in names, (a, scorer)
+    assert predictions.TAIL in report["scores"]
