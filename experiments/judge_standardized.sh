@@ -22,12 +22,22 @@ if ! $PY experiments/status.py | grep -q "^${map}_standardized.sqlite: .*32 of 3
     echo "judge_standardized: not yet: $($PY experiments/status.py | grep "^${map}_standardized")" >&2
     exit 2
 fi
+if [[ -s $store-wal ]]; then
+    echo "judge_standardized: not yet: $store-wal is not folded in (experiments/commit_progress.sh)" >&2
+    exit 2
+fi
+# Every output into a scratch folder first; docs/ only when all of them were made.
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
 JUDGE=(validate "$map" --algo dqn --algo ppo --seeds 2 --episodes 100
     --run-dir "runs/validity/$map" --no-train --relevance-episodes 0
     --family "policy=softmax,temperature=$t,standardize=3" --policies 50 --rollouts 1
     --db "$store" --cut --executor stored)
-$TSCOBS "${JUDGE[@]}" --csv "docs/validity_${map}_standardized.csv"
-$TSCOBS "${JUDGE[@]}" --json -q > "docs/validity_${map}_standardized.json"
+$TSCOBS "${JUDGE[@]}" --csv "$out/validity_${map}_standardized.csv" > "$out/judgment.txt"
+$TSCOBS "${JUDGE[@]}" --json -q > "$out/validity_${map}_standardized.json"
 $PY experiments/reactivity.py "$map" standardized --policies 50 --json \
-    > "docs/reactivity_${map}_standardized.json"
-$PY experiments/reactivity.py "$map" standardized --policies 50
+    > "$out/reactivity_${map}_standardized.json"
+$PY experiments/reactivity.py "$map" standardized --policies 50 > "$out/reactivity.txt"
+cp "$out/validity_${map}_standardized.csv" "$out/validity_${map}_standardized.json" \
+    "$out/reactivity_${map}_standardized.json" docs/
+cat "$out/judgment.txt" "$out/reactivity.txt"
