@@ -175,8 +175,15 @@ def test_a_huge_eta_is_one_rung_not_an_overflow():
 
 @pytest.mark.parametrize("content", [b"", b"\x00\xff\xfe binary", b"a,b\n1,2\n"])
 def test_validate_on_a_broken_log_is_one_line(capsys, tmp_path, content):
+    # A real run of this study (validate reads a log only from a folder whose
+    # settings.json is this study's), then its log broken.
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import train_study
+
+    problem = make_problem("gridworld")
+    train_study(problem, [problem.space.mask("x+y")], ["dqn"], tmp_path / "study",
+                seeds=(0,), episodes=5, problem_name="gridworld")  # fmt: skip
     log = tmp_path / "study" / "dqn-110" / "seed-0" / "log.csv"
-    log.parent.mkdir(parents=True)
     log.write_bytes(content)
     one_line(*run(capsys, "validate", "gridworld", "--no-train", "--no-store",
                   "--run-dir", str(tmp_path / "study"), "--episodes", "5",
@@ -264,3 +271,35 @@ def test_a_full_disk_is_one_line(tmp_path, store, command):
     assert done.returncode == 2, done.stderr
     assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
     assert "disk full" in done.stderr
+
+
+def test_compare_and_evaluate_never_write_over_their_config(capsys, tmp_path):
+    # They checked their outputs against the store only; search, validate and train
+    # counted --config as an input.
+    config = tmp_path / "c.yaml"
+    config.write_text("policies: 40\nrollouts: 1\n")
+    before = snapshot(config)
+    for command in (["compare", "gridworld", "x+y", "x"],
+                    ["evaluate", "gridworld", "--mask", "x"]):  # fmt: skip
+        one_line(*run(capsys, *command, "--config", str(config), "--no-store",
+                      "--executor", "serial", "-q", "--csv", str(config)),
+                 "is --config")  # fmt: skip
+    assert snapshot(config) == before
+
+
+def test_no_output_overwrites_your_own_networks_files(capsys, tmp_path):
+    # A generated (or your own) scenario's files lie where an output may well be
+    # pointed; evaluating it with --csv on its network exited 0 and replaced it.
+    net = tmp_path / "net1"
+    assert main(["networks", "generate", "single", str(net), "--end", "60"]) == 0
+    capsys.readouterr()
+    files = sorted(net.glob("*.xml"))
+    before = snapshot(*files)
+    for path, words in (
+        (net / "single.net.xml", "is the network "),
+        (net / "single.rou.xml", "is the network's demand"),
+    ):
+        one_line(*run(capsys, "evaluate", str(net), "-m", "all", "--policies", "4",
+                      "--rollouts", "1", "--no-store", "--executor", "serial", "-q",
+                      "-o", "end_time=60", "--csv", str(path)), *words)  # fmt: skip
+    assert snapshot(*files) == before

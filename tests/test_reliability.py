@@ -139,6 +139,12 @@ def test_an_unknown_signal_is_reported_before_sumo_starts(capsys):
         (b"problem: gridworld\nseed: 1.5\n", "'seed' in"),
         (b"problem: gridworld\npolicies: many\n", "must be a whole number"),
         (b"\x7fELF\x02\x01\x01\x00\xd0\xff\xfe binary", "is not a text (YAML) file"),
+        # a path setting that YAML reads as a number, a boolean or a list: a
+        # traceback from deep inside before
+        (b"problem: gridworld\ndb: 5\n", "'db' in"),
+        (b"problem: gridworld\ndb: true\n", "must be a path, got True"),
+        (b"problem: gridworld\ncosts: [a]\n", "'costs' in"),
+        (b"problem: [gridworld]\n", "must be a name"),
     ],
 )
 def test_a_bad_config_file_is_one_line(capsys, tmp_path, content, message):
@@ -185,9 +191,17 @@ def test_curves_on_an_empty_log_and_into_a_run(capsys, tmp_path):
     log = tmp_path / "run" / "seed-0" / "log.csv"
     code, _, err = run(capsys, "curves", str(tmp_path / "run"), "--csv", str(log))
     assert code == 2 and "is inside the run directory" in err
-    log.write_text(log.read_text().splitlines()[0] + "\n")  # a header only
+    whole = log.read_text()
+    log.write_text(whole.splitlines()[0] + "\n")  # a header only
     code, _, err = run(capsys, "curves", str(tmp_path / "run"))
     assert code == 2 and err.count("\n") == 1 and "holds no finished episode" in err
+    log.write_text(whole)
+    settings = tmp_path / "run" / "settings.json"
+    for damaged in ("not json", "[1, 2]"):  # a traceback before, for both
+        settings.write_text(damaged)
+        code, _, err = run(capsys, "curves", str(tmp_path / "run"))
+        assert code == 2 and err.count("\n") == 1, err
+        assert "is not a tscobs run's settings file" in err, err
 
 
 def test_an_unreachable_ray_address_is_one_line_in_bounded_time(capsys, tmp_path):

@@ -277,6 +277,15 @@ def _load_config(ctx: click.Context, param: click.Parameter, value: str | None) 
             raise click.BadParameter(
                 f"{key!r} in {value!r} must be a whole number, got {item!r}", ctx, param
             )
+        if (
+            isinstance(kind, click.Path)
+            or target in ("problem_name", "variant", "controlled")
+        ) and not isinstance(item, (str, list) if target == "controlled" else str):
+            # A path or a name: yaml's numbers, booleans and lists are not one.
+            what = "a path" if isinstance(kind, click.Path) else "a name"
+            raise click.BadParameter(
+                f"{key!r} in {value!r} must be {what}, got {item!r}", ctx, param
+            )
         if target == "starts":
             item = tuple(item) if isinstance(item, list) else (str(item),)
         elif target == "controlled" and isinstance(item, list):
@@ -344,6 +353,11 @@ def setup_problem(
     if not name:
         raise SettingsError("give a PROBLEM (or a --config file that names one)")
     problem = make_problem(name, gather_problem_options(options, variant, controlled))
+    files = getattr(problem, "input_files", None)
+    ctx = click.get_current_context(silent=True)
+    if files is not None and ctx is not None:
+        # Inputs of the command, as its --config is (refuse_to_overwrite).
+        ctx.meta["problem_files"] = tuple(files())
     defaults = spec(name)
     return (
         problem,
@@ -464,24 +478,26 @@ def check_output(path: str | None) -> None:
 
 
 def check_distinct(
-    run: dict[str, Any] | None, study: str | None = None, **outputs: str | None
+    run: dict[str, Any] | None,
+    study: str | None = None,
+    inputs: dict[str, Any] | None = None,
+    **outputs: str | None,
 ) -> None:
     """Refuse an output that names the result store or another output of the command.
 
     ``outputs`` maps each output flag (``csv``, ``paths_csv``, ``plot``) to its path.
     Written after the work, such an output would replace the store (or the other
-    output) with itself.
+    output) with itself. The command's other inputs (its --config, the problem's
+    network files) count too (:func:`refuse_to_overwrite`).
     """
-    from tscobs.outputs import refuse_overwrite
-
     db = None
     if run is not None and not run.get("no_store"):
         from tscobs.store import default_path
 
         db = str(run.get("db") or default_path(study))
-    refuse_overwrite(
+    refuse_to_overwrite(
         {f"--{k.replace('_', '-')}": v for k, v in outputs.items() if v},
-        {"the result store (--db)": db},
+        {"the result store (--db)": db, **(inputs or {})},
     )
 
 
@@ -520,9 +536,22 @@ def refuse_to_overwrite(
     inputs: dict[str, Any] | None = None,
     folders: dict[str, Any] | None = None,
 ) -> None:
-    """:func:`tscobs.outputs.refuse_overwrite`, with the command's --config an input."""
+    """:func:`tscobs.outputs.refuse_overwrite`, with more of the command's inputs.
+
+    Its --config, and the problem's files (a traffic network and its demand), are
+    inputs too.
+    """
     from tscobs.outputs import refuse_overwrite
 
     ctx = click.get_current_context(silent=True)
-    config = ctx.meta.get("config_path") if ctx is not None else None
-    refuse_overwrite(outputs, {**(inputs or {}), "--config": config}, folders)
+    meta = ctx.meta if ctx is not None else {}
+    net, *routes = meta.get("problem_files", ()) or (None,)
+    files = {"the network": net} if net is not None else {}
+    files.update(
+        {f"the network's demand{f' ({i + 1})' if len(routes) > 1 else ''}": r
+         for i, r in enumerate(routes)}
+    )  # fmt: skip
+    refuse_overwrite(
+        outputs, {**(inputs or {}), "--config": meta.get("config_path"), **files},
+        folders,
+    )  # fmt: skip

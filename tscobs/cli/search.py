@@ -423,7 +423,9 @@ def literature_command(
 
         check_plot_path(plot_path)
     check_output(csv_path)
-    check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
+    check_distinct(
+        run, problem.name, {"--costs": costs_path}, csv=csv_path, plot=plot_path
+    )
     n_masks = len({problem.space.mask(e.spec) for e in CATALOGUE})
     check_budget(n_policies, n_rollouts, tail, seed, test)
     total = n_masks * n_policies * n_rollouts

@@ -321,7 +321,16 @@ def curves_command(
     frames: dict[str, pd.DataFrame] = {}
     for i, directory in enumerate(run_dirs):
         frame = load_logs(directory)
-        info = json.loads((Path(directory) / "settings.json").read_text())
+        recorded = Path(directory) / "settings.json"
+        try:
+            info = json.loads(recorded.read_text())
+        except (OSError, ValueError, UnicodeDecodeError):
+            info = None
+        if not isinstance(info, dict):
+            raise RunError(
+                f"{str(recorded)!r} is missing or is not a tscobs run's settings "
+                "file: give run directories that tscobs train made"
+            )
         label = labels[i] if labels else f"{info.get('mask')} ({info.get('algo')})"
         if label in frames:
             label = f"{label} [{directory}]"

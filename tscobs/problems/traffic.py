@@ -16,6 +16,7 @@ and is kept between tasks; it is made on first use.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -131,6 +132,7 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
         self.reward = reward
         sc = map if isinstance(map, Scenario) else scenario(map, end_time=end_time)
         self._scenario_config = sc.config()
+        self._files = (sc.net, *sc.routes)
         self._name = name or sc.name
         self._env: Any = None
 
@@ -138,6 +140,14 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
     def name(self) -> str:
         """The problem's name (the map's, by default)."""
         return self._name
+
+    def input_files(self) -> tuple[Path, ...]:
+        """The files the simulations read: the network and its demand files.
+
+        A command's outputs must not overwrite them (your own network's files lie
+        where you may well point an output).
+        """
+        return self._files
 
     @property
     def space(self) -> FeatureSpace:
