@@ -189,3 +189,42 @@ def test_a_committed_log_without_checkpoint_is_kept(grid, tmp_path):
     with pytest.raises(TscobsError, match="holds 2 of 4 episodes and no checkpoint"):
         run_seeds(grid, "x+y", "dqn", directory=folder, seeds=[1], episodes=4)
     assert len(pd.read_csv(folder / "seed-1" / "log.csv")) == 2
+
+
+def test_settings_are_written_whole_and_a_failed_write_keeps_the_old_ones(
+    grid, tmp_path, monkeypatch, capsys
+):
+    # settings.json used to be written in place: a full disk (or a kill) part-way
+    # left invalid JSON that no later command could resume from, and a traceback.
+    from pathlib import Path
+
+    from tscobs.cli import main
+
+    run = tmp_path / "run"
+    args = ["train", "gridworld", "-m", "x+y", "--episodes", "2", "--run-dir",
+            str(run), "-q"]  # fmt: skip
+    assert main(args) == 0
+    settings = run / "settings.json"
+    kept = settings.read_bytes()
+    stamp = settings.stat().st_mtime_ns
+    assert main(args) == 0  # resumed: the same settings are not written again
+    assert settings.stat().st_mtime_ns == stamp
+    capsys.readouterr()
+
+    real = Path.write_text
+
+    def full_disk(self, *a, **k):
+        if self.parent == run and self.name.startswith(".settings.json"):
+            real(self, "{\"half\": ", *a[1:], **k)
+            raise OSError(28, "No space left on device", str(self))
+        return real(self, *a, **k)
+
+    monkeypatch.setattr(Path, "write_text", full_disk)
+    code = main([*args[:-1], "--seeds", "2", "-q"])  # another seed: new settings
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "No space left" in err, err
+    assert settings.read_bytes() == kept
+    assert not [p for p in run.iterdir() if p.name.startswith(".settings")]
+    monkeypatch.undo()
+    assert main([*args[:-1], "--seeds", "2", "-q"]) == 0  # and it resumes
+    assert json.loads(settings.read_text())["seeds"] == [0, 1]

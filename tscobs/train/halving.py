@@ -32,7 +32,13 @@ from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
 from tscobs.train.logs import run_dir, trainable
-from tscobs.train.runner import Settings, check_study, describe_study, make_settings
+from tscobs.train.runner import (
+    Settings,
+    check_study,
+    describe_study,
+    make_settings,
+    write_settings,
+)
 from tscobs.train.summary import HIGHER_IS_BETTER
 
 __all__ = [
@@ -336,9 +342,7 @@ def successive_halving(
     for m, d in described.items():  # every check passed: now write
         path = run_dir(folder, algo, m)
         path.mkdir(parents=True, exist_ok=True)
-        (path / "settings.json").write_text(
-            json.dumps({**d, "seeds": sorted({*known[m], *seeds})}, indent=2)
-        )
+        write_settings(path, {**d, "seeds": sorted({*known[m], *seeds})})
 
     trained = 0
 

@@ -13,6 +13,7 @@ from tscobs.errors import RunError
 from tscobs.features import Mask
 
 __all__ = [
+    "first_difference",
     "load_logs",
     "logged_episodes",
     "move_orphan",
@@ -105,3 +106,19 @@ def move_orphan(
     target.parent.mkdir(parents=True, exist_ok=True)
     folder.rename(target)
     return target
+
+
+def first_difference(where: str, theirs: Any, ours: Any) -> tuple[str, Any, Any]:
+    """Where two recorded settings first differ: a dotted path and both values.
+
+    So that a map's configuration, a dict of dozens of entries, is named by the one
+    entry that differs (``config.name``), not written out whole.
+    """
+    while isinstance(theirs, dict) and isinstance(ours, dict):
+        keys = [*theirs, *(k for k in ours if k not in theirs)]
+        differing = [k for k in keys if theirs.get(k) != ours.get(k)]
+        if not differing:
+            break
+        key = differing[0]
+        where, theirs, ours = f"{where}.{key}", theirs.get(key), ours.get(key)
+    return where, theirs, ours

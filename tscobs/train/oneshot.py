@@ -392,7 +392,13 @@ def oneshot(
         SettingsError: no candidate, a candidate listed twice, or bad counts.
         RunError: the run directory holds another run.
     """
-    from tscobs.train.runner import ALGORITHMS, check_study, make_settings, train
+    from tscobs.train.runner import (
+        ALGORITHMS,
+        check_study,
+        make_settings,
+        train,
+        write_settings,
+    )
 
     masks = list(candidates)
     if not masks:
@@ -418,9 +424,7 @@ def oneshot(
     }
     check_study(folder, described)
     folder.mkdir(parents=True, exist_ok=True)
-    (folder / "settings.json").write_text(
-        json.dumps({**described, "seeds": [int(seed)]}, indent=2)
-    )
+    write_settings(folder, {**described, "seeds": [int(seed)]})
     directory = folder / f"seed-{int(seed)}"
     moved = move_orphan(directory, episodes, folder / ".orphaned")
     if moved is not None:

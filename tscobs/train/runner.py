@@ -43,6 +43,7 @@ from tscobs.features import Mask
 from tscobs.outputs import Outputs
 from tscobs.train.dqn import DQN, DQNSettings
 from tscobs.train.envs import training_env
+from tscobs.train.logs import first_difference
 from tscobs.train.nets import pad
 from tscobs.train.ppo import PPO, PPOSettings
 
@@ -475,7 +476,7 @@ def check_study(folder: Path, described: Mapping[str, Any]) -> list[int]:
         ) from None
     for key, value in described.items():
         if existing.get(key) != value:
-            where, theirs, ours = _first_difference(key, existing.get(key), value)
+            where, theirs, ours = first_difference(key, existing.get(key), value)
             raise RunError(
                 f"{str(folder)!r} holds another training study ({where} is "
                 f"{theirs!r}, not {ours!r}); use another run directory (--run-dir)"
@@ -483,20 +484,19 @@ def check_study(folder: Path, described: Mapping[str, Any]) -> list[int]:
     return [int(s) for s in existing.get("seeds", [])]
 
 
-def _first_difference(where: str, theirs: Any, ours: Any) -> tuple[str, Any, Any]:
-    """Where two recorded settings first differ: a dotted path and both values.
+def write_settings(folder: Path, record: Mapping[str, Any]) -> None:
+    """Write a run directory's ``settings.json``, whole or not at all.
 
-    So that a map's configuration, a dict of dozens of entries, is named by the one
-    entry that differs (``config.name``), not written out whole.
+    Left as it is when it already says the same (a replay changes no file). A full
+    disk or a kill part-way leaves the old file, so the same command resumes, and
+    a failure is one :class:`~tscobs.errors.OutputError` line.
     """
-    while isinstance(theirs, dict) and isinstance(ours, dict):
-        keys = [*theirs, *(k for k in ours if k not in theirs)]
-        differing = [k for k in keys if theirs.get(k) != ours.get(k)]
-        if not differing:
-            break
-        key = differing[0]
-        where, theirs, ours = f"{where}.{key}", theirs.get(key), ours.get(key)
-    return where, theirs, ours
+    path = Path(folder) / "settings.json"
+    text = json.dumps(record, indent=2)
+    if path.is_file() and path.read_text() == text:
+        return
+    with Outputs() as out:
+        out.temp(path).write_text(text)
 
 
 def run_seeds(
@@ -551,8 +551,7 @@ def run_seeds(
     known = check_study(folder, described)
     folder.mkdir(parents=True, exist_ok=True)
     all_seeds = sorted({*known, *(int(s) for s in seeds)})
-    settings_path = folder / "settings.json"
-    settings_path.write_text(json.dumps({**described, "seeds": all_seeds}, indent=2))
+    write_settings(folder, {**described, "seeds": all_seeds})
 
     def report(seed: int) -> Progress | None:
         if progress is None:
