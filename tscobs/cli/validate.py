@@ -282,6 +282,13 @@ def validate_command(
             )  # fmt: skip
         _print_prepared(problem.name, root, spent, oneshot, as_json)
         return
+    # The study's runs and the transfer folders are checked before a store is made
+    # or a run trained (run_study checks them again, for library callers).
+    from tscobs.validity import check_runs, check_transfer
+
+    check_transfer(problem, transfer)
+    check_runs(problem, masks, learners, root, episodes=episodes,
+               problem_name=problem_name, options=base)  # fmt: skip
     with (
         runtime(run, problem.name) as (runner, db),
         progress_reporter(None, quiet) as progress,

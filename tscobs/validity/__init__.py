@@ -12,6 +12,7 @@ stopped part way has a sample of masks that is not biased towards any group.
 from tscobs.validity.runs import (
     HIGHER_IS_BETTER,
     Truth,
+    check_runs,
     ground_truth,
     run_dir,
     short_training,
@@ -34,6 +35,7 @@ from tscobs.validity.study import (
     run_study,
     score_random_policies,
 )
+from tscobs.validity.transfer import check_transfer
 
 
 def measured(problem_name: str) -> str | None:
@@ -56,6 +58,8 @@ __all__ = [
     "ScorerReport",
     "Study",
     "Truth",
+    "check_runs",
+    "check_transfer",
     "greedy_climb",
     "ground_truth",
     "judge",

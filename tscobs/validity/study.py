@@ -15,6 +15,7 @@ import pandas as pd
 
 from tscobs.errors import NotStoredError, UnknownNameError
 from tscobs.features import Mask
+from tscobs.outputs import Outputs
 from tscobs.validity.runs import (
     HIGHER_IS_BETTER,
     Truth,
@@ -176,13 +177,8 @@ def relevance_scores(
                 "episodes": episodes,
                 "scores": dict(sorted(kept.items())),
             }
-            # A temporary file of this process's own, then one atomic rename.
-            handle, temp = tempfile.mkstemp(
-                dir=path.parent, prefix=path.name, suffix=".tmp"
-            )
-            with os.fdopen(handle, "w") as out:
-                out.write(json.dumps(record, indent=2) + "\n")
-            os.replace(temp, path)
+            with Outputs() as out:  # whole or not at all
+                out.temp(path).write_text(json.dumps(record, indent=2) + "\n")
     return {m: kept[m.bitstring] for m in masks}
 
 
@@ -417,7 +413,9 @@ def run_study(
         raise UnknownNameError(
             f"unknown metric {metric!r}; valid: {', '.join(HIGHER_IS_BETTER)}"
         )
-    check_transfer(problem, transfer or {})  # before any training
+    check_transfer(problem, transfer or {})  # before any training, as is:
+    check_runs(problem, masks, algos, root, episodes=episodes,
+               problem_name=problem_name, options=options)  # fmt: skip
     scored = list(dict.fromkeys([*masks, *_untrainable_neighbours(problem, masks)]))
     from tscobs.executors import StoredOnly
 
@@ -446,12 +444,6 @@ def run_study(
             workers=workers,
             on_run=on_run,
         )
-    # Training checked the runs it trained; a run skipped or not trained here must
-    # also be this study's before its logs are read as its truth.
-    check_runs(
-        problem, masks, algos, root, episodes=episodes, problem_name=problem_name,
-        options=options,
-    )  # fmt: skip
     truth = {
         a: ground_truth(root, a, masks, metric=metric, episodes=episodes, last=last)
         for a in algos
