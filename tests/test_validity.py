@@ -641,3 +641,32 @@ def test_prepare_with_an_output_to_judge_is_one_line(capsys, tmp_path):
     )  # fmt: skip
     assert code == 2 and out == "" and err.count("\n") == 1
     assert "--prepare judges nothing" in err and not (tmp_path / "s").exists()
+
+
+def test_validate_refuses_foreign_runs_before_it_trains_or_makes_a_store(
+    capsys, tmp_path
+):
+    # It used to train every other mask first (hours on a traffic map), and a
+    # --transfer folder of another problem left a new store behind.
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import train_study
+
+    problem = make_problem("gridworld")
+    train_study(problem, [problem.space.mask("none")], ["dqn"], tmp_path / "study",
+                seeds=(0,), episodes=3, problem_name="gridworld")  # fmt: skip
+    db = tmp_path / "v.sqlite"
+    common = ["validate", "gridworld", "--seeds", "1", "--last", "1", "--policies",
+              "40", "--rollouts", "1", "--relevance-episodes", "0", "--executor",
+              "serial", "--db", str(db), "-q"]  # fmt: skip
+    code, _, err = run(capsys, *common, "--run-dir", str(tmp_path / "study"),
+                       "--episodes", "2")  # fmt: skip
+    assert code == 2 and "(episodes is 3, not 2)" in err, err
+    assert [p.name for p in (tmp_path / "study").glob("dqn-*")] == ["dqn-000"]
+    assert not db.exists()
+    fake = tmp_path / "fake" / "dqn-11"
+    fake.mkdir(parents=True)
+    (fake / "settings.json").write_text('{"config": {"groups": {"a": [0], "b": [1]}}}')
+    code, _, err = run(capsys, *common, "--run-dir", str(tmp_path / "other"),
+                       "--no-train", "--transfer", str(tmp_path / "fake"))  # fmt: skip
+    assert code == 2 and "observes a+b, not x+y+t" in err, err
+    assert not db.exists()
