@@ -135,6 +135,32 @@ def test_grid_world_report_with_training_runs(fixed_grid_store):
     assert page.images == []
 
 
+def test_runs_of_another_configuration_are_refused_or_left_out(
+    fixed_grid_store, tmp_path
+):
+    # Training runs of a 4 x 4 grid world were shown as the confirmation and the
+    # validity of a search on the 10 x 10 one, without a word.
+    from tscobs.errors import RunError
+    from tscobs.validity import train_study
+
+    small = tscobs.make_problem("gridworld", {"size": 4, "horizon": 6})  # the runs' own
+    masks = [small.space.mask(m) for m in ("x", "x+y")]
+    options = {"size": 4, "horizon": 6}
+    train_study(small, masks, ["dqn"], tmp_path / "small", seeds=(0,), episodes=3,
+                problem_name="gridworld", options=options)  # fmt: skip
+    with pytest.raises(RunError, match=r"config\.size is 4, not 10"):
+        build_report(fixed_grid_store, validity=tmp_path / "small", figures=False)
+    with pytest.raises(RunError, match="another configuration"):
+        build_report(fixed_grid_store, runs=[tmp_path / "small" / "dqn-110"],
+                     figures=False)  # fmt: skip
+    page = Page(build_report(fixed_grid_store, runs=[tmp_path / "small"],
+                             figures=False))  # fmt: skip
+    assert "2 run(s) of this problem with another configuration were left out" in (
+        page.text
+    )
+    assert "No training run of this problem was found" in page.text
+
+
 @pytest.mark.slow
 def test_validity_numbers(grid_store):
     text = build_report(

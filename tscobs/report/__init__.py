@@ -216,12 +216,34 @@ def _costs(problem: Problem, result: SearchResult, store: Any, costs: Any) -> st
     return out + _table(columns, rows, {order.index(choice.cheapest)})
 
 
-def _run_dirs(paths: Sequence[PathLike], problem: Problem) -> list[Path]:
-    """Run directories: each path itself, or its subfolders of the same problem."""
-    config, keys = problem.config(), ("name", "map", "groups", "variant", "controlled")
+def _run_dirs(
+    paths: Sequence[PathLike], problem: Problem
+) -> tuple[list[Path], list[str]]:
+    """Run directories: each path itself, or its subfolders of the same problem.
+
+    The same problem is the same training configuration (its random-policy family
+    aside): a run directory given itself is refused otherwise, a folder's runs of
+    the same problem with another configuration are left out, and returned as the
+    first entry each differs in.
+    """
+    from tscobs.train.logs import (
+        check_training_config,
+        first_difference,
+        training_config,
+    )
+
+    config = training_config(problem.config())
     found: list[Path] = []
+    left: list[str] = []
     for path in map(Path, paths):
         if (path / "settings.json").is_file():
+            try:
+                recorded = json.loads((path / "settings.json").read_text())["config"]
+            except (OSError, ValueError, KeyError, TypeError):
+                raise RunError(
+                    f"{str(path / 'settings.json')!r} is not a run's settings file"
+                ) from None
+            check_training_config(recorded, config, path)
             found.append(path)
             continue
         if not path.is_dir():
@@ -231,9 +253,16 @@ def _run_dirs(paths: Sequence[PathLike], problem: Problem) -> list[Path]:
                 theirs = json.loads((child / "settings.json").read_text())["config"]
             except (OSError, ValueError, KeyError, TypeError):
                 continue
-            if all(theirs.get(k) == config.get(k) for k in keys):
+            if not isinstance(theirs, dict) or theirs.get("groups") != config.get(
+                "groups"
+            ):
+                continue  # another problem's run
+            if training_config(theirs) == config:
                 found.append(child)
-    return found
+            else:
+                key, a, b = first_difference("config", training_config(theirs), config)
+                left.append(f"{key} is {a!r}, not {b!r}")
+    return found, left
 
 
 def _training(
@@ -247,10 +276,16 @@ def _training(
 
     out = "<h2>Training confirmation</h2>"
     frames, infos = {}, {}
-    for d in _run_dirs(paths, problem):
+    found, left = _run_dirs(paths, problem)
+    for d in found:
         info = json.loads((d / "settings.json").read_text())
         label = f"{info.get('mask')} ({info.get('algo')}) [{d.name}]"
         frames[label], infos[label] = load_logs(d), info
+    if left:
+        out += (
+            f'<p class="note">{len(left)} run(s) of this problem with another '
+            f"configuration were left out (for example {_e(left[0])}).</p>"
+        )
     if not frames:
         return out + '<p class="note">No training run of this problem was found.</p>'
     metric = "return"
@@ -301,6 +336,7 @@ def _training(
 
 
 def _validity(folder: PathLike, problem: Problem, result: SearchResult) -> str:
+    from tscobs.train.logs import check_training_config
     from tscobs.train.summary import METRICS
     from tscobs.validity import HIGHER_IS_BETTER, ground_truth, judge
 
@@ -317,6 +353,9 @@ def _validity(folder: PathLike, problem: Problem, result: SearchResult) -> str:
             raise RunError(
                 f"{str(path)!r} is not a run's settings file (not JSON)"
             ) from None
+        if not isinstance(info, dict):
+            raise RunError(f"{str(path)!r} is not a run's settings file")
+        check_training_config(info.get("config"), problem.config(), path.parent)
         learners.setdefault(str(info.get("algo")), []).append(info)
     if not learners:
         return out + '<p class="note">The folder holds no trained mask.</p>'

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +13,7 @@ from tscobs.errors import RunError
 from tscobs.features import Mask
 
 __all__ = [
+    "check_training_config",
     "first_difference",
     "load_logs",
     "logged_episodes",
@@ -20,6 +21,7 @@ __all__ = [
     "run_dir",
     "seed_logs",
     "trainable",
+    "training_config",
 ]
 
 
@@ -122,3 +124,36 @@ def first_difference(where: str, theirs: Any, ours: Any) -> tuple[str, Any, Any]
         key = differing[0]
         where, theirs, ours = f"{where}.{key}", theirs.get(key), ours.get(key)
     return where, theirs, ours
+
+
+# What a problem's configuration says about its random policies only: the
+# no-training scorers' family. Training never uses it.
+POLICY_KEYS = ("policy", "policy_options", "standardize")
+
+
+def training_config(config: Mapping[str, Any]) -> dict[str, Any]:
+    """The part of a problem's configuration that training depends on.
+
+    A search's problem may use another random-policy family than the one its
+    training runs were recorded with (softmax against the default linear policy);
+    both are the same training problem if everything else agrees.
+    """
+    return {k: v for k, v in config.items() if k not in POLICY_KEYS}
+
+
+def check_training_config(
+    recorded: Any, config: Mapping[str, Any], where: str | os.PathLike[str]
+) -> None:
+    """Refuse a run recorded with another training problem than ``config``.
+
+    Raises:
+        RunError: naming the run and the first entry that differs.
+    """
+    theirs = training_config(recorded) if isinstance(recorded, Mapping) else recorded
+    ours = training_config(config)
+    if theirs != ours:
+        key, a, b = first_difference("config", theirs, ours)
+        raise RunError(
+            f"{str(where)!r} was trained on another configuration of the problem "
+            f"({key} is {a!r}, not {b!r})"
+        )
