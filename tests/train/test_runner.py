@@ -228,3 +228,25 @@ def test_settings_are_written_whole_and_a_failed_write_keeps_the_old_ones(
     monkeypatch.undo()
     assert main([*args[:-1], "--seeds", "2", "-q"]) == 0  # and it resumes
     assert json.loads(settings.read_text())["seeds"] == [0, 1]
+
+
+def test_a_checkpoint_of_another_problem_configuration_is_not_resumed(tmp_path):
+    # The checkpoint's identity held the learner, mask, seed and settings but not
+    # the problem: train() on a 3 x 3 grid world returned a 10 x 10 one's run.
+    import torch
+
+    from tscobs.errors import RunError
+
+    big, small = (make_problem("gridworld", {"size": n}) for n in ("10", "3"))
+    whole = train(big, "x+y", "dqn", episodes=3)
+    train(big, "x+y", "dqn", episodes=3, until=2, directory=tmp_path)
+    with pytest.raises(RunError, match="holds a run with other settings"):
+        train(small, "x+y", "dqn", episodes=3, directory=tmp_path)
+    # A checkpoint made before the problem was recorded still resumes, exactly.
+    path = tmp_path / "checkpoint.pt"
+    saved = torch.load(path, weights_only=False)
+    del saved["identity"]["problem"]
+    torch.save(saved, path)
+    resumed = train(big, "x+y", "dqn", episodes=3, directory=tmp_path)
+    columns = ["episode", "return", "steps", "loss"]
+    pd.testing.assert_frame_equal(resumed[columns], whole[columns])

@@ -260,6 +260,9 @@ def train(
         "seed": int(seed),
         "reward": reward,
         "settings": dataclasses.asdict(settings),
+        # The problem too: another configuration (a smaller grid, another map's
+        # files, another SUMO release) is another run.
+        "problem": json.loads(json.dumps(problem.config(), default=str)),
     }
     if conditioned is not None:
         identity["conditioned"] = sorted(c.bitstring for c in conditioned)
@@ -276,7 +279,10 @@ def train(
                     f"cannot read checkpoint {str(path)!r} ({type(error).__name__}); "
                     "remove it to start this seed again"
                 ) from None
-            if checkpoint.get("identity") != identity:
+            recorded = checkpoint.get("identity")
+            if isinstance(recorded, dict) and "problem" not in recorded:
+                recorded = {**recorded, "problem": identity["problem"]}  # before it
+            if recorded != identity:
                 raise RunError(
                     f"{str(folder)!r} holds a run with other settings; use another "
                     "run directory (--run-dir)"
