@@ -284,36 +284,36 @@ def test_require_all_fails_when_a_prediction_cannot_be_judged(tmp_path):
 @pytest.mark.slow
 def test_the_scorer_names_are_those_validate_writes(tmp_path):
     # The names the rules look up, against a real judgment's output: on the grid
-    # world, with the protocol's families, one-training settings and transfer
-    # folders named as the city maps are.
+    # world, with the protocol's families, its one-training settings (but 20
+    # training episodes) and transfer folders named as the city maps are.
+    import contextlib
+    import io
     import shutil
 
     from tscobs.cli import main
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import train_study
 
+    problem = make_problem("gridworld")
     study = tmp_path / "study"
-    common = [
-        "validate", "gridworld", "--algo", "dqn", "--algo", "ppo", "--seeds", "1",
-        "--episodes", "20", "--last", "4", "--run-dir", str(study), "--policies",
-        "34", "--rollouts", "1", "--relevance-episodes", "5", "--no-store", "-q",
-        "--family", "policy=softmax,temperature=50",
-        "--family", "policy=softmax,temperature=1.47,standardize=3",
-    ]  # fmt: skip
-    assert main(common) == 0
+    train_study(problem, problem.space.masks(), ["dqn", "ppo"], study, seeds=(0,),
+                episodes=20, problem_name="gridworld")  # fmt: skip
     for name in ("ingolstadt7", "cologne8"):
         shutil.copytree(study, tmp_path / name)
-    out = tmp_path / "judgment.json"
-    import contextlib
-    import io
-
     buffer = io.StringIO()
     with contextlib.redirect_stdout(buffer):
         code = main([
-            *common, "--no-train", "--transfer", str(tmp_path / "ingolstadt7"),
-            "--transfer", str(tmp_path / "cologne8"), "--oneshot", "200:1:3", "--json",
+            "validate", "gridworld", "--algo", "dqn", "--algo", "ppo", "--seeds", "1",
+            "--episodes", "20", "--last", "4", "--run-dir", str(study), "--no-train",
+            "--policies", "34", "--rollouts", "1", "--relevance-episodes", "5",
+            "--no-store", "-q", "--json",
+            "--family", "policy=softmax,temperature=50",
+            "--family", "policy=softmax,temperature=1.47,standardize=3",
+            "--transfer", str(tmp_path / "ingolstadt7"),
+            "--transfer", str(tmp_path / "cologne8"), "--oneshot", "20:1:3",
         ])  # fmt: skip
     assert code == 0
-    out.write_text(buffer.getvalue())
-    report = json.loads(out.read_text())
+    report = json.loads(buffer.getvalue())
     names = {(r["learner"], r["scorer"]) for r in report["scorers"]}
     for a in predictions.LEARNERS:
         other = "ppo" if a == "dqn" else "dqn"
@@ -322,5 +322,7 @@ def test_the_scorer_names_are_those_validate_writes(tmp_path):
             predictions.SHORT, predictions.ONESHOT, predictions.FINALISTS,
             "relevance", f"trained[{other}]",
         ):  # fmt: skip
-            assert (a, scorer.format(a=a)) in names, (a, scorer)
+            # (E=20 here, for time: the protocol's E=200 is only a number in it)
+            name = scorer.format(a=a).replace("E=200,", "E=20,")
+            assert (a, name) in names, (a, name)
     assert predictions.TAIL in report["scores"]

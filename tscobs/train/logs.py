@@ -149,8 +149,9 @@ def check_training_config(
     Raises:
         RunError: naming the run and the first entry that differs.
     """
-    theirs = training_config(recorded) if isinstance(recorded, Mapping) else recorded
-    ours = training_config(config)
+    if not isinstance(recorded, Mapping):
+        raise RunError(f"{str(where)!r} records no problem configuration")
+    theirs, ours = training_config(recorded), training_config(config)
     if theirs != ours:
         key, a, b = first_difference("config", theirs, ours)
         raise RunError(
