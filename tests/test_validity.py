@@ -272,6 +272,7 @@ def test_a_part_way_seed_without_checkpoint_is_moved_aside_and_trained_again(tmp
     assert (folder / "seed-1" / "log.csv").read_text() == untouched
 
 
+@pytest.mark.slow
 def test_a_truth_read_without_training_must_be_this_studys(capsys, tmp_path):
     # validate --no-train used to read any run folder's logs as the truth: another
     # problem's runs, or longer runs read as their first episodes. Now each is

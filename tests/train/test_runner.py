@@ -191,6 +191,7 @@ def test_a_committed_log_without_checkpoint_is_kept(grid, tmp_path):
     assert len(pd.read_csv(folder / "seed-1" / "log.csv")) == 2
 
 
+@pytest.mark.slow
 def test_settings_are_written_whole_and_a_failed_write_keeps_the_old_ones(
     grid, tmp_path, monkeypatch, capsys
 ):
