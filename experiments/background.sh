@@ -33,9 +33,9 @@ start() {  # start NAME NICE COMMAND...: unless a job with that command line run
 
 if [[ $what == truth || $what == all ]]; then
     # 1. The validity studies' ground truth, one process per core. The ingolstadt7,
-    #    cologne8 and Paddle truths are complete; what is left is the third map,
-    #    grid4x4, judged blind (issue 27: nobody reads it before
-    #    docs/validity_protocol.md is committed).
+    #    cologne8, Paddle and (session 15) grid4x4 truths are complete, so this only
+    #    resumes a grid4x4 seed that a stop cut short; grid4x4 is judged blind
+    #    (issue 27: nobody reads it before experiments/judge_grid4x4.sh).
     for i in 1 2; do
         if (( $(pgrep -fc "validity_train.py grid4x4" || true) < 2 )); then
             nohup nice -n 15 $PY experiments/validity_train.py grid4x4 \
