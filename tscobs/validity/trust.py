@@ -65,7 +65,8 @@ TRUST: dict[tuple[str, str, str | None], dict[str, Any]] = {
         "regret": ["1,072 %", "2,353 %"],
         "cost_share": None,
         "warning": "on traffic the random-policy tail does not predict trained "
-        "agents (it is anti-correlated with IPPO); use it to reproduce the paper, "
+        "agents (it is anti-correlated with IPPO), and standardized inputs "
+        "(-o standardize) do not change that; use it to reproduce the paper, "
         "not to choose sensors",
     },
     ("gridworld", "tail", None): {
