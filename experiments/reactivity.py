@@ -12,7 +12,14 @@ random controller meets), the family's policies 0-49 (seed 0):
 and, against the committed tail means (the store, replayed), the Spearman
 correlation of the tail with each, with a bootstrap interval over masks.
 
+``--persistence`` instead measures how slowly each feature group changes over the
+pilot: per group, the mean over signals and non-constant inputs of the lag-1
+autocorrelation of the inputs a random policy sees (1: the input stays as it was
+from one decision to the next), with a bootstrap interval over signals. A policy
+that reacts to a persistent input repeats its choice.
+
 usage: python experiments/reactivity.py MAP FAMILY [--policies P] [--json]
+       python experiments/reactivity.py MAP FAMILY --persistence [--json]
        FAMILY: softmax50 (drq_norm, T = 50; runs/MAP_softmax50.sqlite) or
                standardized (the protocol's rule; runs/MAP_standardized.sqlite)
 """
@@ -83,6 +90,35 @@ def reactivity(name: str, family: str) -> dict[str, dict[str, float]]:
     return out
 
 
+def persistence(name: str, family: str) -> dict[str, list[float]]:
+    """Per group: lag-1 autocorrelation of its inputs, [mean, 95 % CI over signals]."""
+    problem = make_problem(name, _options(name, family))
+    pilot = problem.pilot_observations(PILOT)
+    s = problem.standardizer
+    env = problem.env
+    agents = list(env.possible_agents)
+    per_signal: dict[str, list[float]] = {g: [] for g in problem.space.groups}
+    for i, agent in enumerate(agents):
+        x = pilot[i] if s is None else s.apply(i, pilot[i])
+        for g in problem.space.groups:
+            rs = []
+            for j in env.layout(agent)[g]:
+                a, b = x[:-1, j], x[1:, j]
+                if np.ptp(a) > 0 and np.ptp(b) > 0:
+                    rs.append(float(np.corrcoef(a, b)[0, 1]))
+            if rs:
+                per_signal[g].append(float(np.mean(rs)))
+    env.close()
+    rng = np.random.default_rng(0)
+    out = {}
+    for g, v in per_signal.items():
+        arr = np.array(v)
+        boot = [np.mean(arr[rng.integers(0, len(arr), len(arr))]) for _ in range(2000)]
+        low, high = np.quantile(boot, [0.025, 0.975])
+        out[g] = [float(arr.mean()), float(low), float(high)]
+    return out
+
+
 def tails(name: str, family: str, policies: int) -> dict[str, float]:
     """Each mask's tail mean, replayed from the committed store."""
     from tscobs.evaluation import evaluate_many
@@ -118,7 +154,20 @@ def main() -> None:
     parser.add_argument(
         "--no-tail", action="store_true", help="reactivity only (no store needed)"
     )
+    parser.add_argument(
+        "--persistence", action="store_true",
+        help="lag-1 autocorrelation of each group's inputs over the pilot",
+    )  # fmt: skip
     args = parser.parse_args()
+    if args.persistence:
+        found = persistence(args.map, args.family)
+        if args.json:
+            print(json.dumps({"map": args.map, "family": args.family,
+                              "lag1_autocorrelation": found}, indent=1))  # fmt: skip
+            return
+        for g, (r, low, high) in found.items():
+            print(f"{g:10s} lag-1 autocorrelation {r:+.3f} [{low:+.3f}, {high:+.3f}]")
+        return
     react = reactivity(args.map, args.family)
     if args.no_tail:
         for b, r in sorted(react.items()):
