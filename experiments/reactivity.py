@@ -51,18 +51,30 @@ def _options(name: str, family: str) -> dict[str, Any]:
     }
 
 
-def reactivity(name: str, family: str) -> dict[str, dict[str, float]]:
-    """Per mask (bits): mean entropy share and expected switches per hour."""
+def _pilot_inputs(name: str, family: str) -> tuple[Any, list[np.ndarray]]:
+    """The problem, and per signal the pilot's observations as its policies see them."""
     problem = make_problem(name, _options(name, family))
     pilot = problem.pilot_observations(PILOT)
     s = problem.standardizer
+    return problem, [x if s is None else s.apply(i, x) for i, x in enumerate(pilot)]
+
+
+def _bootstrap(stat: Any, n: int, rng: np.random.Generator) -> tuple[float, float]:
+    """95 % interval of ``stat(rows)`` over 2,000 resamples of n rows (None: skip)."""
+    found = [stat(rng.integers(0, n, n)) for _ in range(2000)]
+    low, high = np.quantile([f for f in found if f is not None], [0.025, 0.975])
+    return float(low), float(high)
+
+
+def reactivity(name: str, family: str) -> dict[str, dict[str, float]]:
+    """Per mask (bits): mean entropy share and expected switches per hour."""
+    problem, inputs = _pilot_inputs(name, family)
     env = problem.env
-    agents = list(env.possible_agents)
     out = {}
     for mask in problem.space.masks():
         entropies, switches = [], []
-        for i, agent in enumerate(agents):
-            x = pilot[i] if s is None else s.apply(i, pilot[i])
+        for i, agent in enumerate(env.possible_agents):
+            x = inputs[i]
             keep = np.array(
                 sorted(j for g in mask.groups for j in env.layout(agent)[g]),
                 dtype=np.intp,
@@ -92,14 +104,10 @@ def reactivity(name: str, family: str) -> dict[str, dict[str, float]]:
 
 def persistence(name: str, family: str) -> dict[str, list[float]]:
     """Per group: lag-1 autocorrelation of its inputs, [mean, 95 % CI over signals]."""
-    problem = make_problem(name, _options(name, family))
-    pilot = problem.pilot_observations(PILOT)
-    s = problem.standardizer
+    problem, inputs = _pilot_inputs(name, family)
     env = problem.env
-    agents = list(env.possible_agents)
     per_signal: dict[str, list[float]] = {g: [] for g in problem.space.groups}
-    for i, agent in enumerate(agents):
-        x = pilot[i] if s is None else s.apply(i, pilot[i])
+    for agent, x in zip(env.possible_agents, inputs, strict=True):
         for g in problem.space.groups:
             rs = []
             for j in env.layout(agent)[g]:
@@ -113,9 +121,8 @@ def persistence(name: str, family: str) -> dict[str, list[float]]:
     out = {}
     for g, v in per_signal.items():
         arr = np.array(v)
-        boot = [np.mean(arr[rng.integers(0, len(arr), len(arr))]) for _ in range(2000)]
-        low, high = np.quantile(boot, [0.025, 0.975])
-        out[g] = [float(arr.mean()), float(low), float(high)]
+        mean = lambda pick, arr=arr: float(arr[pick].mean())  # noqa: E731
+        out[g] = [float(arr.mean()), *_bootstrap(mean, len(arr), rng)]
     return out
 
 
@@ -134,15 +141,13 @@ def tails(name: str, family: str, policies: int) -> dict[str, float]:
 
 
 def spearman_ci(a: np.ndarray, b: np.ndarray, seed: int = 0) -> list[float]:
+    def rho(pick: np.ndarray) -> float | None:
+        if not (np.ptp(a[pick]) and np.ptp(b[pick])):
+            return None
+        return float(sps.spearmanr(a[pick], b[pick]).statistic)
+
     rng = np.random.default_rng(seed)
-    rho = float(sps.spearmanr(a, b).statistic)
-    boot = []
-    for _ in range(2000):
-        pick = rng.integers(0, len(a), len(a))
-        if np.ptp(a[pick]) and np.ptp(b[pick]):
-            boot.append(sps.spearmanr(a[pick], b[pick]).statistic)
-    low, high = np.quantile(boot, [0.025, 0.975])
-    return [rho, float(low), float(high)]
+    return [float(sps.spearmanr(a, b).statistic), *_bootstrap(rho, len(a), rng)]
 
 
 def main() -> None:
