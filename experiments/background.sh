@@ -73,6 +73,13 @@ if [[ $what == standardized || $what == all ]]; then
     #     docs/validity_protocol.md, scorer 2): 50 softmax policies per mask at the
     #     half-entropy temperature, cut, one map after the other, into the
     #     committed stores. Judged by the same command with --executor stored.
+    #     STANDARDIZED_WORKERS=2 runs it on both cores once grid4x4's scores are
+    #     done (the executor does not change the numbers).
+    if [[ -n ${STANDARDIZED_WORKERS:-} ]]; then
+        STANDARDIZED_EXECUTOR="--executor process --workers $STANDARDIZED_WORKERS"
+    else
+        STANDARDIZED_EXECUTOR="--executor serial"
+    fi
     if pgrep -f "ingolstadt7:1.37 cologne8:0.850" > /dev/null; then
         echo "already running: standardized"
     else
@@ -84,7 +91,7 @@ if [[ $what == standardized || $what == all ]]; then
                     --relevance-episodes 0 \
                     --family policy=softmax,temperature=$t,standardize=3 \
                     --policies 50 --rollouts 1 --db runs/${map}_standardized.sqlite \
-                    --cut --executor serial --batch-size 5 -q --json \
+                    --cut '"$STANDARDIZED_EXECUTOR"' --batch-size 5 -q --json \
                     > "'"$LOGS"'/standardized_$map.json" || exit 1
             done' >> "$LOGS/standardized.log" 2>&1 &
         echo "started standardized (log $LOGS/standardized.log)"
