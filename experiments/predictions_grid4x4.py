@@ -327,6 +327,12 @@ def _share(x: float) -> str:
     return f"{100 * x:,.0f} %" if abs(x) >= 1 else f"{100 * x:.1f} %"
 
 
+def _span(values: Sequence[float], show: Callable[[float], str]) -> str:
+    """Sorted values as "low-high", or one value where both ends show alike."""
+    low, high = show(values[0]), show(values[-1])
+    return low if low == high else f"{low}-{high}"
+
+
 def table_rows(
     study: Mapping[str, Any],
     standardized: Mapping[str, Any] | None,
@@ -353,10 +359,9 @@ def table_rows(
         seconds = sorted(h["regret"] for h in rows)
         shares = sorted(h["regret_share"] for h in rows)
         costs = sorted(h["cost"] for h in rows)
-        spread = f"{_share(shares[0])}-{_share(shares[-1])}"
         return (
-            f"{_seconds(seconds[0])}-{_seconds(seconds[-1])} ({spread}), "
-            f"{costs[0]:.2f}-{costs[-1]:.2f}"
+            f"{_span(seconds, _seconds)} ({_span(shares, _share)}), "
+            f"{_span(costs, lambda c: f'{c:.2f}')}"
         )
 
     def oneshot(a: str) -> str:
@@ -398,16 +403,30 @@ def scorer_table(studies: Sequence[Mapping[str, Any] | None]) -> list[str]:
         "| climb (rank) | cost |",
         "|---|---|---|---|---|---|---|",
     ]
+    names = {
+        t["bits"]: t["mask"]
+        for study in studies
+        for t in (study or {}).get("truth", [])
+    }
     for learner in LEARNERS:
+        seen: set[str] = set()
         for study in studies:
             for r in (study or {}).get("scorers", []):
-                if r["learner"] != learner:
+                # A scorer both judgments ran (short training, groups, the other
+                # learner) is the same row twice: shown once.
+                if r["learner"] != learner or r["scorer"] in seen:
                     continue
+                seen.add(r["scorer"])
                 rho = r["spearman"]
-                climb = f"{r['climb']} ({r['climb_rank']})" if r["climb"] else ""
+                top = names.get(r["top"], r["top"])
+                climb = (
+                    f"{names.get(r['climb'], r['climb'])} ({r['climb_rank']})"
+                    if r["climb"]
+                    else ""
+                )
                 lines.append(
                     f"| {learner} | {r['scorer']} | {rho[0]:+.2f} [{rho[1]:+.2f}, "
-                    f"{rho[2]:+.2f}] | {r['kendall'][0]:+.2f} | {r['top']} "
+                    f"{rho[2]:+.2f}] | {r['kendall'][0]:+.2f} | {top} "
                     f"({_seconds(r['regret'])}, {_share(r['regret_share'])}) | "
                     f"{climb} | {r['cost_ratio']:.3f} |"
                 )

@@ -103,7 +103,24 @@ def test_the_scorer_table_has_a_row_per_learner_and_scorer_judged():
     lines = predictions.scorer_table([study, None])
     assert len(lines) == 2 + 2  # header, rule, the tail for each learner
     assert lines[2].startswith(f"| dqn | {predictions.TAIL} | -0.10 [-0.50, +0.20] |")
+    assert "| speed (0 s, 50.0 %) |" in lines[2]  # the top mask by name
     assert lines[3].startswith("| ppo |")
+    # a scorer that two judgments both ran is one row, not two
+    assert predictions.scorer_table([study, study]) == lines
+
+
+def test_a_halving_cell_shows_one_value_where_its_schedules_agree():
+    study = _study(lambda masks: {m: 1.0 for m in masks})
+    halving = [
+        {"learner": a, "halvings": [
+            {"regret": r, "regret_share": r / 50, "cost": c}
+            for r, c in ((0.0, 0.139), (0.0, 0.245), (x, 0.232))]}
+        for a, x in (("dqn", 1.72), ("ppo", 0.0))
+    ]  # fmt: skip
+    rows = predictions.table_rows(study, None, halving, "grid4x4")
+    cells = [[c.strip() for c in row.split("|")[1:-1]] for row in rows]
+    assert cells[0][6] == "0 s-1.72 s (0.0 %-3.4 %), 0.14-0.24"
+    assert cells[1][6] == "0 s (0.0 %), 0.14-0.24"
 
 
 # -- every rule, held and missed at its boundary -------------------------------------
