@@ -91,5 +91,5 @@ def test_the_default_on_traffic_is_the_one_training_with_dqn(capsys, tmp_path):
     about = report["scorer_choice"]
     assert about["scorer"] == "oneshot" and about["algo"] == "dqn"
     assert "default on traffic" in about["chosen_by"]
-    assert about["trust"]["spearman"] == [0.69, 0.67]
+    assert about["trust"]["spearman"] == [0.69, 0.67, 0.63]
     assert report["episodes"] == 2 and report["best"] in ("phase", "phase+wait")

@@ -21,48 +21,51 @@ DEFAULT_SCORER: dict[str, tuple[str, str | None]] = {
 """The scorer (and learner) ``search`` uses when none is named. Elsewhere: ``train``
 with DQN, the one scorer that chose well on every kind of problem studied."""
 
-_TRAFFIC = "ingolstadt7 and cologne8 (held out)"
+_STUDIES = ("ingolstadt7", "cologne8 (held out)", "grid4x4 (judged blind)")
+_TRAFFIC = "ingolstadt7, cologne8 (held out) and grid4x4 (judged blind)"
+_IDQN = [f"{study}, IDQN" for study in _STUDIES]
+_IPPO = [f"{study}, IPPO" for study in _STUDIES]
 
 TRUST: dict[tuple[str, str, str | None], dict[str, Any]] = {
     ("traffic", "oneshot", "dqn"): {
         "studies": _TRAFFIC,
-        "rows": ["ingolstadt7, IDQN", "cologne8 (held out), IDQN"],
-        "spearman": [0.69, 0.67],
-        "regret": ["2.3 %", "7.6 %"],
+        "rows": _IDQN,
+        "spearman": [0.69, 0.67, 0.63],
+        "regret": ["2.3 %", "7.6 %", "4.5 %"],
         "cost_share": 0.048,
         "settings": "one shared training of 200 episodes, 1 greedy episode per "
         "mask, then halving of the 3 best",
     },
     ("traffic", "oneshot", "ppo"): {
         "studies": _TRAFFIC,
-        "rows": ["ingolstadt7, IPPO", "cologne8 (held out), IPPO"],
-        "spearman": [0.86, 0.86],
-        "regret": ["4.7 %", "1.3 %"],
+        "rows": _IPPO,
+        "spearman": [0.86, 0.86, 0.75],
+        "regret": ["4.7 %", "1.3 %", "3.4 %"],
         "cost_share": 0.048,
         "settings": "one shared training of 200 episodes, 1 greedy episode per "
         "mask, then halving of the 3 best",
     },
     ("traffic", "train", "dqn"): {
         "studies": _TRAFFIC,
-        "rows": ["ingolstadt7, IDQN", "cologne8 (held out), IDQN"],
-        "spearman": [0.79, 0.91],
-        "regret": ["0-2.3 %", "0 %"],
+        "rows": _IDQN,
+        "spearman": [0.79, 0.91, 0.96],
+        "regret": ["0-2.3 %", "0 %", "3.1-4.5 %"],
         "cost_share": "0.14-0.24",
         "settings": "successive halving from 11 episodes, eta 3, 2 seeds",
     },
     ("traffic", "train", "ppo"): {
         "studies": _TRAFFIC,
-        "rows": ["ingolstadt7, IPPO", "cologne8 (held out), IPPO"],
-        "spearman": [0.82, 0.68],
-        "regret": ["0.3-5.2 %", "0-6.5 %"],
+        "rows": _IPPO,
+        "spearman": [0.82, 0.68, 0.75],
+        "regret": ["0.3-5.2 %", "0-6.5 %", "0 %"],
         "cost_share": "0.14-0.24",
         "settings": "successive halving from 11 episodes, eta 3, 2 seeds",
     },
     ("traffic", "tail", None): {
         "studies": _TRAFFIC,
-        "rows": ["ingolstadt7, IDQN", "cologne8 (held out), IDQN"],
-        "spearman": [-0.30, -0.03],
-        "regret": ["1,072 %", "2,353 %"],
+        "rows": _IDQN,
+        "spearman": [-0.30, -0.03, -0.32],
+        "regret": ["1,072 %", "2,353 %", "4,314 %"],
         "cost_share": None,
         "warning": "on traffic the random-policy tail does not predict trained "
         "agents (it is anti-correlated with IPPO), and standardized inputs "
