@@ -24,7 +24,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
+from tscobs.features import FeatureSpace
+from tscobs.validity.runs import ground_truth
 
 GROUPS = ("phase", "approach", "wait", "queue", "speed")
 STUDIES = ("ingolstadt7", "cologne8", "grid4x4")
@@ -32,28 +33,20 @@ LEARNERS = ("dqn", "ppo")
 EPISODES, LAST = 100, 10
 
 
-def mask_name(bits: str) -> str:
-    """A 5-bit folder suffix as group names (RESCO's order)."""
-    return "+".join(g for g, b in zip(GROUPS, bits, strict=True) if b == "1")
+SPACE = FeatureSpace(GROUPS)
 
 
 def truth(study: Path, algo: str) -> dict[str, float]:
-    """Per mask (bits): the mean over seeds of each seed's last-10-episode waiting time.
+    """Per mask (bits): docs/validity.md's truth, ``tscobs.validity.runs.ground_truth``.
 
     A seed with fewer than 100 episodes is not trained yet; a mask without a trained
     seed is left out.
     """
-    out = {}
-    for run in sorted(study.glob(f"{algo}-?????")):
-        seeds = []
-        for log in sorted(run.glob("seed-*/log.csv")):
-            frame = pd.read_csv(log, usecols=["episode", "waiting_time"])
-            if len(frame) >= EPISODES:
-                last = frame["waiting_time"].iloc[EPISODES - LAST : EPISODES]
-                seeds.append(last.mean())
-        if seeds:
-            out[run.name.split("-", 1)[1]] = float(sum(seeds) / len(seeds))
-    return out
+    found = ground_truth(
+        study, algo, [m for m in SPACE.masks() if not m.is_empty],
+        metric="waiting_time", episodes=EPISODES, last=LAST,
+    )  # fmt: skip
+    return {m.bitstring: t.mean for m, t in found.items()}
 
 
 def across(studies: list[Path]) -> dict[str, Any]:
@@ -77,7 +70,7 @@ def across(studies: list[Path]) -> dict[str, Any]:
         worst = {a: max(behind[a][m].values()) for a in LEARNERS}
         rows.append(
             {
-                "mask": mask_name(m),
+                "mask": str(SPACE.mask(m)),
                 "bits": m,
                 "groups": m.count("1"),
                 "behind": {a: behind[a][m] for a in LEARNERS},
