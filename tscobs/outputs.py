@@ -15,7 +15,14 @@ from types import TracebackType
 
 from tscobs.errors import OutputError, TscobsError
 
-__all__ = ["Outputs", "check_writable", "refuse_overwrite", "same_file"]
+__all__ = [
+    "JOURNALS",
+    "Outputs",
+    "check_writable",
+    "journal_files",
+    "refuse_overwrite",
+    "same_file",
+]
 
 
 def check_writable(path: str | os.PathLike[str]) -> Path:
@@ -45,6 +52,37 @@ def same_file(a: str | os.PathLike[str], b: str | os.PathLike[str]) -> bool:
         return False
 
 
+JOURNALS = ("-wal", "-shm", "-journal")
+"""The files SQLite keeps beside a database: they hold committed data too."""
+
+_SQLITE_HEADER = b"SQLite format 3\x00"
+
+
+def _is_store(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` is an SQLite database, or nothing yet (a store to create).
+
+    An input that does not exist yet is one a command creates (a result store); a
+    file that exists counts when it begins with SQLite's header.
+    """
+    try:
+        with open(path, "rb") as file:
+            return file.read(len(_SQLITE_HEADER)) == _SQLITE_HEADER
+    except FileNotFoundError:
+        return True
+    except OSError:
+        return False
+
+
+def journal_files(path: str | os.PathLike[str]) -> list[Path]:
+    """The journal files SQLite keeps for the database ``path``.
+
+    SQLite names them after the database's real path (a symbolic link to a store
+    keeps its journals beside the file it points to), so both spellings count.
+    """
+    names = {os.fspath(path), os.path.realpath(path)}
+    return [Path(name + suffix) for name in sorted(names) for suffix in JOURNALS]
+
+
 def _inside(path: Path, folder: Path) -> bool:
     real, top = Path(os.path.realpath(path)), Path(os.path.realpath(folder))
     return real == top or top in real.parents
@@ -64,7 +102,9 @@ def refuse_overwrite(
             no output may lie inside one.
 
     Symbolic and hard links count: a path that resolves to an input, or shares its
-    inode, is that input.
+    inode, is that input. A store's journal files (``-wal``, ``-shm``,
+    ``-journal``) are the store: a committed transaction may still lie in its
+    ``-wal``, so replacing it would lose the transaction.
 
     Raises:
         OutputError: naming the output, the input, and what to do instead.
@@ -77,6 +117,14 @@ def refuse_overwrite(
                     f"{flag} {str(path)!r} is {other} {str(source)!r}, which this "
                     "command reads; writing it would destroy it: give another path"
                 )
+            if source is not None and _is_store(source):
+                for journal in journal_files(source):
+                    if same_file(path, journal):
+                        raise OutputError(
+                            f"{flag} {str(path)!r} is a journal file of {other} "
+                            f"{str(source)!r}, which holds part of its data; writing "
+                            "it would destroy the store: give another path"
+                        )
         for other, folder in (folders or {}).items():
             if folder is not None and _inside(path, Path(folder)):
                 raise OutputError(
