@@ -219,6 +219,26 @@ def test_report_on_damaged_inputs_is_one_line(capsys, tmp_path, store):
     assert not (tmp_path / "r.html").exists()
 
 
+@pytest.mark.parametrize(
+    "column, value",
+    [("settings", "[1, 2]"), ("result", "7"), ("settings", '{"seed": "one"}')],
+)
+def test_a_search_record_of_the_wrong_json_type_is_one_line(
+    capsys, tmp_path, store, column, value
+):
+    # Valid JSON of the wrong type gave an AttributeError traceback (issue 44, 2).
+    code, _, err = run(capsys, "search", "gridworld", "--policies", "40",
+                       "--rollouts", "1", "--db", str(store), "-q")  # fmt: skip
+    assert code == 0, err
+    with sqlite3.connect(store) as db:
+        db.execute(f"UPDATE searches SET {column} = ?", (value,))
+    before = store.read_bytes()
+    one_line(*run(capsys, "report", "--db", str(store), "--out",
+                  str(tmp_path / "r.html")), "is damaged")  # fmt: skip
+    assert not (tmp_path / "r.html").exists()
+    assert store.read_bytes() == before
+
+
 def test_a_stored_return_that_is_not_a_number_is_one_line(capsys, store):
     with sqlite3.connect(store) as db:
         db.execute("UPDATE rollouts SET return = 'lots' WHERE policy = 3")

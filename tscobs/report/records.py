@@ -32,7 +32,12 @@ def recorded_searches(db: PathLike) -> list[RecordedSearch]:
 
 
 def pick(db: PathLike, number: int | None) -> RecordedSearch:
-    """The recorded search ``number`` of the store ``db`` (``None``: the last)."""
+    """The recorded search ``number`` of the store ``db`` (``None``: the last).
+
+    Raises:
+        StoreError: no recorded search, or the chosen one's record is damaged.
+        SettingsError: no search ``number``.
+    """
     found, where = recorded_searches(db), os.fspath(db)
     if not found:
         raise StoreError(f"{where} holds no recorded search (tscobs search records)")
@@ -40,7 +45,51 @@ def pick(db: PathLike, number: int | None) -> RecordedSearch:
     if not chosen:
         ids = ", ".join(str(s.id) for s in found)
         raise SettingsError(f"{where} has no search {number}; its searches: {ids}")
+    _check_settings(chosen[-1], where)
     return chosen[-1]
+
+
+_NEEDED: dict[str, tuple[type, ...]] = {
+    "seed": (int,),
+    "n_policies": (int,),
+    "n_rollouts": (int,),
+    "tail": (int, float),
+    "alpha": (int, float),
+    "starts": (list,),
+}
+"""The settings a replay needs, and the JSON types each may have."""
+
+_OPTIONAL: dict[str, tuple[type, ...]] = {
+    "test": (str,),
+    "correction": (str,),
+    "design": (str,),
+    "batch": (int,),
+    "futility": (int, float),
+}
+
+
+def _check_settings(record: RecordedSearch, where: str) -> None:
+    """Refuse a record whose settings lack what a replay needs, or hold another type.
+
+    Valid JSON of the wrong shape (``{}``, ``{"seed": "abc"}``) is as damaged as
+    JSON that does not parse: one line, as :meth:`Store.searches` gives for that.
+    """
+    s = record.settings
+    wrong = [
+        key
+        for key, types in (*_NEEDED.items(), *_OPTIONAL.items())
+        if (key in _NEEDED or key in s)
+        and (
+            not isinstance(s.get(key), types)
+            or isinstance(s.get(key), bool)
+            or (key == "starts" and not all(isinstance(m, str) for m in s[key]))
+        )
+    ]
+    if wrong:
+        raise StoreError(
+            f"{where}: recorded search {record.id} is damaged (its settings lack or "
+            f"mistype {', '.join(wrong)}); give another --search"
+        )
 
 
 def rebuild(record: RecordedSearch) -> Problem:

@@ -326,7 +326,8 @@ class Store:
         """The recorded searches, oldest first, each with its experiment and recipe.
 
         Raises:
-            StoreError: a search whose record is not valid JSON.
+            StoreError: a search whose record is not valid JSON, or not JSON
+                objects.
         """
         tables = {r[0] for r in self._db.execute("SELECT name FROM sqlite_master")}
         recipe = "r.recipe" if "recipes" in tables else "NULL"
@@ -348,6 +349,14 @@ class Store:
                     f"{self.path}: recorded search {i} is damaged (its settings, "
                     "result or experiment are not valid JSON); give another --search"
                 ) from None
+            if not all(isinstance(v, dict) for v in (s, r, c)) or not isinstance(
+                made, dict | None
+            ):
+                # Valid JSON of another type ('[1,2]', '7'): as damaged as bad JSON.
+                raise StoreError(
+                    f"{self.path}: recorded search {i} is damaged (its settings, "
+                    "result or experiment are not JSON objects); give another --search"
+                )
             found.append(
                 RecordedSearch(int(i), fp, str(created), s, r, name or "", c, made)
             )
