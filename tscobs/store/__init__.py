@@ -127,6 +127,47 @@ class RecordedSearch:
     recipe: dict[str, Any] | None = None
 
 
+def _metrics(extra: str | None) -> dict[str, float]:
+    """A rollout's stored metrics (JSON of name -> number); raises if they are not."""
+    found = json.loads(extra) if extra else {}
+    return {str(name): float(m) for name, m in found.items()}
+
+
+def _damaged(path: Path, mask: str, policy: int, rollout: int, ret: object) -> str:
+    return (
+        f"{path} is damaged: the stored rollout of mask {mask} (policy {policy}, "
+        f"rollout {rollout}) holds {ret!r}, not a number; give another --db path"
+    )
+
+
+# Rows load() cannot read: a return that is not a number, or metrics that may not be
+# JSON of numbers (checked again in Python, which, unlike SQLite, reads NaN).
+_SUSPECT_ROWS = """
+SELECT mask, policy, rollout, return, metrics FROM rollouts
+WHERE typeof(return) NOT IN ('real', 'integer') OR (metrics IS NOT NULL AND CASE
+    WHEN json_valid(metrics) THEN json_type(metrics) != 'object' OR EXISTS (
+        SELECT 1 FROM json_each(rollouts.metrics) WHERE type NOT IN ('real', 'integer'))
+    ELSE 1 END)
+"""
+
+
+def _audit(path: Path, db: sqlite3.Connection) -> str | None:
+    """Why a store's rows cannot be read (the first damaged rollout), or None.
+
+    Run before a writer's first write, so a damaged store is refused as it was.
+    """
+    tables = {r[0] for r in db.execute("SELECT name FROM sqlite_master")}
+    if "rollouts" not in tables:
+        return None
+    for mask, policy, rollout, ret, extra in db.execute(_SUSPECT_ROWS):
+        try:
+            float(ret)
+            _metrics(extra)
+        except (TypeError, ValueError, AttributeError):
+            return _damaged(path, mask, policy, rollout, ret)
+    return None
+
+
 def cache_dir() -> Path:
     """Where the default stores live: ``~/.cache/tscobs``."""
     return Path.home() / ".cache" / "tscobs"
@@ -177,6 +218,7 @@ class Store:
             APPLICATION_ID,
             optional=ADDED_TABLES,
             readonly=self.readonly,
+            audit=lambda db: _audit(self.path, db),
         )
         self._db = self._file.open()
 
@@ -253,18 +295,15 @@ class Store:
         )
         for policy, rollout, ret, extra in rows:
             try:
-                value = float(ret)
-                found = json.loads(extra).items() if extra else ()
-                for name, m in found:
-                    metrics.setdefault(name, np.full((n_policies, n_rollouts), np.nan))[
-                        policy, rollout
-                    ] = float(m)
+                value, found = float(ret), _metrics(extra)
             except (TypeError, ValueError, AttributeError):
                 raise StoreError(
-                    f"{self.path} is damaged: the stored rollout of mask {mask} "
-                    f"(policy {policy}, rollout {rollout}) holds {ret!r}, not a "
-                    "number; give another --db path"
+                    _damaged(self.path, mask, policy, rollout, ret)
                 ) from None
+            for name, m in found.items():
+                metrics.setdefault(name, np.full((n_policies, n_rollouts), np.nan))[
+                    policy, rollout
+                ] = m
             returns[policy, rollout] = value
         return returns, metrics
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import random
 import sqlite3
 import time
-from collections.abc import Set
+from collections.abc import Callable, Set
 from contextlib import suppress
 from functools import cache
 from pathlib import Path
@@ -133,6 +133,10 @@ class StoreFile:
         optional: tables a store of an earlier version may lack: opening it does
             not add them (the store adds each where it first writes to it).
         readonly: open to read only: nothing is created or changed.
+        audit: for a writer, a check of what the file holds (read-only, before the
+            first write): the one-line reason it is damaged, or None. SQLite's own
+            check passes a file whose rows hold what the store cannot read (a return
+            of ``'abc'``); found only later, the file would already be changed.
     """
 
     def __init__(
@@ -144,6 +148,7 @@ class StoreFile:
         *,
         optional: Set[str] = frozenset(),
         readonly: bool = False,
+        audit: Callable[[sqlite3.Connection], str | None] | None = None,
     ) -> None:
         self.path = path
         self.schema = schema
@@ -151,6 +156,7 @@ class StoreFile:
         self.application_id = application_id
         self.optional = frozenset(optional)
         self.readonly = readonly
+        self.audit = audit
 
     def open(self) -> sqlite3.Connection:
         """The connection to the file, once it is known to be (or to become) a store.
@@ -311,6 +317,9 @@ class StoreFile:
                     f"{self.path} is damaged ({lines[0].strip()}{more}) and was "
                     "left as it is; give another --db path"
                 )
+            damage = None if self.readonly or not self.audit else self.audit(db)
+            if damage is not None:
+                raise StoreError(damage)
             return to_write
         finally:
             db.close()

@@ -1,0 +1,80 @@
+"""Nothing is written before a refusal, and no typo sizes endless work (issue 44).
+
+Each case was found by a probe against main: the command refused in one line, or ran
+for minutes, but had already changed a file (a store's bytes, a run folder's settings)
+or left a folder behind.
+"""
+
+from __future__ import annotations
+
+import sqlite3
+from pathlib import Path
+
+import pytest
+
+from tscobs.cli import main
+
+
+def run(capsys, *args):
+    code = main([str(a) for a in args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line(code, out, err, *words):
+    assert code == 2 and out == "" and err.count("\n") == 1, (code, out, err)
+    assert "Traceback" not in err
+    for w in words:
+        assert w in err, err
+
+
+def files(folder: Path) -> dict[str, tuple[bytes, int]]:
+    """Every file under ``folder``: its bytes and modification time (ns)."""
+    return {
+        str(p.relative_to(folder)): (p.read_bytes(), p.stat().st_mtime_ns)
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
+
+
+EVALUATE = ["evaluate", "gridworld", "--mask", "x+y", "--policies", "60",
+            "--rollouts", "2", "-q"]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("column", "value"),
+    [("return", "abc"), ("metrics", "{bad"), ("metrics", '{"wait": "x"}')],
+)
+def test_a_store_with_a_damaged_rollout_is_refused_before_it_is_changed(
+    capsys, tmp_path, column, value
+):
+    db = tmp_path / "s.db"
+    assert main([*EVALUATE, "--db", str(db)]) == 0
+    with sqlite3.connect(db) as con:
+        con.execute("PRAGMA journal_mode=DELETE")
+        con.execute(
+            f"UPDATE rollouts SET {column}=? WHERE policy=3 AND rollout=1", (value,)
+        )
+    con.close()
+    capsys.readouterr()
+    before = files(tmp_path)
+    one_line(*run(capsys, *EVALUATE, "--db", db), "is damaged", "policy 3, rollout 1")
+    assert files(tmp_path) == before
+    with sqlite3.connect(db) as con:
+        assert con.execute("PRAGMA journal_mode").fetchone()[0] == "delete"
+    con.close()
+
+
+def test_a_store_with_nan_metrics_still_opens(tmp_path):
+    import numpy as np
+
+    from tscobs.store import Store
+
+    db = tmp_path / "s.db"
+    with Store(db) as s:
+        s.save(
+            "fp", "110", [0], [0], np.ones((1, 1)), {"wait": np.full((1, 1), np.nan)}
+        )
+    with Store(db) as s:
+        returns, metrics = s.load("fp", "110", 1, 1)
+    assert returns[0, 0] == 1.0 and metrics["wait"][0, 0] != metrics["wait"][0, 0]
