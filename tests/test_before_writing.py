@@ -78,3 +78,13 @@ def test_a_store_with_nan_metrics_still_opens(tmp_path):
     with Store(db) as s:
         returns, metrics = s.load("fp", "110", 1, 1)
     assert returns[0, 0] == 1.0 and metrics["wait"][0, 0] != metrics["wait"][0, 0]
+
+
+def test_an_unreachable_ray_cluster_leaves_the_run_folder_free(capsys, tmp_path):
+    pytest.importorskip("ray")
+    train = ["train", "gridworld", "--mask", "x+y", "-q", "--run-dir", tmp_path / "run"]
+    one_line(*run(capsys, *train, "--episodes", 2, "--executor", "ray", "--address",
+                  "127.0.0.1:1"), "cannot reach a Ray cluster")  # fmt: skip
+    assert list(tmp_path.iterdir()) == []
+    # The folder is not locked to the refused study: another trains there.
+    assert main([str(a) for a in train] + ["--episodes", "3"]) == 0

@@ -555,15 +555,7 @@ def run_seeds(
         reward,
     )
     known = check_study(folder, described)
-    folder.mkdir(parents=True, exist_ok=True)
-    all_seeds = sorted({*known, *(int(s) for s in seeds)})
-    write_settings(folder, {**described, "seeds": all_seeds})
-
-    def report(seed: int) -> Progress | None:
-        if progress is None:
-            return None
-        return lambda row: progress(seed, row)
-
+    from tscobs.executors import make_executor
     from tscobs.train.jobs import TrainJob, run_jobs
 
     jobs = [
@@ -585,12 +577,20 @@ def run_seeds(
         if progress is not None and row is not None:
             progress(job.seed, row)
 
-    run_jobs(
-        problem,
-        jobs,
-        executor=executor,
-        workers=workers,
-        address=address,
-        on_episode=on_episode,
+    if executor is None:
+        executor = "process" if workers > 1 and len(jobs) > 1 else "serial"
+    # The runner before the folder: a Ray cluster that cannot be reached (or started)
+    # is refused while the folder is as it was, not locked to this study.
+    own = isinstance(executor, str)
+    runner = (
+        make_executor(executor, workers=workers, address=address) if own else executor
     )
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        all_seeds = sorted({*known, *(int(s) for s in seeds)})
+        write_settings(folder, {**described, "seeds": all_seeds})
+        run_jobs(problem, jobs, executor=runner, workers=workers, on_episode=on_episode)
+    finally:
+        if own:
+            runner.close()
     return {int(s): pd.read_csv(folder / f"seed-{int(s)}" / "log.csv") for s in seeds}
