@@ -88,3 +88,17 @@ def test_an_unreachable_ray_cluster_leaves_the_run_folder_free(capsys, tmp_path)
     assert list(tmp_path.iterdir()) == []
     # The folder is not locked to the refused study: another trains there.
     assert main([str(a) for a in train] + ["--episodes", "3"]) == 0
+
+
+def test_validate_refuses_a_training_run_folder_and_leaves_it(capsys, tmp_path):
+    run1 = tmp_path / "run1"
+    assert main(["train", "gridworld", "--mask", "x+y", "--episodes", "2", "-q",
+                 "--run-dir", str(run1)]) == 0  # fmt: skip
+    capsys.readouterr()
+    before = files(tmp_path)
+    one_line(*run(capsys, "validate", "gridworld", "--episodes", 2, "--last", 1,
+                  "--seeds", 1, "--relevance-episodes", 0, "--policies", 40,
+                  "--rollouts", 1, "--no-store", "--run-dir", run1, "-q"),
+             "training run's folder", "settings.json")  # fmt: skip
+    assert files(tmp_path) == before
+    assert sorted(p.name for p in run1.iterdir()) == ["seed-0", "settings.json"]

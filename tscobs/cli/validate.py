@@ -20,7 +20,7 @@ from tscobs.cli.common import (
     setup_problem,
 )
 from tscobs.cli.format import print_json, text_table
-from tscobs.errors import SettingsError
+from tscobs.errors import RunError, SettingsError
 from tscobs.outputs import Outputs
 
 if TYPE_CHECKING:
@@ -218,6 +218,7 @@ def validate_command(
     if families:
         fams = fams[1:]
     root = Path(run_dir or f"results/validity/{problem.name}")
+    _refuse_a_training_run(root)
     oneshot = [_oneshot_spec(text) for text in oneshot_specs]
     transfer: dict[str, Path] = {}
     for folder in transfer_dirs:
@@ -441,6 +442,29 @@ def _print_prepared(
         click.echo(
             "  the halving of a one-training scorer's finalists replays the study's "
             "runs, so it waits for the judgment"
+        )
+
+
+def _refuse_a_training_run(root: Path) -> None:
+    """Refuse a ``--run-dir`` that is one training run (``tscobs train``'s folder).
+
+    A study folder holds one run folder per learner and mask; a training run's
+    settings file and seed folders at its top say it is a single run, and a study
+    written beside them would mix the two.
+    """
+    if not root.is_dir():
+        return
+    found = sorted(
+        entry.name
+        for entry in root.iterdir()
+        if entry.name in ("settings.json", "log.csv")
+        or (entry.name.startswith("seed-") and entry.is_dir())
+    )
+    if found:
+        raise RunError(
+            f"--run-dir {str(root)!r} holds {' and '.join(found)}: it is a training "
+            "run's folder (tscobs train), not a validity study's; give an empty or "
+            "study folder"
         )
 
 
