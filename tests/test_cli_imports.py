@@ -79,6 +79,7 @@ def test_the_help_choices_are_the_librarys():
 def test_every_command_is_registered():
     ctx = click.Context(cli)
     assert cli.list_commands(ctx) == [
+        "atlas",
         "compare",
         "curves",
         "evaluate",

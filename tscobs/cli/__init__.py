@@ -7,11 +7,11 @@ nothing is written.
 This package holds the click group :func:`cli` and :func:`main`; the commands are in
 :mod:`~tscobs.cli.evaluate` (problems, evaluate, compare, power),
 :mod:`~tscobs.cli.search` (search, literature), :mod:`~tscobs.cli.validate`,
-:mod:`~tscobs.cli.train` (train, curves), :mod:`~tscobs.cli.export` and
-:mod:`~tscobs.cli.traffic` (networks, simulate), with what they share in
-:mod:`~tscobs.cli.common` and :mod:`~tscobs.cli.format`. The modules import only click
-and light modules at the top; the library (NumPy, pandas, SciPy, torch) is imported
-by the command that runs, so that ``tscobs --help`` is quick.
+:mod:`~tscobs.cli.train` (train, curves), :mod:`~tscobs.cli.export`,
+:mod:`~tscobs.cli.traffic` (networks, simulate) and :mod:`~tscobs.cli.atlas`, with what
+they share in :mod:`~tscobs.cli.common` and :mod:`~tscobs.cli.format`. The modules
+import only click and light modules at the top; the library (NumPy, pandas, SciPy,
+torch) is imported by the command that runs, so that ``tscobs --help`` is quick.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from collections.abc import Sequence
 
 import click
 
+from tscobs.cli.atlas import atlas_group
 from tscobs.cli.evaluate import (
     compare_command,
     evaluate_command,
@@ -66,6 +67,7 @@ for _command in (
     report_command,
     networks_group,
     simulate_command,
+    atlas_group,
 ):
     cli.add_command(_command)
 
