@@ -23,7 +23,12 @@ def _row(name):
 COLUMN = {"tail": (2, 3), "train": (5, 6), "oneshot": (7, 7)}
 
 
-@pytest.mark.parametrize("key", list(TRUST), ids=lambda k: "-".join(map(str, k)))
+JUDGED = [k for k in TRUST if k[1] in COLUMN]
+REPLAYED = [k for k in TRUST if k[1] not in COLUMN]
+REPLAY = Path(__file__).parents[1] / "docs" / "confirm_replay.json"
+
+
+@pytest.mark.parametrize("key", JUDGED, ids=lambda k: "-".join(map(str, k)))
 def test_every_figure_is_the_one_docs_validity_md_gives(key):
     _, scorer, _ = key
     found = TRUST[key]
@@ -34,6 +39,32 @@ def test_every_figure_is_the_one_docs_validity_md_gives(key):
         assert found["regret"][i] in cells[regret_col], (name, cells[regret_col])
         if isinstance(found["cost_share"], float):
             assert f"{found['cost_share']:g}" in cells[regret_col], name
+
+
+def _pct(share):
+    """A share as the docs print it: 0.023 -> 2.3, under 0.05 % -> 0."""
+    return "0" if share < 0.0005 else f"{100 * share:.1f}"
+
+
+@pytest.mark.parametrize("key", REPLAYED, ids=lambda k: "-".join(map(str, k)))
+def test_the_priors_figures_are_the_committed_replays(key):
+    """The prior's figures are read against experiments/confirm_replay.py's output."""
+    _, scorer, algo = key
+    found = TRUST[key]
+    replay = json.loads(REPLAY.read_text())
+    if scorer == "prior":
+        cases = replay["prior_rules"][replay["prior_rule"]]["cases"]
+    else:
+        chosen = replay["chosen"]["design"]
+        design = next(d for d in replay["designs"] if d["design"] == chosen)
+        cases = design["cases"]
+        assert found["cost_share"] == design["cost_training_runs"] / 62
+    for i, study in enumerate(("ingolstadt7", "cologne8", "grid4x4")):
+        behind = sorted(
+            c["behind"] for c in cases if c["algo"] == algo and c["left_out"] == study
+        )
+        shown = sorted({_pct(b) for b in behind}, key=float)
+        assert found["regret"][i] == "-".join(shown) + " %", (study, behind)
 
 
 def test_each_default_is_a_validated_scorer_the_studies_did_not_warn_about():

@@ -70,10 +70,12 @@ ONESHOT_DEFAULTS: dict[tuple[str, str], dict[str, int]] = {
 _TRAIN_OPTIONS = [
     click.option(
         "--scorer",
-        type=click.Choice(["tail", "train", "oneshot"]),
+        type=click.Choice(["tail", "train", "oneshot", "prior"]),
         help="tail: the paper's climb on random policies' tails; train: successive "
         "halving of short training runs (docs/halving.md); oneshot: one "
-        "mask-conditioned training scores every mask [default: the one "
+        "mask-conditioned training scores every mask; prior: ranks masks by what "
+        "the same learner needed on the maps already trained, free, in seconds "
+        "(traffic; --confirm K then trains its top K briefly) [default: the one "
         "docs/validity.md trusts most for the problem: oneshot with DQN and 3 "
         "finalists on traffic, tail on gridworld, train with DQN on Paddle and "
         "elsewhere].",
@@ -130,10 +132,24 @@ _TRAIN_OPTIONS = [
         "on gridworld].",
     ),
     click.option(
+        "--atlas",
+        type=click.Path(dir_okay=False),
+        help="prior: an atlas written by `tscobs atlas build` [default: the shipped "
+        "one, of the maps judged in docs/validity.md].",
+    ),
+    _maybe(
+        "--confirm",
+        "prior: then train the prior's top K masks with the frozen design (one "
+        "seed, 20 episodes each of a 100-episode schedule) and keep the prior's "
+        "first unless another waits less; K=5 is the design the replay measured "
+        "(1 training run).",
+    ),
+    click.option(
         "--run-dir",
         type=click.Path(file_okay=False),
-        help="train, oneshot: where the runs go [default: results/halving/PROBLEM, "
-        "results/oneshot/PROBLEM-ALGO].",
+        help="train, oneshot, prior --confirm: where the runs go [default: "
+        "results/halving/PROBLEM, results/oneshot/PROBLEM-ALGO, "
+        "results/prior/PROBLEM-ALGO].",
     ),
     click.option(
         "--pareto-csv",
@@ -152,12 +168,13 @@ TAIL_ONLY = TAIL_OPTIONS
 TRAIN_ONLY = (
     *("algo", "masks", "min_episodes", "max_episodes", "eta", "n_seeds"),
     *("metric", "last", "run_dir", "shared_episodes", "eval_episodes", "finalists"),
-    *("pareto_csv", "pareto_plot"),
+    *("pareto_csv", "pareto_plot", "atlas", "confirm"),
 )
 """Options of the learner-aware scorers."""
 ONLY_FOR = {
     "train": ("min_episodes", "max_episodes", "eta", "n_seeds", "last"),
     "oneshot": ("shared_episodes", "eval_episodes", "finalists"),
+    "prior": ("atlas", "confirm"),
 }
 """Options of one learner-aware scorer only."""
 

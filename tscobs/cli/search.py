@@ -182,14 +182,14 @@ def search_command(
     ctx = click.get_current_context()
     resolve_scorer(ctx, run)
     scorer = ctx.params["scorer"]
-    learner = scorer in ("train", "oneshot")
-    other = {"train": "oneshot", "oneshot": "train"}.get(scorer)
-    for name in (*TAIL_ONLY, *ONLY_FOR[other]) if learner and other else TRAIN_ONLY:
+    learner = scorer in ONLY_FOR
+    others = [n for s, names in ONLY_FOR.items() if s != scorer for n in names]
+    for name in (*TAIL_ONLY, *others) if learner else TRAIN_ONLY:
         if ctx.get_parameter_source(name) == click.core.ParameterSource.COMMANDLINE:
             param = next(p for p in ctx.command.params if p.name == name)
             needs = next(
                 (s for s, names in ONLY_FOR.items() if name in names),
-                "train or oneshot",
+                "train, oneshot or prior",
             )
             raise SettingsError(
                 f"{param.opts[0]} "
@@ -200,6 +200,10 @@ def search_command(
         return train_search(ctx.params)
     if scorer == "oneshot":
         return oneshot_search(ctx.params)
+    if scorer == "prior":
+        from tscobs.cli.prior import prior_search
+
+        return prior_search(ctx.params)
     from tscobs.evaluation import check_budget
     from tscobs.search import hill_climb
 

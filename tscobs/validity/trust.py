@@ -25,6 +25,12 @@ _STUDIES = ("ingolstadt7", "cologne8 (held out)", "grid4x4 (judged blind)")
 _TRAFFIC = "ingolstadt7, cologne8 (held out) and grid4x4 (judged blind)"
 _IDQN = [f"{study}, IDQN" for study in _STUDIES]
 _IPPO = [f"{study}, IPPO" for study in _STUDIES]
+_REPLAY = "ingolstadt7, cologne8 and grid4x4, each left out in turn"
+_NOT_BLIND = (
+    "a replay on the committed logs of maps whose truths were seen while the rule "
+    "and design were chosen, not a blind result (docs/validity_protocol.md "
+    "freezes its blind judgment on four more maps)"
+)
 
 TRUST: dict[tuple[str, str, str | None], dict[str, Any]] = {
     ("traffic", "oneshot", "dqn"): {
@@ -60,6 +66,47 @@ TRUST: dict[tuple[str, str, str | None], dict[str, Any]] = {
         "regret": ["0.3-5.2 %", "0-6.5 %", "0 %"],
         "cost_share": "0.14-0.24",
         "settings": "successive halving from 11 episodes, eta 3, 2 seeds",
+    },
+    # The prior and its confirmation: replayed from the judged maps' committed logs,
+    # each map left out in turn (experiments/confirm_replay.py, whose output
+    # docs/confirm_replay.json tests/test_trust.py checks these against).
+    ("traffic", "prior", "dqn"): {
+        "studies": _REPLAY,
+        "rows": _IDQN,
+        "spearman": None,
+        "regret": ["2.3 %", "0 %", "0 %"],
+        "cost_share": 0.0,
+        "settings": "the min-max rule over the other maps' truths, no training",
+        "caveat": _NOT_BLIND,
+    },
+    ("traffic", "prior", "ppo"): {
+        "studies": _REPLAY,
+        "rows": _IPPO,
+        "spearman": None,
+        "regret": ["0.6 %", "9.1 %", "3.1 %"],
+        "cost_share": 0.0,
+        "settings": "the min-max rule over the other maps' truths, no training",
+        "caveat": _NOT_BLIND,
+    },
+    ("traffic", "prior-confirm", "dqn"): {
+        "studies": _REPLAY,
+        "rows": _IDQN,
+        "spearman": None,
+        "regret": ["2.3-5.2 %", "0 %", "0 %"],
+        "cost_share": 1 / 62,
+        "settings": "the prior's top 5 trained 20 episodes on one seed: 1 "
+        "training run; one range per map over seeds 0 and 1",
+        "caveat": _NOT_BLIND,
+    },
+    ("traffic", "prior-confirm", "ppo"): {
+        "studies": _REPLAY,
+        "rows": _IPPO,
+        "spearman": None,
+        "regret": ["4.7-5.4 %", "2.9-6.1 %", "2.0-4.8 %"],
+        "cost_share": 1 / 62,
+        "settings": "the prior's top 5 trained 20 episodes on one seed: 1 "
+        "training run; one range per map over seeds 0 and 1",
+        "caveat": _NOT_BLIND,
     },
     ("traffic", "tail", None): {
         "studies": _TRAFFIC,
@@ -142,15 +189,20 @@ def trust_line(kind: str, scorer: str, algo: str | None, chosen_by: str) -> str:
     head = f"scorer: {who}, {chosen_by}"
     if not found["validated"]:
         return f"{head}; {found['note']}"
-    rho = ", ".join(f"{r:+.2f}" for r in found["spearman"])
-    line = (
-        f"{head}; docs/validity.md measured on {found['studies']}: Spearman {rho} "
-        f"with trained agents, regret {', '.join(found['regret'])}"
-    )
-    if found.get("cost_share") is not None:
-        line += f", cost {found['cost_share']} of training every mask"
+    line = f"{head}; docs/validity.md measured on {found['studies']}: "
+    if found["spearman"] is not None:
+        rho = ", ".join(f"{r:+.2f}" for r in found["spearman"])
+        line += f"Spearman {rho} with trained agents, "
+    line += f"regret {', '.join(found['regret'])}"
+    share = found.get("cost_share")
+    if isinstance(share, float):
+        line += f", cost {share:.3g} of training every mask"
+    elif share is not None:
+        line += f", cost {share} of training every mask"
     if found.get("settings"):
         line += f" (with {found['settings']})"
+    if found.get("caveat"):
+        line += f"; {found['caveat']}"
     if found.get("warning"):
         line += f". Warning: {found['warning']}"
     return line

@@ -1,0 +1,477 @@
+"""``tscobs search --scorer prior``: the first answer, free, then a confirmation.
+
+The prior ranks every mask by what the same learner needed on the maps already trained
+(the atlas, :mod:`tscobs.validity.atlas`; the problem's own map left out), with no
+SUMO and no training. ``--confirm K`` then trains the prior's top K masks briefly on
+the user's network with the frozen design (:data:`tscobs.train.confirm.CONFIRM`) and
+keeps the prior's first unless another does better. The settings are read once from
+the command line into :class:`PriorSearch`; the rest of the module takes that object.
+"""
+
+from __future__ import annotations
+
+import enum
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import click
+
+from tscobs.errors import SettingsError
+
+if TYPE_CHECKING:
+    from tscobs.train.confirm import Confirmation
+    from tscobs.validity.atlas import Atlas
+    from tscobs.validity.prior import PriorRanking, PriorRow
+
+__all__ = ["CHEAPEST_MARGIN", "Objective", "PriorSearch", "prior_search"]
+
+CHEAPEST_MARGIN = 0.05
+"""--objective cheapest's default with the prior: a mask's worst regret over the atlas
+maps may be at most 5 % (the margin the trust figures are read against)."""
+
+TRUTH_SEEDS = 2
+"""A truth trains every mask on two seeds: the share's denominator counts both."""
+
+
+class Objective(enum.Enum):
+    """What --objective asks for: the prior's best, or the cheapest within a margin."""
+
+    BEST = "best"
+    CHEAPEST = "cheapest"
+
+
+@dataclass(frozen=True)
+class PriorSearch:
+    """Everything ``search --scorer prior`` was asked for, checked once."""
+
+    problem_name: str
+    algo: str
+    atlas: Path | None
+    candidates: tuple[str, ...]
+    confirm: int | None
+    seed: int
+    run_dir: Path | None
+    objective: Objective
+    margin: float
+    costs: Path | None
+    csv: Path | None
+    as_json: bool
+    quiet: bool
+    options: tuple[str, ...]
+    variant: str | None
+    controlled: str | None
+    executor: str
+    workers: int | None
+    address: str | None
+
+    @classmethod
+    def from_params(cls, params: dict[str, Any], given: set[str]) -> PriorSearch:
+        """From the command's parameters; ``given`` names those on the command line.
+
+        Raises:
+            SettingsError: an option the prior has no use for, or a missing learner.
+        """
+        if params["algo"] is None:
+            raise SettingsError(
+                "--scorer prior needs --algo (dqn or ppo): the atlas holds what "
+                "each learner needed"
+            )
+        for name, flag in (("metric", "--metric"), ("pareto_csv", "--pareto-csv"),
+                           ("pareto_plot", "--pareto-plot")):  # fmt: skip
+            if name in given:
+                raise SettingsError(
+                    f"{flag} does not apply to --scorer prior (it ranks by the "
+                    "atlas's waiting time)"
+                )
+        confirm = params.get("confirm")
+        if confirm is None and "run_dir" in given:
+            raise SettingsError(
+                "--run-dir needs --confirm K (the prior trains nothing)"
+            )
+        if confirm is not None and params["executor"] == "stored":
+            raise SettingsError(
+                "--confirm trains, so --executor stored does not apply (use "
+                "process, serial or ray)"
+            )
+        if params.get("address") and params["executor"] != "ray":
+            raise SettingsError("--address needs --executor ray")
+        if "margin" in given and params["objective"] != "cheapest":
+            raise SettingsError("--margin needs --objective cheapest")
+        margin = params["margin"] if "margin" in given else CHEAPEST_MARGIN
+        if margin >= 1:
+            raise SettingsError(
+                f"--margin with --scorer prior is a share of the best (0.05 = 5 %), "
+                f"below 1; got {margin:g}"
+            )
+        name = params["problem_name"]
+        run_dir = params.get("run_dir")
+        return cls(
+            problem_name=name,
+            algo=params["algo"],
+            atlas=Path(params["atlas"]) if params.get("atlas") else None,
+            candidates=tuple(params.get("masks") or ()),
+            confirm=confirm,
+            seed=int(params["seed"]),
+            run_dir=Path(run_dir) if run_dir else None,
+            objective=Objective(params["objective"]),
+            margin=float(margin),
+            costs=Path(params["costs_path"]) if params.get("costs_path") else None,
+            csv=Path(params["csv_path"]) if params.get("csv_path") else None,
+            as_json=bool(params["as_json"]),
+            quiet=bool(params["quiet"]),
+            options=tuple(params["options"]),
+            variant=params["variant"],
+            controlled=params["controlled"],
+            executor=params["executor"],
+            workers=params.get("workers"),
+            address=params.get("address"),
+        )
+
+    def root(self, problem_name: str) -> Path:
+        """The confirmation's run directory."""
+        return self.run_dir or Path(f"results/prior/{problem_name}-{self.algo}")
+
+
+def _given(ctx: click.Context) -> set[str]:
+    source = click.core.ParameterSource.COMMANDLINE
+    return {n for n in ctx.params if ctx.get_parameter_source(n) == source}
+
+
+def atlas_map_of(problem: Any) -> str | None:
+    """The RESCO map a problem runs, as the atlas names it (None for a folder's own)."""
+    if getattr(problem, "standardize", False):
+        raise SettingsError(
+            "the atlas's truths were trained on raw observations: drop "
+            "-o standardize=... for --scorer prior"
+        )
+    found = problem.config().get("map")
+    return str(found) if found else None
+
+
+def check_groups(problem: Any, atlas: Atlas) -> None:
+    """Refuse a problem whose feature groups are not the atlas's."""
+    groups = tuple(problem.space.groups)
+    if groups != tuple(atlas.groups):
+        raise SettingsError(
+            f"{problem.name} observes the groups {', '.join(groups)}, the atlas "
+            f"holds truths for {', '.join(atlas.groups)} only: use --scorer train "
+            "or oneshot, or an atlas of such studies (tscobs atlas build)"
+        )
+
+
+def leave_out(problem: Any, atlas: Atlas) -> tuple[str, ...]:
+    """The atlas studies of the problem's own map: a prior must not have seen it."""
+    found = atlas_map_of(problem)
+    return tuple(
+        s.name
+        for s in atlas.studies
+        if s.name == problem.name
+        or s.problem == problem.name
+        or (found is not None and s.map == found)
+    )
+
+
+def cheapest(
+    ranking: PriorRanking, costs: Any, space: Any, margin: float
+) -> dict[str, Any]:
+    """The cheapest mask whose worst regret over the atlas maps is within ``margin``."""
+    adequate = [r for r in ranking.rows if r.worst <= margin]
+    if not adequate:
+        return {
+            "margin": margin,
+            "found": False,
+            "note": f"no mask was within {margin:.0%} of the best on every atlas map; "
+            "the prior's best is the answer",
+        }
+    row = min(adequate, key=lambda r: (costs.cost(space.mask(r.bits)), r.worst, r.bits))
+    return {
+        "margin": margin,
+        "found": True,
+        "mask": row.mask,
+        "bits": row.bits,
+        "cost": costs.cost(space.mask(row.bits)),
+        "worst": row.worst,
+        "prior_best_cost": costs.cost(space.mask(ranking.best.bits)),
+    }
+
+
+def _row_json(row: PriorRow, rank: int) -> dict[str, Any]:
+    return {
+        "rank": rank,
+        "mask": row.mask,
+        "bits": row.bits,
+        "groups": row.groups,
+        "score": row.score,
+        "behind": dict(row.behind),
+        "worst": row.worst,
+        "median": row.median,
+    }
+
+
+def ranking_json(ranking: PriorRanking) -> dict[str, Any]:
+    """The ranking, its maps and its own leave-one-map-out record."""
+    return {
+        "rule": ranking.rule.value,
+        "studies": list(ranking.studies),
+        "left_out": list(ranking.left_out),
+        "ranking": [_row_json(r, i + 1) for i, r in enumerate(ranking.rows)],
+        "held_out": [
+            {"study": h.study, "chosen": h.chosen, "behind": h.behind}
+            for h in ranking.held_out
+        ],
+    }
+
+
+def cost_json(runs: float, n_masks: int) -> dict[str, Any]:
+    """A cost in training runs and as a share of the truth's training."""
+    return {
+        "training_runs": runs,
+        "share": runs / (n_masks * TRUTH_SEEDS),
+        "unit": "a training run is one mask, one seed, 100 episodes; the share is of "
+        f"training every candidate ({n_masks}) on {TRUTH_SEEDS} seeds",
+    }
+
+
+def _about(opts: dict[str, Any], problem: Any, confirm: int | None) -> dict[str, Any]:
+    from tscobs.cli.scorers import scorer_json
+    from tscobs.train.confirm import CONFIRM
+
+    key = "prior" if confirm is None else "prior-confirm"
+    about = scorer_json({**opts, "scorer": key}, problem)
+    about["scorer"] = "prior"
+    about["confirm"] = confirm
+    if confirm is not None and confirm != CONFIRM.k:
+        about["trust"] = {
+            "validated": False,
+            "note": f"the replay measured --confirm {CONFIRM.k} only "
+            "(docs/validity.md)",
+        }
+    return about
+
+
+def _trust_line(opts: dict[str, Any], problem: Any, confirm: int | None) -> str:
+    from tscobs.cli.scorers import scorer_line
+    from tscobs.train.confirm import CONFIRM
+
+    if confirm is not None and confirm != CONFIRM.k:
+        return (
+            f"scorer: prior ({opts['algo']}) with --confirm {confirm}; the replay "
+            f"measured --confirm {CONFIRM.k} only (docs/validity.md)"
+        )
+    key = "prior" if confirm is None else "prior-confirm"
+    return scorer_line({**opts, "scorer": key}, problem)
+
+
+def _confirm(
+    settings: PriorSearch, problem: Any, ranking: PriorRanking, root: Path
+) -> Confirmation:
+    """Train the prior's top K masks with the frozen design and choose."""
+    import dataclasses
+    import os
+
+    from tscobs.cli.common import gather_problem_options, progress_reporter
+    from tscobs.train import make_settings  # without torch: one line, exit 2
+    from tscobs.train.confirm import CONFIRM, confirm
+
+    k = int(settings.confirm or CONFIRM.k)
+    design = dataclasses.replace(CONFIRM, k=k)
+    order = ranking.top(k)
+    learner = make_settings(settings.algo)
+    import torch
+
+    torch.set_num_threads(1)
+    serial = settings.executor == "serial"
+    workers = 1 if serial else settings.workers or os.cpu_count() or 1
+    with progress_reporter(len(order) * design.episodes, settings.quiet,
+                           "episode") as progress:  # fmt: skip
+        if not settings.quiet:
+            click.echo(
+                f"confirming the prior's top {len(order)} masks: "
+                f"{design.episodes} episodes each, seed {settings.seed} "
+                f"({design.cost(len(order)):g} training runs)",
+                err=True,
+            )
+        return confirm(
+            problem,
+            order,
+            settings.algo,
+            root=root,
+            seed=settings.seed,
+            design=design,
+            settings=learner,
+            problem_name=settings.problem_name,
+            options=gather_problem_options(
+                settings.options, settings.variant, settings.controlled
+            ),
+            workers=workers,
+            progress=progress,
+            executor="ray" if settings.executor == "ray" else "process",
+            address=settings.address,
+        )
+
+
+def _csv_rows(
+    ranking: PriorRanking, confirmation: Confirmation | None
+) -> tuple[list[str], list[list[Any]]]:
+    studies = list(ranking.studies)
+    header = ["rank", "mask", "bits", "groups", "score", *(f"behind {s}" for s in
+              studies), "worst", "median", "confirmation score"]  # fmt: skip
+    scores = dict(confirmation.scores) if confirmation is not None else {}
+    rows = [
+        [i + 1, r.mask, r.bits, r.groups, r.score, *(r.behind[s] for s in studies),
+         r.worst, r.median, scores.get(r.bits, "")]
+        for i, r in enumerate(ranking.rows)
+    ]  # fmt: skip
+    return header, rows
+
+
+def _write_csv(path: Path, header: list[str], rows: list[list[Any]]) -> None:
+    import csv
+
+    from tscobs.outputs import Outputs
+
+    with Outputs() as out, open(out.temp(path), "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        writer.writerows(rows)
+
+
+def _print_text(
+    problem: Any,
+    ranking: PriorRanking,
+    confirmation: Confirmation | None,
+    choice: dict[str, Any] | None,
+    best: str,
+    cost: dict[str, Any],
+) -> None:
+    from tscobs.cli.format import text_table
+
+    studies = list(ranking.studies)
+    out = f"{problem.name}: the prior of {', '.join(studies)}"
+    if ranking.left_out:
+        out += f" ({', '.join(ranking.left_out)} left out: the problem's own map)"
+    click.echo(out + f", rule {ranking.rule.value}; behind = that map's best")
+    shown = ranking.rows[:10]
+    headers = ["rank", "mask", *(f"behind {s}" for s in studies), "worst", "median"]
+    rows = [
+        [str(i + 1), r.mask, *(f"{r.behind[s]:.1%}" for s in studies),
+         f"{r.worst:.1%}", f"{r.median:.1%}"]
+        for i, r in enumerate(shown)
+    ]  # fmt: skip
+    click.echo(text_table(headers, rows))
+    if len(ranking.rows) > len(shown):
+        click.echo(f"({len(ranking.rows) - len(shown)} more in --csv or --json)")
+    if ranking.held_out:
+        held = ", ".join(f"{h.study} {h.behind:.1%}" for h in ranking.held_out)
+        click.echo(f"this rule's first mask, each atlas map left out in turn: {held} "
+                   "behind that map's best")  # fmt: skip
+    if confirmation is not None:
+        space = problem.space
+        scores = ", ".join(
+            f"{space.mask(b)} {s:.4g}" for b, s in confirmation.scores.items()
+        )
+        kept = "kept the prior's first" if confirmation.chosen == confirmation.order[
+            0] else "replaced the prior's first"  # fmt: skip
+        click.echo(
+            f"confirmation ({confirmation.design.metric} over episodes "
+            f"{confirmation.design.episodes - confirmation.design.window + 1}-"
+            f"{confirmation.design.episodes}, seed {confirmation.seed}): {scores}; "
+            f"{kept}"
+        )
+    click.echo(
+        f"best: {best}; cost {cost['training_runs']:g} training runs "
+        f"({cost['share']:.3f} of training every mask on {TRUTH_SEEDS} seeds)"
+    )
+    if choice is not None:
+        if choice["found"]:
+            click.echo(
+                f"cheapest within {choice['margin']:.0%} on every atlas map: "
+                f"{choice['mask']} (sensor cost {choice['cost']:g}, worst "
+                f"{choice['worst']:.1%})"
+            )
+        else:
+            click.echo(choice["note"])
+
+
+def prior_search(opts: dict[str, Any]) -> None:
+    """``search --scorer prior``: rank by the atlas; with --confirm K, confirm."""
+    from tscobs.cli.common import (
+        check_output,
+        load_sensor_costs,
+        refuse_to_overwrite,
+        setup_problem,
+    )
+    from tscobs.validity.atlas import load_atlas
+    from tscobs.validity.prior import rank_masks
+
+    settings = PriorSearch.from_params(opts, _given(click.get_current_context()))
+    problem, _, _ = setup_problem(
+        settings.problem_name,
+        settings.options,
+        None,
+        None,
+        settings.variant,
+        settings.controlled,
+    )
+    atlas = load_atlas(settings.atlas)
+    check_groups(problem, atlas)
+    space = problem.space
+    candidates = [space.mask(m).bitstring for m in settings.candidates] or None
+    sensor_costs = None
+    if settings.objective is Objective.CHEAPEST or settings.costs:
+        sensor_costs = load_sensor_costs(
+            str(settings.costs) if settings.costs else None
+        )
+        sensor_costs.check(space)
+    root = settings.root(problem.name) if settings.confirm is not None else None
+    check_output(str(settings.csv) if settings.csv else None)
+    refuse_to_overwrite(
+        {"--csv": settings.csv},
+        {"--costs": settings.costs, "--atlas": settings.atlas},
+        {"the run directory (--run-dir)": root} if root is not None else None,
+    )
+    ranking = rank_masks(atlas, settings.algo, leave_out=leave_out(problem, atlas),
+                         candidates=candidates)  # fmt: skip
+    if settings.confirm is not None and settings.confirm > len(ranking.rows):
+        raise SettingsError(
+            f"--confirm {settings.confirm} exceeds the {len(ranking.rows)} candidates"
+        )
+    choice = (
+        cheapest(ranking, sensor_costs, space, settings.margin)
+        if settings.objective is Objective.CHEAPEST
+        else None
+    )
+    confirmation = None
+    if root is not None:
+        confirmation = _confirm(settings, problem, ranking, root)
+    best_bits = confirmation.chosen if confirmation else ranking.best.bits
+    runs = confirmation.design.cost(len(confirmation.order)) if confirmation else 0.0
+    cost = cost_json(runs, len(ranking.rows))
+    report: dict[str, Any] = {
+        "command": "search",
+        "problem": problem.name,
+        "scorer_choice": _about(opts, problem, settings.confirm),
+        "best": str(space.mask(best_bits)),
+        "best_bits": best_bits,
+        "prior": ranking_json(ranking),
+        "confirmation": confirmation.to_dict() if confirmation else None,
+        "cost": cost,
+    }
+    if choice is not None:
+        report["objective"] = choice
+    if settings.csv:
+        _write_csv(settings.csv, *_csv_rows(ranking, confirmation))
+    if root is not None:
+        from tscobs.cli.halving import record_search
+
+        record_search(root, report)
+    if settings.as_json:
+        from tscobs.cli.format import print_json
+
+        print_json(report)
+        return
+    click.echo(_trust_line(opts, problem, settings.confirm))
+    _print_text(problem, ranking, confirmation, choice, report["best"], cost)
+    sys.stdout.flush()

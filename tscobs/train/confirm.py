@@ -1,0 +1,142 @@
+"""Confirm the prior on the user's own network: train its top masks briefly, choose.
+
+The design is the one docs/validity_protocol.md froze from the replay on the judged
+maps (experiments/confirm_replay.py): the prior's top 5 masks, one seed, the first
+20 episodes of a run planned for 100 (the exploration schedule of a full run, so a
+run can later be continued to a truth), each scored by its mean waiting time over
+episodes 11-20, the prior's first kept unless another is lower (a tie is the
+prior's). Cost: 5 x 20 = 100 episodes, one training run.
+
+The runs are those of successive halving with a single rung
+(:func:`tscobs.train.halving.successive_halving`), so they resume, are checked
+against the folder's settings, and run on the same executors.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from tscobs.errors import SettingsError
+from tscobs.validity.prior import confirm_choice
+
+__all__ = ["CONFIRM", "ConfirmDesign", "Confirmation", "confirm"]
+
+
+@dataclass(frozen=True)
+class ConfirmDesign:
+    """How a confirmation trains and chooses (lower ``metric`` is better)."""
+
+    k: int = 5
+    episodes: int = 20
+    planned: int = 100
+    window: int = 10
+    margin: float = 0.0
+    metric: str = "waiting_time"
+
+    def __post_init__(self) -> None:
+        if self.k < 1:
+            raise SettingsError(f"--confirm needs at least 1 mask, got {self.k}")
+        if not 1 <= self.window <= self.episodes <= self.planned:
+            raise SettingsError(
+                "a confirmation needs 1 <= window <= episodes <= planned episodes"
+            )
+
+    def cost(self, k: int | None = None) -> float:
+        """In training runs (one mask, one seed, ``planned`` episodes)."""
+        return (self.k if k is None else k) * self.episodes / self.planned
+
+
+CONFIRM = ConfirmDesign()
+"""The frozen design (docs/validity_protocol.md, "The prior and its confirmation")."""
+
+
+@dataclass(frozen=True)
+class Confirmation:
+    """What the confirmation trained and chose."""
+
+    order: tuple[str, ...]
+    scores: Mapping[str, float]
+    chosen: str
+    seed: int
+    design: ConfirmDesign
+    episodes: int
+    trained: int
+    root: Path
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: the masks, their scores, the choice and its cost."""
+        return {
+            "masks": list(self.order),
+            "scores": dict(self.scores),
+            "chosen": self.chosen,
+            "kept_prior": self.chosen == self.order[0],
+            "seed": self.seed,
+            "episodes_per_mask": self.design.episodes,
+            "planned_episodes": self.design.planned,
+            "window": self.design.window,
+            "margin": self.design.margin,
+            "metric": self.design.metric,
+            "episodes": self.episodes,
+            "episodes_trained_now": self.trained,
+            "cost_training_runs": self.design.cost(len(self.order)),
+            "run_dir": str(self.root),
+        }
+
+
+def confirm(
+    problem: Any,
+    order: Sequence[str],
+    algo: str,
+    *,
+    root: str | os.PathLike[str],
+    seed: int,
+    design: ConfirmDesign = CONFIRM,
+    settings: Any = None,
+    problem_name: str | None = None,
+    options: Mapping[str, Any] | None = None,
+    workers: int = 1,
+    progress: Callable[[int], None] | None = None,
+    executor: str = "process",
+    address: str | None = None,
+) -> Confirmation:
+    """Train the masks of ``order`` (the prior's best first) and choose among them."""
+    from tscobs.train.halving import successive_halving
+
+    masks = list(order)
+    result = successive_halving(
+        problem,
+        masks,
+        algo,
+        root=root,
+        min_episodes=design.episodes,
+        max_episodes=design.planned,
+        eta=max(2.0, float(len(masks))),  # one rung: floor(k / eta) <= 1
+        seeds=(seed,),
+        metric=design.metric,
+        last=design.window,
+        settings=settings,
+        problem_name=problem_name,
+        options=options,
+        workers=workers,
+        progress=progress,
+        executor=executor,
+        address=address,
+    )
+    (rung,) = result.rungs
+    space = problem.space
+    scores = {m.bitstring: float(s) for m, s in rung.scores.items()}
+    bits = [space.mask(m).bitstring for m in masks]
+    return Confirmation(
+        order=tuple(bits),
+        scores={b: scores[b] for b in bits},
+        chosen=confirm_choice(bits, scores, design.margin),
+        seed=seed,
+        design=design,
+        episodes=result.episodes,
+        trained=result.trained,
+        root=result.root,
+    )
