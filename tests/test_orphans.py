@@ -4,7 +4,8 @@ A run is started as its own process (in its own session, as a shell would), its 
 processes are found in /proc, the run is signalled, and every process it had started
 must be gone within seconds: after SIGKILL because each worker notices that its
 parent has died, after SIGTERM and Ctrl-C because the run stops them as it ends
-(exit code 130, "tscobs: interrupted", what was stored kept, nothing leaked).
+("tscobs: interrupted" with exit code 130, or SIGTERM's 143; what was stored kept,
+nothing leaked).
 """
 
 from __future__ import annotations
@@ -216,7 +217,7 @@ def test_an_interrupted_search_keeps_its_rollouts_and_stops_its_workers(
     _until("stored rollouts", lambda: _rows(db) > 0)
     before = _rows(db)
     _, seconds = run.signal(signum, group=group)
-    assert run.process.returncode == 130
+    assert run.process.returncode == 128 + signum  # 143 after SIGTERM, 130 Ctrl-C
     # Only the message: no traceback from a worker, no leaked semaphore warning.
     assert run.stderr().strip() == "tscobs: interrupted"
     assert _stored(db) >= before > 0
@@ -237,7 +238,7 @@ def test_sigterm_stops_busy_workers_without_waiting_for_their_tasks(tmp_path):
     # Past their start-up (about a second of CPU), into their tasks.
     _until("busy workers", lambda: all(_cpu_seconds(w) > 2.0 for w in workers))
     _, seconds = run.signal(signal.SIGTERM)
-    assert run.process.returncode == 130
+    assert run.process.returncode == 143
     assert run.stderr().strip() == "tscobs: interrupted"
     assert seconds < 5.0
 
@@ -254,7 +255,7 @@ def test_the_tscobs_command_stops_on_sigterm_as_on_ctrl_c(tmp_path):
     # docs/reliability.md.)
     _until("stored rollouts", lambda: _rows(db) > 0)
     run.signal(signal.SIGTERM)
-    assert run.process.returncode == 130
+    assert run.process.returncode == 143
     assert run.stderr().strip() == "tscobs: interrupted"
 
 
@@ -310,10 +311,35 @@ def test_traffic_workers_and_their_simulations_end_with_their_run(tmp_path, sign
     assert len(tree) >= 4, tree  # tracker, worker, SUMO worker, simulation
     assert seconds < GONE_WITHIN
     if signum == signal.SIGTERM:
-        assert run.process.returncode == 130
+        assert run.process.returncode == 143
         err = run.stderr()
         assert err.strip().splitlines()[-1] == "tscobs: interrupted", err
         assert "Traceback" not in err and "leaked" not in err, err
+
+
+@pytest.mark.slow
+@pytest.mark.sumo
+def test_sigterm_to_the_group_of_the_default_traffic_search_is_one_line(tmp_path):
+    # As `timeout -s TERM 40 tscobs search mynet`: the signal reaches SUMO's processes
+    # too, and closing the env met "the SUMO process died" (a traceback, status 1).
+    pytest.importorskip("libsumo")
+    from tscobs.envs.tsc.generate import generate
+
+    generate("grid", tmp_path / "mynet", size=2)
+    run = Run(
+        [sys.executable, "-m", "tscobs", "search", str(tmp_path / "mynet"), "-q",
+         "--db", str(tmp_path / "s.db")],
+        tmp_path,
+    )  # fmt: skip
+    _until(
+        "a running simulation",
+        lambda: any("runpy" in _cmdline(p) and _tree(p[0]) for p in _tree(run.pid)),
+    )
+    time.sleep(1.0)  # into its training
+    run.signal(signal.SIGTERM, group=True)
+    err = run.stderr()
+    assert run.process.returncode == 143, err
+    assert err.strip() == "tscobs: interrupted", err
 
 
 SPAWN_WITH_CTRL_C_HELD = """

@@ -3,8 +3,10 @@
 * :func:`sigterm_as_interrupt` (the command line runs in it) or
   :func:`interrupt_on_sigterm`: SIGTERM raises :class:`KeyboardInterrupt` in the main
   thread, so ``kill``, a scheduler or a container stops a run the way Ctrl-C does:
-  finished rollouts stay in the store, the workers are stopped, and the exit code is
-  130.
+  finished rollouts stay in the store and the workers are stopped. The command line
+  then says ``tscobs: interrupted`` and exits with 130 after Ctrl-C, and with SIGTERM's
+  conventional 143 (128 + 15) after SIGTERM, whatever the clean-up met on the way (a
+  SIGTERM sent to the process group kills SUMO's processes too).
 * :func:`exit_with_parent` (each worker process calls it at start): a daemon thread ends
   the worker within moments of its parent's death, however that came (SIGKILL, a
   crash, an out-of-memory kill), so no worker goes on simulating for nobody.
@@ -20,6 +22,7 @@ import contextlib
 import multiprocessing
 import os
 import signal
+import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -28,6 +31,7 @@ from types import FrameType
 from typing import Any
 
 __all__ = [
+    "INTERRUPTED",
     "ORPHANED",
     "exit_with_parent",
     "ignore_ctrl_c",
@@ -45,10 +49,15 @@ _watching: int | None = None
 
 _deferring = 0  # depth of starting_workers blocks in the main thread
 _pending: str | None = None  # an interrupt that arrived inside one
+_received: int | None = None  # the last signal turned into an interrupt
+
+INTERRUPTED = "tscobs: interrupted"
+"""What the command line says when a signal stops it."""
 
 
 def _raise_interrupt(signum: int, frame: FrameType | None) -> None:
-    global _pending
+    global _pending, _received
+    _received = signum
     name = signal.Signals(signum).name
     if _deferring:
         # Workers are being started: raising now could cut a worker's start-up data
@@ -81,8 +90,13 @@ def interrupt_on_sigterm() -> Any:
 def sigterm_as_interrupt() -> Iterator[None]:
     """In this block SIGTERM raises KeyboardInterrupt (:func:`interrupt_on_sigterm`).
 
-    The handler that was there before is put back afterwards.
+    The handler that was there before is put back afterwards. A block that SIGTERM
+    ends (with the interrupt, or with whatever the clean-up after it raised) says
+    :data:`INTERRUPTED` on stderr and raises ``SystemExit(143)``, the exit status a
+    process ended by SIGTERM conventionally has, so that no traceback is shown.
     """
+    global _received
+    _received = None
     previous = interrupt_on_sigterm()
     previous_int = None
     if previous is not None and signal.getsignal(signal.SIGINT) is (
@@ -92,6 +106,11 @@ def sigterm_as_interrupt() -> Iterator[None]:
         previous_int = signal.signal(signal.SIGINT, _raise_interrupt)
     try:
         yield
+    except BaseException:
+        if _received != signal.SIGTERM:
+            raise
+        print(INTERRUPTED, file=sys.stderr)
+        raise SystemExit(128 + signal.SIGTERM) from None
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)

@@ -34,6 +34,7 @@ from tscobs.errors import (
     EnvStateError,
     ProblemError,
     SignalError,
+    SumoWorkerError,
     TscobsError,
     UnknownNameError,
 )
@@ -504,9 +505,18 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self.agents = []
 
     def close(self) -> None:
-        """Stop SUMO and remove the env's temporary files."""
+        """Stop SUMO and remove the env's temporary files.
+
+        A simulation whose SUMO process has died has nothing left to stop: the env
+        still closes, and its worker and files are cleaned up. (A SIGTERM sent to a
+        process group kills SUMO's process as it interrupts the run; the run then
+        ends as interrupted, not with this close's error.)
+        """
         global _LIBSUMO_OWNER
-        self._stop()
+        try:
+            self._stop()
+        except SumoWorkerError:
+            self._running = False
         self._closed = True
         if self._worker is not None:
             self._worker.shutdown()
