@@ -102,3 +102,46 @@ def test_validate_refuses_a_training_run_folder_and_leaves_it(capsys, tmp_path):
              "training run's folder", "settings.json")  # fmt: skip
     assert files(tmp_path) == before
     assert sorted(p.name for p in run1.iterdir()) == ["seed-0", "settings.json"]
+
+
+@pytest.mark.sumo
+@pytest.mark.parametrize(("layout", "signals"), [("grid", 4), ("arterial", 3),
+                                                 ("single", 1)])  # fmt: skip
+def test_a_generated_one_lane_network_has_a_signal_at_every_junction(
+    capsys, tmp_path, layout, signals
+):
+    from tscobs.envs.tsc.network import signal_ids
+
+    out = tmp_path / "g"
+    assert main(["networks", "generate", layout, str(out), "--size", "2" if
+                 layout == "grid" else "3", "--lanes", "1"]) == 0  # fmt: skip
+    assert len(signal_ids(out / f"{layout}.net.xml")) == signals
+    capsys.readouterr()
+    if layout == "grid":  # and the tool uses it, where it refused it before
+        assert main(["simulate", str(out), "--end-time", "300", "--json"]) == 0
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        (["--size", "100000"], ["--size 100000", "at most 20"]),
+        (["--lanes", "10000"], ["--lanes 10000", "at most 6"]),
+        (["--end", "99999999"], ["--end 99999999", "at most 86400"]),
+        (["--length", "1e9"], ["--length 1e+09", "at most 10000"]),
+        (["--demand", "1e9"], ["vehicles", "lower --demand or --end"]),
+    ],
+)
+def test_generate_refuses_a_size_beyond_its_limit_at_once(
+    capsys, tmp_path, extra, words
+):
+    out = tmp_path / "out"
+    one_line(*run(capsys, "networks", "generate", "grid", out, *extra), *words)
+    assert not out.exists()
+
+
+@pytest.mark.sumo
+def test_a_failed_generation_leaves_no_files(capsys, tmp_path):
+    out = tmp_path / "out"
+    (out / "grid.rou.xml").mkdir(parents=True)  # randomTrips cannot write its routes
+    one_line(*run(capsys, "networks", "generate", "grid", out), "randomTrips failed")
+    assert [p.name for p in out.iterdir()] == ["grid.rou.xml"]

@@ -2,14 +2,19 @@
 
 Three layouts: ``single`` (one signalised 4-arm intersection), ``arterial`` (a row of
 ``size`` signals), ``grid`` (``size x size`` signals). Every junction with four arms
-gets a signal (``--tls.guess``); arms reach ``attach`` metres beyond the outer junctions
-so that queues have room. Demand is randomTrips from fringe to fringe, ``demand``
-vehicles per hour on average, from ``0`` to ``end`` seconds, seeded. The same arguments
-give the same bytes (SUMO's header comment, with its timestamp, is dropped).
+gets a signal (``--tls.guess`` with no speed threshold, so that one-lane roads get them
+too: SUMO's default threshold leaves their junctions unsignalised, a network no command
+could use); arms reach ``attach`` metres beyond the outer junctions so that queues have
+room. What sizes the work is bounded (:data:`LIMITS`), so that a typo (``--size
+100000``) is refused at once rather than generating for minutes. Demand is
+randomTrips from fringe to fringe, ``demand`` vehicles per hour on average, from ``0``
+to ``end`` seconds, seeded. The same arguments give the same bytes (SUMO's header
+comment, with its timestamp, is dropped). A generation that fails leaves no files.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import subprocess
@@ -20,9 +25,21 @@ from pathlib import Path
 from tscobs.envs.tsc import sumo
 from tscobs.errors import ScenarioError, SettingsError, UnknownNameError, unknown
 
-__all__ = ["LAYOUTS", "Generated", "generate"]
+__all__ = ["LAYOUTS", "LIMITS", "MAX_VEHICLES", "Generated", "generate"]
 
 LAYOUTS = ("single", "arterial", "grid")
+
+LIMITS: dict[str, float] = {
+    "size": 20,  # a 20 x 20 grid: 400 signals, far beyond any RESCO map's 21
+    "lanes": 6,
+    "length": 10_000.0,
+    "attach": 10_000.0,
+    "end": 86_400,  # a day of demand
+}
+"""The largest value of each option that sizes a generated scenario."""
+
+MAX_VEHICLES = 200_000
+"""The most vehicles a generated route file may hold (``demand`` x ``end`` / 3600)."""
 
 
 @dataclass(frozen=True)
@@ -79,6 +96,13 @@ def generate(
             "size, lanes, demand, end, length and attach must all be positive, "
             "finite numbers"
         )
+    _check_limits(size=size, lanes=lanes, length=length, attach=attach, end=end)
+    if demand * end / 3600.0 > MAX_VEHICLES:
+        raise SettingsError(
+            f"--demand {demand:g} vehicles per hour for --end {end} s makes "
+            f"{demand * end / 3600.0:.0f} vehicles, more than the {MAX_VEHICLES} a "
+            "generated scenario may hold: lower --demand or --end"
+        )
     if name is not None and (
         not name or name != Path(name).name or name in (".", "..") or "/" in name
     ):
@@ -86,10 +110,41 @@ def generate(
             f"--name {name!r} must be a plain file stem (no folder, no '..'), e.g. "
             "grid3"
         )
-    nx, ny = {"single": (1, 1), "arterial": (size, 1), "grid": (size, size)}[layout]
     folder = Path(out_dir)
-    folder.mkdir(parents=True, exist_ok=True)
     stem = name or layout
+    folders = [f for f in (folder, *folder.parents) if not f.exists()]
+    there = set(folder.iterdir()) if folder.is_dir() else set()
+    try:
+        return _make(layout, folder, stem, size, length, attach, lanes, demand, end,
+                     seed)  # fmt: skip
+    except BaseException:
+        # What this call made is removed (SUMO's tools leave temporary files too): a
+        # failed generation leaves no files.
+        with contextlib.suppress(OSError):
+            made = set(folder.iterdir()) - there if folder.is_dir() else set()
+            for path in sorted(made):
+                if path.is_file() or path.is_symlink():
+                    path.unlink()
+            for empty in folders:  # deepest first
+                empty.rmdir()
+        raise
+
+
+def _make(
+    layout: str,
+    folder: Path,
+    stem: str,
+    size: int,
+    length: float,
+    attach: float,
+    lanes: int,
+    demand: float,
+    end: int,
+    seed: int,
+) -> Generated:
+    """Run netgenerate and randomTrips into ``folder`` (checked arguments)."""
+    nx, ny = {"single": (1, 1), "arterial": (size, 1), "grid": (size, size)}[layout]
+    folder.mkdir(parents=True, exist_ok=True)
     net = folder / f"{stem}.net.xml"
     routes = folder / f"{stem}.rou.xml"
     trips = folder / f"{stem}.trips.xml"
@@ -109,6 +164,8 @@ def generate(
             str(lanes),
             "--tls.guess",
             "true",
+            "--tls.guess.threshold",
+            "0",
             "--no-turnarounds",
             "true",
             "--seed",
@@ -153,6 +210,17 @@ def generate(
     for path in (net, routes):
         _strip_header(path)
     return Generated(net=net, routes=routes, end_time=end)
+
+
+def _check_limits(**values: float) -> None:
+    """Refuse a value above its limit in :data:`LIMITS`, naming the option."""
+    for option, value in values.items():
+        if value > LIMITS[option]:
+            shown = f"{value:g}" if isinstance(value, float) else str(value)
+            raise SettingsError(
+                f"--{option} {shown} is more than a generated scenario allows "
+                f"(at most {LIMITS[option]:g}); give a smaller --{option}"
+            )
 
 
 _HEADER = re.compile(r"<!--.*?-->\s*", re.DOTALL)
