@@ -671,3 +671,20 @@ def test_validate_refuses_foreign_runs_before_it_trains_or_makes_a_store(
                        "--no-train", "--transfer", str(tmp_path / "fake"))  # fmt: skip
     assert code == 2 and "observes a+b, not x+y+t" in err, err
     assert not db.exists()
+
+
+@pytest.mark.slow
+def test_family_none_judges_without_any_random_policy_scorer(capsys, tmp_path):
+    from tscobs.cli import main
+
+    study = ["validate", "gridworld", "--masks", "x", "--masks", "y", "--masks",
+             "x+y", "--masks", "t", "--episodes", "3", "--last", "2",
+             "--run-dir", str(tmp_path / "s"), "--relevance-episodes", "5",
+             "--no-store"]  # fmt: skip
+    assert main([*study, "--family", "none", "--json", "-q"]) == 0
+    scorers = {row["scorer"] for row in json.loads(capsys.readouterr().out)["scorers"]}
+    assert scorers == {"relevance", "groups (fewer first)", "groups (more first)"}
+    code = main([*study, "--no-train", "--family", "none", "--family",
+                 "policy=softmax,temperature=5"])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2 and "cannot be combined" in err and err.count("\n") == 1

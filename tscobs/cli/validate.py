@@ -81,7 +81,9 @@ if TYPE_CHECKING:
     "families",
     multiple=True,
     help="A random-policy family to score with, as problem options, e.g. "
-    "policy=softmax,temperature=50 (repeatable) [default: the problem's own].",
+    "policy=softmax,temperature=50 (repeatable), or none: no random-policy "
+    "scorer (on traffic the tails were retired, docs/validity.md) [default: the "
+    "problem's own].",
 )
 @click.option(
     "--relevance-episodes",
@@ -210,13 +212,16 @@ def validate_command(
             tail,
         )
     ]
-    for spec_text in families:
+    no_tail = [f for f in families if f.strip().lower() == "none"]
+    if no_tail and len(families) > 1:
+        raise SettingsError("--family none cannot be combined with another family")
+    for spec_text in families if not no_tail else ():
         extra = parse_options(spec_text.split(","), "--family")
         fam_problem = make_problem(problem_name, {**base, **extra})
         label = ",".join(f"{k}={v}" for k, v in extra.items())
         fams.append(Family(label, fam_problem, n_policies, n_rollouts, tail))
     if families:
-        fams = fams[1:]
+        fams = fams[1:]  # the named families only (none: no family at all)
     root = Path(run_dir or f"results/validity/{problem.name}")
     _refuse_a_training_run(root)
     oneshot = [_oneshot_spec(text) for text in oneshot_specs]
