@@ -36,6 +36,15 @@ STUDIES = {
     # synthetic grid), the same learners and budget. Nobody reads its truth before
     # docs/validity_protocol.md is committed.
     "grid4x4": ("grid4x4", {}, ("dqn", "ppo"), (0, 1), 100),
+    # Issue 41: four more maps judged blind, each the grid4x4 protocol. RESCO's three
+    # remaining small maps, and a network of one's own (networks/grid3x3, made by
+    # `tscobs networks generate grid networks/grid3x3 --size 3 --lanes 2 --length 200
+    # --demand 1200 --end 3600 --seed 11 --name grid3x3`). Nobody reads their truth
+    # before experiments/judge_blind.sh; docs/validity_protocol.md froze them first.
+    "cologne1": ("cologne1", {}, ("dqn", "ppo"), (0, 1), 100),
+    "ingolstadt1": ("ingolstadt1", {}, ("dqn", "ppo"), (0, 1), 100),
+    "cologne3": ("cologne3", {}, ("dqn", "ppo"), (0, 1), 100),
+    "grid3x3": ("networks/grid3x3", {}, ("dqn", "ppo"), (0, 1), 100),
     "paddle": ("paddle", {"variant": "baseline"}, ("dqn",), (0, 1, 2), 300),
     "paddle-hard": ("paddle", {"variant": "hard"}, ("dqn",), (0, 1, 2), 300),
     "gridworld": ("gridworld", {}, ("dqn", "ppo"), (0, 1, 2, 3, 4), 300),
