@@ -7,7 +7,7 @@
 # Logs go to ${LOGS:-/tmp/logs}. To commit what they have made (the WAL of each store
 # folded in, counts only in the message, no log value shown): experiments/commit_progress.sh
 #
-# usage: experiments/background.sh [truth|scores|standardized|oneshot|climbs|all]
+# usage: experiments/background.sh [truth|blind|scores|standardized|oneshot|climbs|all]
 #   (default: all = truth, then scores and standardized at the lowest priority)
 #   How far each has come (counts only, nothing read): python experiments/status.py
 #   SCORE_WORKERS=2 experiments/background.sh scores: grid4x4's scores on both cores,
@@ -31,18 +31,45 @@ start() {  # start NAME NICE COMMAND...: unless a job with that command line run
     echo "started $name (log $LOGS/$name.log)"
 }
 
+BLIND_MAPS="cologne1 ingolstadt1 cologne3 grid3x3"
 if [[ $what == truth || $what == all ]]; then
     # 1. The validity studies' ground truth, one process per core. The ingolstadt7,
-    #    cologne8, Paddle and (session 15) grid4x4 truths are complete, so this only
-    #    resumes a grid4x4 seed that a stop cut short; grid4x4 is judged blind
-    #    (issue 27: nobody reads it before experiments/judge_grid4x4.sh).
+    #    cologne8, Paddle and grid4x4 truths are complete; issue 41's four maps are
+    #    trained now, cheapest first, and judged blind (docs/validity_protocol.md,
+    #    "Round two": nobody reads them before experiments/judge_blind.sh MAP).
     for i in 1 2; do
-        if (( $(pgrep -fc "validity_train.py grid4x4" || true) < 2 )); then
-            nohup nice -n 15 $PY experiments/validity_train.py grid4x4 \
+        if (( $(pgrep -fc "validity_train.py $BLIND_MAPS" || true) < 2 )); then
+            nohup nice -n 15 $PY experiments/validity_train.py $BLIND_MAPS \
                 >> "$LOGS/truth$i.log" 2>&1 &
             echo "started truth$i (log $LOGS/truth$i.log)"
         fi
     done
+fi
+if [[ $what == blind ]]; then
+    # 1b. Issue 41: each blind map's scorers' own runs, with the frozen settings of
+    #     docs/validity_protocol.md ("Round two"), reading no truth: the relevance
+    #     episodes and the one-training runs (validate --prepare), then the prior's
+    #     confirmation for each learner (seed 2, top 5, 20 episodes each). One
+    #     command after the other, map by map, at the lowest priority.
+    if pgrep -f "judge-blind-scores" > /dev/null; then
+        echo "already running: blind"
+    else
+        nohup nice -n 19 bash -c '
+            : judge-blind-scores
+            for map in '"$BLIND_MAPS"'; do
+                problem=$map; [[ $map == grid3x3 ]] && problem=networks/grid3x3
+                '"$TSCOBS"' validate $problem --algo dqn --algo ppo --seeds 2 \
+                    --episodes 100 --run-dir runs/validity/$map --prepare \
+                    --family none --no-store --oneshot 200:1:3 -q || exit 1
+                for algo in dqn ppo; do
+                    '"$TSCOBS"' search $problem --scorer prior --algo $algo \
+                        --confirm 5 --seed 2 --run-dir runs/validity/$map/confirm-$algo \
+                        --executor serial --json -q \
+                        > "'"$LOGS"'/confirm_${map}_$algo.json" || exit 1
+                done
+            done' >> "$LOGS/blind.log" 2>&1 &
+        echo "started blind (log $LOGS/blind.log)"
+    fi
 fi
 if [[ $what == scores || $what == all ]]; then
     # 2. grid4x4's scorers' own runs (docs/validity_protocol.md): the judging

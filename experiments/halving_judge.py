@@ -11,7 +11,8 @@ episodes against training every candidate to the end.
 usage: python experiments/halving_judge.py STUDY [--json]
        STUDY: gridworld-dqn, gridworld-ppo, paddle, paddle-hard, ingolstadt7-dqn,
               ingolstadt7-ppo, cologne8-dqn, cologne8-ppo, grid4x4-dqn,
-              grid4x4-ppo
+              grid4x4-ppo, and MAP-dqn, MAP-ppo for the blind maps cologne1,
+              ingolstadt1, cologne3 and grid3x3
 """
 
 from __future__ import annotations
@@ -83,6 +84,15 @@ STUDIES: dict[str, tuple[Any, ...]] = {
         TRAFFIC_SCHEDULES,
     ),
 }  # fmt: skip
+# Issue 41's four maps, judged blind with the same schedules (validity_protocol.md):
+# run only by experiments/judge_blind.sh MAP, once the map's truth is complete.
+BLIND = {"cologne1": "cologne1", "ingolstadt1": "ingolstadt1",
+         "cologne3": "cologne3", "grid3x3": "networks/grid3x3"}  # fmt: skip
+for _map, _problem in BLIND.items():
+    for _algo in ("dqn", "ppo"):
+        STUDIES[f"{_map}-{_algo}"] = (
+            _map, _problem, {}, _algo, 2, 100, "waiting_time", TRAFFIC_SCHEDULES
+        )
 
 
 def _copy_logs(source: Path, target: Path) -> None:
