@@ -24,6 +24,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 RUNS = ROOT / "runs"
 STUDY = RUNS / "validity" / "grid4x4"
+BLIND = ("cologne1", "ingolstadt1", "cologne3", "grid3x3")
+"""Issue 41's maps, judged blind in round two of docs/validity_protocol.md."""
 HISTORY = Path(os.environ.get("LOGS", "/tmp/logs")) / "status.jsonl"
 
 # store: (rows per mask, masks) at its budget (docs/validity_protocol.md, issue 28)
@@ -76,9 +78,11 @@ def store(name: str, per_mask: int, masks: int) -> dict[str, int] | None:
     }
 
 
-def oneshot(algo: str, episodes: int = 200, masks: int = 31) -> dict[str, int]:
+def oneshot(
+    algo: str, episodes: int = 200, masks: int = 31, study: Path = STUDY
+) -> dict[str, int]:
     """The one training's episodes and the masks its network has scored."""
-    seed = STUDY / "oneshot" / f"{algo}-{episodes}" / "seed-0"
+    seed = study / "oneshot" / f"{algo}-{episodes}" / "seed-0"
     scores = seed / "scores-waiting_time-k1.json"
     scored = len(json.loads(scores.read_text())["masks"]) if scores.is_file() else 0
     return {
@@ -89,15 +93,28 @@ def oneshot(algo: str, episodes: int = 200, masks: int = 31) -> dict[str, int]:
     }
 
 
+def confirmation(study: Path, algo: str, k: int = 5, episodes: int = 20) -> dict:
+    """Episodes the prior's confirmation has logged (its top k, one seed)."""
+    logs = sorted((study / f"confirm-{algo}").glob(f"{algo}-*/seed-*/log.csv"))
+    logged = sum(min(_lines(log), episodes) for log in logs)
+    return {"episodes": logged, "budget": k * episodes}
+
+
 def counts() -> dict[str, dict[str, int] | None]:
-    found: dict[str, dict[str, int] | None] = {"grid4x4 truth": truth(STUDY)}
-    for name, (per_mask, masks) in STORES.items():
-        found[name] = store(name, per_mask, masks)
-    for algo in ("dqn", "ppo"):
-        found[f"grid4x4 one training, {algo}"] = oneshot(algo)
-    found["grid4x4 relevance"] = {
-        "files": len(list(STUDY.glob("relevance-*-100.json")))
-    }
+    found: dict[str, dict[str, int] | None] = {}
+    for name in ("grid4x4", *BLIND):
+        folder = RUNS / "validity" / name
+        found[f"{name} truth"] = truth(folder)
+        for algo in ("dqn", "ppo"):
+            found[f"{name} one training, {algo}"] = oneshot(algo, study=folder)
+            if name in BLIND:
+                found[f"{name} confirmation, {algo}"] = confirmation(folder, algo)
+        found[f"{name} relevance"] = {
+            "files": len(list(folder.glob("relevance-*-100.json")))
+        }
+        if name == "grid4x4":
+            for store_name, (per_mask, masks) in STORES.items():
+                found[store_name] = store(store_name, per_mask, masks)
     return found
 
 
@@ -135,7 +152,7 @@ def main() -> None:
         before, hours = first(name)
         if found is None:
             print(f"{name}: not started")
-        elif name == "grid4x4 truth":
+        elif name.endswith(" truth"):
             print(
                 f"{name}: {found['runs']} of {found['of']} seed runs complete, "
                 f"{found['episodes']:,} of {found['budget']:,} episodes"
@@ -147,6 +164,8 @@ def main() -> None:
                 f"{found['masks']} of {found['of']} masks complete"
                 + _pace(found, before, "rows", "budget", hours)
             )
+        elif "confirmation" in name:
+            print(f"{name}: {found['episodes']} of {found['budget']} episodes")
         elif "one training" in name:
             print(
                 f"{name}: {found['episodes']} of {found['of']} training episodes, "
