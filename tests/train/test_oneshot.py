@@ -171,6 +171,11 @@ def test_search_oneshot_with_its_defaults_returns_x_plus_y(capsys, tmp_path):
     assert report["best"] == "x+y"
     assert report["episodes"] == 400 and report["eval_episodes"] == 20
     assert report["episodes_spent"] == 400 + 20 * 8
+    # One unit of cost: training runs of one full run's episodes, and their share of
+    # training all 8 masks on 2 seeds (it divided by one seed before: issue 40, 6).
+    full = report["episodes_full"] / 8
+    assert report["cost"]["training_runs"] == pytest.approx(560 / full)
+    assert report["cost_share"] == pytest.approx(560 / full / 16)
 
 
 def test_oneshot_options_are_checked_before_any_work(capsys, tmp_path):

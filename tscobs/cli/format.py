@@ -33,6 +33,30 @@ def fmt_number(value: float | None, digits: int = 3) -> str:
     return f"{value:.{digits}f}"
 
 
+TRUTH_SEEDS = 2
+"""A truth trains every mask on two seeds: a cost share's denominator counts both."""
+
+
+def cost_json(runs: float, n_masks: int, full: int = 100) -> dict[str, Any]:
+    """A cost in training runs and as a share of a truth's training.
+
+    A training run is one mask, one seed, ``full`` episodes; the share is of
+    training every one of ``n_masks`` candidates on :data:`TRUTH_SEEDS` seeds, the
+    unit of docs/validity.md's cost ratios.
+    """
+    return {
+        "training_runs": runs,
+        "share": runs / (n_masks * TRUTH_SEEDS),
+        "unit": f"a training run is one mask, one seed, {full} episodes; the share is "
+        f"of training every candidate ({n_masks}) on {TRUTH_SEEDS} seeds",
+    }
+
+
+def runs_text(runs: float) -> str:
+    """``1 training run``, ``0.4 training runs``."""
+    return f"{runs:.3g} training run" + ("" if runs == 1 else "s")
+
+
 def text_table(headers: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
     """A plain text table: the headers, a rule, the rows, in padded columns."""
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(headers)]

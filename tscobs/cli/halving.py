@@ -23,9 +23,7 @@ from tscobs.cli.common import (
     refuse_to_overwrite,
     setup_problem,
 )
-from tscobs.cli.format import (
-    print_json,
-)
+from tscobs.cli.format import TRUTH_SEEDS, cost_json, print_json, runs_text
 from tscobs.cli.scorers import TAIL_OPTIONS, scorer_json, scorer_line
 from tscobs.cli.scorers import kind_of as _kind
 from tscobs.errors import SettingsError
@@ -283,6 +281,11 @@ def train_search(opts: dict[str, Any]) -> None:
         "problem": problem.name,
         "scorer_choice": about,
         **result.to_dict(),
+        "cost": cost_json(
+            result.episodes / opts["max_episodes"],
+            plan[0][1],
+            opts["max_episodes"],
+        ),
         **extra,
     }
     record_search(root, {**summary, "pareto": front})
@@ -291,6 +294,11 @@ def train_search(opts: dict[str, Any]) -> None:
     else:
         click.echo(scorer_line(opts, problem))
         click.echo(f"{problem.name}: " + halving.report(result, choice))
+        cost = summary["cost"]
+        click.echo(
+            f"cost: {runs_text(cost['training_runs'])} ({cost['share']:.3f} of "
+            f"training every mask on {TRUTH_SEEDS} seeds)"
+        )
 
 
 def record_search(root: Any, summary: dict[str, Any]) -> None:
@@ -484,6 +492,12 @@ def oneshot_search(opts: dict[str, Any]) -> None:
         summary["best"], summary["best_bits"] = str(halved.best), halved.best.bitstring
         summary["episodes_spent"] += halved.episodes
         summary["cost_share"] = summary["episodes_spent"] / summary["episodes_full"]
+    # One unit everywhere: training runs (one mask, one seed, `full` episodes), and
+    # their share of a truth, every mask on two seeds (docs/validity.md's ratios).
+    summary["cost"] = cost_json(
+        summary["episodes_spent"] / full, len(result.values), full
+    )
+    summary["cost_share"] = summary["cost"]["share"]
     if sensor_costs is not None and "objective" not in summary:
         from tscobs.train.choice import cheapest_adequate
 
@@ -554,6 +568,7 @@ def oneshot_search(opts: dict[str, Any]) -> None:
         )
     click.echo(
         f"best mask: {summary['best']} [{summary['best_bits']}]; episodes: "
-        f"{summary['episodes_spent']:,} ({summary['cost_share']:.2f} of training "
-        f"every mask to {full})"
+        f"{summary['episodes_spent']:,}, {runs_text(summary['cost']['training_runs'])} "
+        f"({summary['cost_share']:.3f} of training every mask to {full} on "
+        f"{TRUTH_SEEDS} seeds)"
     )

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
+from tscobs.cli.format import TRUTH_SEEDS, cost_json, runs_text
 from tscobs.errors import SettingsError
 
 if TYPE_CHECKING:
@@ -30,9 +31,6 @@ __all__ = ["CHEAPEST_MARGIN", "Objective", "PriorSearch", "prior_search"]
 CHEAPEST_MARGIN = 0.05
 """--objective cheapest's default with the prior: a mask's worst regret over the atlas
 maps may be at most 5 % (the margin the trust figures are read against)."""
-
-TRUTH_SEEDS = 2
-"""A truth trains every mask on two seeds: the share's denominator counts both."""
 
 
 class Objective(enum.Enum):
@@ -224,16 +222,6 @@ def ranking_json(ranking: PriorRanking) -> dict[str, Any]:
     }
 
 
-def cost_json(runs: float, n_masks: int) -> dict[str, Any]:
-    """A cost in training runs and as a share of the truth's training."""
-    return {
-        "training_runs": runs,
-        "share": runs / (n_masks * TRUTH_SEEDS),
-        "unit": "a training run is one mask, one seed, 100 episodes; the share is of "
-        f"training every candidate ({n_masks}) on {TRUTH_SEEDS} seeds",
-    }
-
-
 def _about(opts: dict[str, Any], problem: Any, confirm: int | None) -> dict[str, Any]:
     from tscobs.cli.scorers import scorer_json
     from tscobs.train.confirm import CONFIRM
@@ -260,8 +248,14 @@ def _trust_line(opts: dict[str, Any], problem: Any, confirm: int | None) -> str:
             f"scorer: prior ({opts['algo']}) with --confirm {confirm}; the replay "
             f"measured --confirm {CONFIRM.k} only (docs/validity.md)"
         )
-    key = "prior" if confirm is None else "prior-confirm"
-    return scorer_line({**opts, "scorer": key}, problem)
+    if confirm is None:
+        return scorer_line({**opts, "scorer": "prior"}, problem)
+    line = scorer_line({**opts, "scorer": "prior-confirm"}, problem)
+    return line.replace(
+        f"scorer: prior-confirm ({opts['algo']})",
+        f"scorer: prior ({opts['algo']}) with --confirm {confirm}",
+        1,
+    )
 
 
 def _confirm(
@@ -290,7 +284,7 @@ def _confirm(
             click.echo(
                 f"confirming the prior's top {len(order)} masks: "
                 f"{design.episodes} episodes each, seed {settings.seed} "
-                f"({design.cost(len(order)):g} training runs)",
+                f"({runs_text(design.cost(len(order)))})",
                 err=True,
             )
         return confirm(
@@ -381,7 +375,7 @@ def _print_text(
             f"{kept}"
         )
     click.echo(
-        f"best: {best}; cost {cost['training_runs']:g} training runs "
+        f"best: {best}; cost {runs_text(cost['training_runs'])} "
         f"({cost['share']:.3f} of training every mask on {TRUTH_SEEDS} seeds)"
     )
     if choice is not None:
