@@ -124,3 +124,21 @@ def test_the_default_on_traffic_is_the_one_training_with_dqn(capsys, tmp_path):
     assert "default on traffic" in about["chosen_by"]
     assert about["trust"]["spearman"] == [0.69, 0.67, 0.63]
     assert report["episodes"] == 2 and report["best"] in ("phase", "phase+wait")
+
+
+@pytest.mark.parametrize(
+    "algo, key",
+    [("dqn", ("traffic", "oneshot", "dqn")), ("ppo", ("traffic", "oneshot", "ppo"))],
+)
+def test_the_blind_maps_figures_are_its_judgments_outputs(algo, key):
+    """grid4x4's figures against the judgment's committed CSV, not the docs' text."""
+    import pandas as pd
+
+    judged = pd.read_csv(TABLE.parent / "validity_grid4x4.csv")
+    rows = judged[judged["learner"] == algo].set_index("scorer")
+    ranked = json.loads(rows.loc[f"oneshot[{algo}, E=200, k=1]", "spearman"])[0]
+    chosen = rows.loc[f"oneshot[{algo}, E=200, k=1] + halving of 3"]
+    found = TRUST[key]
+    assert found["spearman"][2] == round(ranked, 2)
+    assert found["regret"][2] == f"{100 * chosen['regret_share']:.1f} %"
+    assert found["cost_share"] == round(chosen["cost_ratio"], 3)
