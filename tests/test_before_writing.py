@@ -145,3 +145,69 @@ def test_a_failed_generation_leaves_no_files(capsys, tmp_path):
     (out / "grid.rou.xml").mkdir(parents=True)  # randomTrips cannot write its routes
     one_line(*run(capsys, "networks", "generate", "grid", out), "randomTrips failed")
     assert [p.name for p in out.iterdir()] == ["grid.rou.xml"]
+
+
+@pytest.fixture
+def net_folder(tmp_path):
+    """A generated 2 x 2 grid with five minutes of demand, in its own folder."""
+    from tscobs.envs.tsc.generate import generate
+
+    generate("grid", tmp_path / "net", size=2, end=300, demand=900)
+    return tmp_path / "net"
+
+
+@pytest.mark.sumo
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["evaluate", "NET", "--mask", "all", "--policies", "4", "--rollouts", "1",
+         "-q", "--db", "DB", "-o", "end_time=99999999999"],
+        ["simulate", "NET", "--end-time", "99999999999"],
+        ["simulate", "ingolstadt7", "--end-time", "99999999999"],
+    ],
+)  # fmt: skip
+def test_an_end_time_past_the_demand_is_refused_at_once(
+    capsys, tmp_path, net_folder, args
+):
+    import time
+
+    before = files(tmp_path)
+    args = [{"NET": net_folder, "DB": tmp_path / "s.db"}.get(a, a) for a in args]
+    started = time.monotonic()
+    one_line(*run(capsys, *args), "past the last departure", "at most")
+    assert time.monotonic() - started < 10
+    assert files(tmp_path) == before
+
+
+@pytest.mark.sumo
+def test_the_end_time_bound_leaves_an_hour_for_the_network_to_empty(capsys, net_folder):
+    from tscobs.envs.tsc.network import MAX_DRAIN, demand, find_scenario
+
+    last = demand(net_folder / "grid.rou.xml").last_departure
+    assert last is not None and 200 < last <= 300
+    find_scenario(net_folder, end_time=int(last) + MAX_DRAIN)  # accepted
+    with pytest.raises(Exception, match="past the last departure"):
+        find_scenario(net_folder, end_time=int(last) + MAX_DRAIN + 1)
+
+
+@pytest.mark.sumo
+@pytest.mark.parametrize(
+    ("routes", "words"),
+    [
+        ("<routes/>", ["hold no vehicles"]),
+        ('<routes><vType id="car"/></routes>', ["hold no vehicles"]),
+        ('<routes><route id="r" edges="nowhere"/><vehicle id="v" route="r" '
+         'depart="0"/></routes>', ["grid.rou.xml' names edge 'nowhere'"]),
+        ('<routes><trip id="t" depart="0" from="A0B0" to="gone"/></routes>',
+         ["names edge 'gone'"]),
+    ],
+)  # fmt: skip
+def test_routes_without_vehicles_or_on_unknown_edges_are_refused(
+    capsys, tmp_path, net_folder, routes, words
+):
+    (net_folder / "grid.rou.xml").write_text(routes)
+    before = files(tmp_path)
+    db = tmp_path / "s.db"
+    one_line(*run(capsys, "evaluate", net_folder, "--mask", "all", "--policies", 4,
+                  "--rollouts", 1, "-q", "--db", db), *words)  # fmt: skip
+    assert files(tmp_path) == before

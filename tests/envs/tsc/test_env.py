@@ -339,13 +339,14 @@ def test_bad_input(make, single, tmp_path):
         parallel_env(net=broken, routes=single.routes)
     with pytest.raises(ScenarioError, match="has root <routes>, expected <net>"):
         parallel_env(net=single.routes, routes=single.routes)
-    # Well-formed but wrong for SUMO: a route over an edge the net lacks.
+    # Well-formed but wrong for SUMO: a route over an edge the net lacks. SUMO's
+    # own message named neither the file nor the edge.
     wrong = tmp_path / "wrong.rou.xml"
     wrong.write_text(
         '<routes><route id="r" edges="nowhere"/>'
         '<vehicle id="v" route="r" depart="0"/></routes>'
     )
-    with pytest.raises(TscobsError, match="SUMO could not load the scenario"):
+    with pytest.raises(ScenarioError, match=r"wrong\.rou\.xml' names edge 'nowhere'"):
         parallel_env(net=single.net, routes=wrong)
 
 

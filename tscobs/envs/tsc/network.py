@@ -22,10 +22,15 @@ from tscobs.envs.tsc import sumo
 from tscobs.errors import ScenarioError, UnknownNameError, unknown
 
 __all__ = [
+    "MAX_DRAIN",
+    "MAX_EPISODE",
+    "Demand",
     "Scenario",
     "ScenarioError",
+    "check_demand",
     "custom",
     "data_root",
+    "demand",
     "find_scenario",
     "maps",
     "scenario",
@@ -192,6 +197,131 @@ def _check_xml(path: Path, kind: str, roots: tuple[str, ...]) -> None:
     _checked[key] = None
 
 
+MAX_DRAIN = 3600
+"""Seconds an episode may run past its demand's last departure (time enough for the
+last vehicles to finish): an end beyond it would simulate an empty network, for hours
+where a typo asked for it (``-o end_time=99999999999``)."""
+
+MAX_EPISODE = 86_400
+"""Seconds an episode may last where its route files give no departure time."""
+
+_DEPARTING = ("vehicle", "trip", "person", "personFlow", "container")
+
+
+@dataclass(frozen=True)
+class Demand:
+    """What a route file asks for: its vehicles, their last departure, their edges."""
+
+    vehicles: int
+    last_departure: float | None
+    edges: frozenset[str]
+
+
+_demands: dict[tuple[str, int, int], Demand] = {}
+
+
+def _number(text: str | None) -> float | None:
+    try:
+        value = float(text) if text is not None else None
+    except ValueError:  # "triggered", "now", a clock time: no number to bound by
+        return None
+    return value if value is not None and value == value else None
+
+
+def demand(path: Path) -> Demand:
+    """The demand of one route file (a streaming parse, cached while it is unchanged).
+
+    Vehicles, trips, persons and containers depart at ``depart``; a flow departs from
+    ``begin`` to ``end``. Edges are those of ``route`` elements and of trips' and
+    flows' ``from``, ``to`` and ``via``.
+    """
+    stat = path.stat()
+    key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    found = _demands.get(key)
+    if found is not None:
+        return found
+    count, last, edges = 0, None, set[str]()
+    for _, element in ET.iterparse(path, events=("end",)):
+        tag, get = element.tag, element.attrib.get
+        times: list[float | None] = []
+        if tag in _DEPARTING or tag == "flow":
+            count += 1
+            times = [_number(get("depart"))] if tag != "flow" else [
+                _number(get("begin")), _number(get("end"))]  # fmt: skip
+            for name in ("from", "to", "via"):
+                edges.update((get(name) or "").split())
+        if tag == "route":
+            edges.update((get("edges") or "").split())
+        for t in times:
+            if t is not None and (last is None or t > last):
+                last = t
+        if tag not in ("routes", "additional"):
+            element.clear()
+    found = _demands[key] = Demand(count, last, frozenset(edges))
+    return found
+
+
+def _net_edges(net: Path) -> frozenset[str]:
+    """The edge ids of a net file (internal edges too: a route never names them)."""
+    ids = set[str]()
+    for _, element in ET.iterparse(net, events=("end",)):
+        if element.tag == "edge":
+            ids.add(element.attrib.get("id", ""))
+        if element.tag != "net":
+            element.clear()
+    return frozenset(ids)
+
+
+def check_demand(sc: Scenario, *, edges: bool = True) -> None:
+    """Refuse a scenario whose demand cannot make a meaningful episode.
+
+    That is: route files that hold no vehicle (every episode would be empty, every
+    score 0), a route on an edge the net lacks (SUMO's own message names neither),
+    or an end time more than :data:`MAX_DRAIN` seconds past the last departure (or,
+    with no departure time to go by, more than :data:`MAX_EPISODE` after the start).
+
+    Raises:
+        ScenarioError: naming the file, and what would be right.
+    """
+    found = {path: demand(path) for path in sc.routes}
+    if not any(d.vehicles for d in found.values()):
+        names = ", ".join(repr(str(p)) for p in sc.routes)
+        raise ScenarioError(
+            f"the route files ({names}) hold no vehicles: every episode would be an "
+            "empty network; give route files with demand (tscobs networks generate "
+            "makes some)"
+        )
+    if edges:
+        known = _net_edges(sc.net)
+        for path, d in found.items():
+            missing = sorted(d.edges - known)
+            if missing:
+                raise ScenarioError(
+                    f"route file {str(path)!r} names edge {missing[0]!r}, which the "
+                    f"net file {str(sc.net)!r} lacks: give the routes made for this net"
+                )
+    _check_end(sc, [d.last_departure for d in found.values()])
+
+
+def _check_end(sc: Scenario, departures: list[float | None]) -> None:
+    times = [t for t in departures if t is not None]
+    if not times:
+        if sc.end_time - sc.start_time > MAX_EPISODE:
+            raise ScenarioError(
+                f"end time {sc.end_time} is more than {MAX_EPISODE} s after the start "
+                f"({sc.start_time}); give an end time of at most "
+                f"{sc.start_time + MAX_EPISODE}"
+            )
+        return
+    bound = max(int(max(times)) + MAX_DRAIN, sc.start_time + MAX_DRAIN)
+    if sc.end_time > bound:
+        raise ScenarioError(
+            f"end time {sc.end_time} is more than {MAX_DRAIN} s past the last "
+            f"departure in the route files ({max(times):g} s): the rest would "
+            f"simulate an empty network; give an end time of at most {bound}"
+        )
+
+
 def data_root() -> Path:
     """The folder holding ``networks/`` and ``routes/``.
 
@@ -252,7 +382,7 @@ def scenario(
     }
     start = int(cfg["start_time"])
     end = int(cfg["end_time"]) if end_time is None else int(end_time)
-    return Scenario(
+    sc = Scenario(
         name=name,
         net=net,
         routes=routes,
@@ -264,6 +394,9 @@ def scenario(
         lane_sets=lane_sets,
         resco=True,
     )
+    if end > int(cfg["end_time"]):  # past the map's own end: bounded by its demand
+        _check_end(sc, [demand(path).last_departure for path in routes])
+    return sc
 
 
 def custom(
@@ -291,6 +424,7 @@ def custom(
         end_time=end_time,
     )
     sc.check_files()
+    check_demand(sc)
     return sc
 
 
