@@ -211,3 +211,15 @@ def test_routes_without_vehicles_or_on_unknown_edges_are_refused(
     one_line(*run(capsys, "evaluate", net_folder, "--mask", "all", "--policies", 4,
                   "--rollouts", 1, "-q", "--db", db), *words)  # fmt: skip
     assert files(tmp_path) == before
+
+
+def test_generate_refuses_a_negative_seed_before_writing(capsys, tmp_path):
+    from tscobs.envs.tsc.generate import generate
+    from tscobs.errors import SettingsError
+
+    out = tmp_path / "out"
+    one_line(*run(capsys, "networks", "generate", "grid", out, "--seed", -1),
+             "--seed", "x>=0")  # fmt: skip
+    with pytest.raises(SettingsError, match="--seed -1 must be 0 or more"):
+        generate("grid", out, seed=-1)
+    assert not out.exists()

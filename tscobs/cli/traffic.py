@@ -99,14 +99,14 @@ def networks_list(as_json: bool) -> None:
     type=click.IntRange(min=1),
     default=3,
     show_default=True,
-    help="Signals per row (arterial) or per side (grid).",
+    help="Signals per row (arterial) or per side (grid), at most 20.",
 )
 @click.option(
     "--lanes",
     type=click.IntRange(min=1),
     default=2,
     show_default=True,
-    help="Lanes per direction.",
+    help="Lanes per direction, at most 6.",
 )
 @click.option(
     "--length",
@@ -133,10 +133,10 @@ def networks_list(as_json: bool) -> None:
 )
 @click.option(
     "--seed",
-    type=int,
+    type=click.IntRange(min=0),
     default=0,
     show_default=True,
-    help="Seed of netgenerate and randomTrips.",
+    help="Seed of netgenerate and randomTrips (0 or more).",
 )
 @click.option("--name", help="File stem [default: the layout].")
 def networks_generate(

@@ -97,6 +97,8 @@ def generate(
             "finite numbers"
         )
     _check_limits(size=size, lanes=lanes, length=length, attach=attach, end=end)
+    if seed < 0:  # SUMO's tools take it, as another seed than the one asked for
+        raise SettingsError(f"--seed {seed} must be 0 or more")
     if demand * end / 3600.0 > MAX_VEHICLES:
         raise SettingsError(
             f"--demand {demand:g} vehicles per hour for --end {end} s makes "
