@@ -223,3 +223,10 @@ def test_generate_refuses_a_negative_seed_before_writing(capsys, tmp_path):
     with pytest.raises(SettingsError, match="--seed -1 must be 0 or more"):
         generate("grid", out, seed=-1)
     assert not out.exists()
+
+
+@pytest.mark.parametrize("masks", [("x+y", "x+y"), ("x+y", "110")])
+def test_power_of_a_mask_against_itself_is_refused(capsys, tmp_path, masks):
+    one_line(*run(capsys, "power", "gridworld", *masks, "--policies", 40,
+                  "--db", tmp_path / "s.db"), "no difference to detect")  # fmt: skip
+    assert list(tmp_path.iterdir()) == []

@@ -33,7 +33,7 @@ from tscobs.cli.format import (
     returns_frame,
     text_table,
 )
-from tscobs.errors import InvalidMaskError, TscobsError
+from tscobs.errors import InvalidMaskError, SettingsError, TscobsError
 
 
 @click.command("problems")
@@ -382,6 +382,13 @@ def power_command(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
     parsed = [problem.space.mask(m) for m in masks]
+    if parsed[0] == parsed[1]:
+        # A mask against itself: every paired difference is 0, and the power to
+        # detect any effect came out 1.00 from a standard deviation of 0.
+        raise SettingsError(
+            f"{masks[0]} and {masks[1]} are one mask ({parsed[0].bitstring}): there "
+            "is no difference to detect; give two different masks"
+        )
     check_budget(n_policies, n_rollouts, tail, seed, "paired")
     total = len(set(parsed)) * n_policies * n_rollouts
     from tscobs.evaluation import evaluate_many
