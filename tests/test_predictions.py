@@ -343,3 +343,75 @@ def test_the_scorer_names_are_those_validate_writes(tmp_path):
             name = scorer.format(a=a).replace("E=200,", "E=20,")
             assert (a, name) in names, (a, name)
     assert predictions.TAIL in report["scores"]
+
+
+# -- round two (experiments/predictions_blind.py) -----------------------------------
+
+BLIND = SCRIPT.parent / "predictions_blind.py"
+BLIND_MAPS = ("cologne1", "ingolstadt1", "cologne3", "grid3x3")
+
+
+def _blind_docs(tmp_path, maps, prior, confirmed):
+    """Judgments of ``maps`` planted from grid4x4's, with planted prior regrets."""
+    docs = SCRIPT.parents[1] / "docs"
+    judged = json.loads((docs / "validity_grid4x4.json").read_text())
+    for row in judged["scorers"]:  # the three-map transfer of round two
+        row["scorer"] = row["scorer"].replace(
+            "ingolstadt7+cologne8]", "ingolstadt7+cologne8+grid4x4]"
+        )
+    halving = (docs / "validity_grid4x4_halving.json").read_text()
+    out = tmp_path / "docs"
+    out.mkdir()
+    for name in ("validity_grid4x4.json", "validity_grid4x4_halving.json"):
+        (out / name).write_text((docs / name).read_text())
+    for i, name in enumerate(maps):
+        (out / f"blind_{name}.json").write_text(json.dumps(judged))
+        (out / f"blind_{name}_halving.json").write_text(halving)
+        planted = {
+            algo: {
+                "prior": {"regret_share": prior[algo][i], "spearman": 0.6},
+                "prior+confirm": {"regret_share": confirmed[algo][i]},
+            }
+            for algo in ("dqn", "ppo")
+        }
+        (out / f"blind_{name}_prior.json").write_text(json.dumps(planted))
+    return out
+
+
+def _mark(docs, *extra):
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, str(BLIND), "--docs", str(docs), "--json", *extra],
+        capture_output=True,
+        text=True,
+    )
+    return done.returncode, done.stdout, done.stderr
+
+
+def test_round_two_is_marked_by_its_frozen_readings(tmp_path):
+    prior = {"dqn": [0.0] * 4, "ppo": [0.04, 0.04, 0.04, 0.20]}
+    confirmed = {"dqn": [0.03] * 4, "ppo": [0.03] * 4}
+    docs = _blind_docs(tmp_path, BLIND_MAPS, prior, confirmed)
+    code, out, err = _mark(docs, "--require-all")
+    assert code == 0, err
+    held = {p["number"]: p["held"] for p in json.loads(out)["predictions"]}
+    assert held["1"] is False  # 7 of 8 within 5 %, but the worst is 20 % > 15 %
+    assert held["2"] and held["3"] and held["4"] and held["5"]
+    # grid4x4's own figures, four times: every scorer's prediction holds
+    for number in ("6", "7", "8", "9", "10", "11", "12", "13", "14"):
+        assert held[number], number
+    found = {p["number"]: p["measured"] for p in json.loads(out)["predictions"]}
+    assert "the rule picks prior+confirm (1.00 training runs" in found["15"]
+    assert held["15"]
+
+
+def test_round_two_is_pending_until_all_four_are_judged(tmp_path):
+    same = {"dqn": [0.0] * 3, "ppo": [0.0] * 3}
+    docs = _blind_docs(tmp_path, BLIND_MAPS[:3], same, same)
+    code, out, _ = _mark(docs)
+    assert code == 0
+    assert all(p["held"] is None for p in json.loads(out)["predictions"])
+    code, out, err = _mark(docs, "--require-all")
+    assert code == 2 and "grid3x3 not judged yet" in err and out == ""
