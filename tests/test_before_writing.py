@@ -230,3 +230,20 @@ def test_power_of_a_mask_against_itself_is_refused(capsys, tmp_path, masks):
     one_line(*run(capsys, "power", "gridworld", *masks, "--policies", 40,
                   "--db", tmp_path / "s.db"), "no difference to detect")  # fmt: skip
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.filterwarnings("error::RuntimeWarning")
+def test_a_huge_margin_makes_every_mask_adequate_without_an_overflow(capsys, tmp_path):
+    import json
+
+    costs = tmp_path / "costs.yaml"
+    costs.write_text(
+        "sensors:\n  sa: {cost: 1, provides: [a]}\n  sb: {cost: 2, provides: [b]}\n"
+        "  sn: {cost: 5, provides: [noise1, noise2]}\n"
+    )
+    code, out, err = run(capsys, "search", "planted", "--start", "a+b", "--policies",
+                         300, "--no-store", "--objective", "cheapest", "--costs",
+                         costs, "--margin", "1e308", "--json")  # fmt: skip
+    assert code == 0 and err == "", err
+    rows = json.loads(out)["objective"]["masks"]
+    assert all(m["adequate"] for m in rows if m["p_value"] is not None)

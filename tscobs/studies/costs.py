@@ -280,12 +280,17 @@ def cheapest_adequate(
     best_means = np.asarray(evaluations[best].policy_means)
     tail = evaluations[best].tail
     cost = {m: costs.cost(m) for m in masks}
+    # A margin beyond every difference there is (each policy's mean by more than the
+    # largest of them all) makes each mask adequate however large it is: the test
+    # runs with it capped there, so that a huge one (1e308) cannot overflow its sums.
+    largest = max(float(np.max(np.abs(evaluations[m].policy_means))) for m in masks)
+    shift = min(margin, 2.0 * largest + 1.0)
     p_values: dict[Mask, float | None] = {}
     for m in masks:
         if m == best:
             p_values[m] = None
             continue
-        shifted = np.asarray(evaluations[m].policy_means) + margin
+        shifted = np.asarray(evaluations[m].policy_means) + shift
         result = stats.compare_tails(
             best_means, shifted, tail, test=test, n_bootstrap=0
         )
