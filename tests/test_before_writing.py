@@ -247,3 +247,22 @@ def test_a_huge_margin_makes_every_mask_adequate_without_an_overflow(capsys, tmp
     assert code == 0 and err == "", err
     rows = json.loads(out)["objective"]["masks"]
     assert all(m["adequate"] for m in rows if m["p_value"] is not None)
+
+
+def test_report_on_a_short_validity_study_needs_no_last_option(capsys, tmp_path):
+    from tscobs.problems.registry import make_problem
+    from tscobs.validity import train_study
+
+    problem = make_problem("gridworld")
+    masks = [problem.space.mask(m) for m in ("x", "y", "x+y")]
+    train_study(problem, masks, ["dqn"], tmp_path / "study", seeds=(0,), episodes=3,
+                problem_name="gridworld")  # fmt: skip
+    db = tmp_path / "s.db"
+    assert main(["search", "gridworld", "--policies", "40", "--rollouts", "1",
+                 "--db", str(db), "-q"]) == 0  # fmt: skip
+    capsys.readouterr()
+    out = tmp_path / "r.html"
+    code, _, err = run(capsys, "report", "--db", db, "--validity", tmp_path / "study",
+                       "--out", out)  # fmt: skip
+    assert code == 0, err
+    assert "trained rank" in out.read_text()

@@ -365,7 +365,11 @@ def _validity(folder: PathLike, problem: Problem, result: SearchResult) -> str:
         traffic = infos[0].get("config", {}).get("problem") == "traffic"
         metric = "waiting_time" if traffic else "return"
         higher, masks = HIGHER_IS_BETTER[metric], problem.space.masks()
-        truth = ground_truth(root, algo, masks, metric=metric, episodes=n)
+        # report has no --last: the mean of the last 10 episodes, or of all of
+        # them in a shorter study (ground_truth refused one of 3 with "last 10").
+        truth = ground_truth(
+            root, algo, masks, metric=metric, episodes=n, last=min(10, n)
+        )
         both = {m: scores[m] for m in truth if m in scores}
         order = sorted(truth, key=lambda m: -truth[m].mean if higher else truth[m].mean)
         rank = order.index(result.best) + 1 if result.best in truth else "-"
