@@ -43,8 +43,9 @@ from typing import Any
 
 import pandas as pd
 
+from tscobs.train.confirm import confirm_choice
 from tscobs.validity.atlas import ATLAS_STUDIES, LEARNERS, build_atlas
-from tscobs.validity.prior import PriorRule, confirm_choice, rank_masks
+from tscobs.validity.prior import PriorRule, rank_masks
 
 ROOT = Path("runs/validity")
 KS, SEEDS, PREFIXES, WINDOWS = (2, 3, 4, 5), (1, 2), (11, 20, 25, 33, 50), (5, 10)

@@ -10,8 +10,9 @@ import pytest
 
 from tscobs.cli import main
 from tscobs.errors import SettingsError
+from tscobs.train.confirm import confirm_choice
 from tscobs.validity.atlas import GROUPS, Atlas, AtlasStudy, Trained, load_atlas
-from tscobs.validity.prior import PriorRule, confirm_choice, rank_masks
+from tscobs.validity.prior import PriorRule, rank_masks
 
 REPLAY = Path(__file__).parents[1] / "docs" / "confirm_replay.json"
 

@@ -24,6 +24,7 @@ from tscobs.cli.common import (
     setup_problem,
 )
 from tscobs.cli.format import TRUTH_SEEDS, cost_json, print_json, runs_text
+from tscobs.cli.learner import HalvingSearch, LearnerSearch, OneshotSearch
 from tscobs.cli.scorers import TAIL_OPTIONS, scorer_json, scorer_line
 from tscobs.cli.scorers import kind_of as _kind
 from tscobs.errors import SettingsError
@@ -184,7 +185,7 @@ def train_options(func: Any) -> Any:
     return func
 
 
-def train_search(opts: dict[str, Any]) -> None:
+def train_search(search: HalvingSearch) -> None:
     """The search by successive halving of training runs (docs/halving.md)."""
     import os
     from pathlib import Path
@@ -192,107 +193,91 @@ def train_search(opts: dict[str, Any]) -> None:
     from tscobs.cli.common import gather_problem_options
     from tscobs.train import make_settings  # without torch: one line, exit 2
 
-    if opts["algo"] is None:
-        raise SettingsError("--scorer train needs --algo (dqn or ppo)")
-    if opts["executor"] == "stored":
-        raise SettingsError(
-            "--scorer train trains, so --executor stored does not apply (use "
-            "process, serial or ray)"
-        )
-    if opts.get("address") and opts["executor"] != "ray":
-        raise SettingsError("--address needs --executor ray")
-    options, variant, controlled = opts["options"], opts["variant"], opts["controlled"]
     problem, _, _ = setup_problem(
-        opts["problem_name"], options, None, None, variant, controlled
+        search.problem_name,
+        search.options,
+        None,
+        None,
+        search.variant,
+        search.controlled,
     )
     from tscobs.train import halving
 
-    found = TRAIN_DEFAULTS.get((_kind(problem), opts["algo"]), {})
-    for key, name, fallback in (
-        ("min_episodes", "min", 25),
-        ("max_episodes", "max", 200),
-        ("eta", "eta", 2.0),
-        ("n_seeds", "seeds", 1),
-    ):
-        if opts[key] is None:
-            opts[key] = found.get(name, fallback)
-    if opts["metric"] is None:
-        opts["metric"] = "waiting_time" if _kind(problem) == "traffic" else "return"
-    masks = [problem.space.mask(m) for m in opts["masks"]]
-    budget = (opts["min_episodes"], opts["max_episodes"], opts["eta"])
+    kind = _kind(problem)
+    search = search.for_kind(TRAIN_DEFAULTS.get((kind, search.algo), {}))
+    metric = search.metric_for(kind)
+    masks = [problem.space.mask(m) for m in search.masks]
+    budget = search.budget
     plan = halving.schedule(len(masks) or 2 ** len(problem.space), *budget)
-    sensor_costs = _pareto_setup(opts, problem)
-    root = Path(opts["run_dir"] or f"results/halving/{problem.name}")
+    sensor_costs = _pareto_setup(search, problem)
+    root = Path(search.run_dir or f"results/halving/{problem.name}")
     refuse_to_overwrite(
-        {"--csv": opts["csv_path"], **_pareto_outputs(opts)},
-        {"--costs": opts["costs_path"]},
+        search.outputs.flags(),
+        {"--costs": search.outputs.costs},
         {"the run directory (--run-dir)": root},
     )
-    seeds = list(range(opts["seed"], opts["seed"] + opts["n_seeds"]))
+    seeds = search.seeds
     import torch
 
     torch.set_num_threads(1)
-    serial = opts["executor"] == "serial"
-    workers = 1 if serial else opts["workers"] or os.cpu_count() or 1
+    serial = search.executor == "serial"
+    workers = 1 if serial else search.workers or os.cpu_count() or 1
     cost = halving.halving_cost(plan[0][1], len(seeds), *budget)
-    with progress_reporter(cost, opts["quiet"], "episode") as progress:
+    with progress_reporter(cost, search.quiet, "episode") as progress:
         bar = progress.bar  # type: ignore[attr-defined]
 
         def on_rung(index: int, n_masks: int, episodes: int) -> None:
             line = f"rung {index + 1}/{len(plan)}: {n_masks} masks to {episodes} "
             bar.set_postfix_str(line)
-            if not opts["quiet"]:
+            if not search.quiet:
                 bar.write(line + f"episodes x {len(seeds)} seeds", file=sys.stderr)
 
         result = halving.successive_halving(
             problem,
             masks,
-            opts["algo"],
+            search.algo,
             root=root,
-            min_episodes=opts["min_episodes"],
-            max_episodes=opts["max_episodes"],
-            eta=opts["eta"],
+            min_episodes=budget[0],
+            max_episodes=budget[1],
+            eta=budget[2],
             seeds=seeds,
-            metric=opts["metric"],
-            last=opts["last"],
-            settings=make_settings(opts["algo"]),
-            problem_name=opts["problem_name"],
-            options=gather_problem_options(options, variant, controlled),
+            metric=metric,
+            last=search.last,
+            settings=make_settings(search.algo),
+            problem_name=search.problem_name,
+            options=gather_problem_options(
+                search.options, search.variant, search.controlled
+            ),
             workers=workers,
             progress=progress,
             on_rung=on_rung,
-            executor="ray" if opts["executor"] == "ray" else "process",
-            address=opts.get("address"),
+            executor="ray" if search.executor == "ray" else "process",
+            address=search.address,
         )
-    if opts["csv_path"]:
-        halving.write_csv(result, opts["csv_path"])
+    if search.outputs.csv:
+        halving.write_csv(result, search.outputs.csv)
     choice = None
     front = None
     if sensor_costs is not None:
-        choice = halving.cheapest_finalist(result, sensor_costs, opts["margin"])
-        _write_pareto(opts, choice, result.best)
+        choice = halving.cheapest_finalist(result, sensor_costs, search.margin)
+        _write_pareto(search, metric, choice, result.best)
         front = choice["pareto"]
-        if opts["objective"] != "cheapest":
+        if search.objective != "cheapest":
             choice = None
-    about = scorer_json(opts, problem)
     extra = {"objective": choice} if choice is not None else {}
     summary = {
         "command": "search",
         "problem": problem.name,
-        "scorer_choice": about,
+        "scorer_choice": scorer_json(search.choice, problem),
         **result.to_dict(),
-        "cost": cost_json(
-            result.episodes / opts["max_episodes"],
-            plan[0][1],
-            opts["max_episodes"],
-        ),
+        "cost": cost_json(result.episodes / budget[1], plan[0][1], budget[1]),
         **extra,
     }
     record_search(root, {**summary, "pareto": front})
-    if opts["as_json"]:
+    if search.as_json:
         print_json(summary)
     else:
-        click.echo(scorer_line(opts, problem))
+        click.echo(scorer_line(search.choice, problem))
         click.echo(f"{problem.name}: " + halving.report(result, choice))
         cost = summary["cost"]
         click.echo(
@@ -316,43 +301,43 @@ def record_search(root: Any, summary: dict[str, Any]) -> None:
         out.temp(Path(root) / RECORD).write_text(json.dumps(summary, indent=1))
 
 
-def _pareto_outputs(opts: dict[str, Any]) -> dict[str, Any]:
-    return {"--pareto-csv": opts["pareto_csv"], "--pareto-plot": opts["pareto_plot"]}
-
-
-def _pareto_setup(opts: dict[str, Any], problem: Any) -> Any:
+def _pareto_setup(search: LearnerSearch, problem: Any) -> Any:
     """The sensor costs, where the objective or a Pareto output needs them."""
     from tscobs.plots import check_plot_path
 
-    for path in (opts["csv_path"], opts["pareto_csv"]):
+    out = search.outputs
+    for path in (out.csv, out.pareto_csv):
         check_output(path)
-    if opts["pareto_plot"]:
-        check_plot_path(opts["pareto_plot"])
-    wanted = opts["objective"] == "cheapest" or opts["pareto_csv"]
-    if not (wanted or opts["pareto_plot"] or opts["costs_path"]):
+    if out.pareto_plot:
+        check_plot_path(out.pareto_plot)
+    wanted = search.objective == "cheapest" or out.pareto_csv
+    if not (wanted or out.pareto_plot or out.costs):
         return None
-    sensor_costs = load_sensor_costs(opts["costs_path"])
+    sensor_costs = load_sensor_costs(out.costs)
     sensor_costs.check(problem.space)
     return sensor_costs
 
 
-def _write_pareto(opts: dict[str, Any], choice: dict[str, Any], best: Any) -> None:
+def _write_pareto(
+    search: LearnerSearch, metric: str, choice: dict[str, Any], best: Any
+) -> None:
     """Write the Pareto front's CSV and plot, where asked for."""
     rows = choice["pareto"]
-    if opts["pareto_csv"]:
+    out = search.outputs
+    if out.pareto_csv:
         import pandas as pd
 
         from tscobs.cli.common import write_csv
 
-        write_csv(pd.DataFrame(rows), opts["pareto_csv"])
-    if opts["pareto_plot"]:
+        write_csv(pd.DataFrame(rows), out.pareto_csv)
+    if out.pareto_plot:
         from tscobs.plots import plot_pareto
 
         marked = {str(best): "chosen"}
         cheap = choice["cheapest"]["mask"]
-        if opts["objective"] == "cheapest" and cheap != str(best):
+        if search.objective == "cheapest" and cheap != str(best):
             marked[cheap] = "cheapest"
-        plot_pareto(rows, opts["pareto_plot"], ylabel=opts["metric"], marked=marked)
+        plot_pareto(rows, out.pareto_plot, ylabel=metric, marked=marked)
 
 
 def _shared_front(
@@ -374,56 +359,48 @@ def _closing(runner: Any) -> Any:
     return contextlib.closing(runner)
 
 
-def oneshot_search(opts: dict[str, Any]) -> None:
+def oneshot_search(search: OneshotSearch) -> None:
     """The search by one mask-conditioned training (tscobs.train.oneshot)."""
     from pathlib import Path
 
     from tscobs.cli.common import gather_problem_options
     from tscobs.train import make_settings  # without torch: one line, exit 2
 
-    if opts["algo"] is None:
-        raise SettingsError("--scorer oneshot needs --algo (dqn or ppo)")
-    if opts["executor"] == "stored":
-        raise SettingsError(
-            "--scorer oneshot trains, so --executor stored does not apply (use "
-            "process or serial)"
-        )
-    options, variant, controlled = opts["options"], opts["variant"], opts["controlled"]
+    options, variant, controlled = search.options, search.variant, search.controlled
     problem, _, _ = setup_problem(
-        opts["problem_name"], options, None, None, variant, controlled
+        search.problem_name, options, None, None, variant, controlled
     )
     from tscobs.train.oneshot import oneshot
     from tscobs.validity.runs import HIGHER_IS_BETTER, trainable
 
     kind = _kind(problem)
-    found = ONESHOT_DEFAULTS.get((kind, opts["algo"]), {})
-    episodes = opts["shared_episodes"] or found.get("episodes", 200)
-    k = opts["eval_episodes"] or found.get("eval", 5)
-    metric = opts["metric"] or ("waiting_time" if kind == "traffic" else "return")
+    search = search.for_kind(ONESHOT_DEFAULTS.get((kind, search.algo), {}))
+    episodes, k = int(search.shared_episodes or 0), int(search.eval_episodes or 0)
+    metric = search.metric_for(kind)
     if metric != "return" and kind != "traffic":
         raise SettingsError(f"--metric {metric} is for traffic problems; use return")
-    masks = [problem.space.mask(m) for m in opts["masks"]] or trainable(problem)
-    sensor_costs = _pareto_setup(opts, problem)
-    root = Path(opts["run_dir"] or f"results/oneshot/{problem.name}-{opts['algo']}")
+    masks = [problem.space.mask(m) for m in search.masks] or trainable(problem)
+    sensor_costs = _pareto_setup(search, problem)
+    root = Path(search.run_dir or f"results/oneshot/{problem.name}-{search.algo}")
     refuse_to_overwrite(
-        {"--csv": opts["csv_path"], **_pareto_outputs(opts)},
-        {"--costs": opts["costs_path"]},
+        search.outputs.flags(),
+        {"--costs": search.outputs.costs},
         {"the run directory (--run-dir)": root},
     )
     import torch
 
     torch.set_num_threads(1)
-    full = TRAIN_DEFAULTS.get((kind, opts["algo"]), {}).get("max", 200)
+    full = TRAIN_DEFAULTS.get((kind, search.algo), {}).get("max", 200)
     from tscobs.executors import make_executor
 
     # The masks' evaluations run as tasks of the executor asked for (one per mask).
     runner = make_executor(
-        opts["executor"], workers=opts["workers"], address=opts.get("address")
+        search.executor, workers=search.workers, address=search.address
     )
     with (
         _closing(runner),
         progress_reporter(
-            episodes + k * len(masks), opts["quiet"], "episode"
+            episodes + k * len(masks), search.quiet, "episode"
         ) as progress,
     ):
         bar = progress.bar  # type: ignore[attr-defined]
@@ -435,45 +412,45 @@ def oneshot_search(opts: dict[str, Any]) -> None:
                 else f"scoring {len(masks)} masks, {k} greedy episodes each"
             )
             bar.set_postfix_str(phase)
-            if not opts["quiet"]:
+            if not search.quiet:
                 bar.write(line, file=sys.stderr)
 
         result = oneshot(
             problem,
             masks,
-            opts["algo"],
+            search.algo,
             root=root,
             episodes=episodes,
             eval_episodes=k,
-            seed=opts["seed"],
+            seed=search.seed,
             metric=metric,
             higher_is_better=HIGHER_IS_BETTER[metric],
-            settings=make_settings(opts["algo"]),
-            problem_name=opts["problem_name"],
+            settings=make_settings(search.algo),
+            problem_name=search.problem_name,
             options=gather_problem_options(options, variant, controlled),
             progress=progress,
             on_phase=on_phase,
             executor=runner,
         )
     summary = result.to_dict(full_episodes=full)
-    if opts["finalists"] and opts["finalists"] > 1:
+    if search.finalists and search.finalists > 1:
         from tscobs.train import halving
         from tscobs.train.halving import successive_halving, validated_schedule
 
-        low, eta = validated_schedule(problem, opts["algo"], full)
-        seeds = TRAIN_DEFAULTS.get((kind, opts["algo"]), {}).get("seeds", 1)
+        low, eta = validated_schedule(problem, search.algo, full)
+        seeds = TRAIN_DEFAULTS.get((kind, search.algo), {}).get("seeds", 1)
         halved = successive_halving(
             problem,
-            result.ranked()[: opts["finalists"]],
-            opts["algo"],
+            result.ranked()[: search.finalists],
+            search.algo,
             root=root / "finalists",
             min_episodes=low,
             max_episodes=full,
             eta=eta,
-            seeds=range(opts["seed"], opts["seed"] + seeds),
+            seeds=range(search.seed, search.seed + seeds),
             metric=metric,
-            settings=make_settings(opts["algo"]),
-            problem_name=opts["problem_name"],
+            settings=make_settings(search.algo),
+            problem_name=search.problem_name,
             options=gather_problem_options(options, variant, controlled),
         )
         summary["finalists"] = {
@@ -482,7 +459,7 @@ def oneshot_search(opts: dict[str, Any]) -> None:
         }
         if sensor_costs is not None:
             summary["objective"] = halving.cheapest_finalist(
-                halved, sensor_costs, opts["margin"]
+                halved, sensor_costs, search.margin
             )
             # Every mask as the shared network scored it, then the finalists' rungs.
             summary["objective"]["pareto"] = [
@@ -506,18 +483,18 @@ def oneshot_search(opts: dict[str, Any]) -> None:
                 result.per_episode,
                 result.best,
                 sensor_costs,
-                margin=opts["margin"],
+                margin=search.margin,
                 higher_is_better=HIGHER_IS_BETTER[metric],
             ),
             "pareto": _shared_front(result, sensor_costs, episodes, metric),
         }
     if sensor_costs is not None:
-        _write_pareto(opts, summary["objective"], summary["best"])
+        _write_pareto(search, metric, summary["objective"], summary["best"])
         summary["pareto"] = summary["objective"]["pareto"]
-        if opts["objective"] != "cheapest":
+        if search.objective != "cheapest":
             summary.pop("objective")
-    summary["scorer_choice"] = scorer_json(opts, problem)
-    if opts["csv_path"]:
+    summary["scorer_choice"] = scorer_json(search.choice, problem)
+    if search.outputs.csv:
         import pandas as pd
 
         from tscobs.cli.common import write_csv
@@ -527,18 +504,18 @@ def oneshot_search(opts: dict[str, Any]) -> None:
                 [{k: v for k, v in m.items() if k != "per_episode"}
                  for m in summary["masks"]]
             ),
-            opts["csv_path"],
+            search.outputs.csv,
         )  # fmt: skip
     summary = {"command": "search", "problem": problem.name, **summary}
     record_search(root, summary)
-    if opts["as_json"]:
+    if search.as_json:
         print_json(summary)
         return
     from tscobs.cli.format import text_table
 
-    click.echo(scorer_line(opts, problem))
+    click.echo(scorer_line(search.choice, problem))
     click.echo(
-        f"{problem.name}: one {opts['algo']} learner trained {episodes} episodes "
+        f"{problem.name}: one {search.algo} learner trained {episodes} episodes "
         f"with a random mask each, then every mask scored by {k} greedy episodes"
     )
     click.echo(
@@ -552,7 +529,7 @@ def oneshot_search(opts: dict[str, Any]) -> None:
     )
     if "finalists" in summary:
         click.echo(
-            f"halving among the {opts['finalists']} best: "
+            f"halving among the {search.finalists} best: "
             + ", ".join(
                 f"{m['mask']} {m['value']:.4g}"
                 for m in summary["finalists"]["rungs"][-1]["masks"]

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from tscobs.cli.format import TRUTH_SEEDS, cost_json, runs_text
+from tscobs.cli.scorers import ScorerChoice
 from tscobs.errors import SettingsError
 
 if TYPE_CHECKING:
@@ -26,7 +27,13 @@ if TYPE_CHECKING:
     from tscobs.validity.atlas import Atlas
     from tscobs.validity.prior import PriorRanking, PriorRow
 
-__all__ = ["CHEAPEST_MARGIN", "Objective", "PriorSearch", "prior_search"]
+__all__ = [
+    "CHEAPEST_MARGIN",
+    "Objective",
+    "PriorSearch",
+    "given_on_command_line",
+    "prior_search",
+]
 
 CHEAPEST_MARGIN = 0.05
 """--objective cheapest's default with the prior: a mask's worst regret over the atlas
@@ -63,6 +70,7 @@ class PriorSearch:
     executor: str
     workers: int | None
     address: str | None
+    choice: ScorerChoice
 
     @classmethod
     def from_params(cls, params: dict[str, Any], given: set[str]) -> PriorSearch:
@@ -125,6 +133,7 @@ class PriorSearch:
             executor=params["executor"],
             workers=params.get("workers"),
             address=params.get("address"),
+            choice=ScorerChoice.from_params(params),
         )
 
     def root(self, problem_name: str) -> Path:
@@ -132,7 +141,8 @@ class PriorSearch:
         return self.run_dir or Path(f"results/prior/{problem_name}-{self.algo}")
 
 
-def _given(ctx: click.Context) -> set[str]:
+def given_on_command_line(ctx: click.Context) -> set[str]:
+    """The names of the parameters the user typed (not defaults)."""
     source = click.core.ParameterSource.COMMANDLINE
     return {n for n in ctx.params if ctx.get_parameter_source(n) == source}
 
@@ -222,12 +232,12 @@ def ranking_json(ranking: PriorRanking) -> dict[str, Any]:
     }
 
 
-def _about(opts: dict[str, Any], problem: Any, confirm: int | None) -> dict[str, Any]:
+def _about(choice: ScorerChoice, problem: Any, confirm: int | None) -> dict[str, Any]:
     from tscobs.cli.scorers import scorer_json
     from tscobs.train.confirm import CONFIRM
 
     key = "prior" if confirm is None else "prior-confirm"
-    about = scorer_json({**opts, "scorer": key}, problem)
+    about = scorer_json(choice.as_scorer(key), problem)
     about["scorer"] = "prior"
     about["confirm"] = confirm
     if confirm is not None and confirm != CONFIRM.k:
@@ -239,21 +249,21 @@ def _about(opts: dict[str, Any], problem: Any, confirm: int | None) -> dict[str,
     return about
 
 
-def _trust_line(opts: dict[str, Any], problem: Any, confirm: int | None) -> str:
+def _trust_line(choice: ScorerChoice, problem: Any, confirm: int | None) -> str:
     from tscobs.cli.scorers import scorer_line
     from tscobs.train.confirm import CONFIRM
 
     if confirm is not None and confirm != CONFIRM.k:
         return (
-            f"scorer: prior ({opts['algo']}) with --confirm {confirm}; the replay "
+            f"scorer: prior ({choice.algo}) with --confirm {confirm}; the replay "
             f"measured --confirm {CONFIRM.k} only (docs/validity.md)"
         )
     if confirm is None:
-        return scorer_line({**opts, "scorer": "prior"}, problem)
-    line = scorer_line({**opts, "scorer": "prior-confirm"}, problem)
+        return scorer_line(choice.as_scorer("prior"), problem)
+    line = scorer_line(choice.as_scorer("prior-confirm"), problem)
     return line.replace(
-        f"scorer: prior-confirm ({opts['algo']})",
-        f"scorer: prior ({opts['algo']}) with --confirm {confirm}",
+        f"scorer: prior-confirm ({choice.algo})",
+        f"scorer: prior ({choice.algo}) with --confirm {confirm}",
         1,
     )
 
@@ -389,7 +399,7 @@ def _print_text(
             click.echo(choice["note"])
 
 
-def prior_search(opts: dict[str, Any]) -> None:
+def prior_search(settings: PriorSearch) -> None:
     """``search --scorer prior``: rank by the atlas; with --confirm K, confirm."""
     from tscobs.cli.common import (
         check_output,
@@ -400,7 +410,6 @@ def prior_search(opts: dict[str, Any]) -> None:
     from tscobs.validity.atlas import load_atlas
     from tscobs.validity.prior import rank_masks
 
-    settings = PriorSearch.from_params(opts, _given(click.get_current_context()))
     problem, _, _ = setup_problem(
         settings.problem_name,
         settings.options,
@@ -446,7 +455,7 @@ def prior_search(opts: dict[str, Any]) -> None:
     report: dict[str, Any] = {
         "command": "search",
         "problem": problem.name,
-        "scorer_choice": _about(opts, problem, settings.confirm),
+        "scorer_choice": _about(settings.choice, problem, settings.confirm),
         "best": str(space.mask(best_bits)),
         "best_bits": best_bits,
         "prior": ranking_json(ranking),
@@ -466,6 +475,6 @@ def prior_search(opts: dict[str, Any]) -> None:
 
         print_json(report)
         return
-    click.echo(_trust_line(opts, problem, settings.confirm))
+    click.echo(_trust_line(settings.choice, problem, settings.confirm))
     _print_text(problem, ranking, confirmation, choice, report["best"], cost)
     sys.stdout.flush()

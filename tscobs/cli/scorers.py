@@ -2,13 +2,22 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
 from typing import Any
 
 import click
 
 from tscobs.cli.common import setup_problem
 
-__all__ = ["TAIL_OPTIONS", "kind_of", "resolve_scorer", "scorer_json", "scorer_line"]
+__all__ = [
+    "TAIL_OPTIONS",
+    "ScorerChoice",
+    "kind_of",
+    "resolve_scorer",
+    "scorer_json",
+    "scorer_line",
+]
 
 
 TAIL_OPTIONS = (
@@ -84,26 +93,43 @@ def resolve_scorer(ctx: Any, run: dict[str, Any]) -> None:
         params["finalists"] = 3  # the validated setting: + halving of 3 finalists
 
 
-def scorer_json(opts: dict[str, Any], problem: Any) -> dict[str, Any]:
+@dataclass(frozen=True)
+class ScorerChoice:
+    """Which scorer a search runs, with which learner, and why."""
+
+    scorer: str
+    algo: str | None
+    chosen_by: str = "named with --scorer"
+
+    @classmethod
+    def from_params(cls, params: Mapping[str, Any]) -> ScorerChoice:
+        """From ``search``'s parameters, once :func:`resolve_scorer` filled them."""
+        scorer = params["scorer"]
+        return cls(
+            scorer,
+            None if scorer == "tail" else params.get("algo"),
+            params.get("chosen_by", "named with --scorer"),
+        )
+
+    def as_scorer(self, scorer: str) -> ScorerChoice:
+        """The same choice, looked up in the trust table under another key."""
+        return replace(self, scorer=scorer)
+
+
+def scorer_json(choice: ScorerChoice, problem: Any) -> dict[str, Any]:
     """Which scorer ran, why, and what docs/validity.md measured for it there."""
     from tscobs.validity.trust import trust
 
-    scorer = opts["scorer"]
-    algo = None if scorer == "tail" else opts.get("algo")
     return {
-        "scorer": scorer,
-        "algo": algo,
-        "chosen_by": opts.get("chosen_by", "named with --scorer"),
-        "trust": trust(kind_of(problem), scorer, algo),
+        "scorer": choice.scorer,
+        "algo": choice.algo,
+        "chosen_by": choice.chosen_by,
+        "trust": trust(kind_of(problem), choice.scorer, choice.algo),
     }
 
 
-def scorer_line(opts: dict[str, Any], problem: Any) -> str:
+def scorer_line(choice: ScorerChoice, problem: Any) -> str:
     """The same as one line of text."""
     from tscobs.validity.trust import trust_line
 
-    scorer = opts["scorer"]
-    algo = None if scorer == "tail" else opts.get("algo")
-    return trust_line(
-        kind_of(problem), scorer, algo, opts.get("chosen_by", "named with --scorer")
-    )
+    return trust_line(kind_of(problem), choice.scorer, choice.algo, choice.chosen_by)

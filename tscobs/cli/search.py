@@ -50,7 +50,8 @@ from tscobs.cli.halving import (
     train_options,
     train_search,
 )
-from tscobs.cli.scorers import resolve_scorer, scorer_json, scorer_line
+from tscobs.cli.learner import HalvingSearch, OneshotSearch
+from tscobs.cli.scorers import ScorerChoice, resolve_scorer, scorer_json, scorer_line
 from tscobs.errors import SettingsError, UnknownNameError
 from tscobs.outputs import Outputs
 
@@ -197,13 +198,14 @@ def search_command(
                 + ("" if learner else f" --scorer {needs}")
             )
     if scorer == "train":
-        return train_search(ctx.params)
+        return train_search(HalvingSearch.from_params(ctx.params))
     if scorer == "oneshot":
-        return oneshot_search(ctx.params)
+        return oneshot_search(OneshotSearch.from_params(ctx.params))
     if scorer == "prior":
-        from tscobs.cli.prior import prior_search
+        from tscobs.cli.prior import PriorSearch, given_on_command_line, prior_search
 
-        return prior_search(ctx.params)
+        given = given_on_command_line(ctx)
+        return prior_search(PriorSearch.from_params(ctx.params, given))
     from tscobs.evaluation import check_budget
     from tscobs.search import hill_climb
 
@@ -321,12 +323,14 @@ def search_command(
         )
     if as_json:
         report = search_json(problem, result)
-        report["scorer_choice"] = scorer_json(ctx.params, problem)
+        report["scorer_choice"] = scorer_json(
+            ScorerChoice.from_params(ctx.params), problem
+        )
         if choice is not None:
             report["objective"] = choice_json(choice, result)
         print_json(report)
         return
-    click.echo(scorer_line(ctx.params, problem))
+    click.echo(scorer_line(ScorerChoice.from_params(ctx.params), problem))
     if len(result.climbs) == 1:
         print_best(result)
     else:

@@ -21,9 +21,8 @@ from pathlib import Path
 from typing import Any
 
 from tscobs.errors import SettingsError
-from tscobs.validity.prior import confirm_choice
 
-__all__ = ["CONFIRM", "ConfirmDesign", "Confirmation", "confirm"]
+__all__ = ["CONFIRM", "ConfirmDesign", "Confirmation", "confirm", "confirm_choice"]
 
 
 @dataclass(frozen=True)
@@ -140,3 +139,23 @@ def confirm(
         trained=result.trained,
         root=result.root,
     )
+
+
+def confirm_choice(
+    order: Sequence[str], scores: Mapping[str, float], margin: float
+) -> str:
+    """The confirmed mask: the prior's first unless another beats it by ``margin``.
+
+    ``order`` is the prior's top masks, best first; ``scores`` their confirmation
+    scores, lower is better (waiting time). A challenger replaces the prior's first
+    only if its score is below ``(1 - margin)`` times the first's; among those,
+    the lowest score wins, then the prior's order. A tie is the prior's.
+    """
+    if not order:
+        raise SettingsError("a confirmation needs at least one mask")
+    first = order[0]
+    bar = scores[first] * (1 - margin)
+    better = [b for b in order[1:] if scores[b] < bar]
+    if not better:
+        return first
+    return min(better, key=lambda b: (scores[b], order.index(b)))

@@ -7,8 +7,9 @@ turn, rank by the others, and see how far the top mask is behind that map's best
 
 A confirmation then trains the prior's top few masks briefly on the user's own
 network and keeps the prior's first unless another is better by a margin
-(:func:`confirm_choice`); docs/validity_protocol.md says which design was chosen and
-why (experiments/confirm_replay.py replays every variant on the judged maps' logs).
+(:func:`tscobs.train.confirm.confirm_choice`); docs/validity_protocol.md says which
+design was chosen and why (experiments/confirm_replay.py replays every variant on the
+judged maps' logs).
 """
 
 from __future__ import annotations
@@ -28,7 +29,6 @@ __all__ = [
     "PriorRanking",
     "PriorRow",
     "PriorRule",
-    "confirm_choice",
     "rank_masks",
 ]
 
@@ -173,23 +173,3 @@ def rank_masks(
         rows=rows,
         held_out=tuple(held),
     )
-
-
-def confirm_choice(
-    order: Sequence[str], scores: Mapping[str, float], margin: float
-) -> str:
-    """The confirmed mask: the prior's first unless another beats it by ``margin``.
-
-    ``order`` is the prior's top masks, best first; ``scores`` their confirmation
-    scores, lower is better (waiting time). A challenger replaces the prior's first
-    only if its score is below ``(1 - margin)`` times the first's; among those,
-    the lowest score wins, then the prior's order. A tie is the prior's.
-    """
-    if not order:
-        raise SettingsError("a confirmation needs at least one mask")
-    first = order[0]
-    bar = scores[first] * (1 - margin)
-    better = [b for b in order[1:] if scores[b] < bar]
-    if not better:
-        return first
-    return min(better, key=lambda b: (scores[b], order.index(b)))
