@@ -515,6 +515,20 @@ sensors:
 """
 
 
+@pytest.mark.parametrize("scorer", ["tail", "train", "oneshot", "prior"])
+def test_a_margin_without_the_cheapest_objective_is_refused(capsys, tmp_path, scorer):
+    # It was accepted without a word and changed nothing (issue 44, 9).
+    args = ["search", "grid4x4", "--scorer", scorer, "--margin", "0.1"]
+    if scorer in ("train", "oneshot"):
+        args += ["--algo", "dqn", "--run-dir", str(tmp_path / "r")]
+    elif scorer == "prior":
+        args += ["--algo", "dqn"]
+    code, out, err = run(capsys, *args)
+    assert code == 2 and out == "" and err.count("\n") == 1, err
+    assert "add --objective cheapest" in err
+    assert not (tmp_path / "r").exists()
+
+
 def test_search_cheapest_objective(capsys, tmp_path):
     costs = tmp_path / "costs.yaml"
     costs.write_text(PLANTED_COSTS)

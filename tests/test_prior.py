@@ -206,7 +206,7 @@ def test_cheapest_is_the_least_cost_mask_within_the_margin_everywhere(capsys):
 @pytest.mark.parametrize(
     "extra, words",
     [
-        (("--algo", "dqn", "--margin", "0.1"), "--margin needs --objective cheapest"),
+        (("--algo", "dqn", "--margin", "0.1"), "add --objective cheapest"),
         (("--algo", "dqn", "--metric", "delay"), "--metric does not apply"),
         (("--algo", "dqn", "--confirm", "3", "--executor", "stored"), "trains"),
         (("--algo", "dqn", "--run-dir", "r"), "--run-dir needs --confirm"),

@@ -103,8 +103,6 @@ class PriorSearch:
             )
         if params.get("address") and params["executor"] != "ray":
             raise SettingsError("--address needs --executor ray")
-        if "margin" in given and params["objective"] != "cheapest":
-            raise SettingsError("--margin needs --objective cheapest")
         margin = params["margin"] if "margin" in given else CHEAPEST_MARGIN
         if margin >= 1:
             raise SettingsError(

@@ -181,6 +181,12 @@ def search_command(
     for key in (*TRAIN_ONLY, "scorer"):
         run.pop(key)
     ctx = click.get_current_context()
+    typed = ctx.get_parameter_source("margin") == click.core.ParameterSource.COMMANDLINE
+    if typed and objective != "cheapest":
+        raise SettingsError(
+            "--margin is the slack of --objective cheapest: add --objective cheapest, "
+            "or leave --margin out"
+        )
     resolve_scorer(ctx, run)
     scorer = ctx.params["scorer"]
     learner = scorer in ONLY_FOR
