@@ -266,3 +266,21 @@ def test_report_on_a_short_validity_study_needs_no_last_option(capsys, tmp_path)
                        "--out", out)  # fmt: skip
     assert code == 0, err
     assert "trained rank" in out.read_text()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "damage, words", [(b"", "is empty"), (b"\x00\xff\xfe", "is unreadable")]
+)
+def test_validate_with_a_damaged_log_makes_no_store(capsys, tmp_path, damage, words):
+    # The store was created before the log was read and refused (issue 44, 9).
+    study = ["validate", "gridworld", "--masks", "x", "--masks", "y", "--masks",
+             "x+y", "--episodes", "2", "--last", "1", "--seeds", "1",
+             "--relevance-episodes", "0", "--policies", "40", "--rollouts", "1",
+             "--run-dir", str(tmp_path / "study")]  # fmt: skip
+    code, _, err = run(capsys, *study, "--no-store", "-q")
+    assert code == 0, err
+    (tmp_path / "study" / "dqn-100" / "seed-0" / "log.csv").write_bytes(damage)
+    db = tmp_path / "new.db"
+    one_line(*run(capsys, *study, "--db", str(db), "--no-train"), words)
+    assert not any(tmp_path.glob("new.db*"))

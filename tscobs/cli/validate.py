@@ -295,6 +295,7 @@ def validate_command(
     check_transfer(problem, transfer)
     check_runs(problem, masks, learners, root, episodes=episodes,
                problem_name=problem_name, options=base)  # fmt: skip
+    _refuse_damaged_logs(root, learners, masks, metric, episodes, last)
     with (
         runtime(run, problem.name) as (runner, db),
         progress_reporter(None, quiet) as progress,
@@ -448,6 +449,27 @@ def _print_prepared(
             "  the halving of a one-training scorer's finalists replays the study's "
             "runs, so it waits for the judgment"
         )
+
+
+def _refuse_damaged_logs(
+    root: Path,
+    learners: list[str],
+    masks: list[Mask],
+    metric: str,
+    episodes: int,
+    last: int,
+) -> None:
+    """Read the study's logs once before the store is opened or made.
+
+    An empty, binary or otherwise unreadable ``log.csv`` is refused by the truth's
+    reader (:func:`tscobs.validity.runs.ground_truth`); reading it here, before
+    :func:`runtime` opens the result store, means such a refusal leaves no store
+    behind. Part-way logs are not an error: they count with their finished seeds.
+    """
+    from tscobs.validity.runs import ground_truth
+
+    for algo in learners:
+        ground_truth(root, algo, masks, metric=metric, episodes=episodes, last=last)
 
 
 def _refuse_a_training_run(root: Path) -> None:
