@@ -284,3 +284,22 @@ def test_validate_with_a_damaged_log_makes_no_store(capsys, tmp_path, damage, wo
     db = tmp_path / "new.db"
     one_line(*run(capsys, *study, "--db", str(db), "--no-train"), words)
     assert not any(tmp_path.glob("new.db*"))
+
+
+@pytest.mark.slow
+def test_report_refuses_a_search_whose_seed_log_was_deleted(capsys, tmp_path):
+    # It drew the curves without that seed, saying nothing (issue 44, 9).
+    root = tmp_path / "halving"
+    code, _, err = run(capsys, "search", "gridworld", "--scorer", "train", "--algo",
+                       "dqn", "--masks", "x", "--masks", "x+y", "--min-episodes", "2",
+                       "--max-episodes", "4", "--eta", "2", "--seeds", "2",
+                       "--run-dir", str(root), "-q", "--json")  # fmt: skip
+    assert code == 0, err
+    page = tmp_path / "page.html"
+    assert run(capsys, "report", "--run-dir", str(root), "--out", str(page))[0] == 0
+    page.unlink()
+    for log in root.glob("dqn-*/seed-1/log.csv"):  # the chosen mask's among them
+        log.unlink()
+    one_line(*run(capsys, "report", "--run-dir", str(root), "--out", str(page)),
+             "seed 1", "is gone")  # fmt: skip
+    assert not page.exists()

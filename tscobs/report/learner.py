@@ -86,6 +86,26 @@ def _rungs(rungs: list[dict[str, Any]], metric: str) -> str:
     return "".join(parts)
 
 
+def _refuse_a_lost_seed(run: Path) -> None:
+    """Refuse a run whose settings list a seed whose log is gone.
+
+    The curves would silently leave that seed out, and with it part of what the
+    search's choice rests on.
+    """
+    try:
+        settings = json.loads((run / "settings.json").read_text())
+        seeds = [int(s) for s in settings.get("seeds", [])]
+    except (OSError, ValueError, TypeError, AttributeError):
+        return  # no run here, or not ours: load_logs says so, or the run is skipped
+    lost = [s for s in seeds if not (run / f"seed-{s}" / "log.csv").is_file()]
+    if lost:
+        raise RunError(
+            f"{str(run)!r} lists seed {lost[0]} in its settings.json but its log.csv "
+            "is gone, so the report would leave it out: restore it, or rerun the "
+            "search to train it again"
+        )
+
+
 def _curves(root: Path, found: dict[str, Any], metric: str) -> str:
     """The learning curves of the masks of the last rung, from their run logs."""
     from tscobs.plots import plot_curves
@@ -102,6 +122,7 @@ def _curves(root: Path, found: dict[str, Any], metric: str) -> str:
         for m in halving["rungs"][-1]["masks"]:
             runs[m["mask"]] = folder / f"{algo}-{m['bits']}"
     for label, run in runs.items():
+        _refuse_a_lost_seed(run)
         try:
             logs = load_logs(run)
         except RunError:
