@@ -159,6 +159,10 @@ def traffic(
     cell_length: float = 10.0,
     standardize: int = 0,
     balance: bool = False,
+    failure_rate: float = 0.0,
+    failure_minutes: float = 30.0,
+    failure_mode: str = "zero",
+    failure_noise: float = 0.0,
 ) -> Problem:
     """A RESCO map as a search problem (one random policy per controlled signal).
 
@@ -168,8 +172,17 @@ def traffic(
     ``standardize`` N: random policies see each input standardized by the statistics
     of N uniform-random pilot episodes (0: the ``scale`` alone); ``balance``: with
     it, every group carries the same input variance whatever its number of lanes.
+    ``failure_rate`` P (per hour, 0: off) switches on sensor failures of mean
+    ``failure_minutes``, a failed input showing ``failure_mode`` (``zero``, ``hold``
+    or ``noise`` of standard deviation ``failure_noise``;
+    :mod:`tscobs.envs.tsc.failures`).
     """
+    from tscobs.envs.tsc.failures import failure_settings
     from tscobs.envs.tsc.network import maps
+
+    failures = failure_settings(
+        failure_rate, failure_minutes, failure_mode, failure_noise
+    )
     from tscobs.problems.traffic import TrafficProblem
 
     where: Any = map
@@ -189,6 +202,7 @@ def traffic(
         cell_length=cell_length,
         standardize=standardize,
         balance=balance,
+        failures=failures,
     )
 
 

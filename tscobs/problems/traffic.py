@@ -60,6 +60,11 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
             :mod:`tscobs.standardize`). Trainers are not affected.
         balance: with ``standardize``, each group's inputs scaled so that every
             group carries the same total input variance.
+        failures: a sensor failure model
+            (:class:`~tscobs.envs.tsc.failures.FailureSettings`) for every env of
+            the problem, rollouts and training alike; ``None`` (the default): every
+            sensor always works, and the config is what it was before failures
+            existed.
 
     Attributes:
         version: the trajectory version of the traffic env, part of the store's
@@ -96,8 +101,16 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
         cell_length: float | None = None,
         standardize: int = 0,
         balance: bool = False,
+        failures: Any = None,
     ) -> None:
+        from tscobs.envs.tsc.failures import FailureSettings
         from tscobs.envs.tsc.network import Scenario, scenario
+
+        if failures is not None and not isinstance(failures, FailureSettings):
+            raise ProblemError(
+                f"failures must be a FailureSettings or None, got {failures!r}"
+            )
+        self.failures: FailureSettings | None = failures
         from tscobs.standardize import check_pilot_episodes
 
         self.standardize = check_pilot_episodes(standardize)
@@ -223,6 +236,13 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
                 if self.uses_cells
                 else {}
             ),
+            # Only when switched on, so that every store and run without failures
+            # keeps its fingerprint.
+            **(
+                {"failures": self.failures.config()}
+                if self.failures is not None
+                else {}
+            ),
         }
 
     def __getstate__(self) -> dict[str, Any]:
@@ -253,6 +273,7 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
             max_green=self.max_green,
             cells=self.cells,
             cell_length=self.cell_length,
+            failures=self.failures,
         )
 
     @property
@@ -437,6 +458,10 @@ class TrafficTrainingEnv(TrainingEnv):
         return [
             {g: list(v) for g, v in self.env.layout(a).items()} for a in self.agents
         ]
+
+    def failed_groups(self) -> list[frozenset[str]]:
+        """Per signal, the groups with a failed lane in the last observation."""
+        return [self.env.failed_groups(a) for a in self.agents]
 
     def close(self) -> None:
         """Stop SUMO."""

@@ -66,6 +66,14 @@ class TrainingEnv:
         """
         raise NotImplementedError(f"{type(self).__name__} does not know its groups")
 
+    def failed_groups(self) -> list[frozenset[str]]:
+        """Per agent, the feature groups whose sensors are failed now.
+
+        For a fallback that tells a mask-conditioned network a group is gone
+        (:mod:`tscobs.train.robustness`). An env without a failure model has none.
+        """
+        return [frozenset() for _ in self.agents]
+
 
 class GymTrainingEnv(TrainingEnv):
     """A Gymnasium env seen through a mask, as one agent named ``agent``.

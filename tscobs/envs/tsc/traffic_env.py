@@ -27,6 +27,7 @@ from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
 
 from tscobs.envs.tsc import metrics as metrics_mod
 from tscobs.envs.tsc import observations, rewards, sumo
+from tscobs.envs.tsc.failures import EpisodeFailures, FailureSettings, draw_failures
 from tscobs.envs.tsc.network import Scenario, scenario
 from tscobs.envs.tsc.observations import VEHICLES, Measurement, Tracker
 from tscobs.envs.tsc.signals import build_signal
@@ -72,6 +73,8 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         cell_length: metres per cell of the cell groups.
         tripinfo: collect the episode metrics from SUMO's tripinfo output.
         sumo_args: extra SUMO command-line arguments.
+        failures: a sensor failure model (:mod:`.failures`); ``None``, the default:
+            every sensor always works.
     """
 
     metadata = {"name": "tscobs_tsc_v0", "render_modes": ["human"]}  # noqa: RUF012
@@ -96,6 +99,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         tripinfo: bool = True,
         sumo_args: Sequence[str] = (),
         render_mode: str | None = None,
+        failures: FailureSettings | None = None,
     ) -> None:
         if render_mode not in (None, "human"):
             raise UnknownNameError(
@@ -137,6 +141,9 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self._starts = [int(x) for x in np.cumsum([0, *self._widths[:-1]])]
         self._per_lane = int(sum(self._widths))
         self.collect_tripinfo = tripinfo
+        self.failures = failures
+        self._episode_failures: dict[str, EpisodeFailures] = {}
+        self._obs_index = 0
         self.sumo_args = list(sumo_args)
         self._next_seed = int(seed)
         self._needs = frozenset().union(
@@ -327,6 +334,8 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self._queue_steps = 0
         for tracker in self._trackers.values():
             tracker.reset()
+        self._obs_index = 0
+        self._episode_failures = self._draw_failures(sumo_seed)
         ops = []
         if not self.keep_programs:
             ops.append(
@@ -395,7 +404,35 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
                 n_lanes, width
             )
         out *= self._inv_norms
+        failures = self._episode_failures.get(agent)
+        if failures is not None:
+            failures.apply(out, self._obs_index)
         return out.reshape(-1)
+
+    def _draw_failures(self, seed: int) -> dict[str, EpisodeFailures]:
+        # The episode's failure schedule, from its seed alone (:mod:`.failures`).
+        if self.failures is None:
+            return {}
+        lanes = [len(self.signals[tl].lanes) for tl in self.possible_agents]
+        drawn = draw_failures(
+            self.failures, seed, self.groups, self._widths, lanes, self.scenario
+        )
+        return dict(zip(self.possible_agents, drawn, strict=True))
+
+    def failed_groups(self, agent: str) -> frozenset[str]:
+        """The groups with a failed lane at ``agent`` in the last observation."""
+        failures = self._episode_failures.get(agent)
+        if failures is None:
+            return frozenset()
+        return failures.failed_groups(self._obs_index)
+
+    def failure_schedule(self) -> dict[str, dict[str, np.ndarray]]:
+        """This episode's failures: agent -> group -> (n_observations x n_lanes).
+
+        True where that lane's input of the group is failed at that observation (the
+        first is the reset's); empty without a failure model.
+        """
+        return {tl: f.schedule() for tl, f in self._episode_failures.items()}
 
     def step(
         self, actions: dict[str, int]
@@ -459,6 +496,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
             ops.append(self._states_op([(tl, self._phase_state(tl)) for tl in changed]))
         ops.append(("call", None, "simulationStep", (end,)))
         self._time = end
+        self._obs_index += 1
         measurements = self._measure(self._run_and_read(ops))
         self.measurements = measurements
         obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
