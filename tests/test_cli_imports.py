@@ -89,6 +89,7 @@ def test_every_command_is_registered():
         "power",
         "problems",
         "report",
+        "robustness",
         "search",
         "simulate",
         "train",

@@ -22,6 +22,7 @@ __all__ = [
     "check_plot_path",
     "plot_curves",
     "plot_pareto",
+    "plot_robustness",
     "plot_tails",
     "plot_validity",
 ]
@@ -303,4 +304,50 @@ def plot_pareto(
     ax.legend(fontsize=7)
     if title:
         ax.set_title(title, fontsize=9)
+    return _save(plt, fig, target)
+
+
+def plot_robustness(
+    lines: Mapping[str, Sequence[tuple[float, float, float, float]]],
+    path: str | os.PathLike[str],
+    *,
+    ylabel: str = "waiting time per vehicle (s)",
+    title: str | None = None,
+) -> Path:
+    """Waiting time against the failure rate: one line per (mask, policy).
+
+    Args:
+        lines: label -> points (failure rate, mean, low, high), drawn in rate order;
+            the interval as an error bar where it is finite.
+        path: where to write the figure (``.png``, ``.pdf`` or ``.svg``).
+        ylabel: the quantity plotted.
+        title: the figure's title.
+
+    Returns:
+        The path written.
+    """
+    target = check_plot_path(path)
+    if not lines:
+        raise SettingsError("nothing to plot: no rows given")
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(7.0, 4.2), dpi=120)
+    for label, points in lines.items():
+        ordered = sorted(points)
+        x = np.array([p[0] for p in ordered], dtype=np.float64)
+        mean = np.array([p[1] for p in ordered], dtype=np.float64)
+        low = np.array([p[2] for p in ordered], dtype=np.float64)
+        high = np.array([p[3] for p in ordered], dtype=np.float64)
+        err = np.vstack([mean - low, high - mean])
+        err = np.where(np.isfinite(err), err, 0.0)
+        linestyle = "--" if "fallback" in label else "-"
+        ax.errorbar(
+            x, mean, yerr=err, label=label, linestyle=linestyle, marker="o",
+            capsize=3, linewidth=1.3,
+        )  # fmt: skip
+    ax.set_xlabel("sensor failures per hour per detector")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
+    if title:
+        ax.set_title(title, fontsize="medium")
     return _save(plt, fig, target)

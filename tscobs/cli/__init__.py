@@ -7,7 +7,8 @@ nothing is written.
 This package holds the click group :func:`cli` and :func:`main`; the commands are in
 :mod:`~tscobs.cli.evaluate` (problems, evaluate, compare, power),
 :mod:`~tscobs.cli.search` (search, literature), :mod:`~tscobs.cli.validate`,
-:mod:`~tscobs.cli.train` (train, curves), :mod:`~tscobs.cli.export`,
+:mod:`~tscobs.cli.train` (train, curves), :mod:`~tscobs.cli.robustness`,
+:mod:`~tscobs.cli.export`,
 :mod:`~tscobs.cli.traffic` (networks, simulate) and :mod:`~tscobs.cli.atlas`, with what
 they share in :mod:`~tscobs.cli.common` and :mod:`~tscobs.cli.format`. The modules
 import only click and light modules at the top; the library (NumPy, pandas, SciPy,
@@ -29,6 +30,7 @@ from tscobs.cli.evaluate import (
 )
 from tscobs.cli.export import export_command
 from tscobs.cli.report import report_command
+from tscobs.cli.robustness import robustness_command
 from tscobs.cli.search import literature_command, search_command
 from tscobs.cli.traffic import networks_group, simulate_command
 from tscobs.cli.train import curves_command, train_command
@@ -63,6 +65,7 @@ for _command in (
     validate_command,
     train_command,
     curves_command,
+    robustness_command,
     export_command,
     report_command,
     networks_group,

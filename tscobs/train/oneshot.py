@@ -72,13 +72,23 @@ class MaskConditionedEnv(TrainingEnv):
     set to 0, followed by one 0/1 entry per group of the space (the mask's bits), so
     its size is the same under every mask.
 
+    With ``fallback``, a group whose sensors have failed at an agent
+    (:meth:`TrainingEnv.failed_groups`) is treated there as masked out while it is
+    down: its inputs zeroed and its bit cleared, so the network acts as it learnt to
+    without that group (:mod:`tscobs.train.robustness`).
+
     Args:
         env: the problem's training env with every group observed.
         groups: the feature groups, in the space's order.
+        fallback: clear a failed group's bit (default: the network sees the failed
+            inputs as they are).
     """
 
-    def __init__(self, env: TrainingEnv, groups: Sequence[str]) -> None:
+    def __init__(
+        self, env: TrainingEnv, groups: Sequence[str], fallback: bool = False
+    ) -> None:
         self.env = env
+        self.fallback = bool(fallback)
         self.groups = list(groups)
         self.agents = list(env.agents)
         self.n_actions = list(env.n_actions)
@@ -86,11 +96,13 @@ class MaskConditionedEnv(TrainingEnv):
         self._columns = env.input_groups()
         self._keep: list[np.ndarray] = []
         self._bits = np.zeros(0, dtype=np.float32)
+        self._chosen: frozenset[str] = frozenset()
         self.set_mask(None)
 
     def set_mask(self, mask: Mask | None) -> None:
         """Observe ``mask``'s groups from the next observation on (``None``: all)."""
         chosen = set(self.groups if mask is None else mask.groups)
+        self._chosen = frozenset(chosen)
         self._bits = np.array(
             [1.0 if g in chosen else 0.0 for g in self.groups], dtype=np.float32
         )
@@ -103,10 +115,29 @@ class MaskConditionedEnv(TrainingEnv):
             self._keep.append(keep)
 
     def _view(self, obs: Sequence[np.ndarray]) -> list[np.ndarray]:
+        if self.fallback:
+            return self._fallback_view(obs)
         return [
             np.concatenate([np.asarray(o, dtype=np.float32) * k, self._bits])
             for o, k in zip(obs, self._keep, strict=True)
         ]
+
+    def _fallback_view(self, obs: Sequence[np.ndarray]) -> list[np.ndarray]:
+        out = []
+        failed = self.env.failed_groups()
+        for o, keep, columns, down in zip(
+            obs, self._keep, self._columns, failed, strict=True
+        ):
+            lost = [g for g in self.groups if g in down and g in self._chosen]
+            bits = self._bits
+            if lost:
+                keep = keep.copy()
+                bits = bits.copy()
+                for g in lost:
+                    keep[np.asarray(list(columns[g]), dtype=np.intp)] = 0.0
+                    bits[self.groups.index(g)] = 0.0
+            out.append(np.concatenate([np.asarray(o, dtype=np.float32) * keep, bits]))
+        return out
 
     def reset(self, seed: int) -> list[np.ndarray]:
         """Start an episode (under the mask set last)."""
@@ -122,6 +153,10 @@ class MaskConditionedEnv(TrainingEnv):
     def input_groups(self) -> list[dict[str, list[int]]]:
         """Per agent, each group's input positions (the bits are in no group)."""
         return [{g: list(v) for g, v in c.items()} for c in self._columns]
+
+    def failed_groups(self) -> list[frozenset[str]]:
+        """The inner env's failed groups, per agent."""
+        return self.env.failed_groups()
 
     def close(self) -> None:
         """Close the inner env."""
@@ -432,7 +467,9 @@ def oneshot(
         # is trained again from its first episode (the same numbers).
         logging.getLogger("tscobs").warning(
             "%s stopped part-way with no checkpoint to resume from; moved to %s and "
-            "training it again from its first episode", directory, moved
+            "training it again from its first episode",
+            directory,
+            moved,
         )
     if on_phase is not None:
         on_phase("train")

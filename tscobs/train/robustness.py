@@ -1,0 +1,401 @@
+"""Trained agents under sensor failures: waiting time against the failure rate.
+
+Evaluates the finished runs of ``tscobs train`` (one mask, one or more seeds) and of
+the one-training scorer (one mask-conditioned network for every candidate mask) under
+each failure rate of :mod:`tscobs.envs.tsc.failures`, greedy, on evaluation episodes
+whose env seeds are :func:`tscobs.train.oneshot.eval_seed` (``seed``, j): the same
+traffic and the same failure schedules for every run, mask, policy and rate (a
+schedule is a function of the env seed; the rates share its uniform draws). At rate 0
+the problem is the run's own, without a failure model.
+
+A mask-conditioned network is evaluated twice: as it is (a failed input shows what the
+mode says), and with the *fallback*: a group with a failed lane at a signal is masked
+out there while it is down (its inputs zeroed, its mask bit cleared), which that
+network learnt to act under.
+
+Each row's interval is Student's t over the training seeds' means where a run has
+two seeds or more, else over its evaluation episodes (which leaves out the spread
+between training seeds: one seed cannot show it).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tscobs.errors import RunError, SettingsError
+from tscobs.features import Mask
+
+__all__ = [
+    "METRIC",
+    "RobustnessRow",
+    "RunRecord",
+    "evaluate_robustness",
+    "read_run",
+]
+
+METRIC = "waiting_time"
+"""What is measured: the episode's mean waiting time per vehicle (s)."""
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """A finished training run's study, as its ``settings.json`` records it.
+
+    Attributes:
+        folder: the run directory.
+        kind: ``train`` (one mask) or ``oneshot`` (mask-conditioned).
+        problem: the problem's registry name (or network folder).
+        options: the problem options it was trained with.
+        config: the problem's config at training (checked against the rebuilt one).
+        algo: ``dqn`` or ``ppo``.
+        episodes: training episodes.
+        reward: the env's reward (``None``: the default).
+        settings: the learner's settings, as recorded.
+        seeds: the run's seeds.
+        masks: the run's mask (train) or candidates (oneshot), as bit strings.
+    """
+
+    folder: Path
+    kind: str
+    problem: str
+    options: dict[str, Any]
+    config: dict[str, Any]
+    algo: str
+    episodes: int
+    reward: str | None
+    settings: dict[str, Any]
+    seeds: tuple[int, ...]
+    masks: tuple[str, ...]
+
+    @property
+    def policy(self) -> str:
+        """The policy's name in the results: the learner, ``oneshot-`` if shared."""
+        return f"oneshot-{self.algo}" if self.kind == "oneshot" else self.algo
+
+
+def read_run(folder: str | Path) -> RunRecord:
+    """The study of run directory ``folder`` (reads only).
+
+    Raises:
+        RunError: not a finished run of ``tscobs train`` or of the one-training
+            scorer (no settings, or a seed without its model).
+    """
+    path = Path(folder)
+    settings_path = path / "settings.json"
+    if not settings_path.is_file():
+        raise RunError(
+            f"{str(path)!r} is not a training run's folder (no settings.json): give "
+            "a --run-dir of `tscobs train` or of a one-training search"
+        )
+    try:
+        raw = json.loads(settings_path.read_text())
+        kind = "oneshot" if raw.get("scorer") == "oneshot" else "train"
+        masks = (
+            tuple(str(b) for b in raw["candidates"])
+            if kind == "oneshot"
+            else (str(raw["bits"]),)
+        )
+        record = RunRecord(
+            folder=path,
+            kind=kind,
+            problem=str(raw["problem"]),
+            options=dict(raw.get("options") or {}),
+            config=dict(raw["config"]),
+            algo=str(raw["algo"]),
+            episodes=int(raw["episodes"]),
+            reward=raw.get("reward"),
+            settings=dict(raw["settings"]),
+            seeds=tuple(int(s) for s in raw["seeds"]),
+            masks=masks,
+        )
+    except (OSError, ValueError, KeyError, TypeError):
+        raise RunError(
+            f"{str(settings_path)!r} is not a tscobs run's settings file"
+        ) from None
+    if not record.seeds:
+        raise RunError(f"{str(path)!r} lists no seed")
+    for s in record.seeds:
+        if not (path / f"seed-{s}" / "model.pt").is_file():
+            raise RunError(
+                f"seed {s} of {str(path)!r} has no model.pt: finish its training "
+                "first (run its command again)"
+            )
+    return record
+
+
+@dataclass(frozen=True)
+class RobustnessRow:
+    """One (run, mask, policy, fallback, failure rate): its waiting times.
+
+    Attributes:
+        run: the run directory.
+        policy: the learner (``dqn``, ``ppo``; ``oneshot-dqn`` for a shared network).
+        mask: the observed mask.
+        bits: its bit string.
+        fallback: whether failed groups were masked out (mask-conditioned only).
+        failure_rate: failures per hour per detector.
+        values: (n_seeds x n_episodes) the waiting time of each evaluation episode.
+        seeds: the training seeds (the rows of ``values``).
+    """
+
+    run: str
+    policy: str
+    mask: str
+    bits: str
+    fallback: bool
+    failure_rate: float
+    values: np.ndarray
+    seeds: tuple[int, ...] = field(default=())
+
+    def interval(self) -> tuple[float, float, float, str]:
+        """(mean, low, high, over): the 95 % t interval, over seeds or episodes."""
+        from tscobs.intervals import t_interval
+
+        v = np.asarray(self.values, dtype=np.float64)
+        if v.shape[0] >= 2:
+            samples, over = v.mean(axis=1).reshape(-1, 1), "seeds"
+        else:
+            samples, over = v.reshape(-1, 1), "episodes"
+        mean, low, high = t_interval(samples)
+        return float(mean[0]), float(low[0]), float(high[0]), over
+
+    def to_dict(self, baseline: float | None = None) -> dict[str, Any]:
+        """A JSON-able row; with the rate-0 mean, also the rise over it."""
+        mean, low, high, over = self.interval()
+        out: dict[str, Any] = {
+            "run": self.run,
+            "policy": self.policy,
+            "mask": self.mask,
+            "bits": self.bits,
+            "fallback": self.fallback,
+            "failure_rate": self.failure_rate,
+            METRIC: mean,
+            "low": low,
+            "high": high,
+            "interval_over": over,
+            "n": int(np.asarray(self.values).size),
+            "seeds": list(self.seeds),
+            "per_episode": np.asarray(self.values).tolist(),
+        }
+        if baseline is not None and baseline > 0:
+            out["rise"] = mean / baseline - 1.0
+        return out
+
+
+def _problem(record: RunRecord, failures: Mapping[str, str]) -> Any:
+    from tscobs.problems.registry import make_problem
+
+    options = {str(k): v for k, v in record.options.items()}
+    return make_problem(record.problem, {**options, **failures})
+
+
+def failure_options(
+    rate: float, minutes: float, mode: str, noise: float
+) -> dict[str, str]:
+    """The problem options of a failure model (checked: one-line errors)."""
+    from tscobs.envs.tsc.failures import failure_settings
+
+    failure_settings(rate, minutes, mode, noise)
+    return {
+        "failure_rate": repr(float(rate)),
+        "failure_minutes": repr(float(minutes)),
+        "failure_mode": str(mode),
+        "failure_noise": repr(float(noise)),
+    }
+
+
+def check_runs(
+    records: Sequence[RunRecord], masks: Sequence[str] = ()
+) -> dict[Path, list[Mask]]:
+    """Per run, the masks to evaluate; RunError where a run's problem has changed.
+
+    Rebuilds each run's problem (cheap: no simulation) and checks that its config is
+    the one the run was trained on (the same network files, groups, settings).
+    ``masks`` restricts the one-training runs' candidates (default: all of them).
+    """
+    if masks and not any(r.kind == "oneshot" for r in records):
+        raise SettingsError("--mask chooses among a one-training run's candidates")
+    out: dict[Path, list[Mask]] = {}
+    for record in records:
+        problem = _problem(record, {})
+        config = json.loads(json.dumps(problem.config(), default=str))
+        if config != record.config:
+            diff = sorted(
+                k
+                for k in {*config, *record.config}
+                if config.get(k) != record.config.get(k)
+            )
+            raise RunError(
+                f"{str(record.folder)!r} was trained on another problem than "
+                f"{record.problem} is now (it differs in {', '.join(diff)})"
+            )
+        space = problem.space
+        own = [space.mask(b) for b in record.masks]
+        if record.kind == "oneshot" and masks:
+            chosen = [space.mask(m) for m in masks]
+            missing = [m for m in chosen if m not in own]
+            if missing:
+                raise SettingsError(
+                    f"mask {missing[0]} is not a candidate of {str(record.folder)!r}"
+                )
+            own = chosen
+        out[record.folder] = own
+    return out
+
+
+def input_files(records: Sequence[RunRecord]) -> list[Path]:
+    """The network and demand files the evaluations read."""
+    files: list[Path] = []
+    for record in records:
+        files.extend(_problem(record, {}).input_files())
+    return files
+
+
+def _episode(env: Any, learner: Any, seed: int) -> float:
+    from tscobs.train.nets import pad
+
+    obs = pad(env.reset(seed), learner.width)
+    while True:
+        step = env.step([int(a) for a in learner.greedy(obs)])
+        obs = pad(step.obs, learner.width)
+        if step.done:
+            break
+    value = step.metrics.get(METRIC)
+    if value is None or not math.isfinite(float(value)):
+        raise RunError(f"the env reported no {METRIC} at an episode's end")
+    return float(value)
+
+
+def _learner(
+    record: RunRecord, problem: Any, seed: int, fallback: bool
+) -> tuple[Any, Any]:
+    import torch
+
+    from tscobs.train.oneshot import MaskConditionedEnv
+    from tscobs.train.runner import ALGORITHMS, make_settings
+
+    settings = make_settings(record.algo, record.settings)
+    saved = torch.load(record.folder / f"seed-{seed}" / "model.pt", weights_only=False)
+    if record.kind == "oneshot":
+        inner = problem.training_env(problem.space.all(), record.reward)
+        env: Any = MaskConditionedEnv(inner, problem.space.groups, fallback=fallback)
+    else:
+        env = problem.training_env(problem.space.mask(record.masks[0]), record.reward)
+    if list(env.n_inputs) != list(saved["n_inputs"]):
+        env.close()
+        raise RunError(
+            f"seed {seed} of {str(record.folder)!r}: its model's inputs do not fit "
+            "the problem's env"
+        )
+    # Greedy actions of loaded networks draw no random number: any generators do.
+    learner = ALGORITHMS[record.algo][0](
+        env.n_inputs,
+        env.n_actions,
+        settings,
+        record.episodes,
+        np.random.default_rng(0),
+        torch.Generator(),
+    )
+    learner.load_policy(saved["networks"])
+    return learner, env
+
+
+def evaluate_robustness(
+    records: Sequence[RunRecord],
+    rates: Sequence[float],
+    *,
+    minutes: float = 30.0,
+    mode: str = "zero",
+    noise: float = 0.0,
+    episodes: int = 5,
+    seed: int = 0,
+    masks: Mapping[Path, Sequence[Mask]] | None = None,
+    progress: Any = None,
+) -> list[RobustnessRow]:
+    """Every run's masks under every failure rate, greedy, on the same episodes.
+
+    Args:
+        records: the runs (:func:`read_run`).
+        rates: failure rates per hour (0: no failure model).
+        minutes: the mean outage.
+        mode: what a failed input shows (``zero``, ``hold``, ``noise``).
+        noise: the noise's standard deviation with ``noise``.
+        episodes: evaluation episodes per (seed, mask, rate).
+        seed: the seed of the evaluation episodes' env seeds (and so of the
+            failure schedules): :func:`~tscobs.train.oneshot.eval_seed` (seed, j).
+        masks: per run folder, the masks to evaluate (:func:`check_runs`; default
+            the run's own).
+        progress: called with 1 after each episode.
+
+    Returns:
+        One row per (run, mask, fallback, rate), in that order.
+    """
+    import torch
+
+    from tscobs.train.oneshot import eval_seed
+
+    if episodes < 1:
+        raise SettingsError(f"episodes must be at least 1, got {episodes}")
+    if not rates:
+        raise SettingsError("give at least one --failure-rate")
+    options = {float(r): failure_options(float(r), minutes, mode, noise) for r in rates}
+    chosen = dict(masks) if masks is not None else check_runs(records)
+    seeds = [eval_seed(int(seed), j) for j in range(int(episodes))]
+    torch.set_num_threads(1)
+    rows: list[RobustnessRow] = []
+    for record in records:
+        run_masks = list(chosen[record.folder])
+        modes = (False, True) if record.kind == "oneshot" else (False,)
+        # (mask, fallback, rate) -> (n_seeds x n_episodes)
+        values: dict[tuple[str, bool, float], np.ndarray] = {}
+        for rate in options:
+            problem = _problem(record, options[rate])
+            for i, s in enumerate(record.seeds):
+                for fallback in modes:
+                    learner, env = _learner(record, problem, s, fallback)
+                    try:
+                        for m in run_masks:
+                            if record.kind == "oneshot":
+                                env.set_mask(m)
+                            key = (m.bitstring, fallback, rate)
+                            table = values.setdefault(
+                                key, np.full((len(record.seeds), len(seeds)), np.nan)
+                            )
+                            for j, env_seed in enumerate(seeds):
+                                table[i, j] = _episode(env, learner, env_seed)
+                                if progress is not None:
+                                    progress(1)
+                    finally:
+                        env.close()
+        for m in run_masks:
+            for fallback in modes:
+                for rate in options:
+                    rows.append(
+                        RobustnessRow(
+                            run=str(record.folder),
+                            policy=record.policy,
+                            mask=str(m),
+                            bits=m.bitstring,
+                            fallback=fallback,
+                            failure_rate=rate,
+                            values=values[(m.bitstring, fallback, rate)],
+                            seeds=record.seeds,
+                        )
+                    )
+    return rows
+
+
+def rows_to_dicts(rows: Sequence[RobustnessRow]) -> list[dict[str, Any]]:
+    """The rows as JSON-able dicts, each with its rise over the same rows' rate 0."""
+    base: dict[tuple[str, str, bool], float] = {}
+    for r in rows:
+        if r.failure_rate == 0:
+            base[(r.run, r.bits, r.fallback)] = r.interval()[0]
+    return [r.to_dict(base.get((r.run, r.bits, r.fallback))) for r in rows]
