@@ -130,6 +130,8 @@ BAD = [
     (["--failure-rate", "1", "--csv", "TRAIN/r.csv"], "lies inside run directory"),
     (["--failure-rate", "1", "--episodes", "0"], "'--episodes': 0 is not"),
     (["--failure-rate", "1", "-m", "wait"], "--mask chooses among a one-training"),
+    (["--failure-rate", "1", "--failure-groups", "phase"], "phase has no sensor"),
+    (["--failure-rate", "1", "--failure-groups", "cars"], "unknown group 'cars'"),
 ]
 
 

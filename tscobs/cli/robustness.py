@@ -48,6 +48,13 @@ from tscobs.errors import SettingsError
     help="With --failure-mode noise: the noise's standard deviation (scaled units).",
 )
 @click.option(
+    "--failure-groups",
+    default="",
+    metavar="G+G",
+    help="The groups whose sensors fail, e.g. wait or approach+queue [default: every "
+    "group with a sensor].",
+)
+@click.option(
     "--episodes",
     type=click.IntRange(min=1),
     default=5,
@@ -83,6 +90,7 @@ def robustness_command(
     failure_minutes: float,
     failure_mode: str,
     failure_noise: float,
+    failure_groups: str,
     episodes: int,
     seed: int,
     masks: tuple[str, ...],
@@ -111,7 +119,9 @@ def robustness_command(
     if len(set(rates)) != len(rates):
         raise SettingsError(f"a --failure-rate is given twice in {list(rates)}")
     for rate in rates:  # bad failure options: one line, before anything
-        failure_options(rate, failure_minutes, failure_mode, failure_noise)
+        failure_options(
+            rate, failure_minutes, failure_mode, failure_noise, failure_groups
+        )
     if len(set(run_dirs)) != len(run_dirs):
         raise SettingsError("a RUN_DIR is given twice")
     records = [read_run(d) for d in run_dirs]
@@ -133,19 +143,24 @@ def robustness_command(
         minutes=failure_minutes,
         mode=failure_mode,
         noise=failure_noise,
+        groups=failure_groups,
         episodes=episodes,
         seed=seed,
         masks=chosen,
     )
-    table = rows_to_dicts(rows)
+    model = {
+        "failure_minutes": failure_minutes,
+        "failure_mode": failure_mode,
+        "failure_noise": failure_noise,
+        "failure_groups": failure_groups or "all",
+    }
+    table = [{**r, **model} for r in rows_to_dicts(rows)]
     _write(table, csv_path, plot_path)
     if as_json:
         print_json(
             {
                 "metric": "waiting_time",
-                "failure_minutes": failure_minutes,
-                "failure_mode": failure_mode,
-                "failure_noise": failure_noise,
+                **model,
                 "episodes": episodes,
                 "seed": seed,
                 "rows": table,
@@ -154,7 +169,8 @@ def robustness_command(
         return
     click.echo(
         f"waiting time per vehicle (s) under sensor failures (mean outage "
-        f"{failure_minutes:g} min, failed inputs show {failure_mode}); {episodes} "
+        f"{failure_minutes:g} min, failed inputs show {failure_mode}, failing "
+        f"{failure_groups or 'every group with a sensor'}); {episodes} "
         f"episodes per seed, evaluation seed {seed}"
     )
     click.echo(

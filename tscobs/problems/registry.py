@@ -163,6 +163,7 @@ def traffic(
     failure_minutes: float = 30.0,
     failure_mode: str = "zero",
     failure_noise: float = 0.0,
+    failure_groups: str = "",
 ) -> Problem:
     """A RESCO map as a search problem (one random policy per controlled signal).
 
@@ -175,13 +176,21 @@ def traffic(
     ``failure_rate`` P (per hour, 0: off) switches on sensor failures of mean
     ``failure_minutes``, a failed input showing ``failure_mode`` (``zero``, ``hold``
     or ``noise`` of standard deviation ``failure_noise``;
-    :mod:`tscobs.envs.tsc.failures`).
+    :mod:`tscobs.envs.tsc.failures`), of the groups in ``failure_groups`` (joined by
+    ``+``; "": every group with a sensor).
     """
     from tscobs.envs.tsc.failures import failure_settings
     from tscobs.envs.tsc.network import maps
+    from tscobs.envs.tsc.observations import GROUPS
 
+    names = [g.strip() for g in groups.split("+") if g.strip()]
     failures = failure_settings(
-        failure_rate, failure_minutes, failure_mode, failure_noise
+        failure_rate,
+        failure_minutes,
+        failure_mode,
+        failure_noise,
+        [g.strip() for g in failure_groups.split("+") if g.strip()],
+        [(g, bool(GROUPS[g].sensors)) for g in names if g in GROUPS],
     )
     from tscobs.problems.traffic import TrafficProblem
 
@@ -191,7 +200,7 @@ def traffic(
     ids = _controlled_ids(map, controlled)
     return TrafficProblem(
         where,
-        [g.strip() for g in groups.split("+") if g.strip()],
+        names,
         ids or None,
         policy,
         policy_options=policy_options,

@@ -197,17 +197,23 @@ def _problem(record: RunRecord, failures: Mapping[str, str]) -> Any:
 
 
 def failure_options(
-    rate: float, minutes: float, mode: str, noise: float
+    rate: float, minutes: float, mode: str, noise: float, groups: str = ""
 ) -> dict[str, str]:
-    """The problem options of a failure model (checked: one-line errors)."""
+    """The problem options of a failure model (checked: one-line errors).
+
+    ``groups``: the failing groups joined by ``+`` ("": every group with a sensor;
+    checked against each run's problem when it is rebuilt).
+    """
     from tscobs.envs.tsc.failures import failure_settings
 
-    failure_settings(rate, minutes, mode, noise)
+    names = [g.strip() for g in groups.split("+") if g.strip()]
+    failure_settings(rate, minutes, mode, noise, names)
     return {
         "failure_rate": repr(float(rate)),
         "failure_minutes": repr(float(minutes)),
         "failure_mode": str(mode),
         "failure_noise": repr(float(noise)),
+        "failure_groups": "+".join(names),
     }
 
 
@@ -314,6 +320,7 @@ def evaluate_robustness(
     minutes: float = 30.0,
     mode: str = "zero",
     noise: float = 0.0,
+    groups: str = "",
     episodes: int = 5,
     seed: int = 0,
     masks: Mapping[Path, Sequence[Mask]] | None = None,
@@ -327,6 +334,7 @@ def evaluate_robustness(
         minutes: the mean outage.
         mode: what a failed input shows (``zero``, ``hold``, ``noise``).
         noise: the noise's standard deviation with ``noise``.
+        groups: the failing groups joined by ``+`` ("": every group with a sensor).
         episodes: evaluation episodes per (seed, mask, rate).
         seed: the seed of the evaluation episodes' env seeds (and so of the
             failure schedules): :func:`~tscobs.train.oneshot.eval_seed` (seed, j).
@@ -345,8 +353,12 @@ def evaluate_robustness(
         raise SettingsError(f"episodes must be at least 1, got {episodes}")
     if not rates:
         raise SettingsError("give at least one --failure-rate")
-    options = {float(r): failure_options(float(r), minutes, mode, noise) for r in rates}
+    options = {
+        float(r): failure_options(float(r), minutes, mode, noise, groups) for r in rates
+    }
     chosen = dict(masks) if masks is not None else check_runs(records)
+    for record in records:  # a failing group the problem lacks: before any episode
+        _problem(record, options[max(options)])
     seeds = [eval_seed(int(seed), j) for j in range(int(episodes))]
     torch.set_num_threads(1)
     rows: list[RobustnessRow] = []

@@ -90,6 +90,9 @@ def test_without_failures_the_config_and_fingerprint_are_as_before(name, stores_
         ({"failure_rate": "1", "failure_noise": "0.2"}, "is for failure_mode=noise"),
         ({"failure_rate": "nan"}, "failure_rate"),
         ({"failure_rate": "x"}, "must be a number"),
+        ({"failure_rate": "1", "failure_groups": "camera"}, "unknown group 'camera'"),
+        ({"failure_rate": "1", "failure_groups": "phase"}, "phase has no sensor"),
+        ({"failure_rate": "1", "failure_groups": "wait+wait"}, "listed twice"),
     ],
 )
 def test_bad_failure_options_are_one_line(options, message):
@@ -194,6 +197,16 @@ def test_what_a_failed_input_shows(grid):
         for a in schedule
         for g in schedule[a]
     )
+    # Only the chosen groups fail, exactly as they do when every group fails.
+    only = make_problem(folder, {**opts, "failure_groups": "queue+approach"})
+    assert only.config()["failures"]["groups"] == ["approach", "queue"]
+    chosen = _episode(only, 5)[1]
+    for a in chosen:
+        for g, down in chosen[a].items():
+            if g in ("approach", "queue"):
+                assert np.array_equal(down, schedule[a][g])
+            else:
+                assert not down.any()
     # A mask that observes fewer groups gets the same failures of those it has.
     masked = _episode(
         make_problem(folder, {**opts, "failure_mode": "zero"}), 5, "approach+queue"

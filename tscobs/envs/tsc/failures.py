@@ -69,12 +69,15 @@ class FailureSettings:
         mode: what a failed input shows: ``zero``, ``hold`` or ``noise``.
         noise: with ``noise``, the standard deviation of the noise added to a failed
             input, in the env's scaled units (0 for the other modes).
+        groups: the groups whose sensors fail (in the space's order); empty, the
+            default: every group with a sensor.
     """
 
     rate: float
     minutes: float = 30.0
     mode: str = "zero"
     noise: float = 0.0
+    groups: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not math.isfinite(self.rate) or self.rate <= 0:
@@ -104,7 +107,13 @@ class FailureSettings:
         }
         if self.mode == "noise":
             out["noise"] = float(self.noise)
+        if self.groups:
+            out["groups"] = list(self.groups)
         return out
+
+    def fails(self, group: str) -> bool:
+        """Whether ``group``'s sensors can fail (given that it has sensors)."""
+        return not self.groups or group in self.groups
 
 
 def _check_common(minutes: float, mode: str, noise: float) -> None:
@@ -127,15 +136,23 @@ def _check_common(minutes: float, mode: str, noise: float) -> None:
 
 
 def failure_settings(
-    rate: float, minutes: float = 30.0, mode: str = "zero", noise: float = 0.0
+    rate: float,
+    minutes: float = 30.0,
+    mode: str = "zero",
+    noise: float = 0.0,
+    groups: Sequence[str] = (),
+    known: Sequence[tuple[str, bool]] | None = None,
 ) -> FailureSettings | None:
     """The settings of the problem options, or ``None`` when failures are off (rate 0).
 
     Every value is checked, also with the rate at 0, so a typo is not silently off.
+    ``known``: the problem's groups and whether each has a sensor, to check
+    ``groups`` against (in the problem's order, which they are put in).
 
     Raises:
         ProblemError: a negative rate, a mean outage that is not positive, an unknown
-            mode, or a noise scale that does not fit the mode (one line each).
+            mode, a noise scale that does not fit the mode, or a failing group that
+            is not the problem's or has no sensor (one line each).
     """
     rate = float(rate)
     if not math.isfinite(rate) or rate < 0:
@@ -143,9 +160,26 @@ def failure_settings(
             f"failure_rate must be at least 0 failures per hour, got {rate}"
         )
     _check_common(float(minutes), str(mode), float(noise))
+    chosen = tuple(groups)
+    if len(set(chosen)) != len(chosen):
+        raise ProblemError("failure_groups: a group is listed twice")
+    if known is not None and chosen:
+        names = [n for n, _ in known]
+        sensed = {n for n, has in known if has}
+        for g in chosen:
+            if g not in names:
+                raise ProblemError(
+                    f"failure_groups: unknown group {g!r}; valid: {', '.join(names)}"
+                )
+            if g not in sensed:
+                raise ProblemError(
+                    f"failure_groups: {g} has no sensor to fail (the controller "
+                    "knows it)"
+                )
+        chosen = tuple(n for n in names if n in chosen)
     if rate == 0:
         return None
-    return FailureSettings(rate, float(minutes), str(mode), float(noise))
+    return FailureSettings(rate, float(minutes), str(mode), float(noise), chosen)
 
 
 def group_key(name: str) -> int:
@@ -214,7 +248,7 @@ class EpisodeFailures:
         self._widths = [g[2] for g in groups]
         for j, (name, has_sensor, _width) in enumerate(groups):
             key = group_key(name)
-            if not has_sensor:
+            if not (has_sensor and settings.fails(name)):
                 self._noise.append(None)
                 continue
             rng = seeding.rng(int(seed), FAILURES, _SCHEDULE, int(agent), key)
