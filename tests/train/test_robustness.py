@@ -14,7 +14,8 @@ from tscobs.envs.tsc.generate import generate
 from tscobs.problems.registry import make_problem
 from tscobs.train.oneshot import MaskConditionedEnv, oneshot
 
-pytestmark = pytest.mark.sumo
+# Every test here trains (the module's runs) and runs SUMO episodes.
+pytestmark = [pytest.mark.sumo, pytest.mark.slow]
 
 SHORT = {"end_time": "300"}
 
@@ -55,7 +56,6 @@ def runs(tmp_path_factory):
     return folder, trained, shared, result
 
 
-@pytest.mark.slow
 def test_robustness_writes_json_csv_and_plot(capsys, tmp_path, runs):
     folder, trained, shared, scored = runs
     csv, plot = tmp_path / "r.csv", tmp_path / "r.png"
@@ -156,3 +156,71 @@ def test_a_folder_that_is_no_run_is_refused(capsys, tmp_path, runs):
         capsys, "robustness", str(shared), "--failure-rate", "1", "-m", "speed"
     )
     assert code == 2 and "is not a candidate of" in err
+
+
+def test_search_objective_robust_scores_the_shared_network_under_failures(
+    capsys, tmp_path, runs
+):
+    folder = runs[0]
+    root = tmp_path / "shared"
+    args = ["search", folder, "-o", "end_time=300", "--scorer", "oneshot"]
+    args += ["--algo", "dqn", "--shared-episodes", "2", "--eval-episodes", "2"]
+    args += ["--masks", "wait", "--masks", "approach+queue", "--masks", "all"]
+    args += ["--run-dir", str(root), "--objective", "robust", "--failure-rate", "6"]
+    args += ["--failure-minutes", "3"]
+    code, out, err = run(capsys, *args, "--json")
+    assert code == 0, err
+    report = json.loads(out)
+    objective = report["objective"]
+    assert objective["failure_rate"] == 6.0 and objective["failure_minutes"] == 3.0
+    under = {r["bits"]: r["per_episode"] for r in objective["masks_under_failures"]}
+    assert set(under) == {"00100", "01010", "11111"}
+    plain = {m["bits"]: m["per_episode"] for m in report["masks"]}
+    assert under != plain  # the same episodes, now with failures
+    assert objective["cheapest"]["bits"] in under
+    best = min(under, key=lambda b: np.mean(under[b]))
+    assert objective["best"]["bits"] == best
+    assert report["episodes_spent"] == 2 + 2 * 2 * 3
+    # The scores are kept beside the run's and read again: the same answer.
+    (scores,) = (root / "seed-0").glob("scores-waiting_time-k2-failures-*.json")
+    code, again, err = run(capsys, *args, "--json")
+    assert code == 0, err
+    assert json.loads(again)["objective"] == objective
+    # The problem itself is unchanged: its plain scores are those of no failures.
+    assert json.loads(again)["masks"] == report["masks"]
+    assert scores.is_file()
+
+
+ROBUST_BAD = [
+    (["--objective", "robust"], "--objective robust needs --failure-rate"),
+    (["--failure-rate", "1"], "--failure-rate needs --objective robust"),
+    (["--objective", "robust", "--failure-rate", "1", "--finalists", "3"], "finalists"),
+]
+
+
+@pytest.mark.parametrize(("extra", "message"), ROBUST_BAD)
+def test_search_objective_robust_bad_input(capsys, tmp_path, runs, extra, message):
+    target = tmp_path / "never"
+    args = ["search", runs[0], "--scorer", "oneshot", "--algo", "dqn"]
+    code, out, err = run(capsys, *args, "--run-dir", str(target), *extra)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and message in err, err
+    assert not target.exists()
+
+
+@pytest.mark.parametrize(
+    ("scorer", "message"),
+    [
+        ("prior", "--objective robust is measured with --scorer oneshot only"),
+        ("tail", "--objective robust is measured with --scorer oneshot only"),
+    ],
+)
+def test_objective_robust_is_for_the_one_training_scorer(capsys, scorer, message):
+    code, out, err = run(
+        capsys, "search", "cologne8", "--scorer", scorer, "--objective", "robust"
+    )
+    assert code == 2 and out == "" and err.count("\n") == 1 and message in err, err
+    code, _, err = run(
+        capsys, "search", "gridworld", "--scorer", "tail", "--failure-rate", "1"
+    )
+    assert code == 2 and "--failure-rate needs --scorer oneshot" in err, err

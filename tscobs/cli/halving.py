@@ -24,6 +24,7 @@ from tscobs.cli.common import (
     setup_problem,
 )
 from tscobs.cli.format import TRUTH_SEEDS, cost_json, print_json, runs_text
+from tscobs.cli.robustness import SEARCH_FAILURE_OPTIONS
 from tscobs.cli.scorers import TAIL_OPTIONS, scorer_json, scorer_line
 from tscobs.cli.scorers import kind_of as _kind
 from tscobs.errors import SettingsError
@@ -129,6 +130,7 @@ _TRAIN_OPTIONS = [
         "oneshot: greedy evaluation episodes per mask [default: 1 on traffic, 20 "
         "on gridworld].",
     ),
+    *SEARCH_FAILURE_OPTIONS,
     click.option(
         "--atlas",
         type=click.Path(dir_okay=False),
@@ -167,11 +169,15 @@ TRAIN_ONLY = (
     *("algo", "masks", "min_episodes", "max_episodes", "eta", "n_seeds"),
     *("metric", "last", "run_dir", "shared_episodes", "eval_episodes", "finalists"),
     *("pareto_csv", "pareto_plot", "atlas", "confirm"),
+    *("failure_rate", "failure_minutes"),
 )
 """Options of the learner-aware scorers."""
 ONLY_FOR = {
     "train": ("min_episodes", "max_episodes", "eta", "n_seeds", "last"),
-    "oneshot": ("shared_episodes", "eval_episodes", "finalists"),
+    "oneshot": (
+        *("shared_episodes", "eval_episodes", "finalists"),
+        *("failure_rate", "failure_minutes"),
+    ),
     "prior": ("atlas", "confirm"),
 }
 """Options of one learner-aware scorer only."""
@@ -328,7 +334,7 @@ def _pareto_setup(opts: dict[str, Any], problem: Any) -> Any:
         check_output(path)
     if opts["pareto_plot"]:
         check_plot_path(opts["pareto_plot"])
-    wanted = opts["objective"] == "cheapest" or opts["pareto_csv"]
+    wanted = opts["objective"] in ("cheapest", "robust") or opts["pareto_csv"]
     if not (wanted or opts["pareto_plot"] or opts["costs_path"]):
         return None
     sensor_costs = load_sensor_costs(opts["costs_path"])
@@ -379,6 +385,12 @@ def oneshot_search(opts: dict[str, Any]) -> None:
     from pathlib import Path
 
     from tscobs.cli.common import gather_problem_options
+    from tscobs.cli.robustness import (
+        robust_choice,
+        robust_line,
+        robust_problem,
+        robust_scores,
+    )
     from tscobs.train import make_settings  # without torch: one line, exit 2
 
     if opts["algo"] is None:
@@ -396,6 +408,7 @@ def oneshot_search(opts: dict[str, Any]) -> None:
     from tscobs.validity.runs import HIGHER_IS_BETTER, trainable
 
     kind = _kind(problem)
+    robust = robust_problem(opts, kind)
     found = ONESHOT_DEFAULTS.get((kind, opts["algo"]), {})
     episodes = opts["shared_episodes"] or found.get("episodes", 200)
     k = opts["eval_episodes"] or found.get("eval", 5)
@@ -423,7 +436,9 @@ def oneshot_search(opts: dict[str, Any]) -> None:
     with (
         _closing(runner),
         progress_reporter(
-            episodes + k * len(masks), opts["quiet"], "episode"
+            episodes + k * len(masks) * (2 if robust is not None else 1),
+            opts["quiet"],
+            "episode",
         ) as progress,
     ):
         bar = progress.bar  # type: ignore[attr-defined]
@@ -455,7 +470,11 @@ def oneshot_search(opts: dict[str, Any]) -> None:
             on_phase=on_phase,
             executor=runner,
         )
+        failed = robust_scores(opts, robust, masks, root, episodes, k, metric, runner)
     summary = result.to_dict(full_episodes=full)
+    if failed is not None:  # the evaluations under failures are spent too
+        summary["episodes_spent"] += k * len(masks)
+        summary["cost_share"] = summary["episodes_spent"] / summary["episodes_full"]
     if opts["finalists"] and opts["finalists"] > 1:
         from tscobs.train import halving
         from tscobs.train.halving import successive_halving, validated_schedule
@@ -498,6 +517,10 @@ def oneshot_search(opts: dict[str, Any]) -> None:
         summary["episodes_spent"] / full, len(result.values), full
     )
     summary["cost_share"] = summary["cost"]["share"]
+    if failed is not None and robust is not None:
+        summary["objective"] = robust_choice(
+            failed, sensor_costs, opts["margin"], metric, robust, k, episodes
+        )
     if sensor_costs is not None and "objective" not in summary:
         from tscobs.train.choice import cheapest_adequate
 
@@ -514,7 +537,7 @@ def oneshot_search(opts: dict[str, Any]) -> None:
     if sensor_costs is not None:
         _write_pareto(opts, summary["objective"], summary["best"])
         summary["pareto"] = summary["objective"]["pareto"]
-        if opts["objective"] != "cheapest":
+        if opts["objective"] not in ("cheapest", "robust"):
             summary.pop("objective")
     summary["scorer_choice"] = scorer_json(opts, problem)
     if opts["csv_path"]:
@@ -560,6 +583,8 @@ def oneshot_search(opts: dict[str, Any]) -> None:
         )
     if "objective" in summary:
         cheap = summary["objective"]["cheapest"]
+        if robust is not None:
+            click.echo(robust_line(summary["objective"]))
         click.echo(
             f"cheapest mask: {cheap['mask']} [{cheap['bits']}] cost {cheap['cost']:g}, "
             f"{metric} {cheap['value']:.4g}, difference {cheap['diff']:+.4g} "

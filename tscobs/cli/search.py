@@ -120,13 +120,15 @@ if TYPE_CHECKING:
 )
 @click.option(
     "--objective",
-    type=click.Choice(["best", "cheapest"]),
+    type=click.Choice(["best", "cheapest", "robust"]),
     default="best",
     show_default=True,
     help="cheapest: also report the cheapest mask not worse than the search's: "
     "with --scorer train/oneshot, on the interval over seeds of its trained "
     "difference (--margin); with tail, whose tail is not significantly worse "
-    "(--test, --alpha, --margin). Sensor costs from --costs.",
+    "(--test, --alpha, --margin). robust (--scorer oneshot, traffic): the same, "
+    "with every mask scored under --failure-rate P sensor failures per hour. "
+    "Sensor costs from --costs.",
 )
 @costs_option
 @click.option(
@@ -182,6 +184,11 @@ def search_command(
     ctx = click.get_current_context()
     resolve_scorer(ctx, run)
     scorer = ctx.params["scorer"]
+    if objective == "robust" and scorer != "oneshot":
+        raise SettingsError(
+            "--objective robust is measured with --scorer oneshot only (the shared "
+            f"network scored under failures), not --scorer {scorer}"
+        )
     learner = scorer in ONLY_FOR
     others = [n for s, names in ONLY_FOR.items() if s != scorer for n in names]
     for name in (*TAIL_ONLY, *others) if learner else TRAIN_ONLY:

@@ -55,6 +55,7 @@ __all__ = [
     "OneshotResult",
     "draw_mask",
     "eval_seed",
+    "evaluate_candidates",
     "oneshot",
 ]
 
@@ -378,6 +379,57 @@ class SharedNetwork:
         return Rollouts(returns=values)
 
 
+def evaluate_candidates(
+    shared: SharedNetwork,
+    path: Path,
+    identity: Mapping[str, Any],
+    eval_episodes: int,
+    executor: Any,
+    progress: Callable[[int], None] | None,
+    on_phase: Callable[[str], None] | None = None,
+) -> dict[Mask, list[float]]:
+    """Every candidate's evaluation episodes: those in ``path`` read, the rest run.
+
+    Args:
+        shared: the trained network as a problem (its candidates are evaluated).
+        path: the scores file, written after each mask (a rerun resumes it).
+        identity: what the file's scores depend on; a file of another identity is
+            evaluated again.
+        eval_episodes: greedy episodes per mask (rollout indices 0..K-1).
+        executor: where the masks run (one task each).
+        progress: called with the episodes done.
+        on_phase: called with ``"evaluate"`` before any episode runs.
+
+    Returns:
+        mask -> its K episodes' metric, in the candidates' order.
+    """
+    masks = shared.candidates
+    done = _read_scores(path, identity)
+    todo = [
+        m for m in sorted(masks, key=lambda m: m.bitstring) if m.bitstring not in done
+    ]
+    if todo:
+        if on_phase is not None:
+            on_phase("evaluate")
+        from tscobs.executors import running
+        from tscobs.tasks import Task
+
+        seed = shared.run_seed
+        tasks = [Task(m, (0,), tuple(range(eval_episodes)), seed) for m in todo]
+        try:
+            with running(executor) as runner:
+                for task, result in runner.run(shared, tasks):
+                    done[task.mask.bitstring] = [float(v) for v in result.returns[0]]
+                    _write_scores(path, identity, done)
+                    if progress is not None:
+                        progress(eval_episodes)
+        finally:
+            shared.close()
+    elif progress is not None:
+        progress(eval_episodes * len(masks))
+    return {m: done[m.bitstring] for m in masks}
+
+
 def oneshot(
     problem: Any,
     candidates: Sequence[Mask],
@@ -492,32 +544,12 @@ def oneshot(
         "eval_episodes": int(eval_episodes),
     }
     path = directory / f"scores-{metric}-k{int(eval_episodes)}.json"
-    done = _read_scores(path, identity)
-    todo = [
-        m for m in sorted(masks, key=lambda m: m.bitstring) if m.bitstring not in done
-    ]
-    if todo:
-        if on_phase is not None:
-            on_phase("evaluate")
-        from tscobs.executors import running
-        from tscobs.tasks import Task
-
-        shared = SharedNetwork(
-            problem, algo, episodes, seed, settings, reward, directory, masks, metric
-        )
-        tasks = [Task(m, (0,), tuple(range(eval_episodes)), int(seed)) for m in todo]
-        try:
-            with running(executor) as runner:
-                for task, result in runner.run(shared, tasks):
-                    done[task.mask.bitstring] = [float(v) for v in result.returns[0]]
-                    _write_scores(path, identity, done)
-                    if progress is not None:
-                        progress(eval_episodes)
-        finally:
-            shared.close()
-    elif progress is not None:
-        progress(eval_episodes * len(masks))
-    per_episode = {m: done[m.bitstring] for m in masks}
+    shared = SharedNetwork(
+        problem, algo, episodes, seed, settings, reward, directory, masks, metric
+    )
+    per_episode = evaluate_candidates(
+        shared, path, identity, eval_episodes, executor, progress, on_phase
+    )
     values = {m: float(np.mean(v)) for m, v in per_episode.items()}
     sign = 1.0 if higher_is_better else -1.0
     best = min(masks, key=lambda m: (-sign * values[m], len(m), m.bitstring))

@@ -22,7 +22,8 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping, Sequence
+import os
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -37,6 +38,7 @@ __all__ = [
     "RobustnessRow",
     "RunRecord",
     "evaluate_robustness",
+    "failure_scores",
     "read_run",
 ]
 
@@ -411,3 +413,62 @@ def rows_to_dicts(rows: Sequence[RobustnessRow]) -> list[dict[str, Any]]:
         if r.failure_rate == 0:
             base[(r.run, r.bits, r.fallback)] = r.interval()[0]
     return [r.to_dict(base.get((r.run, r.bits, r.fallback))) for r in rows]
+
+
+def failure_scores(
+    problem: Any,
+    candidates: Sequence[Mask],
+    algo: str,
+    *,
+    root: str | os.PathLike[str],
+    episodes: int,
+    eval_episodes: int = 1,
+    seed: int = 0,
+    metric: str = "waiting_time",
+    settings: Any = None,
+    reward: str | None = None,
+    executor: Any = None,
+    progress: Callable[[int], None] | None = None,
+) -> dict[Mask, list[float]]:
+    """A finished one-training run's candidates scored under sensor failures.
+
+    ``problem`` is the run's problem with a failure model switched on
+    (``-o failure_rate=P``): the shared network trained without failures acts,
+    greedy, on the same evaluation episodes as :func:`oneshot`'s (the same env
+    seeds, now with that episode's failures; failed inputs show what the model's
+    mode says, as they would to an agent trained on the mask). The scores are kept
+    beside the run's, in a file of their own per failure model, and resumed.
+
+    Raises:
+        SettingsError: the problem has no failure model.
+        RunError: the run has no trained network.
+    """
+    import hashlib
+
+    from tscobs.train.oneshot import SharedNetwork, evaluate_candidates
+    from tscobs.train.runner import make_settings
+
+    failures = problem.config().get("failures")
+    if not failures:
+        raise SettingsError("failure_scores needs a problem with a failure model")
+    directory = Path(root) / f"seed-{int(seed)}"
+    if not any((directory / f).is_file() for f in ("model.pt", "checkpoint.pt")):
+        raise RunError(f"{str(directory)!r} holds no trained one-training network")
+    masks = sorted(candidates, key=lambda m: m.bitstring)
+    settings = settings if settings is not None else make_settings(algo)
+    identity = {
+        "candidates": [m.bitstring for m in masks],
+        "metric": metric,
+        "eval_episodes": int(eval_episodes),
+        "failures": failures,
+    }
+    digest = hashlib.sha256(json.dumps(failures, sort_keys=True).encode()).hexdigest()[
+        :12
+    ]
+    path = directory / f"scores-{metric}-k{int(eval_episodes)}-failures-{digest}.json"
+    shared = SharedNetwork(
+        problem, algo, episodes, seed, settings, reward, directory, masks, metric
+    )
+    return evaluate_candidates(
+        shared, path, identity, eval_episodes, executor, progress
+    )

@@ -146,6 +146,7 @@ def _episode(problem, seed, mask="all"):
 
 
 @pytest.mark.sumo
+@pytest.mark.slow
 def test_what_a_failed_input_shows(grid):
     base = {"end_time": "300"}
     folder = str(grid.net.parent)
@@ -238,6 +239,7 @@ env.close()
 
 
 @pytest.mark.sumo
+@pytest.mark.slow
 def test_the_same_seed_gives_the_same_failures_in_two_processes(grid):
     procs = [
         subprocess.Popen(
