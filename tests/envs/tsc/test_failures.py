@@ -264,3 +264,36 @@ def test_the_same_seed_gives_the_same_failures_in_two_processes(grid):
     plain = clean.rollout(clean.space.all(), [0, 1], [0], 0).returns.tolist()
     clean.env.close()
     assert plain != parsed["returns"]
+
+
+@pytest.mark.sumo
+@pytest.mark.slow
+def test_every_executor_gives_the_same_failures(grid):
+    # The problem (and its failure model) is pickled into worker processes; each
+    # draws the failures of an episode from its seed alone.
+    from tscobs.executors import make_executor
+    from tscobs.tasks import Task
+
+    problem = make_problem(
+        str(grid.net.parent),
+        {"end_time": "300", "failure_rate": "6", "failure_minutes": "2",
+         "failure_mode": "hold"},
+    )  # fmt: skip
+    mask = problem.space.mask("approach+wait+queue")
+    work = [Task(mask, (0, 1), (0,), 0), Task(mask, (2,), (0, 1), 0)]
+    results = {}
+    for kind in ("serial", "process"):
+        runner = make_executor(kind, workers=2)
+        try:
+            got = dict(runner.run(problem, work))
+        finally:
+            runner.close()
+        results[kind] = [got[t].returns.tolist() for t in work]
+    problem.env.close()
+    assert results["process"] == results["serial"]
+    clean = make_problem(str(grid.net.parent), {"end_time": "300"})
+    plain = [
+        clean.rollout(t.mask, t.policies, t.rollouts, 0).returns.tolist() for t in work
+    ]
+    clean.env.close()
+    assert plain != results["serial"]
