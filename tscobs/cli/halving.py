@@ -25,6 +25,7 @@ from tscobs.cli.common import (
 )
 from tscobs.cli.format import TRUTH_SEEDS, cost_json, print_json, runs_text
 from tscobs.cli.learner import HalvingSearch, LearnerSearch, OneshotSearch
+from tscobs.cli.robustness import SEARCH_FAILURE_OPTIONS
 from tscobs.cli.scorers import TAIL_OPTIONS, scorer_json, scorer_line
 from tscobs.cli.scorers import kind_of as _kind
 from tscobs.errors import SettingsError
@@ -130,6 +131,7 @@ _TRAIN_OPTIONS = [
         "oneshot: greedy evaluation episodes per mask [default: 1 on traffic, 20 "
         "on gridworld].",
     ),
+    *SEARCH_FAILURE_OPTIONS,
     click.option(
         "--atlas",
         type=click.Path(dir_okay=False),
@@ -168,11 +170,15 @@ TRAIN_ONLY = (
     *("algo", "masks", "min_episodes", "max_episodes", "eta", "n_seeds"),
     *("metric", "last", "run_dir", "shared_episodes", "eval_episodes", "finalists"),
     *("pareto_csv", "pareto_plot", "atlas", "confirm"),
+    *("failure_rate", "failure_minutes"),
 )
 """Options of the learner-aware scorers."""
 ONLY_FOR = {
     "train": ("min_episodes", "max_episodes", "eta", "n_seeds", "last"),
-    "oneshot": ("shared_episodes", "eval_episodes", "finalists"),
+    "oneshot": (
+        *("shared_episodes", "eval_episodes", "finalists"),
+        *("failure_rate", "failure_minutes"),
+    ),
     "prior": ("atlas", "confirm"),
 }
 """Options of one learner-aware scorer only."""
@@ -310,7 +316,7 @@ def _pareto_setup(search: LearnerSearch, problem: Any) -> Any:
         check_output(path)
     if out.pareto_plot:
         check_plot_path(out.pareto_plot)
-    wanted = search.objective == "cheapest" or out.pareto_csv
+    wanted = search.objective in ("cheapest", "robust") or out.pareto_csv
     if not (wanted or out.pareto_plot or out.costs):
         return None
     sensor_costs = load_sensor_costs(out.costs)
@@ -364,6 +370,12 @@ def oneshot_search(search: OneshotSearch) -> None:
     from pathlib import Path
 
     from tscobs.cli.common import gather_problem_options
+    from tscobs.cli.robustness import (
+        robust_choice,
+        robust_line,
+        robust_problem,
+        robust_scores,
+    )
     from tscobs.train import make_settings  # without torch: one line, exit 2
 
     options, variant, controlled = search.options, search.variant, search.controlled
@@ -374,6 +386,7 @@ def oneshot_search(search: OneshotSearch) -> None:
     from tscobs.validity.runs import HIGHER_IS_BETTER, trainable
 
     kind = _kind(problem)
+    robust = robust_problem(search, kind)
     search = search.for_kind(ONESHOT_DEFAULTS.get((kind, search.algo), {}))
     episodes, k = int(search.shared_episodes or 0), int(search.eval_episodes or 0)
     metric = search.metric_for(kind)
@@ -400,7 +413,9 @@ def oneshot_search(search: OneshotSearch) -> None:
     with (
         _closing(runner),
         progress_reporter(
-            episodes + k * len(masks), search.quiet, "episode"
+            episodes + k * len(masks) * (2 if robust is not None else 1),
+            search.quiet,
+            "episode",
         ) as progress,
     ):
         bar = progress.bar  # type: ignore[attr-defined]
@@ -432,7 +447,10 @@ def oneshot_search(search: OneshotSearch) -> None:
             on_phase=on_phase,
             executor=runner,
         )
+        failed = robust_scores(search, robust, masks, root, episodes, k, metric, runner)
     summary = result.to_dict(full_episodes=full)
+    if failed is not None:  # the evaluations under failures are spent too
+        summary["episodes_spent"] += k * len(masks)
     if search.finalists and search.finalists > 1:
         from tscobs.train import halving
         from tscobs.train.halving import successive_halving, validated_schedule
@@ -475,6 +493,10 @@ def oneshot_search(search: OneshotSearch) -> None:
         summary["episodes_spent"] / full, len(result.values), full
     )
     summary["cost_share"] = summary["cost"]["share"]
+    if failed is not None and robust is not None:
+        summary["objective"] = robust_choice(
+            failed, sensor_costs, search.margin, metric, robust, k, episodes
+        )
     if sensor_costs is not None and "objective" not in summary:
         from tscobs.train.choice import cheapest_adequate
 
@@ -491,7 +513,7 @@ def oneshot_search(search: OneshotSearch) -> None:
     if sensor_costs is not None:
         _write_pareto(search, metric, summary["objective"], summary["best"])
         summary["pareto"] = summary["objective"]["pareto"]
-        if search.objective != "cheapest":
+        if search.objective not in ("cheapest", "robust"):
             summary.pop("objective")
     summary["scorer_choice"] = scorer_json(search.choice, problem)
     if search.outputs.csv:
@@ -537,6 +559,8 @@ def oneshot_search(search: OneshotSearch) -> None:
         )
     if "objective" in summary:
         cheap = summary["objective"]["cheapest"]
+        if robust is not None:
+            click.echo(robust_line(summary["objective"]))
         click.echo(
             f"cheapest mask: {cheap['mask']} [{cheap['bits']}] cost {cheap['cost']:g}, "
             f"{metric} {cheap['value']:.4g}, difference {cheap['diff']:+.4g} "

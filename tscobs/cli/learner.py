@@ -158,6 +158,8 @@ class OneshotSearch(LearnerSearch):
     shared_episodes: int | None
     eval_episodes: int | None
     finalists: int | None
+    failure_rate: float | None
+    failure_minutes: float | None
 
     @classmethod
     def from_params(cls, params: Mapping[str, Any]) -> OneshotSearch:
@@ -171,6 +173,8 @@ class OneshotSearch(LearnerSearch):
             shared_episodes=params["shared_episodes"],
             eval_episodes=params["eval_episodes"],
             finalists=params["finalists"],
+            failure_rate=params.get("failure_rate"),
+            failure_minutes=params.get("failure_minutes"),
         )
 
     def for_kind(self, defaults: Mapping[str, Any]) -> OneshotSearch:

@@ -55,6 +55,7 @@ __all__ = [
     "OneshotResult",
     "draw_mask",
     "eval_seed",
+    "evaluate_candidates",
     "oneshot",
 ]
 
@@ -72,13 +73,23 @@ class MaskConditionedEnv(TrainingEnv):
     set to 0, followed by one 0/1 entry per group of the space (the mask's bits), so
     its size is the same under every mask.
 
+    With ``fallback``, a group whose sensors have failed at an agent
+    (:meth:`TrainingEnv.failed_groups`) is treated there as masked out while it is
+    down: its inputs zeroed and its bit cleared, so the network acts as it learnt to
+    without that group (:mod:`tscobs.train.robustness`).
+
     Args:
         env: the problem's training env with every group observed.
         groups: the feature groups, in the space's order.
+        fallback: clear a failed group's bit (default: the network sees the failed
+            inputs as they are).
     """
 
-    def __init__(self, env: TrainingEnv, groups: Sequence[str]) -> None:
+    def __init__(
+        self, env: TrainingEnv, groups: Sequence[str], fallback: bool = False
+    ) -> None:
         self.env = env
+        self.fallback = bool(fallback)
         self.groups = list(groups)
         self.agents = list(env.agents)
         self.n_actions = list(env.n_actions)
@@ -86,11 +97,13 @@ class MaskConditionedEnv(TrainingEnv):
         self._columns = env.input_groups()
         self._keep: list[np.ndarray] = []
         self._bits = np.zeros(0, dtype=np.float32)
+        self._chosen: frozenset[str] = frozenset()
         self.set_mask(None)
 
     def set_mask(self, mask: Mask | None) -> None:
         """Observe ``mask``'s groups from the next observation on (``None``: all)."""
         chosen = set(self.groups if mask is None else mask.groups)
+        self._chosen = frozenset(chosen)
         self._bits = np.array(
             [1.0 if g in chosen else 0.0 for g in self.groups], dtype=np.float32
         )
@@ -103,10 +116,29 @@ class MaskConditionedEnv(TrainingEnv):
             self._keep.append(keep)
 
     def _view(self, obs: Sequence[np.ndarray]) -> list[np.ndarray]:
+        if self.fallback:
+            return self._fallback_view(obs)
         return [
             np.concatenate([np.asarray(o, dtype=np.float32) * k, self._bits])
             for o, k in zip(obs, self._keep, strict=True)
         ]
+
+    def _fallback_view(self, obs: Sequence[np.ndarray]) -> list[np.ndarray]:
+        out = []
+        failed = self.env.failed_groups()
+        for o, keep, columns, down in zip(
+            obs, self._keep, self._columns, failed, strict=True
+        ):
+            lost = [g for g in self.groups if g in down and g in self._chosen]
+            bits = self._bits
+            if lost:
+                keep = keep.copy()
+                bits = bits.copy()
+                for g in lost:
+                    keep[np.asarray(list(columns[g]), dtype=np.intp)] = 0.0
+                    bits[self.groups.index(g)] = 0.0
+            out.append(np.concatenate([np.asarray(o, dtype=np.float32) * keep, bits]))
+        return out
 
     def reset(self, seed: int) -> list[np.ndarray]:
         """Start an episode (under the mask set last)."""
@@ -122,6 +154,10 @@ class MaskConditionedEnv(TrainingEnv):
     def input_groups(self) -> list[dict[str, list[int]]]:
         """Per agent, each group's input positions (the bits are in no group)."""
         return [{g: list(v) for g, v in c.items()} for c in self._columns]
+
+    def failed_groups(self) -> list[frozenset[str]]:
+        """The inner env's failed groups, per agent."""
+        return self.env.failed_groups()
 
     def close(self) -> None:
         """Close the inner env."""
@@ -343,6 +379,57 @@ class SharedNetwork:
         return Rollouts(returns=values)
 
 
+def evaluate_candidates(
+    shared: SharedNetwork,
+    path: Path,
+    identity: Mapping[str, Any],
+    eval_episodes: int,
+    executor: Any,
+    progress: Callable[[int], None] | None,
+    on_phase: Callable[[str], None] | None = None,
+) -> dict[Mask, list[float]]:
+    """Every candidate's evaluation episodes: those in ``path`` read, the rest run.
+
+    Args:
+        shared: the trained network as a problem (its candidates are evaluated).
+        path: the scores file, written after each mask (a rerun resumes it).
+        identity: what the file's scores depend on; a file of another identity is
+            evaluated again.
+        eval_episodes: greedy episodes per mask (rollout indices 0..K-1).
+        executor: where the masks run (one task each).
+        progress: called with the episodes done.
+        on_phase: called with ``"evaluate"`` before any episode runs.
+
+    Returns:
+        mask -> its K episodes' metric, in the candidates' order.
+    """
+    masks = shared.candidates
+    done = _read_scores(path, identity)
+    todo = [
+        m for m in sorted(masks, key=lambda m: m.bitstring) if m.bitstring not in done
+    ]
+    if todo:
+        if on_phase is not None:
+            on_phase("evaluate")
+        from tscobs.executors import running
+        from tscobs.tasks import Task
+
+        seed = shared.run_seed
+        tasks = [Task(m, (0,), tuple(range(eval_episodes)), seed) for m in todo]
+        try:
+            with running(executor) as runner:
+                for task, result in runner.run(shared, tasks):
+                    done[task.mask.bitstring] = [float(v) for v in result.returns[0]]
+                    _write_scores(path, identity, done)
+                    if progress is not None:
+                        progress(eval_episodes)
+        finally:
+            shared.close()
+    elif progress is not None:
+        progress(eval_episodes * len(masks))
+    return {m: done[m.bitstring] for m in masks}
+
+
 def oneshot(
     problem: Any,
     candidates: Sequence[Mask],
@@ -432,7 +519,9 @@ def oneshot(
         # is trained again from its first episode (the same numbers).
         logging.getLogger("tscobs").warning(
             "%s stopped part-way with no checkpoint to resume from; moved to %s and "
-            "training it again from its first episode", directory, moved
+            "training it again from its first episode",
+            directory,
+            moved,
         )
     if on_phase is not None:
         on_phase("train")
@@ -455,32 +544,12 @@ def oneshot(
         "eval_episodes": int(eval_episodes),
     }
     path = directory / f"scores-{metric}-k{int(eval_episodes)}.json"
-    done = _read_scores(path, identity)
-    todo = [
-        m for m in sorted(masks, key=lambda m: m.bitstring) if m.bitstring not in done
-    ]
-    if todo:
-        if on_phase is not None:
-            on_phase("evaluate")
-        from tscobs.executors import running
-        from tscobs.tasks import Task
-
-        shared = SharedNetwork(
-            problem, algo, episodes, seed, settings, reward, directory, masks, metric
-        )
-        tasks = [Task(m, (0,), tuple(range(eval_episodes)), int(seed)) for m in todo]
-        try:
-            with running(executor) as runner:
-                for task, result in runner.run(shared, tasks):
-                    done[task.mask.bitstring] = [float(v) for v in result.returns[0]]
-                    _write_scores(path, identity, done)
-                    if progress is not None:
-                        progress(eval_episodes)
-        finally:
-            shared.close()
-    elif progress is not None:
-        progress(eval_episodes * len(masks))
-    per_episode = {m: done[m.bitstring] for m in masks}
+    shared = SharedNetwork(
+        problem, algo, episodes, seed, settings, reward, directory, masks, metric
+    )
+    per_episode = evaluate_candidates(
+        shared, path, identity, eval_episodes, executor, progress, on_phase
+    )
     values = {m: float(np.mean(v)) for m, v in per_episode.items()}
     sign = 1.0 if higher_is_better else -1.0
     best = min(masks, key=lambda m: (-sign * values[m], len(m), m.bitstring))
