@@ -47,7 +47,7 @@ from typing import Any
 import numpy as np
 
 from tscobs.envs.tsc.signals import Signal
-from tscobs.envs.tsc.worker import LaneRequest, read_lanes
+from tscobs.envs.tsc.worker import MeasureRequest, Summary, measure_lanes, read_lanes
 from tscobs.errors import UnknownNameError, unknown
 
 __all__ = [
@@ -57,6 +57,7 @@ __all__ = [
     "FeatureGroup",
     "Measurement",
     "Tracker",
+    "measure_lanes",
     "read_lanes",
     "register",
     "resolve",
@@ -312,7 +313,12 @@ def resolve(
 
 
 class Tracker:
-    """Reads one signal's lanes and keeps RESCO's waiting counters.
+    """One signal's lanes and RESCO's waiting counters (:func:`measure_lanes`).
+
+    The isolated backend keeps the counters in the simulation's process and sends a
+    :data:`Summary` per step; in-process backends keep them here, in
+    :attr:`counters`. Either way :meth:`measurement` turns the summary into a
+    :class:`Measurement`.
 
     Args:
         signal: the signal.
@@ -333,96 +339,46 @@ class Tracker:
         self.cells = int(cells)
         self.cell_length = float(cell_length)
         self.counters: dict[str, float] = {}
-        self.seen: set[str] = set()
 
     def reset(self) -> None:
         """Forget every vehicle (a new episode)."""
         self.counters = {}
-        self.seen = set()
 
-    def request(self, needs: frozenset[str]) -> LaneRequest:
-        """What :func:`read_lanes` must read for ``needs`` on this signal's lanes."""
+    def request(self, needs: frozenset[str]) -> MeasureRequest:
+        """What :func:`measure_lanes` must measure for ``needs`` on the lanes."""
         return (
             tuple(self.signal.lanes),
             float(self.distance),
             VEHICLES in needs,
             SPEED in needs,
             OCCUPANCY in needs,
+            self.cells if CELLS in needs else 0,
+            self.cell_length,
         )
 
     def measure(
         self, conn: Any, phase: int, step_length: float, needs: frozenset[str]
     ) -> Measurement:
-        """Read what ``needs`` asks for; update the counters when vehicles are read."""
-        raw = read_lanes(conn, [self.request(needs)], [self.counters])[0]
-        return self.update(raw, phase, step_length, needs)
+        """Read what ``needs`` asks for, here; update :attr:`counters`."""
+        request = self.request(needs)
+        summary = measure_lanes(conn, [request], [self.counters], step_length)[0]
+        return self.measurement(summary, phase)
 
-    def update(
-        self,
-        raw: tuple[
-            list[float] | None, list[list[tuple[str, float, Any, float]]] | None
-        ],
-        phase: int,
-        step_length: float,
-        needs: frozenset[str],
-    ) -> Measurement:
-        """The measurement from this step's reads (:func:`read_lanes`).
-
-        Updates the waiting counters when vehicles were read.
-        """
-        occupancy, per_lane = raw
+    def measurement(self, summary: Summary, phase: int) -> Measurement:
+        """The :class:`Measurement` of one step's :data:`Summary` of these lanes."""
+        occupancy, approach, queue, wait, speed, cells, cell_speed = summary
         m = Measurement(phase=phase)
-        n = len(self.signal.lanes)
-        if OCCUPANCY in needs:
+        if occupancy is not None:
             m.occupancy = np.array(occupancy, dtype=np.float64)
-        if VEHICLES not in needs:
+        if approach is None:
             return m
-        assert per_lane is not None
-        want_speed = SPEED in needs
-        want_cells = CELLS in needs
-        n_cells, cell_length = self.cells, self.cell_length
-        cell_count = [[0.0] * n_cells for _ in range(n)] if want_cells else []
-        cell_speed = [[0.0] * n_cells for _ in range(n)] if want_cells else []
-        # Plain lists in the per-vehicle loop: item updates on numpy arrays cost
-        # several times more, and this loop is the env's hot path.
-        approach = [0.0] * n
-        queue = [0.0] * n
-        wait = [0.0] * n
-        speed = [0.0] * n
-        counters = self.counters
-        seen: set[str] = set()
-        for i, found in enumerate(per_lane):
-            for vehicle, dist, w, v in found:
-                seen.add(vehicle)
-                c = counters.get(vehicle)
-                if c is not None:
-                    c += step_length
-                    counters[vehicle] = c
-                elif w > 0:
-                    counters[vehicle] = c = w
-                if c:
-                    queue[i] += 1.0
-                    wait[i] += c
-                else:
-                    approach[i] += 1.0
-                if want_speed:
-                    speed[i] += v
-                if want_cells:
-                    k = max(0, int(dist // cell_length))
-                    if k < n_cells:
-                        cell_count[i][k] += 1.0
-                        if want_speed:
-                            cell_speed[i][k] += v
-        # Counters of vehicles no longer observed go, in the counters' own order.
-        for gone in [vehicle for vehicle in counters if vehicle not in seen]:
-            del counters[gone]
-        self.seen = seen
         m.approach = np.array(approach)
         m.queue = np.array(queue)
         m.wait = np.array(wait)
-        if want_speed:
+        if speed is not None:
             m.speed = np.array(speed)
-        if want_cells:
-            m.cells = np.array(cell_count).reshape(n, n_cells)
-            m.cell_speed = np.array(cell_speed).reshape(n, n_cells)
+        if cells is not None:
+            shape = (len(self.signal.lanes), self.cells)
+            m.cells = np.array(cells).reshape(shape)
+            m.cell_speed = np.array(cell_speed).reshape(shape)
         return m

@@ -30,6 +30,7 @@ from tscobs.envs.tsc import observations, rewards, sumo
 from tscobs.envs.tsc.network import Scenario, scenario
 from tscobs.envs.tsc.observations import VEHICLES, Measurement, Tracker
 from tscobs.envs.tsc.signals import build_signal
+from tscobs.envs.tsc.worker import Summary
 from tscobs.errors import (
     EnvStateError,
     ProblemError,
@@ -343,41 +344,69 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         # Set these signals' states, in the given order.
         return ("many", "trafficlight", "setRedYellowGreenState", states)
 
-    def _run_and_read(self, ops: list[tuple[Any, ...]]) -> list[Any]:
-        """Run ``ops`` (``many``/``call`` requests) in order, then read every lane.
+    def _run_and_read(
+        self, ops: list[tuple[Any, ...]]
+    ) -> tuple[list[Summary], list[str] | None]:
+        """Run ``ops`` (``many``/``call`` requests) in order, then measure every lane.
 
-        With the worker all of it is one batch, one round trip; every agent's lanes
-        are read in one go, in agent order.
+        With the worker all of it is one batch, one round trip, and the waiting
+        counters stay in the simulation's process, which answers with per-lane sums;
+        every agent's lanes are measured in one go, in agent order. Under
+        ``keep_programs`` the signals' states are read last, in agent order (else
+        None).
         """
         conn = self._conn
+        step = float(self.scenario.step_length)
+        read_states = (
+            "many",
+            "trafficlight",
+            "getRedYellowGreenState",
+            [(tl,) for tl in self.possible_agents],
+        )
         if isinstance(conn, sumo.Worker):
-            values = conn.batch([*ops, ("read", self._requests)])
-            reads: list[Any] = values[-1]
-            return reads
+            reads: list[tuple[Any, ...]] = [("measure", self._requests, step)]
+            if self.keep_programs:
+                reads.append(read_states)
+            values = conn.batch([*ops, *reads])
+            if self.keep_programs:
+                return values[-2], values[-1]
+            return values[-1], None
         for op, domain, name, args in ops:
             if op == "many":
                 sumo.call_many(conn, domain, name, args)
             else:
                 getattr(getattr(conn, domain) if domain else conn, name)(*args)
-        return observations.read_lanes(
+        summaries = observations.measure_lanes(
             conn,
             self._requests,
             [self._trackers[tl].counters for tl in self.possible_agents],
+            step,
         )
+        states = None
+        if self.keep_programs:
+            states = sumo.call_many(conn, *read_states[1:])
+        return summaries, states
 
-    def _measure(self, reads: list[Any]) -> dict[str, Measurement]:
-        # Each tracker updates its counters from its signal's reads.
-        step = float(self.scenario.step_length)
+    def _measure(
+        self, reads: tuple[list[Summary], list[str] | None]
+    ) -> dict[str, Measurement]:
+        # Each tracker's measurement from its signal's summary.
+        summaries, states = reads
         out = {}
-        for tl, raw in zip(self.possible_agents, reads, strict=True):
-            phase = self._program_phase(tl) if self.keep_programs else self._phase[tl]
-            out[tl] = self._trackers[tl].update(raw, phase, step, self._needs)
+        for k, (tl, summary) in enumerate(
+            zip(self.possible_agents, summaries, strict=True)
+        ):
+            phase = (
+                self._program_phase(tl, states[k])
+                if states is not None
+                else self._phase[tl]
+            )
+            out[tl] = self._trackers[tl].measurement(summary, phase)
         return out
 
-    def _program_phase(self, agent: str) -> int:
+    def _program_phase(self, agent: str, state: str) -> int:
         # Under its own program a signal may be in yellow; report the green it matches
         # best (its lanes' green links), for the phase features.
-        state = self._conn.trafficlight.getRedYellowGreenState(agent)
         greens = self.signals[agent].greens
         if state in greens:
             return greens.index(state)

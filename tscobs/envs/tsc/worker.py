@@ -13,17 +13,24 @@ the same memory state, and its results depend only on its arguments and on the c
 made to it.
 
 This module is run as a script in the worker (it imports nothing from tscobs, so the
-worker's memory does not depend on tscobs' imports); :func:`read_lanes` is also
-imported by :mod:`.observations` for the in-process backends, so that both read the
-same way.
+worker's memory does not depend on tscobs' imports); :func:`measure_lanes` is also
+imported by :mod:`.observations` for the in-process backends, so that both read and
+count the same way.
+
+Where the data is, the work is done: a decision step's reads of every observed vehicle
+and RESCO's waiting counters (which need each vehicle's identity from step to step)
+stay in the simulation's process, which answers with a few per-lane sums per signal
+(:func:`measure_lanes`), not with a tuple per vehicle.
 
 Protocol (pickled tuples over two pipes): ``("start", cmd)``, then any number of
 ``("call", domain, name, args)``, ``("many", domain, name, list_of_args)``,
-``("read", requests)`` and ``("batch", list_of_those)``, then ``("close",)``; every
+``("read", requests)``, ``("measure", requests, step_length)`` and
+``("batch", list_of_those)``, then ``("close",)``; every
 request is answered with ``("ok", value)`` or ``("error", kind, message)``. A batch
 runs its requests in order and answers once, with the list of their values (or the
 first error; the requests after it are not run): the env's whole decision step is one
-batch, one round trip.
+batch, one round trip. The simulation's process keeps the waiting counters of
+``measure`` for the simulation's life (a fresh simulation starts with none).
 """
 
 from __future__ import annotations
@@ -32,10 +39,34 @@ import types
 from collections.abc import Sequence
 from typing import Any
 
-__all__ = ["LaneRequest", "plain", "read_lanes"]
+__all__ = [
+    "LaneRequest",
+    "MeasureRequest",
+    "Summary",
+    "measure_lanes",
+    "plain",
+    "read_lanes",
+]
 
 LaneRequest = tuple[tuple[str, ...], float, bool, bool, bool]
 """What to read for one signal: (lanes, distance, vehicles?, speed?, occupancy?)."""
+
+MeasureRequest = tuple[tuple[str, ...], float, bool, bool, bool, int, float]
+"""What to measure for one signal: (lanes, distance, vehicles?, speed?, occupancy?,
+cells per lane (0: none), cell length)."""
+
+Summary = tuple[
+    list[float] | None,
+    list[float] | None,
+    list[float] | None,
+    list[float] | None,
+    list[float] | None,
+    list[float] | None,
+    list[float] | None,
+]
+"""One signal's measurement, per lane: (occupancy, approach, queue, wait, speed,
+cells, cell speed); the cell lists are flat, lane by lane (n_lanes * n_cells). A list
+that was not asked for is None."""
 
 EXIT_EOF = 3
 """A simulation child's exit status when its caller has gone: the worker stops too."""
@@ -87,6 +118,98 @@ def read_lanes(
     return out
 
 
+def measure_lanes(
+    conn: Any,
+    requests: Sequence[MeasureRequest],
+    counters: Sequence[dict[str, float]],
+    step_length: float,
+) -> list[Summary]:
+    """Measure each request's lanes, updating its signal's waiting counters.
+
+    RESCO's counters (``counters[k]``: vehicle -> seconds, for request ``k``): an
+    observed vehicle's counter starts at SUMO's waiting time when that is first
+    positive and then grows by ``step_length`` at every measurement while the vehicle
+    is observed; the counters of vehicles no longer observed are dropped. A vehicle
+    is observed when its next traffic light is at most the distance ahead. Lanes,
+    and the vehicles on each lane, are taken in SUMO's order; a vehicle's waiting
+    time is read only while it has no counter.
+    """
+    out: list[Summary] = []
+    for request, known in zip(requests, counters, strict=True):
+        out.append(_measure_signal(conn, request, known, step_length))
+    return out
+
+
+def _measure_signal(
+    conn: Any, request: MeasureRequest, counters: dict[str, float], step_length: float
+) -> Summary:
+    """One signal's :data:`Summary` (see :func:`measure_lanes`)."""
+    lanes, limit, want_vehicles, want_speed, want_occupancy, n_cells, cell_length = (
+        request
+    )
+    occupancy = None
+    if want_occupancy:
+        get_occupancy = conn.lane.getLastStepOccupancy
+        occupancy = [get_occupancy(lane) for lane in lanes]
+    if not want_vehicles:
+        return (occupancy, None, None, None, None, None, None)
+    get_ids = conn.lane.getLastStepVehicleIDs
+    next_tls = conn.vehicle.getNextTLS
+    waiting = conn.vehicle.getWaitingTime
+    get_speed = conn.vehicle.getSpeed
+    n = len(lanes)
+    # Plain lists and floats in the per-vehicle loop (the env's hot path), summed in
+    # the order the vehicles come.
+    approach = [0.0] * n
+    queue = [0.0] * n
+    wait = [0.0] * n
+    speed = [0.0] * n
+    cell_count = [0.0] * (n * n_cells)
+    cell_speed = [0.0] * (n * n_cells)
+    seen = set()
+    for i, lane in enumerate(lanes):
+        for vehicle in get_ids(lane):
+            ahead = next_tls(vehicle)
+            if not ahead or ahead[0][2] > limit:
+                continue
+            dist = ahead[0][2]
+            seen.add(vehicle)
+            c = counters.get(vehicle)
+            if c is not None:
+                c += step_length
+                counters[vehicle] = c
+            else:
+                w = waiting(vehicle)
+                if w > 0:
+                    counters[vehicle] = c = w
+            v = get_speed(vehicle) if want_speed else 0.0
+            if c:
+                queue[i] += 1.0
+                wait[i] += c
+            else:
+                approach[i] += 1.0
+            if want_speed:
+                speed[i] += v
+            if n_cells:
+                k = max(0, int(dist // cell_length))
+                if k < n_cells:
+                    cell_count[i * n_cells + k] += 1.0
+                    if want_speed:
+                        cell_speed[i * n_cells + k] += v
+    # Counters of vehicles no longer observed go, in the counters' own order.
+    for gone in [vehicle for vehicle in counters if vehicle not in seen]:
+        del counters[gone]
+    return (
+        occupancy,
+        approach,
+        queue,
+        wait,
+        speed if want_speed else None,
+        cell_count if n_cells else None,
+        cell_speed if n_cells else None,
+    )
+
+
 _PLAIN = (str, int, float, bool, bytes, type(None))
 
 
@@ -111,8 +234,14 @@ def plain(value: Any) -> Any:
 # -- the worker process ----------------------------------------------------------------
 
 
-def _execute(sumo: Any, message: tuple[Any, ...]) -> Any:
-    """The value of one ``call``, ``many`` or ``read`` request."""
+def _execute(
+    sumo: Any, message: tuple[Any, ...], counters: list[dict[str, float]]
+) -> Any:
+    """The value of one ``call``, ``many``, ``read`` or ``measure`` request.
+
+    ``counters``: the simulation's waiting counters, one dict per signal of
+    ``measure`` (made at the first).
+    """
     op = message[0]
     if op == "call":
         _, domain, name, args = message
@@ -124,6 +253,11 @@ def _execute(sumo: Any, message: tuple[Any, ...]) -> Any:
         return [plain(function(*args)) for args in many]
     if op == "read":
         return read_lanes(sumo, message[1])
+    if op == "measure":
+        _, requests, step_length = message
+        if not counters:
+            counters.extend({} for _ in requests)
+        return measure_lanes(sumo, requests, counters, step_length)
     raise ValueError(f"unknown request {op!r}")
 
 
@@ -145,6 +279,7 @@ def _simulation(receive: Any, send: Any, sumo: Any) -> None:
         send.send(("error", type(error).__name__, str(error)))
         os._exit(0)
     send.send(("ok", os.getpid()))
+    counters: list[dict[str, float]] = []
     while True:
         try:
             message = receive.recv()
@@ -159,9 +294,9 @@ def _simulation(receive: Any, send: Any, sumo: Any) -> None:
             elif op == "batch":
                 # Several requests in order, one answer: the list of their values,
                 # or the first error (the requests after it are not run).
-                value = [_execute(sumo, part) for part in message[1]]
+                value = [_execute(sumo, part, counters) for part in message[1]]
             else:
-                value = _execute(sumo, message)
+                value = _execute(sumo, message, counters)
         except Exception as error:  # answered, and the simulation goes on
             send.send(("error", type(error).__name__, str(error)))
             continue
