@@ -10,7 +10,7 @@ same random actions (``random.Random(0).randrange`` per signal, in light order) 
 the same traffic. benchmarks/tsc_floor.py times the env against it.
 
 usage: python benchmarks/sumo_floor.py MAP [floor|reads]
-Prints: MAP MODE wall_s=SECONDS vehicle_reads=N
+Prints: MAP MODE wall_s=SECONDS cpu_s=SECONDS vehicle_reads=N
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ def _yellow(old: str, new: str) -> str:
 
 def main(name: str, mode: str = "floor") -> None:
     sc = scenario(name)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     libsumo.start(
         [
             "sumo",
@@ -97,7 +97,8 @@ def main(name: str, mode: str = "floor") -> None:
                         libsumo.vehicle.getNextTLS(v)
                         reads += 1
     libsumo.close()
-    print(f"{name} {mode} wall_s={time.perf_counter() - t0:.3f} vehicle_reads={reads}")
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    print(f"{name} {mode} wall_s={wall:.3f} cpu_s={cpu:.3f} vehicle_reads={reads}")
 
 
 if __name__ == "__main__":

@@ -437,7 +437,7 @@ class Worker:
         return result
 
     def batch(self, requests: Sequence[tuple[Any, ...]]) -> list[Any]:
-        """Run ``call``/``many``/``read`` requests in order, in one round trip.
+        """Run ``call``, ``many``, ``read`` and ``measure`` requests in one round trip.
 
         Returns their values, in order. The first request to fail raises here, and
         those after it are not run.
