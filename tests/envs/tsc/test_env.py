@@ -492,3 +492,26 @@ def test_state_is_every_agents_observation_and_render_mode_human_is_the_gui(make
     )
     with pytest.raises(TscobsError, match="unknown render_mode 'rgb_array'"):
         parallel_env(net=grid.net, routes=grid.routes, render_mode="rgb_array")
+
+
+@pytest.mark.slow
+def test_worker_and_traci_count_alike(make, grid):
+    # With the worker RESCO's waiting counters live in the simulation's process; with
+    # traci (a SUMO process of its own too, so no heap effects), in the env's trackers
+    # (worker.measure_lanes both times). The same episode, every per-lane group.
+    policy = lambda env: {  # noqa: E731
+        a: (env._time // 30) % env.action_space(a).n for a in env.agents
+    }
+    features = "phase+approach+wait+queue+speed+occupancy+position+spatial"
+    episodes = []
+    for backend in ("libsumo", "traci"):
+        env = make(net=grid.net, routes=grid.routes, features=features, backend=backend)
+        episodes.append(run(env, policy, seed=1))
+    (obs_a, rew_a, info_a), (obs_b, rew_b, info_b) = episodes
+    for a, b in zip(obs_a, obs_b, strict=True):
+        assert a.keys() == b.keys()
+        for agent in a:
+            np.testing.assert_array_equal(a[agent], b[agent])
+    assert rew_a == rew_b
+    assert any(r < 0 for step in rew_a for r in step.values())  # vehicles waited
+    assert info_a == info_b
