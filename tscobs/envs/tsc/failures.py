@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import zlib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,6 +46,7 @@ __all__ = [
     "FailureSettings",
     "draw_failures",
     "failure_settings",
+    "failures_by_signal",
     "outages",
 ]
 
@@ -321,3 +322,23 @@ def draw_failures(
         EpisodeFailures(settings, seed, i, described, n, times)
         for i, n in enumerate(lanes)
     ]
+
+
+def failures_by_signal(
+    settings: FailureSettings | None,
+    seed: int,
+    groups: Sequence[Any],
+    widths: Sequence[int],
+    lanes: Mapping[str, int],
+    scenario: Any,
+) -> dict[str, EpisodeFailures]:
+    """:func:`draw_failures` keyed by signal; empty without a failure model.
+
+    ``lanes`` maps each signal, in agent order, to its number of lanes.
+    """
+    if settings is None:
+        return {}
+    drawn = draw_failures(
+        settings, seed, groups, widths, list(lanes.values()), scenario
+    )
+    return dict(zip(lanes, drawn, strict=True))

@@ -166,6 +166,27 @@ ISOLATED = hasattr(os, "fork")
 """Whether ``libsumo`` runs each simulation in a fresh process (POSIX)."""
 
 
+def scenario_args(scenario: Any, seed: int, tripinfo: str | None) -> list[str]:
+    """SUMO's command line for one episode of ``scenario`` with simulation ``seed``.
+
+    Vehicles never teleport (RESCO's setting); with ``tripinfo``, every trip,
+    finished or not, is written there for the episode's metrics.
+    """
+    args = [
+        *("-n", str(scenario.net)),
+        *("-r", ",".join(str(r) for r in scenario.routes)),
+        *("--begin", str(scenario.start_time)),
+        *("--no-step-log", "--no-warnings", "--time-to-teleport", "-1"),
+        *("--seed", str(seed)),
+    ]
+    if tripinfo is not None:
+        args += [
+            *("--tripinfo-output", tripinfo),
+            "--tripinfo-output.write-unfinished",
+        ]
+    return args
+
+
 def start(backend_name: str, args: list[str], gui: bool = False) -> tuple[Any, str]:
     """Start an in-process or traci simulation; returns the connection and its label.
 
@@ -197,6 +218,11 @@ def _load_error(message: str) -> TscobsError:
     return TscobsError(
         f"SUMO could not load the scenario: {lines[-1] if lines else message}"
     )
+
+
+def states_op(states: list[tuple[str, str]]) -> tuple[Any, ...]:
+    """The batch request that sets these signals' states, in the given order."""
+    return ("many", "trafficlight", "setRedYellowGreenState", states)
 
 
 def call_many(

@@ -27,7 +27,11 @@ from pettingzoo import ParallelEnv  # type: ignore[import-untyped]
 
 from tscobs.envs.tsc import metrics as metrics_mod
 from tscobs.envs.tsc import observations, rewards, sumo
-from tscobs.envs.tsc.failures import EpisodeFailures, FailureSettings, draw_failures
+from tscobs.envs.tsc.failures import (
+    EpisodeFailures,
+    FailureSettings,
+    failures_by_signal,
+)
 from tscobs.envs.tsc.network import Scenario, scenario
 from tscobs.envs.tsc.observations import VEHICLES, Measurement, Tracker
 from tscobs.envs.tsc.signals import build_signal
@@ -257,30 +261,12 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
     # -- simulation --------------------------------------------------------------
 
     def _sumo_args(self, seed: int) -> list[str]:
-        sc = self.scenario
-        args = [
-            "-n",
-            str(sc.net),
-            "-r",
-            ",".join(str(r) for r in sc.routes),
-            "--begin",
-            str(sc.start_time),
-            "--no-step-log",
-            "--no-warnings",
-            "--time-to-teleport",
-            "-1",
-            "--seed",
-            str(seed),
-        ]
+        tripinfo = None
         if self.collect_tripinfo:
             if self._tmp is None:
                 self._tmp = tempfile.mkdtemp(prefix="tscobs-")
-            args += [
-                "--tripinfo-output",
-                os.path.join(self._tmp, "tripinfo.xml"),
-                "--tripinfo-output.write-unfinished",
-            ]
-        return args + self.sumo_args
+            tripinfo = os.path.join(self._tmp, "tripinfo.xml")
+        return sumo.scenario_args(self.scenario, seed, tripinfo) + self.sumo_args
 
     def _start(self, seed: int) -> None:
         global _LIBSUMO_OWNER
@@ -336,22 +322,21 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         for tracker in self._trackers.values():
             tracker.reset()
         self._obs_index = 0
-        self._episode_failures = self._draw_failures(sumo_seed)
+        # The episode's failure schedule, from its seed alone (:mod:`.failures`).
+        lanes = {tl: len(self.signals[tl].lanes) for tl in self.possible_agents}
+        self._episode_failures = failures_by_signal(
+            self.failures, sumo_seed, self.groups, self._widths, lanes, self.scenario
+        )
         ops = []
         if not self.keep_programs:
             ops.append(
-                self._states_op([(tl, self._phase_state(tl)) for tl in self.agents])
+                sumo.states_op([(tl, self._phase_state(tl)) for tl in self.agents])
             )
         measurements = self._measure(self._run_and_read(ops))
         self.measurements = measurements
         obs = {tl: self._observe(tl, m) for tl, m in measurements.items()}
         self._last_obs = obs
         return obs, {tl: {} for tl in self.agents}
-
-    @staticmethod
-    def _states_op(states: list[tuple[str, str]]) -> tuple[Any, ...]:
-        # Set these signals' states, in the given order.
-        return ("many", "trafficlight", "setRedYellowGreenState", states)
 
     def _run_and_read(
         self, ops: list[tuple[Any, ...]]
@@ -438,16 +423,6 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
             failures.apply(out, self._obs_index)
         return out.reshape(-1)
 
-    def _draw_failures(self, seed: int) -> dict[str, EpisodeFailures]:
-        # The episode's failure schedule, from its seed alone (:mod:`.failures`).
-        if self.failures is None:
-            return {}
-        lanes = [len(self.signals[tl].lanes) for tl in self.possible_agents]
-        drawn = draw_failures(
-            self.failures, seed, self.groups, self._widths, lanes, self.scenario
-        )
-        return dict(zip(self.possible_agents, drawn, strict=True))
-
     def failed_groups(self, agent: str) -> frozenset[str]:
         """The groups with a failed lane at ``agent`` in the last observation."""
         failures = self._episode_failures.get(agent)
@@ -516,13 +491,13 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
                     changed.append(tl)
                 self._held[tl] += sc.step_length
             if yellows:
-                ops.append(self._states_op(yellows))
+                ops.append(sumo.states_op(yellows))
         end = self._time + sc.step_length
         if changed:
             ops.append(
                 ("call", None, "simulationStep", (self._time + sc.yellow_length,))
             )
-            ops.append(self._states_op([(tl, self._phase_state(tl)) for tl in changed]))
+            ops.append(sumo.states_op([(tl, self._phase_state(tl)) for tl in changed]))
         ops.append(("call", None, "simulationStep", (end,)))
         self._time = end
         self._obs_index += 1
