@@ -12,6 +12,7 @@ import click
 
 from tscobs.cli.common import check_output, not_nan, refuse_to_overwrite
 from tscobs.cli.format import fmt_number, print_json, text_table
+from tscobs.direction import Direction
 from tscobs.errors import SettingsError
 
 if TYPE_CHECKING:
@@ -315,7 +316,7 @@ def robust_choice(
     from tscobs.train.choice import cheapest_adequate
     from tscobs.validity.runs import HIGHER_IS_BETTER
 
-    sign = 1.0 if HIGHER_IS_BETTER[metric] else -1.0
+    sign = Direction.of(metric).sign
     means = {m: float(sum(v) / len(v)) for m, v in failed.items()}
     best = min(means, key=lambda m: (-sign * means[m], len(m), m.bitstring))
     choice = cheapest_adequate(

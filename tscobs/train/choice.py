@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from tscobs.direction import Direction
 from tscobs.errors import SettingsError
 from tscobs.features import Mask
 from tscobs.intervals import t_interval
@@ -61,7 +62,7 @@ def cheapest_adequate(
         raise SettingsError(f"margin must be a number >= 0, got {margin}")
     if chosen not in values:
         raise SettingsError(f"the chosen mask {chosen} has no scores")
-    sign = 1.0 if higher_is_better else -1.0
+    sign = Direction.higher_if(higher_is_better).sign
     ref = np.asarray(values[chosen], dtype=float)
     rows: dict[Mask, dict[str, Any]] = {}
     for m, v in values.items():
@@ -120,7 +121,7 @@ def pareto_front(
     A mask is dominated when another costs no more and is at least as good, and is
     cheaper or better. Rows come in order of cost, then value.
     """
-    sign = 1.0 if higher_is_better else -1.0
+    sign = Direction.higher_if(higher_is_better).sign
     items = [(m, float(c), float(v)) for m, (c, v) in points.items()]
     rows: list[dict[str, Any]] = []
     for m, c, v in items:

@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from tscobs.direction import Direction
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
@@ -226,7 +227,7 @@ class HalvingResult:
 
 
 def _rank_key(metric: str) -> Callable[[tuple[Mask, float]], tuple[Any, ...]]:
-    sign = -1.0 if HIGHER_IS_BETTER[metric] else 1.0
+    sign = -Direction.of(metric).sign  # a sort key: the best first
 
     def key(item: tuple[Mask, float]) -> tuple[Any, ...]:
         mask, score = item

@@ -44,6 +44,7 @@ from typing import Any
 import numpy as np
 
 from tscobs import seeding
+from tscobs.direction import Direction
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
@@ -217,7 +218,7 @@ class OneshotResult:
 
     def scores(self) -> dict[Mask, float]:
         """Higher = predicted better."""
-        sign = 1.0 if self.higher_is_better else -1.0
+        sign = Direction.higher_if(self.higher_is_better).sign
         return {m: sign * v for m, v in self.values.items()}
 
     def ranked(self) -> list[Mask]:
@@ -551,7 +552,7 @@ def oneshot(
         shared, path, identity, eval_episodes, executor, progress, on_phase
     )
     values = {m: float(np.mean(v)) for m, v in per_episode.items()}
-    sign = 1.0 if higher_is_better else -1.0
+    sign = Direction.higher_if(higher_is_better).sign
     best = min(masks, key=lambda m: (-sign * values[m], len(m), m.bitstring))
     if not all(math.isfinite(v) for v in values.values()):
         raise RunError(f"{str(path)!r} holds a score that is not a number")

@@ -26,6 +26,7 @@ from typing import Any
 
 import pandas as pd
 
+from tscobs.direction import HIGHER_IS_BETTER
 from tscobs.intervals import t_interval
 
 __all__ = ["BETTER", "HIGHER_IS_BETTER", "METRICS", "curve_summary", "run_summary"]
@@ -41,15 +42,7 @@ METRICS = {
 }
 """Episode-log columns the training commands summarise, with their labels."""
 
-HIGHER_IS_BETTER: dict[str, bool] = {
-    "return": True,
-    "delay": False,
-    "waiting_time": False,
-    "trip_time": False,
-    "queue": False,
-}
-"""The metrics a mask can be judged by, and their direction (the package's one
-definition: training summaries, halving and validity studies all read it)."""
+# The metrics a mask can be judged by, and their direction: tscobs.direction's.
 
 BETTER: dict[str, Callable[..., Any]] = {
     metric: max if higher else min for metric, higher in HIGHER_IS_BETTER.items()

@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from tscobs.direction import Direction
 from tscobs.errors import SettingsError
 from tscobs.features import Mask
 from tscobs.validity.runs import Truth
@@ -221,7 +222,7 @@ def judge(
             f"scorer {name}: only {len(masks)} masks have both a score and a "
             "trained value; the correlation needs at least 3"
         )
-    sign = 1.0 if higher_is_better else -1.0
+    sign = Direction.higher_if(higher_is_better).sign
     good = np.array([sign * truth[m].mean for m in masks])
     score = np.array([scores[m] for m in masks])
 

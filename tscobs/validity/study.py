@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from tscobs.direction import Direction
 from tscobs.errors import NotStoredError, UnknownNameError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
@@ -500,7 +501,7 @@ def run_study(
             values = short_training(
                 root, a, masks, metric=metric, k=k, episodes=episodes
             )
-            sign = 1.0 if HIGHER_IS_BETTER[metric] else -1.0
+            sign = Direction.of(metric).sign
             scores[name] = {m: sign * v for m, v in values.items()}
             cost[name] = len(masks) * len(seeds) * k
     if relevance_episodes > 0:
@@ -515,7 +516,7 @@ def run_study(
     training = {a: len(masks) * len(seeds) * episodes for a in algos}
     # Another learner's trained ranking, as a scorer: how far one learner's answer
     # carries to another bounds what any learner-blind score can do for both.
-    sign = 1.0 if HIGHER_IS_BETTER[metric] else -1.0
+    sign = Direction.of(metric).sign
     for b in algos if len(algos) > 1 else ():
         scores[f"trained[{b}]"] = {m: sign * t.mean for m, t in truth[b].items()}
         cost[f"trained[{b}]"] = training[b]

@@ -16,9 +16,10 @@ from typing import Any
 
 import numpy as np
 
+from tscobs.direction import Direction
 from tscobs.errors import SettingsError
 from tscobs.features import Mask
-from tscobs.validity.runs import HIGHER_IS_BETTER, check_runs, ground_truth
+from tscobs.validity.runs import check_runs, ground_truth
 
 __all__ = ["check_transfer", "study_groups", "transfer_scores"]
 
@@ -84,7 +85,7 @@ def transfer_scores(
     """
     from scipy.stats import rankdata
 
-    sign = 1.0 if HIGHER_IS_BETTER[metric] else -1.0
+    sign = Direction.of(metric).sign
     check_transfer(problem, studies)
     per_study: dict[str, dict[Mask, float]] = {}
     for name, root in studies.items():
