@@ -43,9 +43,13 @@ def truth(study: Path, algo: str) -> dict[str, float]:
     seed is left out.
     """
     found = ground_truth(
-        study, algo, [m for m in SPACE.masks() if not m.is_empty],
-        metric="waiting_time", episodes=EPISODES, last=LAST,
-    )  # fmt: skip
+        study,
+        algo,
+        [m for m in SPACE.masks() if not m.is_empty],
+        metric="waiting_time",
+        episodes=EPISODES,
+        last=LAST,
+    )
     return {m.bitstring: t.mean for m, t in found.items()}
 
 

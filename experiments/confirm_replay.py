@@ -106,9 +106,13 @@ def main(argv: list[str] | None = None) -> int:
             ranking = rank_masks(atlas, algo, rule=rule, leave_out=[held])
             study = next(s for s in atlas.studies if s.name == held)
             cases.append(
-                {"algo": algo, "left_out": held, "chosen": ranking.best.mask,
-                 "behind": study.behind(algo)[ranking.best.bits]}
-            )  # fmt: skip
+                {
+                    "algo": algo,
+                    "left_out": held,
+                    "chosen": ranking.best.mask,
+                    "behind": study.behind(algo)[ranking.best.bits],
+                }
+            )
         b = [c["behind"] for c in cases]
         priors[rule.value] = {
             "cases": cases,
@@ -136,11 +140,19 @@ def main(argv: list[str] | None = None) -> int:
             for seeds in seed_sets:
                 scores = {b: score(logs[held, algo][b], seeds, d) for b in order}
                 chosen = confirm_choice(order, scores, d.margin)
-                cases.append({"algo": algo, "left_out": held, "seeds": list(seeds),
-                              "chosen": chosen, "behind": behind[chosen]})  # fmt: skip
+                cases.append(
+                    {
+                        "algo": algo,
+                        "left_out": held,
+                        "seeds": list(seeds),
+                        "chosen": chosen,
+                        "behind": behind[chosen],
+                    }
+                )
         b = [c["behind"] for c in cases]
-        rows.append({"design": d, "cases": cases, "worst": max(b),
-                     "mean": statistics.fmean(b)})  # fmt: skip
+        rows.append(
+            {"design": d, "cases": cases, "worst": max(b), "mean": statistics.fmean(b)}
+        )
     eligible = [
         r
         for r in rows
@@ -148,17 +160,26 @@ def main(argv: list[str] | None = None) -> int:
     ]
     best = min(
         eligible,
-        key=lambda r: (round(r["worst"], 6), round(r["mean"], 6), r["design"].cost,
-                       r["design"].k, -r["design"].margin),
-    )  # fmt: skip
+        key=lambda r: (
+            round(r["worst"], 6),
+            round(r["mean"], 6),
+            r["design"].cost,
+            r["design"].k,
+            -r["design"].margin,
+        ),
+    )
     alone = priors[rule.value]
     kept = best["worst"] < alone["worst"]
 
     print("prior rules (worst / mean held-out regret over 6 pairs):")
     for name, p in priors.items():
-        print(f"  {name}: {100 * p['worst']:.1f} % / {100 * p['mean']:.1f} %  "
-              + ", ".join(f"{c['algo']} {c['left_out']} {100 * c['behind']:.1f} %"
-                          for c in p["cases"]))  # fmt: skip
+        print(
+            f"  {name}: {100 * p['worst']:.1f} % / {100 * p['mean']:.1f} %  "
+            + ", ".join(
+                f"{c['algo']} {c['left_out']} {100 * c['behind']:.1f} %"
+                for c in p["cases"]
+            )
+        )
     print(f"chosen prior rule: {rule.value}")
     print(f"\n{len(rows)} confirmation designs; {len(eligible)} cost <= 1 training run")
     print("| design | cost (training runs) | worst | mean | cases behind > 5 % |")
@@ -168,26 +189,40 @@ def main(argv: list[str] | None = None) -> int:
         d = r["design"]
         over = sum(c["behind"] > 0.05 for c in r["cases"])
         mark = " **chosen**" if r is best else ""
-        print(f"| {d.name()}{mark} | {d.cost:.2f} | {100 * r['worst']:.1f} % | "
-              f"{100 * r['mean']:.1f} % | {over}/{len(r['cases'])} |")  # fmt: skip
-    print(f"\nchosen: {best['design'].name()} (worst {100 * best['worst']:.1f} %, "
-          f"mean {100 * best['mean']:.1f} %); prior alone: worst "
-          f"{100 * alone['worst']:.1f} %, mean {100 * alone['mean']:.1f} %; "
-          + ("kept (better than the prior alone)" if kept else
-             "not better than the prior alone on worst regret"))  # fmt: skip
+        print(
+            f"| {d.name()}{mark} | {d.cost:.2f} | {100 * r['worst']:.1f} % | "
+            f"{100 * r['mean']:.1f} % | {over}/{len(r['cases'])} |"
+        )
+    print(
+        f"\nchosen: {best['design'].name()} (worst {100 * best['worst']:.1f} %, "
+        f"mean {100 * best['mean']:.1f} %); prior alone: worst "
+        f"{100 * alone['worst']:.1f} %, mean {100 * alone['mean']:.1f} %; "
+        + (
+            "kept (better than the prior alone)"
+            if kept
+            else "not better than the prior alone on worst regret"
+        )
+    )
     if args.json:
         out = {
             "prior_rules": priors,
             "prior_rule": rule.value,
             "budget_episodes": BUDGET,
             "designs": [
-                {**{k: v for k, v in r.items() if k != "design"},
-                 "design": vars(r["design"]), "cost_training_runs": r["design"].cost}
+                {
+                    **{k: v for k, v in r.items() if k != "design"},
+                    "design": vars(r["design"]),
+                    "cost_training_runs": r["design"].cost,
+                }
                 for r in rows
             ],
-            "chosen": {"design": vars(best["design"]), "worst": best["worst"],
-                       "mean": best["mean"], "better_than_prior_alone": kept},
-        }  # fmt: skip
+            "chosen": {
+                "design": vars(best["design"]),
+                "worst": best["worst"],
+                "mean": best["mean"],
+                "better_than_prior_alone": kept,
+            },
+        }
         args.json.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n")
     return 0
 

@@ -41,57 +41,128 @@ TRAFFIC_SCHEDULES = [(6, 2.0), (11, 3.0), (10, 2.0)]
 # A schedule is (min episodes, eta); every one uses the study's episodes as its max.
 STUDIES: dict[str, tuple[Any, ...]] = {
     "gridworld-dqn": (
-        "gridworld", "gridworld", {}, "dqn", 5, 200, "return",
+        "gridworld",
+        "gridworld",
+        {},
+        "dqn",
+        5,
+        200,
+        "return",
         [(25, 2.0), (50, 2.0), (13, 2.0)],
     ),
     "gridworld-ppo": (
-        "gridworld", "gridworld", {}, "ppo", 5, 1000, "return",
+        "gridworld",
+        "gridworld",
+        {},
+        "ppo",
+        5,
+        1000,
+        "return",
         [(125, 2.0), (250, 2.0)],
     ),
     "paddle": (
-        "paddle", "paddle", {"variant": "baseline"}, "dqn", 3, 300, "return",
+        "paddle",
+        "paddle",
+        {"variant": "baseline"},
+        "dqn",
+        3,
+        300,
+        "return",
         [(32, 2.0), (18, 2.0), (33, 3.0)],
     ),
     "paddle-hard": (
-        "paddle-hard", "paddle", {"variant": "hard"}, "dqn", 3, 300, "return",
+        "paddle-hard",
+        "paddle",
+        {"variant": "hard"},
+        "dqn",
+        3,
+        300,
+        "return",
         [(32, 2.0), (18, 2.0), (33, 3.0)],
     ),
     "ingolstadt7-dqn": (
-        "ingolstadt7", "ingolstadt7", {}, "dqn", 2, 100, "waiting_time",
+        "ingolstadt7",
+        "ingolstadt7",
+        {},
+        "dqn",
+        2,
+        100,
+        "waiting_time",
         TRAFFIC_SCHEDULES,
     ),
     "ingolstadt7-ppo": (
-        "ingolstadt7", "ingolstadt7", {}, "ppo", 2, 100, "waiting_time",
+        "ingolstadt7",
+        "ingolstadt7",
+        {},
+        "ppo",
+        2,
+        100,
+        "waiting_time",
         TRAFFIC_SCHEDULES,
     ),
     # The held-out map (not tuned on).
     "cologne8-dqn": (
-        "cologne8", "cologne8", {}, "dqn", 2, 100, "waiting_time",
+        "cologne8",
+        "cologne8",
+        {},
+        "dqn",
+        2,
+        100,
+        "waiting_time",
         TRAFFIC_SCHEDULES,
     ),
     "cologne8-ppo": (
-        "cologne8", "cologne8", {}, "ppo", 2, 100, "waiting_time",
+        "cologne8",
+        "cologne8",
+        {},
+        "ppo",
+        2,
+        100,
+        "waiting_time",
         TRAFFIC_SCHEDULES,
     ),
     # The third map, judged blind (docs/validity_protocol.md): run only by
     # experiments/judge_grid4x4.sh, once its truth is complete.
     "grid4x4-dqn": (
-        "grid4x4", "grid4x4", {}, "dqn", 2, 100, "waiting_time",
+        "grid4x4",
+        "grid4x4",
+        {},
+        "dqn",
+        2,
+        100,
+        "waiting_time",
         TRAFFIC_SCHEDULES,
     ),
     "grid4x4-ppo": (
-        "grid4x4", "grid4x4", {}, "ppo", 2, 100, "waiting_time",
+        "grid4x4",
+        "grid4x4",
+        {},
+        "ppo",
+        2,
+        100,
+        "waiting_time",
         TRAFFIC_SCHEDULES,
     ),
-}  # fmt: skip
+}
 # Issue 41's four maps, judged blind with the same schedules (validity_protocol.md):
 # run only by experiments/judge_blind.sh MAP, once the map's truth is complete.
-BLIND = {"cologne1": "cologne1", "ingolstadt1": "ingolstadt1",
-         "cologne3": "cologne3", "grid3x3": "networks/grid3x3"}  # fmt: skip
+BLIND = {
+    "cologne1": "cologne1",
+    "ingolstadt1": "ingolstadt1",
+    "cologne3": "cologne3",
+    "grid3x3": "networks/grid3x3",
+}
 for _map, _problem in BLIND.items():
     for _algo in ("dqn", "ppo"):
         STUDIES[f"{_map}-{_algo}"] = (
-            _map, _problem, {}, _algo, 2, 100, "waiting_time", TRAFFIC_SCHEDULES
+            _map,
+            _problem,
+            {},
+            _algo,
+            2,
+            100,
+            "waiting_time",
+            TRAFFIC_SCHEDULES,
         )
 
 
@@ -191,8 +262,10 @@ def main() -> None:
         f"best trained {report['best']} {report['best_value']:.3f}, worst "
         f"{report['worst_value']:.3f}"
     )
-    print("  min  eta  rungs                     chosen  value     rank  regret (share)"
-          "      episodes (cost)")  # fmt: skip
+    print(
+        "  min  eta  rungs                     chosen  value     rank  regret (share)"
+        "      episodes (cost)"
+    )
     for r in report["halvings"]:
         rungs = ",".join(str(e) for e in r["rungs"])
         print(

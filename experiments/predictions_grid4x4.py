@@ -30,6 +30,8 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+VERDICT_WORDS = {True: "held", False: "missed", None: "not judged"}
+
 LEARNERS = ("dqn", "ppo")
 TAIL = "tail[policy=softmax,temperature=50]"
 STANDARDIZED = "tail[policy=softmax,temperature=1.47,standardize=3]"
@@ -116,11 +118,14 @@ def check(
             return
         except (KeyError, IndexError, ValueError, TypeError) as unreadable:
             # An output without a field or mask a rule reads: not judged, said so.
-            out.append({
-                "number": number, "held": None,
-                "measured": f"could not be read ({type(unreadable).__name__}: "
-                f"{unreadable})",
-            })  # fmt: skip
+            out.append(
+                {
+                    "number": number,
+                    "held": None,
+                    "measured": f"could not be read ({type(unreadable).__name__}: "
+                    f"{unreadable})",
+                }
+            )
             return
         out.append({"number": number, "held": bool(held), "measured": measured})
 
@@ -129,14 +134,15 @@ def check(
         marks = [m for m in out if m["number"] in parts]
         held = [m["held"] for m in marks]
         verdict = False if False in held else None if None in held or not held else True
-        out.append({
-            "number": number, "held": verdict,
-            "measured": "; ".join(
-                f"{m['number']} "
-                f"{ {True: 'held', False: 'missed', None: 'not judged'}[m['held']]}"
-                for m in marks
-            ),
-        })  # fmt: skip
+        out.append(
+            {
+                "number": number,
+                "held": verdict,
+                "measured": "; ".join(
+                    f"{m['number']} {VERDICT_WORDS[m['held']]}" for m in marks
+                ),
+            }
+        )
 
     def no_better_than_zero(
         source: Mapping[str, Any] | None,
@@ -303,19 +309,56 @@ def check(
         )
 
     for number, rule in [
-        ("1a", p1a), ("1b", p1b), ("2", p2), ("3", p3), ("4", p4),
-        ("5", beats(TAIL)), ("6", p6), ("7a", p7a), ("7b", p7b), ("8", p8),
-        ("9", p9), ("10", p10), ("11", p11), ("12", p12), ("13a", p13a),
+        ("1a", p1a),
+        ("1b", p1b),
+        ("2", p2),
+        ("3", p3),
+        ("4", p4),
+        ("5", beats(TAIL)),
+        ("6", p6),
+        ("7a", p7a),
+        ("7b", p7b),
+        ("8", p8),
+        ("9", p9),
+        ("10", p10),
+        ("11", p11),
+        ("12", p12),
+        ("13a", p13a),
         ("13b", beats(STANDARDIZED)),
-    ]:  # fmt: skip
+    ]:
         judged(number, rule)
-    for number, parts in (("1", ("1a", "1b")), ("7", ("7a", "7b")),
-                          ("13", ("13a", "13b"))):  # fmt: skip
+    for number, parts in (
+        ("1", ("1a", "1b")),
+        ("7", ("7a", "7b")),
+        ("13", ("13a", "13b")),
+    ):
         whole(number, parts)
-    order = {n: i for i, n in enumerate(
-        ["1", "1a", "1b", "2", "3", "4", "5", "6", "7", "7a", "7b", "8", "9", "10",
-         "11", "12", "13", "13a", "13b"]
-    )}  # fmt: skip
+    order = {
+        n: i
+        for i, n in enumerate(
+            [
+                "1",
+                "1a",
+                "1b",
+                "2",
+                "3",
+                "4",
+                "5",
+                "6",
+                "7",
+                "7a",
+                "7b",
+                "8",
+                "9",
+                "10",
+                "11",
+                "12",
+                "13",
+                "13a",
+                "13b",
+            ]
+        )
+    }
     return sorted(out, key=lambda m: order[m["number"]])
 
 

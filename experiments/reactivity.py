@@ -134,9 +134,15 @@ def tails(name: str, family: str, policies: int) -> dict[str, float]:
     problem = make_problem(name, _options(name, family))
     with Store(f"runs/{name}_{family}.sqlite") as store:
         evs = evaluate_many(
-            problem, dict.fromkeys(problem.space.masks(), policies), 1, 0, 0.15,
-            executor="stored", store=store, cut=True,
-        )  # fmt: skip
+            problem,
+            dict.fromkeys(problem.space.masks(), policies),
+            1,
+            0,
+            0.15,
+            executor="stored",
+            store=store,
+            cut=True,
+        )
     return {m.bitstring: float(e.tail_mean) for m, e in evs.items()}
 
 
@@ -160,15 +166,24 @@ def main() -> None:
         "--no-tail", action="store_true", help="reactivity only (no store needed)"
     )
     parser.add_argument(
-        "--persistence", action="store_true",
+        "--persistence",
+        action="store_true",
         help="lag-1 autocorrelation of each group's inputs over the pilot",
-    )  # fmt: skip
+    )
     args = parser.parse_args()
     if args.persistence:
         found = persistence(args.map, args.family)
         if args.json:
-            print(json.dumps({"map": args.map, "family": args.family,
-                              "lag1_autocorrelation": found}, indent=1))  # fmt: skip
+            print(
+                json.dumps(
+                    {
+                        "map": args.map,
+                        "family": args.family,
+                        "lag1_autocorrelation": found,
+                    },
+                    indent=1,
+                )
+            )
             return
         for g, (r, low, high) in found.items():
             print(f"{g:10s} lag-1 autocorrelation {r:+.3f} [{low:+.3f}, {high:+.3f}]")
@@ -176,8 +191,10 @@ def main() -> None:
     react = reactivity(args.map, args.family)
     if args.no_tail:
         for b, r in sorted(react.items()):
-            print(f"{b}  entropy {r['entropy']:.3f}  switches/h "
-                  f"{r['switches_per_hour']:6.1f}")  # fmt: skip
+            print(
+                f"{b}  entropy {r['entropy']:.3f}  switches/h "
+                f"{r['switches_per_hour']:6.1f}"
+            )
         return
     tail = tails(args.map, args.family, args.policies)
     bits = sorted(react)

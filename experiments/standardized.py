@@ -98,9 +98,7 @@ def main() -> None:
         if args.json:
             print(json.dumps(report))
             continue
-        groups = "  ".join(
-            f"{g} {v['std']:.3g}" for g, v in report["groups"].items()
-        )
+        groups = "  ".join(f"{g} {v['std']:.3g}" for g, v in report["groups"].items())
         print(
             f"{name}: pilot {report['pilot_episodes']} episodes ({report['steps']} "
             f"steps); raw std per group: {groups}; half-entropy temperature "

@@ -25,13 +25,28 @@ def _study(root, values):
 def test_the_mask_safe_on_the_other_maps_is_judged_on_the_one_left_out(tmp_path):
     # "00011" (queue+speed) is 10 % behind on map a and the best on b; "00001" (speed)
     # the best on a and 50 % behind on b; "01000" (approach) 20 % behind on both.
-    a = _study(tmp_path / "a", {("dqn", "00011"): 11.0, ("dqn", "00001"): 10.0,
-                                ("dqn", "01000"): 12.0, ("ppo", "00011"): 1.0,
-                                ("ppo", "00001"): 1.0, ("ppo", "01000"): 1.0})
-    b = _study(tmp_path / "b", {("dqn", "00011"): 10.0, ("dqn", "00001"): 15.0,
-                                ("dqn", "01000"): 12.0, ("ppo", "00011"): 2.0,
-                                ("ppo", "00001"): 1.0, ("ppo", "01000"): 1.0},
-               )  # fmt: skip
+    a = _study(
+        tmp_path / "a",
+        {
+            ("dqn", "00011"): 11.0,
+            ("dqn", "00001"): 10.0,
+            ("dqn", "01000"): 12.0,
+            ("ppo", "00011"): 1.0,
+            ("ppo", "00001"): 1.0,
+            ("ppo", "01000"): 1.0,
+        },
+    )
+    b = _study(
+        tmp_path / "b",
+        {
+            ("dqn", "00011"): 10.0,
+            ("dqn", "00001"): 15.0,
+            ("dqn", "01000"): 12.0,
+            ("ppo", "00011"): 2.0,
+            ("ppo", "00001"): 1.0,
+            ("ppo", "01000"): 1.0,
+        },
+    )
     assert across_maps.truth(a, "dqn") == {"00001": 10.0, "00011": 11.0, "01000": 12.0}
     found = across_maps.across([a, b])
     rows = {r["mask"]: r for r in found["masks"]}
@@ -50,7 +65,10 @@ def test_the_mask_safe_on_the_other_maps_is_judged_on_the_one_left_out(tmp_path)
     assert chosen["ppo", "b"]["mask"] == "speed"
     # Both learners: approach is 20 % behind at worst, speed 50 %, queue+speed 100 %.
     assert [line.split(" | ")[0] for line in across_maps.table(found, 3)[2:]] == [
-        "| approach", "| speed", "| queue+speed"]  # fmt: skip
+        "| approach",
+        "| speed",
+        "| queue+speed",
+    ]
 
 
 def test_a_study_missing_or_alone_is_one_line_and_exit_2(tmp_path, capsys):

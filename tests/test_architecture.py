@@ -8,7 +8,7 @@ those inside functions and ``TYPE_CHECKING`` blocks too:
 - no module under ``tscobs/envs`` imports the engine: an env knows nothing of
   statistics, budgets, evaluators, searches, stores, runners or what is built on them;
 - no module imports a private name (``from x import _y``) from another;
-- no module is over 600 lines.
+- no module is over 1,000 lines (over 600 is a warning: does its meaning split?).
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[1] / "tscobs"
 MAX_LINES = 600
+HARD_MAX_LINES = 1000
 ENGINE = frozenset(
     {
         "budget",
@@ -200,13 +201,21 @@ def test_no_private_name_is_imported_from_another_module():
     assert not wrong, "private names imported across modules:\n" + "\n".join(wrong)
 
 
-def test_no_module_is_over_600_lines():
+def test_long_modules_are_a_warning_sign_not_a_failure():
+    # Issue 43: a module is split where its meaning splits, never to pass a number.
+    # Over MAX_LINES is a warning in the test summary, for a reader to look at; only a
+    # module past HARD_MAX_LINES, which cannot hold one meaning, fails.
+    import warnings
+
     long = {
         name: n
         for name, path in modules().items()
         if (n := len(path.read_text(encoding="utf-8").splitlines())) > MAX_LINES
     }
-    assert not long, f"modules over {MAX_LINES} lines: {long}"
+    for name, n in sorted(long.items()):
+        warnings.warn(f"{name} has {n} lines: does its meaning split?", stacklevel=1)
+    huge = {name: n for name, n in long.items() if n > HARD_MAX_LINES}
+    assert not huge, f"modules over {HARD_MAX_LINES} lines: {huge}"
 
 
 def test_a_lazy_name_may_not_be_a_submodule(tmp_path, monkeypatch):

@@ -40,8 +40,9 @@ def test_the_atlas_holds_each_masks_truth_as_the_validity_study_reads_it():
     for study in atlas.studies:
         for algo, trained in study.learners.items():
             folder = REPO / "runs/validity" / study.name
-            truth = ground_truth(folder, algo, masks, metric="waiting_time",
-                                 episodes=100, last=10)  # fmt: skip
+            truth = ground_truth(
+                folder, algo, masks, metric="waiting_time", episodes=100, last=10
+            )
             assert len(trained) == 31
             for mask, t in truth.items():
                 assert trained[mask.bitstring].values == tuple(t.values)
@@ -51,8 +52,9 @@ def test_the_atlas_holds_each_masks_truth_as_the_validity_study_reads_it():
 def _partial_copy(tmp_path):
     """grid4x4's study with one IPPO seed's log cut to 60 episodes."""
     copy = tmp_path / "grid4x4"
-    shutil.copytree(REPO / "runs/validity/grid4x4", copy,
-                    ignore=shutil.ignore_patterns("*.pt"))  # fmt: skip
+    shutil.copytree(
+        REPO / "runs/validity/grid4x4", copy, ignore=shutil.ignore_patterns("*.pt")
+    )
     log = copy / "ppo-00110" / "seed-1" / "log.csv"
     lines = log.read_text().splitlines(keepends=True)
     log.write_text("".join(lines[:61]))
@@ -64,18 +66,34 @@ def test_a_study_still_training_is_refused(capsys, tmp_path):
     with pytest.raises(RunError, match="not trained for 100 episodes"):
         read_study(partial)
     out = tmp_path / "mine.json"
-    _one_line(*_run(capsys, "atlas", "build", "--study", str(partial), "--out",
-                    str(out)), "complete studies only")  # fmt: skip
+    _one_line(
+        *_run(capsys, "atlas", "build", "--study", str(partial), "--out", str(out)),
+        "complete studies only",
+    )
     assert not out.exists()
 
 
 def test_an_atlas_of_ones_own_studies_is_used_by_the_prior(capsys, tmp_path):
     mine = tmp_path / "mine"
-    shutil.copytree(REPO / "runs/validity/grid4x4", mine,
-                    ignore=shutil.ignore_patterns("*.pt"))  # fmt: skip
+    shutil.copytree(
+        REPO / "runs/validity/grid4x4", mine, ignore=shutil.ignore_patterns("*.pt")
+    )
     out = tmp_path / "atlas.json"
-    assert main(["atlas", "build", "--study", str(REPO / "runs/validity/cologne8"),
-                 "--study", str(mine), "--out", str(out)]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "atlas",
+                "build",
+                "--study",
+                str(REPO / "runs/validity/cologne8"),
+                "--study",
+                str(mine),
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     atlas = load_atlas(out)
     assert atlas.names() == ["cologne8", "mine"]
     assert build_atlas([REPO / "runs/validity/cologne8", mine]).to_json() == (
@@ -93,12 +111,26 @@ def test_an_output_inside_a_study_or_a_file_that_is_no_atlas_is_refused(
     capsys, tmp_path, monkeypatch
 ):
     monkeypatch.chdir(REPO)
-    _one_line(*_run(capsys, "atlas", "build", "--out",
-                    "runs/validity/grid4x4/atlas.json"), "inside")  # fmt: skip
+    _one_line(
+        *_run(capsys, "atlas", "build", "--out", "runs/validity/grid4x4/atlas.json"),
+        "inside",
+    )
     assert not (REPO / "runs/validity/grid4x4/atlas.json").exists()
     bad = tmp_path / "bad.json"
     bad.write_text('{"format": 1, "studies": 7}')
     with pytest.raises(SettingsError, match="not a tscobs atlas"):
         load_atlas(bad)
-    _one_line(*_run(capsys, "search", "grid4x4", "--scorer", "prior", "--algo",
-                    "dqn", "--atlas", str(bad)), "not a tscobs atlas")  # fmt: skip
+    _one_line(
+        *_run(
+            capsys,
+            "search",
+            "grid4x4",
+            "--scorer",
+            "prior",
+            "--algo",
+            "dqn",
+            "--atlas",
+            str(bad),
+        ),
+        "not a tscobs atlas",
+    )

@@ -37,8 +37,17 @@ def files(folder: Path) -> dict[str, tuple[bytes, int]]:
     }
 
 
-EVALUATE = ["evaluate", "gridworld", "--mask", "x+y", "--policies", "60",
-            "--rollouts", "2", "-q"]  # fmt: skip
+EVALUATE = [
+    "evaluate",
+    "gridworld",
+    "--mask",
+    "x+y",
+    "--policies",
+    "60",
+    "--rollouts",
+    "2",
+    "-q",
+]
 
 
 @pytest.mark.parametrize(
@@ -83,8 +92,19 @@ def test_a_store_with_nan_metrics_still_opens(tmp_path):
 def test_an_unreachable_ray_cluster_leaves_the_run_folder_free(capsys, tmp_path):
     pytest.importorskip("ray")
     train = ["train", "gridworld", "--mask", "x+y", "-q", "--run-dir", tmp_path / "run"]
-    one_line(*run(capsys, *train, "--episodes", 2, "--executor", "ray", "--address",
-                  "127.0.0.1:1"), "cannot reach a Ray cluster")  # fmt: skip
+    one_line(
+        *run(
+            capsys,
+            *train,
+            "--episodes",
+            2,
+            "--executor",
+            "ray",
+            "--address",
+            "127.0.0.1:1",
+        ),
+        "cannot reach a Ray cluster",
+    )
     assert list(tmp_path.iterdir()) == []
     # The folder is not locked to the refused study: another trains there.
     assert main([str(a) for a in train] + ["--episodes", "3"]) == 0
@@ -92,29 +112,78 @@ def test_an_unreachable_ray_cluster_leaves_the_run_folder_free(capsys, tmp_path)
 
 def test_validate_refuses_a_training_run_folder_and_leaves_it(capsys, tmp_path):
     run1 = tmp_path / "run1"
-    assert main(["train", "gridworld", "--mask", "x+y", "--episodes", "2", "-q",
-                 "--run-dir", str(run1)]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "train",
+                "gridworld",
+                "--mask",
+                "x+y",
+                "--episodes",
+                "2",
+                "-q",
+                "--run-dir",
+                str(run1),
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     before = files(tmp_path)
-    one_line(*run(capsys, "validate", "gridworld", "--episodes", 2, "--last", 1,
-                  "--seeds", 1, "--relevance-episodes", 0, "--policies", 40,
-                  "--rollouts", 1, "--no-store", "--run-dir", run1, "-q"),
-             "training run's folder", "settings.json")  # fmt: skip
+    one_line(
+        *run(
+            capsys,
+            "validate",
+            "gridworld",
+            "--episodes",
+            2,
+            "--last",
+            1,
+            "--seeds",
+            1,
+            "--relevance-episodes",
+            0,
+            "--policies",
+            40,
+            "--rollouts",
+            1,
+            "--no-store",
+            "--run-dir",
+            run1,
+            "-q",
+        ),
+        "training run's folder",
+        "settings.json",
+    )
     assert files(tmp_path) == before
     assert sorted(p.name for p in run1.iterdir()) == ["seed-0", "settings.json"]
 
 
 @pytest.mark.sumo
-@pytest.mark.parametrize(("layout", "signals"), [("grid", 4), ("arterial", 3),
-                                                 ("single", 1)])  # fmt: skip
+@pytest.mark.parametrize(
+    ("layout", "signals"), [("grid", 4), ("arterial", 3), ("single", 1)]
+)
 def test_a_generated_one_lane_network_has_a_signal_at_every_junction(
     capsys, tmp_path, layout, signals
 ):
     from tscobs.envs.tsc.network import signal_ids
 
     out = tmp_path / "g"
-    assert main(["networks", "generate", layout, str(out), "--size", "2" if
-                 layout == "grid" else "3", "--lanes", "1"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "networks",
+                "generate",
+                layout,
+                str(out),
+                "--size",
+                "2" if layout == "grid" else "3",
+                "--lanes",
+                "1",
+            ]
+        )
+        == 0
+    )
     assert len(signal_ids(out / f"{layout}.net.xml")) == signals
     capsys.readouterr()
     if layout == "grid":  # and the tool uses it, where it refused it before
@@ -160,12 +229,25 @@ def net_folder(tmp_path):
 @pytest.mark.parametrize(
     "args",
     [
-        ["evaluate", "NET", "--mask", "all", "--policies", "4", "--rollouts", "1",
-         "-q", "--db", "DB", "-o", "end_time=99999999999"],
+        [
+            "evaluate",
+            "NET",
+            "--mask",
+            "all",
+            "--policies",
+            "4",
+            "--rollouts",
+            "1",
+            "-q",
+            "--db",
+            "DB",
+            "-o",
+            "end_time=99999999999",
+        ],
         ["simulate", "NET", "--end-time", "99999999999"],
         ["simulate", "ingolstadt7", "--end-time", "99999999999"],
     ],
-)  # fmt: skip
+)
 def test_an_end_time_past_the_demand_is_refused_at_once(
     capsys, tmp_path, net_folder, args
 ):
@@ -196,20 +278,40 @@ def test_the_end_time_bound_leaves_an_hour_for_the_network_to_empty(capsys, net_
     [
         ("<routes/>", ["hold no vehicles"]),
         ('<routes><vType id="car"/></routes>', ["hold no vehicles"]),
-        ('<routes><route id="r" edges="nowhere"/><vehicle id="v" route="r" '
-         'depart="0"/></routes>', ["grid.rou.xml' names edge 'nowhere'"]),
-        ('<routes><trip id="t" depart="0" from="A0B0" to="gone"/></routes>',
-         ["names edge 'gone'"]),
+        (
+            '<routes><route id="r" edges="nowhere"/><vehicle id="v" route="r" '
+            'depart="0"/></routes>',
+            ["grid.rou.xml' names edge 'nowhere'"],
+        ),
+        (
+            '<routes><trip id="t" depart="0" from="A0B0" to="gone"/></routes>',
+            ["names edge 'gone'"],
+        ),
     ],
-)  # fmt: skip
+)
 def test_routes_without_vehicles_or_on_unknown_edges_are_refused(
     capsys, tmp_path, net_folder, routes, words
 ):
     (net_folder / "grid.rou.xml").write_text(routes)
     before = files(tmp_path)
     db = tmp_path / "s.db"
-    one_line(*run(capsys, "evaluate", net_folder, "--mask", "all", "--policies", 4,
-                  "--rollouts", 1, "-q", "--db", db), *words)  # fmt: skip
+    one_line(
+        *run(
+            capsys,
+            "evaluate",
+            net_folder,
+            "--mask",
+            "all",
+            "--policies",
+            4,
+            "--rollouts",
+            1,
+            "-q",
+            "--db",
+            db,
+        ),
+        *words,
+    )
     assert files(tmp_path) == before
 
 
@@ -218,8 +320,11 @@ def test_generate_refuses_a_negative_seed_before_writing(capsys, tmp_path):
     from tscobs.errors import SettingsError
 
     out = tmp_path / "out"
-    one_line(*run(capsys, "networks", "generate", "grid", out, "--seed", -1),
-             "--seed", "x>=0")  # fmt: skip
+    one_line(
+        *run(capsys, "networks", "generate", "grid", out, "--seed", -1),
+        "--seed",
+        "x>=0",
+    )
     with pytest.raises(SettingsError, match="--seed -1 must be 0 or more"):
         generate("grid", out, seed=-1)
     assert not out.exists()
@@ -227,8 +332,19 @@ def test_generate_refuses_a_negative_seed_before_writing(capsys, tmp_path):
 
 @pytest.mark.parametrize("masks", [("x+y", "x+y"), ("x+y", "110")])
 def test_power_of_a_mask_against_itself_is_refused(capsys, tmp_path, masks):
-    one_line(*run(capsys, "power", "gridworld", *masks, "--policies", 40,
-                  "--db", tmp_path / "s.db"), "no difference to detect")  # fmt: skip
+    one_line(
+        *run(
+            capsys,
+            "power",
+            "gridworld",
+            *masks,
+            "--policies",
+            40,
+            "--db",
+            tmp_path / "s.db",
+        ),
+        "no difference to detect",
+    )
     assert list(tmp_path.iterdir()) == []
 
 
@@ -241,9 +357,23 @@ def test_a_huge_margin_makes_every_mask_adequate_without_an_overflow(capsys, tmp
         "sensors:\n  sa: {cost: 1, provides: [a]}\n  sb: {cost: 2, provides: [b]}\n"
         "  sn: {cost: 5, provides: [noise1, noise2]}\n"
     )
-    code, out, err = run(capsys, "search", "planted", "--start", "a+b", "--policies",
-                         300, "--no-store", "--objective", "cheapest", "--costs",
-                         costs, "--margin", "1e308", "--json")  # fmt: skip
+    code, out, err = run(
+        capsys,
+        "search",
+        "planted",
+        "--start",
+        "a+b",
+        "--policies",
+        300,
+        "--no-store",
+        "--objective",
+        "cheapest",
+        "--costs",
+        costs,
+        "--margin",
+        "1e308",
+        "--json",
+    )
     assert code == 0 and err == "", err
     rows = json.loads(out)["objective"]["masks"]
     assert all(m["adequate"] for m in rows if m["p_value"] is not None)
@@ -255,15 +385,37 @@ def test_report_on_a_short_validity_study_needs_no_last_option(capsys, tmp_path)
 
     problem = make_problem("gridworld")
     masks = [problem.space.mask(m) for m in ("x", "y", "x+y")]
-    train_study(problem, masks, ["dqn"], tmp_path / "study", seeds=(0,), episodes=3,
-                problem_name="gridworld")  # fmt: skip
+    train_study(
+        problem,
+        masks,
+        ["dqn"],
+        tmp_path / "study",
+        seeds=(0,),
+        episodes=3,
+        problem_name="gridworld",
+    )
     db = tmp_path / "s.db"
-    assert main(["search", "gridworld", "--policies", "40", "--rollouts", "1",
-                 "--db", str(db), "-q"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "search",
+                "gridworld",
+                "--policies",
+                "40",
+                "--rollouts",
+                "1",
+                "--db",
+                str(db),
+                "-q",
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     out = tmp_path / "r.html"
-    code, _, err = run(capsys, "report", "--db", db, "--validity", tmp_path / "study",
-                       "--out", out)  # fmt: skip
+    code, _, err = run(
+        capsys, "report", "--db", db, "--validity", tmp_path / "study", "--out", out
+    )
     assert code == 0, err
     assert "trained rank" in out.read_text()
 
@@ -274,10 +426,30 @@ def test_report_on_a_short_validity_study_needs_no_last_option(capsys, tmp_path)
 )
 def test_validate_with_a_damaged_log_makes_no_store(capsys, tmp_path, damage, words):
     # The store was created before the log was read and refused (issue 44, 9).
-    study = ["validate", "gridworld", "--masks", "x", "--masks", "y", "--masks",
-             "x+y", "--episodes", "2", "--last", "1", "--seeds", "1",
-             "--relevance-episodes", "0", "--policies", "40", "--rollouts", "1",
-             "--run-dir", str(tmp_path / "study")]  # fmt: skip
+    study = [
+        "validate",
+        "gridworld",
+        "--masks",
+        "x",
+        "--masks",
+        "y",
+        "--masks",
+        "x+y",
+        "--episodes",
+        "2",
+        "--last",
+        "1",
+        "--seeds",
+        "1",
+        "--relevance-episodes",
+        "0",
+        "--policies",
+        "40",
+        "--rollouts",
+        "1",
+        "--run-dir",
+        str(tmp_path / "study"),
+    ]
     code, _, err = run(capsys, *study, "--no-store", "-q")
     assert code == 0, err
     (tmp_path / "study" / "dqn-100" / "seed-0" / "log.csv").write_bytes(damage)
@@ -290,16 +462,40 @@ def test_validate_with_a_damaged_log_makes_no_store(capsys, tmp_path, damage, wo
 def test_report_refuses_a_search_whose_seed_log_was_deleted(capsys, tmp_path):
     # It drew the curves without that seed, saying nothing (issue 44, 9).
     root = tmp_path / "halving"
-    code, _, err = run(capsys, "search", "gridworld", "--scorer", "train", "--algo",
-                       "dqn", "--masks", "x", "--masks", "x+y", "--min-episodes", "2",
-                       "--max-episodes", "4", "--eta", "2", "--seeds", "2",
-                       "--run-dir", str(root), "-q", "--json")  # fmt: skip
+    code, _, err = run(
+        capsys,
+        "search",
+        "gridworld",
+        "--scorer",
+        "train",
+        "--algo",
+        "dqn",
+        "--masks",
+        "x",
+        "--masks",
+        "x+y",
+        "--min-episodes",
+        "2",
+        "--max-episodes",
+        "4",
+        "--eta",
+        "2",
+        "--seeds",
+        "2",
+        "--run-dir",
+        str(root),
+        "-q",
+        "--json",
+    )
     assert code == 0, err
     page = tmp_path / "page.html"
     assert run(capsys, "report", "--run-dir", str(root), "--out", str(page))[0] == 0
     page.unlink()
     for log in root.glob("dqn-*/seed-1/log.csv"):  # the chosen mask's among them
         log.unlink()
-    one_line(*run(capsys, "report", "--run-dir", str(root), "--out", str(page)),
-             "seed 1", "is gone")  # fmt: skip
+    one_line(
+        *run(capsys, "report", "--run-dir", str(root), "--out", str(page)),
+        "seed 1",
+        "is gone",
+    )
     assert not page.exists()

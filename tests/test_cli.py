@@ -657,16 +657,43 @@ def test_progress_off_a_terminal_is_a_plain_line_now_and_then(capsys, monkeypatc
     from tscobs.cli import common
 
     monkeypatch.setattr(common, "PLAIN_PROGRESS_SECONDS", 0.0)
-    code = main(["evaluate", "gridworld", "-m", "x+y", "--policies", "40",
-                 "--rollouts", "2", "--executor", "serial", "--batch-size", "10",
-                 "--no-store"])  # fmt: skip
+    code = main(
+        [
+            "evaluate",
+            "gridworld",
+            "-m",
+            "x+y",
+            "--policies",
+            "40",
+            "--rollouts",
+            "2",
+            "--executor",
+            "serial",
+            "--batch-size",
+            "10",
+            "--no-store",
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 0
     lines = [x for x in err.splitlines() if x.startswith("tscobs: ")]
     assert lines[0].startswith("tscobs: 20 rollouts of 80 (25%)")
     assert "left" in lines[0] and lines[-1].startswith("tscobs: 80 rollouts of 80")
     assert "\r" not in err  # no bar
-    code = main(["evaluate", "gridworld", "-m", "x+y", "--policies", "40",
-                 "--rollouts", "2", "--executor", "serial", "--no-store",
-                 "-q"])  # fmt: skip
+    code = main(
+        [
+            "evaluate",
+            "gridworld",
+            "-m",
+            "x+y",
+            "--policies",
+            "40",
+            "--rollouts",
+            "2",
+            "--executor",
+            "serial",
+            "--no-store",
+            "-q",
+        ]
+    )
     assert code == 0 and capsys.readouterr().err == ""

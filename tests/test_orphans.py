@@ -327,10 +327,18 @@ def test_sigterm_to_the_group_of_the_default_traffic_search_is_one_line(tmp_path
 
     generate("grid", tmp_path / "mynet", size=2)
     run = Run(
-        [sys.executable, "-m", "tscobs", "search", str(tmp_path / "mynet"), "-q",
-         "--db", str(tmp_path / "s.db")],
+        [
+            sys.executable,
+            "-m",
+            "tscobs",
+            "search",
+            str(tmp_path / "mynet"),
+            "-q",
+            "--db",
+            str(tmp_path / "s.db"),
+        ],
         tmp_path,
-    )  # fmt: skip
+    )
     _until(
         "a running simulation",
         lambda: any("runpy" in _cmdline(p) and _tree(p[0]) for p in _tree(run.pid)),

@@ -25,8 +25,21 @@ def snapshot(*paths):
 @pytest.fixture
 def store(tmp_path, capsys):
     path = tmp_path / "grid.db"
-    code = main(["evaluate", "gridworld", "--mask", "x", "--policies", "40",
-                 "--rollouts", "1", "--db", str(path), "-q"])  # fmt: skip
+    code = main(
+        [
+            "evaluate",
+            "gridworld",
+            "--mask",
+            "x",
+            "--policies",
+            "40",
+            "--rollouts",
+            "1",
+            "--db",
+            str(path),
+            "-q",
+        ]
+    )
     assert code == 0
     capsys.readouterr()
     return path
@@ -43,8 +56,10 @@ def test_export_never_writes_over_its_store(capsys, tmp_path, store):
     target = tmp_path / "rollouts.csv"
     store.rename(target)
     before = snapshot(target)
-    one_line(*run(capsys, "export", "--db", str(target), "--out", str(tmp_path)),
-             "which this command reads")  # fmt: skip
+    one_line(
+        *run(capsys, "export", "--db", str(target), "--out", str(tmp_path)),
+        "which this command reads",
+    )
     assert snapshot(target) == before
 
 
@@ -56,10 +71,23 @@ def test_report_never_writes_over_a_log_or_its_costs(capsys, tmp_path, store):
     costs.write_text("sensors: {}\n")
     before = snapshot(log, costs)
     runs = str(tmp_path / "run1")
-    one_line(*run(capsys, "report", "--db", str(store), "--runs", runs,
-                  "--out", str(log)), "lies inside")  # fmt: skip
-    one_line(*run(capsys, "report", "--db", str(store), "--costs", str(costs),
-                  "--out", str(costs)), "--costs")  # fmt: skip
+    one_line(
+        *run(capsys, "report", "--db", str(store), "--runs", runs, "--out", str(log)),
+        "lies inside",
+    )
+    one_line(
+        *run(
+            capsys,
+            "report",
+            "--db",
+            str(store),
+            "--costs",
+            str(costs),
+            "--out",
+            str(costs),
+        ),
+        "--costs",
+    )
     assert snapshot(log, costs) == before
 
 
@@ -69,9 +97,20 @@ def test_validate_never_writes_into_its_study(capsys, tmp_path):
     log.write_text("x")
     for flag in ("--csv", "--plot"):
         out = log if flag == "--csv" else log.with_suffix(".png")
-        one_line(*run(capsys, "validate", "gridworld", "--no-train", "--no-store",
-                      "--run-dir", str(tmp_path / "study"), flag, str(out)),
-                 "lies inside")  # fmt: skip
+        one_line(
+            *run(
+                capsys,
+                "validate",
+                "gridworld",
+                "--no-train",
+                "--no-store",
+                "--run-dir",
+                str(tmp_path / "study"),
+                flag,
+                str(out),
+            ),
+            "lies inside",
+        )
     assert log.read_text() == "x" and not log.with_suffix(".png").exists()
 
 
@@ -79,9 +118,22 @@ def test_a_halving_csv_never_lands_in_its_run_directory(capsys, tmp_path):
     settings = tmp_path / "halv" / "dqn-110" / "settings.json"
     settings.parent.mkdir(parents=True)
     settings.write_text("{}")
-    one_line(*run(capsys, "search", "gridworld", "--scorer", "train", "--algo",
-                  "dqn", "--run-dir", str(tmp_path / "halv"), "--csv",
-                  str(settings)), "lies inside")  # fmt: skip
+    one_line(
+        *run(
+            capsys,
+            "search",
+            "gridworld",
+            "--scorer",
+            "train",
+            "--algo",
+            "dqn",
+            "--run-dir",
+            str(tmp_path / "halv"),
+            "--csv",
+            str(settings),
+        ),
+        "lies inside",
+    )
     assert settings.read_text() == "{}"
 
 
@@ -91,11 +143,29 @@ def test_a_symlink_or_hard_link_to_the_store_is_the_store(capsys, tmp_path, stor
     (tmp_path / "hard").mkdir()
     (tmp_path / "hard" / "rollouts.csv").hardlink_to(store)
     for out in (tmp_path / "link.csv", tmp_path / "hard" / "rollouts.csv"):
-        one_line(*run(capsys, "evaluate", "gridworld", "--mask", "x", "--policies",
-                      "40", "--rollouts", "1", "--db", str(store), "--csv", str(out),
-                      "-q"), "result store")  # fmt: skip
-    one_line(*run(capsys, "export", "--db", str(store), "--out",
-                  str(tmp_path / "hard")), "which this command reads")  # fmt: skip
+        one_line(
+            *run(
+                capsys,
+                "evaluate",
+                "gridworld",
+                "--mask",
+                "x",
+                "--policies",
+                "40",
+                "--rollouts",
+                "1",
+                "--db",
+                str(store),
+                "--csv",
+                str(out),
+                "-q",
+            ),
+            "result store",
+        )
+    one_line(
+        *run(capsys, "export", "--db", str(store), "--out", str(tmp_path / "hard")),
+        "which this command reads",
+    )
     assert snapshot(store) == before
 
 
@@ -120,8 +190,9 @@ def test_replaying_a_missing_store_creates_nothing(capsys, tmp_path):
         ["evaluate", "gridworld", "--mask", "x", "--policies", "40"],
         ["power", "gridworld", "x", "none", "--policies", "40"],
     ):
-        code, out, err = run(capsys, *command, "--executor", "stored", "--db",
-                             str(path), "-q")  # fmt: skip
+        code, out, err = run(
+            capsys, *command, "--executor", "stored", "--db", str(path), "-q"
+        )
         one_line(code, out, err, "no result store")
         assert not path.exists()
 
@@ -129,8 +200,9 @@ def test_replaying_a_missing_store_creates_nothing(capsys, tmp_path):
 def test_reading_a_store_leaves_the_file_as_it_was(capsys, tmp_path, store):
     empty = tmp_path / "empty.sqlite"
     empty.write_bytes(b"")
-    one_line(*run(capsys, "export", "--db", str(empty), "--out", str(tmp_path)),
-             "empty file")  # fmt: skip
+    one_line(
+        *run(capsys, "export", "--db", str(empty), "--out", str(tmp_path)), "empty file"
+    )
     assert empty.read_bytes() == b""
     # A store in rollback-journal mode stays in it after export and a replay.
     with sqlite3.connect(store) as db:
@@ -139,9 +211,26 @@ def test_reading_a_store_leaves_the_file_as_it_was(capsys, tmp_path, store):
     out = tmp_path / "out"
     out.mkdir()
     assert main(["export", "--db", str(store), "--out", str(out)]) == 0
-    assert main(["evaluate", "gridworld", "--mask", "x", "--policies", "40",
-                 "--rollouts", "1", "--db", str(store), "--executor", "stored",
-                 "-q"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "evaluate",
+                "gridworld",
+                "--mask",
+                "x",
+                "--policies",
+                "40",
+                "--rollouts",
+                "1",
+                "--db",
+                str(store),
+                "--executor",
+                "stored",
+                "-q",
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     assert snapshot(store) == before
     with Store(store, readonly=True) as s:
@@ -181,41 +270,109 @@ def test_validate_on_a_broken_log_is_one_line(capsys, tmp_path, content):
     from tscobs.validity import train_study
 
     problem = make_problem("gridworld")
-    train_study(problem, [problem.space.mask("x+y")], ["dqn"], tmp_path / "study",
-                seeds=(0,), episodes=5, problem_name="gridworld")  # fmt: skip
+    train_study(
+        problem,
+        [problem.space.mask("x+y")],
+        ["dqn"],
+        tmp_path / "study",
+        seeds=(0,),
+        episodes=5,
+        problem_name="gridworld",
+    )
     log = tmp_path / "study" / "dqn-110" / "seed-0" / "log.csv"
     log.write_bytes(content)
-    one_line(*run(capsys, "validate", "gridworld", "--no-train", "--no-store",
-                  "--run-dir", str(tmp_path / "study"), "--episodes", "5",
-                  "--last", "2", "--relevance-episodes", "0", "--policies", "40",
-                  "--rollouts", "1"), "not a training log")  # fmt: skip
+    one_line(
+        *run(
+            capsys,
+            "validate",
+            "gridworld",
+            "--no-train",
+            "--no-store",
+            "--run-dir",
+            str(tmp_path / "study"),
+            "--episodes",
+            "5",
+            "--last",
+            "2",
+            "--relevance-episodes",
+            "0",
+            "--policies",
+            "40",
+            "--rollouts",
+            "1",
+        ),
+        "not a training log",
+    )
     assert log.read_bytes() == content
 
 
 def test_validate_stored_fails_before_any_training(capsys, tmp_path):
     db = tmp_path / "s.sqlite"
     Store(db).close()
-    one_line(*run(capsys, "validate", "gridworld", "--executor", "stored", "--db",
-                  str(db), "--run-dir", str(tmp_path / "study"), "--episodes",
-                  "5", "--last", "2", "--relevance-episodes", "0", "--policies",
-                  "40", "--rollouts", "1"), "does not hold")  # fmt: skip
+    one_line(
+        *run(
+            capsys,
+            "validate",
+            "gridworld",
+            "--executor",
+            "stored",
+            "--db",
+            str(db),
+            "--run-dir",
+            str(tmp_path / "study"),
+            "--episodes",
+            "5",
+            "--last",
+            "2",
+            "--relevance-episodes",
+            "0",
+            "--policies",
+            "40",
+            "--rollouts",
+            "1",
+        ),
+        "does not hold",
+    )
     assert not (tmp_path / "study").exists() or not any(
         (tmp_path / "study").rglob("log.csv")
     )
 
 
 def test_report_on_damaged_inputs_is_one_line(capsys, tmp_path, store):
-    code, _, err = run(capsys, "search", "gridworld", "--policies", "40",
-                       "--rollouts", "1", "--db", str(store), "-q")  # fmt: skip
+    code, _, err = run(
+        capsys,
+        "search",
+        "gridworld",
+        "--policies",
+        "40",
+        "--rollouts",
+        "1",
+        "--db",
+        str(store),
+        "-q",
+    )
     assert code == 0, err
     binary = tmp_path / "costs.yaml"
     binary.write_bytes(b"\x00\xff\xfe\x01")
-    one_line(*run(capsys, "report", "--db", str(store), "--costs", str(binary),
-                  "--out", str(tmp_path / "r.html")), "cannot be read")  # fmt: skip
+    one_line(
+        *run(
+            capsys,
+            "report",
+            "--db",
+            str(store),
+            "--costs",
+            str(binary),
+            "--out",
+            str(tmp_path / "r.html"),
+        ),
+        "cannot be read",
+    )
     with sqlite3.connect(store) as db:
         db.execute("UPDATE searches SET settings = '{not json'")
-    one_line(*run(capsys, "report", "--db", str(store), "--out",
-                  str(tmp_path / "r.html")), "not valid JSON")  # fmt: skip
+    one_line(
+        *run(capsys, "report", "--db", str(store), "--out", str(tmp_path / "r.html")),
+        "not valid JSON",
+    )
     assert not (tmp_path / "r.html").exists()
 
 
@@ -227,14 +384,26 @@ def test_a_search_record_of_the_wrong_json_type_is_one_line(
     capsys, tmp_path, store, column, value
 ):
     # Valid JSON of the wrong type gave an AttributeError traceback (issue 44, 2).
-    code, _, err = run(capsys, "search", "gridworld", "--policies", "40",
-                       "--rollouts", "1", "--db", str(store), "-q")  # fmt: skip
+    code, _, err = run(
+        capsys,
+        "search",
+        "gridworld",
+        "--policies",
+        "40",
+        "--rollouts",
+        "1",
+        "--db",
+        str(store),
+        "-q",
+    )
     assert code == 0, err
     with sqlite3.connect(store) as db:
         db.execute(f"UPDATE searches SET {column} = ?", (value,))
     before = store.read_bytes()
-    one_line(*run(capsys, "report", "--db", str(store), "--out",
-                  str(tmp_path / "r.html")), "is damaged")  # fmt: skip
+    one_line(
+        *run(capsys, "report", "--db", str(store), "--out", str(tmp_path / "r.html")),
+        "is damaged",
+    )
     assert not (tmp_path / "r.html").exists()
     assert store.read_bytes() == before
 
@@ -242,23 +411,53 @@ def test_a_search_record_of_the_wrong_json_type_is_one_line(
 def test_a_stored_return_that_is_not_a_number_is_one_line(capsys, store):
     with sqlite3.connect(store) as db:
         db.execute("UPDATE rollouts SET return = 'lots' WHERE policy = 3")
-    one_line(*run(capsys, "evaluate", "gridworld", "--mask", "x", "--policies",
-                  "40", "--rollouts", "1", "--db", str(store), "--executor",
-                  "stored", "-q"), "not a number")  # fmt: skip
+    one_line(
+        *run(
+            capsys,
+            "evaluate",
+            "gridworld",
+            "--mask",
+            "x",
+            "--policies",
+            "40",
+            "--rollouts",
+            "1",
+            "--db",
+            str(store),
+            "--executor",
+            "stored",
+            "-q",
+        ),
+        "not a number",
+    )
 
 
 def test_report_refuses_a_store_that_every_other_command_refuses(
     capsys, tmp_path, store
 ):
-    code, _, err = run(capsys, "search", "gridworld", "--policies", "40",
-                       "--rollouts", "1", "--db", str(store), "-q")  # fmt: skip
+    code, _, err = run(
+        capsys,
+        "search",
+        "gridworld",
+        "--policies",
+        "40",
+        "--rollouts",
+        "1",
+        "--db",
+        str(store),
+        "-q",
+    )
     assert code == 0, err
     with sqlite3.connect(store) as db:
         db.execute("UPDATE meta SET value = '99' WHERE key = 'schema'")
-    one_line(*run(capsys, "report", "--db", str(store), "--out",
-                  str(tmp_path / "r.html")), "newer tscobs")  # fmt: skip
-    one_line(*run(capsys, "export", "--db", str(store), "--out", str(tmp_path)),
-             "newer tscobs")  # fmt: skip
+    one_line(
+        *run(capsys, "report", "--db", str(store), "--out", str(tmp_path / "r.html")),
+        "newer tscobs",
+    )
+    one_line(
+        *run(capsys, "export", "--db", str(store), "--out", str(tmp_path)),
+        "newer tscobs",
+    )
 
 
 def _small_files(limit):
@@ -280,14 +479,26 @@ def test_a_full_disk_is_one_line(tmp_path, store, command):
     import sys
 
     args = {
-        "train": ["train", "gridworld", "--mask", "x", "--episodes", "5",
-                  "--run-dir", str(tmp_path / "run"), "-q"],
+        "train": [
+            "train",
+            "gridworld",
+            "--mask",
+            "x",
+            "--episodes",
+            "5",
+            "--run-dir",
+            str(tmp_path / "run"),
+            "-q",
+        ],
         "export": ["export", "--db", str(store), "--out", str(tmp_path)],
-    }[command]  # fmt: skip
+    }[command]
     done = subprocess.run(
-        [sys.executable, "-m", "tscobs", *args], capture_output=True, text=True,
-        preexec_fn=_small_files(2_000), timeout=300,
-    )  # fmt: skip
+        [sys.executable, "-m", "tscobs", *args],
+        capture_output=True,
+        text=True,
+        preexec_fn=_small_files(2_000),
+        timeout=300,
+    )
     assert done.returncode == 2, done.stderr
     assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
     assert "disk full" in done.stderr
@@ -299,11 +510,25 @@ def test_compare_and_evaluate_never_write_over_their_config(capsys, tmp_path):
     config = tmp_path / "c.yaml"
     config.write_text("policies: 40\nrollouts: 1\n")
     before = snapshot(config)
-    for command in (["compare", "gridworld", "x+y", "x"],
-                    ["evaluate", "gridworld", "--mask", "x"]):  # fmt: skip
-        one_line(*run(capsys, *command, "--config", str(config), "--no-store",
-                      "--executor", "serial", "-q", "--csv", str(config)),
-                 "is --config")  # fmt: skip
+    for command in (
+        ["compare", "gridworld", "x+y", "x"],
+        ["evaluate", "gridworld", "--mask", "x"],
+    ):
+        one_line(
+            *run(
+                capsys,
+                *command,
+                "--config",
+                str(config),
+                "--no-store",
+                "--executor",
+                "serial",
+                "-q",
+                "--csv",
+                str(config),
+            ),
+            "is --config",
+        )
     assert snapshot(config) == before
 
 
@@ -319,7 +544,26 @@ def test_no_output_overwrites_your_own_networks_files(capsys, tmp_path):
         (net / "single.net.xml", "is the network "),
         (net / "single.rou.xml", "is the network's demand"),
     ):
-        one_line(*run(capsys, "evaluate", str(net), "-m", "all", "--policies", "4",
-                      "--rollouts", "1", "--no-store", "--executor", "serial", "-q",
-                      "-o", "end_time=60", "--csv", str(path)), *words)  # fmt: skip
+        one_line(
+            *run(
+                capsys,
+                "evaluate",
+                str(net),
+                "-m",
+                "all",
+                "--policies",
+                "4",
+                "--rollouts",
+                "1",
+                "--no-store",
+                "--executor",
+                "serial",
+                "-q",
+                "-o",
+                "end_time=60",
+                "--csv",
+                str(path),
+            ),
+            *words,
+        )
     assert snapshot(*files) == before

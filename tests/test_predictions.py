@@ -38,19 +38,34 @@ def _study(ppo_truth, tail_rho=(-0.1, -0.5, 0.2)):
     bits = {m: f"{b:05b}" for b, m in enumerate(masks, start=1)}
     truth = [
         {"learner": a, "mask": m, "bits": bits[m], "waiting_time": v}
-        for a, values in (("dqn", {m: 10.0 + i for i, m in enumerate(masks)}),
-                          ("ppo", ppo_truth(masks)))
+        for a, values in (
+            ("dqn", {m: 10.0 + i for i, m in enumerate(masks)}),
+            ("ppo", ppo_truth(masks)),
+        )
         for m, v in values.items()
-    ]  # fmt: skip
+    ]
     rows = [
-        {"learner": a, "scorer": predictions.TAIL, "spearman": list(tail_rho),
-         "regret": 0.0, "regret_share": 0.5, "cost_ratio": 1.0, "top": "00001",
-         "kendall": [0.0, -0.3, 0.3], "climb": None, "climb_rank": None}
+        {
+            "learner": a,
+            "scorer": predictions.TAIL,
+            "spearman": list(tail_rho),
+            "regret": 0.0,
+            "regret_share": 0.5,
+            "cost_ratio": 1.0,
+            "top": "00001",
+            "kendall": [0.0, -0.3, 0.3],
+            "climb": None,
+            "climb_rank": None,
+        }
         for a in ("dqn", "ppo")
-    ]  # fmt: skip
+    ]
     tail = {bits[m]: (-5.0 if "wait" in m else 0.0) for m in masks}
-    return {"metric": "waiting_time", "truth": truth, "scorers": rows,
-            "scores": {predictions.TAIL: tail}}  # fmt: skip
+    return {
+        "metric": "waiting_time",
+        "truth": truth,
+        "scorers": rows,
+        "scores": {predictions.TAIL: tail},
+    }
 
 
 def test_a_prediction_is_held_or_missed_by_its_rule_and_not_judged_without_its_data():
@@ -112,11 +127,15 @@ def test_the_scorer_table_has_a_row_per_learner_and_scorer_judged():
 def test_a_halving_cell_shows_one_value_where_its_schedules_agree():
     study = _study(lambda masks: {m: 1.0 for m in masks})
     halving = [
-        {"learner": a, "halvings": [
-            {"regret": r, "regret_share": r / 50, "cost": c}
-            for r, c in ((0.0, 0.139), (0.0, 0.245), (x, 0.232))]}
+        {
+            "learner": a,
+            "halvings": [
+                {"regret": r, "regret_share": r / 50, "cost": c}
+                for r, c in ((0.0, 0.139), (0.0, 0.245), (x, 0.232))
+            ],
+        }
         for a, x in (("dqn", 1.72), ("ppo", 0.0))
-    ]  # fmt: skip
+    ]
     rows = predictions.table_rows(study, None, halving, "grid4x4")
     cells = [[c.strip() for c in row.split("|")[1:-1]] for row in rows]
     assert cells[0][6] == "0 s-1.72 s (0.0 %-3.4 %), 0.14-0.24"
@@ -132,13 +151,23 @@ MASKS = [
 
 
 def _row(learner, scorer, rho, share=0.0, cost=1.0, top="00001"):
-    return {"learner": learner, "scorer": scorer, "spearman": [rho[0], rho[1], rho[2]],
-            "regret": 0.0, "regret_share": share, "cost_ratio": cost, "top": top,
-            "kendall": [0.0, -0.3, 0.3], "climb": None, "climb_rank": None}  # fmt: skip
+    return {
+        "learner": learner,
+        "scorer": scorer,
+        "spearman": [rho[0], rho[1], rho[2]],
+        "regret": 0.0,
+        "regret_share": share,
+        "cost_ratio": cost,
+        "top": top,
+        "kendall": [0.0, -0.3, 0.3],
+        "climb": None,
+        "climb_rank": None,
+    }
 
 
-def _judged(rows=(), dqn=None, ppo=None, tail_scores=None, standardized=(),
-            halving=None):  # fmt: skip
+def _judged(
+    rows=(), dqn=None, ppo=None, tail_scores=None, standardized=(), halving=None
+):
     """The marks of a synthetic judgment: the rows given, every other scorer absent."""
     bits = {m: f"{b:05b}" for b, m in enumerate(MASKS, start=1)}
     dqn = dqn or {m: 10.0 + i for i, m in enumerate(MASKS)}
@@ -148,8 +177,12 @@ def _judged(rows=(), dqn=None, ppo=None, tail_scores=None, standardized=(),
         for a, values in (("dqn", dqn), ("ppo", ppo))
         for m, v in values.items()
     ]
-    study = {"metric": "waiting_time", "truth": truth, "scorers": list(rows),
-             "scores": {}}  # fmt: skip
+    study = {
+        "metric": "waiting_time",
+        "truth": truth,
+        "scorers": list(rows),
+        "scores": {},
+    }
     if tail_scores is not None:
         study["scores"][predictions.TAIL] = {bits[m]: v for m, v in tail_scores.items()}
     other = {"scorers": list(standardized)} if standardized else None
@@ -200,8 +233,10 @@ def test_predictions_2_3_11_need_plus_one_half_and_2_a_near_best_top():
 
 def test_predictions_5_and_13b_need_transfer_strictly_above():
     transfer = _both(predictions.TRANSFER, (0.3, 0.0, 0.6))
-    for number, scorer, where in (("5", predictions.TAIL, "rows"),
-                                  ("13b", predictions.STANDARDIZED, "standardized")):
+    for number, scorer, where in (
+        ("5", predictions.TAIL, "rows"),
+        ("13b", predictions.STANDARDIZED, "standardized"),
+    ):
         for theirs, held in ((0.29, True), (0.3, False), (0.5, False)):
             rows = _both(scorer, (theirs, -0.2, 0.6))
             marks = _judged(
@@ -213,12 +248,18 @@ def test_predictions_5_and_13b_need_transfer_strictly_above():
 
 def test_prediction_4_needs_four_of_six_halvings_near_the_best_and_cheap():
     def halving(good, share=0.05, cost=0.25):
-        rows = [{"min_episodes": 6, "eta": 2.0, "regret_share": share, "cost": cost}
-                for _ in range(good)]  # fmt: skip
-        rows += [{"min_episodes": 6, "eta": 2.0, "regret_share": 0.2, "cost": 0.1}
-                 for _ in range(6 - good)]  # fmt: skip
-        return [{"learner": "dqn", "halvings": rows[:3]},
-                {"learner": "ppo", "halvings": rows[3:]}]  # fmt: skip
+        rows = [
+            {"min_episodes": 6, "eta": 2.0, "regret_share": share, "cost": cost}
+            for _ in range(good)
+        ]
+        rows += [
+            {"min_episodes": 6, "eta": 2.0, "regret_share": 0.2, "cost": 0.1}
+            for _ in range(6 - good)
+        ]
+        return [
+            {"learner": "dqn", "halvings": rows[:3]},
+            {"learner": "ppo", "halvings": rows[3:]},
+        ]
 
     assert _judged(halving=halving(4))["4"] is True
     assert _judged(halving=halving(3))["4"] is False
@@ -228,8 +269,9 @@ def test_prediction_4_needs_four_of_six_halvings_near_the_best_and_cheap():
 
 def test_prediction_7_reads_idqns_best_five_and_worst_eight():
     good = {m: 50.0 for m in MASKS}
-    for i, m in enumerate(["approach", "queue", "approach+queue", "phase+queue",
-                           "queue+speed"]):  # fmt: skip
+    for i, m in enumerate(
+        ["approach", "queue", "approach+queue", "phase+queue", "queue+speed"]
+    ):
         good[m] = 1.0 + i
     for i, m in enumerate(["speed", "approach+speed", "phase+speed"]):
         good[m] = 90.0 + i
@@ -249,13 +291,17 @@ def test_prediction_7_reads_idqns_best_five_and_worst_eight():
 
 def test_predictions_8_and_9_compare_the_learners():
     def other(rho_dqn, rho_ppo):
-        return [_row("dqn", "trained[ppo]", (rho_dqn, 0.0, 0.8)),
-                _row("ppo", "trained[dqn]", (rho_ppo, 0.0, 0.8))]  # fmt: skip
+        return [
+            _row("dqn", "trained[ppo]", (rho_dqn, 0.0, 0.8)),
+            _row("ppo", "trained[dqn]", (rho_ppo, 0.0, 0.8)),
+        ]
 
     assert _judged(other(0.49, 0.49))["8"] is True
     assert _judged(other(0.5, 0.2))["8"] is False
-    relevance = [_row("dqn", "relevance", (0.3, 0.0, 0.6)),
-                 _row("ppo", "relevance", (0.2, 0.0, 0.6))]  # fmt: skip
+    relevance = [
+        _row("dqn", "relevance", (0.3, 0.0, 0.6)),
+        _row("ppo", "relevance", (0.2, 0.0, 0.6)),
+    ]
     assert _judged(relevance)["9"] is True
     relevance[1]["spearman"][0] = 0.3
     assert _judged(relevance)["9"] is False
@@ -289,8 +335,16 @@ def test_require_all_fails_when_a_prediction_cannot_be_judged(tmp_path):
 
     path = tmp_path / "judgment.json"
     path.write_text(json.dumps(_study(lambda masks: {m: 1.0 for m in masks})))
-    args = [sys.executable, str(SCRIPT), "--validate", str(path), "--standardized",
-            str(tmp_path / "none.json"), "--halving", str(tmp_path / "none.json")]
+    args = [
+        sys.executable,
+        str(SCRIPT),
+        "--validate",
+        str(path),
+        "--standardized",
+        str(tmp_path / "none.json"),
+        "--halving",
+        str(tmp_path / "none.json"),
+    ]
     plain = subprocess.run(args, capture_output=True, text=True)
     assert plain.returncode == 0, plain.stderr
     strict = subprocess.run([*args, "--require-all"], capture_output=True, text=True)
@@ -313,32 +367,72 @@ def test_the_scorer_names_are_those_validate_writes(tmp_path):
 
     problem = make_problem("gridworld")
     study = tmp_path / "study"
-    train_study(problem, problem.space.masks(), ["dqn", "ppo"], study, seeds=(0,),
-                episodes=20, problem_name="gridworld")  # fmt: skip
+    train_study(
+        problem,
+        problem.space.masks(),
+        ["dqn", "ppo"],
+        study,
+        seeds=(0,),
+        episodes=20,
+        problem_name="gridworld",
+    )
     for name in ("ingolstadt7", "cologne8"):
         shutil.copytree(study, tmp_path / name)
     buffer = io.StringIO()
     with contextlib.redirect_stdout(buffer):
-        code = main([
-            "validate", "gridworld", "--algo", "dqn", "--algo", "ppo", "--seeds", "1",
-            "--episodes", "20", "--last", "4", "--run-dir", str(study), "--no-train",
-            "--policies", "34", "--rollouts", "1", "--relevance-episodes", "5",
-            "--no-store", "-q", "--json",
-            "--family", "policy=softmax,temperature=50",
-            "--family", "policy=softmax,temperature=1.47,standardize=3",
-            "--transfer", str(tmp_path / "ingolstadt7"),
-            "--transfer", str(tmp_path / "cologne8"), "--oneshot", "20:1:3",
-        ])  # fmt: skip
+        code = main(
+            [
+                "validate",
+                "gridworld",
+                "--algo",
+                "dqn",
+                "--algo",
+                "ppo",
+                "--seeds",
+                "1",
+                "--episodes",
+                "20",
+                "--last",
+                "4",
+                "--run-dir",
+                str(study),
+                "--no-train",
+                "--policies",
+                "34",
+                "--rollouts",
+                "1",
+                "--relevance-episodes",
+                "5",
+                "--no-store",
+                "-q",
+                "--json",
+                "--family",
+                "policy=softmax,temperature=50",
+                "--family",
+                "policy=softmax,temperature=1.47,standardize=3",
+                "--transfer",
+                str(tmp_path / "ingolstadt7"),
+                "--transfer",
+                str(tmp_path / "cologne8"),
+                "--oneshot",
+                "20:1:3",
+            ]
+        )
     assert code == 0
     report = json.loads(buffer.getvalue())
     names = {(r["learner"], r["scorer"]) for r in report["scorers"]}
     for a in predictions.LEARNERS:
         other = "ppo" if a == "dqn" else "dqn"
         for scorer in (
-            predictions.TAIL, predictions.STANDARDIZED, predictions.TRANSFER,
-            predictions.SHORT, predictions.ONESHOT, predictions.FINALISTS,
-            "relevance", f"trained[{other}]",
-        ):  # fmt: skip
+            predictions.TAIL,
+            predictions.STANDARDIZED,
+            predictions.TRANSFER,
+            predictions.SHORT,
+            predictions.ONESHOT,
+            predictions.FINALISTS,
+            "relevance",
+            f"trained[{other}]",
+        ):
             # (E=20 here, for time: the protocol's E=200 is only a number in it)
             name = scorer.format(a=a).replace("E=200,", "E=20,")
             assert (a, name) in names, (a, name)

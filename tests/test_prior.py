@@ -142,8 +142,18 @@ def test_the_confirmation_keeps_the_prior_unless_beaten_by_the_margin():
 
 def test_search_prior_on_a_resco_map_leaves_that_map_out(capsys, tmp_path):
     out = tmp_path / "prior.csv"
-    code, text, err = _run(capsys, "search", "grid4x4", "--scorer", "prior",
-                           "--algo", "dqn", "--json", "--csv", str(out))  # fmt: skip
+    code, text, err = _run(
+        capsys,
+        "search",
+        "grid4x4",
+        "--scorer",
+        "prior",
+        "--algo",
+        "dqn",
+        "--json",
+        "--csv",
+        str(out),
+    )
     assert code == 0, err
     report = json.loads(text)
     assert report["best"] == "approach+queue+speed"
@@ -167,18 +177,22 @@ def test_search_prior_on_a_resco_map_leaves_that_map_out(capsys, tmp_path):
 
 def test_search_prior_on_ones_own_network_uses_every_atlas_map(capsys, tmp_path):
     net = tmp_path / "mynet"
-    assert main(["networks", "generate", "grid", str(net), "--size", "2", "--end",
-                 "300"]) == 0  # fmt: skip
+    assert (
+        main(["networks", "generate", "grid", str(net), "--size", "2", "--end", "300"])
+        == 0
+    )
     capsys.readouterr()
-    code, text, err = _run(capsys, "search", str(net), "--scorer", "prior",
-                           "--algo", "ppo", "--json")  # fmt: skip
+    code, text, err = _run(
+        capsys, "search", str(net), "--scorer", "prior", "--algo", "ppo", "--json"
+    )
     assert code == 0, err
     report = json.loads(text)
     assert report["prior"]["left_out"] == []
     assert report["prior"]["studies"] == ["ingolstadt7", "cologne8", "grid4x4"]
     assert len(report["prior"]["held_out"]) == 3
-    code, text, err = _run(capsys, "search", str(net), "--scorer", "prior",
-                           "--algo", "ppo")  # fmt: skip
+    code, text, err = _run(
+        capsys, "search", str(net), "--scorer", "prior", "--algo", "ppo"
+    )
     assert code == 0, err
     assert f"best: {report['best']}; cost 0 training runs" in text
 
@@ -186,9 +200,20 @@ def test_search_prior_on_ones_own_network_uses_every_atlas_map(capsys, tmp_path)
 def test_cheapest_is_the_least_cost_mask_within_the_margin_everywhere(capsys):
     from tscobs.studies.costs import default_costs
 
-    code, text, err = _run(capsys, "search", "cologne8", "--scorer", "prior",
-                           "--algo", "dqn", "--objective", "cheapest", "--margin",
-                           "0.1", "--json")  # fmt: skip
+    code, text, err = _run(
+        capsys,
+        "search",
+        "cologne8",
+        "--scorer",
+        "prior",
+        "--algo",
+        "dqn",
+        "--objective",
+        "cheapest",
+        "--margin",
+        "0.1",
+        "--json",
+    )
     assert code == 0, err
     report = json.loads(text)
     costs = default_costs()
@@ -220,23 +245,37 @@ def test_bad_prior_options_are_one_line_and_write_nothing(
     capsys, tmp_path, monkeypatch, extra, words
 ):
     monkeypatch.chdir(tmp_path)
-    _one_line(*_run(capsys, "search", "grid4x4", "--scorer", "prior", *extra),
-              words)  # fmt: skip
+    _one_line(*_run(capsys, "search", "grid4x4", "--scorer", "prior", *extra), words)
     assert list(tmp_path.iterdir()) == []
 
 
 def test_a_problem_the_atlas_does_not_hold_is_refused(capsys):
-    _one_line(*_run(capsys, "search", "gridworld", "--scorer", "prior", "--algo",
-                    "dqn"), "the atlas holds truths for phase")  # fmt: skip
+    _one_line(
+        *_run(capsys, "search", "gridworld", "--scorer", "prior", "--algo", "dqn"),
+        "the atlas holds truths for phase",
+    )
 
 
 def test_the_csv_may_not_be_the_atlas(capsys, tmp_path):
     atlas = tmp_path / "a.json"
     atlas.write_text(load_atlas().to_json())
     before = atlas.read_bytes()
-    _one_line(*_run(capsys, "search", "grid4x4", "--scorer", "prior", "--algo",
-                    "dqn", "--atlas", str(atlas), "--csv", str(atlas)),
-              "which this command reads")  # fmt: skip
+    _one_line(
+        *_run(
+            capsys,
+            "search",
+            "grid4x4",
+            "--scorer",
+            "prior",
+            "--algo",
+            "dqn",
+            "--atlas",
+            str(atlas),
+            "--csv",
+            str(atlas),
+        ),
+        "which this command reads",
+    )
     assert atlas.read_bytes() == before
 
 
@@ -278,10 +317,23 @@ def test_a_confirmation_trains_the_top_k_resumes_and_repeats(small_grid, tmp_pat
 def test_search_prior_with_confirm_prints_its_cost_in_training_runs(
     capsys, small_grid, tmp_path
 ):
-    code, text, err = _run(capsys, "search", str(small_grid), "--scorer", "prior",
-                           "--algo", "dqn", "--confirm", "1", "-o",
-                           "end_time=120", "--run-dir",
-                           str(tmp_path / "c"), "--json", "-q")  # fmt: skip
+    code, text, err = _run(
+        capsys,
+        "search",
+        str(small_grid),
+        "--scorer",
+        "prior",
+        "--algo",
+        "dqn",
+        "--confirm",
+        "1",
+        "-o",
+        "end_time=120",
+        "--run-dir",
+        str(tmp_path / "c"),
+        "--json",
+        "-q",
+    )
     assert code == 0, err
     report = json.loads(text)
     confirmation = report["confirmation"]

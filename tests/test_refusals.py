@@ -38,8 +38,19 @@ def snapshot(folder):
 @pytest.fixture
 def store(tmp_path, capsys):
     path = tmp_path / "s.db"
-    code = main(["search", "gridworld", "--policies", "40", "--rollouts", "1",
-                 "--db", str(path), "-q"])  # fmt: skip
+    code = main(
+        [
+            "search",
+            "gridworld",
+            "--policies",
+            "40",
+            "--rollouts",
+            "1",
+            "--db",
+            str(path),
+            "-q",
+        ]
+    )
     assert code == 0
     capsys.readouterr()
     return path
@@ -62,14 +73,49 @@ def test_a_stores_journal_files_are_the_store(capsys, tmp_path, store, suffix):
         assert (tmp_path / "s.db-wal").stat().st_size > 0
         before = snapshot(tmp_path)
         target = str(tmp_path / f"s.db{suffix}")
-        one_line(*run(capsys, "report", "--db", str(store), "--out", target),
-                 "journal file", "give another path")  # fmt: skip
-        one_line(*run(capsys, "search", "gridworld", "--policies", "40",
-                      "--rollouts", "1", "-q", "--executor", "stored", "--db",
-                      str(store), "--csv", target), "journal file")  # fmt: skip
-        one_line(*run(capsys, "evaluate", "gridworld", "--mask", "x", "--policies",
-                      "40", "--rollouts", "1", "-q", "--db", str(store), "--csv",
-                      target), "journal file")  # fmt: skip
+        one_line(
+            *run(capsys, "report", "--db", str(store), "--out", target),
+            "journal file",
+            "give another path",
+        )
+        one_line(
+            *run(
+                capsys,
+                "search",
+                "gridworld",
+                "--policies",
+                "40",
+                "--rollouts",
+                "1",
+                "-q",
+                "--executor",
+                "stored",
+                "--db",
+                str(store),
+                "--csv",
+                target,
+            ),
+            "journal file",
+        )
+        one_line(
+            *run(
+                capsys,
+                "evaluate",
+                "gridworld",
+                "--mask",
+                "x",
+                "--policies",
+                "40",
+                "--rollouts",
+                "1",
+                "-q",
+                "--db",
+                str(store),
+                "--csv",
+                target,
+            ),
+            "journal file",
+        )
         assert snapshot(tmp_path) == before
     finally:
         held.close()
@@ -83,6 +129,8 @@ def test_a_journal_file_through_a_symbolic_link_is_the_store(capsys, tmp_path, s
     link.parent.mkdir()
     link.symlink_to(store)
     before = snapshot(tmp_path)
-    one_line(*run(capsys, "report", "--db", str(link), "--out",
-                  str(tmp_path / "s.db-wal")), "journal file")  # fmt: skip
+    one_line(
+        *run(capsys, "report", "--db", str(link), "--out", str(tmp_path / "s.db-wal")),
+        "journal file",
+    )
     assert snapshot(tmp_path) == before

@@ -146,15 +146,25 @@ def test_runs_of_another_configuration_are_refused_or_left_out(
     small = tscobs.make_problem("gridworld", {"size": 4, "horizon": 6})  # the runs' own
     masks = [small.space.mask(m) for m in ("x", "x+y")]
     options = {"size": 4, "horizon": 6}
-    train_study(small, masks, ["dqn"], tmp_path / "small", seeds=(0,), episodes=3,
-                problem_name="gridworld", options=options)  # fmt: skip
+    train_study(
+        small,
+        masks,
+        ["dqn"],
+        tmp_path / "small",
+        seeds=(0,),
+        episodes=3,
+        problem_name="gridworld",
+        options=options,
+    )
     with pytest.raises(RunError, match=r"config\.size is 4, not 10"):
         build_report(fixed_grid_store, validity=tmp_path / "small", figures=False)
     with pytest.raises(RunError, match="another configuration"):
-        build_report(fixed_grid_store, runs=[tmp_path / "small" / "dqn-110"],
-                     figures=False)  # fmt: skip
-    page = Page(build_report(fixed_grid_store, runs=[tmp_path / "small"],
-                             figures=False))  # fmt: skip
+        build_report(
+            fixed_grid_store, runs=[tmp_path / "small" / "dqn-110"], figures=False
+        )
+    page = Page(
+        build_report(fixed_grid_store, runs=[tmp_path / "small"], figures=False)
+    )
     assert "2 run(s) of this problem with another configuration were left out" in (
         page.text
     )
@@ -366,10 +376,19 @@ def test_a_learner_aware_search_has_its_report_page(capsys, tmp_path):
     page = out.read_text()
     if shutil.which("chromium") is not None:  # a real browser renders it
         dom = subprocess.run(
-            ["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--dump-dom",
-             out.as_uri()],
-            check=True, capture_output=True, text=True, timeout=120,
-        ).stdout  # fmt: skip
+            [
+                "chromium",
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--dump-dom",
+                out.as_uri(),
+            ],
+            check=True,
+            capture_output=True,
+            text=True,
+            timeout=120,
+        ).stdout
         assert "learner-aware search</title>" in dom and dom.count("<img") == 2
     assert page.count("data:image/png;base64,") == 2  # curves and the Pareto front
     assert "Rung 1: 3 episodes" in page and "Rung 2: 6 episodes" in page

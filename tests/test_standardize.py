@@ -102,9 +102,12 @@ def test_the_same_seed_gives_the_same_pilot_in_any_process_and_executor(tmp_path
             "TSCOBS_CACHE": str(tmp_path / hash_seed),  # made afresh there
         }
         out = subprocess.run(
-            [sys.executable, "-c", code], env=env, capture_output=True, text=True,
+            [sys.executable, "-c", code],
+            env=env,
+            capture_output=True,
+            text=True,
             check=True,
-        )  # fmt: skip
+        )
         assert out.stdout.strip() == here
     serial = evaluate(problem, "x+y", 40, 2, executor="serial", store=None)
     fresh = make_problem("gridworld", {"standardize": 5})

@@ -98,10 +98,20 @@ def test_search_without_a_scorer_names_it_and_its_figures(capsys):
 
 def test_a_named_scorer_says_so_and_warns_where_it_was_not_trusted(capsys):
     code = main(
-        ["search", "paddle", "--scorer", "tail", "--policies", "40", "--rollouts", "1",
-         "-o", "max_steps=50",
-         "--json"]
-    )  # fmt: skip
+        [
+            "search",
+            "paddle",
+            "--scorer",
+            "tail",
+            "--policies",
+            "40",
+            "--rollouts",
+            "1",
+            "-o",
+            "max_steps=50",
+            "--json",
+        ]
+    )
     out, err = capsys.readouterr()
     assert code == 0, err
     about = json.loads(out)["scorer_choice"]
@@ -112,10 +122,27 @@ def test_a_named_scorer_says_so_and_warns_where_it_was_not_trusted(capsys):
 @pytest.mark.slow
 def test_the_default_on_traffic_is_the_one_training_with_dqn(capsys, tmp_path):
     code = main(
-        ["search", "ingolstadt7", "-o", "end_time=57700", "--masks", "phase",
-         "--masks", "phase+wait", "--shared-episodes", "2", "--eval-episodes", "1",
-         "--finalists", "1", "--run-dir", str(tmp_path / "os"), "--json", "-q"]
-    )  # fmt: skip
+        [
+            "search",
+            "ingolstadt7",
+            "-o",
+            "end_time=57700",
+            "--masks",
+            "phase",
+            "--masks",
+            "phase+wait",
+            "--shared-episodes",
+            "2",
+            "--eval-episodes",
+            "1",
+            "--finalists",
+            "1",
+            "--run-dir",
+            str(tmp_path / "os"),
+            "--json",
+            "-q",
+        ]
+    )
     out, err = capsys.readouterr()
     assert code == 0, err
     report = json.loads(out)

@@ -258,8 +258,14 @@ def test_a_part_way_seed_without_checkpoint_is_moved_aside_and_trained_again(tmp
         train_study(problem, masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3)
     told = []
     train_study(
-        problem, masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3,
-        restart_orphans=True, on_orphan=lambda old, new: told.append((old, new)),
+        problem,
+        masks,
+        ["dqn"],
+        tmp_path,
+        seeds=(0, 1),
+        episodes=3,
+        restart_orphans=True,
+        on_orphan=lambda old, new: told.append((old, new)),
     )
     moved = tmp_path / ".orphaned" / folder.name / "seed-0.0"
     assert told == [(folder / "seed-0", moved)]
@@ -283,14 +289,36 @@ def test_a_truth_read_without_training_must_be_this_studys(capsys, tmp_path):
     hard = make_problem("paddle", {"variant": "hard"})
     masks = [hard.space.mask(b) for b in ("10000", "01000", "00100")]
     train_study(
-        hard, masks, ["dqn"], tmp_path / "hard", seeds=(0,), episodes=2,
-        problem_name="paddle", options={"variant": "hard"},
-    )  # fmt: skip
+        hard,
+        masks,
+        ["dqn"],
+        tmp_path / "hard",
+        seeds=(0,),
+        episodes=2,
+        problem_name="paddle",
+        options={"variant": "hard"},
+    )
     judged = [
-        "validate", "paddle", "--algo", "dqn", "--seeds", "1", "--last", "1",
-        "--no-train", "--no-store", "--policies", "34", "--rollouts", "1",
-        "--relevance-episodes", "0", "-q", "--run-dir", str(tmp_path / "hard"),
-    ]  # fmt: skip
+        "validate",
+        "paddle",
+        "--algo",
+        "dqn",
+        "--seeds",
+        "1",
+        "--last",
+        "1",
+        "--no-train",
+        "--no-store",
+        "--policies",
+        "34",
+        "--rollouts",
+        "1",
+        "--relevance-episodes",
+        "0",
+        "-q",
+        "--run-dir",
+        str(tmp_path / "hard"),
+    ]
     for extra, message in [
         (["--episodes", "2"], "(config.name is 'paddle-hard', not 'paddle')"),
         (["--variant", "hard", "--episodes", "1"], "(episodes is 2, not 1)"),
@@ -485,12 +513,38 @@ def test_with_two_learners_each_is_judged_by_the_others_trained_ranking(
     # Each learner's report has the other's trained values as a scorer (its cost:
     # the other's training), never its own.
     args = [
-        "validate", "gridworld", "--algo", "dqn", "--algo", "ppo", "--episodes", "6",
-        "--seeds", "2", "--last", "3", "--run-dir", str(tmp_path / "study"),
-        "--masks", "x+y+t", "--masks", "x+y", "--masks", "x", "--masks", "t",
-        "--policies", "40", "--rollouts", "1", "--relevance-episodes", "0",
-        "--no-store", "-q", "--json",
-    ]  # fmt: skip
+        "validate",
+        "gridworld",
+        "--algo",
+        "dqn",
+        "--algo",
+        "ppo",
+        "--episodes",
+        "6",
+        "--seeds",
+        "2",
+        "--last",
+        "3",
+        "--run-dir",
+        str(tmp_path / "study"),
+        "--masks",
+        "x+y+t",
+        "--masks",
+        "x+y",
+        "--masks",
+        "x",
+        "--masks",
+        "t",
+        "--policies",
+        "40",
+        "--rollouts",
+        "1",
+        "--relevance-episodes",
+        "0",
+        "--no-store",
+        "-q",
+        "--json",
+    ]
     code, out, err = run(capsys, *args)
     assert code == 0, err
     report = json.loads(out)
@@ -528,21 +582,47 @@ def test_transfer_scores_a_mask_by_what_the_same_learner_reached_elsewhere(
 
     masks = ["x+y+t", "x+y", "x", "t"]
     common = [
-        "--episodes", "6", "--seeds", "2", "--last", "3", "--policies", "40",
-        "--rollouts", "1", "--relevance-episodes", "0", "--no-store", "-q",
+        "--episodes",
+        "6",
+        "--seeds",
+        "2",
+        "--last",
+        "3",
+        "--policies",
+        "40",
+        "--rollouts",
+        "1",
+        "--relevance-episodes",
+        "0",
+        "--no-store",
+        "-q",
         *[a for m in masks for a in ("--masks", m)],
-    ]  # fmt: skip
+    ]
     for size in (6, 8):
         code, _, err = run(
-            capsys, "validate", "gridworld", "-o", f"size={size}",
-            "--run-dir", str(tmp_path / f"size{size}"), *common,
-        )  # fmt: skip
+            capsys,
+            "validate",
+            "gridworld",
+            "-o",
+            f"size={size}",
+            "--run-dir",
+            str(tmp_path / f"size{size}"),
+            *common,
+        )
         assert code == 0, err
     code, out, err = run(
-        capsys, "validate", "gridworld", "--run-dir", str(tmp_path / "here"),
-        "--transfer", str(tmp_path / "size6"), "--transfer", str(tmp_path / "size8"),
-        "--json", *common,
-    )  # fmt: skip
+        capsys,
+        "validate",
+        "gridworld",
+        "--run-dir",
+        str(tmp_path / "here"),
+        "--transfer",
+        str(tmp_path / "size6"),
+        "--transfer",
+        str(tmp_path / "size8"),
+        "--json",
+        *common,
+    )
     assert code == 0, err
     report = json.loads(out)
     by = {r["scorer"]: r for r in report["scorers"]}
@@ -574,9 +654,17 @@ def test_transfer_scores_a_mask_by_what_the_same_learner_reached_elsewhere(
 
 def test_transfer_from_a_study_of_other_groups_is_one_line(capsys, tmp_path):
     code, _, err = run(
-        capsys, "train", "paddle", "--mask", "all", "--episodes", "1",
-        "--run-dir", str(tmp_path / "paddle" / "dqn-11111"), "-q",
-    )  # fmt: skip
+        capsys,
+        "train",
+        "paddle",
+        "--mask",
+        "all",
+        "--episodes",
+        "1",
+        "--run-dir",
+        str(tmp_path / "paddle" / "dqn-11111"),
+        "-q",
+    )
     assert code == 0, err
     for folder, message in [
         (tmp_path / "paddle", "observes paddle_x+ball_x"),
@@ -585,10 +673,20 @@ def test_transfer_from_a_study_of_other_groups_is_one_line(capsys, tmp_path):
     ]:
         (tmp_path / "here").mkdir(exist_ok=True)
         code, out, err = run(
-            capsys, "validate", "gridworld", "--episodes", "6", "--last", "3",
-            "--run-dir", str(tmp_path / "here"), "--transfer", str(folder),
-            "--no-store", "-q",
-        )  # fmt: skip
+            capsys,
+            "validate",
+            "gridworld",
+            "--episodes",
+            "6",
+            "--last",
+            "3",
+            "--run-dir",
+            str(tmp_path / "here"),
+            "--transfer",
+            str(folder),
+            "--no-store",
+            "-q",
+        )
         assert code == 2 and out == "" and err.count("\n") == 1, err
         assert message in err, err
     assert not any((tmp_path / "here").iterdir())  # nothing trained
@@ -600,10 +698,28 @@ def test_prepare_runs_the_scorers_without_the_truth_and_the_judgment_replays_the
 ):
     study, db = tmp_path / "study", str(tmp_path / "store.sqlite")
     common = [
-        "validate", "gridworld", "--episodes", "12", "--seeds", "2", "--last", "4",
-        "--run-dir", str(study), "--policies", "100", "--rollouts", "2",
-        "--relevance-episodes", "5", "--oneshot", "20:2", "--db", db, "-q",
-    ]  # fmt: skip
+        "validate",
+        "gridworld",
+        "--episodes",
+        "12",
+        "--seeds",
+        "2",
+        "--last",
+        "4",
+        "--run-dir",
+        str(study),
+        "--policies",
+        "100",
+        "--rollouts",
+        "2",
+        "--relevance-episodes",
+        "5",
+        "--oneshot",
+        "20:2",
+        "--db",
+        db,
+        "-q",
+    ]
     # A truth that cannot be read: judging fails on it, preparing never opens it.
     planted = study / "dqn-111" / "seed-0" / "log.csv"
     planted.parent.mkdir(parents=True)
@@ -637,9 +753,16 @@ def test_prepare_runs_the_scorers_without_the_truth_and_the_judgment_replays_the
 
 def test_prepare_with_an_output_to_judge_is_one_line(capsys, tmp_path):
     code, out, err = run(
-        capsys, "validate", "gridworld", "--prepare", "--csv", str(tmp_path / "t.csv"),
-        "--run-dir", str(tmp_path / "s"), "--no-store",
-    )  # fmt: skip
+        capsys,
+        "validate",
+        "gridworld",
+        "--prepare",
+        "--csv",
+        str(tmp_path / "t.csv"),
+        "--run-dir",
+        str(tmp_path / "s"),
+        "--no-store",
+    )
     assert code == 2 and out == "" and err.count("\n") == 1
     assert "--prepare judges nothing" in err and not (tmp_path / "s").exists()
 
@@ -653,22 +776,53 @@ def test_validate_refuses_foreign_runs_before_it_trains_or_makes_a_store(
     from tscobs.validity import train_study
 
     problem = make_problem("gridworld")
-    train_study(problem, [problem.space.mask("none")], ["dqn"], tmp_path / "study",
-                seeds=(0,), episodes=3, problem_name="gridworld")  # fmt: skip
+    train_study(
+        problem,
+        [problem.space.mask("none")],
+        ["dqn"],
+        tmp_path / "study",
+        seeds=(0,),
+        episodes=3,
+        problem_name="gridworld",
+    )
     db = tmp_path / "v.sqlite"
-    common = ["validate", "gridworld", "--seeds", "1", "--last", "1", "--policies",
-              "40", "--rollouts", "1", "--relevance-episodes", "0", "--executor",
-              "serial", "--db", str(db), "-q"]  # fmt: skip
-    code, _, err = run(capsys, *common, "--run-dir", str(tmp_path / "study"),
-                       "--episodes", "2")  # fmt: skip
+    common = [
+        "validate",
+        "gridworld",
+        "--seeds",
+        "1",
+        "--last",
+        "1",
+        "--policies",
+        "40",
+        "--rollouts",
+        "1",
+        "--relevance-episodes",
+        "0",
+        "--executor",
+        "serial",
+        "--db",
+        str(db),
+        "-q",
+    ]
+    code, _, err = run(
+        capsys, *common, "--run-dir", str(tmp_path / "study"), "--episodes", "2"
+    )
     assert code == 2 and "(episodes is 3, not 2)" in err, err
     assert [p.name for p in (tmp_path / "study").glob("dqn-*")] == ["dqn-000"]
     assert not db.exists()
     fake = tmp_path / "fake" / "dqn-11"
     fake.mkdir(parents=True)
     (fake / "settings.json").write_text('{"config": {"groups": {"a": [0], "b": [1]}}}')
-    code, _, err = run(capsys, *common, "--run-dir", str(tmp_path / "other"),
-                       "--no-train", "--transfer", str(tmp_path / "fake"))  # fmt: skip
+    code, _, err = run(
+        capsys,
+        *common,
+        "--run-dir",
+        str(tmp_path / "other"),
+        "--no-train",
+        "--transfer",
+        str(tmp_path / "fake"),
+    )
     assert code == 2 and "observes a+b, not x+y+t" in err, err
     assert not db.exists()
 
@@ -677,14 +831,39 @@ def test_validate_refuses_foreign_runs_before_it_trains_or_makes_a_store(
 def test_family_none_judges_without_any_random_policy_scorer(capsys, tmp_path):
     from tscobs.cli import main
 
-    study = ["validate", "gridworld", "--masks", "x", "--masks", "y", "--masks",
-             "x+y", "--masks", "t", "--episodes", "3", "--last", "2",
-             "--run-dir", str(tmp_path / "s"), "--relevance-episodes", "5",
-             "--no-store"]  # fmt: skip
+    study = [
+        "validate",
+        "gridworld",
+        "--masks",
+        "x",
+        "--masks",
+        "y",
+        "--masks",
+        "x+y",
+        "--masks",
+        "t",
+        "--episodes",
+        "3",
+        "--last",
+        "2",
+        "--run-dir",
+        str(tmp_path / "s"),
+        "--relevance-episodes",
+        "5",
+        "--no-store",
+    ]
     assert main([*study, "--family", "none", "--json", "-q"]) == 0
     scorers = {row["scorer"] for row in json.loads(capsys.readouterr().out)["scorers"]}
     assert scorers == {"relevance", "groups (fewer first)", "groups (more first)"}
-    code = main([*study, "--no-train", "--family", "none", "--family",
-                 "policy=softmax,temperature=5"])  # fmt: skip
+    code = main(
+        [
+            *study,
+            "--no-train",
+            "--family",
+            "none",
+            "--family",
+            "policy=softmax,temperature=5",
+        ]
+    )
     err = capsys.readouterr().err
     assert code == 2 and "cannot be combined" in err and err.count("\n") == 1

@@ -341,9 +341,15 @@ def plot_robustness(
         err = np.where(np.isfinite(err), err, 0.0)
         linestyle = "--" if "fallback" in label else "-"
         ax.errorbar(
-            x, mean, yerr=err, label=label, linestyle=linestyle, marker="o",
-            capsize=3, linewidth=1.3,
-        )  # fmt: skip
+            x,
+            mean,
+            yerr=err,
+            label=label,
+            linestyle=linestyle,
+            marker="o",
+            capsize=3,
+            linewidth=1.3,
+        )
     ax.set_xlabel("sensor failures per hour per detector")
     ax.set_ylabel(ylabel)
     ax.legend(fontsize="small")

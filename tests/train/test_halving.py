@@ -129,9 +129,18 @@ def test_the_same_seed_gives_the_same_output(capsys, tmp_path):
     outs = []
     for name in ("a", "b"):
         code, out, err = run(
-            capsys, *BASE, *TINY, *FOUR, "--seeds", "2", "--seed", "3", "--json",
-            "--run-dir", str(tmp_path / name),
-        )  # fmt: skip
+            capsys,
+            *BASE,
+            *TINY,
+            *FOUR,
+            "--seeds",
+            "2",
+            "--seed",
+            "3",
+            "--json",
+            "--run-dir",
+            str(tmp_path / name),
+        )
         assert code == 0, err
         report = json.loads(out)
         assert report.pop("run_dir") == str(tmp_path / name)
@@ -155,9 +164,15 @@ def test_other_executors_give_the_numbers_of_a_serial_run(capsys, tmp_path, exec
     reports = []
     for name in ("serial", executor):
         code, out, err = run(
-            capsys, *args, "--executor", name, "--workers", "2",
-            "--run-dir", str(tmp_path / name),
-        )  # fmt: skip
+            capsys,
+            *args,
+            "--executor",
+            name,
+            "--workers",
+            "2",
+            "--run-dir",
+            str(tmp_path / name),
+        )
         assert code == 0, err
         reports.append(json.loads(out))
         del reports[-1]["run_dir"]
@@ -291,17 +306,35 @@ def test_bad_input_is_one_line_and_exit_2(capsys, tmp_path, args, message):
 
 def test_a_run_directory_of_another_study_is_refused(capsys, tmp_path, grid):
     # A training run's own folder is not a folder of runs.
-    code, _, err = run(capsys, "train", "gridworld", "-m", "x", "--episodes", "2",
-                       "--run-dir", str(tmp_path / "one"), "-q")  # fmt: skip
+    code, _, err = run(
+        capsys,
+        "train",
+        "gridworld",
+        "-m",
+        "x",
+        "--episodes",
+        "2",
+        "--run-dir",
+        str(tmp_path / "one"),
+        "-q",
+    )
     assert code == 0, err
     code, _, err = run(capsys, *BASE, *TINY, "--run-dir", str(tmp_path / "one"))
     assert code == 2 and "is one training run, not a folder of runs" in err
     # A mask's folder with a run of other episodes: refused before anything is written.
     root = tmp_path / "other"
     code, _, err = run(
-        capsys, "train", "gridworld", "-m", "t", "--episodes", "3",
-        "--run-dir", str(root / "dqn-001"), "-q",
-    )  # fmt: skip
+        capsys,
+        "train",
+        "gridworld",
+        "-m",
+        "t",
+        "--episodes",
+        "3",
+        "--run-dir",
+        str(root / "dqn-001"),
+        "-q",
+    )
     assert code == 0, err
     code, out, err = run(capsys, *BASE, *TINY, "--run-dir", str(root))
     assert code == 2 and out == "" and err.count("\n") == 1
@@ -314,9 +347,16 @@ def test_a_rung_keeps_every_mask_tied_at_its_cut(capsys, tmp_path):
     # Grid world DQN after 5 episodes: most masks score the same floor, so the cut
     # falls inside a tie; every mask tied with the last one kept must go on.
     code, out, err = run(
-        capsys, *BASE, *TINY, "--seeds", "1", "--run-dir", str(tmp_path / "h"),
-        "--json", "-q",
-    )  # fmt: skip
+        capsys,
+        *BASE,
+        *TINY,
+        "--seeds",
+        "1",
+        "--run-dir",
+        str(tmp_path / "h"),
+        "--json",
+        "-q",
+    )
     assert code == 0, err
     report = json.loads(out)
     ties = 0

@@ -63,9 +63,15 @@ def test_masks_are_drawn_by_a_counter_based_rule(grid):
 
 def _scores(root, grid, **kw):
     result = oneshot(
-        grid, grid.space.masks(), "dqn", root=root, episodes=60, eval_episodes=3,
-        seed=0, **kw,
-    )  # fmt: skip
+        grid,
+        grid.space.masks(),
+        "dqn",
+        root=root,
+        episodes=60,
+        eval_episodes=3,
+        seed=0,
+        **kw,
+    )
     return {m.bitstring: v for m, v in result.values.items()}, result
 
 
@@ -86,9 +92,12 @@ def test_the_same_seed_gives_the_same_scores_in_any_process(grid, tmp_path):
     )
     env = {**os.environ, "PYTHONHASHSEED": "4321"}
     out = subprocess.run(
-        [sys.executable, "-c", code, str(tmp_path / "b")], env=env,
-        capture_output=True, text=True, check=True,
-    )  # fmt: skip
+        [sys.executable, "-c", code, str(tmp_path / "b")],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert json.loads(out.stdout) == here
 
 
@@ -117,8 +126,9 @@ def test_an_interrupted_run_resumes_to_the_same_numbers(grid, tmp_path):
     # the 30 left and 12 more: four of the eight masks scored), then to the end.
     for n in (30, 30 + 12):
         with pytest.raises(StopRunError):
-            _scores(tmp_path / "cut", grid, progress=stop_after(n),
-                    checkpoint_seconds=0.0)  # fmt: skip
+            _scores(
+                tmp_path / "cut", grid, progress=stop_after(n), checkpoint_seconds=0.0
+            )
     path = next((tmp_path / "cut" / "seed-0").glob("scores-*.json"))
     assert len(json.loads(path.read_text())["masks"]) == 4  # kept as each was scored
     again, _ = _scores(tmp_path / "cut", grid)
@@ -162,9 +172,19 @@ def test_a_run_directory_of_another_run_is_refused(grid, tmp_path):
 @pytest.mark.slow
 def test_search_oneshot_with_its_defaults_returns_x_plus_y(capsys, tmp_path):
     code = main(
-        ["search", "gridworld", "--scorer", "oneshot", "--algo", "dqn", "--run-dir",
-         str(tmp_path / "os"), "--json", "-q"]
-    )  # fmt: skip
+        [
+            "search",
+            "gridworld",
+            "--scorer",
+            "oneshot",
+            "--algo",
+            "dqn",
+            "--run-dir",
+            str(tmp_path / "os"),
+            "--json",
+            "-q",
+        ]
+    )
     out, err = capsys.readouterr()
     assert code == 0, err
     report = json.loads(out)
@@ -181,12 +201,16 @@ def test_search_oneshot_with_its_defaults_returns_x_plus_y(capsys, tmp_path):
 def test_oneshot_options_are_checked_before_any_work(capsys, tmp_path):
     for args, message in [
         (["--scorer", "oneshot"], "--scorer oneshot needs --algo"),
-        (["--scorer", "oneshot", "--algo", "dqn", "--eta", "3"],
-         "--eta does not apply to --scorer oneshot"),
+        (
+            ["--scorer", "oneshot", "--algo", "dqn", "--eta", "3"],
+            "--eta does not apply to --scorer oneshot",
+        ),
         (["--shared-episodes", "5"], "--shared-episodes needs --scorer oneshot"),
-        (["--scorer", "oneshot", "--algo", "dqn", "--metric", "delay"],
-         "--metric delay is for traffic problems"),
-    ]:  # fmt: skip
+        (
+            ["--scorer", "oneshot", "--algo", "dqn", "--metric", "delay"],
+            "--metric delay is for traffic problems",
+        ),
+    ]:
         where = ["--run-dir", str(tmp_path / "x")] if "oneshot" in args else []
         code = main(["search", "gridworld", *args, *where])
         err = capsys.readouterr().err
@@ -204,11 +228,31 @@ def test_finalists_are_the_shared_networks_best_and_halving_chooses_among_them(
         "  clock: {cost: 1, provides: [t]}\n"
     )
     code = main(
-        ["search", "gridworld", "--scorer", "oneshot", "--algo", "dqn",
-         "--shared-episodes", "60", "--eval-episodes", "3", "--finalists", "2",
-         "--run-dir", str(tmp_path / "os"), "--json", "-q", "--objective",
-         "cheapest", "--costs", str(costs), "--margin", "1000"]
-    )  # fmt: skip
+        [
+            "search",
+            "gridworld",
+            "--scorer",
+            "oneshot",
+            "--algo",
+            "dqn",
+            "--shared-episodes",
+            "60",
+            "--eval-episodes",
+            "3",
+            "--finalists",
+            "2",
+            "--run-dir",
+            str(tmp_path / "os"),
+            "--json",
+            "-q",
+            "--objective",
+            "cheapest",
+            "--costs",
+            str(costs),
+            "--margin",
+            "1000",
+        ]
+    )
     out, err = capsys.readouterr()
     assert code == 0, err
     report = json.loads(out)

@@ -34,9 +34,20 @@ def runs(tmp_path_factory):
     folder = str(grid.net.parent)
     trained = root / "train"
     code = main(
-        ["train", folder, "-m", "approach+queue", "--episodes", "2", "-o",
-         "end_time=300", "--run-dir", str(trained), "-q"]
-    )  # fmt: skip
+        [
+            "train",
+            folder,
+            "-m",
+            "approach+queue",
+            "--episodes",
+            "2",
+            "-o",
+            "end_time=300",
+            "--run-dir",
+            str(trained),
+            "-q",
+        ]
+    )
     assert code == 0
     problem = make_problem(folder, SHORT)
     space = problem.space

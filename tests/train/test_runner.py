@@ -202,8 +202,17 @@ def test_settings_are_written_whole_and_a_failed_write_keeps_the_old_ones(
     from tscobs.cli import main
 
     run = tmp_path / "run"
-    args = ["train", "gridworld", "-m", "x+y", "--episodes", "2", "--run-dir",
-            str(run), "-q"]  # fmt: skip
+    args = [
+        "train",
+        "gridworld",
+        "-m",
+        "x+y",
+        "--episodes",
+        "2",
+        "--run-dir",
+        str(run),
+        "-q",
+    ]
     assert main(args) == 0
     settings = run / "settings.json"
     kept = settings.read_bytes()
@@ -216,7 +225,7 @@ def test_settings_are_written_whole_and_a_failed_write_keeps_the_old_ones(
 
     def full_disk(self, *a, **k):
         if self.parent == run and self.name.startswith(".settings.json"):
-            real(self, "{\"half\": ", *a[1:], **k)
+            real(self, '{"half": ', *a[1:], **k)
             raise OSError(28, "No space left on device", str(self))
         return real(self, *a, **k)
 

@@ -53,9 +53,11 @@ def atlas_build_command(studies: tuple[str, ...], out: str | None) -> None:
     refuse_overwrite(
         {"--out": out},
         None,
-        {flag + (f" ({i + 1})" if len(roots) > 1 else ""): r
-         for i, r in enumerate(roots)},
-    )  # fmt: skip
+        {
+            flag + (f" ({i + 1})" if len(roots) > 1 else ""): r
+            for i, r in enumerate(roots)
+        },
+    )
     text = build_atlas(roots).to_json()
     if out is None:
         click.echo(text, nl=False)

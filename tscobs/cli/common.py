@@ -548,10 +548,13 @@ def refuse_to_overwrite(
     net, *routes = meta.get("problem_files", ()) or (None,)
     files = {"the network": net} if net is not None else {}
     files.update(
-        {f"the network's demand{f' ({i + 1})' if len(routes) > 1 else ''}": r
-         for i, r in enumerate(routes)}
-    )  # fmt: skip
+        {
+            f"the network's demand{f' ({i + 1})' if len(routes) > 1 else ''}": r
+            for i, r in enumerate(routes)
+        }
+    )
     refuse_overwrite(
-        outputs, {**(inputs or {}), "--config": meta.get("config_path"), **files},
+        outputs,
+        {**(inputs or {}), "--config": meta.get("config_path"), **files},
         folders,
-    )  # fmt: skip
+    )

@@ -523,11 +523,13 @@ def oneshot_search(search: OneshotSearch) -> None:
 
         write_csv(
             pd.DataFrame(
-                [{k: v for k, v in m.items() if k != "per_episode"}
-                 for m in summary["masks"]]
+                [
+                    {k: v for k, v in m.items() if k != "per_episode"}
+                    for m in summary["masks"]
+                ]
             ),
             search.outputs.csv,
-        )  # fmt: skip
+        )
     summary = {"command": "search", "problem": problem.name, **summary}
     record_search(root, summary)
     if search.as_json:

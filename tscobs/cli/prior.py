@@ -84,8 +84,11 @@ class PriorSearch:
                 "--scorer prior needs --algo (dqn or ppo): the atlas holds what "
                 "each learner needed"
             )
-        for name, flag in (("metric", "--metric"), ("pareto_csv", "--pareto-csv"),
-                           ("pareto_plot", "--pareto-plot")):  # fmt: skip
+        for name, flag in (
+            ("metric", "--metric"),
+            ("pareto_csv", "--pareto-csv"),
+            ("pareto_plot", "--pareto-plot"),
+        ):
             if name in given:
                 raise SettingsError(
                     f"{flag} does not apply to --scorer prior (it ranks by the "
@@ -286,8 +289,9 @@ def _confirm(
     torch.set_num_threads(1)
     serial = settings.executor == "serial"
     workers = 1 if serial else settings.workers or os.cpu_count() or 1
-    with progress_reporter(len(order) * design.episodes, settings.quiet,
-                           "episode") as progress:  # fmt: skip
+    with progress_reporter(
+        len(order) * design.episodes, settings.quiet, "episode"
+    ) as progress:
         if not settings.quiet:
             click.echo(
                 f"confirming the prior's top {len(order)} masks: "
@@ -318,14 +322,32 @@ def _csv_rows(
     ranking: PriorRanking, confirmation: Confirmation | None
 ) -> tuple[list[str], list[list[Any]]]:
     studies = list(ranking.studies)
-    header = ["rank", "mask", "bits", "groups", "score", *(f"behind {s}" for s in
-              studies), "worst", "median", "confirmation score"]  # fmt: skip
+    header = [
+        "rank",
+        "mask",
+        "bits",
+        "groups",
+        "score",
+        *(f"behind {s}" for s in studies),
+        "worst",
+        "median",
+        "confirmation score",
+    ]
     scores = dict(confirmation.scores) if confirmation is not None else {}
     rows = [
-        [i + 1, r.mask, r.bits, r.groups, r.score, *(r.behind[s] for s in studies),
-         r.worst, r.median, scores.get(r.bits, "")]
+        [
+            i + 1,
+            r.mask,
+            r.bits,
+            r.groups,
+            r.score,
+            *(r.behind[s] for s in studies),
+            r.worst,
+            r.median,
+            scores.get(r.bits, ""),
+        ]
         for i, r in enumerate(ranking.rows)
-    ]  # fmt: skip
+    ]
     return header, rows
 
 
@@ -358,24 +380,34 @@ def _print_text(
     shown = ranking.rows[:10]
     headers = ["rank", "mask", *(f"behind {s}" for s in studies), "worst", "median"]
     rows = [
-        [str(i + 1), r.mask, *(f"{r.behind[s]:.1%}" for s in studies),
-         f"{r.worst:.1%}", f"{r.median:.1%}"]
+        [
+            str(i + 1),
+            r.mask,
+            *(f"{r.behind[s]:.1%}" for s in studies),
+            f"{r.worst:.1%}",
+            f"{r.median:.1%}",
+        ]
         for i, r in enumerate(shown)
-    ]  # fmt: skip
+    ]
     click.echo(text_table(headers, rows))
     if len(ranking.rows) > len(shown):
         click.echo(f"({len(ranking.rows) - len(shown)} more in --csv or --json)")
     if ranking.held_out:
         held = ", ".join(f"{h.study} {h.behind:.1%}" for h in ranking.held_out)
-        click.echo(f"this rule's first mask, each atlas map left out in turn: {held} "
-                   "behind that map's best")  # fmt: skip
+        click.echo(
+            f"this rule's first mask, each atlas map left out in turn: {held} "
+            "behind that map's best"
+        )
     if confirmation is not None:
         space = problem.space
         scores = ", ".join(
             f"{space.mask(b)} {s:.4g}" for b, s in confirmation.scores.items()
         )
-        kept = "kept the prior's first" if confirmation.chosen == confirmation.order[
-            0] else "replaced the prior's first"  # fmt: skip
+        kept = (
+            "kept the prior's first"
+            if confirmation.chosen == confirmation.order[0]
+            else "replaced the prior's first"
+        )
         click.echo(
             f"confirmation ({confirmation.design.metric} over episodes "
             f"{confirmation.design.episodes - confirmation.design.window + 1}-"
@@ -433,8 +465,9 @@ def prior_search(settings: PriorSearch) -> None:
         {"--costs": settings.costs, "--atlas": settings.atlas},
         {"the run directory (--run-dir)": root} if root is not None else None,
     )
-    ranking = rank_masks(atlas, settings.algo, leave_out=leave_out(problem, atlas),
-                         candidates=candidates)  # fmt: skip
+    ranking = rank_masks(
+        atlas, settings.algo, leave_out=leave_out(problem, atlas), candidates=candidates
+    )
     if settings.confirm is not None and settings.confirm > len(ranking.rows):
         raise SettingsError(
             f"--confirm {settings.confirm} exceeds the {len(ranking.rows)} candidates"

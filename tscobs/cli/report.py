@@ -77,8 +77,10 @@ def report_command(
     halving.html
     """
     if (db is None) == (search_dir is None):
-        raise SettingsError("give --db (a random-policy search) or --run-dir (a "
-                            "learner-aware one), not both")  # fmt: skip
+        raise SettingsError(
+            "give --db (a random-policy search) or --run-dir (a "
+            "learner-aware one), not both"
+        )
     check_output(out_path)
     if search_dir is not None:
         return _learner_report(search_dir, out_path, run_dirs, validity_dir)

@@ -276,8 +276,10 @@ def robust_problem(search: OneshotSearch, kind: str) -> tuple[Any, float, float]
     ``None`` for another objective (where the failure flags are refused).
     """
     if search.objective != "robust":
-        for flag, value in (("failure_rate", search.failure_rate),
-                            ("failure_minutes", search.failure_minutes)):  # fmt: skip
+        for flag, value in (
+            ("failure_rate", search.failure_rate),
+            ("failure_minutes", search.failure_minutes),
+        ):
             if value is not None:
                 raise SettingsError(
                     f"--{flag.replace('_', '-')} needs --objective robust"

@@ -281,11 +281,23 @@ def validate_command(
             progress_reporter(None, quiet) as progress,
         ):
             spent = prepare_study(
-                problem, masks, learners, root, families=fams,
-                relevance_episodes=relevance_episodes, seed=seed, executor=runner,
-                store=db, problem_name=problem_name, options=base, metric=metric,
-                progress=progress, cut=cut, oneshot=oneshot, batch_size=batch_size,
-            )  # fmt: skip
+                problem,
+                masks,
+                learners,
+                root,
+                families=fams,
+                relevance_episodes=relevance_episodes,
+                seed=seed,
+                executor=runner,
+                store=db,
+                problem_name=problem_name,
+                options=base,
+                metric=metric,
+                progress=progress,
+                cut=cut,
+                oneshot=oneshot,
+                batch_size=batch_size,
+            )
         _print_prepared(problem.name, root, spent, oneshot, as_json)
         return
     # The study's runs and the transfer folders are checked before a store is made
@@ -293,8 +305,15 @@ def validate_command(
     from tscobs.validity import check_runs, check_transfer
 
     check_transfer(problem, transfer)
-    check_runs(problem, masks, learners, root, episodes=episodes,
-               problem_name=problem_name, options=base)  # fmt: skip
+    check_runs(
+        problem,
+        masks,
+        learners,
+        root,
+        episodes=episodes,
+        problem_name=problem_name,
+        options=base,
+    )
     _refuse_damaged_logs(root, learners, masks, metric, episodes, last)
     with (
         runtime(run, problem.name) as (runner, db),

@@ -378,9 +378,14 @@ def _validity(folder: PathLike, problem: Problem, result: SearchResult) -> str:
         if len(both) >= 3:
             cost = n * sum(len(t.seeds) for t in truth.values())
             r = judge(
-                "tail", both, truth, higher_is_better=higher, climb=result.best,
-                episodes=result.episodes, training_episodes=cost,
-            )  # fmt: skip
+                "tail",
+                both,
+                truth,
+                higher_is_better=higher,
+                climb=result.best,
+                episodes=result.episodes,
+                training_episodes=cost,
+            )
             verdict += (
                 f", and their tails rank them as training does with Spearman "
                 f"{_num(r.spearman[0])} {_ci(*r.spearman[1:])} (Kendall "

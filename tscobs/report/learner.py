@@ -73,11 +73,15 @@ def _rungs(rungs: list[dict[str, Any]], metric: str) -> str:
     parts = []
     for r in rungs:
         rows = [
-            [m["mask"], m["bits"], float(m["value"]),
-             " ".join(f"{v:.4g}" for v in m.get("per_seed", [])),
-             "kept" if m.get("kept") else ""]
+            [
+                m["mask"],
+                m["bits"],
+                float(m["value"]),
+                " ".join(f"{v:.4g}" for v in m.get("per_seed", [])),
+                "kept" if m.get("kept") else "",
+            ]
             for m in r["masks"]
-        ]  # fmt: skip
+        ]
         kept = {i for i, m in enumerate(r["masks"]) if m.get("kept")}
         parts.append(
             f"<h3>Rung {r['rung']}: {r['episodes']} episodes</h3>"

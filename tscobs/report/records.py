@@ -176,10 +176,18 @@ def replay(
     if design == "sequential" and "batch" in s:
         race = SequentialDesign(batch=int(s["batch"]), futility=float(s["futility"]))
     return hill_climb(
-        problem, list(s["starts"]), n_policies=int(s["n_policies"]),
-        n_rollouts=int(s["n_rollouts"]), seed=int(s["seed"]), tail=float(s["tail"]),
+        problem,
+        list(s["starts"]),
+        n_policies=int(s["n_policies"]),
+        n_rollouts=int(s["n_rollouts"]),
+        seed=int(s["seed"]),
+        tail=float(s["tail"]),
         alpha=float(s["alpha"]),
-        test=str(s.get("test", "welch")), correction=str(s.get("correction", "none")),
-        strategy=s.get("strategy", "best"), design=design, sequential=race,
-        executor=executor, store=store,
-    )  # fmt: skip
+        test=str(s.get("test", "welch")),
+        correction=str(s.get("correction", "none")),
+        strategy=s.get("strategy", "best"),
+        design=design,
+        sequential=race,
+        executor=executor,
+        store=store,
+    )

@@ -131,9 +131,14 @@ def pareto_front(
             if m2 != m
         )
         rows.append(
-            {"mask": str(m), "bits": m.bitstring, "cost": c, "value": v,
-             "front": not dominated}
-        )  # fmt: skip
+            {
+                "mask": str(m),
+                "bits": m.bitstring,
+                "cost": c,
+                "value": v,
+                "front": not dominated,
+            }
+        )
     rows.sort(
         key=lambda r: (float(r["cost"]), -sign * float(r["value"]), str(r["bits"]))
     )

@@ -361,9 +361,15 @@ class SharedNetwork:
         if self._loaded is None:
             torch.set_num_threads(1)
             self._loaded = learner_from_checkpoint(
-                self.problem, self.algo, self.episodes, self.run_seed, self.settings,
-                self.reward, self.directory, conditioned=self.candidates,
-            )  # fmt: skip
+                self.problem,
+                self.algo,
+                self.episodes,
+                self.run_seed,
+                self.settings,
+                self.reward,
+                self.directory,
+                conditioned=self.candidates,
+            )
         learner, env = self._loaded
         env.set_mask(mask)
         values = np.zeros((len(policies), len(rollouts)))

@@ -104,12 +104,15 @@ class Atlas:
         for s in self.studies:
             learners = {
                 algo: {
-                    bits: {"truth": t.mean, "values": list(t.values),
-                           "seeds": list(t.seeds)}
+                    bits: {
+                        "truth": t.mean,
+                        "values": list(t.values),
+                        "seeds": list(t.seeds),
+                    }
                     for bits, t in sorted(masks.items())
                 }
                 for algo, masks in sorted(s.learners.items())
-            }  # fmt: skip
+            }
             studies.append(
                 {
                     "name": s.name,
@@ -163,8 +166,9 @@ class Atlas:
                 )
                 for s in doc["studies"]
             )
-            return cls(tuple(doc["groups"]), str(doc["metric"]), int(doc["last"]),
-                       studies)  # fmt: skip
+            return cls(
+                tuple(doc["groups"]), str(doc["metric"]), int(doc["last"]), studies
+            )
         except (ValueError, KeyError, TypeError, AttributeError):
             raise SettingsError(
                 f"{where} is not a tscobs atlas (format {FORMAT}); make one with "
@@ -227,8 +231,9 @@ def read_study(root: str | os.PathLike[str], name: str | None = None) -> AtlasSt
     problems = set()
     config: dict[str, Any] = {}
     for algo in algos:
-        found = ground_truth(folder, algo, masks, metric=METRIC, episodes=EPISODES,
-                             last=LAST)  # fmt: skip
+        found = ground_truth(
+            folder, algo, masks, metric=METRIC, episodes=EPISODES, last=LAST
+        )
         for mask in masks:
             run = run_dir(folder, algo, mask)
             described = _run_settings(run) if run.is_dir() else None

@@ -197,9 +197,15 @@ def check_runs(
             folder = run_dir(root, algo, mask)
             if folder.exists():
                 described = describe_study(
-                    problem_name or problem.name, options or {}, problem, mask, algo,
-                    episodes, settings, None,
-                )  # fmt: skip
+                    problem_name or problem.name,
+                    options or {},
+                    problem,
+                    mask,
+                    algo,
+                    episodes,
+                    settings,
+                    None,
+                )
                 # The options only name the problem (paddle's default variant given
                 # or not); its configuration is what determines a return.
                 del described["options"]
@@ -218,6 +224,7 @@ def _finished(directory: Path, seeds: Sequence[int], episodes: int) -> bool:
 
 
 # -- the ground truth ------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class Truth:

@@ -223,11 +223,19 @@ def _halve_finalists(
                     dest.parent.mkdir(parents=True, exist_ok=True)
                     shutil.copyfile(path, dest)
         result = successive_halving(
-            problem, list(finalists), algo, root=scratch, min_episodes=min_episodes,
-            max_episodes=episodes, eta=eta, seeds=seeds, metric=metric,
-            settings=make_settings(algo), problem_name=problem_name,
+            problem,
+            list(finalists),
+            algo,
+            root=scratch,
+            min_episodes=min_episodes,
+            max_episodes=episodes,
+            eta=eta,
+            seeds=seeds,
+            metric=metric,
+            settings=make_settings(algo),
+            problem_name=problem_name,
             options=options,
-        )  # fmt: skip
+        )
     return result.best, result.episodes
 
 
@@ -320,10 +328,17 @@ def prepare_study(
     spent: dict[str, int] = {}
     for family in families:
         evaluate_many(
-            family.problem, dict.fromkeys(scored, family.n_policies),
-            family.n_rollouts, seed, family.tail, executor=executor, store=store,
-            progress=progress, cut=cut, batch_size=batch_size,
-        )  # fmt: skip
+            family.problem,
+            dict.fromkeys(scored, family.n_policies),
+            family.n_rollouts,
+            seed,
+            family.tail,
+            executor=executor,
+            store=store,
+            progress=progress,
+            cut=cut,
+            batch_size=batch_size,
+        )
         budget = family.n_policies * family.n_rollouts
         spent[f"tail[{family.label}]"] = len(scored) * budget
     if relevance_episodes > 0:
@@ -332,9 +347,18 @@ def prepare_study(
     for a in algos:
         for spec in oneshot:
             result = _one_training(
-                problem, masks, a, root, spec[0], spec[1], seed=seed, metric=metric,
-                problem_name=problem_name, options=options, executor=executor,
-            )  # fmt: skip
+                problem,
+                masks,
+                a,
+                root,
+                spec[0],
+                spec[1],
+                seed=seed,
+                metric=metric,
+                problem_name=problem_name,
+                options=options,
+                executor=executor,
+            )
             spent[f"oneshot[{a}, E={spec[0]}, k={spec[1]}]"] = result.cost
     return spent
 
@@ -415,8 +439,15 @@ def run_study(
             f"unknown metric {metric!r}; valid: {', '.join(HIGHER_IS_BETTER)}"
         )
     check_transfer(problem, transfer or {})  # before any training, as is:
-    check_runs(problem, masks, algos, root, episodes=episodes,
-               problem_name=problem_name, options=options)  # fmt: skip
+    check_runs(
+        problem,
+        masks,
+        algos,
+        root,
+        episodes=episodes,
+        problem_name=problem_name,
+        options=options,
+    )
     scored = list(dict.fromkeys([*masks, *_untrainable_neighbours(problem, masks)]))
     from tscobs.executors import StoredOnly
 
@@ -427,10 +458,15 @@ def run_study(
 
         for family in families:
             replay(
-                family.problem, dict.fromkeys(scored, family.n_policies),
-                family.n_rollouts, seed, family.tail, executor=executor,
-                store=store, cut=cut,
-            )  # fmt: skip
+                family.problem,
+                dict.fromkeys(scored, family.n_policies),
+                family.n_rollouts,
+                seed,
+                family.tail,
+                executor=executor,
+                store=store,
+                cut=cut,
+            )
     skipped: list[tuple[str, Mask]] = []
     if train:
         skipped = train_study(
@@ -539,18 +575,33 @@ def run_study(
             e, k = spec[0], spec[1]
             finalists = spec[2] if len(spec) > 2 else 0
             result = _one_training(
-                problem, masks, a, root, e, k, seed=seed, metric=metric,
-                problem_name=problem_name, options=options, executor=executor,
-            )  # fmt: skip
+                problem,
+                masks,
+                a,
+                root,
+                e,
+                k,
+                seed=seed,
+                metric=metric,
+                problem_name=problem_name,
+                options=options,
+                executor=executor,
+            )
             scores[f"oneshot[{a}, E={e}, k={k}]"] = result.scores()
             cost[f"oneshot[{a}, E={e}, k={k}]"] = result.cost
             if finalists:
                 name = f"oneshot[{a}, E={e}, k={k}] + halving of {finalists}"
                 chosen, spent = _halve_finalists(
-                    problem, result.ranked()[:finalists], a, root, seeds=seeds,
-                    episodes=episodes, metric=metric, problem_name=problem_name,
+                    problem,
+                    result.ranked()[:finalists],
+                    a,
+                    root,
+                    seeds=seeds,
+                    episodes=episodes,
+                    metric=metric,
+                    problem_name=problem_name,
                     options=options,
-                )  # fmt: skip
+                )
                 # A choice, not a ranking: the chosen mask first, the rest as the
                 # shared network ranked them.
                 values = dict(result.scores())

@@ -276,9 +276,13 @@ def test_every_executor_gives_the_same_failures(grid):
 
     problem = make_problem(
         str(grid.net.parent),
-        {"end_time": "300", "failure_rate": "6", "failure_minutes": "2",
-         "failure_mode": "hold"},
-    )  # fmt: skip
+        {
+            "end_time": "300",
+            "failure_rate": "6",
+            "failure_minutes": "2",
+            "failure_mode": "hold",
+        },
+    )
     mask = problem.space.mask("approach+wait+queue")
     work = [Task(mask, (0, 1), (0,), 0), Task(mask, (2,), (0, 1), 0)]
     results = {}

@@ -43,9 +43,21 @@ def test_a_folder_is_a_traffic_problem_named_after_it(folder):
 @pytest.mark.slow
 def test_compare_and_evaluate_take_the_folder(capsys, folder):
     code, out, err = run(
-        capsys, "compare", folder, "phase", "phase+queue", "--policies", "10",
-        "--rollouts", "1", "--tail", "0.5", "-o", "end_time=300", "--json",
-    )  # fmt: skip
+        capsys,
+        "compare",
+        folder,
+        "phase",
+        "phase+queue",
+        "--policies",
+        "10",
+        "--rollouts",
+        "1",
+        "--tail",
+        "0.5",
+        "-o",
+        "end_time=300",
+        "--json",
+    )
     assert code == 0, err
     report = json.loads(out)
     assert report["problem"] == "my_grid" and len(report["rows"]) == 2
@@ -84,12 +96,40 @@ def test_cheapest_adequate_sensors_on_ones_own_grid(capsys, folder, tmp_path):
     pytest.importorskip("torch")
     plot = tmp_path / "pareto.png"
     code, out, err = run(
-        capsys, "search", folder, "--scorer", "train", "--algo", "dqn",
-        "--masks", "phase", "--masks", "queue", "--masks", "phase+queue",
-        "--min-episodes", "1", "--max-episodes", "2", "--eta", "3", "--seeds", "2",
-        "-o", "end_time=300", "--objective", "cheapest", "--margin", "1",
-        "--run-dir", tmp_path / "runs", "--pareto-plot", plot, "--json", "-q",
-    )  # fmt: skip
+        capsys,
+        "search",
+        folder,
+        "--scorer",
+        "train",
+        "--algo",
+        "dqn",
+        "--masks",
+        "phase",
+        "--masks",
+        "queue",
+        "--masks",
+        "phase+queue",
+        "--min-episodes",
+        "1",
+        "--max-episodes",
+        "2",
+        "--eta",
+        "3",
+        "--seeds",
+        "2",
+        "-o",
+        "end_time=300",
+        "--objective",
+        "cheapest",
+        "--margin",
+        "1",
+        "--run-dir",
+        tmp_path / "runs",
+        "--pareto-plot",
+        plot,
+        "--json",
+        "-q",
+    )
     assert code == 0, err
     report = json.loads(out)
     assert report["problem"] == "my_grid"

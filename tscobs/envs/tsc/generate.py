@@ -117,8 +117,9 @@ def generate(
     folders = [f for f in (folder, *folder.parents) if not f.exists()]
     there = set(folder.iterdir()) if folder.is_dir() else set()
     try:
-        return _make(layout, folder, stem, size, length, attach, lanes, demand, end,
-                     seed)  # fmt: skip
+        return _make(
+            layout, folder, stem, size, length, attach, lanes, demand, end, seed
+        )
     except BaseException:
         # What this call made is removed (SUMO's tools leave temporary files too): a
         # failed generation leaves no files.

@@ -136,10 +136,11 @@ class Scenario:
         if self.resco and all(
             shipped.get(f"{self.name}/{p.name}") == d
             for p, d in zip(
-                (self.net, *self.routes), (digests["net"], *digests["routes"]),
+                (self.net, *self.routes),
+                (digests["net"], *digests["routes"]),
                 strict=True,
             )
-        ):  # fmt: skip
+        ):
             return out
         out["files"] = digests
         if not self.resco and self.lights:
@@ -246,8 +247,11 @@ def demand(path: Path) -> Demand:
         times: list[float | None] = []
         if tag in _DEPARTING or tag == "flow":
             count += 1
-            times = [_number(get("depart"))] if tag != "flow" else [
-                _number(get("begin")), _number(get("end"))]  # fmt: skip
+            times = (
+                [_number(get("depart"))]
+                if tag != "flow"
+                else [_number(get("begin")), _number(get("end"))]
+            )
             for name in ("from", "to", "via"):
                 edges.update((get(name) or "").split())
         if tag == "route":
