@@ -21,9 +21,11 @@ from tscobs.lazy import lazy_names
 if TYPE_CHECKING:
     from tscobs.envs.tsc.constructors import env, parallel_env, raw_env
     from tscobs.envs.tsc.network import Scenario, custom, maps, scenario
+    from tscobs.envs.tsc.settings import EnvSettings
     from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
 
 __all__ = [
+    "EnvSettings",
     "Scenario",
     "TrafficSignalEnv",
     "custom",
@@ -35,6 +37,7 @@ __all__ = [
 ]
 
 _HOMES = {
+    "EnvSettings": "tscobs.envs.tsc.settings",
     "TrafficSignalEnv": "tscobs.envs.tsc.traffic_env",
     "env": "tscobs.envs.tsc.constructors",
     "parallel_env": "tscobs.envs.tsc.constructors",

@@ -39,16 +39,10 @@ def parallel_env(
     map: str | Scenario = "ingolstadt7",
     controlled: Sequence[str] | None = None,
     features: str | Sequence[str] = "resco",
-    reward: str = "wait",
-    seed: int = 0,
     *,
     net: str | os.PathLike[str] | None = None,
     routes: str | os.PathLike[str] | Sequence[str | os.PathLike[str]] | None = None,
-    step_length: int = 10,
-    yellow_length: int = 3,
-    start_time: int = 0,
-    end_time: int | None = None,
-    **kwargs: Any,
+    **options: Any,
 ) -> TrafficSignalEnv:
     """Make the traffic env for a RESCO map, or for any ``net`` + ``routes`` files.
 
@@ -56,23 +50,31 @@ def parallel_env(
         ``parallel_env(map="ingolstadt7", features="phase+wait+queue")``;
         ``parallel_env(net="my.net.xml", routes="my.rou.xml", end_time=1800)``.
 
-    See :class:`TrafficSignalEnv` for the other options.
+    With ``net`` and ``routes``, the options ``step_length`` (10), ``yellow_length``
+    (3), ``start_time`` (0) and ``end_time`` (3600) shape the scenario. Every other
+    option is the env's (:class:`~.settings.EnvSettings`: ``reward``, ``seed``,
+    ``max_green``, ...; see :class:`TrafficSignalEnv`).
     """
     if net is not None or routes is not None:
-        if net is None or routes is None:
-            raise ScenarioError("give both net and routes for a custom scenario")
-        route_list = (
-            [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
-        )
-        map = custom(
-            net,
-            route_list,
-            step_length=step_length,
-            yellow_length=yellow_length,
-            start_time=start_time,
-            end_time=end_time if end_time is not None else 3600,
-        )
-        end_time = None
-    return TrafficSignalEnv(
-        map, controlled, features, reward=reward, seed=seed, end_time=end_time, **kwargs
+        map = _custom_scenario(net, routes, options)
+    return TrafficSignalEnv(map, controlled, features, **options)
+
+
+def _custom_scenario(
+    net: str | os.PathLike[str] | None,
+    routes: str | os.PathLike[str] | Sequence[str | os.PathLike[str]] | None,
+    options: dict[str, Any],
+) -> Scenario:
+    """The scenario of ``net`` and ``routes``; takes its own keys out of ``options``."""
+    if net is None or routes is None:
+        raise ScenarioError("give both net and routes for a custom scenario")
+    route_list = [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
+    end_time = options.pop("end_time", None)
+    return custom(
+        net,
+        route_list,
+        step_length=options.pop("step_length", 10),
+        yellow_length=options.pop("yellow_length", 3),
+        start_time=options.pop("start_time", 0),
+        end_time=end_time if end_time is not None else 3600,
     )

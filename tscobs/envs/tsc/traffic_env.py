@@ -29,11 +29,11 @@ from tscobs.envs.tsc import metrics as metrics_mod
 from tscobs.envs.tsc import observations, rewards, sumo
 from tscobs.envs.tsc.failures import (
     EpisodeFailures,
-    FailureSettings,
     failures_by_signal,
 )
 from tscobs.envs.tsc.network import Scenario, scenario
 from tscobs.envs.tsc.observations import VEHICLES, Measurement, Tracker
+from tscobs.envs.tsc.settings import EnvSettings
 from tscobs.envs.tsc.signals import build_signal
 from tscobs.envs.tsc.worker import Summary
 from tscobs.errors import (
@@ -59,27 +59,13 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
             (every signal where that list is empty), or any list of signal ids.
         features: a preset (``resco``, ``all``, ``drq``, ``drq_norm``), group names
             joined by ``+``, or a list of group names (:mod:`.observations`).
-        scale: ``drq_norm`` (RESCO's scaling) or ``raw``; default: the preset's.
-        reward: ``wait`` (minus the total wait, RESCO) or ``wait_norm``.
-        seed: SUMO's seed for the first reset without a seed.
-        end_time: override the scenario's end time (a shorter episode).
-        max_green: seconds after which a held green is forced to the next green
-            phase (a standard controller constraint; ``None``, the default, is RESCO's
-            behaviour: no limit).
-        keep_programs: observe but do not act: every signal runs its own program
-            (the fixed-time baseline).
-        backend: ``libsumo`` (default: libsumo in a fresh process per simulation, so
-            that an episode depends only on its seed and actions), ``traci`` (a SUMO
-            program per simulation, over a socket) or ``libsumo-inprocess`` (in this
-            process, fastest, but not reproducible: see :mod:`.sumo`).
-        gui: show ``sumo-gui`` (needs ``backend="traci"``).
-        distance: detection distance to the next signal, metres (RESCO: 200).
-        cells: cells per lane of the cell groups (``position``, ``spatial``).
-        cell_length: metres per cell of the cell groups.
-        tripinfo: collect the episode metrics from SUMO's tripinfo output.
-        sumo_args: extra SUMO command-line arguments.
-        failures: a sensor failure model (:mod:`.failures`); ``None``, the default:
-            every sensor always works.
+        settings: how it simulates, observes and rewards (:class:`.EnvSettings`:
+            scale, reward, seed, end_time, max_green, keep_programs, backend, gui,
+            distance, cells, cell_length, tripinfo, sumo_args, failures); the
+            defaults are RESCO's.
+        render_mode: ``None`` or ``"human"`` (SUMO's GUI, which needs traci).
+        **options: any field of :class:`.EnvSettings` by name, applied over
+            ``settings`` (``TrafficSignalEnv("ingolstadt7", max_green=60)``).
     """
 
     metadata = {"name": "tscobs_tsc_v0", "render_modes": ["human"]}  # noqa: RUF012
@@ -89,23 +75,11 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         map: str | Scenario = "ingolstadt7",
         controlled: Sequence[str] | None = None,
         features: str | Sequence[str] = "resco",
-        scale: str | None = None,
-        reward: str = "wait",
-        seed: int = 0,
-        *,
-        end_time: int | None = None,
-        max_green: int | None = None,
-        keep_programs: bool = False,
-        backend: str = "libsumo",
-        gui: bool = False,
-        distance: float = observations.DETECTION_DISTANCE,
-        cells: int = observations.DEFAULT_CELLS,
-        cell_length: float = observations.DEFAULT_CELL_LENGTH,
-        tripinfo: bool = True,
-        sumo_args: Sequence[str] = (),
+        settings: EnvSettings | None = None,
         render_mode: str | None = None,
-        failures: FailureSettings | None = None,
+        **options: Any,
     ) -> None:
+        chosen = EnvSettings.of(settings, options)
         if render_mode not in (None, "human"):
             raise UnknownNameError(
                 f"unknown render_mode {render_mode!r}; valid: None, 'human' (SUMO's "
@@ -114,43 +88,39 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self.render_mode = render_mode
         if render_mode == "human":
             # PettingZoo's convention for a GUI: SUMO's own, which needs traci.
-            gui, backend = True, "traci"
-        if isinstance(map, Scenario):
-            sc = map
-            if end_time is not None:
-                sc = dataclasses.replace(sc, end_time=int(end_time))
-        else:
-            sc = scenario(map, end_time=end_time)
-        sc.check_files()
-        self.scenario = sc
-        self.groups, self.scale = observations.resolve(features, scale)
-        self.reward_fn = rewards.resolve(reward)
-        if max_green is not None and max_green < sc.step_length:
+            chosen = dataclasses.replace(chosen, gui=True, backend="traci")
+        self.settings = chosen
+        self.scenario = _scenario_of(map, chosen.end_time)
+        self.groups, self.scale = observations.resolve(features, chosen.scale)
+        self.reward_fn = rewards.resolve(chosen.reward)
+        self._apply(chosen)
+        self._start(self._next_seed)
+        self._read_signals(controlled)
+
+    def _apply(self, chosen: EnvSettings) -> None:
+        """Take the settings' values, and set up what follows from them."""
+        sc = self.scenario
+        if chosen.max_green is not None and chosen.max_green < sc.step_length:
             raise ProblemError(
                 f"max_green must be at least the step length ({sc.step_length} s), "
-                f"got {max_green}"
+                f"got {chosen.max_green}"
             )
-        self.max_green = max_green
-        self.keep_programs = keep_programs
-        self.backend = backend
-        self.gui = gui
-        self.distance = float(distance)
-        if int(cells) < 1 or float(cell_length) <= 0:
-            raise ProblemError(
-                "cells must be at least 1 and cell_length positive, got "
-                f"cells={cells}, cell_length={cell_length}"
-            )
-        self.cells = int(cells)
-        self.cell_length = float(cell_length)
+        self.max_green = chosen.max_green
+        self.keep_programs = chosen.keep_programs
+        self.backend = chosen.backend
+        self.gui = chosen.gui
+        self.distance = chosen.distance
+        self.cells = chosen.cells
+        self.cell_length = chosen.cell_length
         self._widths = [g.width(self.cells) for g in self.groups]
         self._starts = [int(x) for x in np.cumsum([0, *self._widths[:-1]])]
         self._per_lane = int(sum(self._widths))
-        self.collect_tripinfo = tripinfo
-        self.failures = failures
+        self.collect_tripinfo = chosen.tripinfo
+        self.failures = chosen.failures
         self._episode_failures: dict[str, EpisodeFailures] = {}
         self._obs_index = 0
-        self.sumo_args = list(sumo_args)
-        self._next_seed = int(seed)
+        self.sumo_args = list(chosen.sumo_args)
+        self._next_seed = int(chosen.seed)
         self._needs = frozenset().union(
             *(g.needs for g in self.groups), self.reward_fn.needs, {VEHICLES}
         )
@@ -166,10 +136,14 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
         self._running = False
         self._worker: sumo.Worker | None = None
 
-        # Read the signals from the network once. This simulation is never an
-        # episode's (every reset starts its own), so that an episode does not depend
-        # on whether it is the env's first; it stays up for ``env.sumo`` until then.
-        self._start(self._next_seed)
+    def _read_signals(self, controlled: Sequence[str] | None) -> None:
+        """Read the signals from the network once, and the agents' spaces.
+
+        The simulation started for it is never an episode's (every reset starts its
+        own), so that an episode does not depend on whether it is the env's first;
+        it stays up for ``env.sumo`` until then.
+        """
+        sc = self.scenario
         all_ids = list(self.sumo.trafficlight.getIDList())
         wanted = list(controlled) if controlled is not None else list(sc.lights)
         if controlled is None and not wanted:
@@ -596,3 +570,15 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
 
     def render(self) -> None:
         """SUMO's GUI draws itself (``render_mode="human"``); nothing to do here."""
+
+
+def _scenario_of(map: str | Scenario, end_time: int | None) -> Scenario:
+    """The scenario of ``map`` (a name or a Scenario) ending at ``end_time``."""
+    if isinstance(map, Scenario):
+        sc = map
+        if end_time is not None:
+            sc = dataclasses.replace(sc, end_time=int(end_time))
+    else:
+        sc = scenario(map, end_time=end_time)
+    sc.check_files()
+    return sc
