@@ -1,7 +1,8 @@
 """The named problems that the command line and configs know.
 
-One table maps each name to a factory and its documented defaults; a factory's keyword
-arguments are the problem's options (``tscobs ... -o size=8``).
+One table maps each name to a factory and the dataclass of its options
+(:mod:`tscobs.problems.options`), whose fields are the problem's options
+(``tscobs ... -o size=8``).
 """
 
 from __future__ import annotations
@@ -9,7 +10,6 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import functools
-import inspect
 import json
 import weakref
 from collections.abc import Callable, Mapping
@@ -17,9 +17,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError, ScenarioError, UnknownNameError, unknown
 from tscobs.problems.base import GymProblem, Problem
+from tscobs.problems.options import (
+    GridworldOptions,
+    PaddleOptions,
+    PlantedOptions,
+    TrafficOptions,
+    listed,
+)
 
 __all__ = [
     "PROBLEMS",
@@ -32,86 +38,65 @@ __all__ = [
 ]
 
 
-def gridworld(
-    size: int = 10,
-    horizon: int = 20,
-    policy: str = "sign",
-    policy_options: Mapping[str, Any] | None = None,
-    standardize: int = 0,
-    balance: bool = False,
-) -> GymProblem:
+def gridworld(o: GridworldOptions) -> GymProblem:
     """The grid world of the method's Section 3.2 (groups x, y, t; sign policies).
 
     ``policy_options`` are the family's own (:attr:`PolicyFamily.OPTIONS`, e.g.
     ``hidden`` of ``mlp``, ``temperature`` of ``softmax``); every problem here takes
-    them the same way. So do ``standardize`` (random policies see standardized
-    inputs, by the statistics of that many uniform-random pilot episodes; 0: raw)
-    and ``balance`` (with it, every group carries the same input variance).
+    them the same way, and ``standardize`` and ``balance`` too
+    (:mod:`tscobs.problems.options`).
     """
     from tscobs.envs.gridworld import GROUPS, BatchedGridWorld, GridWorldEnv
 
     return GymProblem(
-        functools.partial(GridWorldEnv, size=size, horizon=horizon),
+        functools.partial(GridWorldEnv, size=o.size, horizon=o.horizon),
         GROUPS,
-        policy=policy,
-        policy_options=policy_options,
-        batched_env_fn=functools.partial(BatchedGridWorld, size=size, horizon=horizon),
+        policy=o.policy,
+        policy_options=o.policy_options,
+        batched_env_fn=functools.partial(
+            BatchedGridWorld, size=o.size, horizon=o.horizon
+        ),
         name="gridworld",
-        config={"size": size, "horizon": horizon},
-        standardize=standardize,
-        balance=balance,
+        config={"size": o.size, "horizon": o.horizon},
+        standardize=o.standardize,
+        balance=o.balance,
         describe_env=False,  # the name and config say it all (fingerprints kept)
     )
 
 
-def planted(
-    length: int = 20,
-    noise: float = 3.0,
-    policy: str = "linear",
-    noise_groups: int = 2,
-    policy_options: Mapping[str, Any] | None = None,
-    standardize: int = 0,
-    balance: bool = False,
-) -> GymProblem:
+def planted(o: PlantedOptions) -> GymProblem:
     """A check problem: informative groups a, b and noise groups noise1, noise2, ..."""
     from tscobs.problems.planted import planted_problem
 
     return planted_problem(
-        length=length,
-        noise=noise,
-        policy=policy,
-        noise_groups=noise_groups,
-        policy_options=policy_options,
-        standardize=standardize,
-        balance=balance,
+        length=o.length,
+        noise=o.noise,
+        policy=o.policy,
+        noise_groups=o.noise_groups,
+        policy_options=o.policy_options,
+        standardize=o.standardize,
+        balance=o.balance,
     )
 
 
-def paddle(
-    variant: str = "baseline",
-    max_steps: int = 1000,
-    policy: str = "mlp",
-    policy_options: Mapping[str, Any] | None = None,
-    standardize: int = 0,
-    balance: bool = False,
-) -> GymProblem:
+def paddle(o: PaddleOptions) -> GymProblem:
     """Paddle, a single-player Pong (5 groups; two-layer MLP policies)."""
     from tscobs.envs.paddle import GROUPS, BatchedPaddle, PaddleEnv, settings
 
-    settings(variant)  # an unknown variant fails here, naming the valid ones
+    settings(o.variant)  # an unknown variant fails here, naming the valid ones
     return GymProblem(
-        functools.partial(PaddleEnv, variant=variant, max_steps=max_steps),
+        functools.partial(PaddleEnv, variant=o.variant, max_steps=o.max_steps),
         GROUPS,
-        policy=policy,
-        policy_options=policy_options,
+        policy=o.policy,
+        policy_options=o.policy_options,
         batched_env_fn=functools.partial(
-            BatchedPaddle, variant=variant, max_steps=max_steps
+            BatchedPaddle, variant=o.variant, max_steps=o.max_steps
         ),
-        max_steps=max_steps,
-        name="paddle" if variant == "baseline" else f"paddle-{variant}",
-        config={"variant": variant, "max_steps": max_steps},
-        standardize=standardize,
-        balance=balance,
+        max_steps=o.max_steps,
+        name="paddle" if o.variant == "baseline" else f"paddle-{o.variant}",
+        config={"variant": o.variant, "max_steps": o.max_steps},
+        standardize=o.standardize,
+        balance=o.balance,
         describe_env=False,  # the name and config say it all (fingerprints kept)
     )
 
@@ -121,96 +106,71 @@ class ProblemSpec:
     """A named problem: its factory and the budget its experiments use by default.
 
     Attributes:
-        factory: keyword options -> Problem.
+        factory: its options (an instance of ``options``) -> Problem.
         description: one line for ``tscobs problems``.
         n_policies: default random policies per mask.
         n_rollouts: default episodes per policy.
+        options: the dataclass of its options (:mod:`tscobs.problems.options`).
     """
 
-    factory: Callable[..., Problem]
+    factory: Callable[[Any], Problem]
     description: str
     n_policies: int
     n_rollouts: int
+    options: type
 
 
 PROBLEMS: dict[str, ProblemSpec] = {
-    "gridworld": ProblemSpec(gridworld, "grid world, Section 3.2", 1000, 10),
-    "paddle": ProblemSpec(paddle, "single-player Pong", 500, 5),
+    "gridworld": ProblemSpec(
+        gridworld, "grid world, Section 3.2", 1000, 10, GridworldOptions
+    ),
+    "paddle": ProblemSpec(paddle, "single-player Pong", 500, 5, PaddleOptions),
     "planted": ProblemSpec(
-        planted,
-        "known answer: a, b matter",
-        1000,
-        2,
+        planted, "known answer: a, b matter", 1000, 2, PlantedOptions
     ),
 }
 """Every named problem."""
 
 
-def traffic(
-    map: str = "ingolstadt7",
-    groups: str = "+".join(RESCO_GROUPS),
-    controlled: str = "",
-    policy: str = "linear",
-    policy_options: Mapping[str, Any] | None = None,
-    end_time: int = 0,
-    max_green: int = 0,
-    scale: str = "drq_norm",
-    cells: int = 20,
-    cell_length: float = 10.0,
-    standardize: int = 0,
-    balance: bool = False,
-    failure_rate: float = 0.0,
-    failure_minutes: float = 30.0,
-    failure_mode: str = "zero",
-    failure_noise: float = 0.0,
-    failure_groups: str = "",
-) -> Problem:
-    """A RESCO map as a search problem (one random policy per controlled signal).
+def traffic(map: str, o: TrafficOptions) -> Problem:
+    """A RESCO map (or a folder of one's own) as a search problem.
 
-    ``controlled`` is a comma-separated list of signal ids ("" for the map's RESCO
-    lights); ``end_time`` 0 keeps the map's end; ``max_green`` 0 means no limit;
-    ``cells`` and ``cell_length`` shape the cell groups (``position``, ``spatial``);
-    ``standardize`` N: random policies see each input standardized by the statistics
-    of N uniform-random pilot episodes (0: the ``scale`` alone); ``balance``: with
-    it, every group carries the same input variance whatever its number of lanes.
-    ``failure_rate`` P (per hour, 0: off) switches on sensor failures of mean
-    ``failure_minutes``, a failed input showing ``failure_mode`` (``zero``, ``hold``
-    or ``noise`` of standard deviation ``failure_noise``;
-    :mod:`tscobs.envs.tsc.failures`), of the groups in ``failure_groups`` (joined by
-    ``+``; "": every group with a sensor).
+    One random policy per controlled signal; the options are
+    :class:`~tscobs.problems.options.TrafficOptions`. The ``controlled`` ids are
+    checked against the map's net file.
     """
     from tscobs.envs.tsc.failures import failure_settings
     from tscobs.envs.tsc.network import maps
     from tscobs.envs.tsc.observations import GROUPS
 
-    names = [g.strip() for g in groups.split("+") if g.strip()]
+    names = [g.strip() for g in o.groups.split("+") if g.strip()]
     failures = failure_settings(
-        failure_rate,
-        failure_minutes,
-        failure_mode,
-        failure_noise,
-        [g.strip() for g in failure_groups.split("+") if g.strip()],
+        o.failure_rate,
+        o.failure_minutes,
+        o.failure_mode,
+        o.failure_noise,
+        [g.strip() for g in o.failure_groups.split("+") if g.strip()],
         [(g, bool(GROUPS[g].sensors)) for g in names if g in GROUPS],
     )
     from tscobs.problems.traffic import TrafficProblem
 
     where: Any = map
     if map not in maps():  # a folder of one's own: the problem is named after it
-        where = _folder_scenario(map, end_time)
-    ids = _controlled_ids(map, controlled)
+        where = _folder_scenario(map, o.end_time)
+    ids = _controlled_ids(map, o.controlled)
     return TrafficProblem(
         where,
         names,
         ids or None,
-        policy,
-        policy_options=policy_options,
-        end_time=end_time or None,
-        max_green=max_green or None,
-        scale=scale,
-        cells=cells,
-        cell_length=cell_length,
-        standardize=standardize,
-        balance=balance,
+        o.policy,
+        policy_options=o.policy_options,
+        end_time=o.end_time or None,
+        max_green=o.max_green or None,
+        scale=o.scale,
+        cells=o.cells,
+        cell_length=o.cell_length,
+        standardize=o.standardize,
+        balance=o.balance,
         failures=failures,
     )
 
@@ -264,10 +224,7 @@ def _controlled_ids(map_name: str, controlled: str) -> list[str]:
 
 def _traffic_spec(name: str) -> ProblemSpec:
     return ProblemSpec(
-        functools.partial(traffic, name),
-        "RESCO map (SUMO)",
-        500,
-        1,
+        functools.partial(traffic, name), "RESCO map (SUMO)", 500, 1, TrafficOptions
     )
 
 
@@ -281,21 +238,16 @@ def problem_names() -> list[str]:
 def problem_options(name: str) -> dict[str, Any]:
     """The options of problem ``name`` and their defaults.
 
-    A factory's keyword arguments, with ``policy_options`` replaced by every policy
-    family's options (:func:`tscobs.policies.family_options`), right after
-    ``policy``.
+    The fields of its options class (:mod:`tscobs.problems.options`), with
+    ``policy_options`` replaced by every policy family's options
+    (:func:`tscobs.policies.family_options`), right after ``policy``.
     """
     from tscobs.policies import family_options
 
-    spec = _spec(name)
     options: dict[str, Any] = {}
-    for p in inspect.signature(spec.factory).parameters.values():
-        if p.default is inspect.Parameter.empty:
-            continue
-        if p.name == "policy_options":
-            continue
-        options[p.name] = p.default
-        if p.name == "policy":
+    for key, default in listed(_spec(name).options).items():
+        options[key] = default
+        if key == "policy":
             options.update(family_options())
     return options
 
@@ -309,7 +261,11 @@ def _spec(name: str) -> ProblemSpec:
         return _traffic_spec(name)
     if Path(name).is_dir():
         return ProblemSpec(
-            functools.partial(traffic, name), "your SUMO network (a folder)", 500, 1
+            functools.partial(traffic, name),
+            "your SUMO network (a folder)",
+            500,
+            1,
+            TrafficOptions,
         )
     raise UnknownNameError(
         unknown("problem", name, problem_names())
@@ -374,7 +330,7 @@ def make_problem(name: str, options: Mapping[str, Any] | None = None) -> Problem
         family = str(kwargs.get("policy", defaults["policy"]))
         kwargs["policy_options"] = options_of(family, {**shared, **chosen})
     try:
-        problem = spec.factory(**kwargs)
+        problem = spec.factory(spec.options(**kwargs))
     except ValueError as error:
         if isinstance(error, ProblemError):
             raise
