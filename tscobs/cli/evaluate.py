@@ -6,7 +6,8 @@ same policies, tested against the first) and ``power`` (sizing a budget from a p
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -34,6 +35,14 @@ from tscobs.cli.format import (
     text_table,
 )
 from tscobs.errors import InvalidMaskError, SettingsError, TscobsError
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from tscobs.evaluation import Comparison
+    from tscobs.evaluator import Evaluation
+    from tscobs.features import Mask
+    from tscobs.problems.base import Problem
 
 
 @click.command("problems")
@@ -235,11 +244,12 @@ def compare_command(
     The p-value of each row is that of "the first mask's tail is greater than this
     mask's" under --test. Example: tscobs compare gridworld x+y x y none x+y+t
     """
-    from tscobs.evaluation import check_budget, compare
+    from tscobs.evaluation import check_budget
 
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
+    plan = Pilot(problem, n_policies, n_rollouts, seed, tail, batch_size)
     parsed = [problem.space.mask(m) for m in masks]
     if len(parsed) < 2:
         raise InvalidMaskError("compare needs at least two masks, e.g. x+y x")
@@ -250,25 +260,7 @@ def compare_command(
     check_output(csv_path)
     check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
     check_budget(n_policies, n_rollouts, tail, seed, test)
-    total = len(set(parsed)) * n_policies * n_rollouts
-    with (
-        runtime(run, problem.name) as (runner, db),
-        progress_reporter(total, quiet) as progress,
-    ):
-        result = compare(
-            problem,
-            parsed,
-            n_policies,
-            n_rollouts,
-            seed,
-            tail,
-            test=test,
-            batch_size=batch_size,
-            progress=progress,
-            executor=runner,
-            store=db,
-            cut=run.get("cut"),
-        )
+    result = _compare(plan, parsed, test, run, quiet)
     frame = mark_significant(result.to_frame(), [r.p_value for r in result.rows], alpha)
     write_tails(
         [r.evaluation for r in result.rows],
@@ -279,26 +271,86 @@ def compare_command(
         f"policies, {n_rollouts} rollouts, seed {seed})",
     )
     if as_json:
-        print_json(
-            {
-                "command": "compare",
-                "problem": problem.name,
-                "reference": str(result.reference),
-                "test": test,
-                "alternative": result.alternative,
-                "alpha": alpha,
-                "n_policies": n_policies,
-                "n_rollouts": n_rollouts,
-                "seed": seed,
-                "tail": tail,
-                "rows": frame.astype(object)
-                .where(frame.notna(), None)
-                .to_dict("records"),
-            }
-        )
+        print_json(_compare_json(plan, result, frame, (test, alpha)))
         return
+    _print_comparison(plan, result, test, alpha)
+    if plot_path:
+        click.echo(f"figure written to {plot_path}")
+
+
+@dataclass(frozen=True)
+class Pilot:
+    """What compare and power spend: the problem and its random-policy budget."""
+
+    problem: Problem
+    n_policies: int
+    n_rollouts: int
+    seed: int
+    tail: float
+    batch_size: int
+
+    def header(self) -> str:
+        """The line that heads the output."""
+        return budget_header(
+            self.problem, self.n_policies, self.n_rollouts, self.seed, self.tail
+        )
+
+    def as_json(self) -> dict[str, Any]:
+        """The budget's fields of a JSON report."""
+        return {
+            "n_policies": self.n_policies,
+            "n_rollouts": self.n_rollouts,
+            "seed": self.seed,
+            "tail": self.tail,
+        }
+
+
+def _compare(
+    plan: Pilot, masks: list[Mask], test: str, run: dict[str, Any], quiet: bool
+) -> Comparison:
+    """The masks' comparison on the same policies and seeds, with progress."""
+    from tscobs.evaluation import compare
+
+    total = len(set(masks)) * plan.n_policies * plan.n_rollouts
+    with (
+        runtime(run, plan.problem.name) as (runner, db),
+        progress_reporter(total, quiet) as progress,
+    ):
+        return compare(
+            plan.problem,
+            masks,
+            plan.n_policies,
+            plan.n_rollouts,
+            plan.seed,
+            plan.tail,
+            test=test,
+            batch_size=plan.batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+            cut=run.get("cut"),
+        )
+
+
+def _compare_json(
+    plan: Pilot, result: Comparison, frame: pd.DataFrame, level: tuple[str, float]
+) -> dict[str, Any]:
+    test, alpha = level
+    return {
+        "command": "compare",
+        "problem": plan.problem.name,
+        "reference": str(result.reference),
+        "test": test,
+        "alternative": result.alternative,
+        "alpha": alpha,
+        **plan.as_json(),
+        "rows": frame.astype(object).where(frame.notna(), None).to_dict("records"),
+    }
+
+
+def _print_comparison(plan: Pilot, result: Comparison, test: str, alpha: float) -> None:
     click.echo(
-        budget_header(problem, n_policies, n_rollouts, seed, tail)
+        plan.header()
         + f"; {test} test, H1: {result.reference} has the greater tail"
         + f" (* p < {alpha:g})"
     )
@@ -321,8 +373,6 @@ def compare_command(
             ],
         )
     )
-    if plot_path:
-        click.echo(f"figure written to {plot_path}")
 
 
 @click.command("power")
@@ -376,11 +426,12 @@ def power_command(
     --executor stored
     """
     from tscobs.evaluation import check_budget
-    from tscobs.power import measure, paired_power, policies_needed
+    from tscobs.power import measure
 
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
+    plan = Pilot(problem, n_policies, n_rollouts, seed, tail, batch_size)
     parsed = [problem.space.mask(m) for m in masks]
     if parsed[0] == parsed[1]:
         # A mask against itself: every paired difference is 0, and the power to
@@ -390,54 +441,19 @@ def power_command(
             "is no difference to detect; give two different masks"
         )
     check_budget(n_policies, n_rollouts, tail, seed, "paired")
-    total = len(set(parsed)) * n_policies * n_rollouts
-    from tscobs.evaluation import evaluate_many
-
-    with (
-        runtime(run, problem.name) as (runner, db),
-        progress_reporter(total, quiet) as progress,
-    ):
-        done = evaluate_many(
-            problem,
-            dict.fromkeys(parsed, n_policies),
-            n_rollouts,
-            seed,
-            tail,
-            batch_size=batch_size,
-            progress=progress,
-            executor=runner,
-            store=db,
-            cut=False,  # the pilot's correlation reads every policy's return
-        )
-    evs = [done[m] for m in parsed]
-    pilot = measure(evs[0].policy_means, evs[1].policy_means, tail)
-    scale = abs(evs[0].tail_mean)
+    first, second = _pilot_means(plan, parsed, run, quiet)
+    pilot = measure(first.policy_means, second.policy_means, tail)
+    scale = abs(first.tail_mean)
     sizes = list(effects) or [
         *([abs(pilot.difference)] if pilot.difference != 0 else []),
         *(f * scale for f in (0.01, 0.02, 0.05) if scale > 0),
     ]
-    rows = []
-    for effect in sizes:
-        try:
-            needed: int | None = policies_needed(effect, pilot.sd, tail, alpha, target)
-        except TscobsError:
-            needed = None
-        rows.append(
-            {
-                "effect": effect,
-                "relative": effect / scale if scale else None,
-                "power_now": paired_power(n_policies, effect, pilot.sd, tail, alpha),
-                "policies_needed": needed,
-            }
-        )
+    rows = [_power_row(plan, pilot, effect, scale, (alpha, target)) for effect in sizes]
     report = {
         "command": "power",
         "problem": problem.name,
         "masks": [mask_json(m) for m in parsed],
-        "n_policies": n_policies,
-        "n_rollouts": n_rollouts,
-        "seed": seed,
-        "tail": tail,
+        **plan.as_json(),
         "alpha": alpha,
         "power": target,
         "difference": pilot.difference,
@@ -449,20 +465,74 @@ def power_command(
     if as_json:
         print_json(report)
         return
-    a, b = parsed
+    _print_power(plan, parsed, report)
+
+
+def _pilot_means(
+    plan: Pilot, masks: list[Mask], run: dict[str, Any], quiet: bool
+) -> tuple[Evaluation, Evaluation]:
+    """The two masks' evaluations on the same policies (every policy's return)."""
+    from tscobs.evaluation import evaluate_many
+
+    total = len(set(masks)) * plan.n_policies * plan.n_rollouts
+    with (
+        runtime(run, plan.problem.name) as (runner, db),
+        progress_reporter(total, quiet) as progress,
+    ):
+        done = evaluate_many(
+            plan.problem,
+            dict.fromkeys(masks, plan.n_policies),
+            plan.n_rollouts,
+            plan.seed,
+            plan.tail,
+            batch_size=plan.batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+            cut=False,  # the pilot's correlation reads every policy's return
+        )
+    return done[masks[0]], done[masks[1]]
+
+
+def _power_row(
+    plan: Pilot,
+    pilot: Any,
+    effect: float,
+    scale: float,
+    level: tuple[float, float],
+) -> dict[str, Any]:
+    """One effect's row: the power now and the policies needed, at (alpha, power)."""
+    from tscobs.power import paired_power, policies_needed
+
+    alpha, target = level
+    try:
+        needed: int | None = policies_needed(effect, pilot.sd, plan.tail, alpha, target)
+    except TscobsError:
+        needed = None
+    return {
+        "effect": effect,
+        "relative": effect / scale if scale else None,
+        "power_now": paired_power(plan.n_policies, effect, pilot.sd, plan.tail, alpha),
+        "policies_needed": needed,
+    }
+
+
+def _print_power(plan: Pilot, masks: list[Mask], report: dict[str, Any]) -> None:
+    a, b = masks
     click.echo(
-        budget_header(problem, n_policies, n_rollouts, seed, tail)
-        + f"; paired test, alpha {alpha:g} (one-sided), power {target:g}"
+        plan.header()
+        + f"; paired test, alpha {report['alpha']:g} (one-sided), "
+        + f"power {report['power']:g}"
     )
     click.echo(
         f"pilot: {a} [{a.bitstring}] - {b} [{b.bitstring}]: tail-mean difference "
-        f"{fmt_number(pilot.difference)}; paired sd {fmt_number(pilot.sd)}; "
-        f"correlation {fmt_number(pilot.rho, 3)} (Spearman of the means "
-        f"{fmt_number(pilot.spearman, 3)})"
+        f"{fmt_number(report['difference'])}; paired sd {fmt_number(report['sd'])}; "
+        f"correlation {fmt_number(report['rho'], 3)} (Spearman of the means "
+        f"{fmt_number(report['spearman'], 3)})"
     )
     click.echo(
         text_table(
-            ["effect", "of tail", f"power at {n_policies}", "policies needed"],
+            ["effect", "of tail", f"power at {plan.n_policies}", "policies needed"],
             [
                 [
                     fmt_number(r["effect"]),
@@ -472,7 +542,7 @@ def power_command(
                     if r["policies_needed"] is None
                     else f"{r['policies_needed']:,}",
                 ]
-                for r in rows
+                for r in report["rows"]
             ],
         )
     )
