@@ -59,108 +59,130 @@ def not_nan(ctx: click.Context, param: click.Parameter, value: Any) -> Any:
     return value
 
 
+_BUDGET_OPTIONS = (
+    click.option(
+        "--policies",
+        "n_policies",
+        type=click.IntRange(min=1),
+        help="Random policies per mask [default: the problem's, 1000 for gridworld].",
+    ),
+    click.option(
+        "--rollouts",
+        "n_rollouts",
+        type=click.IntRange(min=1),
+        help="Episodes per policy [default: the problem's, 10 for gridworld].",
+    ),
+    click.option(
+        "--seed",
+        type=click.IntRange(min=0),
+        default=0,
+        show_default=True,
+        help="Experiment seed: the same seed gives the same numbers.",
+    ),
+    click.option(
+        "--tail",
+        type=click.FloatRange(0.0, 1.0, min_open=True),
+        default=0.15,
+        show_default=True,
+        callback=not_nan,
+        help="Fraction of the best policies kept (the right tail), in (0, 1].",
+    ),
+)
+"""What an evaluation spends: policies, rollouts, seed and tail."""
+
+
+_PROBLEM_OPTIONS = (
+    click.option(
+        "--variant",
+        metavar="NAME",
+        help="The problem's variant, e.g. paddle --variant hard (= -o variant=NAME).",
+    ),
+    click.option(
+        "--controlled",
+        metavar="ID,ID,...",
+        help="Traffic problems: the signals to control (= -o controlled=...).",
+    ),
+    click.option(
+        "-o",
+        "--option",
+        "options",
+        multiple=True,
+        metavar="KEY=VALUE",
+        help="A problem option, e.g. -o size=8 (see `tscobs problems`).",
+    ),
+)
+"""The problem's variant, signals and options."""
+
+
+_OUTPUT_OPTIONS = (
+    click.option(
+        "--batch-size",
+        type=click.IntRange(min=1),
+        default=100,
+        show_default=True,
+        help="Policies per task (does not change the numbers).",
+    ),
+    click.option(
+        "--json",
+        "as_json",
+        is_flag=True,
+        help="Print one JSON object instead of a table.",
+    ),
+    click.option("--quiet", "-q", is_flag=True, help="No progress bar."),
+)
+"""How the work is cut into tasks and what is printed."""
+
+
+_RUNTIME_OPTIONS = (
+    click.option(
+        "--executor",
+        type=click.Choice(list(EXECUTORS)),
+        default="process",
+        show_default=True,
+        envvar="TSCOBS_EXECUTOR",
+        help="Where rollouts run: here, local worker processes, or Ray; stored: "
+        "nowhere, replay from the store only (env TSCOBS_EXECUTOR).",
+    ),
+    click.option(
+        "--workers",
+        type=click.IntRange(min=1),
+        help="Worker processes (process) or CPUs of a local Ray cluster "
+        "[default: the number of cores].",
+    ),
+    click.option(
+        "--address",
+        help="The Ray cluster's address (with --executor ray) [default: start a "
+        "local cluster].",
+    ),
+    click.option(
+        "--db",
+        type=click.Path(dir_okay=False),
+        help="The result store (SQLite): stored rollouts are reused, so an "
+        "interrupted run resumes [default: $TSCOBS_DB, else the study's own "
+        "~/.cache/tscobs/PROBLEM.sqlite].",
+    ),
+    click.option(
+        "--no-store", is_flag=True, help="Neither read nor write the result store."
+    ),
+    click.option(
+        "--cut/--no-cut",
+        default=None,
+        help="Stop hopeless episodes early: exact for the tail mean and the "
+        "paired, welch and mannwhitney tests [default: on where the problem's "
+        "rewards are never positive (traffic) and the test allows it].",
+    ),
+)
+"""Where rollouts run and where they are stored."""
+
+
 def budget_options(func: F) -> F:
-    """The options every evaluating command shares."""
-    decorators = [
-        click.option(
-            "--policies",
-            "n_policies",
-            type=click.IntRange(min=1),
-            help="Random policies per mask [default: the problem's, "
-            "1000 for gridworld].",
-        ),
-        click.option(
-            "--rollouts",
-            "n_rollouts",
-            type=click.IntRange(min=1),
-            help="Episodes per policy [default: the problem's, 10 for gridworld].",
-        ),
-        click.option(
-            "--seed",
-            type=click.IntRange(min=0),
-            default=0,
-            show_default=True,
-            help="Experiment seed: the same seed gives the same numbers.",
-        ),
-        click.option(
-            "--tail",
-            type=click.FloatRange(0.0, 1.0, min_open=True),
-            default=0.15,
-            show_default=True,
-            callback=not_nan,
-            help="Fraction of the best policies kept (the right tail), in (0, 1].",
-        ),
-        click.option(
-            "--variant",
-            metavar="NAME",
-            help="The problem's variant, e.g. paddle --variant hard "
-            "(= -o variant=NAME).",
-        ),
-        click.option(
-            "--controlled",
-            metavar="ID,ID,...",
-            help="Traffic problems: the signals to control (= -o controlled=...).",
-        ),
-        click.option(
-            "-o",
-            "--option",
-            "options",
-            multiple=True,
-            metavar="KEY=VALUE",
-            help="A problem option, e.g. -o size=8 (see `tscobs problems`).",
-        ),
-        click.option(
-            "--batch-size",
-            type=click.IntRange(min=1),
-            default=100,
-            show_default=True,
-            help="Policies per task (does not change the numbers).",
-        ),
-        click.option(
-            "--json",
-            "as_json",
-            is_flag=True,
-            help="Print one JSON object instead of a table.",
-        ),
-        click.option("--quiet", "-q", is_flag=True, help="No progress bar."),
-        click.option(
-            "--executor",
-            type=click.Choice(list(EXECUTORS)),
-            default="process",
-            show_default=True,
-            envvar="TSCOBS_EXECUTOR",
-            help="Where rollouts run: here, local worker processes, or Ray; stored: "
-            "nowhere, replay from the store only (env TSCOBS_EXECUTOR).",
-        ),
-        click.option(
-            "--workers",
-            type=click.IntRange(min=1),
-            help="Worker processes (process) or CPUs of a local Ray cluster "
-            "[default: the number of cores].",
-        ),
-        click.option(
-            "--address",
-            help="The Ray cluster's address (with --executor ray) [default: start a "
-            "local cluster].",
-        ),
-        click.option(
-            "--db",
-            type=click.Path(dir_okay=False),
-            help="The result store (SQLite): stored rollouts are reused, so an "
-            "interrupted run resumes [default: $TSCOBS_DB, else the study's own "
-            "~/.cache/tscobs/PROBLEM.sqlite].",
-        ),
-        click.option(
-            "--no-store", is_flag=True, help="Neither read nor write the result store."
-        ),
-        click.option(
-            "--cut/--no-cut",
-            default=None,
-            help="Stop hopeless episodes early: exact for the tail mean and the "
-            "paired, welch and mannwhitney tests [default: on where the problem's "
-            "rewards are never positive (traffic) and the test allows it].",
-        ),
-    ]
+    """The options every evaluating command shares, in the order --help lists them."""
+    decorators = (
+        *_BUDGET_OPTIONS,
+        *_PROBLEM_OPTIONS,
+        *_OUTPUT_OPTIONS,
+        *_RUNTIME_OPTIONS,
+    )
     for decorator in reversed(decorators):
         func = decorator(func)
     return func
