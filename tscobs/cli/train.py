@@ -298,9 +298,50 @@ def curves_command(
     """
     import pandas as pd
 
-    from tscobs.plots import check_plot_path, plot_curves
-    from tscobs.train.logs import load_logs
+    from tscobs.plots import plot_curves
     from tscobs.train.summary import METRICS, run_summary
+
+    _check_curves_outputs(run_dirs, labels, plot_path, csv_path)
+    frames = _load_runs(run_dirs, labels)
+    if metric is None:
+        metric = (
+            "waiting_time"
+            if all("waiting_time" in f for f in frames.values())
+            else "return"
+        )
+    missing = [label for label, f in frames.items() if metric not in f]
+    if missing:
+        raise RunError(f"run {missing[0]!r} has no {metric!r} in its logs")
+    report = {label: run_summary(f, metric, last) for label, f in frames.items()}
+    curves = {
+        label: f.pivot(index="seed", columns="episode", values=metric).to_numpy(
+            dtype=float
+        )
+        for label, f in frames.items()
+    }
+    with Outputs() as out:
+        if csv_path:
+            pd.concat(
+                [f.assign(run=label) for label, f in frames.items()], ignore_index=True
+            ).to_csv(out.temp(csv_path), index=False)
+    if plot_path:
+        plot_curves(curves, plot_path, ylabel=METRICS[metric])
+    if as_json:
+        print_json({"metric": metric, "last": last, "runs": report})
+        return
+    click.echo(_curves_table(report, metric, last))
+    if plot_path:
+        click.echo(f"figure written to {plot_path}")
+
+
+def _check_curves_outputs(
+    run_dirs: tuple[str, ...],
+    labels: tuple[str, ...],
+    plot_path: str | None,
+    csv_path: str | None,
+) -> None:
+    """Every refusal of ``curves`` before anything is read or written."""
+    from tscobs.plots import check_plot_path
 
     if labels and len(labels) != len(run_dirs):
         raise SettingsError(
@@ -318,7 +359,13 @@ def curves_command(
                     f"{flag} {path!r} is inside the run directory {directory!r}: "
                     "write it elsewhere"
                 )
-    frames: dict[str, pd.DataFrame] = {}
+
+
+def _load_runs(run_dirs: tuple[str, ...], labels: tuple[str, ...]) -> dict[str, Any]:
+    """Each run directory's episode logs, by its label (given, or mask (algo))."""
+    from tscobs.train.logs import load_logs
+
+    frames: dict[str, Any] = {}
     for i, directory in enumerate(run_dirs):
         frame = load_logs(directory)
         recorded = Path(directory) / "settings.json"
@@ -335,56 +382,32 @@ def curves_command(
         if label in frames:
             label = f"{label} [{directory}]"
         frames[label] = frame
-    if metric is None:
-        metric = (
-            "waiting_time"
-            if all("waiting_time" in f for f in frames.values())
-            else "return"
-        )
-    missing = [label for label, f in frames.items() if metric not in f]
-    if missing:
-        raise RunError(f"run {missing[0]!r} has no {metric!r} in its logs")
-    rows = []
-    report: dict[str, Any] = {}
-    curves: dict[str, Any] = {}
-    for label, frame in frames.items():
-        table = frame.pivot(index="seed", columns="episode", values=metric)
-        curves[label] = table.to_numpy(dtype=float)
-        report[label] = r = run_summary(frame, metric, last)
-        rows.append(
-            [
-                label,
-                str(r["seeds"]),
-                str(r["episodes"]),
-                fmt_number(r["first_episode"], 2),
-                fmt_number(r["last_mean"], 2),
-                f"[{fmt_number(r['ci_low'], 2)}, {fmt_number(r['ci_high'], 2)}]",
-                fmt_number(r["best"], 2),
-            ]
-        )
-    with Outputs() as out:
-        if csv_path:
-            pd.concat(
-                [f.assign(run=label) for label, f in frames.items()], ignore_index=True
-            ).to_csv(out.temp(csv_path), index=False)
-    if plot_path:
-        plot_curves(curves, plot_path, ylabel=METRICS[metric])
-    if as_json:
-        print_json({"metric": metric, "last": last, "runs": report})
-        return
-    click.echo(
-        text_table(
-            [
-                "run",
-                "seeds",
-                "episodes",
-                f"{metric}: episode 1",
-                f"last {last}",
-                "95% CI over seeds",
-                "best episode",
-            ],
-            rows,
-        )
+    return frames
+
+
+def _curves_table(report: dict[str, Any], metric: str, last: int) -> str:
+    """The summary table: one row per run."""
+    rows = [
+        [
+            label,
+            str(r["seeds"]),
+            str(r["episodes"]),
+            fmt_number(r["first_episode"], 2),
+            fmt_number(r["last_mean"], 2),
+            f"[{fmt_number(r['ci_low'], 2)}, {fmt_number(r['ci_high'], 2)}]",
+            fmt_number(r["best"], 2),
+        ]
+        for label, r in report.items()
+    ]
+    return text_table(
+        [
+            "run",
+            "seeds",
+            "episodes",
+            f"{metric}: episode 1",
+            f"last {last}",
+            "95% CI over seeds",
+            "best episode",
+        ],
+        rows,
     )
-    if plot_path:
-        click.echo(f"figure written to {plot_path}")
