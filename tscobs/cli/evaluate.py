@@ -6,7 +6,6 @@ same policies, tested against the first) and ``power`` (sizing a budget from a p
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import click
@@ -26,6 +25,7 @@ from tscobs.cli.common import (
     write_tails,
 )
 from tscobs.cli.format import (
+    RolloutPlan,
     budget_header,
     fmt_number,
     mark_significant,
@@ -42,7 +42,6 @@ if TYPE_CHECKING:
     from tscobs.evaluation import Comparison
     from tscobs.evaluator import Evaluation
     from tscobs.features import Mask
-    from tscobs.problems.base import Problem
 
 
 @click.command("problems")
@@ -249,7 +248,7 @@ def compare_command(
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
-    plan = Pilot(problem, n_policies, n_rollouts, seed, tail, batch_size)
+    plan = RolloutPlan(problem, n_policies, n_rollouts, seed, tail, batch_size)
     parsed = [problem.space.mask(m) for m in masks]
     if len(parsed) < 2:
         raise InvalidMaskError("compare needs at least two masks, e.g. x+y x")
@@ -278,35 +277,8 @@ def compare_command(
         click.echo(f"figure written to {plot_path}")
 
 
-@dataclass(frozen=True)
-class Pilot:
-    """What compare and power spend: the problem and its random-policy budget."""
-
-    problem: Problem
-    n_policies: int
-    n_rollouts: int
-    seed: int
-    tail: float
-    batch_size: int
-
-    def header(self) -> str:
-        """The line that heads the output."""
-        return budget_header(
-            self.problem, self.n_policies, self.n_rollouts, self.seed, self.tail
-        )
-
-    def as_json(self) -> dict[str, Any]:
-        """The budget's fields of a JSON report."""
-        return {
-            "n_policies": self.n_policies,
-            "n_rollouts": self.n_rollouts,
-            "seed": self.seed,
-            "tail": self.tail,
-        }
-
-
 def _compare(
-    plan: Pilot, masks: list[Mask], test: str, run: dict[str, Any], quiet: bool
+    plan: RolloutPlan, masks: list[Mask], test: str, run: dict[str, Any], quiet: bool
 ) -> Comparison:
     """The masks' comparison on the same policies and seeds, with progress."""
     from tscobs.evaluation import compare
@@ -333,7 +305,7 @@ def _compare(
 
 
 def _compare_json(
-    plan: Pilot, result: Comparison, frame: pd.DataFrame, level: tuple[str, float]
+    plan: RolloutPlan, result: Comparison, frame: pd.DataFrame, level: tuple[str, float]
 ) -> dict[str, Any]:
     test, alpha = level
     return {
@@ -348,7 +320,9 @@ def _compare_json(
     }
 
 
-def _print_comparison(plan: Pilot, result: Comparison, test: str, alpha: float) -> None:
+def _print_comparison(
+    plan: RolloutPlan, result: Comparison, test: str, alpha: float
+) -> None:
     click.echo(
         plan.header()
         + f"; {test} test, H1: {result.reference} has the greater tail"
@@ -431,7 +405,7 @@ def power_command(
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
-    plan = Pilot(problem, n_policies, n_rollouts, seed, tail, batch_size)
+    plan = RolloutPlan(problem, n_policies, n_rollouts, seed, tail, batch_size)
     parsed = [problem.space.mask(m) for m in masks]
     if parsed[0] == parsed[1]:
         # A mask against itself: every paired difference is 0, and the power to
@@ -469,7 +443,7 @@ def power_command(
 
 
 def _pilot_means(
-    plan: Pilot, masks: list[Mask], run: dict[str, Any], quiet: bool
+    plan: RolloutPlan, masks: list[Mask], run: dict[str, Any], quiet: bool
 ) -> tuple[Evaluation, Evaluation]:
     """The two masks' evaluations on the same policies (every policy's return)."""
     from tscobs.evaluation import evaluate_many
@@ -495,7 +469,7 @@ def _pilot_means(
 
 
 def _power_row(
-    plan: Pilot,
+    plan: RolloutPlan,
     pilot: Any,
     effect: float,
     scale: float,
@@ -517,7 +491,7 @@ def _power_row(
     }
 
 
-def _print_power(plan: Pilot, masks: list[Mask], report: dict[str, Any]) -> None:
+def _print_power(plan: RolloutPlan, masks: list[Mask], report: dict[str, Any]) -> None:
     a, b = masks
     click.echo(
         plan.header()

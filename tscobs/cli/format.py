@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import click
@@ -91,6 +92,33 @@ def budget_header(
         f"{problem.name}: {n_policies} policies x {n_rollouts} rollouts, "
         f"seed {seed}, tail {tail:g}"
     )
+
+
+@dataclass(frozen=True)
+class RolloutPlan:
+    """The problem and the random-policy budget of compare, power and literature."""
+
+    problem: Problem
+    n_policies: int
+    n_rollouts: int
+    seed: int
+    tail: float
+    batch_size: int
+
+    def header(self) -> str:
+        """The line that heads the output."""
+        return budget_header(
+            self.problem, self.n_policies, self.n_rollouts, self.seed, self.tail
+        )
+
+    def as_json(self) -> dict[str, Any]:
+        """The budget's fields of a JSON report."""
+        return {
+            "n_policies": self.n_policies,
+            "n_rollouts": self.n_rollouts,
+            "seed": self.seed,
+            "tail": self.tail,
+        }
 
 
 def returns_frame(ev: Evaluation) -> pd.DataFrame:

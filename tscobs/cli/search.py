@@ -29,6 +29,7 @@ from tscobs.cli.common import (
     write_tails,
 )
 from tscobs.cli.format import (
+    RolloutPlan,
     budget_header,
     choice_json,
     fmt_number,
@@ -417,7 +418,7 @@ def literature_command(
     from tscobs.envs.tsc.network import maps
     from tscobs.evaluation import check_budget
     from tscobs.problems.traffic import TrafficProblem
-    from tscobs.studies.literature import CATALOGUE, GROUPS, rank
+    from tscobs.studies.literature import CATALOGUE, GROUPS
 
     if map_name not in maps():
         raise UnknownNameError(
@@ -449,26 +450,8 @@ def literature_command(
     )
     n_masks = len({problem.space.mask(e.spec) for e in CATALOGUE})
     check_budget(n_policies, n_rollouts, tail, seed, test)
-    total = n_masks * n_policies * n_rollouts
-    with (
-        runtime(run, problem.name) as (runner, db),
-        progress_reporter(total, quiet) as progress,
-    ):
-        ranking = rank(
-            problem,
-            CATALOGUE,
-            n_policies,
-            n_rollouts,
-            seed,
-            tail,
-            test=test,
-            costs=sensor_costs,
-            batch_size=batch_size,
-            progress=progress,
-            executor=runner,
-            store=db,
-            cut=run.get("cut"),
-        )
+    plan = RolloutPlan(problem, n_policies, n_rollouts, seed, tail, batch_size)
+    ranking = _rank_literature(plan, (test, sensor_costs, n_masks), run, quiet)
     p_values = [r.p_value for r in ranking.rows]
     frame = mark_significant(ranking.to_frame(), p_values, alpha)
     write_tails(
@@ -486,10 +469,7 @@ def literature_command(
                 "problem": problem.name,
                 "test": test,
                 "alpha": alpha,
-                "n_policies": n_policies,
-                "n_rollouts": n_rollouts,
-                "seed": seed,
-                "tail": tail,
+                **plan.as_json(),
                 "rows": frame.astype(object)
                 .where(frame.notna(), None)
                 .to_dict("records"),
@@ -497,27 +477,62 @@ def literature_command(
         )
         return
     click.echo(
-        budget_header(problem, n_policies, n_rollouts, seed, tail)
+        plan.header()
         + f"; {test} test, H1: the best has the greater tail (* p < {alpha:g})"
     )
-    click.echo(
-        text_table(
-            LITERATURE_COLUMNS,
-            [
-                [
-                    str(i + 1),
-                    ",".join(r.keys),
-                    str(r.mask),
-                    str(r.n_groups),
-                    fmt_number(r.tail_mean),
-                    f"[{fmt_number(r.ci_low)}, {fmt_number(r.ci_high)}]",
-                    fmt_number(r.p_value, 4),
-                    "*" if r.p_value is not None and r.p_value < alpha else "",
-                    "-" if r.cost is None else f"{r.cost:g}",
-                ]
-                for i, r in enumerate(ranking.rows)
-            ],
-        )
-    )
+    click.echo(_literature_table(ranking, alpha))
     if plot_path:
         click.echo(f"figure written to {plot_path}")
+
+
+def _rank_literature(
+    plan: RolloutPlan,
+    how: tuple[str, Any, int],
+    run: dict[str, Any],
+    quiet: bool,
+) -> Any:
+    """The catalogue ranked (``how``: test, sensor costs, distinct masks)."""
+    from tscobs.studies.literature import CATALOGUE, rank
+
+    test, sensor_costs, n_masks = how
+    total = n_masks * plan.n_policies * plan.n_rollouts
+    with (
+        runtime(run, plan.problem.name) as (runner, db),
+        progress_reporter(total, quiet) as progress,
+    ):
+        return rank(
+            plan.problem,
+            CATALOGUE,
+            plan.n_policies,
+            plan.n_rollouts,
+            plan.seed,
+            plan.tail,
+            test=test,
+            costs=sensor_costs,
+            batch_size=plan.batch_size,
+            progress=progress,
+            executor=runner,
+            store=db,
+            cut=run.get("cut"),
+        )
+
+
+def _literature_table(ranking: Any, alpha: float) -> str:
+    """The ranking as text: one row per space of the catalogue."""
+    return text_table(
+        LITERATURE_COLUMNS,
+        [
+            [
+                str(i + 1),
+                ",".join(r.keys),
+                str(r.mask),
+                str(r.n_groups),
+                fmt_number(r.tail_mean),
+                f"[{fmt_number(r.ci_low)}, {fmt_number(r.ci_high)}]",
+                fmt_number(r.p_value, 4),
+                "*" if r.p_value is not None and r.p_value < alpha else "",
+                "-" if r.cost is None else f"{r.cost:g}",
+            ]
+            for i, r in enumerate(ranking.rows)
+        ],
+    )
