@@ -15,17 +15,19 @@ comment, with its timestamp, is dropped). A generation that fails leaves no file
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import os
 import re
 import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from tscobs.envs.tsc import sumo
 from tscobs.errors import ScenarioError, SettingsError, UnknownNameError, unknown
 
-__all__ = ["LAYOUTS", "LIMITS", "MAX_VEHICLES", "Generated", "generate"]
+__all__ = ["LAYOUTS", "LIMITS", "MAX_VEHICLES", "Generated", "Recipe", "generate"]
 
 LAYOUTS = ("single", "arterial", "grid")
 
@@ -59,25 +61,12 @@ def _run(cmd: list[str], what: str) -> None:
         raise ScenarioError(f"{what} failed: {' | '.join(tail)}")
 
 
-def generate(
-    layout: str,
-    out_dir: str | os.PathLike[str],
-    *,
-    name: str | None = None,
-    size: int = 3,
-    length: float = 200.0,
-    attach: float = 200.0,
-    lanes: int = 2,
-    demand: float = 600.0,
-    end: int = 3600,
-    seed: int = 0,
-) -> Generated:
-    """Make a synthetic net and route file under ``out_dir``.
+@dataclass(frozen=True)
+class Recipe:
+    """What a synthetic scenario is made of (the same recipe gives the same bytes).
 
-    Args:
+    Attributes:
         layout: ``single``, ``arterial`` or ``grid``.
-        out_dir: the folder for the files (created if missing).
-        name: file stem (default: the layout).
         size: signals per row (arterial) or per side (grid); ignored for single.
         length: metres between neighbouring junctions.
         attach: metres of the arms beyond the outer junctions.
@@ -86,25 +75,73 @@ def generate(
         end: seconds of demand (the scenario's end time).
         seed: the seed of netgenerate and randomTrips.
     """
-    if layout not in LAYOUTS:
-        raise UnknownNameError(unknown("layout", layout, LAYOUTS))
-    import math
 
-    numbers = (size, lanes, demand, end, length, attach)
-    if not all(math.isfinite(float(v)) for v in numbers) or min(numbers) <= 0:
-        raise SettingsError(
-            "size, lanes, demand, end, length and attach must all be positive, "
-            "finite numbers"
+    layout: str
+    size: int = 3
+    length: float = 200.0
+    attach: float = 200.0
+    lanes: int = 2
+    demand: float = 600.0
+    end: int = 3600
+    seed: int = 0
+
+    def check(self) -> None:
+        """Refuse a recipe that cannot work, naming the option, before any file."""
+        import math
+
+        if self.layout not in LAYOUTS:
+            raise UnknownNameError(unknown("layout", self.layout, LAYOUTS))
+        numbers: tuple[float, ...] = (self.size, self.lanes, self.demand, self.end)
+        numbers += (self.length, self.attach)
+        if not all(math.isfinite(float(v)) for v in numbers) or min(numbers) <= 0:
+            raise SettingsError(
+                "size, lanes, demand, end, length and attach must all be positive, "
+                "finite numbers"
+            )
+        _check_limits(
+            size=self.size,
+            lanes=self.lanes,
+            length=self.length,
+            attach=self.attach,
+            end=self.end,
         )
-    _check_limits(size=size, lanes=lanes, length=length, attach=attach, end=end)
-    if seed < 0:  # SUMO's tools take it, as another seed than the one asked for
-        raise SettingsError(f"--seed {seed} must be 0 or more")
-    if demand * end / 3600.0 > MAX_VEHICLES:
+        if self.seed < 0:  # SUMO's tools take it, as another seed than the one asked
+            raise SettingsError(f"--seed {self.seed} must be 0 or more")
+        vehicles = self.demand * self.end / 3600.0
+        if vehicles > MAX_VEHICLES:
+            raise SettingsError(
+                f"--demand {self.demand:g} vehicles per hour for --end {self.end} s "
+                f"makes {vehicles:.0f} vehicles, more than the {MAX_VEHICLES} a "
+                "generated scenario may hold: lower --demand or --end"
+            )
+
+
+def generate(
+    layout: str | Recipe,
+    out_dir: str | os.PathLike[str],
+    *,
+    name: str | None = None,
+    **options: Any,
+) -> Generated:
+    """Make a synthetic net and route file under ``out_dir``.
+
+    Args:
+        layout: ``single``, ``arterial`` or ``grid``, or a whole :class:`Recipe`.
+        out_dir: the folder for the files (created if missing).
+        name: file stem (default: the layout).
+        **options: the recipe's other fields (``size``, ``length``, ``attach``,
+            ``lanes``, ``demand``, ``end``, ``seed``), applied over ``layout``.
+    """
+    base = layout if isinstance(layout, Recipe) else Recipe(str(layout))
+    try:
+        recipe = dataclasses.replace(base, **options)
+    except TypeError:
+        fields = [f.name for f in dataclasses.fields(Recipe)][1:]
         raise SettingsError(
-            f"--demand {demand:g} vehicles per hour for --end {end} s makes "
-            f"{demand * end / 3600.0:.0f} vehicles, more than the {MAX_VEHICLES} a "
-            "generated scenario may hold: lower --demand or --end"
-        )
+            f"generate takes the options {', '.join(fields)}; got "
+            f"{', '.join(sorted(options))}"
+        ) from None
+    recipe.check()
     if name is not None and (
         not name or name != Path(name).name or name in (".", "..") or "/" in name
     ):
@@ -113,13 +150,11 @@ def generate(
             "grid3"
         )
     folder = Path(out_dir)
-    stem = name or layout
+    stem = name or recipe.layout
     folders = [f for f in (folder, *folder.parents) if not f.exists()]
     there = set(folder.iterdir()) if folder.is_dir() else set()
     try:
-        return _make(
-            layout, folder, stem, size, length, attach, lanes, demand, end, seed
-        )
+        return _make(recipe, folder, stem)
     except BaseException:
         # What this call made is removed (SUMO's tools leave temporary files too): a
         # failed generation leaves no files.
@@ -133,86 +168,84 @@ def generate(
         raise
 
 
-def _make(
-    layout: str,
-    folder: Path,
-    stem: str,
-    size: int,
-    length: float,
-    attach: float,
-    lanes: int,
-    demand: float,
-    end: int,
-    seed: int,
-) -> Generated:
-    """Run netgenerate and randomTrips into ``folder`` (checked arguments)."""
-    nx, ny = {"single": (1, 1), "arterial": (size, 1), "grid": (size, size)}[layout]
+def _make(recipe: Recipe, folder: Path, stem: str) -> Generated:
+    """Run netgenerate and randomTrips into ``folder`` (a checked recipe)."""
     folder.mkdir(parents=True, exist_ok=True)
     net = folder / f"{stem}.net.xml"
     routes = folder / f"{stem}.rou.xml"
     trips = folder / f"{stem}.trips.xml"
-    _run(
-        [
-            sumo.binary("netgenerate"),
-            "--grid",
-            "--grid.x-number",
-            str(nx),
-            "--grid.y-number",
-            str(ny),
-            "--grid.length",
-            str(length),
-            "--grid.attach-length",
-            str(attach),
-            "--default.lanenumber",
-            str(lanes),
-            "--tls.guess",
-            "true",
-            "--tls.guess.threshold",
-            "0",
-            "--no-turnarounds",
-            "true",
-            "--seed",
-            str(seed),
-            "--output-file",
-            str(net),
-            "--no-warnings",
-        ],
-        "netgenerate",
-    )
-    _run(
-        [
-            sys.executable,
-            str(sumo.tool("randomTrips.py")),
-            "-n",
-            str(net),
-            "-o",
-            str(trips),
-            "-r",
-            str(routes),
-            "--seed",
-            str(seed),
-            "--begin",
-            "0",
-            "--end",
-            str(end),
-            "--period",
-            f"{3600.0 / demand:.6f}",
-            "--fringe-factor",
-            "1000",
-            "--min-distance",
-            str(length),
-            "--validate",
-            "--prefix",
-            "veh",
-        ],
-        "randomTrips",
-    )
+    _run(_netgenerate_command(recipe, net), "netgenerate")
+    _run(_random_trips_command(recipe, net, trips, routes), "randomTrips")
     trips.unlink(missing_ok=True)
     for leftover in folder.glob(f"{stem}.rou.alt.xml"):
         leftover.unlink()
     for path in (net, routes):
         _strip_header(path)
-    return Generated(net=net, routes=routes, end_time=end)
+    return Generated(net=net, routes=routes, end_time=recipe.end)
+
+
+def _netgenerate_command(recipe: Recipe, net: Path) -> list[str]:
+    """The netgenerate call that makes the recipe's network."""
+    size = recipe.size
+    nx, ny = {"single": (1, 1), "arterial": (size, 1), "grid": (size, size)}[
+        recipe.layout
+    ]
+    return [
+        sumo.binary("netgenerate"),
+        "--grid",
+        "--grid.x-number",
+        str(nx),
+        "--grid.y-number",
+        str(ny),
+        "--grid.length",
+        str(recipe.length),
+        "--grid.attach-length",
+        str(recipe.attach),
+        "--default.lanenumber",
+        str(recipe.lanes),
+        "--tls.guess",
+        "true",
+        "--tls.guess.threshold",
+        "0",
+        "--no-turnarounds",
+        "true",
+        "--seed",
+        str(recipe.seed),
+        "--output-file",
+        str(net),
+        "--no-warnings",
+    ]
+
+
+def _random_trips_command(
+    recipe: Recipe, net: Path, trips: Path, routes: Path
+) -> list[str]:
+    """The randomTrips call that makes the recipe's demand on ``net``."""
+    return [
+        sys.executable,
+        str(sumo.tool("randomTrips.py")),
+        "-n",
+        str(net),
+        "-o",
+        str(trips),
+        "-r",
+        str(routes),
+        "--seed",
+        str(recipe.seed),
+        "--begin",
+        "0",
+        "--end",
+        str(recipe.end),
+        "--period",
+        f"{3600.0 / recipe.demand:.6f}",
+        "--fringe-factor",
+        "1000",
+        "--min-distance",
+        str(recipe.length),
+        "--validate",
+        "--prefix",
+        "veh",
+    ]
 
 
 def _check_limits(**values: float) -> None:

@@ -431,41 +431,7 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
                 "backend='libsumo' or 'traci' to run several at once"
             )
         sc = self.scenario
-        changed: list[str] = []
-        # The step's requests, run in order and then the lanes read: one round trip
-        # to the SUMO worker per decision step.
-        ops: list[tuple[Any, ...]] = []
-        if not self.keep_programs:
-            chosen = {}
-            for tl in self.agents:  # every action is checked before any is applied
-                if tl not in actions:
-                    raise ProblemError(f"no action given for signal {tl!r}")
-                action = int(actions[tl])
-                n = self.signals[tl].n_actions
-                if not 0 <= action < n:
-                    raise ProblemError(
-                        f"action {action} of signal {tl!r} is not in 0..{n - 1}"
-                    )
-                chosen[tl] = action
-            yellows = []
-            for tl, action in chosen.items():
-                current = self._phase[tl]
-                n = self.signals[tl].n_actions
-                if (
-                    self.max_green is not None
-                    and action == current
-                    and n > 1
-                    and self._held[tl] + sc.step_length > self.max_green
-                ):
-                    action = (current + 1) % n
-                if action != current:
-                    yellows.append((tl, self.signals[tl].yellow(current, action)))
-                    self._phase[tl] = action
-                    self._held[tl] = 0.0
-                    changed.append(tl)
-                self._held[tl] += sc.step_length
-            if yellows:
-                ops.append(sumo.states_op(yellows))
+        ops, changed = self._signal_ops(actions)
         end = self._time + sc.step_length
         if changed:
             ops.append(
@@ -496,6 +462,56 @@ class TrafficSignalEnv(ParallelEnv):  # type: ignore[misc]
             }
             self.agents = []
         return obs, rew, terminations, truncations, infos
+
+    def _signal_ops(
+        self, actions: dict[str, int]
+    ) -> tuple[list[tuple[Any, ...]], list[str]]:
+        """The step's first requests (the yellows) and the signals whose green changes.
+
+        The step's requests run in order and then the lanes are read: one round trip
+        to the SUMO worker per decision step. Every action is checked before any is
+        applied.
+        """
+        ops: list[tuple[Any, ...]] = []
+        changed: list[str] = []
+        if self.keep_programs:
+            return ops, changed
+        step = self.scenario.step_length
+        yellows = []
+        for tl, action in self._checked(actions).items():
+            current = self._phase[tl]
+            n = self.signals[tl].n_actions
+            if (
+                self.max_green is not None
+                and action == current
+                and n > 1
+                and self._held[tl] + step > self.max_green
+            ):
+                action = (current + 1) % n
+            if action != current:
+                yellows.append((tl, self.signals[tl].yellow(current, action)))
+                self._phase[tl] = action
+                self._held[tl] = 0.0
+                changed.append(tl)
+            self._held[tl] += step
+        if yellows:
+            ops.append(sumo.states_op(yellows))
+        return ops, changed
+
+    def _checked(self, actions: dict[str, int]) -> dict[str, int]:
+        """Each agent's action, refused unless every agent has one in its range."""
+        chosen = {}
+        for tl in self.agents:
+            if tl not in actions:
+                raise ProblemError(f"no action given for signal {tl!r}")
+            action = int(actions[tl])
+            n = self.signals[tl].n_actions
+            if not 0 <= action < n:
+                raise ProblemError(
+                    f"action {action} of signal {tl!r} is not in 0..{n - 1}"
+                )
+            chosen[tl] = action
+        return chosen
 
     def _finish(self) -> dict[str, float]:
         """End the simulation (writing unfinished trips) and read the metrics."""
