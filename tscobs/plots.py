@@ -250,54 +250,17 @@ def plot_pareto(
     stages = list(dict.fromkeys(r.get("stage") for r in rows))
     fig, ax = plt.subplots(figsize=(5.0, 3.6))
     for i, stage in enumerate(stages):
-        mine = [r for r in rows if r.get("stage") == stage]
-        colour = f"C{i % 10}"
-        named = "mask" if stage is None else f"{stage}, {mine[0]['episodes']} episodes"
-        ax.scatter(
-            [r["cost"] for r in mine],
-            [r["value"] for r in mine],
-            s=14,
-            color="0.6" if len(stages) == 1 else colour,
-            alpha=1.0 if len(stages) == 1 else 0.5,
-            label=named,
+        _pareto_stage(
+            ax,
+            [r for r in rows if r.get("stage") == stage],
+            (i, len(stages)),
+            stage,
+            named_front=stage == stages[-1],
         )
-        front = [r for r in mine if r["front"]]
-        ax.plot(
-            [r["cost"] for r in front],
-            [r["value"] for r in front],
-            "o-",
-            ms=5,
-            color=colour,
-            label="Pareto front" if len(stages) == 1 else None,
-        )
-        if stage != stages[-1]:
-            continue
-        for r in front:
-            ax.annotate(
-                r["mask"],
-                (r["cost"], r["value"]),
-                fontsize=7,
-                textcoords="offset points",
-                xytext=(4, 4),
-            )
     for mask, label in (marked or {}).items():
         hit = [r for r in rows if r["mask"] == mask]
         if hit:
-            ax.scatter(
-                [hit[-1]["cost"]],
-                [hit[-1]["value"]],
-                s=120,
-                facecolors="none",
-                edgecolors="C3",
-            )
-            ax.annotate(
-                label,
-                (hit[-1]["cost"], hit[-1]["value"]),
-                fontsize=7,
-                color="C3",
-                textcoords="offset points",
-                xytext=(4, -10),
-            )
+            _circle(ax, hit[-1], label)
     ax.set_xlabel("sensor cost", fontsize=8)
     ax.set_ylabel(ylabel, fontsize=8)
     ax.tick_params(labelsize=7)
@@ -305,6 +268,60 @@ def plot_pareto(
     if title:
         ax.set_title(title, fontsize=9)
     return _save(plt, fig, target)
+
+
+def _pareto_stage(
+    ax: Any,
+    mine: Sequence[Mapping[str, Any]],
+    place: tuple[int, int],
+    stage: Any,
+    *,
+    named_front: bool,
+) -> None:
+    """One stage's masks and its front (``place``: its index and the stages' count)."""
+    i, n_stages = place
+    colour = f"C{i % 10}"
+    named = "mask" if stage is None else f"{stage}, {mine[0]['episodes']} episodes"
+    ax.scatter(
+        [r["cost"] for r in mine],
+        [r["value"] for r in mine],
+        s=14,
+        color="0.6" if n_stages == 1 else colour,
+        alpha=1.0 if n_stages == 1 else 0.5,
+        label=named,
+    )
+    front = [r for r in mine if r["front"]]
+    ax.plot(
+        [r["cost"] for r in front],
+        [r["value"] for r in front],
+        "o-",
+        ms=5,
+        color=colour,
+        label="Pareto front" if n_stages == 1 else None,
+    )
+    if not named_front:
+        return
+    for r in front:
+        ax.annotate(
+            r["mask"],
+            (r["cost"], r["value"]),
+            fontsize=7,
+            textcoords="offset points",
+            xytext=(4, 4),
+        )
+
+
+def _circle(ax: Any, row: Mapping[str, Any], label: str) -> None:
+    """Circle one mask's point and label it."""
+    ax.scatter([row["cost"]], [row["value"]], s=120, facecolors="none", edgecolors="C3")
+    ax.annotate(
+        label,
+        (row["cost"], row["value"]),
+        fontsize=7,
+        color="C3",
+        textcoords="offset points",
+        xytext=(4, -10),
+    )
 
 
 def plot_robustness(
