@@ -244,23 +244,46 @@ def rank(
                 "made with cut=False"
             )
         ev.budget.check(test)
-        space = ev.problem.space
-        missing = sorted({g for e in entries for g in e.groups} - set(space.groups))
-        if missing:
-            raise ProblemError(
-                f"problem {ev.problem.name} has no feature group {missing[0]!r}; the "
-                f"catalogue needs groups {'+'.join(GROUPS)}"
-            )
-        keys: dict[Mask, list[str]] = {}
-        for entry in entries:
-            keys.setdefault(space.mask(entry.spec), []).append(entry.key)
+        keys = _masks_of(ev.problem, entries)
         evaluations = ev.evaluate_many(list(keys))
-    tail, seed = ev.budget.tail, ev.budget.seed
     order = sorted(keys, key=lambda m: -evaluations[m].tail_mean)
-    best = evaluations[order[0]]
+    rows = _rows(
+        [(keys[m], evaluations[m]) for m in order],
+        ev.budget,
+        test,
+        confidence,
+        costs,
+    )
+    return Ranking(tuple(rows), evaluations, test, confidence)
+
+
+def _masks_of(problem: Problem, entries: Sequence[Entry]) -> dict[Mask, list[str]]:
+    """Each distinct mask of the entries, with the keys of the entries that have it."""
+    space = problem.space
+    missing = sorted({g for e in entries for g in e.groups} - set(space.groups))
+    if missing:
+        raise ProblemError(
+            f"problem {problem.name} has no feature group {missing[0]!r}; the "
+            f"catalogue needs groups {'+'.join(GROUPS)}"
+        )
+    keys: dict[Mask, list[str]] = {}
+    for entry in entries:
+        keys.setdefault(space.mask(entry.spec), []).append(entry.key)
+    return keys
+
+
+def _rows(
+    ranked: Sequence[tuple[list[str], Any]],
+    budget: Any,
+    test: str,
+    confidence: float,
+    costs: SensorCosts | None,
+) -> list[RankRow]:
+    """The rows, best first: intervals, and each mask tested against the best."""
+    tail, seed = budget.tail, budget.seed
+    best = ranked[0][1]
     rows = []
-    for i, m in enumerate(order):
-        one = evaluations[m]
+    for i, (keys, one) in enumerate(ranked):
         low, high = stats.tail_mean_ci(
             one.policy_means, tail, confidence=confidence, seed=seed
         )
@@ -278,6 +301,7 @@ def rank(
                 ).p_value
             )
         )
+        m = one.mask
         cost = float(costs.cost(m)) if costs is not None else None
-        rows.append(RankRow(tuple(keys[m]), m, one.tail_mean, low, high, p, cost))
-    return Ranking(tuple(rows), evaluations, test, confidence)
+        rows.append(RankRow(tuple(keys), m, one.tail_mean, low, high, p, cost))
+    return rows
