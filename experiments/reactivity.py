@@ -128,7 +128,7 @@ def persistence(name: str, family: str) -> dict[str, list[float]]:
 
 def tails(name: str, family: str, policies: int) -> dict[str, float]:
     """Each mask's tail mean, replayed from the committed store."""
-    from tscobs.evaluation import evaluate_many
+    from tscobs.engine.evaluation import evaluate_many
     from tscobs.store import Store
 
     problem = make_problem(name, _options(name, family))

@@ -30,9 +30,9 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs import stats
-from tscobs.evaluation import compare
+from tscobs.engine.evaluation import compare
 from tscobs.problems.registry import make_problem
-from tscobs.tails import tail_size
+from tscobs.stats.tails import tail_size
 
 OPTIONS = {
     "groups": "phase+approach+wait+queue+speed",

@@ -20,10 +20,11 @@ from scipy import optimize, special
 from scipy import stats as sps
 
 import tscobs
-from tscobs import power, stats
+from tscobs import stats
 from tscobs.features import FeatureSpace, Mask
 from tscobs.problems.base import Rollouts
 from tscobs.seeding import splitmix64
+from tscobs.stats import power
 from tscobs.testing import planted_problem
 
 REPEATS = 4000
@@ -254,8 +255,8 @@ def test_a_climb_on_a_null_problem_moves_at_most_alpha():
     assert moved <= NULL_BOUND, (moved, NULL_CLIMBS)
 
 
-# The power test: a planted effect that tscobs.power says the fixed 500-policy paired
-# test finds with probability POWER. Out of POWER_CLIMBS seeded climbs the fixed
+# The power test: a planted effect that tscobs.stats.power says the fixed 500-policy
+# paired test finds with probability POWER. Out of POWER_CLIMBS seeded climbs the fixed
 # design must find it a number of times inside the two-sided 0.99 interval of
 # Binomial(POWER_CLIMBS, POWER), and the race at least the 0.01 quantile of
 # Binomial(POWER_CLIMBS, POWER - 0.1): racing may cost up to 10 points of power

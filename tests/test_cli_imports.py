@@ -8,9 +8,11 @@ import sys
 
 import click
 
-from tscobs import executors, search, sequential, stats
+from tscobs import executors, stats
 from tscobs.cli import cli, common
 from tscobs.cli import train as train_cli
+from tscobs.engine import search
+from tscobs.stats import sequential
 from tscobs.train import summary
 
 HEAVY = ("pandas", "scipy", "numpy", "torch", "gymnasium")

@@ -15,13 +15,13 @@ import pytest
 
 import tscobs
 from tscobs import seeding
-from tscobs.budget import Budget
+from tscobs.engine.budget import Budget
+from tscobs.engine.evaluation import compare, evaluate
+from tscobs.engine.evaluator import Evaluator
+from tscobs.engine.search import hill_climb
 from tscobs.errors import SettingsError
-from tscobs.evaluation import compare, evaluate
-from tscobs.evaluator import Evaluator
 from tscobs.features import FeatureSpace, Mask
 from tscobs.problems.base import Rollouts
-from tscobs.search import hill_climb
 from tscobs.store import Store
 
 STEPS = 40

@@ -20,10 +20,10 @@ def gridworld():
 
 
 def test_the_module_and_the_function_have_different_names():
-    # The module is tscobs.evaluation; tscobs.evaluate is its function, whichever is
-    # imported first (a fresh interpreter, so that nothing is loaded yet).
+    # The module is tscobs.engine.evaluation; tscobs.evaluate is its function,
+    # whichever is imported first (a fresh interpreter, so that nothing is loaded yet).
     code = (
-        "import tscobs.evaluation as ev; import tscobs; "
+        "import tscobs.engine.evaluation as ev; import tscobs; "
         "assert callable(ev.compare) and callable(ev.evaluate); "
         "assert tscobs.evaluate is ev.evaluate and tscobs.compare is ev.compare; "
         "print('ok')"
@@ -219,7 +219,7 @@ def test_fig3_x_plus_y_beats_every_other_mask(gridworld, seed):
 
 
 def test_evaluate_many_gives_what_evaluate_gives_mask_by_mask(gridworld, tmp_path):
-    from tscobs.evaluation import evaluate_many
+    from tscobs.engine.evaluation import evaluate_many
 
     db = tmp_path / "s.sqlite"
     both = evaluate_many(

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 import tscobs
-from tscobs.budget import Budget
+from tscobs.engine.budget import Budget
+from tscobs.engine.evaluation import compare, evaluate
+from tscobs.engine.evaluator import Evaluator
+from tscobs.engine.search import hill_climb
 from tscobs.errors import TscobsError
-from tscobs.evaluation import compare, evaluate
-from tscobs.evaluator import Evaluator
-from tscobs.search import hill_climb
 from tscobs.store import Store
 
 

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 import tscobs
-from tscobs import power, stats
+from tscobs import stats
 from tscobs.cli import main
 from tscobs.executors import NotStoredError
+from tscobs.stats import power
 
 
 def test_predicted_power_matches_simulated_power():

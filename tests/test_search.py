@@ -182,7 +182,7 @@ def test_search_reports_its_plan_steps_and_masks_as_it_goes(landscape):
 
 
 def test_a_sequential_design_needs_a_first_look_with_a_tail(landscape):
-    from tscobs.sequential import SequentialDesign
+    from tscobs.stats.sequential import SequentialDesign
 
     with pytest.raises(TscobsError, match="the first look needs 34 policies"):
         tscobs.hill_climb(

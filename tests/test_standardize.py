@@ -8,9 +8,9 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from tscobs.engine.evaluation import evaluate
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.errors import NotStoredError, ProblemError
-from tscobs.evaluation import evaluate
 from tscobs.fingerprint import problem_fingerprint
 from tscobs.problems.base import GymProblem
 from tscobs.problems.registry import make_problem

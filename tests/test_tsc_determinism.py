@@ -154,8 +154,8 @@ def test_every_executor_gives_the_same_traffic_rollouts():
     import numpy as np
 
     from tscobs.executors import make_executor
+    from tscobs.executors.tasks import Task
     from tscobs.problems.traffic import TrafficProblem
-    from tscobs.tasks import Task
 
     problem = TrafficProblem("cologne1", end_time=26400)
     mask = problem.space.mask("all")

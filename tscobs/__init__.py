@@ -25,12 +25,12 @@ from tscobs.errors import TscobsError
 from tscobs.lazy import lazy_names
 
 if TYPE_CHECKING:
-    from tscobs.budget import Budget
-    from tscobs.evaluation import Comparison, Evaluation, compare, evaluate
-    from tscobs.evaluator import Evaluator
+    from tscobs.engine.budget import Budget
+    from tscobs.engine.evaluation import Comparison, Evaluation, compare, evaluate
+    from tscobs.engine.evaluator import Evaluator
+    from tscobs.engine.search import SearchResult, hill_climb
     from tscobs.features import FeatureSpace, Mask
     from tscobs.problems import GymProblem, Problem, make_problem
-    from tscobs.search import SearchResult, hill_climb
 
 __version__ = "0.1.0"
 
@@ -53,19 +53,19 @@ __all__ = [
 ]
 
 _HOMES = {
-    "Budget": "tscobs.budget",
-    "Evaluator": "tscobs.evaluator",
-    "Comparison": "tscobs.evaluation",
-    "Evaluation": "tscobs.evaluation",
-    "compare": "tscobs.evaluation",
-    "evaluate": "tscobs.evaluation",
+    "Budget": "tscobs.engine.budget",
+    "Evaluator": "tscobs.engine.evaluator",
+    "Comparison": "tscobs.engine.evaluation",
+    "Evaluation": "tscobs.engine.evaluation",
+    "compare": "tscobs.engine.evaluation",
+    "evaluate": "tscobs.engine.evaluation",
     "FeatureSpace": "tscobs.features",
     "Mask": "tscobs.features",
     "GymProblem": "tscobs.problems",
     "Problem": "tscobs.problems",
     "make_problem": "tscobs.problems",
-    "SearchResult": "tscobs.search",
-    "hill_climb": "tscobs.search",
+    "SearchResult": "tscobs.engine.search",
+    "hill_climb": "tscobs.engine.search",
 }
 """Each lazily imported public name -> the module it comes from."""
 

@@ -168,7 +168,8 @@ class TaskFailedError(ExecutorError):
     """A task failed on every try.
 
     Args:
-        task: the :class:`~tscobs.tasks.Task` or job (its ``describe()`` names it).
+        task: the :class:`~tscobs.executors.tasks.Task` or job (its ``describe()``
+            names it).
         tries: how often it was tried.
         cause: the last failure.
     """

@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from tscobs.engine.evaluation import Evaluation
 from tscobs.errors import MissingExtraError, OutputError, SettingsError
-from tscobs.evaluation import Evaluation
 from tscobs.outputs import Outputs
 
 __all__ = [
@@ -157,7 +157,7 @@ def plot_curves(
     Returns:
         The path written.
     """
-    from tscobs.intervals import t_interval
+    from tscobs.stats.intervals import t_interval
 
     target = check_plot_path(path)
     if not curves:

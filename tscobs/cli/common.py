@@ -30,7 +30,7 @@ from tscobs.outputs import Outputs, check_writable
 if TYPE_CHECKING:
     import pandas as pd
 
-    from tscobs.evaluation import Evaluation, Progress
+    from tscobs.engine.evaluation import Evaluation, Progress
     from tscobs.problems.base import Problem
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -46,7 +46,7 @@ CORRECTIONS = ("holm", "bonferroni", "none")
 """The multiple-comparison corrections (:data:`tscobs.stats.CORRECTIONS`)."""
 
 STRATEGIES = ("best", "first")
-"""The search's move strategies (:data:`tscobs.search.STRATEGIES`)."""
+"""The search's move strategies (:data:`tscobs.engine.search.STRATEGIES`)."""
 
 
 def not_nan(ctx: click.Context, param: click.Parameter, value: Any) -> Any:

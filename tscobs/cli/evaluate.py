@@ -39,8 +39,8 @@ from tscobs.errors import InvalidMaskError, SettingsError, TscobsError
 if TYPE_CHECKING:
     import pandas as pd
 
-    from tscobs.evaluation import Comparison
-    from tscobs.evaluator import Evaluation
+    from tscobs.engine.evaluation import Comparison
+    from tscobs.engine.evaluator import Evaluation
     from tscobs.features import Mask
     from tscobs.problems.base import Problem
 
@@ -147,7 +147,7 @@ def evaluate_command(
 
     Example: tscobs evaluate gridworld --mask x+y --policies 1000 --rollouts 10 --seed 0
     """
-    from tscobs.evaluation import check_budget, evaluate
+    from tscobs.engine.evaluation import check_budget, evaluate
 
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
@@ -244,7 +244,7 @@ def compare_command(
     The p-value of each row is that of "the first mask's tail is greater than this
     mask's" under --test. Example: tscobs compare gridworld x+y x y none x+y+t
     """
-    from tscobs.evaluation import check_budget
+    from tscobs.engine.evaluation import check_budget
 
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
@@ -309,7 +309,7 @@ def _compare(
     plan: Pilot, masks: list[Mask], test: str, run: dict[str, Any], quiet: bool
 ) -> Comparison:
     """The masks' comparison on the same policies and seeds, with progress."""
-    from tscobs.evaluation import compare
+    from tscobs.engine.evaluation import compare
 
     total = len(set(masks)) * plan.n_policies * plan.n_rollouts
     with (
@@ -425,8 +425,8 @@ def power_command(
     configs/resco_ingolstadt7_softmax50.yaml --db runs/ingolstadt7_softmax50.sqlite
     --executor stored
     """
-    from tscobs.evaluation import check_budget
-    from tscobs.power import measure
+    from tscobs.engine.evaluation import check_budget
+    from tscobs.stats.power import measure
 
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
@@ -472,7 +472,7 @@ def _pilot_means(
     plan: Pilot, masks: list[Mask], run: dict[str, Any], quiet: bool
 ) -> tuple[Evaluation, Evaluation]:
     """The two masks' evaluations on the same policies (every policy's return)."""
-    from tscobs.evaluation import evaluate_many
+    from tscobs.engine.evaluation import evaluate_many
 
     total = len(set(masks)) * plan.n_policies * plan.n_rollouts
     with (
@@ -502,7 +502,7 @@ def _power_row(
     level: tuple[float, float],
 ) -> dict[str, Any]:
     """One effect's row: the power now and the policies needed, at (alpha, power)."""
-    from tscobs.power import paired_power, policies_needed
+    from tscobs.stats.power import paired_power, policies_needed
 
     alpha, target = level
     try:

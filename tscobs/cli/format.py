@@ -18,10 +18,10 @@ import click
 if TYPE_CHECKING:
     import pandas as pd
 
-    from tscobs.evaluation import Evaluation
+    from tscobs.engine.evaluation import Evaluation
+    from tscobs.engine.search import SearchResult, Step
     from tscobs.features import Mask
     from tscobs.problems.base import Problem
-    from tscobs.search import SearchResult, Step
 
 
 def fmt_number(value: float | None, digits: int = 3) -> str:

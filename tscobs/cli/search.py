@@ -56,8 +56,8 @@ from tscobs.errors import SettingsError, UnknownNameError
 from tscobs.outputs import Outputs
 
 if TYPE_CHECKING:
+    from tscobs.engine.search import Step
     from tscobs.features import Mask
-    from tscobs.search import Step
 
 
 @click.command("search")
@@ -219,8 +219,8 @@ def search_command(
 
         given = given_on_command_line(ctx)
         return prior_search(PriorSearch.from_params(ctx.params, given))
-    from tscobs.evaluation import check_budget
-    from tscobs.search import hill_climb
+    from tscobs.engine.evaluation import check_budget
+    from tscobs.engine.search import hill_climb
 
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
@@ -243,8 +243,8 @@ def search_command(
         {"--csv": csv_path, "--paths-csv": paths_csv}, {"--costs": costs_path}
     )
     check_budget(n_policies, n_rollouts, tail, seed, test)
-    from tscobs.search import check_design
-    from tscobs.sequential import SequentialDesign
+    from tscobs.engine.search import check_design
+    from tscobs.stats.sequential import SequentialDesign
 
     if objective == "cheapest" and design == "sequential":
         # "Not significantly worse" needs every mask at the full budget: a mask that
@@ -414,8 +414,8 @@ def literature_command(
     each row is that of "the best space's tail is greater than this one's".
     Example: tscobs literature ingolstadt7 --policies 100 -o end_time=58200
     """
+    from tscobs.engine.evaluation import check_budget
     from tscobs.envs.tsc.network import maps
-    from tscobs.evaluation import check_budget
     from tscobs.problems.traffic import TrafficProblem
     from tscobs.studies.literature import CATALOGUE, GROUPS, rank
 

@@ -175,7 +175,7 @@ def validate_command(
     cutting keeps the tails exact, but not the mean-return scorers, which are then
     left out.
     """
-    from tscobs.evaluation import check_budget
+    from tscobs.engine.evaluation import check_budget
     from tscobs.problems.base import can_cut
     from tscobs.problems.registry import make_problem
     from tscobs.validity import HIGHER_IS_BETTER, Family, run_study, trainable

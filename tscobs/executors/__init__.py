@@ -1,7 +1,8 @@
 """Where jobs run: here, in local worker processes, on Ray, or on any Executor.
 
-One job runner for the whole package: rollout batches (:class:`~tscobs.tasks.Task`),
-training runs and halving rungs (any picklable job with ``run(problem, report)``, see
+One job runner for the whole package: rollout batches (a
+:class:`~tscobs.executors.tasks.Task`, which the engine makes), training runs and
+halving rungs (any picklable job with ``run(problem, report)``, see
 :mod:`tscobs.executors.base`) run on the same runners, with the same retries and the
 same stopping guarantees.
 

@@ -1,12 +1,12 @@
 """What every runner shares: jobs, the retry loop, and the runners that start nothing.
 
-A runner runs *jobs* of one problem. A job is either a :class:`~tscobs.tasks.Task` (a
-batch of rollouts: the problem's ``rollout`` runs it) or any picklable object with
-``run(problem, report)`` and ``describe()`` (a training run to its episode, a rung of
-successive halving, ...). ``report(item)`` sends a progress item back to the caller:
-at once where the runner can (here, and from local worker processes), not at all
-where it cannot (Ray, other executors), so a job returns in its result whatever the
-caller must count.
+A runner runs *jobs* of one problem. A job is either a
+:class:`~tscobs.executors.tasks.Task` (a batch of rollouts: the problem's ``rollout``
+runs it) or any picklable object with ``run(problem, report)`` and ``describe()`` (a
+training run to its episode, a rung of successive halving, ...). ``report(item)``
+sends a progress item back to the caller: at once where the runner can (here, and
+from local worker processes), not at all where it cannot (Ray, other executors), so a
+job returns in its result whatever the caller must count.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 from tscobs.errors import NotStoredError, TaskFailedError, TscobsError
-from tscobs.tasks import Task
+from tscobs.executors.tasks import Task
 
 if TYPE_CHECKING:
     from tscobs.problems.base import Problem

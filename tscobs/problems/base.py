@@ -91,7 +91,7 @@ class CuttableProblem(Problem, Protocol):
     ``rollout(..., cut_below=VALUE)`` may stop a policy's episodes once its mean return
     is sure to end below ``VALUE``, return those upper bounds, and mark the policy's
     rows with a ``cut`` metric of 1 (0 on the others). The Evaluator uses this to skip
-    episodes that cannot change a tail (:mod:`tscobs.evaluator`); :func:`can_cut`
+    episodes that cannot change a tail (:mod:`tscobs.engine.evaluator`); :func:`can_cut`
     says whether a problem allows it.
     """
 

@@ -1,6 +1,6 @@
 """One self-contained HTML page per recorded search (``tscobs report``).
 
-:func:`~tscobs.search.hill_climb` records each finished search in its store's
+:func:`~tscobs.engine.search.hill_climb` records each finished search in its store's
 ``searches`` table. :func:`build_report` picks one (the last by default), rebuilds its
 problem from the store's record and replays it from the store alone
 (:mod:`tscobs.report.records`), then writes the settings, each climb's path with its
@@ -21,6 +21,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from tscobs.engine.search import SearchResult
 from tscobs.errors import (
     NotStoredError,
     RunError,
@@ -37,7 +38,6 @@ from tscobs.report.records import (
     recorded_searches,
     replay,
 )
-from tscobs.search import SearchResult
 from tscobs.store import Store, problem_fingerprint
 
 __all__ = ["RecordedSearch", "build_report", "recorded_searches", "replay"]
@@ -159,8 +159,8 @@ def _chosen(result: SearchResult, figures: bool) -> str:
 
 
 def _costs(problem: Problem, result: SearchResult, store: Any, costs: Any) -> str:
-    from tscobs.budget import Budget
-    from tscobs.evaluator import Evaluator
+    from tscobs.engine.budget import Budget
+    from tscobs.engine.evaluator import Evaluator
     from tscobs.problems.traffic import TrafficProblem
     from tscobs.studies.costs import cheapest_adequate, default_costs
 

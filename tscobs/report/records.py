@@ -1,6 +1,6 @@
 """The searches a store records, the problems they ran on, and their replays.
 
-:func:`~tscobs.search.hill_climb` records each finished search in its store's
+:func:`~tscobs.engine.search.hill_climb` records each finished search in its store's
 ``searches`` table, and the store records with each experiment how to make its problem
 again (its *recipe*: the registry name and options, :func:`tscobs.problems.registry
 .recipe`). :func:`rebuild` makes the problem from the recipe; for a store of an
@@ -15,9 +15,9 @@ from __future__ import annotations
 import os
 from typing import Any
 
+from tscobs.engine.search import SearchResult
 from tscobs.errors import SettingsError, StoreError, TscobsError
 from tscobs.problems.base import Problem
-from tscobs.search import SearchResult
 from tscobs.store import RecordedSearch, Store, problem_fingerprint
 
 __all__ = ["RecordedSearch", "pick", "rebuild", "recorded_searches", "replay"]
@@ -167,8 +167,8 @@ def replay(
     Raises:
         NotStoredError: the store lacks a rollout the search needs.
     """
-    from tscobs.search import hill_climb
-    from tscobs.sequential import SequentialDesign
+    from tscobs.engine.search import hill_climb
+    from tscobs.stats.sequential import SequentialDesign
 
     s = record.settings
     design = str(s.get("design", "fixed"))

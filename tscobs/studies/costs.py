@@ -253,8 +253,8 @@ def cheapest_adequate(
     """The cheapest evaluated mask whose tail is not significantly worse than the best.
 
     Args:
-        evaluations: mask -> its :class:`~tscobs.evaluation.Evaluation` (policy means
-            and tail fraction are read from it).
+        evaluations: mask -> its :class:`~tscobs.engine.evaluation.Evaluation`
+            (policy means and tail fraction are read from it).
         costs: the sensor costs.
         test: one of :data:`tscobs.stats.TESTS` (default ``paired``).
         alpha: significance level.

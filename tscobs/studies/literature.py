@@ -22,10 +22,10 @@ from typing import TYPE_CHECKING, Any
 import pandas as pd
 
 from tscobs import stats
-from tscobs.budget import Budget
+from tscobs.engine.budget import Budget
+from tscobs.engine.evaluation import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError, SettingsError
-from tscobs.evaluation import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.features import Mask
 from tscobs.problems.base import Problem
 
@@ -200,7 +200,7 @@ def rank(
     Args:
         problem: a traffic problem whose groups include every entry's groups
             (e.g. ``make_problem("ingolstadt7", {"groups": "+".join(GROUPS)})``),
-            or an :class:`~tscobs.evaluator.Evaluator` of one (then give none of
+            or an :class:`~tscobs.engine.evaluator.Evaluator` of one (then give none of
             the budget's numbers, ``progress``, ``executor`` or ``store``).
         entries: the observation spaces to rank.
         n_policies: random policies per mask (default 500).

@@ -25,7 +25,7 @@ import numpy as np
 from tscobs.direction import Direction
 from tscobs.errors import SettingsError
 from tscobs.features import Mask
-from tscobs.intervals import t_interval
+from tscobs.stats.intervals import t_interval
 
 __all__ = ["cheapest_adequate", "last_front", "pareto_front", "pareto_stages"]
 

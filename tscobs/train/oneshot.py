@@ -419,7 +419,7 @@ def evaluate_candidates(
         if on_phase is not None:
             on_phase("evaluate")
         from tscobs.executors import running
-        from tscobs.tasks import Task
+        from tscobs.executors.tasks import Task
 
         seed = shared.run_seed
         tasks = [Task(m, (0,), tuple(range(eval_episodes)), seed) for m in todo]

@@ -158,7 +158,7 @@ class RobustnessRow:
 
     def interval(self) -> tuple[float, float, float, str]:
         """(mean, low, high, over): the 95 % t interval, over seeds or episodes."""
-        from tscobs.intervals import t_interval
+        from tscobs.stats.intervals import t_interval
 
         v = np.asarray(self.values, dtype=np.float64)
         if v.shape[0] >= 2:

@@ -27,7 +27,7 @@ from typing import Any
 import pandas as pd
 
 from tscobs.direction import HIGHER_IS_BETTER
-from tscobs.intervals import t_interval
+from tscobs.stats.intervals import t_interval
 
 __all__ = ["BETTER", "HIGHER_IS_BETTER", "METRICS", "curve_summary", "run_summary"]
 

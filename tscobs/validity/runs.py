@@ -248,7 +248,7 @@ class Truth:
 
     def interval(self, confidence: float = 0.95) -> tuple[float, float]:
         """Student-t interval of the mean over seeds (NaN with one seed)."""
-        from tscobs.intervals import t_interval
+        from tscobs.stats.intervals import t_interval
 
         _, low, high = t_interval(self.values.reshape(-1, 1), confidence)
         return float(low[0]), float(high[0])

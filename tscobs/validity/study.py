@@ -322,7 +322,7 @@ def prepare_study(
     reads the study's runs; the finalists' halving of a one-training scorer replays
     them, so it waits for the judgment. Returns scorer -> episodes spent.
     """
-    from tscobs.evaluation import evaluate_many
+    from tscobs.engine.evaluation import evaluate_many
 
     scored = list(dict.fromkeys([*masks, *_untrainable_neighbours(problem, masks)]))
     spent: dict[str, int] = {}
@@ -431,8 +431,8 @@ def run_study(
         batch_size: policies per rollout task (does not change the numbers; a
             smaller one loses less to a stop).
     """
-    from tscobs.evaluation import evaluate_many
-    from tscobs.search import hill_climb
+    from tscobs.engine.evaluation import evaluate_many
+    from tscobs.engine.search import hill_climb
 
     if metric not in HIGHER_IS_BETTER:
         raise UnknownNameError(
@@ -454,7 +454,7 @@ def run_study(
     if train and (executor == "stored" or isinstance(executor, StoredOnly)):
         # A replay that would fail for a missing rollout fails before hours of
         # training, not after (the same reads again below cost nothing).
-        from tscobs.evaluation import evaluate_many as replay
+        from tscobs.engine.evaluation import evaluate_many as replay
 
         for family in families:
             replay(

@@ -272,7 +272,7 @@ def test_every_executor_gives_the_same_failures(grid):
     # The problem (and its failure model) is pickled into worker processes; each
     # draws the failures of an episode from its seed alone.
     from tscobs.executors import make_executor
-    from tscobs.tasks import Task
+    from tscobs.executors.tasks import Task
 
     problem = make_problem(
         str(grid.net.parent),

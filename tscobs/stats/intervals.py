@@ -10,7 +10,7 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs.errors import StatsError
-from tscobs.tails import tail_means, tail_size
+from tscobs.stats.tails import tail_means, tail_size
 
 __all__ = ["t_interval", "tail_mean_ci"]
 

@@ -22,7 +22,9 @@ import math
 import numpy as np
 from scipy import stats as sps
 
-from tscobs.stats import MIN_PAIRED_TAIL, StatsError, tail_influence, tail_size
+from tscobs.errors import StatsError
+from tscobs.stats.comparisons import MIN_PAIRED_TAIL
+from tscobs.stats.tails import tail_influence, tail_size
 
 __all__ = [
     "PilotSpread",

@@ -1,12 +1,12 @@
 """Evaluate masks: roll out random policies, keep the right tail of their means.
 
 :func:`evaluate`, :func:`evaluate_many` and :func:`compare` are the one-call forms of
-an :class:`~tscobs.evaluator.Evaluator`: give them a problem and the budget's numbers
-(as before), or an Evaluator that already holds them (and its runner, store and
-cache). Because every task's numbers depend only on its (mask, policy indices, rollout
-indices, seed), the result is the same however the work is cut. :func:`compare`
-evaluates several masks on the same policies and seeds and tests each against the
-first.
+an :class:`~tscobs.engine.evaluator.Evaluator`: give them a problem and the budget's
+numbers (as before), or an Evaluator that already holds them (and its runner, store
+and cache). Because every task's numbers depend only on its (mask, policy indices,
+rollout indices, seed), the result is the same however the work is cut.
+:func:`compare` evaluates several masks on the same policies and seeds and tests each
+against the first.
 """
 
 from __future__ import annotations
@@ -19,18 +19,18 @@ from typing import Any
 import pandas as pd
 
 from tscobs import stats
-from tscobs.budget import (
+from tscobs.engine.budget import (
     BYTES_PER_ROLLOUT,
     DEFAULT_BATCH,
     Budget,
     check_budget,
     tasks,
 )
+from tscobs.engine.evaluator import Evaluation, Evaluator, Progress, opened_store
 from tscobs.errors import InvalidMaskError, SettingsError
-from tscobs.evaluator import Evaluation, Evaluator, Progress, opened_store
+from tscobs.executors.tasks import Task
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
-from tscobs.tasks import Task
 
 __all__ = [
     "BYTES_PER_ROLLOUT",
@@ -150,7 +150,7 @@ def evaluate(
 
     Args:
         problem: the problem (feature space, env, policy family), or an
-            :class:`~tscobs.evaluator.Evaluator` holding the budget, runner and
+            :class:`~tscobs.engine.evaluator.Evaluator` holding the budget, runner and
             store (then give none of the arguments below).
         mask: the mask, as a :class:`Mask` or anything ``problem.space.mask`` parses.
         n_policies: random policies, indices ``0 .. n_policies - 1`` (default 1000).
@@ -166,7 +166,7 @@ def evaluate(
         store: a :class:`tscobs.store.Store` (or a path to one): stored rollouts are
             reused, new ones saved task by task.
         cut: cut hopeless episodes (default: where the problem allows it; see
-            :mod:`tscobs.evaluator`).
+            :mod:`tscobs.engine.evaluator`).
 
     Returns:
         The :class:`Evaluation` of the mask.

@@ -31,12 +31,12 @@ from typing import Any
 import numpy as np
 
 from tscobs import stats
-from tscobs.budget import Budget, check_budget, tasks
+from tscobs.engine.budget import Budget, check_budget, tasks
 from tscobs.errors import SettingsError
+from tscobs.executors.tasks import Task
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem, can_cut
-from tscobs.tails import tail_size
-from tscobs.tasks import Task
+from tscobs.stats.tails import tail_size
 
 __all__ = ["Evaluation", "Evaluator", "Progress"]
 
@@ -188,7 +188,7 @@ class Evaluator:
     Args:
         problem: the problem (feature space, env, policy family).
         budget: policies, rollouts, seed, tail and task size (default
-            :class:`~tscobs.budget.Budget`'s).
+            :class:`~tscobs.engine.budget.Budget`'s).
         executor: where tasks run: ``None``/``"serial"`` (here), ``"process"``,
             ``"ray"``, ``"stored"``, a :class:`concurrent.futures.Executor`, or a
             runner from :func:`tscobs.executors.make_executor`.

@@ -33,8 +33,8 @@ Alternatives follow SciPy: ``greater`` (the default) tests whether the first sam
 tail is greater than the second's. :func:`adjust` corrects the p-values of the
 comparisons one search step makes (Holm's step-down by default).
 
-The tail primitives live in :mod:`tscobs.tails` and the intervals in
-:mod:`tscobs.intervals`; both are re-exported here.
+The tail primitives live in :mod:`tscobs.stats.tails` and the intervals in
+:mod:`tscobs.stats.intervals`; both are re-exported here.
 """
 
 from __future__ import annotations
@@ -48,8 +48,14 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs.errors import StatsError, UnknownNameError, unknown
-from tscobs.intervals import t_interval, tail_mean_ci
-from tscobs.tails import right_tail, tail_influence, tail_mean, tail_means, tail_size
+from tscobs.stats.intervals import t_interval, tail_mean_ci
+from tscobs.stats.tails import (
+    right_tail,
+    tail_influence,
+    tail_mean,
+    tail_means,
+    tail_size,
+)
 
 __all__ = [
     "CORRECTIONS",
@@ -92,7 +98,7 @@ PAIRED_TESTS = ("paired", "paired-bootstrap")
 EXACT_UNDER_CUTTING = ("paired", "welch", "mannwhitney")
 """The tests whose result depends on the tails alone (for the paired test: on the
 influence values, q for every policy outside the tail), so that episodes cut below
-the tail (tscobs.evaluator) change nothing. The permutation test and the paired
+the tail (tscobs.engine.evaluator) change nothing. The permutation test and the paired
 bootstrap look at every policy's value and need uncut episodes."""
 
 MIN_PAIRED_TAIL = 5

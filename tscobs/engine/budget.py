@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING
 from tscobs.errors import BudgetError
 
 if TYPE_CHECKING:
+    from tscobs.executors.tasks import Task
     from tscobs.features import Mask
-    from tscobs.tasks import Task
 
 __all__ = [
     "BYTES_PER_ROLLOUT",
@@ -132,7 +132,7 @@ def tasks(
 
     ``n_policies`` is a count (policies 0 .. n-1) or the policy indices themselves.
     """
-    from tscobs.tasks import Task
+    from tscobs.executors.tasks import Task
 
     rollouts = tuple(range(n_rollouts))
     indices = range(n_policies) if isinstance(n_policies, int) else list(n_policies)

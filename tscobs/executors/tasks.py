@@ -15,7 +15,7 @@ class Task:
 
     ``cut_below``: where set, a policy whose mean return is sure to end below it may
     be cut short (only for a problem whose rewards are never positive; see
-    :mod:`tscobs.evaluator`).
+    :mod:`tscobs.engine.evaluator`).
     """
 
     mask: Mask

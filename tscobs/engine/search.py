@@ -22,6 +22,7 @@ from typing import Any, Literal
 import pandas as pd
 
 from tscobs import stats
+from tscobs.engine.evaluation import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.errors import (
     BudgetError,
     InvalidMaskError,
@@ -29,10 +30,9 @@ from tscobs.errors import (
     UnknownNameError,
     unknown,
 )
-from tscobs.evaluation import Evaluation, Evaluator, Progress, evaluator_for
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
-from tscobs.sequential import DESIGNS, SequentialDesign, z_of
+from tscobs.stats.sequential import DESIGNS, SequentialDesign, z_of
 
 __all__ = ["STRATEGIES", "Climb", "SearchResult", "Step", "Trial", "hill_climb"]
 
@@ -264,8 +264,8 @@ def hill_climb(
 
     Args:
         problem: the problem to search, or an
-            :class:`~tscobs.evaluator.Evaluator` holding the budget, runner, store
-            and the evaluations made so far (then give none of ``n_policies`` ..
+            :class:`~tscobs.engine.evaluator.Evaluator` holding the budget, runner,
+            store and the evaluations made so far (then give none of ``n_policies`` ..
             ``tail``, ``batch_size``, ``progress``, ``executor``, ``store``).
         start: a mask (``"all"``, the default, is the full space), a list of masks
             (one climb from each), or ``"every"`` (one climb from every mask).
@@ -285,7 +285,7 @@ def hill_climb(
             untried neighbours (Bonferroni, the only correction that can judge a
             neighbour before the others are tested; ``none`` uses alpha).
         design: ``sequential`` (default): a step races its neighbours in batches
-            and stops each comparison once decided (:mod:`tscobs.sequential`; a
+            and stops each comparison once decided (:mod:`tscobs.stats.sequential`; a
             paired test, strategy best); ``fixed``: every mask gets
             ``n_policies`` (needed for the unpaired tests and strategy first).
         sequential: the sequential design's batch and futility rule.
@@ -297,7 +297,7 @@ def hill_climb(
             rolled out again, so an interrupted search resumes; the finished search
             is recorded there too.
         cut: cut hopeless episodes (default: where the problem allows it and the
-            test is exact under it; :mod:`tscobs.evaluator`).
+            test is exact under it; :mod:`tscobs.engine.evaluator`).
         known: evaluations already made at this budget (same seed, policies and
             rollouts), used instead of evaluating those masks again.
         on_evaluate: called with (climb, step, mask) before a mask is evaluated
@@ -582,7 +582,7 @@ def check_design(
         raise SettingsError(
             "the sequential design races every neighbour at once: use --strategy best"
         )
-    from tscobs.sequential import looks
+    from tscobs.stats.sequential import looks
 
     first = looks(n_policies, race.batch, race.first_look)[0]
     if stats.tail_size(first, tail) < stats.MIN_PAIRED_TAIL:
