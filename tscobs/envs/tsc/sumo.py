@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import contextlib
 import functools
-import importlib
 import importlib.metadata
 import itertools
 import os
@@ -82,9 +81,24 @@ def backend(name: str = "libsumo") -> ModuleType:
         # libsumo prints version warnings (e.g. about pyarrow) on import: keep them
         # off stdout, which carries our tables and JSON.
         with contextlib.redirect_stdout(sys.stderr):
-            return importlib.import_module(name)
+            return _binding(name)
     except ImportError:
         raise SumoNotFoundError(f"SUMO's {name} module is missing: {INSTALL}") from None
+
+
+def _binding(name: str) -> ModuleType:
+    """SUMO's module ``name``: ``traci`` or ``libsumo``.
+
+    Plain imports, which the architecture test reads: an env imports nothing by a
+    computed name.
+    """
+    if name == "traci":
+        import traci  # type: ignore[import-untyped]
+
+        return traci
+    import libsumo  # type: ignore[import-untyped]
+
+    return libsumo
 
 
 @functools.cache
@@ -115,7 +129,7 @@ def _homes() -> list[Path]:
     if env and Path(env).is_dir():
         homes.append(Path(env))
     try:
-        sumo = importlib.import_module("sumo")
+        import sumo  # type: ignore[import-untyped]
     except ImportError:
         sumo = None
     if sumo is not None:
