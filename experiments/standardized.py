@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from tscobs.policies import _scores
+from tscobs.policies import linear_scores
 from tscobs.problems.registry import make_problem
 from tscobs.standardize import half_entropy_temperature, mean_entropy
 
@@ -71,7 +71,9 @@ def measure(name: str) -> dict[str, Any]:
         scores.append(
             np.stack(
                 [
-                    _scores({"W": params["W"][k : k + 1].repeat(len(z), 0)}, "W", z)
+                    linear_scores(
+                        {"W": params["W"][k : k + 1].repeat(len(z), 0)}, "W", z
+                    )
                     for k in range(POLICIES)
                 ]
             )

@@ -31,6 +31,7 @@ __all__ = [
     "Sign",
     "Softmax",
     "family_options",
+    "linear_scores",
     "make_policy",
     "options_of",
 ]
@@ -50,9 +51,9 @@ class PolicyFamily(ABC):
     name: ClassVar[str]
     input_key: ClassVar[str]
     weight_keys: ClassVar[tuple[str, ...]] = ()
-    """The parameters that are ``[x; 1]`` weight arrays read through :func:`_scores`,
-    which :meth:`prepare` may split (none by default: a family's own ``act`` may read
-    its parameters directly)."""
+    """The parameters that are ``[x; 1]`` weight arrays read through
+    :func:`linear_scores`, which :meth:`prepare` may split (none by default: a family's
+    own ``act`` may read its parameters directly)."""
     stochastic: ClassVar[bool] = False
     """Whether :meth:`act` draws random numbers (from the generator it is given)."""
     OPTIONS: ClassVar[dict[str, Any]] = {}
@@ -162,7 +163,7 @@ BIAS = ":bias"
 (:meth:`PolicyFamily.prepare`)."""
 
 
-def _scores(params: Params, key: str, obs: np.ndarray) -> np.ndarray:
+def linear_scores(params: Params, key: str, obs: np.ndarray) -> np.ndarray:
     """Scores ``[s; 1] @ W`` of weights ``params[key]``: (n x (d+1) x m), obs (n x d).
 
     Returns (n x m). Row i depends only on row i of each input, computed the same way
@@ -209,7 +210,7 @@ class Linear(PolicyFamily):
 
     def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return the action with the highest linear score (the first on a tie)."""
-        return np.argmax(_scores(params, "W", obs), axis=1)
+        return np.argmax(linear_scores(params, "W", obs), axis=1)
 
 
 class Sign(PolicyFamily):
@@ -237,7 +238,7 @@ class Sign(PolicyFamily):
 
     def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return ``2 * (f1 > 0) + (f2 > 0)``."""
-        f = _scores(params, "W", obs)
+        f = linear_scores(params, "W", obs)
         return 2 * (f[:, 0] > 0).astype(np.int64) + (f[:, 1] > 0).astype(np.int64)
 
 
@@ -270,9 +271,9 @@ class MLP(PolicyFamily):
 
     def act(self, params: Params, obs: np.ndarray, rng: Any = None) -> np.ndarray:
         """Return the action with the highest output of the network."""
-        hidden = _scores(params, "W1", obs)
+        hidden = linear_scores(params, "W1", obs)
         np.tanh(hidden, out=hidden)
-        return np.argmax(_scores(params, "W2", hidden), axis=1)
+        return np.argmax(linear_scores(params, "W2", hidden), axis=1)
 
 
 class Softmax(Linear):
@@ -313,7 +314,7 @@ class Softmax(Linear):
         """
         if rng is None:
             raise ProblemError("softmax policies need a random generator to act")
-        z = _scores(params, "W", obs) / self.temperature
+        z = linear_scores(params, "W", obs) / self.temperature
         z -= z.max(axis=1, keepdims=True)
         p = np.exp(z)
         p /= p.sum(axis=1, keepdims=True)
