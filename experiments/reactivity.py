@@ -34,7 +34,7 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs.problems.registry import make_problem
-from tscobs.standardize import mean_entropy
+from tscobs.problems.standardize import mean_entropy
 
 TEMPERATURES = {"ingolstadt7": 1.37, "cologne8": 0.850, "grid4x4": 1.47}  # the protocol
 PILOT = 3

@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from tscobs.policies import linear_scores
+from tscobs.problems.policies import linear_scores
 from tscobs.problems.registry import make_problem
-from tscobs.standardize import half_entropy_temperature, mean_entropy
+from tscobs.problems.standardize import half_entropy_temperature, mean_entropy
 
 PILOT_EPISODES = {"gridworld": 20, "paddle": 20, "paddle-hard": 20}
 """Pilot episodes per problem; 3 on every traffic map (1,080 decisions per signal)."""

@@ -84,6 +84,6 @@ def _isolated_runs(tmp_path_factory, monkeypatch):
     store = tmp_path_factory.mktemp("store") / "store.sqlite"
     monkeypatch.setenv("TSCOBS_DB", str(store))
     monkeypatch.setenv("TSCOBS_EXECUTOR", "serial")
-    # and a pilot cache of their own (tscobs.standardize), so each test makes its
-    # pilots afresh
+    # and a pilot cache of their own (tscobs.problems.standardize), so each test makes
+    # its pilots afresh
     monkeypatch.setenv("TSCOBS_CACHE", str(tmp_path_factory.mktemp("cache")))

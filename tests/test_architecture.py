@@ -401,7 +401,9 @@ def test_no_private_name_is_imported_from_another_module():
 
 def test_no_experiment_imports_a_private_name_of_tscobs():
     found = script_imports(sorted((ROOT / "experiments").glob("*.py")))
-    assert any(i.target == "tscobs.policies.linear_scores" for i in found)  # it reads
+    assert any(
+        i.target == "tscobs.problems.policies.linear_scores" for i in found
+    )  # it reads
     wrong = private_imports(found, "tscobs")
     assert not wrong, "experiments import private names:\n" + "\n".join(wrong)
 
@@ -525,14 +527,14 @@ def test_an_experiment_importing_a_private_name_is_caught(tmp_path):
     scripts = plant(
         tmp_path,
         {
-            "experiments/a.py": "from tscobs.policies import _scores, linear_scores\n",
+            "experiments/a.py": "from tscobs.problems.policies import _scores, f\n",
             "experiments/b.py": "import tscobs._private.x\nfrom os import _exit\n",
             "experiments/c.py": "from tscobs import __version__\n",
         },
     )
     found = script_imports(sorted(scripts.glob("*.py")), tmp_path)
     assert private_imports(found, "tscobs") == [
-        "experiments/a.py:1 imports _scores from tscobs.policies",
+        "experiments/a.py:1 imports _scores from tscobs.problems.policies",
         "experiments/b.py:1 imports _private from tscobs._private.x",
     ]
 

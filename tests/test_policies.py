@@ -6,7 +6,7 @@ import pytest
 import tscobs
 from tscobs import seeding
 from tscobs.errors import ProblemError, UnknownNameError
-from tscobs.policies import (
+from tscobs.problems.policies import (
     MLP,
     POLICY_FAMILIES,
     Linear,
@@ -192,7 +192,7 @@ def _stacked_scores(weights, obs):
 def test_actions_are_the_stacked_products_and_do_not_depend_on_the_batch(
     family, n_actions
 ):
-    from tscobs.policies import _scores
+    from tscobs.problems.policies import linear_scores
 
     rng = np.random.default_rng(4)
     n, d = 61, 5
@@ -203,10 +203,10 @@ def test_actions_are_the_stacked_products_and_do_not_depend_on_the_batch(
     # The scores, bit for bit those of the row-wise stacked products, whether the
     # weights are one array or prepared (split into contiguous inputs and bias).
     np.testing.assert_array_equal(
-        _scores(params, key, obs), _stacked_scores(params[key], obs)
+        linear_scores(params, key, obs), _stacked_scores(params[key], obs)
     )
     np.testing.assert_array_equal(
-        _scores(prepared, key, obs), _stacked_scores(params[key], obs)
+        linear_scores(prepared, key, obs), _stacked_scores(params[key], obs)
     )
     assert prepared[key + ":inputs"].flags.c_contiguous
     if isinstance(family, MLP):

@@ -7,8 +7,8 @@ import dataclasses
 import pytest
 
 from tscobs.errors import ProblemError, UnknownNameError
-from tscobs.policies import family_options
 from tscobs.problems.options import TrafficOptions
+from tscobs.problems.policies import family_options
 from tscobs.problems.registry import make_problem, problem_options, spec
 
 

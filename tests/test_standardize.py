@@ -14,7 +14,11 @@ from tscobs.errors import NotStoredError, ProblemError
 from tscobs.fingerprint import problem_fingerprint
 from tscobs.problems.base import GymProblem
 from tscobs.problems.registry import make_problem
-from tscobs.standardize import Standardizer, half_entropy_temperature, mean_entropy
+from tscobs.problems.standardize import (
+    Standardizer,
+    half_entropy_temperature,
+    mean_entropy,
+)
 
 
 class Scaled(gym.ObservationWrapper):

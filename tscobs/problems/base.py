@@ -18,7 +18,7 @@ import numpy as np
 from tscobs import seeding
 from tscobs.errors import ProblemError
 from tscobs.features import FeatureSpace, Mask, MaskLike
-from tscobs.policies import PolicyFamily, make_policy, repeat
+from tscobs.problems.policies import PolicyFamily, make_policy, repeat
 
 if TYPE_CHECKING:
     from tscobs.problems.training import TrainingEnv
@@ -233,7 +233,7 @@ class GymProblem(TrainableProblem):
         env_fn: makes the env (called once here to read its spaces, and kept).
         groups: group name -> flat observation indices. Groups may not overlap;
             indices in no group are always observed.
-        policy: a policy family name (:data:`tscobs.policies.POLICY_FAMILIES`:
+        policy: a policy family name (:data:`tscobs.problems.policies.POLICY_FAMILIES`:
             ``linear``, ``sign``, ``mlp``, ``softmax``) or instance.
         policy_options: options for a family given by name (its ``OPTIONS``), e.g.
             ``{"hidden": 8}`` or ``{"temperature": 2.0}``.
@@ -247,7 +247,7 @@ class GymProblem(TrainableProblem):
             rollouts stored by the old code are not reused.
         standardize: random policies see standardized inputs, by the statistics of
             this many uniform-random pilot episodes (0: raw inputs;
-            :mod:`tscobs.standardize`).
+            :mod:`tscobs.problems.standardize`).
         balance: with ``standardize``, each group's inputs scaled so that every
             group carries the same total input variance.
         describe_env: put the env's spec (id, kwargs, episode limit), class and
@@ -280,7 +280,7 @@ class GymProblem(TrainableProblem):
         balance: bool = False,
         describe_env: bool = True,
     ) -> None:
-        from tscobs.standardize import check_pilot_episodes
+        from tscobs.problems.standardize import check_pilot_episodes
 
         self.standardize = check_pilot_episodes(standardize)
         self.balance = bool(balance)
@@ -365,11 +365,11 @@ class GymProblem(TrainableProblem):
 
     @property
     def standardizer(self) -> Any:
-        """The :class:`~tscobs.standardize.Standardizer` (``None`` when off)."""
+        """The :class:`~tscobs.problems.standardize.Standardizer` (``None``: off)."""
         if not self.standardize:
             return None
         if self._standardizer is None:
-            from tscobs.standardize import make_standardizer
+            from tscobs.problems.standardize import make_standardizer
 
             self._standardizer = make_standardizer(
                 self, self._base_config(), lambda: [self.groups]
@@ -380,9 +380,9 @@ class GymProblem(TrainableProblem):
         """Every observation of ``episodes`` uniform-random episodes (one agent).
 
         Episode e's env seed and actions come from the pilot's own stream
-        (:data:`tscobs.standardize.PILOT`), the same in every process.
+        (:data:`tscobs.problems.standardize.PILOT`), the same in every process.
         """
-        from tscobs.standardize import PILOT
+        from tscobs.problems.standardize import PILOT
 
         env = self.env_fn()
         seen: list[np.ndarray] = []

@@ -3,8 +3,8 @@
 A field is an option: its name, its type and its default are what ``tscobs problems``
 lists and what :func:`tscobs.problems.registry.make_problem` converts a string to.
 ``policy_options`` is not an option of its own: it carries the chosen policy family's
-options (``hidden``, ``temperature``, ...; :func:`tscobs.policies.family_options`),
-which are listed in its place.
+options (``hidden``, ``temperature``, ...;
+:func:`tscobs.problems.policies.family_options`), which are listed in its place.
 
 Every problem takes ``policy``, ``standardize`` (random policies see each input
 standardized by the statistics of that many uniform-random pilot episodes; 0: raw) and

@@ -240,9 +240,9 @@ def problem_options(name: str) -> dict[str, Any]:
 
     The fields of its options class (:mod:`tscobs.problems.options`), with
     ``policy_options`` replaced by every policy family's options
-    (:func:`tscobs.policies.family_options`), right after ``policy``.
+    (:func:`tscobs.problems.policies.family_options`), right after ``policy``.
     """
-    from tscobs.policies import family_options
+    from tscobs.problems.policies import family_options
 
     options: dict[str, Any] = {}
     for key, default in listed(_spec(name).options).items():
@@ -306,7 +306,7 @@ def make_problem(name: str, options: Mapping[str, Any] | None = None) -> Problem
         UnknownNameError: an unknown problem or option (the message lists the valid
             ones).
     """
-    from tscobs.policies import family_options, options_of
+    from tscobs.problems.policies import family_options, options_of
 
     spec = _spec(name)
     defaults = problem_options(name)

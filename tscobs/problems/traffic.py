@@ -25,8 +25,8 @@ from tscobs import seeding
 from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError
 from tscobs.features import FeatureSpace, Mask, MaskLike
-from tscobs.policies import PolicyFamily, make_policy
 from tscobs.problems.base import CuttableProblem, Rollouts, TrainableProblem
+from tscobs.problems.policies import PolicyFamily, make_policy
 from tscobs.problems.training import Step, TrainingEnv
 
 __all__ = ["METRICS", "TrafficProblem", "TrafficTrainingEnv"]
@@ -57,7 +57,7 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
         cell_length: metres per cell of the cell groups.
         standardize: random policies see each input standardized by the statistics
             of this many uniform-random pilot episodes (0: the ``scale`` alone;
-            :mod:`tscobs.standardize`). Trainers are not affected.
+            :mod:`tscobs.problems.standardize`). Trainers are not affected.
         balance: with ``standardize``, each group's inputs scaled so that every
             group carries the same total input variance.
         failures: a sensor failure model
@@ -111,7 +111,7 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
                 f"failures must be a FailureSettings or None, got {failures!r}"
             )
         self.failures: FailureSettings | None = failures
-        from tscobs.standardize import check_pilot_episodes
+        from tscobs.problems.standardize import check_pilot_episodes
 
         self.standardize = check_pilot_episodes(standardize)
         self.balance = bool(balance)
@@ -180,11 +180,11 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
 
     @property
     def standardizer(self) -> Any:
-        """The :class:`~tscobs.standardize.Standardizer` (``None`` when off)."""
+        """The :class:`~tscobs.problems.standardize.Standardizer` (``None``: off)."""
         if not self.standardize:
             return None
         if self._standardizer is None:
-            from tscobs.standardize import make_standardizer
+            from tscobs.problems.standardize import make_standardizer
 
             self._standardizer = make_standardizer(
                 self,
@@ -197,9 +197,9 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
         """Per signal, every observation of ``episodes`` uniform-random episodes.
 
         Episode e's SUMO seed and actions come from the pilot's own stream
-        (:data:`tscobs.standardize.PILOT`), the same in every process.
+        (:data:`tscobs.problems.standardize.PILOT`), the same in every process.
         """
-        from tscobs.standardize import PILOT
+        from tscobs.problems.standardize import PILOT
 
         env = self.env
         agents = list(env.possible_agents)
