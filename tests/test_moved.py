@@ -1,8 +1,9 @@
 """The old module paths (issue 43) still work for one release, and each use warns.
 
-The engine moved to ``tscobs/engine/``, the statistics to ``tscobs/stats/`` and the
-unit of work to ``tscobs/executors/tasks.py``; the old paths forward every name to the
-very object of the new module, with a DeprecationWarning that names the new path at the
+The engine moved to ``tscobs/engine/``, the statistics to ``tscobs/stats/``, the unit
+of work to ``tscobs/executors/tasks.py``, and the policy families and the
+standardization to ``tscobs/problems/``; the old paths forward every name to the very
+object of the new module, with a DeprecationWarning that names the new path at the
 caller's line. Nothing in the project uses them (tests/test_architecture.py).
 """
 
@@ -22,6 +23,8 @@ MOVED = {
     "tscobs.evaluator": "tscobs.engine.evaluator",
     "tscobs.search": "tscobs.engine.search",
     "tscobs.tasks": "tscobs.executors.tasks",
+    "tscobs.policies": "tscobs.problems.policies",
+    "tscobs.standardize": "tscobs.problems.standardize",
     "tscobs.intervals": "tscobs.stats.intervals",
     "tscobs.power": "tscobs.stats.power",
     "tscobs.sequential": "tscobs.stats.sequential",
