@@ -8,6 +8,9 @@ A lazy name may not be the name of one of the package's submodules: the import s
 sets a package's attribute to each submodule it loads, which would replace the name
 (the module ``tscobs.evaluate`` once hid the function; it is
 ``tscobs.engine.evaluation`` now). :func:`lazy_names` refuses such a name.
+
+A module that moved keeps its old path for one release: a module there whose
+``__getattr__`` calls :func:`moved` forwards every name, with a DeprecationWarning.
 """
 
 from __future__ import annotations
