@@ -25,7 +25,7 @@ def test_keywords_and_a_settings_object_give_the_same_settings():
 
 
 def test_an_unknown_option_is_refused_by_name_listing_the_valid_ones():
-    with pytest.raises(UnknownNameError, match="no option 'max_gren'.*max_green"):
+    with pytest.raises(UnknownNameError, match=r"no option 'max_gren'.*max_green"):
         EnvSettings.of(None, {"max_gren": 60})
 
 

@@ -78,9 +78,7 @@ class EnvSettings:
             )
         object.__setattr__(self, "cells", int(self.cells))
         object.__setattr__(self, "cell_length", float(self.cell_length))
-        if self.failures is not None and not isinstance(
-            self.failures, FailureSettings
-        ):
+        if self.failures is not None and not isinstance(self.failures, FailureSettings):
             raise ProblemError(
                 f"failures must be a FailureSettings or None, got {self.failures!r}"
             )
