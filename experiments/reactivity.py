@@ -34,7 +34,7 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs.problems.registry import make_problem
-from tscobs.standardize import mean_entropy
+from tscobs.problems.standardize import mean_entropy
 
 TEMPERATURES = {"ingolstadt7": 1.37, "cologne8": 0.850, "grid4x4": 1.47}  # the protocol
 PILOT = 3
@@ -128,7 +128,7 @@ def persistence(name: str, family: str) -> dict[str, list[float]]:
 
 def tails(name: str, family: str, policies: int) -> dict[str, float]:
     """Each mask's tail mean, replayed from the committed store."""
-    from tscobs.evaluation import evaluate_many
+    from tscobs.engine.evaluation import evaluate_many
     from tscobs.store import Store
 
     problem = make_problem(name, _options(name, family))

@@ -8,13 +8,17 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from tscobs.engine.evaluation import evaluate
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.errors import NotStoredError, ProblemError
-from tscobs.evaluation import evaluate
 from tscobs.fingerprint import problem_fingerprint
 from tscobs.problems.base import GymProblem
 from tscobs.problems.registry import make_problem
-from tscobs.standardize import Standardizer, half_entropy_temperature, mean_entropy
+from tscobs.problems.standardize import (
+    Standardizer,
+    half_entropy_temperature,
+    mean_entropy,
+)
 
 
 class Scaled(gym.ObservationWrapper):

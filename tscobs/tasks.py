@@ -1,41 +1,12 @@
-"""The unit of work: every rollout index of a few policy indices under one mask."""
+"""The old path of :mod:`tscobs.executors.tasks` (issue 43).
 
-from __future__ import annotations
+It still works, with a DeprecationWarning on each use, and goes in the next release.
+"""
 
-from dataclasses import dataclass
+from typing import Any
 
-from tscobs.features import Mask
-
-__all__ = ["Task"]
+from tscobs.lazy import moved
 
 
-@dataclass(frozen=True)
-class Task:
-    """One unit of work: every rollout index of a few policy indices under a mask.
-
-    ``cut_below``: where set, a policy whose mean return is sure to end below it may
-    be cut short (only for a problem whose rewards are never positive; see
-    :mod:`tscobs.evaluator`).
-    """
-
-    mask: Mask
-    policies: tuple[int, ...]
-    rollouts: tuple[int, ...]
-    seed: int
-    cut_below: float | None = None
-
-    @property
-    def size(self) -> int:
-        """The number of rollouts in the task."""
-        return len(self.policies) * len(self.rollouts)
-
-    def describe(self) -> str:
-        """The task in words: its mask, policies and seed (for error messages)."""
-        policies = self.policies
-        span = (
-            f"{policies[0]}..{policies[-1]}" if len(policies) > 1 else str(policies[0])
-        )
-        return (
-            f"mask {self.mask} ({self.mask.bitstring}), policies {span}, "
-            f"seed {self.seed}"
-        )
+def __getattr__(name: str) -> Any:
+    return moved(__name__, "tscobs.executors.tasks", name)
