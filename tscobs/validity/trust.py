@@ -179,6 +179,23 @@ def trust(kind: str, scorer: str, algo: str | None) -> dict[str, Any]:
         "validated": True,
         "source": "docs/validity.md",
         **{k: v for k, v in found.items() if k != "rows"},
+        **_blind(kind, scorer, algo),
+    }
+
+
+def _blind(kind: str, scorer: str, algo: str | None) -> dict[str, Any]:
+    """The scorer's rows of the blind record (traffic only), for the JSON output."""
+    from tscobs.validity.blind import SCORERS, blind_record
+
+    if kind != "traffic" or scorer not in SCORERS or algo is None:
+        return {}
+    maps = blind_record()["maps"]
+    return {
+        "blind_record": {
+            name: rows[algo][scorer]
+            for name, rows in maps.items()
+            if scorer in rows.get(algo, {})
+        }
     }
 
 
@@ -205,4 +222,10 @@ def trust_line(kind: str, scorer: str, algo: str | None, chosen_by: str) -> str:
         line += f"; {found['caveat']}"
     if found.get("warning"):
         line += f". Warning: {found['warning']}"
+    if kind == "traffic":
+        from tscobs.validity.blind import record_line
+
+        blind = record_line(scorer, algo)
+        if blind is not None:
+            line += f". {blind[0].upper()}{blind[1:]}"
     return line
