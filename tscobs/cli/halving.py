@@ -25,7 +25,7 @@ from tscobs.cli.common import (
 )
 from tscobs.cli.format import TRUTH_SEEDS, cost_json, print_json, runs_text
 from tscobs.cli.learner import HalvingSearch, LearnerSearch, OneshotSearch
-from tscobs.cli.robustness import SEARCH_FAILURE_OPTIONS
+from tscobs.cli.robust_objective import SEARCH_FAILURE_OPTIONS, finalist_choice
 from tscobs.cli.scorers import TAIL_OPTIONS, scorer_json, scorer_line
 from tscobs.cli.scorers import kind_of as _kind
 from tscobs.errors import SettingsError
@@ -129,7 +129,8 @@ _TRAIN_OPTIONS = [
     _maybe(
         "--eval-episodes",
         "oneshot: greedy evaluation episodes per mask [default: 1 on traffic, 20 "
-        "on gridworld].",
+        "on gridworld]; train, prior --confirm, with --objective robust: per "
+        "trained agent under failures [default: 5].",
     ),
     *SEARCH_FAILURE_OPTIONS,
     click.option(
@@ -175,13 +176,12 @@ TRAIN_ONLY = (
 """Options of the learner-aware scorers."""
 ONLY_FOR = {
     "train": ("min_episodes", "max_episodes", "eta", "n_seeds", "last"),
-    "oneshot": (
-        *("shared_episodes", "eval_episodes", "finalists"),
-        *("failure_rate", "failure_minutes"),
-    ),
+    "oneshot": ("shared_episodes", "finalists"),
     "prior": ("atlas", "confirm"),
 }
-"""Options of one learner-aware scorer only."""
+"""Options of one learner-aware scorer only (--eval-episodes and the failure flags
+are every learner-aware scorer's: :func:`tscobs.cli.robust_objective.robust_settings`
+checks them)."""
 
 
 def train_options(func: Any) -> Any:
@@ -197,6 +197,7 @@ def train_search(search: HalvingSearch) -> None:
     from pathlib import Path
 
     from tscobs.cli.common import gather_problem_options
+    from tscobs.cli.robust_objective import robust_problem
     from tscobs.train import make_settings  # without torch: one line, exit 2
 
     problem, _, _ = setup_problem(
@@ -210,6 +211,7 @@ def train_search(search: HalvingSearch) -> None:
     from tscobs.train import halving
 
     kind = _kind(problem)
+    failing = robust_problem(search.robust, search, kind)
     search = search.for_kind(TRAIN_DEFAULTS.get((kind, search.algo), {}))
     metric = search.metric_for(kind)
     masks = [problem.space.mask(m) for m in search.masks]
@@ -265,18 +267,20 @@ def train_search(search: HalvingSearch) -> None:
     choice = None
     front = None
     if sensor_costs is not None:
-        choice = halving.cheapest_finalist(result, sensor_costs, search.margin)
+        choice = finalist_choice(search, result, failing, sensor_costs)
         _write_pareto(search, metric, choice, result.best)
         front = choice["pareto"]
-        if search.objective != "cheapest":
+        if search.objective not in ("cheapest", "robust"):
             choice = None
     extra = {"objective": choice} if choice is not None else {}
+    # The greedy episodes under failures are spent too (in training runs' episodes).
+    spent = result.episodes + (choice or {}).get("episodes_under_failures", 0)
     summary = {
         "command": "search",
         "problem": problem.name,
         "scorer_choice": scorer_json(search.choice, problem),
         **result.to_dict(),
-        "cost": cost_json(result.episodes / budget[1], plan[0][1], budget[1]),
+        "cost": cost_json(spent / budget[1], plan[0][1], budget[1]),
         **extra,
     }
     record_search(root, {**summary, "pareto": front})
@@ -285,6 +289,10 @@ def train_search(search: HalvingSearch) -> None:
     else:
         click.echo(scorer_line(search.choice, problem))
         click.echo(f"{problem.name}: " + halving.report(result, choice))
+        if failing is not None and choice is not None:
+            from tscobs.cli.robust_objective import robust_line
+
+            click.echo(robust_line(choice))
         cost = summary["cost"]
         click.echo(
             f"cost: {runs_text(cost['training_runs'])} ({cost['share']:.3f} of "
@@ -341,7 +349,7 @@ def _write_pareto(
 
         marked = {str(best): "chosen"}
         cheap = choice["cheapest"]["mask"]
-        if search.objective == "cheapest" and cheap != str(best):
+        if search.objective in ("cheapest", "robust") and cheap != str(best):
             marked[cheap] = "cheapest"
         plot_pareto(rows, out.pareto_plot, ylabel=metric, marked=marked)
 
@@ -370,7 +378,7 @@ def oneshot_search(search: OneshotSearch) -> None:
     from pathlib import Path
 
     from tscobs.cli.common import gather_problem_options
-    from tscobs.cli.robustness import (
+    from tscobs.cli.robust_objective import (
         robust_choice,
         robust_line,
         robust_problem,
@@ -386,7 +394,10 @@ def oneshot_search(search: OneshotSearch) -> None:
     from tscobs.validity.runs import HIGHER_IS_BETTER, trainable
 
     kind = _kind(problem)
-    robust = robust_problem(search, kind)
+    failing = robust_problem(search.robust, search, kind)
+    halves = bool(search.finalists and search.finalists > 1)
+    # Robust with finalists: their trained agents are scored, not the shared network.
+    shared_failing = None if halves else failing
     search = search.for_kind(ONESHOT_DEFAULTS.get((kind, search.algo), {}))
     episodes, k = int(search.shared_episodes or 0), int(search.eval_episodes or 0)
     metric = search.metric_for(kind)
@@ -413,7 +424,7 @@ def oneshot_search(search: OneshotSearch) -> None:
     with (
         _closing(runner),
         progress_reporter(
-            episodes + k * len(masks) * (2 if robust is not None else 1),
+            episodes + k * len(masks) * (2 if shared_failing is not None else 1),
             search.quiet,
             "episode",
         ) as progress,
@@ -447,12 +458,13 @@ def oneshot_search(search: OneshotSearch) -> None:
             on_phase=on_phase,
             executor=runner,
         )
-        failed = robust_scores(search, robust, masks, root, episodes, k, metric, runner)
+        under = robust_scores(
+            search, shared_failing, masks, root, (episodes, k, metric), runner
+        )
     summary = result.to_dict(full_episodes=full)
-    if failed is not None:  # the evaluations under failures are spent too
+    if under is not None:  # the evaluations under failures are spent too
         summary["episodes_spent"] += k * len(masks)
-    if search.finalists and search.finalists > 1:
-        from tscobs.train import halving
+    if halves:
         from tscobs.train.halving import successive_halving, validated_schedule
 
         low, eta = validated_schedule(problem, search.algo, full)
@@ -476,14 +488,17 @@ def oneshot_search(search: OneshotSearch) -> None:
             "run_dir": str(halved.root),
         }
         if sensor_costs is not None:
-            summary["objective"] = halving.cheapest_finalist(
-                halved, sensor_costs, search.margin
+            summary["objective"] = finalist_choice(
+                search, halved, failing, sensor_costs
             )
             # Every mask as the shared network scored it, then the finalists' rungs.
             summary["objective"]["pareto"] = [
                 *_shared_front(result, sensor_costs, episodes, metric),
                 *summary["objective"]["pareto"],
             ]
+            summary["episodes_spent"] += summary["objective"].get(
+                "episodes_under_failures", 0
+            )
         summary["best"], summary["best_bits"] = str(halved.best), halved.best.bitstring
         summary["episodes_spent"] += halved.episodes
         summary["cost_share"] = summary["episodes_spent"] / summary["episodes_full"]
@@ -493,9 +508,9 @@ def oneshot_search(search: OneshotSearch) -> None:
         summary["episodes_spent"] / full, len(result.values), full
     )
     summary["cost_share"] = summary["cost"]["share"]
-    if failed is not None and robust is not None:
+    if under is not None and search.robust is not None:
         summary["objective"] = robust_choice(
-            failed, sensor_costs, search.margin, metric, robust, k, episodes
+            under, sensor_costs, search.margin, search.robust, "the shared network"
         )
     if sensor_costs is not None and "objective" not in summary:
         from tscobs.train.choice import cheapest_adequate
@@ -561,7 +576,7 @@ def oneshot_search(search: OneshotSearch) -> None:
         )
     if "objective" in summary:
         cheap = summary["objective"]["cheapest"]
-        if robust is not None:
+        if failing is not None:
             click.echo(robust_line(summary["objective"]))
         click.echo(
             f"cheapest mask: {cheap['mask']} [{cheap['bits']}] cost {cheap['cost']:g}, "

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
+from tscobs.cli.robust_objective import RobustSettings, robust_settings
 from tscobs.cli.scorers import ScorerChoice
 from tscobs.errors import SettingsError
 
@@ -59,6 +60,7 @@ class LearnerSearch:
     as_json: bool
     quiet: bool
     choice: ScorerChoice
+    robust: RobustSettings | None
 
     @staticmethod
     def _common(params: Mapping[str, Any], scorer: str, ray: bool) -> dict[str, Any]:
@@ -96,6 +98,7 @@ class LearnerSearch:
             "as_json": bool(params["as_json"]),
             "quiet": bool(params["quiet"]),
             "choice": ScorerChoice.from_params(params),
+            "robust": robust_settings(params, scorer),
         }
 
     def metric_for(self, kind: str) -> str:
@@ -158,8 +161,6 @@ class OneshotSearch(LearnerSearch):
     shared_episodes: int | None
     eval_episodes: int | None
     finalists: int | None
-    failure_rate: float | None
-    failure_minutes: float | None
 
     @classmethod
     def from_params(cls, params: Mapping[str, Any]) -> OneshotSearch:
@@ -173,8 +174,6 @@ class OneshotSearch(LearnerSearch):
             shared_episodes=params["shared_episodes"],
             eval_episodes=params["eval_episodes"],
             finalists=params["finalists"],
-            failure_rate=params.get("failure_rate"),
-            failure_minutes=params.get("failure_minutes"),
         )
 
     def for_kind(self, defaults: Mapping[str, Any]) -> OneshotSearch:

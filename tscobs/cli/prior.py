@@ -4,8 +4,10 @@ The prior ranks every mask by what the same learner needed on the maps already t
 (the atlas, :mod:`tscobs.validity.atlas`; the problem's own map left out), with no
 SUMO and no training. ``--confirm K`` then trains the prior's top K masks briefly on
 the user's network with the frozen design (:data:`tscobs.train.confirm.CONFIRM`) and
-keeps the prior's first unless another does better. The settings are read once from
-the command line into :class:`PriorSearch`; the rest of the module takes that object.
+keeps the prior's first unless another does better; with ``--objective robust
+--failure-rate P`` the K trained agents are then scored under sensor failures
+(:mod:`tscobs.cli.robust_objective`). The settings are read once from the command line
+into :class:`PriorSearch`; the rest of the module takes that object.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 import click
 
 from tscobs.cli.format import TRUTH_SEEDS, cost_json, runs_text
+from tscobs.cli.robust_objective import RobustSettings, robust_settings
 from tscobs.cli.scorers import ScorerChoice
 from tscobs.errors import SettingsError
 
@@ -41,10 +44,15 @@ maps may be at most 5 % (the margin the trust figures are read against)."""
 
 
 class Objective(enum.Enum):
-    """What --objective asks for: the prior's best, or the cheapest within a margin."""
+    """What --objective asks for: the prior's best, or the cheapest within a margin.
+
+    Cheapest: over the atlas maps; robust: of the confirmation's agents under
+    sensor failures.
+    """
 
     BEST = "best"
     CHEAPEST = "cheapest"
+    ROBUST = "robust"
 
 
 @dataclass(frozen=True)
@@ -71,6 +79,7 @@ class PriorSearch:
     workers: int | None
     address: str | None
     choice: ScorerChoice
+    robust: RobustSettings | None
 
     @classmethod
     def from_params(cls, params: dict[str, Any], given: set[str]) -> PriorSearch:
@@ -106,6 +115,7 @@ class PriorSearch:
             )
         if params.get("address") and params["executor"] != "ray":
             raise SettingsError("--address needs --executor ray")
+        robust = robust_settings(params, "prior")
         margin = params["margin"] if "margin" in given else CHEAPEST_MARGIN
         if margin >= 1:
             raise SettingsError(
@@ -135,6 +145,7 @@ class PriorSearch:
             workers=params.get("workers"),
             address=params.get("address"),
             choice=ScorerChoice.from_params(params),
+            robust=robust,
         )
 
     def root(self, problem_name: str) -> Path:
@@ -429,6 +440,22 @@ def _print_text(
             click.echo(choice["note"])
 
 
+def _robust(
+    settings: PriorSearch,
+    confirmation: Confirmation | None,
+    failing: Any,
+    costs: Any,
+) -> dict[str, Any] | None:
+    """With --objective robust: the confirmation's agents scored under failures."""
+    if confirmation is None or failing is None or settings.robust is None:
+        return None
+    from tscobs.cli.robust_objective import confirmation_objective
+
+    return confirmation_objective(
+        confirmation, failing, settings.robust, settings, costs
+    )
+
+
 def prior_search(settings: PriorSearch) -> None:
     """``search --scorer prior``: rank by the atlas; with --confirm K, confirm."""
     from tscobs.cli.common import (
@@ -437,6 +464,8 @@ def prior_search(settings: PriorSearch) -> None:
         refuse_to_overwrite,
         setup_problem,
     )
+    from tscobs.cli.robust_objective import robust_problem
+    from tscobs.cli.scorers import kind_of
     from tscobs.validity.atlas import load_atlas
     from tscobs.validity.prior import rank_masks
 
@@ -450,10 +479,11 @@ def prior_search(settings: PriorSearch) -> None:
     )
     atlas = load_atlas(settings.atlas)
     check_groups(problem, atlas)
+    failing = robust_problem(settings.robust, settings, kind_of(problem))
     space = problem.space
     candidates = [space.mask(m).bitstring for m in settings.candidates] or None
     sensor_costs = None
-    if settings.objective is Objective.CHEAPEST or settings.costs:
+    if settings.objective is not Objective.BEST or settings.costs:
         sensor_costs = load_sensor_costs(
             str(settings.costs) if settings.costs else None
         )
@@ -482,6 +512,9 @@ def prior_search(settings: PriorSearch) -> None:
         confirmation = _confirm(settings, problem, ranking, root)
     best_bits = confirmation.chosen if confirmation else ranking.best.bits
     runs = confirmation.design.cost(len(confirmation.order)) if confirmation else 0.0
+    robust = _robust(settings, confirmation, failing, sensor_costs)
+    if robust is not None and confirmation is not None:  # its episodes are spent too
+        runs += robust["episodes_under_failures"] / confirmation.design.planned
     cost = cost_json(runs, len(ranking.rows))
     report: dict[str, Any] = {
         "command": "search",
@@ -493,8 +526,8 @@ def prior_search(settings: PriorSearch) -> None:
         "confirmation": confirmation.to_dict() if confirmation else None,
         "cost": cost,
     }
-    if choice is not None:
-        report["objective"] = choice
+    if choice is not None or robust is not None:
+        report["objective"] = choice or robust
     if settings.csv:
         _write_csv(settings.csv, *_csv_rows(ranking, confirmation))
     if root is not None:
@@ -508,4 +541,9 @@ def prior_search(settings: PriorSearch) -> None:
         return
     click.echo(_trust_line(settings.choice, problem, settings.confirm))
     _print_text(problem, ranking, confirmation, choice, report["best"], cost)
+    if robust is not None and confirmation is not None:
+        from tscobs.cli.robust_objective import cheapest_line, robust_line
+
+        click.echo(robust_line(robust))
+        click.echo(cheapest_line(robust, confirmation.design.metric))
     sys.stdout.flush()

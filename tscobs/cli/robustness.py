@@ -1,31 +1,21 @@
 """The ``robustness`` command: trained agents' waiting time under sensor failures.
 
 The library is :mod:`tscobs.train.robustness`; this parses, checks every input and
-output before any episode, runs it, and prints or writes the table.
+output before any episode, runs it, and prints or writes the table. ``search
+--objective robust`` is :mod:`tscobs.cli.robust_objective`.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import click
 
-from tscobs.cli.common import check_output, not_nan, refuse_to_overwrite
+from tscobs.cli.common import check_output, refuse_to_overwrite
 from tscobs.cli.format import fmt_number, print_json, text_table
-from tscobs.direction import Direction
 from tscobs.errors import SettingsError
 
-if TYPE_CHECKING:
-    from tscobs.cli.learner import OneshotSearch
-
-__all__ = [
-    "SEARCH_FAILURE_OPTIONS",
-    "robust_choice",
-    "robust_line",
-    "robust_problem",
-    "robust_scores",
-    "robustness_command",
-]
+__all__ = ["robustness_command"]
 
 
 @click.command("robustness")
@@ -235,158 +225,6 @@ def _write(table: list[dict[str, Any]], csv_path: str | None, plot: str | None) 
             frame.to_csv(out.temp(csv_path), index=False)
         if plot:
             from tscobs.plots import plot_robustness
+            from tscobs.train.robustness import plot_lines
 
-            several = len({r["run"] for r in table}) > 1
-            lines: dict[str, list[tuple[float, float, float, float]]] = {}
-            for r in table:
-                label = f"{r['mask']} {r['policy']}"
-                if r["fallback"]:
-                    label += " fallback"
-                if several:
-                    label = f"{r['run']}: {label}"
-                lines.setdefault(label, []).append(
-                    (r["failure_rate"], r["waiting_time"], r["low"], r["high"])
-                )
-            plot_robustness(lines, out.temp(plot))
-
-
-# -- search --objective robust (the one-training scorer) ----------------------
-
-SEARCH_FAILURE_OPTIONS = [
-    click.option(
-        "--failure-rate",
-        type=click.FloatRange(min=0.0),
-        callback=not_nan,
-        help="oneshot, with --objective robust: sensor failures per hour and "
-        "detector under which the masks are scored (docs/validity.md, issue 42).",
-    ),
-    click.option(
-        "--failure-minutes",
-        type=click.FloatRange(min=0.0, min_open=True),
-        callback=not_nan,
-        help="oneshot, with --objective robust: the mean outage [default: 30].",
-    ),
-]
-"""``search``'s options of ``--objective robust``."""
-
-
-def robust_problem(search: OneshotSearch, kind: str) -> tuple[Any, float, float] | None:
-    """With ``search --objective robust``: the problem with failures, rate, minutes.
-
-    ``None`` for another objective (where the failure flags are refused).
-    """
-    if search.objective != "robust":
-        for flag, value in (
-            ("failure_rate", search.failure_rate),
-            ("failure_minutes", search.failure_minutes),
-        ):
-            if value is not None:
-                raise SettingsError(
-                    f"--{flag.replace('_', '-')} needs --objective robust"
-                )
-        return None
-    if kind != "traffic":
-        raise SettingsError("--objective robust is for traffic problems (sensors)")
-    if search.failure_rate is None:
-        raise SettingsError("--objective robust needs --failure-rate P (per hour)")
-    if search.finalists:
-        raise SettingsError("--objective robust does not take --finalists")
-    from tscobs.cli.common import gather_problem_options
-    from tscobs.problems.registry import make_problem
-    from tscobs.train.robustness import failure_options
-
-    rate = float(search.failure_rate)
-    minutes = float(search.failure_minutes or 30.0)
-    given = gather_problem_options(search.options, search.variant, search.controlled)
-    failing = make_problem(
-        search.problem_name,
-        {**given, **failure_options(rate, minutes, "zero", 0.0)},
-    )
-    return failing, rate, minutes
-
-
-def robust_choice(
-    failed: dict[Any, list[float]],
-    sensor_costs: Any,
-    margin: float,
-    metric: str,
-    robust: tuple[Any, float, float],
-    k: int,
-    episodes: int,
-) -> dict[str, Any]:
-    """The cheapest mask within the margin of the best under the failure rate."""
-    from tscobs.train.choice import cheapest_adequate
-    from tscobs.validity.runs import HIGHER_IS_BETTER
-
-    sign = Direction.of(metric).sign
-    means = {m: float(sum(v) / len(v)) for m, v in failed.items()}
-    best = min(means, key=lambda m: (-sign * means[m], len(m), m.bitstring))
-    choice = cheapest_adequate(
-        failed,
-        best,
-        sensor_costs,
-        margin=margin,
-        higher_is_better=HIGHER_IS_BETTER[metric],
-    )
-    from tscobs.train.choice import pareto_stages
-
-    points = {m: (float(sensor_costs.cost(m)), v) for m, v in means.items()}
-    label = f"one training, {robust[1]:g} failures per hour"
-    return {
-        **choice,
-        "pareto": pareto_stages(
-            [(label, episodes, points)], higher_is_better=HIGHER_IS_BETTER[metric]
-        ),
-        "failure_rate": robust[1],
-        "failure_minutes": robust[2],
-        "failure_mode": "zero",
-        "eval_episodes": k,
-        "masks_under_failures": [
-            {"mask": str(m), "bits": m.bitstring, metric: means[m], "per_episode": v}
-            for m, v in sorted(failed.items(), key=lambda kv: kv[0].bitstring)
-        ],
-    }
-
-
-def robust_scores(
-    search: OneshotSearch,
-    robust: tuple[Any, float, float] | None,
-    masks: list[Any],
-    root: Any,
-    episodes: int,
-    k: int,
-    metric: str,
-    runner: Any,
-) -> dict[Any, list[float]] | None:
-    """Every candidate scored by the trained shared network under the failures."""
-    if robust is None:
-        return None
-    from tscobs.train import make_settings
-    from tscobs.train.robustness import failure_scores
-
-    if not search.quiet:
-        click.echo(
-            f"scoring {len(masks)} masks under {robust[1]:g} sensor failures per hour",
-            err=True,
-        )
-    return failure_scores(
-        robust[0],
-        masks,
-        search.algo,
-        root=root,
-        episodes=episodes,
-        eval_episodes=k,
-        seed=search.seed,
-        metric=metric,
-        settings=make_settings(search.algo),
-        executor=runner,
-    )
-
-
-def robust_line(objective: dict[str, Any]) -> str:
-    """The text line that says under which failures the robust choice was made."""
-    return (
-        f"under {objective['failure_rate']:g} sensor failures per hour (mean outage "
-        f"{objective['failure_minutes']:g} min, failed inputs 0), the shared "
-        f"network's best: {objective['best']['mask']}"
-    )
+            plot_robustness(plot_lines(table), out.temp(plot))

@@ -128,9 +128,9 @@ if TYPE_CHECKING:
     help="cheapest: also report the cheapest mask not worse than the search's: "
     "with --scorer train/oneshot, on the interval over seeds of its trained "
     "difference (--margin); with tail, whose tail is not significantly worse "
-    "(--test, --alpha, --margin). robust (--scorer oneshot, traffic): the same, "
-    "with every mask scored under --failure-rate P sensor failures per hour. "
-    "Sensor costs from --costs.",
+    "(--test, --alpha, --margin). robust (traffic; --scorer oneshot, train or prior "
+    "--confirm K): the same, with the masks' trained agents scored under "
+    "--failure-rate P sensor failures per hour. Sensor costs from --costs.",
 )
 @costs_option
 @click.option(
@@ -192,10 +192,10 @@ def search_command(
         )
     resolve_scorer(ctx, run)
     scorer = ctx.params["scorer"]
-    if objective == "robust" and scorer != "oneshot":
+    if objective == "robust" and scorer not in ONLY_FOR:
         raise SettingsError(
-            "--objective robust is measured with --scorer oneshot only (the shared "
-            f"network scored under failures), not --scorer {scorer}"
+            "--objective robust scores trained agents under sensor failures: use "
+            f"--scorer oneshot, train or prior --confirm K, not --scorer {scorer}"
         )
     learner = scorer in ONLY_FOR
     others = [n for s, names in ONLY_FOR.items() if s != scorer for n in names]

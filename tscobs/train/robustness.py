@@ -39,11 +39,38 @@ __all__ = [
     "RunRecord",
     "evaluate_robustness",
     "failure_scores",
+    "greedy_episode",
+    "interval_samples",
+    "load_agent",
+    "plot_lines",
     "read_run",
+    "seed_interval",
 ]
 
 METRIC = "waiting_time"
 """What is measured: the episode's mean waiting time per vehicle (s)."""
+
+
+def interval_samples(values: Any) -> tuple[np.ndarray, str]:
+    """What an interval is over: the seeds' means with two seeds or more, else episodes.
+
+    ``values`` is (n_seeds x n_episodes), the episodes the same for every seed.
+    Returns the samples and ``"seeds"`` or ``"episodes"``. One seed cannot show the
+    spread between training seeds, so its interval leaves that spread out.
+    """
+    v = np.asarray(values, dtype=np.float64)
+    if v.shape[0] >= 2:
+        return v.mean(axis=1), "seeds"
+    return v.reshape(-1), "episodes"
+
+
+def seed_interval(values: Any) -> tuple[float, float, float, str]:
+    """(mean, low, high, over): the 95 % t interval of :func:`interval_samples`."""
+    from tscobs.stats.intervals import t_interval
+
+    samples, over = interval_samples(values)
+    mean, low, high = t_interval(samples.reshape(-1, 1))
+    return float(mean[0]), float(low[0]), float(high[0]), over
 
 
 @dataclass(frozen=True)
@@ -158,15 +185,7 @@ class RobustnessRow:
 
     def interval(self) -> tuple[float, float, float, str]:
         """(mean, low, high, over): the 95 % t interval, over seeds or episodes."""
-        from tscobs.stats.intervals import t_interval
-
-        v = np.asarray(self.values, dtype=np.float64)
-        if v.shape[0] >= 2:
-            samples, over = v.mean(axis=1).reshape(-1, 1), "seeds"
-        else:
-            samples, over = v.reshape(-1, 1), "episodes"
-        mean, low, high = t_interval(samples)
-        return float(mean[0]), float(low[0]), float(high[0]), over
+        return seed_interval(self.values)
 
     def to_dict(self, baseline: float | None = None) -> dict[str, Any]:
         """A JSON-able row; with the rate-0 mean, also the rise over it."""
@@ -266,52 +285,97 @@ def input_files(records: Sequence[RunRecord]) -> list[Path]:
     return files
 
 
-def _episode(env: Any, learner: Any, seed: int) -> float:
+def greedy_episode(env: Any, learner: Any, seed: int, metric: str = METRIC) -> float:
+    """One greedy episode on env seed ``seed``: its ``metric`` at the end.
+
+    ``return`` is the sum of every agent's rewards; any other metric is the env's.
+    """
     from tscobs.train.nets import pad
 
     obs = pad(env.reset(seed), learner.width)
+    total = 0.0
     while True:
         step = env.step([int(a) for a in learner.greedy(obs)])
+        total += float(np.sum(step.rewards))
         obs = pad(step.obs, learner.width)
         if step.done:
             break
-    value = step.metrics.get(METRIC)
+    value = total if metric == "return" else step.metrics.get(metric)
     if value is None or not math.isfinite(float(value)):
-        raise RunError(f"the env reported no {METRIC} at an episode's end")
+        raise RunError(f"the env reported no {metric} at an episode's end")
     return float(value)
+
+
+def load_agent(
+    algo: str, settings: Any, episodes: int, directory: Path, env: Any
+) -> Any:
+    """The trained learner of one seed's folder, for ``env``, ready to act greedily.
+
+    From its ``model.pt`` where the run finished, else from its ``checkpoint.pt`` (a
+    rung of successive halving or a confirmation stops short of its planned
+    episodes); either gives the same greedy actions. ``episodes``: the run's
+    planned length (its schedule; greedy actions do not use it).
+
+    Raises:
+        RunError: neither file can be read, or its networks do not fit ``env``.
+    """
+    import torch
+
+    from tscobs.train.runner import ALGORITHMS
+
+    model = directory / "model.pt"
+    path = model if model.is_file() else directory / "checkpoint.pt"
+    try:
+        saved = torch.load(path, weights_only=False)
+    except Exception as error:
+        raise RunError(
+            f"cannot read {str(path)!r} ({type(error).__name__}): no trained agent "
+            "to evaluate there"
+        ) from None
+    if path == model and list(env.n_inputs) != list(saved["n_inputs"]):
+        raise RunError(
+            f"{str(directory)!r}: its model's inputs do not fit the problem's env"
+        )
+    # Greedy actions of loaded networks draw no random number: any generators do.
+    learner = ALGORITHMS[algo][0](
+        env.n_inputs,
+        env.n_actions,
+        settings,
+        int(episodes),
+        np.random.default_rng(0),
+        torch.Generator(),
+    )
+    try:
+        if path == model:
+            learner.load_policy(saved["networks"])
+        else:
+            learner.load(saved["learner"])
+    except (KeyError, RuntimeError, ValueError):
+        raise RunError(
+            f"{str(path)!r} holds no agent that fits the problem's env"
+        ) from None
+    return learner
 
 
 def _learner(
     record: RunRecord, problem: Any, seed: int, fallback: bool
 ) -> tuple[Any, Any]:
-    import torch
-
     from tscobs.train.oneshot import MaskConditionedEnv
-    from tscobs.train.runner import ALGORITHMS, make_settings
+    from tscobs.train.runner import make_settings
 
     settings = make_settings(record.algo, record.settings)
-    saved = torch.load(record.folder / f"seed-{seed}" / "model.pt", weights_only=False)
     if record.kind == "oneshot":
         inner = problem.training_env(problem.space.all(), record.reward)
         env: Any = MaskConditionedEnv(inner, problem.space.groups, fallback=fallback)
     else:
         env = problem.training_env(problem.space.mask(record.masks[0]), record.reward)
-    if list(env.n_inputs) != list(saved["n_inputs"]):
-        env.close()
-        raise RunError(
-            f"seed {seed} of {str(record.folder)!r}: its model's inputs do not fit "
-            "the problem's env"
+    try:
+        learner = load_agent(
+            record.algo, settings, record.episodes, record.folder / f"seed-{seed}", env
         )
-    # Greedy actions of loaded networks draw no random number: any generators do.
-    learner = ALGORITHMS[record.algo][0](
-        env.n_inputs,
-        env.n_actions,
-        settings,
-        record.episodes,
-        np.random.default_rng(0),
-        torch.Generator(),
-    )
-    learner.load_policy(saved["networks"])
+    except RunError:
+        env.close()
+        raise
     return learner, env
 
 
@@ -383,7 +447,7 @@ def evaluate_robustness(
                                 key, np.full((len(record.seeds), len(seeds)), np.nan)
                             )
                             for j, env_seed in enumerate(seeds):
-                                table[i, j] = _episode(env, learner, env_seed)
+                                table[i, j] = greedy_episode(env, learner, env_seed)
                                 if progress is not None:
                                     progress(1)
                     finally:
@@ -413,6 +477,28 @@ def rows_to_dicts(rows: Sequence[RobustnessRow]) -> list[dict[str, Any]]:
         if r.failure_rate == 0:
             base[(r.run, r.bits, r.fallback)] = r.interval()[0]
     return [r.to_dict(base.get((r.run, r.bits, r.fallback))) for r in rows]
+
+
+def plot_lines(
+    table: Sequence[Mapping[str, Any]],
+) -> dict[str, list[tuple[float, float, float, float]]]:
+    """The lines of :func:`tscobs.plots.plot_robustness` from rows' dicts.
+
+    One line per (run, mask, policy, fallback): (failure rate, mean, low, high)
+    points; the run is named only where the rows are of several runs.
+    """
+    several = len({r["run"] for r in table}) > 1
+    lines: dict[str, list[tuple[float, float, float, float]]] = {}
+    for r in table:
+        label = f"{r['mask']} {r['policy']}"
+        if r["fallback"]:
+            label += " fallback"
+        if several:
+            label = f"{r['run']}: {label}"
+        lines.setdefault(label, []).append(
+            (r["failure_rate"], r["waiting_time"], r["low"], r["high"])
+        )
+    return lines
 
 
 def failure_scores(
