@@ -46,6 +46,14 @@ from tscobs.outputs import Outputs
     type=click.Path(file_okay=False),
     help="A validity study folder (runs/validity/STUDY): how its trained masks rank.",
 )
+@click.option(
+    "--robustness",
+    "robustness",
+    multiple=True,
+    type=click.Path(dir_okay=False),
+    help="With --run-dir: a file of `tscobs robustness ... --json` to show in its "
+    "section Under sensor failures (repeatable).",
+)
 @costs_option
 @click.option(
     "--out",
@@ -60,6 +68,7 @@ def report_command(
     search_id: int | None,
     run_dirs: tuple[str, ...],
     validity_dir: str | None,
+    robustness: tuple[str, ...],
     costs_path: str | None,
     out_path: str,
 ) -> None:
@@ -83,8 +92,10 @@ def report_command(
         )
     check_output(out_path)
     if search_dir is not None:
-        return _learner_report(search_dir, out_path, run_dirs, validity_dir)
+        return _learner_report(search_dir, out_path, run_dirs, validity_dir, robustness)
     assert db is not None
+    if robustness:
+        raise SettingsError("--robustness goes with --run-dir (a learner-aware search)")
     if not Path(db).is_file():
         raise StoreError(f"no result store at {db!r}")
     for folder in (*run_dirs, *([validity_dir] if validity_dir else [])):
@@ -112,21 +123,30 @@ def report_command(
 
 
 def _learner_report(
-    search_dir: str, out_path: str, run_dirs: tuple[str, ...], validity: str | None
+    search_dir: str,
+    out_path: str,
+    run_dirs: tuple[str, ...],
+    validity: str | None,
+    robustness: tuple[str, ...],
 ) -> None:
     from tscobs.outputs import refuse_overwrite
-    from tscobs.report.learner import RECORD, build_learner_report
+    from tscobs.report.learner import RECORD, build_learner_report, load_robustness
 
     if run_dirs or validity:
         raise SettingsError("--runs and --validity go with --db")
     if not Path(search_dir).is_dir():
         raise RunError(f"folder {search_dir!r} does not exist")
+    for path in robustness:
+        load_robustness(path)  # unreadable or not one: one line, before writing
     refuse_overwrite(
         {"--out": out_path},
-        {"the search's record": str(Path(search_dir) / RECORD)},
+        {
+            "the search's record": str(Path(search_dir) / RECORD),
+            **{f"--robustness file {i + 1}": p for i, p in enumerate(robustness)},
+        },
         {"the run directory (--run-dir)": search_dir},
     )
-    page = build_learner_report(search_dir)
+    page = build_learner_report(search_dir, robustness)
     with Outputs() as out:
         out.temp(out_path).write_text(page, encoding="utf-8")
     click.echo(f"report written to {out_path}")

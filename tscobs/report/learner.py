@@ -4,22 +4,26 @@
 (``search.json``); this page shows it with what it read: the scorer and how far
 docs/validity.md trusts it, the rungs of successive halving (or the shared network's
 score of every mask, then its finalists' rungs), the learning curves of the masks
-trained longest, the Pareto front of sensor cost against trained value, and the chosen
-and cheapest masks. Nothing is trained or simulated.
+trained longest, the Pareto front of sensor cost against trained value, the chosen
+and cheapest masks, and what is known of them under sensor failures (the search's own
+``--objective robust`` scores, and any results of ``tscobs robustness --json`` given
+with ``--robustness``). Nothing is trained or simulated.
 """
 
 from __future__ import annotations
 
 import json
+import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from tscobs.errors import RunError
-from tscobs.report.html import escape, figure, page, table
+from tscobs.report.html import ci, escape, figure, page, table
 
-__all__ = ["RECORD", "build_learner_report"]
+__all__ = ["RECORD", "build_learner_report", "load_robustness"]
 
 RECORD = "search.json"
 """The file a learner-aware search writes in its run directory."""
@@ -207,9 +211,150 @@ def _cheapest(found: dict[str, Any]) -> str:
     )
 
 
-def build_learner_report(root: str | Path) -> str:
-    """The HTML page of the learner-aware search whose run directory is ``root``."""
+ROBUSTNESS_KEYS = (
+    *("run", "policy", "mask", "bits", "fallback", "failure_rate"),
+    *("waiting_time", "low", "high", "interval_over"),
+)
+"""What each row of ``tscobs robustness --json`` holds that the report shows."""
+
+
+def load_robustness(path: str | Path) -> dict[str, Any]:
+    """The result ``tscobs robustness ... --json`` printed, from its file (checked).
+
+    Raises:
+        RunError: the file cannot be read or is not such a result.
+    """
+    where = str(path)
+    try:
+        found = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        raise RunError(
+            f"{where!r} is not the JSON of `tscobs robustness ... --json`"
+        ) from None
+    rows = found.get("rows") if isinstance(found, dict) else None
+    if (
+        not isinstance(rows, list)
+        or not rows
+        or not all(isinstance(r, dict) and set(ROBUSTNESS_KEYS) <= set(r) for r in rows)
+    ):
+        raise RunError(
+            f"{where!r} is not the JSON of `tscobs robustness ... --json` (it needs "
+            f"rows with {', '.join(ROBUSTNESS_KEYS)})"
+        )
+    return dict(found)
+
+
+def _nan(value: Any) -> float:
+    """A number of the JSON (null: not a number, as --json writes NaN)."""
+    return math.nan if value is None else float(value)
+
+
+def _robust_choice(objective: dict[str, Any], metric: str) -> str:
+    """The search's own scores under failures (--objective robust) and its choice."""
+    rows = objective.get("masks_under_failures", [])
+    judged = {r["bits"]: r for r in objective.get("masks", [])}
+    cheap = objective["cheapest"]
+    text = (
+        f"<p>Scored by {escape(objective.get('evaluated', 'the search'))} under "
+        f"{objective['failure_rate']:g} sensor failures per hour and detector (mean "
+        f"outage {objective['failure_minutes']:g} min, a failed input shows 0), "
+        f"{objective.get('eval_episodes', '?')} greedy episodes per agent on the same "
+        "episodes, so the same failures, for every mask. The cheapest mask within the "
+        f"margin of the best under them: <b>{escape(cheap['mask'])}</b> "
+        f"[{escape(cheap['bits'])}], the best: {escape(objective['best']['mask'])}."
+        "</p>"
+    )
+    return text + table(
+        f"mask|bits|cost|{metric} under failures|95% CI|interval over|difference "
+        "from the best|adequate",
+        [
+            [
+                r["mask"],
+                r["bits"],
+                _nan(judged.get(r["bits"], {}).get("cost")),
+                float(r[metric]),
+                ci(r.get("low"), r.get("high")),
+                r.get("interval_over", ""),
+                _nan(judged.get(r["bits"], {}).get("diff")),
+                "yes" if judged.get(r["bits"], {}).get("adequate") else "",
+            ]
+            for r in rows
+        ],
+        {i for i, r in enumerate(rows) if r["bits"] == cheap["bits"]},
+    )
+
+
+def _measured(name: str, found: dict[str, Any]) -> str:
+    """One result of `tscobs robustness`: waiting against failure rate, a table."""
+    from tscobs.plots import plot_robustness
+    from tscobs.train.robustness import plot_lines
+
+    rows = [
+        {**r, "low": _nan(r["low"]), "high": _nan(r["high"])} for r in found["rows"]
+    ]
+    about = (
+        f"mean outage {found.get('failure_minutes', '?')} min, a failed input shows "
+        f"{found.get('failure_mode', '?')}, failing {found.get('failure_groups', '?')}"
+        f"; {found.get('episodes', '?')} episodes per training seed, evaluation seed "
+        f"{found.get('seed', '?')}"
+    )
+    return (
+        f"<h3>tscobs robustness: {escape(name)}</h3><p>Waiting time per vehicle (s) "
+        f"against the failure rate, 95 % intervals over training seeds (over "
+        f"episodes where a run has one seed); {escape(about)}.</p>"
+        + figure(
+            lambda path: plot_robustness(plot_lines(rows), path),
+            "waiting time against the failure rate",
+        )
+        + table(
+            "run|policy|mask|fallback|rate/h|waiting|95% CI|over|rise",
+            [
+                [
+                    r["run"],
+                    r["policy"],
+                    r["mask"],
+                    "yes" if r["fallback"] else "no",
+                    f"{float(r['failure_rate']):g}",
+                    float(r["waiting_time"]),
+                    ci(r["low"], r["high"]),
+                    r["interval_over"],
+                    f"{r['rise']:+.1%}" if r.get("rise") is not None else "-",
+                ]
+                for r in rows
+            ],
+        )
+    )
+
+
+def _under_failures(
+    found: dict[str, Any], metric: str, measured: Sequence[tuple[str, dict[str, Any]]]
+) -> str:
+    """The section "Under sensor failures"; it says so plainly where none was."""
+    parts = []
+    objective = found.get("objective") or {}
+    if "failure_rate" in objective:
+        parts.append(_robust_choice(objective, metric))
+    parts += [_measured(name, result) for name, result in measured]
+    if not parts:
+        parts.append(
+            '<p class="note">None measured: this search scored its masks with every '
+            "sensor working. To see them under detector failures, search with "
+            "--objective robust --failure-rate P, or run `tscobs robustness RUN_DIR "
+            "--failure-rate P --json` on its runs and give the file to `tscobs report "
+            "--robustness`.</p>"
+        )
+    return "<h2>Under sensor failures</h2>" + "".join(parts)
+
+
+def build_learner_report(
+    root: str | Path, robustness: Sequence[str | Path] = ()
+) -> str:
+    """The HTML page of the learner-aware search whose run directory is ``root``.
+
+    ``robustness``: files of ``tscobs robustness --json`` to show beside it.
+    """
     folder = Path(root)
+    measured = [(str(p), load_robustness(p)) for p in robustness]
     found = _load(folder)
     settings = found.get("settings", {})
     metric = str(found.get("metric") or settings.get("metric"))
@@ -240,4 +385,5 @@ def build_learner_report(root: str | Path) -> str:
             )
     sections += [_curves(folder, found, metric), _pareto(found, metric)]
     sections.append(_cheapest(found))
+    sections.append(_under_failures(found, metric, measured))
     return page(f"tscobs report: {found['problem']}, learner-aware search", sections)
