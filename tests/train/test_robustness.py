@@ -205,7 +205,7 @@ def test_search_objective_robust_scores_the_shared_network_under_failures(
 ROBUST_BAD = [
     (["--objective", "robust"], "--objective robust needs --failure-rate"),
     (["--failure-rate", "1"], "--failure-rate needs --objective robust"),
-    (["--objective", "robust", "--failure-rate", "1", "--finalists", "3"], "finalists"),
+    (["--failure-minutes", "5"], "--failure-minutes needs --objective robust"),
 ]
 
 
@@ -222,16 +222,17 @@ def test_search_objective_robust_bad_input(capsys, tmp_path, runs, extra, messag
 @pytest.mark.parametrize(
     ("scorer", "message"),
     [
-        ("prior", "--objective robust is measured with --scorer oneshot only"),
-        ("tail", "--objective robust is measured with --scorer oneshot only"),
+        ("prior", "--objective robust with --scorer prior needs --confirm K"),
+        ("tail", "use --scorer oneshot, train or prior --confirm K, not --scorer tail"),
     ],
 )
-def test_objective_robust_is_for_the_one_training_scorer(capsys, scorer, message):
+def test_objective_robust_is_for_the_scorers_that_train(capsys, scorer, message):
+    args = ["search", "cologne8", "--scorer", scorer, "--objective", "robust"]
     code, out, err = run(
-        capsys, "search", "cologne8", "--scorer", scorer, "--objective", "robust"
+        capsys, *args, *(["--algo", "dqn"] if scorer == "prior" else [])
     )
     assert code == 2 and out == "" and err.count("\n") == 1 and message in err, err
     code, _, err = run(
         capsys, "search", "gridworld", "--scorer", "tail", "--failure-rate", "1"
     )
-    assert code == 2 and "--failure-rate needs --scorer oneshot" in err, err
+    assert code == 2 and "--failure-rate needs --scorer train, oneshot or prior" in err

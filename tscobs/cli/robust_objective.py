@@ -80,8 +80,9 @@ class RobustSettings:
     Attributes:
         rate: sensor failures per hour and detector (above 0).
         minutes: the mean outage.
-        episodes: greedy evaluation episodes per trained agent (halving's and the
-            confirmation's; the shared network keeps its own ``--eval-episodes``).
+        episodes: greedy evaluation episodes per trained agent of a halving or a
+            confirmation (``--eval-episodes``, else :data:`EVAL_EPISODES`; the
+            shared network of one training is scored with its own).
     """
 
     rate: float
@@ -107,13 +108,12 @@ def robust_settings(params: Mapping[str, Any], scorer: str) -> RobustSettings | 
             ``--failure-rate``, or the prior without ``--confirm`` (one line each).
     """
     rate, minutes = params.get("failure_rate"), params.get("failure_minutes")
-    own = scorer == "oneshot"  # its --eval-episodes is the shared network's
-    episodes = None if own else params.get("eval_episodes")
+    episodes = params.get("eval_episodes")
     if params.get("objective") != "robust":
         for flag, value in (("--failure-rate", rate), ("--failure-minutes", minutes)):
             if value is not None:
                 raise SettingsError(f"{flag} needs --objective robust")
-        if episodes is not None:
+        if episodes is not None and scorer != "oneshot":  # oneshot: its own scores
             raise SettingsError(
                 f"--eval-episodes with --scorer {scorer} is the evaluation under "
                 "sensor failures: it needs --objective robust"
