@@ -417,4 +417,4 @@ def test_a_one_training_search_has_its_report_page(capsys, tmp_path):
     assert "The shared network's scores" in page and page.count("<img") == 1
     assert page.count("<tr>") == 1 + 8  # a header and the grid world's 8 masks
     # Nothing was measured under sensor failures, and the page says so.
-    assert "<h2>Under sensor failures</h2><p class=\"note\">None measured" in page
+    assert '<h2>Under sensor failures</h2><p class="note">None measured' in page
