@@ -240,6 +240,7 @@ def test_halving_robust_scores_its_last_rung_and_tscobs_robustness_agrees(
     code, _, err = run(capsys, *args, "--out", str(page))
     assert code == 0, err
     text = page.read_text()
+    assert "The cheapest adequate mask under 60 sensor failures per hour" in text
     section = text[text.index("<h2>Under sensor failures</h2>") :]
     assert "Scored by the last rung" in section and "None measured" not in section
     assert "tscobs robustness: " in section and section.count("<img") == 1

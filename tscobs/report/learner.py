@@ -187,8 +187,13 @@ def _cheapest(found: dict[str, Any]) -> str:
     if not objective:
         return ""
     cheap, best = objective["cheapest"], objective["best"]
+    under = (
+        f" under {objective['failure_rate']:g} sensor failures per hour"
+        if "failure_rate" in objective
+        else ""
+    )
     return (
-        "<h2>The cheapest adequate mask</h2>"
+        f"<h2>The cheapest adequate mask{escape(under)}</h2>"
         f"<p><b>{escape(cheap['mask'])}</b> [{escape(cheap['bits'])}], cost "
         f"{cheap['cost']:g} against the chosen mask's {best['cost']:g}; its "
         f"difference {cheap['diff']:+.4g} [{cheap['diff_low']:+.4g}, "
