@@ -29,8 +29,6 @@ from tscobs.cli.common import not_nan
 from tscobs.errors import SettingsError
 
 if TYPE_CHECKING:
-    from tscobs.cli.learner import LearnerSearch, OneshotSearch
-    from tscobs.cli.prior import PriorSearch
     from tscobs.train.confirm import Confirmation
     from tscobs.train.failure_choice import TrainedRuns, UnderFailures
     from tscobs.train.halving import HalvingResult
@@ -147,8 +145,19 @@ class _Named(Protocol):
 
 
 class _Runs(_Named, Protocol):
-    """A search's problem and where and how quietly its work runs."""
+    """A learner-aware search (or the prior's confirmation) as these functions read it.
 
+    :class:`~tscobs.cli.learner.LearnerSearch` and
+    :class:`~tscobs.cli.prior.PriorSearch` are; a protocol, so that neither module
+    is imported here (they import this one).
+    """
+
+    @property
+    def algo(self) -> str: ...
+    @property
+    def margin(self) -> float: ...
+    @property
+    def robust(self) -> RobustSettings | None: ...
     @property
     def seed(self) -> int: ...
     @property
@@ -190,7 +199,7 @@ def robust_choice(
 
 
 def robust_scores(
-    search: OneshotSearch,
+    search: _Runs,
     failing: Any,
     masks: list[Any],
     root: Any,
@@ -268,7 +277,7 @@ def _evaluate(
 
 
 def finalist_choice(
-    search: LearnerSearch, result: HalvingResult, failing: Any, costs: Any
+    search: _Runs, result: HalvingResult, failing: Any, costs: Any
 ) -> dict[str, Any]:
     """The cheapest adequate finalist of a halving: without failures, or under them."""
     if failing is None or search.robust is None:
@@ -323,7 +332,7 @@ def confirmation_objective(
     confirmation: Confirmation,
     failing: Any,
     robust: RobustSettings,
-    search: PriorSearch,
+    search: _Runs,
     costs: Any,
 ) -> dict[str, Any]:
     """The robust choice among the confirmation's agents (one seed each).
