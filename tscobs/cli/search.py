@@ -139,9 +139,9 @@ if TYPE_CHECKING:
     default=0.0,
     show_default=True,
     callback=not_nan,
-    help="With --objective cheapest: metric units (return for tail, --metric "
-    "otherwise) the best may exceed a mask by and the mask still count as not "
-    "worse.",
+    help="With --objective cheapest or robust: metric units (return for tail, "
+    "--metric otherwise) the best may exceed a mask by and the mask still count as "
+    "not worse (--scorer prior: a share of the best, default 0.05).",
 )
 @train_options
 def search_command(
