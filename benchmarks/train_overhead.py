@@ -38,9 +38,9 @@ import sys
 import torch
 torch.set_num_threads(1)
 from tscobs.problems.registry import make_problem
-from tscobs.train import train
+from tscobs.train import Learner, TrainRun, train
 warm = int(sys.argv[2])
-log = train(make_problem(sys.argv[1]), "all", "dqn", episodes=warm, seed=0)
+log = train(make_problem(sys.argv[1]), "all", TrainRun(Learner("dqn"), warm, seed=0))
 print(f"wall_s={log['seconds'].iloc[-1]:.4f}")
 """
 

@@ -121,8 +121,9 @@ import sys
 import torch
 torch.set_num_threads(1)
 from tscobs.problems.registry import make_problem
-from tscobs.train import train
-log = train(make_problem(sys.argv[1]), "all", "dqn", episodes=int(sys.argv[2]), seed=0)
+from tscobs.train import Learner, TrainRun, train
+run = TrainRun(Learner("dqn"), int(sys.argv[2]), seed=0)
+log = train(make_problem(sys.argv[1]), "all", run)
 print(f"wall_s={log['seconds'].iloc[-1]:.4f}")
 """
 

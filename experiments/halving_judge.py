@@ -28,6 +28,7 @@ from typing import Any
 from tscobs.problems.registry import make_problem
 from tscobs.train.halving import successive_halving
 from tscobs.train.runner import make_settings
+from tscobs.train.settings import Halving, Learner, ProblemRecord
 from tscobs.validity.runs import HIGHER_IS_BETTER, ground_truth, trainable
 from tscobs.validity.scorers import competition_rank
 
@@ -196,20 +197,16 @@ def judge(name: str) -> dict[str, Any]:
     for min_episodes, eta in plans:
         with tempfile.TemporaryDirectory() as scratch:
             _copy_logs(study, Path(scratch))
-            result = successive_halving(
-                problem,
-                complete,
-                algo,
-                root=scratch,
+            halving = Halving(
+                Learner(algo, make_settings(algo)),
                 min_episodes=min_episodes,
                 max_episodes=episodes,
                 eta=eta,
                 seeds=range(n_seeds),
                 metric=metric,
-                settings=make_settings(algo),
-                problem_name=problem_name,
-                options=options,
+                record=ProblemRecord(problem_name, options),
             )
+            result = successive_halving(problem, complete, halving, scratch)
         assert result.trained == 0, "a replay must not train"
         chosen = result.best
         regret = sign * (truth[best].mean - truth[chosen].mean) + 0.0  # no -0.0

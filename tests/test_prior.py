@@ -296,20 +296,22 @@ def test_a_confirmation_trains_the_top_k_resumes_and_repeats(small_grid, tmp_pat
     import pandas as pd
 
     from tscobs.problems.registry import make_problem
-    from tscobs.train.confirm import ConfirmDesign, confirm
+    from tscobs.train.confirm import ConfirmDesign, ConfirmRun, confirm
+    from tscobs.train.settings import Learner
 
     problem = make_problem(str(small_grid), {})
     design = ConfirmDesign(k=2, episodes=2, planned=10, window=1)
     order = ["01011", "10000"]
-    first = confirm(problem, order, "dqn", root=tmp_path / "a", seed=4, design=design)
+    run = ConfirmRun(Learner("dqn"), seed=4, design=design)
+    first = confirm(problem, order, run, tmp_path / "a")
     assert first.order == tuple(order) and first.trained == 4
     for bits, score in first.scores.items():  # episode 2 of seed 4's log
         log = pd.read_csv(tmp_path / "a" / f"dqn-{bits}" / "seed-4" / "log.csv")
         assert len(log) == 2 and score == log["waiting_time"].iloc[1]
     assert first.chosen == confirm_choice(order, first.scores, 0.0)
-    again = confirm(problem, order, "dqn", root=tmp_path / "a", seed=4, design=design)
+    again = confirm(problem, order, run, tmp_path / "a")
     assert again.trained == 0 and again.scores == first.scores  # resumed, not redone
-    fresh = confirm(problem, order, "dqn", root=tmp_path / "b", seed=4, design=design)
+    fresh = confirm(problem, order, run, tmp_path / "b")
     assert fresh.scores == first.scores  # same seed, same numbers
 
 

@@ -9,7 +9,7 @@ from tscobs.errors import ProblemError
 from tscobs.features import FeatureSpace
 from tscobs.problems.registry import make_problem
 from tscobs.problems.training import Step, TrainingEnv
-from tscobs.train import train, training_env
+from tscobs.train import Learner, TrainRun, train, training_env
 
 
 class Corridor(TrainingEnv):
@@ -56,15 +56,15 @@ class CorridorProblem:
 
 def test_a_problem_of_its_own_kind_is_trained_through_its_training_env():
     problem = CorridorProblem()
-    log = train(problem, problem.space.all(), "dqn", episodes=3, seed=0)
+    log = train(problem, problem.space.all(), TrainRun(Learner("dqn"), 3, seed=0))
     assert list(log["episode"]) == [1, 2, 3]
-    again = train(problem, problem.space.all(), "dqn", episodes=3, seed=0)
+    again = train(problem, problem.space.all(), TrainRun(Learner("dqn"), 3, seed=0))
     np.testing.assert_array_equal(log["return"], again["return"])
 
 
 def test_the_planted_problem_trains():
     problem = make_problem("planted")
-    log = train(problem, "a+b", "ppo", episodes=2, seed=0)
+    log = train(problem, "a+b", TrainRun(Learner("ppo"), episodes=2, seed=0))
     assert list(log["episode"]) == [1, 2]
 
 

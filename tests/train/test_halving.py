@@ -17,7 +17,7 @@ import pytest
 from tscobs.cli import main
 from tscobs.errors import TscobsError
 from tscobs.problems.registry import make_problem
-from tscobs.train import load_logs, train
+from tscobs.train import Execution, Halving, Learner, TrainRun, load_logs, train
 from tscobs.train.halving import (
     halving_cost,
     rung_episodes,
@@ -119,7 +119,7 @@ def test_halving_keeps_the_best_half_per_rung_and_resumes_for_free(
     spent = report["episodes"]
     assert f"training episodes: {spent} of 160" in text and "this run trained 0" in text
     # (4) A rung's run is the prefix of the whole run of the same seed.
-    whole = train(grid, "x+y", "dqn", episodes=20, seed=0).drop(columns="seconds")
+    whole = train(grid, "x+y", TrainRun(Learner("dqn"), 20)).drop(columns="seconds")
     part = pd.read_csv(root / "dqn-110" / "seed-0" / "log.csv").drop(columns="seconds")
     pd.testing.assert_frame_equal(part, whole.iloc[: len(part)], check_dtype=False)
 
@@ -194,25 +194,25 @@ def test_an_interrupted_halving_resumes_without_training_a_rung_again(grid, tmp_
         if len(done) == 20:  # rung 1 is 4 masks x 2 seeds x 2 episodes = 16
             raise StopError
 
-    kwargs = {
-        "root": tmp_path,
-        "min_episodes": 2,
-        "max_episodes": 8,
-        "eta": 2,
-        "seeds": [0, 1],
-        "checkpoint_seconds": 0,
-    }
+    halving = Halving(
+        Learner("dqn"),
+        min_episodes=2,
+        max_episodes=8,
+        eta=2,
+        seeds=[0, 1],
+        execution=Execution(checkpoint_seconds=0),
+    )
     masks = ["x+y", "x", "t", "none"]
     with pytest.raises(StopError):
-        successive_halving(grid, masks, "dqn", progress=stop_after_20, **kwargs)
+        successive_halving(grid, masks, halving, tmp_path, progress=stop_after_20)
     # Rung 1 and 4 episodes of rung 2 are on disk: only the others are trained
     # (rung 2 holds 2 masks, or more where a tie reached rung 1's cut).
-    again = successive_halving(grid, masks, "dqn", **kwargs)
+    again = successive_halving(grid, masks, halving, tmp_path)
     sizes = [len(r.scores) for r in again.rungs]
     assert sizes[0] == 4 and sizes[1] >= 2
     assert again.episodes == 2 * (4 * 2 + sizes[1] * 2)
     assert again.trained == again.episodes - 20
-    fresh = successive_halving(grid, masks, "dqn", **{**kwargs, "root": tmp_path / "f"})
+    fresh = successive_halving(grid, masks, halving, tmp_path / "f")
     assert fresh.trained == fresh.episodes
     assert [r.scores for r in again.rungs] == [r.scores for r in fresh.rungs]
 
@@ -224,7 +224,7 @@ def test_an_interrupted_halving_resumes_without_training_a_rung_again(grid, tmp_
 def test_a_rung_is_the_prefix_of_the_validity_studys_run(grid, tmp_path):
     # The study's DQN runs: RESCO's settings, 200 episodes; a halving run with the
     # same settings and max episodes is the same run, stopped early.
-    part = train(grid, "x+y", "dqn", episodes=200, seed=0, until=6, directory=tmp_path)
+    part = train(grid, "x+y", TrainRun(Learner("dqn"), 200, until=6), tmp_path)
     truth = pd.read_csv(VALIDITY / "dqn-110" / "seed-0" / "log.csv")
     cols = [c for c in part.columns if c != "seconds"]
     pd.testing.assert_frame_equal(part[cols], truth[cols].iloc[:6], check_dtype=False)

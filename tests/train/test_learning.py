@@ -5,7 +5,7 @@ import pytest
 
 from tscobs.errors import TscobsError, UnknownNameError
 from tscobs.problems.registry import make_problem
-from tscobs.train import make_settings, train
+from tscobs.train import Learner, TrainRun, make_settings, train
 
 # Every grid-world start can reach the goal (+10) within the horizon, so 10 is optimal;
 # an episode that misses it returns -10. Near-optimal: the goal in 90% of episodes.
@@ -20,7 +20,7 @@ def grid():
 
 @pytest.mark.slow
 def test_dqn_learns_the_grid_world(grid):
-    log = train(grid, "x+y", "dqn", episodes=300, seed=0)
+    log = train(grid, "x+y", TrainRun(Learner("dqn"), episodes=300, seed=0))
     assert log["return"].iloc[:30].mean() < 0  # random at first
     assert log["return"].iloc[-30:].mean() >= NEAR_OPTIMAL
     assert log["epsilon"].iloc[0] == 1.0 and log["epsilon"].iloc[-1] == 0.0
@@ -29,7 +29,7 @@ def test_dqn_learns_the_grid_world(grid):
 @pytest.mark.slow
 def test_dqn_cannot_learn_what_the_mask_hides(grid):
     # With only the time step observed the goal's direction is unknown.
-    log = train(grid, "t", "dqn", episodes=300, seed=0)
+    log = train(grid, "t", TrainRun(Learner("dqn"), episodes=300, seed=0))
     assert log["return"].iloc[-30:].mean() < 0.5 * OPTIMAL
 
 
@@ -38,9 +38,8 @@ PPO_FAST = {"update_every": "256", "minibatch": "64", "lr": "3e-3"}
 
 @pytest.mark.slow
 def test_ppo_learns_the_grid_world(grid):
-    log = train(
-        grid, "x+y", "ppo", episodes=600, settings=make_settings("ppo", PPO_FAST)
-    )
+    learner = Learner("ppo", make_settings("ppo", PPO_FAST))
+    log = train(grid, "x+y", TrainRun(learner, episodes=600))
     assert log["return"].iloc[:30].mean() < 0
     assert log["return"].iloc[-50:].mean() >= NEAR_OPTIMAL
 
@@ -49,7 +48,7 @@ def test_ppo_learns_the_grid_world(grid):
 def test_the_same_seed_gives_the_same_curve(grid, algo):
     settings = make_settings(algo, PPO_FAST if algo == "ppo" else {})
     runs = [
-        train(grid, "x+y", algo, episodes=40, seed=s, settings=settings)
+        train(grid, "x+y", TrainRun(Learner(algo, settings), episodes=40, seed=s))
         for s in (3, 3, 4)
     ]
     same = [r.drop(columns="seconds") for r in runs]

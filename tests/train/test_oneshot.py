@@ -15,10 +15,11 @@ import pytest
 
 from tscobs.cli import main
 from tscobs.problems.registry import make_problem
-from tscobs.train import make_settings
+from tscobs.train import Execution, Learner, Oneshot, make_settings
+from tscobs.train.conditioned import MaskConditionedEnv, draw_mask
 from tscobs.train.envs import training_env
 from tscobs.train.nets import pad
-from tscobs.train.oneshot import MaskConditionedEnv, draw_mask, oneshot
+from tscobs.train.oneshot import oneshot
 
 
 @pytest.fixture(scope="module")
@@ -61,17 +62,10 @@ def test_masks_are_drawn_by_a_counter_based_rule(grid):
     assert drawn != [draw_mask(masks, 1, e) for e in range(400)]
 
 
-def _scores(root, grid, **kw):
-    result = oneshot(
-        grid,
-        grid.space.masks(),
-        "dqn",
-        root=root,
-        episodes=60,
-        eval_episodes=3,
-        seed=0,
-        **kw,
-    )
+def _scores(root, grid, progress=None, checkpoint_seconds=30.0, executor=None):
+    execution = Execution(executor, checkpoint_seconds=checkpoint_seconds)
+    study = Oneshot(Learner("dqn"), 60, 3, seed=0, execution=execution)
+    result = oneshot(grid, grid.space.masks(), study, root, progress)
     return {m.bitstring: v for m, v in result.values.items()}, result
 
 
@@ -84,10 +78,11 @@ def test_the_same_seed_gives_the_same_scores_in_any_process(grid, tmp_path):
     code = (
         "import json, sys\n"
         "from tscobs.problems.registry import make_problem\n"
+        "from tscobs.train import Learner, Oneshot\n"
         "from tscobs.train.oneshot import oneshot\n"
         "g = make_problem('gridworld')\n"
-        "r = oneshot(g, g.space.masks(), 'dqn', root=sys.argv[1], episodes=60,\n"
-        "            eval_episodes=3, seed=0)\n"
+        "study = Oneshot(Learner('dqn'), episodes=60, eval_episodes=3, seed=0)\n"
+        "r = oneshot(g, g.space.masks(), study, sys.argv[1])\n"
         "print(json.dumps({m.bitstring: v for m, v in r.values.items()}))\n"
     )
     env = {**os.environ, "PYTHONHASHSEED": "4321"}
@@ -166,7 +161,8 @@ def test_a_fresh_checkout_without_checkpoints_gives_the_same_scores(grid, tmp_pa
 def test_a_run_directory_of_another_run_is_refused(grid, tmp_path):
     _scores(tmp_path / "r", grid)
     with pytest.raises(Exception, match="holds another training study"):
-        oneshot(grid, grid.space.masks(), "dqn", root=tmp_path / "r", episodes=61)
+        study = Oneshot(Learner("dqn"), episodes=61)
+        oneshot(grid, grid.space.masks(), study, tmp_path / "r")
 
 
 @pytest.mark.slow

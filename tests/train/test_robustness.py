@@ -12,7 +12,9 @@ import pytest
 from tscobs.cli import main
 from tscobs.envs.tsc.generate import generate
 from tscobs.problems.registry import make_problem
-from tscobs.train.oneshot import MaskConditionedEnv, oneshot
+from tscobs.train import Learner, Oneshot, ProblemRecord
+from tscobs.train.conditioned import MaskConditionedEnv
+from tscobs.train.oneshot import oneshot
 
 # Every test here trains (the module's runs) and runs SUMO episodes.
 pytestmark = [pytest.mark.sumo, pytest.mark.slow]
@@ -52,17 +54,19 @@ def runs(tmp_path_factory):
     problem = make_problem(folder, SHORT)
     space = problem.space
     shared = root / "oneshot"
-    result = oneshot(
-        problem,
-        [space.mask("approach+queue"), space.mask("wait"), space.all()],
-        "dqn",
-        root=shared,
+    study = Oneshot(
+        Learner("dqn"),
         episodes=2,
         eval_episodes=1,
         metric="waiting_time",
         higher_is_better=False,
-        problem_name=folder,
-        options=SHORT,
+        record=ProblemRecord(folder, SHORT),
+    )
+    result = oneshot(
+        problem,
+        [space.mask("approach+queue"), space.mask("wait"), space.all()],
+        study,
+        shared,
     )
     return folder, trained, shared, result
 

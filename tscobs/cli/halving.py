@@ -199,6 +199,7 @@ def train_search(search: HalvingSearch) -> None:
     from tscobs.cli.common import gather_problem_options
     from tscobs.cli.robust_objective import robust_problem
     from tscobs.train import make_settings  # without torch: one line, exit 2
+    from tscobs.train.settings import Execution, Halving, Learner, ProblemRecord
 
     problem, _, _ = setup_problem(
         search.problem_name,
@@ -240,27 +241,28 @@ def train_search(search: HalvingSearch) -> None:
             if not search.quiet:
                 bar.write(line + f"episodes x {len(seeds)} seeds", file=sys.stderr)
 
-        result = halving.successive_halving(
-            problem,
-            masks,
-            search.algo,
-            root=root,
+        design = Halving(
+            Learner(search.algo, make_settings(search.algo)),
             min_episodes=budget[0],
             max_episodes=budget[1],
             eta=budget[2],
             seeds=seeds,
             metric=metric,
             last=search.last,
-            settings=make_settings(search.algo),
-            problem_name=search.problem_name,
-            options=gather_problem_options(
-                search.options, search.variant, search.controlled
+            record=ProblemRecord(
+                search.problem_name,
+                gather_problem_options(
+                    search.options, search.variant, search.controlled
+                ),
             ),
-            workers=workers,
-            progress=progress,
-            on_rung=on_rung,
-            executor="ray" if search.executor == "ray" else "process",
-            address=search.address,
+            execution=Execution(
+                "ray" if search.executor == "ray" else "process",
+                workers,
+                search.address,
+            ),
+        )
+        result = halving.successive_halving(
+            problem, masks, design, root, progress, on_rung
         )
     if search.outputs.csv:
         halving.write_csv(result, search.outputs.csv)
@@ -391,6 +393,13 @@ def oneshot_search(search: OneshotSearch) -> None:
         search.problem_name, options, None, None, variant, controlled
     )
     from tscobs.train.oneshot import oneshot
+    from tscobs.train.settings import (
+        Execution,
+        Halving,
+        Learner,
+        Oneshot,
+        ProblemRecord,
+    )
     from tscobs.validity.runs import HIGHER_IS_BETTER, trainable
 
     kind = _kind(problem)
@@ -404,6 +413,9 @@ def oneshot_search(search: OneshotSearch) -> None:
     if metric != "return" and kind != "traffic":
         raise SettingsError(f"--metric {metric} is for traffic problems; use return")
     masks = [problem.space.mask(m) for m in search.masks] or trainable(problem)
+    record = ProblemRecord(
+        search.problem_name, gather_problem_options(options, variant, controlled)
+    )
     sensor_costs = _pareto_setup(search, problem)
     root = Path(search.run_dir or f"results/oneshot/{problem.name}-{search.algo}")
     refuse_to_overwrite(
@@ -441,23 +453,17 @@ def oneshot_search(search: OneshotSearch) -> None:
             if not search.quiet:
                 bar.write(line, file=sys.stderr)
 
-        result = oneshot(
-            problem,
-            masks,
-            search.algo,
-            root=root,
+        study = Oneshot(
+            Learner(search.algo, make_settings(search.algo)),
             episodes=episodes,
             eval_episodes=k,
             seed=search.seed,
             metric=metric,
             higher_is_better=HIGHER_IS_BETTER[metric],
-            settings=make_settings(search.algo),
-            problem_name=search.problem_name,
-            options=gather_problem_options(options, variant, controlled),
-            progress=progress,
-            on_phase=on_phase,
-            executor=runner,
+            record=record,
+            execution=Execution(runner),
         )
+        result = oneshot(problem, masks, study, root, progress, on_phase)
         under = robust_scores(
             search, shared_failing, masks, root, (episodes, k, metric), runner
         )
@@ -469,19 +475,17 @@ def oneshot_search(search: OneshotSearch) -> None:
 
         low, eta = validated_schedule(problem, search.algo, full)
         seeds = TRAIN_DEFAULTS.get((kind, search.algo), {}).get("seeds", 1)
-        halved = successive_halving(
-            problem,
-            result.ranked()[: search.finalists],
-            search.algo,
-            root=root / "finalists",
+        finalists = Halving(
+            Learner(search.algo, make_settings(search.algo)),
             min_episodes=low,
             max_episodes=full,
             eta=eta,
             seeds=range(search.seed, search.seed + seeds),
             metric=metric,
-            settings=make_settings(search.algo),
-            problem_name=search.problem_name,
-            options=gather_problem_options(options, variant, controlled),
+            record=record,
+        )
+        halved = successive_halving(
+            problem, result.ranked()[: search.finalists], finalists, root / "finalists"
         )
         summary["finalists"] = {
             **halved.to_dict(),

@@ -289,7 +289,8 @@ def _confirm(
 
     from tscobs.cli.common import gather_problem_options, progress_reporter
     from tscobs.train import make_settings  # without torch: one line, exit 2
-    from tscobs.train.confirm import CONFIRM, confirm
+    from tscobs.train.confirm import CONFIRM, ConfirmRun, confirm
+    from tscobs.train.settings import Execution, Learner, ProblemRecord
 
     k = int(settings.confirm or CONFIRM.k)
     design = dataclasses.replace(CONFIRM, k=k)
@@ -310,23 +311,23 @@ def _confirm(
                 f"({runs_text(design.cost(len(order)))})",
                 err=True,
             )
-        return confirm(
-            problem,
-            order,
-            settings.algo,
-            root=root,
-            seed=settings.seed,
-            design=design,
-            settings=learner,
-            problem_name=settings.problem_name,
-            options=gather_problem_options(
-                settings.options, settings.variant, settings.controlled
+        run = ConfirmRun(
+            Learner(settings.algo, learner),
+            settings.seed,
+            design,
+            ProblemRecord(
+                settings.problem_name,
+                gather_problem_options(
+                    settings.options, settings.variant, settings.controlled
+                ),
             ),
-            workers=workers,
-            progress=progress,
-            executor="ray" if settings.executor == "ray" else "process",
-            address=settings.address,
+            Execution(
+                "ray" if settings.executor == "ray" else "process",
+                workers,
+                settings.address,
+            ),
         )
+        return confirm(problem, order, run, root, progress)
 
 
 def _csv_rows(

@@ -177,6 +177,7 @@ def train_command(
     import pandas as pd
 
     from tscobs.train import make_settings, run_seeds
+    from tscobs.train.settings import Execution, Learner, ProblemRecord, TrainStudy
     from tscobs.train.summary import curve_summary
 
     if address is not None and executor != "ray":
@@ -206,23 +207,14 @@ def train_command(
     import torch
 
     torch.set_num_threads(1)
-    logs = run_seeds(
-        problem,
-        m,
-        algo,
-        directory=directory,
-        seeds=seeds,
-        episodes=episodes,
-        settings=settings,
-        reward=reward,
-        workers=n_workers,
-        problem_name=problem_name,
-        options=parsed,
-        checkpoint_seconds=checkpoint_seconds,
-        progress=progress,
-        executor=executor,
-        address=address,
+    study = TrainStudy(
+        Learner(algo, settings, reward),
+        episodes,
+        seeds,
+        ProblemRecord(problem_name, parsed),
+        Execution(executor, n_workers, address, checkpoint_seconds),
     )
+    logs = run_seeds(problem, m, study, directory, progress)
     frame = pd.concat(
         [log.assign(seed=s) for s, log in logs.items()], ignore_index=True
     )

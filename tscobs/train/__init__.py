@@ -5,10 +5,13 @@ build). The search never imports this package, and this package imports torch on
 when a trainer is first used: reading a finished run's logs
 (:func:`tscobs.train.logs.load_logs`) needs no torch.
 
+A run is described by settings (:mod:`tscobs.train.settings`, no torch needed either):
+a :class:`TrainRun` for one seed, a :class:`TrainStudy` for several.
+
 Example:
     >>> from tscobs.problems.registry import make_problem
-    >>> from tscobs.train import train
-    >>> log = train(make_problem("gridworld"), "x+y", "dqn", episodes=2)
+    >>> from tscobs.train import Learner, TrainRun, train
+    >>> log = train(make_problem("gridworld"), "x+y", TrainRun(Learner("dqn"), 2))
     >>> list(log["episode"])
     [1, 2]
 """
@@ -19,13 +22,29 @@ import importlib
 from typing import Any
 
 from tscobs.train.logs import load_logs
+from tscobs.train.settings import (
+    Execution,
+    Halving,
+    Learner,
+    Oneshot,
+    ProblemRecord,
+    TrainRun,
+    TrainStudy,
+)
 
 __all__ = [
     "ALGORITHMS",
     "DQN",
     "PPO",
     "DQNSettings",
+    "Execution",
+    "Halving",
+    "Learner",
+    "Oneshot",
     "PPOSettings",
+    "ProblemRecord",
+    "TrainRun",
+    "TrainStudy",
     "TrainingEnv",
     "load_logs",
     "make_settings",
@@ -43,7 +62,7 @@ _HOMES = {
     "training_env": "envs",
     "ALGORITHMS": "runner",
     "make_settings": "runner",
-    "run_seeds": "runner",
+    "run_seeds": "jobs",
     "train": "runner",
 }
 

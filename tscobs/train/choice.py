@@ -27,7 +27,54 @@ from tscobs.errors import SettingsError
 from tscobs.features import Mask
 from tscobs.stats.intervals import t_interval
 
-__all__ = ["cheapest_adequate", "last_front", "pareto_front", "pareto_stages"]
+__all__ = [
+    "CONFIDENCE",
+    "cheapest_adequate",
+    "last_front",
+    "pareto_front",
+    "pareto_stages",
+]
+
+
+CONFIDENCE = 0.95
+"""The coverage of the interval a mask's adequacy is judged on."""
+
+
+def _row(
+    mask: Mask, values: np.ndarray, ref: np.ndarray, sign: float, costs: Any
+) -> dict[str, Any]:
+    """One mask's row: its cost, value and interval of its difference from ``ref``."""
+    d = sign * (values - ref)
+    if len(d) >= 2:
+        mean, low, high = (float(a[0]) for a in t_interval(d[:, None], CONFIDENCE))
+    else:
+        mean = low = high = float(d[0])
+    return {
+        "mask": str(mask),
+        "bits": mask.bitstring,
+        "cost": float(costs.cost(mask)),
+        "value": float(np.mean(values)),
+        "diff": mean,
+        "diff_low": low,
+        "diff_high": high,
+        "seeds": len(d),
+    }
+
+
+def _rule(
+    n_masks: int, chosen: Mask, margin: float, n: int, episodes: int | None
+) -> str:
+    """The rule of :func:`cheapest_adequate`, in words."""
+    judged = (
+        f"the {CONFIDENCE:.0%} interval over {n} seeds of its difference"
+        if n >= 2
+        else "its difference (one seed: no interval, the point decides)"
+    )
+    at = f" after {episodes} episodes" if episodes else ""
+    return (
+        f"the cheapest of {n_masks} masks whose trained value{at} is not worse than "
+        f"{chosen}'s by more than {margin:g}: {judged} from it lies above -{margin:g}"
+    )
 
 
 def cheapest_adequate(
@@ -37,7 +84,6 @@ def cheapest_adequate(
     *,
     margin: float = 0.0,
     higher_is_better: bool = True,
-    confidence: float = 0.95,
     episodes: int | None = None,
 ) -> dict[str, Any]:
     """The cheapest of ``values``' masks that is adequate next to ``chosen``.
@@ -49,14 +95,14 @@ def cheapest_adequate(
         costs: anything with ``cost(mask)`` (the sensor costs).
         margin: metric units a mask may be worse than ``chosen`` by.
         higher_is_better: the metric's direction.
-        confidence: the interval's coverage.
         episodes: the episodes the scores were trained for (reported).
 
     Returns:
-        A JSON-ready dict: ``rule``, ``best`` (the chosen mask's row), ``cheapest``
-        and every mask's row (``cost``, ``value``, ``diff`` = its mean minus the
-        chosen mask's, in the better direction, ``diff_low``/``diff_high``,
-        ``seeds``, ``adequate``). Ties in cost go to the better value.
+        A JSON-ready dict: ``rule``, ``confidence`` (:data:`CONFIDENCE`), ``best``
+        (the chosen mask's row), ``cheapest`` and every mask's row (``cost``,
+        ``value``, ``diff`` = its mean minus the chosen mask's, in the better
+        direction, ``diff_low``/``diff_high``, ``seeds``, ``adequate``). Ties in cost
+        go to the better value.
     """
     if not (margin >= 0 and math.isfinite(margin)):
         raise SettingsError(f"margin must be a number >= 0, got {margin}")
@@ -72,40 +118,17 @@ def cheapest_adequate(
                 f"{m} has {x.size} scores and {chosen} {ref.size}: the masks must "
                 "share their seeds"
             )
-        d = sign * (x - ref)
-        if len(d) >= 2:
-            mean, low, high = (float(a[0]) for a in t_interval(d[:, None], confidence))
-        else:
-            mean = low = high = float(d[0])
-        rows[m] = {
-            "mask": str(m),
-            "bits": m.bitstring,
-            "cost": float(costs.cost(m)),
-            "value": float(np.mean(x)),
-            "diff": mean,
-            "diff_low": low,
-            "diff_high": high,
-            "seeds": len(d),
-            "adequate": bool(m == chosen or low >= -margin),
-        }
+        rows[m] = _row(m, x, ref, sign, costs)
+        rows[m]["adequate"] = bool(m == chosen or rows[m]["diff_low"] >= -margin)
     order = sorted(values, key=lambda m: (-sign * rows[m]["value"], m.bitstring))
     cheapest = min(
         (m for m in order if rows[m]["adequate"]),
         key=lambda m: (rows[m]["cost"], order.index(m)),
     )
-    n = rows[chosen]["seeds"]
-    judged = (
-        f"the {confidence:.0%} interval over {n} seeds of its difference"
-        if n >= 2
-        else "its difference (one seed: no interval, the point decides)"
-    )
-    at = f" after {episodes} episodes" if episodes else ""
     return {
         "objective": "cheapest",
-        "rule": f"the cheapest of {len(values)} masks whose trained value{at} is "
-        f"not worse than {chosen}'s by more than {margin:g}: {judged} from it lies "
-        f"above -{margin:g}",
-        "confidence": confidence,
+        "rule": _rule(len(values), chosen, margin, rows[chosen]["seeds"], episodes),
+        "confidence": CONFIDENCE,
         "margin": margin,
         "best": rows[chosen],
         "cheapest": rows[cheapest],

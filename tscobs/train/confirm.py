@@ -16,13 +16,21 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from tscobs.errors import SettingsError
+from tscobs.train.settings import Execution, Halving, Learner, ProblemRecord
 
-__all__ = ["CONFIRM", "ConfirmDesign", "Confirmation", "confirm", "confirm_choice"]
+__all__ = [
+    "CONFIRM",
+    "ConfirmDesign",
+    "ConfirmRun",
+    "Confirmation",
+    "confirm",
+    "confirm_choice",
+]
 
 
 @dataclass(frozen=True)
@@ -86,45 +94,50 @@ class Confirmation:
         }
 
 
+@dataclass(frozen=True)
+class ConfirmRun:
+    """A confirmation to train: its design, the learner and seed, where it runs.
+
+    Attributes:
+        learner: what learns (settings ``None``: the algorithm's defaults).
+        seed: the one seed of every mask.
+        design: how it trains and chooses (default: the frozen :data:`CONFIRM`).
+        record: how the runs' ``settings.json`` name the problem.
+        execution: where the runs train (executor ``process``, the default, or
+            ``ray``).
+    """
+
+    learner: Learner
+    seed: int
+    design: ConfirmDesign = CONFIRM
+    record: ProblemRecord = field(default_factory=ProblemRecord)
+    execution: Execution = field(default_factory=Execution)
+
+
 def confirm(
     problem: Any,
     order: Sequence[str],
-    algo: str,
-    *,
+    run: ConfirmRun,
     root: str | os.PathLike[str],
-    seed: int,
-    design: ConfirmDesign = CONFIRM,
-    settings: Any = None,
-    problem_name: str | None = None,
-    options: Mapping[str, Any] | None = None,
-    workers: int = 1,
     progress: Callable[[int], None] | None = None,
-    executor: str = "process",
-    address: str | None = None,
 ) -> Confirmation:
     """Train the masks of ``order`` (the prior's best first) and choose among them."""
     from tscobs.train.halving import successive_halving
 
     masks = list(order)
-    result = successive_halving(
-        problem,
-        masks,
-        algo,
-        root=root,
+    design = run.design
+    halving = Halving(
+        run.learner,
         min_episodes=design.episodes,
         max_episodes=design.planned,
         eta=max(2.0, float(len(masks))),  # one rung: floor(k / eta) <= 1
-        seeds=(seed,),
+        seeds=(run.seed,),
         metric=design.metric,
         last=design.window,
-        settings=settings,
-        problem_name=problem_name,
-        options=options,
-        workers=workers,
-        progress=progress,
-        executor=executor,
-        address=address,
+        record=run.record,
+        execution=run.execution,
     )
+    result = successive_halving(problem, masks, halving, root, progress)
     (rung,) = result.rungs
     space = problem.space
     scores = {m.bitstring: float(s) for m, s in rung.scores.items()}
@@ -133,7 +146,7 @@ def confirm(
         order=tuple(bits),
         scores={b: scores[b] for b in bits},
         chosen=confirm_choice(bits, scores, design.margin),
-        seed=seed,
+        seed=run.seed,
         design=design,
         episodes=result.episodes,
         trained=result.trained,

@@ -7,10 +7,11 @@ and so on until one mask is left or the masks have ``max_episodes`` episodes.
 
 Every run is configured as a whole ``max_episodes`` run (DQN's epsilon decays over
 ``max_episodes`` whatever the rung) and a rung trains it only *until* its episodes
-(``until`` of :func:`tscobs.train.runner.train`); the next rung resumes it from its
-checkpoint. So a rung's run is the prefix of the whole run of the same seed, no rung
-is trained twice, and each run is an ordinary run directory, ``ROOT/ALGO-BITS/seed-S``
-(the validity study's layout). Cost, in training episodes: :func:`halving_cost`.
+(``until`` of :class:`~tscobs.train.settings.TrainRun`); the next rung resumes it
+from its checkpoint. So a rung's run is the prefix of the whole run of the same
+seed, no rung is trained twice, and each run is an ordinary run directory,
+``ROOT/ALGO-BITS/seed-S`` (the validity study's layout). Cost, in training
+episodes: :func:`halving_cost`.
 """
 
 from __future__ import annotations
@@ -32,14 +33,16 @@ from tscobs.direction import Direction
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
-from tscobs.train.logs import run_dir, trainable
-from tscobs.train.runner import (
-    Settings,
+from tscobs.train.jobs import TrainJob, run_jobs
+from tscobs.train.logs import (
     check_study,
     describe_study,
-    make_settings,
+    run_dir,
+    trainable,
     write_settings,
 )
+from tscobs.train.runner import resolve
+from tscobs.train.settings import Execution, Halving, TrainRun
 from tscobs.train.summary import HIGHER_IS_BETTER
 
 __all__ = [
@@ -238,76 +241,14 @@ def _rank_key(metric: str) -> Callable[[tuple[Mask, float]], tuple[Any, ...]]:
     return key
 
 
-def successive_halving(
-    problem: Any,
-    masks: Sequence[Mask | str] | None,
-    algo: str,
-    *,
-    root: str | os.PathLike[str],
-    min_episodes: int,
-    max_episodes: int,
-    eta: float = 2.0,
-    seeds: Sequence[int] = (0,),
-    metric: str = "return",
-    last: int = 10,
-    settings: Settings | None = None,
-    reward: str | None = None,
-    problem_name: str | None = None,
-    options: Mapping[str, Any] | None = None,
-    workers: int = 1,
-    checkpoint_seconds: float = 30.0,
-    progress: Callable[[int], None] | None = None,
-    on_rung: Callable[[int, int, int], None] | None = None,
-    executor: str = "process",
-    address: str | None = None,
-) -> HalvingResult:
-    """Choose a mask by successive halving of training runs (see the module's doc).
-
-    Args:
-        problem: the problem; its space gives the masks.
-        masks: the candidates (default: every mask of the space).
-        algo: ``dqn`` or ``ppo``.
-        root: the run directories' folder (``ROOT/ALGO-BITS/seed-S``); finished
-            rungs found there are read, not trained.
-        min_episodes: the first rung's episodes.
-        max_episodes: the whole run's (every run's schedule is that of these).
-        eta: the factor between rungs' episodes; a rung keeps ``floor(n / eta)``
-            of its ``n`` masks, at least one.
-        seeds: the seeds of every mask.
-        metric: a key of :data:`tscobs.train.summary.HIGHER_IS_BETTER`.
-        last: a rung's score averages its last ``min(last, episodes)`` episodes.
-        settings: the learner's settings (default: :func:`make_settings`'s).
-        reward: for traffic, the env's reward (default ``wait_norm``).
-        problem_name: recorded in each run's ``settings.json``.
-        options: the problem's options, recorded there too.
-        workers: (mask, seed) runs trained at once, one process each (with
-            ``executor="ray"`` and no ``address``: the local cluster's CPUs).
-        checkpoint_seconds: the least time between checkpoints within a rung.
-        progress: called with 1 per episode trained.
-        on_rung: called at each rung's start with (index, masks, episodes).
-        executor: where a rung's runs train: ``process`` (local worker processes;
-            here when ``workers`` is 1) or ``ray`` (Ray tasks, one per run, on the
-            cluster at ``address`` or a local one). Every run trains in its own
-            folder under ``root``, which Ray workers must see: on a cluster of
-            several machines, a shared filesystem. The numbers are the same
-            wherever the runs train.
-        address: the Ray cluster's address (``executor="ray"`` only).
-
-    Ties in score go to the mask with fewer groups, then to the lower bit string.
-    """
+def _candidates(
+    problem: Any, masks: Sequence[Mask | str] | None, metric: str
+) -> list[Mask]:
+    """The candidate masks, checked against the problem (and its metrics)."""
     space = problem.space
     candidates = [space.mask(m) for m in masks] if masks else trainable(problem)
     if len(set(candidates)) != len(candidates):
         raise SettingsError("a mask is listed twice in the candidates")
-    seeds = [int(s) for s in seeds]
-    if not seeds or len(set(seeds)) != len(seeds):
-        raise SettingsError(f"give distinct seeds, got {seeds}")
-    if metric not in HIGHER_IS_BETTER:
-        raise SettingsError(
-            f"metric must be one of {', '.join(HIGHER_IS_BETTER)}, got {metric!r}"
-        )
-    if last < 1:
-        raise SettingsError(f"last must be at least 1, got {last}")
     from tscobs.problems.kind import episode_metrics
 
     if metric != "return" and metric not in episode_metrics(problem):
@@ -315,9 +256,36 @@ def successive_halving(
             f"problem {problem.name} logs no {metric} (it has: "
             f"{', '.join(('return', *episode_metrics(problem)))})"
         )
-    plan = schedule(len(candidates), min_episodes, max_episodes, eta)
-    settings = settings if settings is not None else make_settings(algo)
-    # Absolute: a Ray worker's working directory is not this process's.
+    return candidates
+
+
+def _executor(execution: Execution) -> str:
+    """The executor's name: ``process`` (the default) or ``ray``, checked."""
+    executor = execution.executor or "process"
+    if executor not in ("process", "ray"):
+        raise SettingsError(f"unknown executor {executor!r}; valid: process, ray")
+    if execution.address is not None and executor != "ray":
+        raise SettingsError("an address is for the ray executor")
+    return str(executor)
+
+
+def _runner(execution: Execution) -> Any:
+    """One runner for every rung: its workers live as long as the halving.
+
+    A local pool, or Ray tasks on a cluster or a local one; here with one worker.
+    """
+    from tscobs.executors import make_executor
+
+    if _executor(execution) == "ray":
+        workers = max(1, execution.workers)
+        return make_executor("ray", workers=workers, address=execution.address)
+    if execution.workers > 1:
+        return make_executor("process", workers=execution.workers)
+    return make_executor("serial")
+
+
+def _folder(root: str | os.PathLike[str]) -> Path:
+    """The folder of the run directories, absolute (a Ray worker's is not ours)."""
     folder = Path(root).resolve()
     if folder.exists() and not folder.is_dir():
         raise RunError(f"cannot use {str(folder)!r} as a run directory: a file")
@@ -326,133 +294,177 @@ def successive_halving(
             f"{str(folder)!r} is one training run, not a folder of runs; give "
             "another run directory (--run-dir)"
         )
+    return folder
+
+
+def _record_runs(
+    problem: Any, candidates: Sequence[Mask], halving: Halving, folder: Path
+) -> None:
+    """Check every candidate's run directory, then write each one's settings."""
+    learner, episodes = halving.learner, halving.max_episodes
     described = {
-        m: describe_study(
-            problem_name or problem.name,
-            options or {},
-            problem,
-            m,
-            algo,
-            max_episodes,
-            settings,
-            reward,
-        )
+        m: describe_study(problem, m, learner, episodes, halving.record)
         for m in candidates
     }
-    known = {m: check_study(run_dir(folder, algo, m), d) for m, d in described.items()}
+    known = {
+        m: check_study(run_dir(folder, learner.algo, m), d)
+        for m, d in described.items()
+    }
     for m, d in described.items():  # every check passed: now write
-        path = run_dir(folder, algo, m)
+        path = run_dir(folder, learner.algo, m)
         path.mkdir(parents=True, exist_ok=True)
-        write_settings(path, {**d, "seeds": sorted({*known[m], *seeds})})
+        write_settings(path, {**d, "seeds": sorted({*known[m], *halving.seeds})})
 
-    trained = 0
 
-    def count() -> None:
-        if progress is not None:
-            progress(1)
+def _rung_jobs(
+    halving: Halving, folder: Path, alive: Sequence[Mask], until: int
+) -> list[TrainJob]:
+    """Every (mask, seed) run of a rung, trained until ``until`` episodes."""
+    run = TrainRun(
+        halving.learner,
+        int(halving.max_episodes),
+        until=until,
+        checkpoint_seconds=halving.execution.checkpoint_seconds,
+    )
+    return [
+        TrainJob(
+            m,
+            dataclasses.replace(run, seed=seed),
+            str(run_dir(folder, halving.learner.algo, m) / f"seed-{seed}"),
+        )
+        for m in alive
+        for seed in halving.seeds
+    ]
 
-    key = _rank_key(metric)
-    alive = sorted(candidates, key=lambda m: m.bitstring)
-    rungs: list[Rung] = []
-    if executor not in ("process", "ray"):
-        raise SettingsError(f"unknown executor {executor!r}; valid: process, ray")
-    if address is not None and executor != "ray":
-        raise SettingsError("an address is for the ray executor")
-    from tscobs.executors import make_executor
-    from tscobs.train.jobs import TrainJob, run_jobs
 
-    # One runner for every rung: its workers (a local pool, or Ray tasks on a
-    # cluster or a local one) live as long as the halving.
-    if executor == "ray":
-        runner = make_executor("ray", workers=max(1, workers), address=address)
-    elif workers > 1:
-        runner = make_executor("process", workers=workers)
-    else:
-        runner = make_executor("serial")
-    with contextlib.closing(runner):
-        for index, (until, _) in enumerate(plan):
-            if on_rung is not None:
-                on_rung(index, len(alive), until)
-            jobs = [
-                TrainJob(
-                    m,
-                    algo,
-                    int(max_episodes),
-                    seed,
-                    settings,
-                    reward,
-                    str(run_dir(folder, algo, m) / f"seed-{seed}"),
-                    checkpoint_seconds,
-                    until,
-                )
-                for m in alive
-                for seed in seeds
-            ]
-            done = run_jobs(
-                problem, jobs, executor=runner, on_episode=lambda *_: count()
-            )
-            trained += sum(done)
-            window = min(last, until)
-            per_seed = {
-                m: tuple(
-                    _score(
-                        run_dir(folder, algo, m) / f"seed-{s}", metric, until, window
-                    )
-                    for s in seeds
-                )
-                for m in alive
-            }
-            ranked = sorted(
-                ((m, float(np.mean(v))) for m, v in per_seed.items()), key=key
-            )
-            final = index == len(plan) - 1
-            n_keep = 1 if final else plan[index + 1][1]
-            if not final:
-                # A rung whose scores do not separate the masks at its cut must not
-                # choose among them by the tie-break: every mask tied with the
-                # last one kept goes on too (the later rungs then hold more).
-                edge = ranked[n_keep - 1][1]
-                while n_keep < len(ranked) and _same(ranked[n_keep][1], edge):
-                    n_keep += 1
-            kept = [m for m, _ in ranked[:n_keep]]
-            rungs.append(
-                Rung(index, until, window, dict(ranked), per_seed, tuple(kept))
-            )
-            if final:
-                break
-            alive = kept
+def _rung(
+    halving: Halving,
+    folder: Path,
+    plan: Sequence[tuple[int, int]],
+    index: int,
+    alive: Sequence[Mask],
+) -> Rung:
+    """Rung ``index`` of ``plan`` scored from its runs' logs, and the masks it keeps.
+
+    A rung whose scores do not separate the masks at its cut must not choose among
+    them by the tie-break: every mask tied with the last one kept goes on too (the
+    later rungs then hold more). The last rung keeps one, the chosen mask.
+    """
+    until = plan[index][0]
+    window = min(halving.last, until)
+    algo, metric = halving.learner.algo, halving.metric
+    per_seed = {
+        m: tuple(
+            _score(run_dir(folder, algo, m) / f"seed-{s}", metric, until, window)
+            for s in halving.seeds
+        )
+        for m in alive
+    }
+    ranked = sorted(
+        ((m, float(np.mean(v))) for m, v in per_seed.items()), key=_rank_key(metric)
+    )
+    final = index == len(plan) - 1
+    n_keep = 1 if final else plan[index + 1][1]
+    if not final:
+        edge = ranked[n_keep - 1][1]
+        while n_keep < len(ranked) and _same(ranked[n_keep][1], edge):
+            n_keep += 1
+    kept = tuple(m for m, _ in ranked[:n_keep])
+    return Rung(index, until, window, dict(ranked), per_seed, kept)
+
+
+def _result(
+    halving: Halving,
+    candidates: Sequence[Mask],
+    plan: Sequence[tuple[int, int]],
+    rungs: Sequence[Rung],
+    trained: int,
+    folder: Path,
+) -> HalvingResult:
+    """The halving's outcome: the last rung's best, what was run, and its cost."""
     last_rung = rungs[-1]
     best = last_rung.kept[0]
     best_score = last_rung.scores[best]
-    tied = tuple(m for m, s in last_rung.scores.items() if s == best_score)
+    seeds = list(halving.seeds)
+    settings = {
+        "scorer": "train",
+        "algo": halving.learner.algo,
+        "masks": [str(m) for m in candidates],
+        "min_episodes": int(halving.min_episodes),
+        "max_episodes": int(halving.max_episodes),
+        "eta": float(halving.eta),
+        "seeds": seeds,
+        "metric": halving.metric,
+        "higher_is_better": HIGHER_IS_BETTER[halving.metric],
+        "last": int(halving.last),
+        "rungs": [{"episodes": e, "masks": n} for e, n in plan],
+        "reward": halving.learner.reward,
+        "learner": json.loads(json.dumps(dataclasses.asdict(halving.learner.settings))),
+    }
     return HalvingResult(
         best=best,
-        tied=tied,
+        tied=tuple(m for m, s in last_rung.scores.items() if s == best_score),
         rungs=tuple(rungs),
-        settings={
-            "scorer": "train",
-            "algo": algo,
-            "masks": [str(m) for m in candidates],
-            "min_episodes": int(min_episodes),
-            "max_episodes": int(max_episodes),
-            "eta": float(eta),
-            "seeds": seeds,
-            "metric": metric,
-            "higher_is_better": HIGHER_IS_BETTER[metric],
-            "last": int(last),
-            "rungs": [{"episodes": e, "masks": n} for e, n in plan],
-            "reward": reward,
-            "learner": json.loads(json.dumps(dataclasses.asdict(settings))),
-        },
+        settings=settings,
         episodes=len(seeds)
         * sum(
             len(r.scores) * (r.episodes - (rungs[i - 1].episodes if i else 0))
             for i, r in enumerate(rungs)
         ),
-        episodes_full=len(candidates) * len(seeds) * int(max_episodes),
+        episodes_full=len(candidates) * len(seeds) * int(halving.max_episodes),
         trained=trained,
         root=folder,
     )
+
+
+def successive_halving(
+    problem: Any,
+    masks: Sequence[Mask | str] | None,
+    halving: Halving,
+    root: str | os.PathLike[str],
+    progress: Callable[[int], None] | None = None,
+    on_rung: Callable[[int, int, int], None] | None = None,
+) -> HalvingResult:
+    """Choose a mask by successive halving of training runs (see the module's doc).
+
+    Args:
+        problem: the problem; its space gives the masks.
+        masks: the candidates (default: every mask of the space it can train on).
+        halving: the learner, the schedule (min and max episodes, eta), the seeds,
+            metric and score window, how the runs' ``settings.json`` name the
+            problem, and where the runs train.
+        root: the run directories' folder (``ROOT/ALGO-BITS/seed-S``); finished
+            rungs found there are read, not trained.
+        progress: called with 1 per episode trained.
+        on_rung: called at each rung's start with (index, masks, episodes).
+
+    Ties in score go to the mask with fewer groups, then to the lower bit string.
+    """
+    candidates = _candidates(problem, masks, halving.metric)
+    plan = schedule(
+        len(candidates), halving.min_episodes, halving.max_episodes, halving.eta
+    )
+    halving = dataclasses.replace(halving, learner=resolve(halving.learner))
+    folder = _folder(root)
+    _executor(halving.execution)  # refused before any folder is written
+    _record_runs(problem, candidates, halving, folder)
+
+    def count(*_: Any) -> None:
+        if progress is not None:
+            progress(1)
+
+    trained = 0
+    alive: list[Mask] = sorted(candidates, key=lambda m: m.bitstring)
+    rungs: list[Rung] = []
+    with contextlib.closing(_runner(halving.execution)) as runner:
+        for index, (until, _) in enumerate(plan):
+            if on_rung is not None:
+                on_rung(index, len(alive), until)
+            jobs = _rung_jobs(halving, folder, alive, until)
+            trained += sum(run_jobs(problem, jobs, Execution(runner), count))
+            rungs.append(_rung(halving, folder, plan, index, alive))
+            alive = list(rungs[-1].kept)
+    return _result(halving, candidates, plan, rungs, trained, folder)
 
 
 def _same(a: float, b: float) -> bool:

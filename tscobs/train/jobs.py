@@ -3,25 +3,32 @@
 A :class:`TrainJob` trains one (mask, seed) run in its own folder, to the end or to a
 rung of successive halving. It runs wherever rollouts run: here, in local worker
 processes, or on Ray; the numbers are the same everywhere (a run's seed fixes them).
+:func:`run_seeds` trains a study's seeds so, into one run directory.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
+
+import pandas as pd
 
 from tscobs.errors import TrainingError, TscobsError
 from tscobs.executors import in_worker, make_executor
 from tscobs.features import Mask
-from tscobs.train.runner import Settings, train
+from tscobs.train.logs import check_study, describe_study, write_settings
+from tscobs.train.runner import resolve, train
+from tscobs.train.settings import Execution, TrainRun, TrainStudy
 
-__all__ = ["TrainJob", "run_jobs"]
+__all__ = ["TrainJob", "run_jobs", "run_seeds"]
 
 
 @dataclass(frozen=True)
 class TrainJob:
-    """Train one run (``train``'s arguments) and return how many episodes it trained.
+    """Train one run into ``directory`` and return how many episodes it trained.
 
     Each finished episode's row is reported as it ends. In a worker, a job that fails
     raises :class:`~tscobs.errors.TrainingError` naming its run; only a worker that
@@ -30,14 +37,13 @@ class TrainJob:
     """
 
     mask: Mask
-    algo: str
-    episodes: int
-    seed: int
-    settings: Settings
-    reward: str | None
+    training: TrainRun
     directory: str
-    checkpoint_seconds: float = 30.0
-    until: int | None = None
+
+    @property
+    def seed(self) -> int:
+        """The run's seed."""
+        return self.training.seed
 
     def describe(self) -> str:
         """The run in words."""
@@ -58,19 +64,7 @@ class TrainJob:
             report(row)
 
         try:
-            train(
-                problem,
-                self.mask,
-                self.algo,
-                episodes=self.episodes,
-                seed=self.seed,
-                settings=self.settings,
-                reward=self.reward,
-                directory=self.directory,
-                checkpoint_seconds=self.checkpoint_seconds,
-                progress=progress,
-                until=self.until,
-            )
+            train(problem, self.mask, self.training, self.directory, progress)
         except Exception as error:
             if not worker:  # here: the caller sees the error as it was raised
                 raise
@@ -81,24 +75,34 @@ class TrainJob:
         return trained
 
 
+def make_runner(execution: Execution, n_jobs: int) -> tuple[Any, bool]:
+    """The runner of ``execution``, and whether it was made here (to be closed).
+
+    Its executor, or by name (``serial``, ``process``, ``ray``); by default
+    ``process`` with several workers and jobs, else ``serial``.
+    """
+    executor = execution.executor
+    if executor is None:
+        executor = "process" if execution.workers > 1 and n_jobs > 1 else "serial"
+    if not isinstance(executor, str):
+        return executor, False
+    made = make_executor(executor, workers=execution.workers, address=execution.address)
+    return made, True
+
+
 def run_jobs(
     problem: Any,
     jobs: Sequence[TrainJob],
-    *,
-    executor: Any = None,
-    workers: int = 1,
-    address: str | None = None,
+    execution: Execution | None = None,
     on_episode: Callable[[TrainJob, dict[str, Any] | None], None] | None = None,
 ) -> list[int]:
     """Run training jobs on a runner; returns each job's episodes trained, in order.
 
-    ``executor``: a runner, or its name (``serial``, ``process``, ``ray``; default:
-    ``process`` with several workers, else ``serial``). ``on_episode(job, row)`` is
-    called once per episode trained: with its row as it ends where the runner passes
-    progress on, else with ``None`` for each, when the job ends.
+    ``execution``: where (:func:`make_runner`; default: here, or local processes
+    with several workers). ``on_episode(job, row)`` is called once per episode
+    trained: with its row as it ends where the runner passes progress on, else with
+    ``None`` for each, when the job ends.
     """
-    if executor is None:
-        executor = "process" if workers > 1 and len(jobs) > 1 else "serial"
     seen = {id(job): 0 for job in jobs}
 
     def progress(job: TrainJob, row: Any) -> None:
@@ -106,10 +110,7 @@ def run_jobs(
         if on_episode is not None:
             on_episode(job, row)
 
-    own = isinstance(executor, str)
-    runner = (
-        make_executor(executor, workers=workers, address=address) if own else executor
-    )
+    runner, own = make_runner(execution or Execution(), len(jobs))
     trained: list[int] = [0] * len(jobs)
     index = {id(job): i for i, job in enumerate(jobs)}
     try:
@@ -121,3 +122,62 @@ def run_jobs(
         if own:
             runner.close()
     return trained
+
+
+def run_seeds(
+    problem: Any,
+    mask: Mask | str,
+    study: TrainStudy,
+    directory: str | Path,
+    progress: Callable[[int, dict[str, Any]], None] | None = None,
+) -> dict[int, pd.DataFrame]:
+    """Train one run per seed of ``study`` under ``directory``.
+
+    The seeds run on the package's runner (:func:`run_jobs`): the study's executor
+    ``serial``, ``process`` (the default with several workers) or ``ray`` (a local
+    cluster, or the one at its address), or a runner. ``progress(seed, row)`` gets
+    each episode's row as it ends (not from Ray workers).
+
+    ``directory/settings.json`` records the study; a directory that holds another
+    study (other problem, options, mask, algorithm, episodes, reward or settings) is
+    refused, and seeds already trained or part way are resumed.
+
+    Returns:
+        seed -> its episode log.
+    """
+    m = problem.space.mask(mask)
+    learner = resolve(study.learner)
+    folder = Path(directory)
+    described = describe_study(problem, m, learner, study.episodes, study.record)
+    known = check_study(folder, described)
+    run = TrainRun(
+        learner,
+        int(study.episodes),
+        checkpoint_seconds=study.execution.checkpoint_seconds,
+    )
+    jobs = [
+        # Absolute: a Ray worker's working directory is not this process's.
+        TrainJob(
+            m,
+            dataclasses.replace(run, seed=int(seed)),
+            str(folder.absolute() / f"seed-{int(seed)}"),
+        )
+        for seed in study.seeds
+    ]
+
+    def on_episode(job: TrainJob, row: dict[str, Any] | None) -> None:
+        if progress is not None and row is not None:
+            progress(job.seed, row)
+
+    # The runner before the folder: a Ray cluster that cannot be reached (or started)
+    # is refused while the folder is as it was, not locked to this study.
+    runner, own = make_runner(study.execution, len(jobs))
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        all_seeds = sorted({*known, *study.seeds})
+        write_settings(folder, {**described, "seeds": all_seeds})
+        run_jobs(problem, jobs, Execution(runner), on_episode)
+    finally:
+        if own:
+            runner.close()
+    return {s: pd.read_csv(folder / f"seed-{s}" / "log.csv") for s in study.seeds}

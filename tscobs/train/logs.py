@@ -1,7 +1,14 @@
-"""Where training runs live, and reading their episode logs (no torch needed)."""
+"""Where training runs live, what their folders record, and their logs (no torch).
+
+A run directory's ``settings.json`` records its study (:func:`describe_study`):
+a folder that holds another study is refused (:func:`check_study`) and the record is
+written whole (:func:`write_settings`).
+"""
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -11,17 +18,24 @@ import pandas as pd
 
 from tscobs.errors import RunError
 from tscobs.features import Mask
+from tscobs.outputs import Outputs
+from tscobs.train.settings import Learner, ProblemRecord
 
 __all__ = [
+    "check_study",
     "check_training_config",
+    "describe_study",
     "first_difference",
     "load_logs",
     "logged_episodes",
     "move_orphan",
+    "recorded_learner",
+    "recorded_problem",
     "run_dir",
     "seed_logs",
     "trainable",
     "training_config",
+    "write_settings",
 ]
 
 
@@ -158,3 +172,81 @@ def check_training_config(
             f"{str(where)!r} was trained on another configuration of the problem "
             f"({key} is {a!r}, not {b!r})"
         )
+
+
+# -- what a run folder records ---------------------------------------------------------
+
+
+def recorded_problem(problem: Any, record: ProblemRecord) -> dict[str, Any]:
+    """The problem as ``settings.json`` records it: name, options, configuration."""
+    return {
+        "problem": record.of(problem),
+        "options": dict(record.options),
+        "config": json.loads(json.dumps(problem.config(), default=str)),
+    }
+
+
+def recorded_learner(learner: Learner, episodes: int) -> dict[str, Any]:
+    """The learner as ``settings.json`` records it (its settings resolved)."""
+    return {
+        "algo": learner.algo,
+        "episodes": int(episodes),
+        "reward": learner.reward,
+        "settings": json.loads(json.dumps(dataclasses.asdict(learner.settings))),
+    }
+
+
+def describe_study(
+    problem: Any, mask: Mask, learner: Learner, episodes: int, record: ProblemRecord
+) -> dict[str, Any]:
+    """The ``settings.json`` of a training study of ``mask`` (less its seeds)."""
+    return {
+        **recorded_problem(problem, record),
+        "mask": str(mask),
+        "bits": mask.bitstring,
+        **recorded_learner(learner, episodes),
+    }
+
+
+def check_study(folder: Path, described: Mapping[str, Any]) -> list[int]:
+    """The seeds ``folder``'s study lists (reads only); RunError if it holds other.
+
+    Other: another study (problem, options, mask, algo, episodes, reward, settings).
+    """
+    settings_path = folder / "settings.json"
+    if not settings_path.is_file():
+        if folder.exists() and any(folder.iterdir()):
+            raise RunError(
+                f"{str(folder)!r} is not empty and holds no tscobs training run; use "
+                "another run directory (--run-dir)"
+            )
+        return []
+    try:
+        existing = json.loads(settings_path.read_text())
+    except (OSError, ValueError):
+        raise RunError(
+            f"{str(settings_path)!r} is not a tscobs run's settings file"
+        ) from None
+    for key, value in described.items():
+        if existing.get(key) != value:
+            where, theirs, ours = first_difference(key, existing.get(key), value)
+            raise RunError(
+                f"{str(folder)!r} holds another training study ({where} is "
+                f"{theirs!r}, not {ours!r}); use another run directory (--run-dir)"
+            )
+    return [int(s) for s in existing.get("seeds", [])]
+
+
+def write_settings(folder: Path, record: Mapping[str, Any]) -> None:
+    """Write a run directory's ``settings.json``, whole or not at all.
+
+    Left as it is when it already says the same (a replay changes no file). A full
+    disk or a kill part-way leaves the old file, so the same command resumes, and
+    a failure is one :class:`~tscobs.errors.OutputError` line.
+    """
+    path = Path(folder) / "settings.json"
+    text = json.dumps(record, indent=2)
+    if path.is_file() and path.read_text() == text:
+        return
+    with Outputs() as out:
+        out.temp(path).write_text(text)

@@ -31,11 +31,11 @@ moved to RUN_DIR/.orphaned/ and trained again from its first episode.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import logging
 import math
 import os
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,133 +48,46 @@ from tscobs.direction import Direction
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
-from tscobs.problems.training import Step, TrainingEnv
-from tscobs.train.logs import move_orphan
+from tscobs.problems.training import Step
+from tscobs.train import conditioned
+from tscobs.train.logs import (
+    check_study,
+    move_orphan,
+    recorded_learner,
+    recorded_problem,
+    write_settings,
+)
+from tscobs.train.nets import pad
+from tscobs.train.runner import ALGORITHMS, learner_from_checkpoint, resolve, train
+from tscobs.train.settings import Oneshot, TrainRun
 
 __all__ = [
-    "MaskConditionedEnv",
     "OneshotResult",
-    "draw_mask",
+    "ScoresFile",
+    "SharedNetwork",
     "eval_seed",
     "evaluate_candidates",
     "oneshot",
 ]
 
-ONESHOT = 5
-"""The seeding stream of the episodes' masks."""
+_MOVED = ("MaskConditionedEnv", "draw_mask")
+"""Names this module had, now in :mod:`tscobs.train.conditioned` (for one release)."""
+
+
+def __getattr__(name: str) -> Any:
+    if name in _MOVED:
+        warnings.warn(
+            f"tscobs.train.oneshot.{name} moved to tscobs.train.conditioned.{name}; "
+            "the old name goes in the next release",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return getattr(conditioned, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 SCORES_VERSION = 1
 """Bumped when an evaluation changes: older scores files are evaluated again."""
-
-
-class MaskConditionedEnv(TrainingEnv):
-    """The full-space training env seen through a mask that can change per episode.
-
-    Every agent's input is its full observation with the masked-out groups' entries
-    set to 0, followed by one 0/1 entry per group of the space (the mask's bits), so
-    its size is the same under every mask.
-
-    With ``fallback``, a group whose sensors have failed at an agent
-    (:meth:`TrainingEnv.failed_groups`) is treated there as masked out while it is
-    down: its inputs zeroed and its bit cleared, so the network acts as it learnt to
-    without that group (:mod:`tscobs.train.robustness`).
-
-    Args:
-        env: the problem's training env with every group observed.
-        groups: the feature groups, in the space's order.
-        fallback: clear a failed group's bit (default: the network sees the failed
-            inputs as they are).
-    """
-
-    def __init__(
-        self, env: TrainingEnv, groups: Sequence[str], fallback: bool = False
-    ) -> None:
-        self.env = env
-        self.fallback = bool(fallback)
-        self.groups = list(groups)
-        self.agents = list(env.agents)
-        self.n_actions = list(env.n_actions)
-        self.n_inputs = [n + len(self.groups) for n in env.n_inputs]
-        self._columns = env.input_groups()
-        self._keep: list[np.ndarray] = []
-        self._bits = np.zeros(0, dtype=np.float32)
-        self._chosen: frozenset[str] = frozenset()
-        self.set_mask(None)
-
-    def set_mask(self, mask: Mask | None) -> None:
-        """Observe ``mask``'s groups from the next observation on (``None``: all)."""
-        chosen = set(self.groups if mask is None else mask.groups)
-        self._chosen = frozenset(chosen)
-        self._bits = np.array(
-            [1.0 if g in chosen else 0.0 for g in self.groups], dtype=np.float32
-        )
-        self._keep = []
-        for n, columns in zip(self.env.n_inputs, self._columns, strict=True):
-            keep = np.ones(n, dtype=np.float32)
-            for group, indices in columns.items():
-                if group not in chosen:
-                    keep[np.asarray(list(indices), dtype=np.intp)] = 0.0
-            self._keep.append(keep)
-
-    def _view(self, obs: Sequence[np.ndarray]) -> list[np.ndarray]:
-        if self.fallback:
-            return self._fallback_view(obs)
-        return [
-            np.concatenate([np.asarray(o, dtype=np.float32) * k, self._bits])
-            for o, k in zip(obs, self._keep, strict=True)
-        ]
-
-    def _fallback_view(self, obs: Sequence[np.ndarray]) -> list[np.ndarray]:
-        out = []
-        failed = self.env.failed_groups()
-        for o, keep, columns, down in zip(
-            obs, self._keep, self._columns, failed, strict=True
-        ):
-            lost = [g for g in self.groups if g in down and g in self._chosen]
-            bits = self._bits
-            if lost:
-                keep = keep.copy()
-                bits = bits.copy()
-                for g in lost:
-                    keep[np.asarray(list(columns[g]), dtype=np.intp)] = 0.0
-                    bits[self.groups.index(g)] = 0.0
-            out.append(np.concatenate([np.asarray(o, dtype=np.float32) * keep, bits]))
-        return out
-
-    def reset(self, seed: int) -> list[np.ndarray]:
-        """Start an episode (under the mask set last)."""
-        return self._view(self.env.reset(seed))
-
-    def step(self, actions: list[int]) -> Step:
-        """Step the env; the observations are masked and carry the mask's bits."""
-        step = self.env.step(actions)
-        return Step(
-            self._view(step.obs), step.rewards, step.done, step.terminal, step.metrics
-        )
-
-    def input_groups(self) -> list[dict[str, list[int]]]:
-        """Per agent, each group's input positions (the bits are in no group)."""
-        return [{g: list(v) for g, v in c.items()} for c in self._columns]
-
-    def failed_groups(self) -> list[frozenset[str]]:
-        """The inner env's failed groups, per agent."""
-        return self.env.failed_groups()
-
-    def close(self) -> None:
-        """Close the inner env."""
-        self.env.close()
-
-
-def draw_mask(candidates: Sequence[Mask], seed: int, episode: int) -> Mask:
-    """The mask of training episode ``episode`` (0-based): uniform over the candidates.
-
-    A function of the seed and the episode alone (counter-based), so a resumed run
-    draws what an uninterrupted one would; the candidates are taken in bit-string
-    order, so the order they were given in does not matter.
-    """
-    ordered = sorted(candidates, key=lambda m: m.bitstring)
-    rng = seeding.rng(int(seed), ONESHOT, int(episode))
-    return ordered[int(rng.integers(len(ordered)))]
 
 
 def eval_seed(seed: int, episode: int) -> int:
@@ -291,6 +204,32 @@ def _write_scores(
         out.temp(path).write_text(json.dumps(record, indent=2) + "\n")
 
 
+@dataclass(frozen=True)
+class ScoresFile:
+    """A run's file of candidate scores, and what its scores depend on.
+
+    Attributes:
+        path: the file, written after each mask (a rerun resumes it).
+        eval_episodes: greedy episodes per mask (rollout indices 0..K-1).
+        failures: the failure model the masks were scored under (``None``: none).
+    """
+
+    path: Path
+    eval_episodes: int
+    failures: Mapping[str, Any] | None = None
+
+    def identity(self, candidates: Sequence[Mask], metric: str) -> dict[str, Any]:
+        """What the scores depend on; a file of another identity is evaluated again."""
+        identity: dict[str, Any] = {
+            "candidates": sorted(m.bitstring for m in candidates),
+            "metric": metric,
+            "eval_episodes": int(self.eval_episodes),
+        }
+        if self.failures is not None:
+            identity["failures"] = self.failures
+        return identity
+
+
 class SharedNetwork:
     """The trained shared network as a problem the executors can run tasks of.
 
@@ -298,28 +237,23 @@ class SharedNetwork:
     on the env seed :func:`eval_seed` (run seed, j): its "returns" are the metric of
     each evaluation episode. Each worker process loads the network from the run's
     checkpoint once, so an evaluation is the same wherever it runs.
+
+    Args:
+        problem: the problem the network was trained on (or it with failures).
+        run: the shared training as it was trained (its learner's settings given;
+            ``conditioned``: the candidates).
+        directory: the training's seed folder.
+        metric: what an evaluation episode scores.
     """
 
     def __init__(
-        self,
-        problem: Any,
-        algo: str,
-        episodes: int,
-        seed: int,
-        settings: Any,
-        reward: str | None,
-        directory: Path,
-        candidates: Sequence[Mask],
-        metric: str,
+        self, problem: Any, run: TrainRun, directory: Path, metric: str
     ) -> None:
         self.problem = problem
-        self.algo = algo
-        self.episodes = int(episodes)
-        self.run_seed = int(seed)
-        self.settings = settings
-        self.reward = reward
+        self.run = run
+        self.run_seed = int(run.seed)
         self.directory = Path(directory).resolve()
-        self.candidates = list(candidates)
+        self.candidates = list(run.conditioned or ())
         self.metric = metric
         self._loaded: Any = None
 
@@ -355,20 +289,11 @@ class SharedNetwork:
         import torch
 
         from tscobs.problems.base import Rollouts
-        from tscobs.train.nets import pad
-        from tscobs.train.runner import learner_from_checkpoint
 
         if self._loaded is None:
             torch.set_num_threads(1)
             self._loaded = learner_from_checkpoint(
-                self.problem,
-                self.algo,
-                self.episodes,
-                self.run_seed,
-                self.settings,
-                self.reward,
-                self.directory,
-                conditioned=self.candidates,
+                self.problem, self.run, self.directory
             )
         learner, env = self._loaded
         env.set_mask(mask)
@@ -388,21 +313,16 @@ class SharedNetwork:
 
 def evaluate_candidates(
     shared: SharedNetwork,
-    path: Path,
-    identity: Mapping[str, Any],
-    eval_episodes: int,
+    scores: ScoresFile,
     executor: Any,
-    progress: Callable[[int], None] | None,
+    progress: Callable[[int], None] | None = None,
     on_phase: Callable[[str], None] | None = None,
 ) -> dict[Mask, list[float]]:
-    """Every candidate's evaluation episodes: those in ``path`` read, the rest run.
+    """Every candidate's evaluation episodes: those in the file read, the rest run.
 
     Args:
         shared: the trained network as a problem (its candidates are evaluated).
-        path: the scores file, written after each mask (a rerun resumes it).
-        identity: what the file's scores depend on; a file of another identity is
-            evaluated again.
-        eval_episodes: greedy episodes per mask (rollout indices 0..K-1).
+        scores: the scores file (of another identity: evaluated again).
         executor: where the masks run (one task each).
         progress: called with the episodes done.
         on_phase: called with ``"evaluate"`` before any episode runs.
@@ -411,116 +331,52 @@ def evaluate_candidates(
         mask -> its K episodes' metric, in the candidates' order.
     """
     masks = shared.candidates
-    done = _read_scores(path, identity)
+    k = int(scores.eval_episodes)
+    identity = scores.identity(masks, shared.metric)
+    done = _read_scores(scores.path, identity)
     todo = [
         m for m in sorted(masks, key=lambda m: m.bitstring) if m.bitstring not in done
     ]
-    if todo:
-        if on_phase is not None:
-            on_phase("evaluate")
-        from tscobs.executors import running
-        from tscobs.executors.tasks import Task
+    if not todo:
+        if progress is not None:
+            progress(k * len(masks))
+        return {m: done[m.bitstring] for m in masks}
+    if on_phase is not None:
+        on_phase("evaluate")
+    from tscobs.executors import running
+    from tscobs.executors.tasks import Task
 
-        seed = shared.run_seed
-        tasks = [Task(m, (0,), tuple(range(eval_episodes)), seed) for m in todo]
-        try:
-            with running(executor) as runner:
-                for task, result in runner.run(shared, tasks):
-                    done[task.mask.bitstring] = [float(v) for v in result.returns[0]]
-                    _write_scores(path, identity, done)
-                    if progress is not None:
-                        progress(eval_episodes)
-        finally:
-            shared.close()
-    elif progress is not None:
-        progress(eval_episodes * len(masks))
+    tasks = [Task(m, (0,), tuple(range(k)), shared.run_seed) for m in todo]
+    try:
+        with running(executor) as runner:
+            for task, result in runner.run(shared, tasks):
+                done[task.mask.bitstring] = [float(v) for v in result.returns[0]]
+                _write_scores(scores.path, identity, done)
+                if progress is not None:
+                    progress(k)
+    finally:
+        shared.close()
     return {m: done[m.bitstring] for m in masks}
 
 
-def oneshot(
-    problem: Any,
-    candidates: Sequence[Mask],
-    algo: str = "dqn",
-    *,
-    root: str | os.PathLike[str],
-    episodes: int = 200,
-    eval_episodes: int = 1,
-    seed: int = 0,
-    metric: str = "return",
-    higher_is_better: bool = True,
-    settings: Any = None,
-    reward: str | None = None,
-    problem_name: str | None = None,
-    options: Mapping[str, Any] | None = None,
-    checkpoint_seconds: float = 30.0,
-    progress: Callable[[int], None] | None = None,
-    on_phase: Callable[[str], None] | None = None,
-    executor: Any = None,
-) -> OneshotResult:
-    """Train one mask-conditioned learner, then score every candidate with it.
-
-    Args:
-        problem: a trainable problem.
-        candidates: the masks to score (the empty mask only where the problem can
-            train on it).
-        algo: ``dqn`` or ``ppo``.
-        root: the run directory (resumed when it holds the same run).
-        episodes: the shared training's episodes.
-        eval_episodes: greedy evaluation episodes per mask.
-        seed: the run's seed (weights, exploration, the episodes' masks and seeds).
-        metric: what ranks the masks (``return``, or an episode metric such as
-            ``waiting_time``).
-        higher_is_better: the metric's direction.
-        settings: the learner's settings (default RESCO's).
-        reward: the traffic env's reward (default ``wait_norm``).
-        problem_name: the registry name recorded in ``settings.json``.
-        options: the problem options recorded there.
-        checkpoint_seconds: the least time between the training's checkpoints.
-        progress: called with the number of episodes just finished (1 each).
-        on_phase: called with ``"train"`` and ``"evaluate"`` as each begins.
-        executor: where the masks' evaluations run (:mod:`tscobs.executors`: a name,
-            ``serial`` by default, or a runner): one task per mask, the same numbers
-            on every executor.
-
-    Raises:
-        SettingsError: no candidate, a candidate listed twice, or bad counts.
-        RunError: the run directory holds another run.
-    """
-    from tscobs.train.runner import (
-        ALGORITHMS,
-        check_study,
-        make_settings,
-        train,
-        write_settings,
-    )
-
+def _check_candidates(candidates: Sequence[Mask], algo: str) -> list[Mask]:
     masks = list(candidates)
     if not masks:
         raise SettingsError("give at least one candidate mask")
     if len(set(masks)) != len(masks):
         raise SettingsError("a candidate mask is listed twice")
-    if episodes < 1 or eval_episodes < 1:
-        raise SettingsError("episodes and eval_episodes must be at least 1")
     if algo not in ALGORITHMS:
         raise SettingsError(f"unknown learner {algo!r}; valid: dqn, ppo")
-    settings = settings if settings is not None else make_settings(algo)
-    folder = Path(root)
-    described = {
-        "problem": problem_name or problem.name,
-        "options": dict(options or {}),
-        "config": json.loads(json.dumps(problem.config(), default=str)),
-        "scorer": "oneshot",
-        "candidates": sorted(m.bitstring for m in masks),
-        "algo": algo,
-        "episodes": int(episodes),
-        "reward": reward,
-        "settings": json.loads(json.dumps(dataclasses.asdict(settings))),
-    }
+    return masks
+
+
+def _prepare(folder: Path, described: Mapping[str, Any], study: Oneshot) -> Path:
+    """Check and record the run folder; the training's seed folder, ready to train."""
     check_study(folder, described)
     folder.mkdir(parents=True, exist_ok=True)
-    write_settings(folder, {**described, "seeds": [int(seed)]})
-    directory = folder / f"seed-{int(seed)}"
-    moved = move_orphan(directory, episodes, folder / ".orphaned")
+    write_settings(folder, {**described, "seeds": [int(study.seed)]})
+    directory = folder / f"seed-{int(study.seed)}"
+    moved = move_orphan(directory, study.episodes, folder / ".orphaned")
     if moved is not None:
         # A fresh checkout of a training stopped part-way: it cannot resume, so it
         # is trained again from its first episode (the same numbers).
@@ -530,46 +386,87 @@ def oneshot(
             directory,
             moved,
         )
+    return directory
+
+
+def oneshot(
+    problem: Any,
+    candidates: Sequence[Mask],
+    study: Oneshot,
+    root: str | os.PathLike[str],
+    progress: Callable[[int], None] | None = None,
+    on_phase: Callable[[str], None] | None = None,
+) -> OneshotResult:
+    """Train one mask-conditioned learner, then score every candidate with it.
+
+    Args:
+        problem: a trainable problem.
+        candidates: the masks to score (the empty mask only where the problem can
+            train on it).
+        study: the learner, the training's and evaluation's episodes, the seed and
+            metric, how ``settings.json`` names the problem, and where the masks'
+            evaluations run.
+        root: the run directory (resumed when it holds the same run).
+        progress: called with the number of episodes just finished (1 each).
+        on_phase: called with ``"train"`` and ``"evaluate"`` as each begins.
+
+    Raises:
+        SettingsError: no candidate, a candidate listed twice, or bad counts.
+        RunError: the run directory holds another run.
+    """
+    masks = _check_candidates(candidates, study.learner.algo)
+    learner = resolve(study.learner)
+    described = {
+        **recorded_problem(problem, study.record),
+        "scorer": "oneshot",
+        "candidates": sorted(m.bitstring for m in masks),
+        **recorded_learner(learner, study.episodes),
+    }
+    directory = _prepare(Path(root), described, study)
     if on_phase is not None:
         on_phase("train")
+    run = TrainRun(
+        learner,
+        study.episodes,
+        study.seed,
+        conditioned=tuple(masks),
+        checkpoint_seconds=study.execution.checkpoint_seconds,
+    )
     train(
         problem,
         problem.space.all(),
-        algo,
-        episodes=episodes,
-        seed=seed,
-        settings=settings,
-        reward=reward,
-        directory=directory,
-        checkpoint_seconds=checkpoint_seconds,
-        progress=None if progress is None else (lambda row: progress(1)),
-        conditioned=masks,
+        run,
+        directory,
+        None if progress is None else (lambda row: progress(1)),
     )
-    identity = {
-        "candidates": described["candidates"],
-        "metric": metric,
-        "eval_episodes": int(eval_episodes),
-    }
-    path = directory / f"scores-{metric}-k{int(eval_episodes)}.json"
-    shared = SharedNetwork(
-        problem, algo, episodes, seed, settings, reward, directory, masks, metric
-    )
+    k = int(study.eval_episodes)
+    scores = ScoresFile(directory / f"scores-{study.metric}-k{k}.json", k)
     per_episode = evaluate_candidates(
-        shared, path, identity, eval_episodes, executor, progress, on_phase
+        SharedNetwork(problem, run, directory, study.metric),
+        scores,
+        study.execution.executor,
+        progress,
+        on_phase,
     )
+    return _result(study, per_episode, scores.path)
+
+
+def _result(
+    study: Oneshot, per_episode: dict[Mask, list[float]], path: Path
+) -> OneshotResult:
+    """Each candidate's mean score, and the best (ties: fewer groups, lower bits)."""
     values = {m: float(np.mean(v)) for m, v in per_episode.items()}
-    sign = Direction.higher_if(higher_is_better).sign
-    best = min(masks, key=lambda m: (-sign * values[m], len(m), m.bitstring))
     if not all(math.isfinite(v) for v in values.values()):
         raise RunError(f"{str(path)!r} holds a score that is not a number")
+    sign = Direction.higher_if(study.higher_is_better).sign
     return OneshotResult(
-        algo=algo,
-        metric=metric,
-        higher_is_better=higher_is_better,
+        algo=study.learner.algo,
+        metric=study.metric,
+        higher_is_better=study.higher_is_better,
         values=values,
         per_episode=per_episode,
-        best=best,
-        episodes=int(episodes),
-        eval_episodes=int(eval_episodes),
-        seed=int(seed),
+        best=min(values, key=lambda m: (-sign * values[m], len(m), m.bitstring)),
+        episodes=int(study.episodes),
+        eval_episodes=int(study.eval_episodes),
+        seed=int(study.seed),
     )

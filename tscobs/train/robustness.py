@@ -360,7 +360,7 @@ def load_agent(
 def _learner(
     record: RunRecord, problem: Any, seed: int, fallback: bool
 ) -> tuple[Any, Any]:
-    from tscobs.train.oneshot import MaskConditionedEnv
+    from tscobs.train.conditioned import MaskConditionedEnv
     from tscobs.train.runner import make_settings
 
     settings = make_settings(record.algo, record.settings)
@@ -531,8 +531,9 @@ def failure_scores(
     """
     import hashlib
 
-    from tscobs.train.oneshot import SharedNetwork, evaluate_candidates
+    from tscobs.train.oneshot import ScoresFile, SharedNetwork, evaluate_candidates
     from tscobs.train.runner import make_settings
+    from tscobs.train.settings import Learner, TrainRun
 
     failures = problem.config().get("failures")
     if not failures:
@@ -542,19 +543,13 @@ def failure_scores(
         raise RunError(f"{str(directory)!r} holds no trained one-training network")
     masks = sorted(candidates, key=lambda m: m.bitstring)
     settings = settings if settings is not None else make_settings(algo)
-    identity = {
-        "candidates": [m.bitstring for m in masks],
-        "metric": metric,
-        "eval_episodes": int(eval_episodes),
-        "failures": failures,
-    }
     digest = hashlib.sha256(json.dumps(failures, sort_keys=True).encode()).hexdigest()[
         :12
     ]
     path = directory / f"scores-{metric}-k{int(eval_episodes)}-failures-{digest}.json"
-    shared = SharedNetwork(
-        problem, algo, episodes, seed, settings, reward, directory, masks, metric
+    run = TrainRun(
+        Learner(algo, settings, reward), episodes, seed, conditioned=tuple(masks)
     )
-    return evaluate_candidates(
-        shared, path, identity, eval_episodes, executor, progress
-    )
+    shared = SharedNetwork(problem, run, directory, metric)
+    scores = ScoresFile(path, eval_episodes, failures)
+    return evaluate_candidates(shared, scores, executor, progress)

@@ -15,6 +15,10 @@ Running the same study again resumes each seed from its checkpoint, and because 
 checkpoint holds every random generator's state the resumed run gives exactly the
 numbers an uninterrupted one would. Seed ``s`` draws its initial weights, exploration
 and episode seeds from the experiment seed ``s`` (:mod:`tscobs.seeding`, stream TRAIN).
+
+This module trains one seed (:func:`train`, a :class:`~tscobs.train.settings.TrainRun`);
+the seeds of a study train as jobs (:func:`tscobs.train.jobs.run_seeds`), and what a
+folder records is :mod:`tscobs.train.logs`'.
 """
 
 from __future__ import annotations
@@ -41,18 +45,20 @@ from tscobs.errors import (
 )
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
+from tscobs.train.conditioned import MaskConditionedEnv, draw_mask
 from tscobs.train.dqn import DQN, DQNSettings
 from tscobs.train.envs import training_env
-from tscobs.train.logs import first_difference
 from tscobs.train.nets import pad
 from tscobs.train.ppo import PPO, PPOSettings
+from tscobs.train.settings import Learner, TrainRun
 
 __all__ = [
     "ALGORITHMS",
     "Settings",
     "episode_seed",
+    "learner_from_checkpoint",
     "make_settings",
-    "run_seeds",
+    "resolve",
     "train",
 ]
 
@@ -91,6 +97,17 @@ def make_settings(algo: str, values: Mapping[str, Any] | None = None) -> Setting
         return cls(**kwargs)
     except ValueError as error:
         raise SettingsError(str(error)) from None
+
+
+def resolve(learner: Learner) -> Learner:
+    """``learner`` with its settings: the algorithm's defaults where it has none.
+
+    Raises:
+        UnknownNameError: an unknown algorithm.
+    """
+    if learner.settings is not None:
+        return learner
+    return dataclasses.replace(learner, settings=make_settings(learner.algo))
 
 
 def _coerce(algo: str, key: str, value: Any, default: Any) -> Any:
@@ -195,185 +212,206 @@ def _finished_log(
     )
 
 
-def train(
-    problem: Any,
-    mask: Mask | str,
-    algo: str = "dqn",
-    *,
-    episodes: int = 100,
-    seed: int = 0,
-    settings: Settings | None = None,
-    reward: str | None = None,
-    directory: str | os.PathLike[str] | None = None,
-    checkpoint_seconds: float = 30.0,
-    progress: Progress | None = None,
-    until: int | None = None,
-    conditioned: Sequence[Mask] | None = None,
-) -> pd.DataFrame:
-    """Train one learner per agent of ``problem``'s env under ``mask``.
-
-    Args:
-        problem: a Gymnasium or traffic problem (:func:`~tscobs.train.training_env`).
-        mask: the observed feature groups.
-        algo: ``dqn`` or ``ppo``.
-        episodes: training episodes.
-        seed: the run's seed (initial weights, exploration, env seeds).
-        settings: the algorithm's settings (default: RESCO's, :func:`make_settings`).
-        reward: for traffic, the env's reward (default ``wait_norm``).
-        directory: where the log, checkpoints and model go; a directory with a
-            checkpoint of the same run is resumed from it. ``None``: nothing is saved.
-        checkpoint_seconds: the least time between checkpoints (one is always
-            written at the end).
-        progress: called with each finished episode's row.
-        until: stop after this many of the ``episodes`` (schedules such as DQN's
-            epsilon stay those of ``episodes``), checkpoint and log written; a call
-            with a greater ``until`` (or none) resumes, one with a smaller returns
-            the first ``until`` rows: a stopped run is a prefix of the whole run.
-        conditioned: train one mask-conditioned learner instead
-            (:mod:`tscobs.train.oneshot`): ``mask`` must be the full space, and each
-            episode observes a mask drawn from these (its text in the log's
-            ``mask`` column).
-
-    Returns:
-        One row per episode (1-based ``episode``): ``return`` (summed over agents),
-        ``steps``, ``seconds``, the learner's ``loss`` (and DQN's ``epsilon``), and the
-        env's episode metrics.
-    """
-    if algo not in ALGORITHMS:
-        raise UnknownNameError(unknown("algorithm", algo, list(ALGORITHMS)))
-    learner_cls, settings_cls = ALGORITHMS[algo]
-    settings = settings if settings is not None else settings_cls()
+def _learner_class(learner: Learner) -> tuple[type[Any], Settings]:
+    """The learner's class and settings (its defaults where it has none), checked."""
+    if learner.algo not in ALGORITHMS:
+        raise UnknownNameError(unknown("algorithm", learner.algo, list(ALGORITHMS)))
+    learner_cls, settings_cls = ALGORITHMS[learner.algo]
+    settings = learner.settings if learner.settings is not None else settings_cls()
     if not isinstance(settings, settings_cls):
-        raise SettingsError(f"{algo} needs {settings_cls.__name__}, got {settings!r}")
-    if episodes < 1:
-        raise SettingsError(f"episodes must be at least 1, got {episodes}")
-    if until is not None and not 1 <= until <= episodes:
-        raise SettingsError(f"until must be in [1, {episodes}], got {until}")
-    stop = episodes if until is None else int(until)
-    m = problem.space.mask(mask)
-    if conditioned is not None and m != problem.space.all():
-        raise SettingsError("a mask-conditioned learner trains on the full space")
+        raise SettingsError(
+            f"{learner.algo} needs {settings_cls.__name__}, got {settings!r}"
+        )
+    return learner_cls, settings
+
+
+def _identity(
+    problem: Any, mask: Mask, run: TrainRun, settings: Settings
+) -> dict[str, Any]:
+    """What a checkpoint must have been trained as to be resumed."""
     identity: dict[str, Any] = {
-        "algo": algo,
-        "mask": m.bitstring,
-        "episodes": int(episodes),
-        "seed": int(seed),
-        "reward": reward,
+        "algo": run.learner.algo,
+        "mask": mask.bitstring,
+        "episodes": int(run.episodes),
+        "seed": int(run.seed),
+        "reward": run.learner.reward,
         "settings": dataclasses.asdict(settings),
         # The problem too: another configuration (a smaller grid, another map's
         # files, another SUMO release) is another run.
         "problem": json.loads(json.dumps(problem.config(), default=str)),
     }
-    if conditioned is not None:
-        identity["conditioned"] = sorted(c.bitstring for c in conditioned)
+    if run.conditioned is not None:
+        identity["conditioned"] = sorted(c.bitstring for c in run.conditioned)
+    return identity
+
+
+def _load(path: Path, remedy: str) -> Any:
+    try:
+        return torch.load(path, weights_only=False)
+    except Exception as error:
+        raise RunError(
+            f"cannot read checkpoint {str(path)!r} ({type(error).__name__}); {remedy}"
+        ) from None
+
+
+def _resume(
+    folder: Path, identity: Mapping[str, Any], run: TrainRun
+) -> tuple[pd.DataFrame | None, Any]:
+    """(the rows, if the folder's run is done as far as asked; its checkpoint).
+
+    Raises:
+        RunError: a checkpoint of another run, or a log that cannot be resumed.
+    """
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "checkpoint.pt"
+    if not path.is_file():
+        return _finished_log(folder / "log.csv", run.episodes, run.until), None
+    checkpoint = _load(path, "remove it to start this seed again")
+    recorded = checkpoint.get("identity")
+    if isinstance(recorded, dict) and "problem" not in recorded:
+        recorded = {**recorded, "problem": identity["problem"]}  # before it
+    if recorded != identity:
+        raise RunError(
+            f"{str(folder)!r} holds a run with other settings; use another "
+            "run directory (--run-dir)"
+        )
+    rows = checkpoint["rows"]
+    if len(rows) >= run.episodes and (folder / "model.pt").is_file():
+        # Finished: nothing to train, rewrite or start an env for.
+        return pd.DataFrame(rows[: run.stop]), None
+    if run.until is not None and len(rows) >= run.until:
+        return pd.DataFrame(rows[: run.until]), None  # stopped at until
+    return None, checkpoint
+
+
+def _episode(env: Any, learner: Any, run: TrainRun, episode: int) -> dict[str, Any]:
+    """Train episode ``episode`` (0-based); its row of the log."""
+    started = time.perf_counter()
+    drawn: dict[str, str] = {}
+    if run.conditioned is not None:
+        chosen = draw_mask(run.conditioned, int(run.seed), episode)
+        env.set_mask(chosen)
+        drawn = {"mask": str(chosen)}
+    learner.start_episode(episode)
+    width = learner.width
+    obs = pad(env.reset(episode_seed(int(run.seed), episode)), width)
+    total = 0.0
+    steps = 0
+    while True:
+        actions = learner.act(obs)
+        step = env.step([int(a) for a in actions])
+        next_obs = pad(step.obs, width)
+        rewards = np.asarray(step.rewards, dtype=np.float32)
+        learner.observe(obs, actions, rewards, next_obs, step.terminal, step.done)
+        total += float(rewards.sum())
+        steps += 1
+        obs = next_obs
+        if step.done:
+            break
+    return {
+        "episode": episode + 1,
+        **drawn,
+        "return": total,
+        "steps": steps,
+        **learner.episode_stats(),
+        **{k: float(v) for k, v in step.metrics.items()},
+        "seconds": time.perf_counter() - started,
+    }
+
+
+def _new_learner(learner_cls: type[Any], env: Any, settings: Any, run: TrainRun) -> Any:
+    """A fresh learner for ``env``, its generators drawn from the run's seed."""
+    rng, generator = _generators(int(run.seed))
+    return learner_cls(
+        env.n_inputs, env.n_actions, settings, run.episodes, rng, generator
+    )
+
+
+def _save_checkpoint(
+    folder: Path, identity: Mapping[str, Any], rows: list[Any], learner: Any
+) -> None:
+    saved = {
+        "format": CHECKPOINT_FORMAT,
+        "identity": identity,
+        "rows": rows,
+        "learner": learner.state(),
+    }
+    _save(saved, folder / "checkpoint.pt")
+
+
+def _save_model(
+    folder: Path, identity: Mapping[str, Any], env: Any, learner: Any
+) -> None:
+    _save(
+        {
+            "identity": identity,
+            "agents": env.agents,
+            "n_inputs": env.n_inputs,
+            "n_actions": env.n_actions,
+            "networks": learner.policy_state(),
+        },
+        folder / "model.pt",
+    )
+
+
+def train(
+    problem: Any,
+    mask: Mask | str,
+    run: TrainRun,
+    directory: str | os.PathLike[str] | None = None,
+    progress: Progress | None = None,
+) -> pd.DataFrame:
+    """Train one learner per agent of ``problem``'s env under ``mask``.
+
+    Args:
+        problem: a Gymnasium or traffic problem (:func:`~tscobs.train.training_env`).
+        mask: the observed feature groups (with ``run.conditioned``: the full space).
+        run: the learner, its episodes and seed (its settings default to RESCO's,
+            :func:`make_settings`).
+        directory: where the log, checkpoints and model go; a directory with a
+            checkpoint of the same run is resumed from it. ``None``: nothing is saved.
+        progress: called with each finished episode's row.
+
+    Returns:
+        One row per episode (1-based ``episode``): ``return`` (summed over agents),
+        ``steps``, ``seconds``, the learner's ``loss`` (and DQN's ``epsilon``), and the
+        env's episode metrics (and with ``run.conditioned``, each episode's ``mask``).
+    """
+    learner_cls, settings = _learner_class(run.learner)
+    m = problem.space.mask(mask)
+    if run.conditioned is not None and m != problem.space.all():
+        raise SettingsError("a mask-conditioned learner trains on the full space")
+    identity = _identity(problem, m, run, settings)
     folder = Path(directory) if directory is not None else None
     checkpoint = None
     if folder is not None:
-        folder.mkdir(parents=True, exist_ok=True)
-        path = folder / "checkpoint.pt"
-        if path.is_file():
-            try:
-                checkpoint = torch.load(path, weights_only=False)
-            except Exception as error:
-                raise RunError(
-                    f"cannot read checkpoint {str(path)!r} ({type(error).__name__}); "
-                    "remove it to start this seed again"
-                ) from None
-            recorded = checkpoint.get("identity")
-            if isinstance(recorded, dict) and "problem" not in recorded:
-                recorded = {**recorded, "problem": identity["problem"]}  # before it
-            if recorded != identity:
-                raise RunError(
-                    f"{str(folder)!r} holds a run with other settings; use another "
-                    "run directory (--run-dir)"
-                )
-            if len(checkpoint["rows"]) >= episodes and (folder / "model.pt").is_file():
-                # Finished: nothing to train, rewrite or start an env for.
-                return pd.DataFrame(checkpoint["rows"][:stop])
-            if until is not None and len(checkpoint["rows"]) >= until:
-                return pd.DataFrame(checkpoint["rows"][:until])  # stopped at until
-        else:
-            finished = _finished_log(folder / "log.csv", episodes, until)
-            if finished is not None:
-                return finished
-    env = _env(problem, m, reward, conditioned)
+        done, checkpoint = _resume(folder, identity, run)
+        if done is not None:
+            return done
+    env = _env(problem, m, run.learner.reward, run.conditioned)
     try:
-        rng, generator = _generators(int(seed))
-        learner = learner_cls(
-            env.n_inputs, env.n_actions, settings, episodes, rng, generator
-        )
+        learner = _new_learner(learner_cls, env, settings, run)
         rows: list[dict[str, Any]] = []
         if checkpoint is not None:
             learner.load(checkpoint["learner"])
             rows = list(checkpoint["rows"])
-        width = learner.width
         # A fresh run saves a checkpoint on its first episode: the log is written
         # every episode, so a log on disk always has a checkpoint to resume from,
         # even when the run is killed before the first interval is up.
         last_save = time.monotonic() if checkpoint is not None else -float("inf")
-        for episode in range(len(rows), stop):
-            started = time.perf_counter()
-            drawn: dict[str, str] = {}
-            if conditioned is not None:
-                from tscobs.train.oneshot import draw_mask
-
-                chosen = draw_mask(conditioned, int(seed), episode)
-                env.set_mask(chosen)
-                drawn = {"mask": str(chosen)}
-            learner.start_episode(episode)
-            obs = pad(env.reset(episode_seed(int(seed), episode)), width)
-            total = 0.0
-            steps = 0
-            while True:
-                actions = learner.act(obs)
-                step = env.step([int(a) for a in actions])
-                next_obs = pad(step.obs, width)
-                rewards = np.asarray(step.rewards, dtype=np.float32)
-                learner.observe(
-                    obs, actions, rewards, next_obs, step.terminal, step.done
-                )
-                total += float(rewards.sum())
-                steps += 1
-                obs = next_obs
-                if step.done:
-                    break
-            row = {
-                "episode": episode + 1,
-                **drawn,
-                "return": total,
-                "steps": steps,
-                **learner.episode_stats(),
-                **{k: float(v) for k, v in step.metrics.items()},
-                "seconds": time.perf_counter() - started,
-            }
+        for episode in range(len(rows), run.stop):
+            row = _episode(env, learner, run, episode)
             rows.append(row)
             if folder is not None:
-                last = episode + 1 == stop
-                if last or time.monotonic() - last_save >= checkpoint_seconds:
-                    _save(
-                        {
-                            "format": CHECKPOINT_FORMAT,
-                            "identity": identity,
-                            "rows": rows,
-                            "learner": learner.state(),
-                        },
-                        folder / "checkpoint.pt",
-                    )
+                last = episode + 1 == run.stop
+                if last or time.monotonic() - last_save >= run.checkpoint_seconds:
+                    _save_checkpoint(folder, identity, rows, learner)
                     last_save = time.monotonic()
                 _write_log(rows, folder / "log.csv")
             if progress is not None:
                 progress(row)
-        if folder is not None and stop == episodes:
-            _save(
-                {
-                    "identity": identity,
-                    "agents": env.agents,
-                    "n_inputs": env.n_inputs,
-                    "n_actions": env.n_actions,
-                    "networks": learner.policy_state(),
-                },
-                folder / "model.pt",
-            )
+        if folder is not None and run.stop == run.episodes:
+            _save_model(folder, identity, env, learner)
             _write_log(rows, folder / "log.csv")
     finally:
         env.close()
@@ -386,22 +424,16 @@ def _env(
     env = training_env(problem, mask, reward)
     if conditioned is None:
         return env
-    from tscobs.train.oneshot import MaskConditionedEnv
-
     return MaskConditionedEnv(env, problem.space.groups)
 
 
 def learner_from_checkpoint(
-    problem: Any,
-    algo: str,
-    episodes: int,
-    seed: int,
-    settings: Settings,
-    reward: str | None,
-    directory: str | os.PathLike[str],
-    conditioned: Sequence[Mask] | None = None,
+    problem: Any, run: TrainRun, directory: str | os.PathLike[str]
 ) -> tuple[Any, Any]:
     """A trained learner back from its run's checkpoint, and a fresh env for it.
+
+    ``run`` is the run as it was trained (its learner's settings given), on the
+    problem's full space.
 
     Where the checkpoint is gone but the finished run's ``model.pt`` is there (a
     fresh checkout: checkpoints are not committed, a one-training run's model is),
@@ -415,182 +447,12 @@ def learner_from_checkpoint(
     model = Path(directory) / "model.pt"
     if not path.is_file() and model.is_file():
         path = model
-    try:
-        saved = torch.load(path, weights_only=False)
-    except Exception as error:
-        raise RunError(
-            f"cannot read checkpoint {str(path)!r} ({type(error).__name__}); remove "
-            "its folder to train again"
-        ) from None
-    learner_cls = ALGORITHMS[algo][0]
-    env = _env(problem, problem.space.all(), reward, conditioned)
-    rng, generator = _generators(int(seed))
-    learner = learner_cls(
-        env.n_inputs, env.n_actions, settings, episodes, rng, generator
-    )
+    saved = _load(path, "remove its folder to train again")
+    learner_cls = ALGORITHMS[run.learner.algo][0]
+    env = _env(problem, problem.space.all(), run.learner.reward, run.conditioned)
+    learner = _new_learner(learner_cls, env, run.learner.settings, run)
     if path == model:
         learner.load_policy(saved["networks"])
     else:
         learner.load(saved["learner"])
     return learner, env
-
-
-# -- several seeds -------------------------------------------------------------------
-
-
-def describe_study(
-    problem_name: str,
-    options: Mapping[str, Any],
-    problem: Any,
-    mask: Mask,
-    algo: str,
-    episodes: int,
-    settings: Settings,
-    reward: str | None,
-) -> dict[str, Any]:
-    return {
-        "problem": problem_name,
-        "options": dict(options),
-        "config": json.loads(json.dumps(problem.config(), default=str)),
-        "mask": str(mask),
-        "bits": mask.bitstring,
-        "algo": algo,
-        "episodes": int(episodes),
-        "reward": reward,
-        "settings": json.loads(json.dumps(dataclasses.asdict(settings))),
-    }
-
-
-def check_study(folder: Path, described: Mapping[str, Any]) -> list[int]:
-    """The seeds ``folder``'s study lists (reads only); RunError if it holds other.
-
-    Other: another study (problem, options, mask, algo, episodes, reward, settings).
-    """
-    settings_path = folder / "settings.json"
-    if not settings_path.is_file():
-        if folder.exists() and any(folder.iterdir()):
-            raise RunError(
-                f"{str(folder)!r} is not empty and holds no tscobs training run; use "
-                "another run directory (--run-dir)"
-            )
-        return []
-    try:
-        existing = json.loads(settings_path.read_text())
-    except (OSError, ValueError):
-        raise RunError(
-            f"{str(settings_path)!r} is not a tscobs run's settings file"
-        ) from None
-    for key, value in described.items():
-        if existing.get(key) != value:
-            where, theirs, ours = first_difference(key, existing.get(key), value)
-            raise RunError(
-                f"{str(folder)!r} holds another training study ({where} is "
-                f"{theirs!r}, not {ours!r}); use another run directory (--run-dir)"
-            )
-    return [int(s) for s in existing.get("seeds", [])]
-
-
-def write_settings(folder: Path, record: Mapping[str, Any]) -> None:
-    """Write a run directory's ``settings.json``, whole or not at all.
-
-    Left as it is when it already says the same (a replay changes no file). A full
-    disk or a kill part-way leaves the old file, so the same command resumes, and
-    a failure is one :class:`~tscobs.errors.OutputError` line.
-    """
-    path = Path(folder) / "settings.json"
-    text = json.dumps(record, indent=2)
-    if path.is_file() and path.read_text() == text:
-        return
-    with Outputs() as out:
-        out.temp(path).write_text(text)
-
-
-def run_seeds(
-    problem: Any,
-    mask: Mask | str,
-    algo: str = "dqn",
-    *,
-    directory: str | os.PathLike[str],
-    seeds: Sequence[int] = (0,),
-    episodes: int = 100,
-    settings: Settings | None = None,
-    reward: str | None = None,
-    workers: int = 1,
-    problem_name: str | None = None,
-    options: Mapping[str, Any] | None = None,
-    checkpoint_seconds: float = 30.0,
-    progress: Callable[[int, dict[str, Any]], None] | None = None,
-    executor: Any = None,
-    address: str | None = None,
-) -> dict[int, pd.DataFrame]:
-    """Train one run per seed under ``directory``, ``workers`` at a time.
-
-    The seeds run on the package's runner (:func:`tscobs.train.jobs.run_jobs`):
-    ``executor`` ``serial``, ``process`` (the default with several ``workers``) or
-    ``ray`` (a local cluster, or the one at ``address``), or a runner. ``progress``
-    gets each episode's row as it ends (not from Ray workers).
-
-    ``directory/settings.json`` records the study; a directory that holds another
-    study (other problem, options, mask, algorithm, episodes, reward or settings) is
-    refused, and seeds already trained or part way are resumed.
-
-    Returns:
-        seed -> its episode log.
-    """
-    m = problem.space.mask(mask)
-    settings = settings if settings is not None else make_settings(algo)
-    if not seeds:
-        raise SettingsError("give at least one seed")
-    if len(set(seeds)) != len(seeds):
-        raise SettingsError(f"a seed is listed twice in {list(seeds)}")
-    folder = Path(directory)
-    described = describe_study(
-        problem_name or problem.name,
-        options or {},
-        problem,
-        m,
-        algo,
-        episodes,
-        settings,
-        reward,
-    )
-    known = check_study(folder, described)
-    from tscobs.executors import make_executor
-    from tscobs.train.jobs import TrainJob, run_jobs
-
-    jobs = [
-        TrainJob(
-            m,
-            algo,
-            int(episodes),
-            int(seed),
-            settings,
-            reward,
-            # Absolute: a Ray worker's working directory is not this process's.
-            str(folder.absolute() / f"seed-{int(seed)}"),
-            checkpoint_seconds,
-        )
-        for seed in seeds
-    ]
-
-    def on_episode(job: TrainJob, row: dict[str, Any] | None) -> None:
-        if progress is not None and row is not None:
-            progress(job.seed, row)
-
-    if executor is None:
-        executor = "process" if workers > 1 and len(jobs) > 1 else "serial"
-    # The runner before the folder: a Ray cluster that cannot be reached (or started)
-    # is refused while the folder is as it was, not locked to this study.
-    own = isinstance(executor, str)
-    runner = (
-        make_executor(executor, workers=workers, address=address) if own else executor
-    )
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        all_seeds = sorted({*known, *(int(s) for s in seeds)})
-        write_settings(folder, {**described, "seeds": all_seeds})
-        run_jobs(problem, jobs, executor=runner, workers=workers, on_episode=on_episode)
-    finally:
-        if own:
-            runner.close()
-    return {int(s): pd.read_csv(folder / f"seed-{int(s)}" / "log.csv") for s in seeds}

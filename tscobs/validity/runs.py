@@ -124,7 +124,9 @@ def train_study(
     the numbers the interrupted run would have; ``on_orphan(old, moved_to)`` is
     told of each. Only folders of runs this process holds are touched.
     """
-    from tscobs.train.runner import make_settings, run_seeds
+    from tscobs.train.jobs import run_seeds
+    from tscobs.train.runner import make_settings
+    from tscobs.train.settings import Execution, Learner, ProblemRecord, TrainStudy
 
     skipped: list[tuple[str, Mask]] = []
     for mask in training_order(problem, masks):
@@ -144,18 +146,14 @@ def train_study(
                             on_orphan(folder, moved)
                 if on_run is not None:
                     on_run(algo, mask)
-                run_seeds(
-                    problem,
-                    mask,
-                    algo,
-                    directory=directory,
-                    seeds=seeds,
-                    episodes=episodes,
-                    settings=make_settings(algo),
-                    workers=workers,
-                    problem_name=problem_name,
-                    options=options,
+                study = TrainStudy(
+                    Learner(algo, make_settings(algo)),
+                    episodes,
+                    seeds,
+                    ProblemRecord(problem_name, options or {}),
+                    Execution(workers=workers),
                 )
+                run_seeds(problem, mask, study, directory)
     return [
         (algo, mask)
         for algo, mask in skipped
@@ -189,23 +187,17 @@ def check_runs(
     Raises:
         RunError: naming the run folder and the first setting that differs.
     """
-    from tscobs.train.runner import check_study, describe_study, make_settings
+    from tscobs.train.logs import check_study, describe_study
+    from tscobs.train.runner import make_settings
+    from tscobs.train.settings import Learner, ProblemRecord
 
+    record = ProblemRecord(problem_name, options or {})
     for algo in algos:
-        settings = make_settings(algo)
+        learner = Learner(algo, make_settings(algo))
         for mask in masks:
             folder = run_dir(root, algo, mask)
             if folder.exists():
-                described = describe_study(
-                    problem_name or problem.name,
-                    options or {},
-                    problem,
-                    mask,
-                    algo,
-                    episodes,
-                    settings,
-                    None,
-                )
+                described = describe_study(problem, mask, learner, episodes, record)
                 # The options only name the problem (paddle's default variant given
                 # or not); its configuration is what determines a return.
                 del described["options"]

@@ -207,6 +207,7 @@ def _halve_finalists(
 
     from tscobs.train.halving import successive_halving, validated_schedule
     from tscobs.train.runner import make_settings
+    from tscobs.train.settings import Halving, Learner, ProblemRecord
 
     if len(finalists) == 1:
         return finalists[0], 0
@@ -222,20 +223,16 @@ def _halve_finalists(
                     dest = Path(scratch) / path.relative_to(Path(root))
                     dest.parent.mkdir(parents=True, exist_ok=True)
                     shutil.copyfile(path, dest)
-        result = successive_halving(
-            problem,
-            list(finalists),
-            algo,
-            root=scratch,
+        halving = Halving(
+            Learner(algo, make_settings(algo)),
             min_episodes=min_episodes,
             max_episodes=episodes,
             eta=eta,
             seeds=seeds,
             metric=metric,
-            settings=make_settings(algo),
-            problem_name=problem_name,
-            options=options,
+            record=ProblemRecord(problem_name, options or {}),
         )
+        result = successive_halving(problem, list(finalists), halving, scratch)
     return result.best, result.episodes
 
 
@@ -276,22 +273,24 @@ def _one_training(
     from tscobs.executors import StoredOnly
     from tscobs.train.oneshot import oneshot as one_training
     from tscobs.train.runner import make_settings
+    from tscobs.train.settings import Execution, Learner, Oneshot, ProblemRecord
 
-    return one_training(
-        problem,
-        training_order(problem, masks),
-        algo,
-        root=Path(root) / "oneshot" / f"{algo}-{episodes}",
+    study = Oneshot(
+        Learner(algo, make_settings(algo)),
         episodes=episodes,
         eval_episodes=eval_episodes,
         seed=seed,
         metric=metric,
         higher_is_better=HIGHER_IS_BETTER[metric],
-        settings=make_settings(algo),
-        problem_name=problem_name,
-        options=options,
+        record=ProblemRecord(problem_name, options or {}),
         # Evaluations run on the study's runner; a replay (stored) runs them here.
-        executor=None if isinstance(executor, StoredOnly) else executor,
+        execution=Execution(None if isinstance(executor, StoredOnly) else executor),
+    )
+    return one_training(
+        problem,
+        training_order(problem, masks),
+        study,
+        Path(root) / "oneshot" / f"{algo}-{episodes}",
     )
 
 

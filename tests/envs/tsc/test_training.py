@@ -7,7 +7,7 @@ import tscobs
 from tscobs.envs.tsc.network import custom
 from tscobs.errors import ProblemError
 from tscobs.problems.traffic import TrafficProblem
-from tscobs.train import make_settings, train, training_env
+from tscobs.train import Learner, TrainRun, make_settings, train, training_env
 
 pytestmark = pytest.mark.sumo
 pytest.importorskip("torch")
@@ -24,7 +24,7 @@ def test_multi_agent_smoke_run_on_a_generated_grid(grid, algo):
         if algo == "ppo"
         else {"batch_size": "8", "learning_starts": "8"},
     )
-    log = train(problem, "phase+wait+queue", algo, episodes=2, settings=settings)
+    log = train(problem, "phase+wait+queue", TrainRun(Learner(algo, settings), 2))
     assert list(log["episode"]) == [1, 2]
     assert (log["steps"] == (200 - sc.start_time) // sc.step_length).all()
     assert np.isfinite(log["loss"]).all()  # updates happened in both episodes
