@@ -214,7 +214,7 @@ def robust_scores(
         return None
     import numpy as np
 
-    from tscobs.train import make_settings
+    from tscobs.train import Execution, Learner, Oneshot, make_settings
     from tscobs.train.failure_choice import UnderFailures
     from tscobs.train.robustness import failure_scores
 
@@ -226,18 +226,15 @@ def robust_scores(
             "per hour",
             err=True,
         )
-    failed = failure_scores(
-        failing,
-        masks,
-        search.algo,
-        root=root,
+    study = Oneshot(
+        Learner(search.algo, make_settings(search.algo)),
         episodes=episodes,
         eval_episodes=k,
         seed=search.seed,
         metric=metric,
-        settings=make_settings(search.algo),
-        executor=runner,
+        execution=Execution(runner),
     )
+    failed = failure_scores(failing, masks, study, root)
     return UnderFailures(
         {m: np.array([v], dtype=np.float64) for m, v in failed.items()},
         (int(search.seed),),

@@ -32,6 +32,7 @@ import numpy as np
 
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
+from tscobs.train.settings import Oneshot
 
 __all__ = [
     "METRIC",
@@ -504,16 +505,8 @@ def plot_lines(
 def failure_scores(
     problem: Any,
     candidates: Sequence[Mask],
-    algo: str,
-    *,
+    study: Oneshot,
     root: str | os.PathLike[str],
-    episodes: int,
-    eval_episodes: int = 1,
-    seed: int = 0,
-    metric: str = "waiting_time",
-    settings: Any = None,
-    reward: str | None = None,
-    executor: Any = None,
     progress: Callable[[int], None] | None = None,
 ) -> dict[Mask, list[float]]:
     """A finished one-training run's candidates scored under sensor failures.
@@ -525,6 +518,9 @@ def failure_scores(
     mode says, as they would to an agent trained on the mask). The scores are kept
     beside the run's, in a file of their own per failure model, and resumed.
 
+    ``study`` is the run's (its learner, episodes, evaluation episodes, seed and
+    metric), and says where the evaluations run.
+
     Raises:
         SettingsError: the problem has no failure model.
         RunError: the run has no trained network.
@@ -532,24 +528,22 @@ def failure_scores(
     import hashlib
 
     from tscobs.train.oneshot import ScoresFile, SharedNetwork, evaluate_candidates
-    from tscobs.train.runner import make_settings
-    from tscobs.train.settings import Learner, TrainRun
+    from tscobs.train.runner import resolve
+    from tscobs.train.settings import TrainRun
 
     failures = problem.config().get("failures")
     if not failures:
         raise SettingsError("failure_scores needs a problem with a failure model")
-    directory = Path(root) / f"seed-{int(seed)}"
+    seed, metric, k = int(study.seed), study.metric, int(study.eval_episodes)
+    directory = Path(root) / f"seed-{seed}"
     if not any((directory / f).is_file() for f in ("model.pt", "checkpoint.pt")):
         raise RunError(f"{str(directory)!r} holds no trained one-training network")
     masks = sorted(candidates, key=lambda m: m.bitstring)
-    settings = settings if settings is not None else make_settings(algo)
-    digest = hashlib.sha256(json.dumps(failures, sort_keys=True).encode()).hexdigest()[
-        :12
-    ]
-    path = directory / f"scores-{metric}-k{int(eval_episodes)}-failures-{digest}.json"
+    digest = hashlib.sha256(json.dumps(failures, sort_keys=True).encode()).hexdigest()
+    path = directory / f"scores-{metric}-k{k}-failures-{digest[:12]}.json"
     run = TrainRun(
-        Learner(algo, settings, reward), episodes, seed, conditioned=tuple(masks)
+        resolve(study.learner), study.episodes, seed, conditioned=tuple(masks)
     )
     shared = SharedNetwork(problem, run, directory, metric)
-    scores = ScoresFile(path, eval_episodes, failures)
-    return evaluate_candidates(shared, scores, executor, progress)
+    scores = ScoresFile(path, k, failures)
+    return evaluate_candidates(shared, scores, study.execution.executor, progress)
