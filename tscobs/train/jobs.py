@@ -75,7 +75,7 @@ class TrainJob:
         return trained
 
 
-def make_runner(execution: Execution, n_jobs: int) -> tuple[Any, bool]:
+def _runner(execution: Execution, n_jobs: int) -> tuple[Any, bool]:
     """The runner of ``execution``, and whether it was made here (to be closed).
 
     Its executor, or by name (``serial``, ``process``, ``ray``); by default
@@ -98,10 +98,11 @@ def run_jobs(
 ) -> list[int]:
     """Run training jobs on a runner; returns each job's episodes trained, in order.
 
-    ``execution``: where (:func:`make_runner`; default: here, or local processes
-    with several workers). ``on_episode(job, row)`` is called once per episode
-    trained: with its row as it ends where the runner passes progress on, else with
-    ``None`` for each, when the job ends.
+    ``execution``: where (its runner, or one by name: ``serial``, ``process``,
+    ``ray``; default: local processes with several workers and jobs, else here).
+    ``on_episode(job, row)`` is called once per episode trained: with its row as it
+    ends where the runner passes progress on, else with ``None`` for each, when the
+    job ends.
     """
     seen = {id(job): 0 for job in jobs}
 
@@ -110,7 +111,7 @@ def run_jobs(
         if on_episode is not None:
             on_episode(job, row)
 
-    runner, own = make_runner(execution or Execution(), len(jobs))
+    runner, own = _runner(execution or Execution(), len(jobs))
     trained: list[int] = [0] * len(jobs)
     index = {id(job): i for i, job in enumerate(jobs)}
     try:
@@ -171,7 +172,7 @@ def run_seeds(
 
     # The runner before the folder: a Ray cluster that cannot be reached (or started)
     # is refused while the folder is as it was, not locked to this study.
-    runner, own = make_runner(study.execution, len(jobs))
+    runner, own = _runner(study.execution, len(jobs))
     try:
         folder.mkdir(parents=True, exist_ok=True)
         all_seeds = sorted({*known, *study.seeds})
