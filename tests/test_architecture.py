@@ -39,14 +39,7 @@ HARD_MAX_LINES = 1000
 ENGINE_FOLDERS = ("engine", "stats", "store", "executors")
 """The folders of the engine's layer. The engine is these and every part of tscobs
 that imports one of them, directly or through another part."""
-KNOWN_CYCLES = frozenset(
-    {
-        # Issue 43: another step opens this circle in tscobs/train (jobs.py imports
-        # runner.py, which imports jobs.py and oneshot.py inside functions, and
-        # oneshot.py imports runner.py). Empty this set when that lands.
-        ("tscobs.train.jobs", "tscobs.train.oneshot", "tscobs.train.runner"),
-    }
-)
+KNOWN_CYCLES: frozenset[tuple[str, ...]] = frozenset()
 """Import cycles known and being opened: each the sorted modules of one cycle."""
 LOADERS = ("lazy_names", "moved")
 """tscobs.lazy's functions that import modules named by strings, read as imports."""
