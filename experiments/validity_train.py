@@ -25,7 +25,7 @@ import time
 import torch
 
 from tscobs.problems.registry import make_problem
-from tscobs.validity import train_study
+from tscobs.validity import StudyRuns, train_study
 
 STUDIES = {
     # name: (problem, options, learners, seeds, episodes)
@@ -73,13 +73,15 @@ def main(name: str) -> None:
 
     skipped = train_study(
         problem,
-        problem.space.masks(),
-        algos,
-        f"runs/validity/{name}",
-        seeds=seeds,
-        episodes=episodes,
-        problem_name=problem_name,
-        options=options,
+        StudyRuns(
+            problem.space.masks(),
+            algos,
+            f"runs/validity/{name}",
+            seeds=seeds,
+            episodes=episodes,
+            problem_name=problem_name,
+            options=options,
+        ),
         on_run=on_run,
         restart_orphans=True,
         on_orphan=on_orphan,

@@ -381,18 +381,20 @@ def test_a_huge_margin_makes_every_mask_adequate_without_an_overflow(capsys, tmp
 
 def test_report_on_a_short_validity_study_needs_no_last_option(capsys, tmp_path):
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import train_study
+    from tscobs.validity import StudyRuns, train_study
 
     problem = make_problem("gridworld")
     masks = [problem.space.mask(m) for m in ("x", "y", "x+y")]
     train_study(
         problem,
-        masks,
-        ["dqn"],
-        tmp_path / "study",
-        seeds=(0,),
-        episodes=3,
-        problem_name="gridworld",
+        StudyRuns(
+            masks,
+            ["dqn"],
+            tmp_path / "study",
+            seeds=(0,),
+            episodes=3,
+            problem_name="gridworld",
+        ),
     )
     db = tmp_path / "s.db"
     assert (

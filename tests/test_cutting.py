@@ -262,14 +262,13 @@ def test_rollouts_stored_whole_are_never_replaced_by_bounds(tmp_path):
 def test_a_validity_study_that_cuts_scores_tails_exactly_and_drops_the_means(tmp_path):
     # Cutting keeps every tail exact but not the means: a cutting study has the
     # same tail scores as a whole one, no mean scorer, and simulates fewer steps.
-    from tscobs.validity import Family
+    from tscobs.validity import Family, StudySettings
     from tscobs.validity.study import run_study
 
     def study(cut):
         problem = DrainProblem()
         family = Family("drain", problem, 120, 1, 0.15)
-        result = run_study(
-            problem,
+        settings = StudySettings(
             problem.space.masks(),
             ["dqn"],
             tmp_path / "none-trained",
@@ -281,9 +280,9 @@ def test_a_validity_study_that_cuts_scores_tails_exactly_and_drops_the_means(tmp
             relevance_episodes=0,
             short=(),
             train=False,
-            store=None,
             cut=cut,
         )
+        result = run_study(problem, settings)
         return result.scores, problem.steps
 
     whole, whole_steps = study(False)

@@ -267,17 +267,19 @@ def test_validate_on_a_broken_log_is_one_line(capsys, tmp_path, content):
     # A real run of this study (validate reads a log only from a folder whose
     # settings.json is this study's), then its log broken.
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import train_study
+    from tscobs.validity import StudyRuns, train_study
 
     problem = make_problem("gridworld")
     train_study(
         problem,
-        [problem.space.mask("x+y")],
-        ["dqn"],
-        tmp_path / "study",
-        seeds=(0,),
-        episodes=5,
-        problem_name="gridworld",
+        StudyRuns(
+            [problem.space.mask("x+y")],
+            ["dqn"],
+            tmp_path / "study",
+            seeds=(0,),
+            episodes=5,
+            problem_name="gridworld",
+        ),
     )
     log = tmp_path / "study" / "dqn-110" / "seed-0" / "log.csv"
     log.write_bytes(content)

@@ -363,18 +363,20 @@ def test_the_scorer_names_are_those_validate_writes(tmp_path):
 
     from tscobs.cli import main
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import train_study
+    from tscobs.validity import StudyRuns, train_study
 
     problem = make_problem("gridworld")
     study = tmp_path / "study"
     train_study(
         problem,
-        problem.space.masks(),
-        ["dqn", "ppo"],
-        study,
-        seeds=(0,),
-        episodes=20,
-        problem_name="gridworld",
+        StudyRuns(
+            problem.space.masks(),
+            ["dqn", "ppo"],
+            study,
+            seeds=(0,),
+            episodes=20,
+            problem_name="gridworld",
+        ),
     )
     for name in ("ingolstadt7", "cologne8"):
         shutil.copytree(study, tmp_path / name)

@@ -141,20 +141,22 @@ def test_runs_of_another_configuration_are_refused_or_left_out(
     # Training runs of a 4 x 4 grid world were shown as the confirmation and the
     # validity of a search on the 10 x 10 one, without a word.
     from tscobs.errors import RunError
-    from tscobs.validity import train_study
+    from tscobs.validity import StudyRuns, train_study
 
     small = tscobs.make_problem("gridworld", {"size": 4, "horizon": 6})  # the runs' own
     masks = [small.space.mask(m) for m in ("x", "x+y")]
     options = {"size": 4, "horizon": 6}
     train_study(
         small,
-        masks,
-        ["dqn"],
-        tmp_path / "small",
-        seeds=(0,),
-        episodes=3,
-        problem_name="gridworld",
-        options=options,
+        StudyRuns(
+            masks,
+            ["dqn"],
+            tmp_path / "small",
+            seeds=(0,),
+            episodes=3,
+            problem_name="gridworld",
+            options=options,
+        ),
     )
     with pytest.raises(RunError, match=r"config\.size is 4, not 10"):
         build_report(fixed_grid_store, validity=tmp_path / "small", figures=False)

@@ -13,8 +13,17 @@ import pandas as pd
 import pytest
 
 from tscobs.cli import main
+from tscobs.direction import Direction
 from tscobs.features import FeatureSpace
-from tscobs.validity import Truth, greedy_climb, judge, relevance, study_order
+from tscobs.validity import (
+    Judging,
+    Scored,
+    Truth,
+    greedy_climb,
+    judge,
+    relevance,
+    study_order,
+)
 
 
 def run(capsys, *args):
@@ -39,13 +48,7 @@ def test_judge_hand_computed():
     # The scorer ranks 10 first, then 11, 01, 00: one swap of four.
     scores = {SPACE.mask(k): v for k, v in {"11": 3, "10": 4, "01": 2, "00": 1}.items()}
     r = judge(
-        "s",
-        scores,
-        truth,
-        higher_is_better=True,
-        episodes=40,
-        training_episodes=160,
-        n_bootstrap=200,
+        Scored("s", scores, 40), truth, Judging(Direction.HIGHER, 160, n_bootstrap=200)
     )
     assert r.spearman[0] == pytest.approx(0.8)  # 1 - 6 * 2 / (4 * 15)
     assert r.kendall[0] == pytest.approx(4 / 6)  # 5 concordant, 1 discordant
@@ -63,13 +66,7 @@ def test_judge_orients_a_metric_where_lower_is_better():
     truth = _truth({"11": [30, 30], "10": [20, 20], "01": [15, 15], "00": [10, 10]})
     scores = {SPACE.mask(k): v for k, v in {"11": 0, "10": 1, "01": 2, "00": 3}.items()}
     r = judge(
-        "s",
-        scores,
-        truth,
-        higher_is_better=False,
-        episodes=1,
-        training_episodes=1,
-        n_bootstrap=50,
+        Scored("s", scores, 1), truth, Judging(Direction.LOWER, 1, n_bootstrap=50)
     )
     assert r.spearman[0] == pytest.approx(1.0) and r.regret == 0.0
     assert r.climb == SPACE.mask("00") and r.climb_rank == 1
@@ -88,13 +85,7 @@ def test_greedy_climb_without_a_score_for_its_start_returns_none():
     assert greedy_climb(scores, SPACE.mask("11")) is None
     truth = _truth({"10": [1, 1], "01": [2, 2], "00": [0, 0]})
     r = judge(
-        "s",
-        scores,
-        truth,
-        higher_is_better=True,
-        episodes=1,
-        training_episodes=1,
-        n_bootstrap=50,
+        Scored("s", scores, 1), truth, Judging(Direction.HIGHER, 1, n_bootstrap=50)
     )
     assert r.climb is None and r.climb_rank is None
     assert r.to_dict()["climb"] is None
@@ -106,13 +97,7 @@ def test_tied_masks_share_their_best_rank():
     values = {"11": 1, "10": 2, "01": 0, "00": 0.5}
     scores = {SPACE.mask(k): v for k, v in values.items()}
     r = judge(
-        "s",
-        scores,
-        truth,
-        higher_is_better=True,
-        episodes=1,
-        training_episodes=1,
-        n_bootstrap=50,
+        Scored("s", scores, 1), truth, Judging(Direction.HIGHER, 1, n_bootstrap=50)
     )
     assert r.climb == SPACE.mask("10") and r.climb_rank == 1 and r.regret == 0.0
 
@@ -127,13 +112,7 @@ def test_a_perfect_scorer_on_three_masks_keeps_its_interval_at_one():
     }
     scores = {space.mask(k): v for k, v in {"11": 3, "10": 2, "01": 1}.items()}
     r = judge(
-        "s",
-        scores,
-        truth,
-        higher_is_better=True,
-        episodes=1,
-        training_episodes=1,
-        n_bootstrap=400,
+        Scored("s", scores, 1), truth, Judging(Direction.HIGHER, 1, n_bootstrap=400)
     )
     assert r.spearman == pytest.approx((1.0, 1.0, 1.0))
 
@@ -202,7 +181,7 @@ def test_a_run_another_process_trains_is_skipped(tmp_path):
     # Two processes on one study: the run the other holds is left to it, the rest
     # trained.
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import train_study
+    from tscobs.validity import StudyRuns, train_study
     from tscobs.validity.runs import run_dir
 
     problem = make_problem("gridworld")
@@ -210,12 +189,19 @@ def test_a_run_another_process_trains_is_skipped(tmp_path):
     masks = [space.mask("x"), space.mask("y")]
     held = run_dir(tmp_path, "dqn", masks[0])
     with _held(held):
-        skipped = train_study(problem, masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
+        skipped = train_study(
+            problem, StudyRuns(masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
+        )
     assert skipped == [("dqn", masks[0])]
     assert not held.exists()
     assert (run_dir(tmp_path, "dqn", masks[1]) / "seed-0" / "log.csv").is_file()
     # Released: the same call now trains the run that was held, and only that one.
-    assert train_study(problem, masks, ["dqn"], tmp_path, seeds=(0,), episodes=3) == []
+    assert (
+        train_study(
+            problem, StudyRuns(masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
+        )
+        == []
+    )
     assert (held / "seed-0" / "log.csv").is_file()
 
 
@@ -223,13 +209,15 @@ def test_a_held_run_finished_meanwhile_is_not_reported(tmp_path):
     # The other process finishes the run it holds: at the end it is done, so it is
     # not among the runs left to others.
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import train_study
+    from tscobs.validity import StudyRuns, train_study
     from tscobs.validity.runs import run_dir
 
     problem = make_problem("gridworld")
     masks = [problem.space.mask("x"), problem.space.mask("y")]
     with _held(run_dir(tmp_path, "dqn", masks[0]), episodes=3):
-        skipped = train_study(problem, masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
+        skipped = train_study(
+            problem, StudyRuns(masks, ["dqn"], tmp_path, seeds=(0,), episodes=3)
+        )
     assert skipped == []
 
 
@@ -240,12 +228,12 @@ def test_a_part_way_seed_without_checkpoint_is_moved_aside_and_trained_again(tmp
     # its first episode gives the numbers of an uninterrupted run.
     from tscobs.errors import RunError
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import train_study
+    from tscobs.validity import StudyRuns, train_study
     from tscobs.validity.runs import run_dir
 
     problem = make_problem("gridworld")
     masks = [problem.space.mask("x")]
-    train_study(problem, masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3)
+    train_study(problem, StudyRuns(masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3))
     folder = run_dir(tmp_path, "dqn", masks[0])
     whole = (folder / "seed-0" / "log.csv").read_text()
     untouched = (folder / "seed-1" / "log.csv").read_text()
@@ -255,15 +243,13 @@ def test_a_part_way_seed_without_checkpoint_is_moved_aside_and_trained_again(tmp
     (folder / "seed-0" / "model.pt").unlink()
     (folder / "seed-1" / "checkpoint.pt").unlink()  # finished: never an orphan
     with pytest.raises(RunError, match="no checkpoint"):
-        train_study(problem, masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3)
+        train_study(
+            problem, StudyRuns(masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3)
+        )
     told = []
     train_study(
         problem,
-        masks,
-        ["dqn"],
-        tmp_path,
-        seeds=(0, 1),
-        episodes=3,
+        StudyRuns(masks, ["dqn"], tmp_path, seeds=(0, 1), episodes=3),
         restart_orphans=True,
         on_orphan=lambda old, new: told.append((old, new)),
     )
@@ -284,19 +270,21 @@ def test_a_truth_read_without_training_must_be_this_studys(capsys, tmp_path):
     # problem's runs, or longer runs read as their first episodes. Now each is
     # refused in one line, naming the first setting that differs.
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import train_study
+    from tscobs.validity import StudyRuns, train_study
 
     hard = make_problem("paddle", {"variant": "hard"})
     masks = [hard.space.mask(b) for b in ("10000", "01000", "00100")]
     train_study(
         hard,
-        masks,
-        ["dqn"],
-        tmp_path / "hard",
-        seeds=(0,),
-        episodes=2,
-        problem_name="paddle",
-        options={"variant": "hard"},
+        StudyRuns(
+            masks,
+            ["dqn"],
+            tmp_path / "hard",
+            seeds=(0,),
+            episodes=2,
+            problem_name="paddle",
+            options={"variant": "hard"},
+        ),
     )
     judged = [
         "validate",
@@ -385,6 +373,12 @@ def test_validate_gridworld_end_to_end_and_resumes(capsys, tmp_path):
         (["--masks", "phase+wait"], "unknown feature group 'phase'"),
         (["--last", "50"], "--last 50 is more than --episodes 12"),
         (["--metric", "delay"], "--metric delay is for traffic problems"),
+        (["--oneshot", "200:0"], "--oneshot '200:0': give E, E:K or E:K:M"),
+        (["--oneshot", "200:1:2:3"], "--oneshot '200:1:2:3': give E, E:K or E:K:M"),
+        (["--masks", "x", "--masks", "x", "--masks", "y"], "at least 3 distinct"),
+        (["--family", "none", "--family", "policy=sign"], "--family none cannot be"),
+        (["--transfer", "nowhere"], "--transfer 'nowhere': no such study folder"),
+        (["--cut"], "--cut: the episodes of gridworld cannot be cut"),
     ],
 )
 def test_validate_bad_input_is_one_line(capsys, tmp_path, extra, message):
@@ -401,6 +395,67 @@ def test_validate_bad_input_is_one_line(capsys, tmp_path, extra, message):
     )
     assert code == 2 and out == "" and err.count("\n") == 1 and message in err
     assert not (tmp_path / "s").exists()
+
+
+def test_study_settings_are_checked_once_and_frozen(tmp_path):
+    # What a study is asked to do is checked when it is built (before anything is
+    # trained or written), read once (a range of seeds, the library's tuples of the
+    # one-training scorers) and not changed afterwards.
+    from dataclasses import FrozenInstanceError
+
+    from tscobs.errors import SettingsError, UnknownNameError
+    from tscobs.validity import OneshotScorer, StudySettings
+
+    masks = [SPACE.mask(k) for k in ("11", "10", "01")]
+    study = StudySettings(
+        masks,
+        ["dqn"],
+        tmp_path,
+        seeds=range(3),
+        episodes=20,
+        last=5,
+        metric="waiting_time",
+        oneshot=[(200, 1, 3), OneshotScorer(100)],
+    )
+    assert study.masks == tuple(masks) and study.seeds == (0, 1, 2)
+    assert study.training_episodes == 3 * 3 * 20
+    assert study.direction is Direction.LOWER and study.studies == {}
+    assert study.oneshot == (OneshotScorer(200, 1, 3), OneshotScorer(100, 1, 0))
+    assert study.oneshot[0].halving_name("ppo") == (
+        "oneshot[ppo, E=200, k=1] + halving of 3"
+    )
+    with pytest.raises(FrozenInstanceError):
+        study.episodes = 3
+    with pytest.raises(UnknownNameError, match="unknown metric 'speed'; valid: return"):
+        StudySettings(
+            masks, ["dqn"], tmp_path, seeds=[0], episodes=20, last=5, metric="speed"
+        )
+    with pytest.raises(SettingsError, match=r"last must be in \[1, 20\], got 21"):
+        StudySettings(
+            masks, ["dqn"], tmp_path, seeds=[0], episodes=20, last=21, metric="return"
+        )
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("text", "spec"),
+    [("200", (200, 1, 0)), ("200:5", (200, 5, 0)), ("200:1:4", (200, 1, 4))],
+)
+def test_a_one_training_scorer_is_read_from_e_k_m(text, spec):
+    from tscobs.validity import OneshotScorer
+
+    parsed = OneshotScorer.parse(text)
+    assert (parsed.episodes, parsed.eval_episodes, parsed.finalists) == spec
+    assert parsed.name("dqn") == f"oneshot[dqn, E={spec[0]}, k={spec[1]}]"
+
+
+@pytest.mark.parametrize("text", ["", "0", "200:0", "a:1", "1:2:3:4", "200:-1"])
+def test_a_one_training_scorer_that_is_not_e_k_m_is_refused(text):
+    from tscobs.errors import SettingsError
+    from tscobs.validity import OneshotScorer
+
+    with pytest.raises(SettingsError, match="give E, E:K or E:K:M"):
+        OneshotScorer.parse(text)
 
 
 def test_validate_refuses_a_run_directory_of_another_study(capsys, tmp_path):
@@ -482,27 +537,27 @@ def test_relevance_scores_are_kept_in_the_study_folder(tmp_path, monkeypatch):
     # The uniform-random rollouts are made once; a later study reads the scores,
     # and only a mask the file lacks brings the rollouts back.
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import study
+    from tscobs.validity import scoring
 
     calls = []
-    real = study.uniform_rollouts
+    real = scoring.uniform_rollouts
 
     def counted(*args, **kwargs):
         calls.append(args[1:])
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(study, "uniform_rollouts", counted)
+    monkeypatch.setattr(scoring, "uniform_rollouts", counted)
     problem = make_problem("gridworld")
     space = problem.space
     some = [space.mask("x"), space.mask("x+y")]
-    first = study.relevance_scores(problem, some, 5, 0, tmp_path)
+    first = scoring.relevance_scores(problem, some, 5, 0, tmp_path)
     assert len(calls) == 1 and len(list(tmp_path.glob("relevance-*.json"))) == 1
-    assert study.relevance_scores(problem, some, 5, 0, tmp_path) == first
+    assert scoring.relevance_scores(problem, some, 5, 0, tmp_path) == first
     assert len(calls) == 1  # read back, not recomputed
-    more = study.relevance_scores(problem, [*some, space.mask("t")], 5, 0, tmp_path)
+    more = scoring.relevance_scores(problem, [*some, space.mask("t")], 5, 0, tmp_path)
     assert len(calls) == 2 and {m: more[m] for m in some} == first
     # Another budget is another file, computed afresh.
-    study.relevance_scores(problem, some, 6, 0, tmp_path)
+    scoring.relevance_scores(problem, some, 6, 0, tmp_path)
     assert len(calls) == 3 and len(list(tmp_path.glob("relevance-*.json"))) == 2
 
 
@@ -773,17 +828,19 @@ def test_validate_refuses_foreign_runs_before_it_trains_or_makes_a_store(
     # It used to train every other mask first (hours on a traffic map), and a
     # --transfer folder of another problem left a new store behind.
     from tscobs.problems.registry import make_problem
-    from tscobs.validity import train_study
+    from tscobs.validity import StudyRuns, train_study
 
     problem = make_problem("gridworld")
     train_study(
         problem,
-        [problem.space.mask("none")],
-        ["dqn"],
-        tmp_path / "study",
-        seeds=(0,),
-        episodes=3,
-        problem_name="gridworld",
+        StudyRuns(
+            [problem.space.mask("none")],
+            ["dqn"],
+            tmp_path / "study",
+            seeds=(0,),
+            episodes=3,
+            problem_name="gridworld",
+        ),
     )
     db = tmp_path / "v.sqlite"
     common = [

@@ -336,9 +336,10 @@ def _training(
 
 
 def _validity(folder: PathLike, problem: Problem, result: SearchResult) -> str:
+    from tscobs.direction import Direction
     from tscobs.train.logs import check_training_config
     from tscobs.train.summary import METRICS
-    from tscobs.validity import HIGHER_IS_BETTER, ground_truth, judge
+    from tscobs.validity import HIGHER_IS_BETTER, Judging, Scored, ground_truth, judge
 
     root = Path(folder)
     if not root.is_dir():
@@ -378,13 +379,9 @@ def _validity(folder: PathLike, problem: Problem, result: SearchResult) -> str:
         if len(both) >= 3:
             cost = n * sum(len(t.seeds) for t in truth.values())
             r = judge(
-                "tail",
-                both,
+                Scored("tail", both, result.episodes, climb=result.best),
                 truth,
-                higher_is_better=higher,
-                climb=result.best,
-                episodes=result.episodes,
-                training_episodes=cost,
+                Judging(Direction.higher_if(higher), cost),
             )
             verdict += (
                 f", and their tails rank them as training does with Spearman "

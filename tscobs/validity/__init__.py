@@ -21,6 +21,8 @@ from tscobs.validity.runs import (
     trainable,
 )
 from tscobs.validity.scorers import (
+    Judging,
+    Scored,
     ScorerReport,
     greedy_climb,
     judge,
@@ -28,8 +30,14 @@ from tscobs.validity.scorers import (
     relevance,
     uniform_rollouts,
 )
-from tscobs.validity.study import (
+from tscobs.validity.settings import (
     Family,
+    OneshotScorer,
+    StudyExecution,
+    StudyRuns,
+    StudySettings,
+)
+from tscobs.validity.study import (
     Study,
     prepare_study,
     run_study,
@@ -55,8 +63,14 @@ def measured(problem_name: str) -> str | None:
 __all__ = [
     "HIGHER_IS_BETTER",
     "Family",
+    "Judging",
+    "OneshotScorer",
+    "Scored",
     "ScorerReport",
     "Study",
+    "StudyExecution",
+    "StudyRuns",
+    "StudySettings",
     "Truth",
     "check_runs",
     "check_transfer",

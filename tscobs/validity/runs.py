@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import os
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -22,9 +22,12 @@ from tscobs.train.logs import (
     trainable,
 )
 from tscobs.train.summary import HIGHER_IS_BETTER
+from tscobs.validity.settings import StudyRuns
 
 __all__ = [
     "HIGHER_IS_BETTER",
+    "SHORT_WINDOW",
+    "StudyRuns",
     "Truth",
     "check_runs",
     "ground_truth",
@@ -91,32 +94,25 @@ def training_order(problem: Any, masks: Sequence[Mask]) -> list[Mask]:
 
 def train_study(
     problem: Any,
-    masks: Sequence[Mask],
-    algos: Sequence[str],
-    root: str | os.PathLike[str],
+    runs: StudyRuns,
     *,
-    seeds: Sequence[int],
-    episodes: int,
-    problem_name: str | None = None,
-    options: Mapping[str, Any] | None = None,
-    workers: int = 1,
     on_run: Callable[[str, Mask], None] | None = None,
     restart_orphans: bool = False,
     on_orphan: Callable[[Path, Path], None] | None = None,
 ) -> list[tuple[str, Mask]]:
-    """Train every (mask, learner) pair over ``seeds``; finished seeds are skipped.
+    """Train every (mask, learner) pair of ``runs`` over its seeds; finished seeds skip.
 
-    Masks go in :func:`study_order`; for each mask every learner in ``algos`` is
-    trained before the next mask, so a partial study has whole masks. Masks the
-    problem cannot train on are left out (:func:`trainable`). Several
-    processes may train one study at once: a (mask, learner) run being trained by
-    another process is skipped (see :func:`_claimed`), so a second process started
-    on the same study works on the next runs.
+    Masks go in :func:`study_order`; for each mask every learner is trained before
+    the next mask, so a partial study has whole masks. Masks the problem cannot
+    train on are left out (:func:`trainable`). Several processes may train one study
+    at once: a (mask, learner) run being trained by another process is skipped (see
+    :func:`_claimed`), so a second process started on the same study works on the
+    next runs. ``on_run(learner, mask)`` is told before each run is trained.
 
     Returns the (learner, mask) runs skipped because another process held them and
     still unfinished at the end (a run another process finished meanwhile is done).
 
-    A seed's log shorter than ``episodes`` with no checkpoint beside it cannot be
+    A seed's log shorter than the episodes with no checkpoint beside it cannot be
     resumed (checkpoints are not committed, so every fresh checkout of a study
     stopped part-way has such logs), and training refuses it. With
     ``restart_orphans`` such a seed folder is moved to ``root/.orphaned/`` (kept,
@@ -124,80 +120,87 @@ def train_study(
     the numbers the interrupted run would have; ``on_orphan(old, moved_to)`` is
     told of each. Only folders of runs this process holds are touched.
     """
-    from tscobs.train.jobs import run_seeds
-    from tscobs.train.runner import make_settings
-    from tscobs.train.settings import Execution, Learner, ProblemRecord, TrainStudy
-
     skipped: list[tuple[str, Mask]] = []
-    for mask in training_order(problem, masks):
-        for algo in algos:
-            directory = run_dir(root, algo, mask)
-            with _claimed(directory) as mine:
+    for mask in training_order(problem, runs.masks):
+        for algo in runs.algos:
+            with _claimed(run_dir(runs.root, algo, mask)) as mine:
                 if not mine:
                     skipped.append((algo, mask))
                     continue
                 if restart_orphans:
-                    for seed in seeds:
-                        folder = directory / f"seed-{seed}"
-                        moved = move_orphan(
-                            folder, episodes, Path(root) / ".orphaned" / directory.name
-                        )
-                        if moved is not None and on_orphan is not None:
-                            on_orphan(folder, moved)
+                    _move_orphans(runs, algo, mask, on_orphan)
                 if on_run is not None:
                     on_run(algo, mask)
-                study = TrainStudy(
-                    Learner(algo, make_settings(algo)),
-                    episodes,
-                    seeds,
-                    ProblemRecord(problem_name, options or {}),
-                    Execution(workers=workers),
-                )
-                run_seeds(problem, mask, study, directory)
+                _train_run(problem, runs, algo, mask)
     return [
         (algo, mask)
         for algo, mask in skipped
-        if not _finished(run_dir(root, algo, mask), seeds, episodes)
+        if not _finished(run_dir(runs.root, algo, mask), runs.seeds, runs.episodes)
     ]
 
 
-def check_runs(
-    problem: Any,
-    masks: Sequence[Mask],
-    algos: Sequence[str],
-    root: str | os.PathLike[str],
-    *,
-    episodes: int,
-    problem_name: str | None = None,
-    options: Mapping[str, Any] | None = None,
-    same_problem: bool = True,
+def _move_orphans(
+    runs: StudyRuns,
+    algo: str,
+    mask: Mask,
+    on_orphan: Callable[[Path, Path], None] | None,
 ) -> None:
+    """Move the run's seed folders that stopped part-way with no checkpoint aside."""
+    directory = run_dir(runs.root, algo, mask)
+    for seed in runs.seeds:
+        folder = directory / f"seed-{seed}"
+        moved = move_orphan(
+            folder, runs.episodes, Path(runs.root) / ".orphaned" / directory.name
+        )
+        if moved is not None and on_orphan is not None:
+            on_orphan(folder, moved)
+
+
+def _train_run(problem: Any, runs: StudyRuns, algo: str, mask: Mask) -> None:
+    """Train one (learner, mask) run over the study's seeds (resumed)."""
+    from tscobs.train.jobs import run_seeds
+    from tscobs.train.runner import make_settings
+    from tscobs.train.settings import Execution, Learner, TrainStudy
+
+    study = TrainStudy(
+        Learner(algo, make_settings(algo)),
+        runs.episodes,
+        runs.seeds,
+        runs.record,
+        Execution(workers=runs.workers),
+    )
+    run_seeds(problem, mask, study, run_dir(runs.root, algo, mask))
+
+
+def check_runs(problem: Any, runs: StudyRuns, *, same_problem: bool = True) -> None:
     """Refuse a study folder whose runs were trained as another study.
 
     Every (learner, mask) run folder there must record what :func:`train_study`
     would train into it: this problem (its name and configuration, so the map's
     files and the SUMO release), the mask, the learner at its default settings, and
-    ``episodes``. Training checks this before it trains; reading a truth without
+    the episodes. Training checks this before it trains; reading a truth without
     training (``validate --no-train``) did not, so another map's runs, or runs of
-    another length, were read as this study's truth. Reads settings files only.
-    With ``same_problem`` false (another map's runs, read by the transfer scorer),
-    the problem is not compared: only the mask, the learner and its settings, and
-    ``episodes``.
+    another length, were read as this study's truth. Reads settings files only (the
+    seeds are not read). With ``same_problem`` false (another map's runs, read by
+    the transfer scorer), the problem is not compared: only the mask, the learner
+    and its settings, and the episodes.
 
     Raises:
         RunError: naming the run folder and the first setting that differs.
     """
     from tscobs.train.logs import check_study, describe_study
     from tscobs.train.runner import make_settings
-    from tscobs.train.settings import Learner, ProblemRecord
+    from tscobs.train.settings import Learner
 
-    record = ProblemRecord(problem_name, options or {})
-    for algo in algos:
+    record = runs.record
+    for algo in runs.algos:
         learner = Learner(algo, make_settings(algo))
-        for mask in masks:
-            folder = run_dir(root, algo, mask)
+        for mask in runs.masks:
+            folder = run_dir(runs.root, algo, mask)
             if folder.exists():
-                described = describe_study(problem, mask, learner, episodes, record)
+                described = describe_study(
+                    problem, mask, learner, runs.episodes, record
+                )
                 # The options only name the problem (paddle's default variant given
                 # or not); its configuration is what determines a return.
                 del described["options"]
@@ -301,6 +304,10 @@ def ground_truth(
     return out
 
 
+SHORT_WINDOW = 5
+"""Episodes the short-training scorer averages, ending at its k-th."""
+
+
 def short_training(
     root: str | os.PathLike[str],
     algo: str,
@@ -308,10 +315,11 @@ def short_training(
     *,
     metric: str,
     k: int,
-    window: int = 5,
     episodes: int | None = None,
 ) -> dict[Mask, float]:
-    """The short-training scorer: the metric over episodes ``k - window + 1 .. k``.
+    """The short-training scorer: the metric over episodes ``k - 4 .. k``.
+
+    That is the last :data:`SHORT_WINDOW` of the first ``k`` episodes.
 
     It reads the same logs as :func:`ground_truth`: what the first k episodes of
     training would have said, at no extra cost. With ``episodes`` it reads only the
@@ -325,7 +333,8 @@ def short_training(
         for log_path in seed_logs(run_dir(root, algo, mask)):
             log = _read_log(log_path)
             if len(log) >= need and metric in log:
-                values.append(float(log[metric].iloc[max(0, k - window) : k].mean()))
+                early = log[metric].iloc[max(0, k - SHORT_WINDOW) : k]
+                values.append(float(early.mean()))
         if values:
             out[mask] = float(np.mean(values))
     return out

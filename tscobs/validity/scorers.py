@@ -15,6 +15,8 @@ from tscobs.features import Mask
 from tscobs.validity.runs import Truth
 
 __all__ = [
+    "Judging",
+    "Scored",
     "ScorerReport",
     "greedy_climb",
     "judge",
@@ -195,97 +197,152 @@ def competition_rank(mask: Mask, truth: Mapping[Mask, Truth], sign: float) -> in
     return 1 + sum(1 for m in truth if sign * truth[m].mean > value)
 
 
+@dataclass(frozen=True)
+class Scored:
+    """One scorer's answer on a study, as it is judged.
+
+    Attributes:
+        name: the scorer.
+        scores: mask -> score (higher = predicted better).
+        episodes: what the scores cost, in episodes.
+        climb: the mask the scorer's own search returned (``None``: a
+            :func:`greedy_climb` from the full space on the scores).
+    """
+
+    name: str
+    scores: Mapping[Mask, float]
+    episodes: int
+    climb: Mask | None = None
+
+
+@dataclass(frozen=True)
+class Judging:
+    """How scorers are judged against a learner's truth.
+
+    Attributes:
+        direction: whether the metric is better high or low.
+        training_episodes: the episodes of training every mask (a cost's measure).
+        n_bootstrap: bootstrap resamples of the intervals.
+        seed: the bootstrap's seed.
+    """
+
+    direction: Direction
+    training_episodes: int
+    n_bootstrap: int = 2000
+    seed: int = 0
+
+
 def judge(
-    name: str,
-    scores: Mapping[Mask, float],
-    truth: Mapping[Mask, Truth],
-    *,
-    higher_is_better: bool,
-    episodes: int,
-    training_episodes: int,
-    climb: Mask | None = None,
-    n_bootstrap: int = 2000,
-    seed: int = 0,
+    scored: Scored, truth: Mapping[Mask, Truth], judging: Judging
 ) -> ScorerReport:
     """Compare a scorer (higher score = predicted better) with the trained truth.
 
     Only masks with both a score and a trained value count. Bootstrap intervals
-    resample masks and, within each mask, its seeds. ``climb`` is the mask the
-    scorer's own search returned; by default a :func:`greedy_climb` from the full
-    space on the scores.
-    """
-    from scipy import stats as sps
+    resample masks and, within each mask, its seeds.
 
+    Raises:
+        SettingsError: fewer than 3 masks have both.
+    """
+    scores = scored.scores
     masks = sorted((m for m in scores if m in truth), key=lambda m: m.bitstring)
     if len(masks) < 3:
         raise SettingsError(
-            f"scorer {name}: only {len(masks)} masks have both a score and a "
+            f"scorer {scored.name}: only {len(masks)} masks have both a score and a "
             "trained value; the correlation needs at least 3"
         )
-    sign = Direction.higher_if(higher_is_better).sign
-    good = np.array([sign * truth[m].mean for m in masks])
+    sign = judging.direction.sign
     score = np.array([scores[m] for m in masks])
-
-    def correlations(
-        s: np.ndarray, g: np.ndarray, constant: float
-    ) -> tuple[float, float]:
-        # A constant side has no ranking: ``constant`` for the point estimate (0, no
-        # information), NaN for a bootstrap resample, so that the interval skips it
-        # instead of being pulled towards 0.
-        if np.ptp(s) == 0 or np.ptp(g) == 0:
-            return constant, constant
-        return (
-            float(sps.spearmanr(s, g).statistic),
-            float(sps.kendalltau(s, g).statistic),
-        )
-
-    rho, tau = correlations(score, good, 0.0)
-    rng = np.random.default_rng(seed)
-    boot = np.empty((n_bootstrap, 2))
-    for b in range(n_bootstrap):
-        pick = rng.integers(0, len(masks), len(masks))
-        g = np.array(
-            [
-                sign
-                * float(
-                    np.mean(
-                        rng.choice(truth[masks[i]].values, len(truth[masks[i]].values))
-                    )
-                )
-                for i in pick
-            ]
-        )
-        boot[b] = correlations(score[pick], g, math.nan)
-    # A column with no ranked resample at all (every trained value the same) has
-    # no interval.
-    low, high = np.full(2, math.nan), np.full(2, math.nan)
-    for j in range(2):
-        if not np.isnan(boot[:, j]).all():
-            low[j], high[j] = np.nanquantile(boot[:, j], [0.025, 0.975])
-    by_truth = sorted(masks, key=lambda m: (-sign * truth[m].mean, m.bitstring))
-    top = max(masks, key=lambda m: (scores[m], [-int(c) for c in m.bitstring]))
-    best_value = sign * truth[by_truth[0]].mean
-    regret = best_value - sign * truth[top].mean
+    rho, tau = _correlations(score, np.array([sign * truth[m].mean for m in masks]))
+    low, high = _bootstrap(score, [truth[m] for m in masks], judging)
+    top, regret, share = _regret(scores, masks, truth, sign)
     returned = (
-        climb if climb is not None else greedy_climb(scores, masks[-1].space.all())
+        scored.climb
+        if scored.climb is not None
+        else greedy_climb(scores, masks[-1].space.all())
     )
     rank = (
         competition_rank(returned, truth, sign)
         if returned is not None and returned in truth
         else None
     )
+    training = judging.training_episodes
     return ScorerReport(
-        name=name,
+        name=scored.name,
         n_masks=len(masks),
         spearman=(rho, float(low[0]), float(high[0])),
         kendall=(tau, float(low[1]), float(high[1])),
         top=top,
         regret=float(regret),
-        regret_share=float(regret / abs(best_value)) if best_value else math.nan,
+        regret_share=share,
         climb=returned,
         climb_rank=rank,
-        episodes=int(episodes),
-        cost_ratio=float(episodes / training_episodes)
-        if training_episodes
-        else math.nan,
+        episodes=int(scored.episodes),
+        cost_ratio=float(scored.episodes / training) if training else math.nan,
     )
+
+
+def _correlations(
+    s: np.ndarray, g: np.ndarray, constant: float = 0.0
+) -> tuple[float, float]:
+    """Spearman's and Kendall's correlation of scores ``s`` with goodness ``g``.
+
+    A constant side has no ranking: ``constant`` for the point estimate (0, no
+    information), NaN for a bootstrap resample, so that the interval skips it
+    instead of being pulled towards 0.
+    """
+    from scipy import stats as sps
+
+    if np.ptp(s) == 0 or np.ptp(g) == 0:
+        return constant, constant
+    return (
+        float(sps.spearmanr(s, g).statistic),
+        float(sps.kendalltau(s, g).statistic),
+    )
+
+
+def _bootstrap(
+    score: np.ndarray, truths: Sequence[Truth], judging: Judging
+) -> tuple[np.ndarray, np.ndarray]:
+    """The 95 % bootstrap intervals of both correlations: (lows, highs).
+
+    Each resample draws masks, and within each mask its seeds. A column with no
+    ranked resample at all (every trained value the same) has no interval (NaN).
+    """
+    sign = judging.direction.sign
+    rng = np.random.default_rng(judging.seed)
+    n = len(truths)
+    boot = np.empty((judging.n_bootstrap, 2))
+    for b in range(judging.n_bootstrap):
+        pick = rng.integers(0, n, n)
+        g = np.array(
+            [
+                sign
+                * float(np.mean(rng.choice(truths[i].values, len(truths[i].values))))
+                for i in pick
+            ]
+        )
+        boot[b] = _correlations(score[pick], g, math.nan)
+    low, high = np.full(2, math.nan), np.full(2, math.nan)
+    for j in range(2):
+        if not np.isnan(boot[:, j]).all():
+            low[j], high[j] = np.nanquantile(boot[:, j], [0.025, 0.975])
+    return low, high
+
+
+def _regret(
+    scores: Mapping[Mask, float],
+    masks: Sequence[Mask],
+    truth: Mapping[Mask, Truth],
+    sign: float,
+) -> tuple[Mask, float, float]:
+    """The scorer's top mask, how much worse it trained than the best, and the share.
+
+    Ties in score go to the lower bit string; the share is NaN where the best
+    trained value is 0.
+    """
+    by_truth = sorted(masks, key=lambda m: (-sign * truth[m].mean, m.bitstring))
+    top = max(masks, key=lambda m: (scores[m], [-int(c) for c in m.bitstring]))
+    best_value = sign * truth[by_truth[0]].mean
+    regret = best_value - sign * truth[top].mean
+    share = float(regret / abs(best_value)) if best_value else math.nan
+    return top, float(regret), share

@@ -10,16 +10,16 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from tscobs.direction import Direction
 from tscobs.errors import SettingsError
 from tscobs.features import Mask
 from tscobs.validity.runs import check_runs, ground_truth
+from tscobs.validity.settings import StudyRuns, StudySettings
 
 __all__ = ["check_transfer", "study_groups", "transfer_scores"]
 
@@ -60,19 +60,13 @@ def check_transfer(problem: Any, studies: Mapping[str, str | os.PathLike[str]]) 
 
 
 def transfer_scores(
-    problem: Any,
-    masks: Sequence[Mask],
-    algo: str,
-    studies: Mapping[str, str | os.PathLike[str]],
-    *,
-    metric: str,
-    episodes: int,
-    last: int,
+    problem: Any, study: StudySettings, algo: str
 ) -> dict[str, dict[Mask, float]]:
     """The transfer scorers: what the same learner reached on other studies' masks.
 
-    ``studies`` maps a name to another study folder whose runs observe the same
-    feature groups as ``problem`` (checked from their settings). Per study, the
+    ``study.transfer`` maps a name to another study folder whose runs observe the
+    same feature groups as ``problem`` (checked from their settings), trained as
+    long as this study's and read with its metric and last episodes. Per study, the
     scorer ``trained[ALGO, NAME]`` is the learner's trained value there (oriented so
     that higher is better), over the masks it has trained. With two studies or
     more, ``trained[ALGO, NAME+NAME]`` combines them: per study the masks' ranks
@@ -85,13 +79,20 @@ def transfer_scores(
     """
     from scipy.stats import rankdata
 
-    sign = Direction.of(metric).sign
-    check_transfer(problem, studies)
+    sign = study.direction.sign
+    masks = study.masks
+    check_transfer(problem, study.studies)
     per_study: dict[str, dict[Mask, float]] = {}
-    for name, root in studies.items():
-        check_runs(problem, masks, [algo], root, episodes=episodes, same_problem=False)
+    for name, root in study.studies.items():
+        theirs = StudyRuns(masks, [algo], root, seeds=(), episodes=study.episodes)
+        check_runs(problem, theirs, same_problem=False)
         truth = ground_truth(
-            root, algo, masks, metric=metric, episodes=episodes, last=last
+            root,
+            algo,
+            masks,
+            metric=study.metric,
+            episodes=study.episodes,
+            last=study.last,
         )
         if len(truth) >= 3:
             per_study[name] = {m: sign * t.mean for m, t in truth.items()}
