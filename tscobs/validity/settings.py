@@ -5,7 +5,7 @@ file is written; a library caller builds one by hand.
 :func:`~tscobs.validity.run_study`, :func:`~tscobs.validity.prepare_study` and the
 functions below them take it whole.
 Where the study's work runs (an executor, a result store, a progress bar) changes no
-number, so it travels apart, as an :class:`StudyExecution`.
+number, so it travels apart, as a :class:`StudyExecution`.
 """
 
 from __future__ import annotations
