@@ -30,6 +30,7 @@ from tscobs.outputs import Outputs, check_writable
 if TYPE_CHECKING:
     import pandas as pd
 
+    from tscobs.cli.format import RolloutPlan
     from tscobs.engine.evaluation import Evaluation, Progress
     from tscobs.problems.base import Problem
 
@@ -430,6 +431,19 @@ def runtime(run: dict[str, Any], study: str | None = None) -> Iterator[tuple[Any
 
 PLAIN_PROGRESS_SECONDS = 60.0
 """Where stderr is not a terminal (a log file, nohup), a progress line this often."""
+
+
+@contextmanager
+def plan_runtime(
+    plan: RolloutPlan, n_masks: int, run: dict[str, Any], quiet: bool
+) -> Iterator[tuple[Any, Any, Progress]]:
+    """The executor, store and progress bar for ``plan``'s rollouts of ``n_masks``."""
+    total = n_masks * plan.n_policies * plan.n_rollouts
+    with (
+        runtime(run, plan.problem.name) as (runner, db),
+        progress_reporter(total, quiet) as progress,
+    ):
+        yield runner, db, progress
 
 
 @contextmanager

@@ -17,6 +17,7 @@ from tscobs.cli.common import (
     check_output,
     config_option,
     not_nan,
+    plan_runtime,
     progress_reporter,
     runtime,
     setup_problem,
@@ -283,11 +284,7 @@ def _compare(
     """The masks' comparison on the same policies and seeds, with progress."""
     from tscobs.engine.evaluation import compare
 
-    total = len(set(masks)) * plan.n_policies * plan.n_rollouts
-    with (
-        runtime(run, plan.problem.name) as (runner, db),
-        progress_reporter(total, quiet) as progress,
-    ):
+    with plan_runtime(plan, len(set(masks)), run, quiet) as (runner, db, progress):
         return compare(
             plan.problem,
             masks,
@@ -448,11 +445,7 @@ def _pilot_means(
     """The two masks' evaluations on the same policies (every policy's return)."""
     from tscobs.engine.evaluation import evaluate_many
 
-    total = len(set(masks)) * plan.n_policies * plan.n_rollouts
-    with (
-        runtime(run, plan.problem.name) as (runner, db),
-        progress_reporter(total, quiet) as progress,
-    ):
+    with plan_runtime(plan, len(set(masks)), run, quiet) as (runner, db, progress):
         done = evaluate_many(
             plan.problem,
             dict.fromkeys(masks, plan.n_policies),

@@ -21,6 +21,7 @@ from tscobs.cli.common import (
     costs_option,
     load_sensor_costs,
     not_nan,
+    plan_runtime,
     progress_reporter,
     refuse_to_overwrite,
     runtime,
@@ -495,11 +496,7 @@ def _rank_literature(
     from tscobs.studies.literature import CATALOGUE, rank
 
     test, sensor_costs, n_masks = how
-    total = n_masks * plan.n_policies * plan.n_rollouts
-    with (
-        runtime(run, plan.problem.name) as (runner, db),
-        progress_reporter(total, quiet) as progress,
-    ):
+    with plan_runtime(plan, n_masks, run, quiet) as (runner, db, progress):
         return rank(
             plan.problem,
             CATALOGUE,
