@@ -6,7 +6,8 @@ Climbing moves from mask to mask while a neighbour is significantly better.
 
     >>> import tscobs
     >>> problem = tscobs.make_problem("gridworld")
-    >>> result = tscobs.hill_climb(problem, "all", n_policies=200, n_rollouts=5)
+    >>> budget = tscobs.Budget(n_policies=200, n_rollouts=5)
+    >>> result = tscobs.hill_climb(problem, "all", budget)
     >>> str(result.best) in {str(m) for m in problem.space.masks()}
     True
 
@@ -29,6 +30,7 @@ if TYPE_CHECKING:
     from tscobs.engine.evaluation import Comparison, Evaluation, compare, evaluate
     from tscobs.engine.evaluator import Evaluator
     from tscobs.engine.search import SearchResult, hill_climb
+    from tscobs.engine.settings import ClimbRule, Runtime, TailTest
     from tscobs.features import FeatureSpace, Mask
     from tscobs.problems import GymProblem, Problem, make_problem
 
@@ -36,6 +38,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "Budget",
+    "ClimbRule",
     "Comparison",
     "Evaluation",
     "Evaluator",
@@ -43,7 +46,9 @@ __all__ = [
     "GymProblem",
     "Mask",
     "Problem",
+    "Runtime",
     "SearchResult",
+    "TailTest",
     "TscobsError",
     "__version__",
     "compare",
@@ -66,6 +71,9 @@ _HOMES = {
     "make_problem": "tscobs.problems",
     "SearchResult": "tscobs.engine.search",
     "hill_climb": "tscobs.engine.search",
+    "ClimbRule": "tscobs.engine.settings",
+    "Runtime": "tscobs.engine.settings",
+    "TailTest": "tscobs.engine.settings",
 }
 """Each lazily imported public name -> the module it comes from."""
 

@@ -147,7 +147,7 @@ def evaluate_command(
 
     Example: tscobs evaluate gridworld --mask x+y --policies 1000 --rollouts 10 --seed 0
     """
-    from tscobs.engine.evaluation import check_budget, evaluate
+    from tscobs.engine.evaluation import Budget, Runtime, check_budget, evaluate
 
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
@@ -163,15 +163,8 @@ def evaluate_command(
         ev = evaluate(
             problem,
             m,
-            n_policies,
-            n_rollouts,
-            seed,
-            tail,
-            batch_size=batch_size,
-            progress=progress,
-            executor=runner,
-            store=db,
-            cut=run.get("cut"),
+            Budget(n_policies, n_rollouts, seed, tail, batch_size),
+            runtime=Runtime(runner, db, progress, run.get("cut")),
         )
     if csv_path:
         write_csv(returns_frame(ev), csv_path)
@@ -282,22 +275,17 @@ def _compare(
     plan: RolloutPlan, masks: list[Mask], test: str, run: dict[str, Any], quiet: bool
 ) -> Comparison:
     """The masks' comparison on the same policies and seeds, with progress."""
-    from tscobs.engine.evaluation import compare
+    from tscobs.engine.evaluation import Budget, Runtime, TailTest, compare
 
+    p = plan
+    budget = Budget(p.n_policies, p.n_rollouts, p.seed, p.tail, p.batch_size)
     with plan_runtime(plan, len(set(masks)), run, quiet) as (runner, db, progress):
         return compare(
             plan.problem,
             masks,
-            plan.n_policies,
-            plan.n_rollouts,
-            plan.seed,
-            plan.tail,
-            test=test,
-            batch_size=plan.batch_size,
-            progress=progress,
-            executor=runner,
-            store=db,
-            cut=run.get("cut"),
+            budget,
+            runtime=Runtime(runner, db, progress, run.get("cut")),
+            tail_test=TailTest(test),
         )
 
 
@@ -443,20 +431,17 @@ def _pilot_means(
     plan: RolloutPlan, masks: list[Mask], run: dict[str, Any], quiet: bool
 ) -> tuple[Evaluation, Evaluation]:
     """The two masks' evaluations on the same policies (every policy's return)."""
-    from tscobs.engine.evaluation import evaluate_many
+    from tscobs.engine.evaluation import Budget, Runtime, evaluate_many
 
+    p = plan
+    budget = Budget(p.n_policies, p.n_rollouts, p.seed, p.tail, p.batch_size)
     with plan_runtime(plan, len(set(masks)), run, quiet) as (runner, db, progress):
         done = evaluate_many(
             plan.problem,
             dict.fromkeys(masks, plan.n_policies),
-            plan.n_rollouts,
-            plan.seed,
-            plan.tail,
-            batch_size=plan.batch_size,
-            progress=progress,
-            executor=runner,
-            store=db,
-            cut=False,  # the pilot's correlation reads every policy's return
+            budget,
+            # No cutting: the pilot's correlation reads every policy's return.
+            runtime=Runtime(runner, db, progress, cut=False),
         )
     return done[masks[0]], done[masks[1]]
 

@@ -1,20 +1,25 @@
 """Evaluate masks: roll out random policies, keep the right tail of their means.
 
 :func:`evaluate`, :func:`evaluate_many` and :func:`compare` are the one-call forms of
-an :class:`~tscobs.engine.evaluator.Evaluator`: give them a problem and the budget's
-numbers (as before), or an Evaluator that already holds them (and its runner, store
-and cache). Because every task's numbers depend only on its (mask, policy indices,
-rollout indices, seed), the result is the same however the work is cut.
+an :class:`~tscobs.engine.evaluator.Evaluator`: give them a problem with its settings
+(a :class:`Budget`, a :class:`~tscobs.engine.settings.Runtime`, for compare a
+:class:`~tscobs.engine.settings.TailTest`), or an Evaluator that already holds them
+(and its runner, store and cache). The old form, each setting its own number or
+keyword, still works for one release, with a DeprecationWarning
+(:class:`~tscobs.engine.settings.OldForm`). Because every task's numbers depend only
+on its (mask, policy indices, rollout indices, seed), the result is the same however
+the work is cut.
 :func:`compare` evaluates several masks on the same policies and seeds and tests each
 against the first.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
@@ -27,10 +32,24 @@ from tscobs.engine.budget import (
     tasks,
 )
 from tscobs.engine.evaluator import Evaluation, Evaluator, Progress, opened_store
+from tscobs.engine.settings import (
+    BUDGET_KEYWORDS,
+    RUNTIME_KEYWORDS,
+    TAIL_TEST_KEYWORDS,
+    OldForm,
+    Runtime,
+    TailTest,
+    old_budget,
+)
 from tscobs.errors import InvalidMaskError, SettingsError
 from tscobs.executors.tasks import Task
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+    from tscobs.engine.settings import OldComparisonKeywords, OldEvaluationKeywords
 
 __all__ = [
     "BYTES_PER_ROLLOUT",
@@ -41,49 +60,59 @@ __all__ = [
     "Evaluation",
     "Evaluator",
     "Progress",
+    "Runtime",
+    "TailTest",
     "Task",
     "check_budget",
     "compare",
     "evaluate",
     "evaluate_many",
+    "evaluator_for",
+    "old_settings",
     "opened_store",
+    "split_numbers",
     "tasks",
 ]
+
+
+_BUDGET_AND_RUNTIME = {"budget": BUDGET_KEYWORDS, "runtime": RUNTIME_KEYWORDS}
+_EVALUATE = OldForm(
+    "evaluate", ("n_policies", "n_rollouts", "seed", "tail"), _BUDGET_AND_RUNTIME
+)
+_EVALUATE_MANY = OldForm(
+    "evaluate_many", ("n_rollouts", "seed", "tail"), _BUDGET_AND_RUNTIME
+)
+_COMPARE = OldForm(
+    "compare",
+    ("n_policies", "n_rollouts", "seed", "tail"),
+    {**_BUDGET_AND_RUNTIME, "tail_test": TAIL_TEST_KEYWORDS},
+)
 
 
 @contextmanager
 def evaluator_for(
     target: Problem | Evaluator,
-    n_policies: int | None = None,
-    n_rollouts: int | None = None,
-    seed: int | None = None,
-    tail: float | None = None,
-    *,
-    batch_size: int | None = None,
-    progress: Progress | None = None,
-    executor: Any = None,
-    store: Any = None,
-    defaults: Budget | None = None,
-    cut: bool | None = None,
+    budget: Budget | None = None,
+    runtime: Runtime | None = None,
     test: str | None = None,
 ) -> Iterator[Evaluator]:
     """The Evaluator a one-call function works with.
 
     ``target`` is an Evaluator (used as it is, left open) or a problem, for which one
-    is made from the numbers given (``defaults``' where ``None``) and closed at the
-    end.
+    is made with ``budget`` and ``runtime`` (default :class:`Budget`'s and
+    :class:`Runtime`'s) and closed at the end.
 
-    ``cut`` is the Evaluator's (``None``: where the problem allows it); ``test``, the
-    test its evaluations are for, turns cutting off where that test needs whole
-    episodes (:data:`tscobs.stats.EXACT_UNDER_CUTTING`).
+    ``test``, the test the evaluations are for, turns cutting off where that test
+    needs whole episodes (:data:`tscobs.stats.EXACT_UNDER_CUTTING`).
 
     Raises:
-        SettingsError: an Evaluator together with budget numbers, a runner or a
-            store (they belong to the Evaluator), or cutting with a test that is
-            not exact under it.
+        SettingsError: an Evaluator together with a budget or a runtime setting
+            (they belong to the Evaluator), or cutting with a test that is not exact
+            under it.
     """
+    runtime = runtime if runtime is not None else Runtime()
     exact = test is None or test in stats.EXACT_UNDER_CUTTING
-    if not exact and cut:
+    if not exact and runtime.cut:
         raise SettingsError(
             f"the {test} test needs whole episodes: cutting is exact only for "
             f"{', '.join(stats.EXACT_UNDER_CUTTING)} (use --no-cut)"
@@ -94,110 +123,119 @@ def evaluator_for(
                 f"the {test} test needs whole episodes, and this Evaluator cuts "
                 "them: make it with cut=False"
             )
-        given = {
-            "n_policies": n_policies,
-            "n_rollouts": n_rollouts,
-            "seed": seed,
-            "tail": tail,
-            "batch_size": batch_size,
-            "executor": executor,
-            "store": store,
-            "progress": progress,
-            "cut": cut,
-        }
-        extra = [k for k, v in given.items() if v is not None]
-        if extra:
+        if budget is not None:
             raise SettingsError(
-                f"{', '.join(extra)} belong to the Evaluator: give them when making "
-                "it, not with it"
+                "a budget belongs to the Evaluator: give it when making it, not with it"
             )
+        _refuse_with_evaluator(runtime.given())
         yield target
         return
-    base = defaults if defaults is not None else Budget()
-    budget = Budget(
-        n_policies=base.n_policies if n_policies is None else n_policies,
-        n_rollouts=base.n_rollouts if n_rollouts is None else n_rollouts,
-        seed=base.seed if seed is None else seed,
-        tail=base.tail if tail is None else tail,
-        batch_size=base.batch_size if batch_size is None else batch_size,
-    )
-    with Evaluator(
-        target,
-        budget,
-        executor=executor,
-        store=store,
-        progress=progress,
-        cut=cut if exact else False,
-    ) as made:
+    if not exact:
+        runtime = dataclasses.replace(runtime, cut=False)
+    with Evaluator(target, budget, runtime) as made:
         yield made
+
+
+def _refuse_with_evaluator(given: Sequence[str]) -> None:
+    if given:
+        raise SettingsError(
+            f"{', '.join(given)} belong to the Evaluator: give them when making "
+            "it, not with it"
+        )
+
+
+def split_numbers(
+    budget: Budget | float | None, numbers: Sequence[float]
+) -> tuple[Budget | None, tuple[Any, ...]]:
+    """The Budget given, and the old form's numbers given in its place (issue 43).
+
+    Raises:
+        TypeError: numbers after a Budget.
+    """
+    if isinstance(budget, Budget):
+        if numbers:
+            raise TypeError("give a Budget or the old numbers, not both")
+        return budget, ()
+    if budget is None and not numbers:
+        return None, ()
+    return None, (budget, *numbers)
+
+
+def old_settings(
+    target: Problem | Evaluator,
+    parts: Mapping[str, Mapping[str, Any]],
+    budget: Budget | None,
+    runtime: Runtime | None,
+    base: Budget | None = None,
+) -> tuple[Budget | None, Runtime | None]:
+    """The budget and runtime of a call in the old form (:class:`OldForm`'s parts).
+
+    The budget is ``base`` (default :class:`Budget`'s) with the numbers given; a
+    number or runtime keyword given as ``None`` is not given, as before.
+
+    Raises:
+        SettingsError: an Evaluator with budget numbers or runtime keywords.
+    """
+    numbers, running = parts["budget"], parts["runtime"]
+    if isinstance(target, Evaluator):
+        given = {**numbers, **running}
+        _refuse_with_evaluator([k for k, v in given.items() if v is not None])
+        return budget, runtime
+    if numbers:
+        budget = old_budget(numbers, base)
+    if running:
+        runtime = Runtime(**running)
+    return budget, runtime
 
 
 def evaluate(
     problem: Problem | Evaluator,
     mask: MaskLike,
-    n_policies: int | None = None,
-    n_rollouts: int | None = None,
-    seed: int | None = None,
-    tail: float | None = None,
-    *,
-    batch_size: int | None = None,
-    progress: Progress | None = None,
-    executor: Any = None,
-    store: Any = None,
-    cut: bool | None = None,
+    budget: Budget | int | None = None,
+    *numbers: float,
+    runtime: Runtime | None = None,
+    **old: Unpack[OldEvaluationKeywords],
 ) -> Evaluation:
-    """Roll out ``n_policies`` random policies ``n_rollouts`` times each under ``mask``.
+    """Roll out the budget's random policies, each its rollouts, under ``mask``.
+
+        >>> from tscobs import Budget, evaluate, make_problem
+        >>> ev = evaluate(make_problem("gridworld"), "x+y", Budget(40, 2))
+        >>> ev.returns.shape
+        (40, 2)
 
     Args:
         problem: the problem (feature space, env, policy family), or an
-            :class:`~tscobs.engine.evaluator.Evaluator` holding the budget, runner and
-            store (then give none of the arguments below).
+            :class:`~tscobs.engine.evaluator.Evaluator` holding the budget and the
+            runtime (then give neither).
         mask: the mask, as a :class:`Mask` or anything ``problem.space.mask`` parses.
-        n_policies: random policies, indices ``0 .. n_policies - 1`` (default 1000).
-        n_rollouts: episodes per policy, indices ``0 .. n_rollouts - 1`` (default 10).
-        seed: the experiment seed (default 0); with it, the numbers are the same on
-            every run.
-        tail: the right-tail fraction kept, in (0, 1] (default 0.15).
-        batch_size: policies per task (default 100); does not change the numbers.
-        progress: called with the number of rollouts finished (or found stored).
-        executor: where tasks run: ``None``/``"serial"`` (here), ``"process"``,
-            ``"ray"``, a :class:`concurrent.futures.Executor`, or a runner from
-            :func:`tscobs.executors.make_executor` (kept open for the caller).
-        store: a :class:`tscobs.store.Store` (or a path to one): stored rollouts are
-            reused, new ones saved task by task.
-        cut: cut hopeless episodes (default: where the problem allows it; see
-            :mod:`tscobs.engine.evaluator`).
+        budget: policies, rollouts, seed, tail and task size (default
+            :class:`Budget`'s: 1000 policies x 10 rollouts, seed 0, tail 0.15); with
+            the same budget, the numbers are the same on every run.
+        *numbers: deprecated: the old form's n_policies, n_rollouts, seed and tail,
+            the first in ``budget``'s place.
+        runtime: where the work runs and is kept, progress and cutting
+            (:class:`~tscobs.engine.settings.Runtime`).
+        **old: deprecated: the old form's keywords (``n_policies=``, ``store=``,
+            ...), read into ``budget`` and ``runtime`` with a DeprecationWarning.
 
     Returns:
         The :class:`Evaluation` of the mask.
     """
-    with evaluator_for(
-        problem,
-        n_policies,
-        n_rollouts,
-        seed,
-        tail,
-        batch_size=batch_size,
-        progress=progress,
-        executor=executor,
-        store=store,
-        cut=cut,
-    ) as ev:
+    budget, given = split_numbers(budget, numbers)
+    if given or old:
+        parts = _EVALUATE.read(given, old, {"budget": budget, "runtime": runtime})
+        budget, runtime = old_settings(problem, parts, budget, runtime)
+    with evaluator_for(problem, budget, runtime) as ev:
         return ev.evaluate(mask)
 
 
 def evaluate_many(
     problem: Problem | Evaluator,
     budgets: Mapping[Mask, int],
-    n_rollouts: int | None = None,
-    seed: int | None = None,
-    tail: float | None = None,
-    *,
-    batch_size: int | None = None,
-    progress: Progress | None = None,
-    executor: Any = None,
-    store: Any = None,
-    cut: bool | None = None,
+    budget: Budget | int | None = None,
+    *numbers: float,
+    runtime: Runtime | None = None,
+    **old: Unpack[OldEvaluationKeywords],
 ) -> dict[Mask, Evaluation]:
     """Evaluate several masks at once, each on its own number of policies.
 
@@ -208,27 +246,18 @@ def evaluate_many(
     Args:
         problem: the problem, or an Evaluator (as for :func:`evaluate`).
         budgets: mask -> its policies (indices ``0 .. n - 1``).
-        n_rollouts: episodes per policy (default 10).
-        seed: the experiment seed (default 0).
-        tail: the right-tail fraction (default 0.15).
-        batch_size: policies per task (default 100).
-        progress: called with the number of rollouts finished (or found stored).
-        executor: where tasks run (as for :func:`evaluate`).
-        store: the result store (as for :func:`evaluate`).
-        cut: cut hopeless episodes (as for :func:`evaluate`).
+        budget: rollouts, seed, tail and task size (as for :func:`evaluate`; its
+            number of policies is not used).
+        *numbers: deprecated: the old form's n_rollouts, seed and tail, the first in
+            ``budget``'s place.
+        runtime: where the work runs and is kept (as for :func:`evaluate`).
+        **old: deprecated: the old form's keywords (as for :func:`evaluate`).
     """
-    with evaluator_for(
-        problem,
-        None,
-        n_rollouts,
-        seed,
-        tail,
-        batch_size=batch_size,
-        progress=progress,
-        executor=executor,
-        store=store,
-        cut=cut,
-    ) as ev:
+    budget, given = split_numbers(budget, numbers)
+    if given or old:
+        parts = _EVALUATE_MANY.read(given, old, {"budget": budget, "runtime": runtime})
+        budget, runtime = old_settings(problem, parts, budget, runtime)
+    with evaluator_for(problem, budget, runtime) as ev:
         return ev.evaluate_many(budgets)
 
 
@@ -299,72 +328,63 @@ class Comparison:
 def compare(
     problem: Problem | Evaluator,
     masks: Sequence[MaskLike],
-    n_policies: int | None = None,
-    n_rollouts: int | None = None,
-    seed: int | None = None,
-    tail: float | None = None,
-    *,
-    test: str = stats.DEFAULT_TEST,
-    alternative: stats.Alternative = "greater",
-    confidence: float = 0.95,
-    batch_size: int | None = None,
-    progress: Progress | None = None,
-    executor: Any = None,
-    store: Any = None,
-    cut: bool | None = None,
+    budget: Budget | int | None = None,
+    *numbers: float,
+    runtime: Runtime | None = None,
+    tail_test: TailTest | None = None,
+    **old: Unpack[OldComparisonKeywords],
 ) -> Comparison:
     """Evaluate masks on the same policies and seeds; test the first against each other.
 
     Args:
         problem: the problem, or an Evaluator (as for :func:`evaluate`).
         masks: at least two masks; the first is the reference.
-        n_policies: random policies per mask (default 1000).
-        n_rollouts: episodes per policy (default 10).
-        seed: the experiment seed (default 0).
-        tail: the right-tail fraction (default 0.15).
-        test: one of :data:`tscobs.stats.TESTS` (default ``paired``).
-        alternative: about the reference's tail; ``greater`` asks whether the first
-            mask's tail beats each other mask's.
-        confidence: level of the interval of each tail-mean difference.
-        batch_size: policies per task (default 100).
-        progress: called with the number of rollouts finished after each task.
-        executor: where tasks run (see :func:`evaluate`); one pool serves every mask.
-        store: a result store or its path (see :func:`evaluate`).
-        cut: cut hopeless episodes (as for :func:`evaluate`; off for a test that
-            needs whole episodes).
+        budget: policies, rollouts, seed, tail and task size (as for
+            :func:`evaluate`).
+        *numbers: deprecated: the old form's n_policies, n_rollouts, seed and tail
+            (as for :func:`evaluate`).
+        runtime: where the work runs and is kept (as for :func:`evaluate`); one pool
+            serves every mask; cutting is off for a test that needs whole episodes.
+        tail_test: the test, its alternative about the reference's tail and the
+            level of each difference's interval
+            (:class:`~tscobs.engine.settings.TailTest`: paired, greater, 0.95).
+        **old: deprecated: the old form's keywords (``n_policies=``, ``test=``,
+            ...), read into the settings with a DeprecationWarning.
     """
     if len(masks) < 2:
         raise InvalidMaskError(f"compare needs at least two masks, got {len(masks)}")
-    stats.check_test(test)
-    with evaluator_for(
-        problem,
-        n_policies,
-        n_rollouts,
-        seed,
-        tail,
-        batch_size=batch_size,
-        progress=progress,
-        executor=executor,
-        store=store,
-        cut=cut,
-        test=test,
-    ) as ev:
-        ev.budget.check(test)
+    budget, given = split_numbers(budget, numbers)
+    if given or old:
+        parts = _COMPARE.read(
+            given, old, {"budget": budget, "runtime": runtime, "tail_test": tail_test}
+        )
+        if parts["tail_test"]:
+            tail_test = TailTest(**parts["tail_test"])
+        budget, runtime = old_settings(problem, parts, budget, runtime)
+    asked = tail_test if tail_test is not None else TailTest()
+    with evaluator_for(problem, budget, runtime, asked.test) as ev:
+        ev.budget.check(asked.test)
         parsed = [ev.problem.space.mask(m) for m in masks]
         done = ev.evaluate_many(parsed)
-    b = ev.budget
-    evaluations = [done[m] for m in parsed]
+    rows = _tested([done[m] for m in parsed], ev.budget, asked)
+    return Comparison(rows=rows, test=asked.test, alternative=asked.alternative)
+
+
+def _tested(
+    evaluations: Sequence[Evaluation], budget: Budget, asked: TailTest
+) -> tuple[ComparisonRow, ...]:
+    """The first evaluation, then each other tested against it."""
     first = evaluations[0]
     rows = [ComparisonRow(first, None)]
     for other in evaluations[1:]:
         result = stats.compare_tails(
             first.policy_means,
             other.policy_means,
-            b.tail,
-            test=test,
-            alternative=alternative,
-            confidence=confidence,
-            seed=b.seed,
+            budget.tail,
+            test=asked.test,
+            alternative=asked.alternative,
+            confidence=asked.confidence,
+            seed=budget.seed,
         )
         rows.append(ComparisonRow(other, result))
-    return Comparison(rows=tuple(rows), test=test, alternative=alternative)
+    return tuple(rows)

@@ -24,24 +24,29 @@ import contextlib
 import dataclasses
 import math
 import os
-from collections.abc import Callable, Iterable, Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from tscobs import stats
 from tscobs.engine.budget import Budget, check_budget, tasks
+from tscobs.engine.settings import RUNTIME_KEYWORDS, OldForm, Progress, Runtime
 from tscobs.errors import SettingsError
 from tscobs.executors.tasks import Task
 from tscobs.features import Mask, MaskLike
 from tscobs.problems.base import Problem, can_cut
 from tscobs.stats.tails import tail_size
 
-__all__ = ["Evaluation", "Evaluator", "Progress"]
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
-Progress = Callable[[int], None]
-"""Called with the number of rollouts just finished (or found stored)."""
+    from tscobs.engine.settings import OldRuntimeKeywords
+
+__all__ = ["Evaluation", "Evaluator", "Progress", "Runtime"]
+
+_OLD_FORM = OldForm("Evaluator", (), {"runtime": RUNTIME_KEYWORDS})
 
 FIRST_PHASE = 40
 """Policies of a mask rolled out whole before any is cut (half the budget's policies
@@ -189,45 +194,48 @@ class Evaluator:
         problem: the problem (feature space, env, policy family).
         budget: policies, rollouts, seed, tail and task size (default
             :class:`~tscobs.engine.budget.Budget`'s).
-        executor: where tasks run: ``None``/``"serial"`` (here), ``"process"``,
-            ``"ray"``, ``"stored"``, a :class:`concurrent.futures.Executor`, or a
-            runner from :func:`tscobs.executors.make_executor`.
-        store: a :class:`tscobs.store.Store` or a path to one.
-        progress: called with the number of rollouts finished (or found stored).
+        runtime: the executor, the store, progress and cutting
+            (:class:`~tscobs.engine.settings.Runtime`; default: here, no store, no
+            progress, cut where the problem's rewards are never positive,
+            ``rewards_at_most_zero``); cutting is exact for the tail mean and the
+            tail-only tests (see the module's docstring).
         known: evaluations already made at this budget's seed and rollouts, used
             instead of computing those masks' first policies again.
-        cut: cut hopeless episodes (exact for the tail mean and the tail-only tests;
-            see the module's docstring). ``None`` (default): where the problem's
-            rewards are never positive (``rewards_at_most_zero``).
+        **old: deprecated: ``executor=``, ``store=``, ``progress=`` and ``cut=``,
+            read into ``runtime`` with a DeprecationWarning.
 
     Raises:
-        SettingsError: ``cut=True`` on a problem whose episodes cannot be cut.
+        SettingsError: cutting on a problem whose episodes cannot be cut.
     """
 
     def __init__(
         self,
         problem: Problem,
         budget: Budget | None = None,
+        runtime: Runtime | None = None,
         *,
-        executor: Any = None,
-        store: Any = None,
-        progress: Progress | None = None,
         known: Mapping[Mask, Evaluation] | None = None,
-        cut: bool | None = None,
+        **old: Unpack[OldRuntimeKeywords],
     ) -> None:
+        if old:
+            parts = _OLD_FORM.read((), old, {"runtime": runtime})
+            runtime = Runtime(**parts["runtime"])
+        run = runtime if runtime is not None else Runtime()
         can = can_cut(problem)
-        if cut and not can:
+        if run.cut and not can:
             raise SettingsError(
                 f"episodes of problem {problem.name} cannot be cut: its rewards are "
                 "not declared to be <= 0 (rewards_at_most_zero)"
             )
-        self.cutting = can if cut is None else bool(cut)
+        self.cutting = can if run.cut is None else bool(run.cut)
         """Whether hopeless episodes are cut (see the module's docstring)."""
         self.problem = problem
         self.budget = budget if budget is not None else Budget()
-        self.progress = progress
-        self._executor = executor
-        self._store_spec = store
+        self.runtime = run
+        """Where the work runs and is kept, progress and cutting, as given."""
+        self.progress = run.progress
+        self._executor = run.executor
+        self._store_spec = run.store
         self._stack = contextlib.ExitStack()
         self._runner: Any = None
         self._db: Any = None

@@ -161,6 +161,7 @@ def _chosen(result: SearchResult, figures: bool) -> str:
 def _costs(problem: Problem, result: SearchResult, store: Any, costs: Any) -> str:
     from tscobs.engine.budget import Budget
     from tscobs.engine.evaluator import Evaluator
+    from tscobs.engine.settings import Runtime
     from tscobs.problems.traffic import TrafficProblem
     from tscobs.studies.costs import cheapest_adequate, default_costs
 
@@ -179,7 +180,9 @@ def _costs(problem: Problem, result: SearchResult, store: Any, costs: Any) -> st
 
     cut = None if s.get("test", "welch") in EXACT_UNDER_CUTTING else False
     budget = Budget(*numbers)
-    with Evaluator(problem, budget, executor="stored", store=store, cut=cut) as ev:
+    with Evaluator(
+        problem, budget, Runtime(executor="stored", store=store, cut=cut)
+    ) as ev:
         for mask in result.evaluations:
             try:
                 held[mask] = ev.evaluate(mask)

@@ -167,7 +167,9 @@ def replay(
     Raises:
         NotStoredError: the store lacks a rollout the search needs.
     """
+    from tscobs.engine.budget import Budget
     from tscobs.engine.search import hill_climb
+    from tscobs.engine.settings import ClimbRule, Runtime
     from tscobs.stats.sequential import SequentialDesign
 
     s = record.settings
@@ -175,19 +177,19 @@ def replay(
     race = None
     if design == "sequential" and "batch" in s:
         race = SequentialDesign(batch=int(s["batch"]), futility=float(s["futility"]))
-    return hill_climb(
-        problem,
-        list(s["starts"]),
+    budget = Budget(
         n_policies=int(s["n_policies"]),
         n_rollouts=int(s["n_rollouts"]),
         seed=int(s["seed"]),
         tail=float(s["tail"]),
+    )
+    rule = ClimbRule(
         alpha=float(s["alpha"]),
         test=str(s.get("test", "welch")),
         correction=str(s.get("correction", "none")),
         strategy=s.get("strategy", "best"),
         design=design,
         sequential=race,
-        executor=executor,
-        store=store,
     )
+    runtime = Runtime(executor=executor, store=store)
+    return hill_climb(problem, list(s["starts"]), budget, rule, runtime)

@@ -15,6 +15,7 @@ cell). (C) and (K) are both occupancy alone: they are evaluated once.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -23,13 +24,29 @@ import pandas as pd
 
 from tscobs import stats
 from tscobs.engine.budget import Budget
-from tscobs.engine.evaluation import Evaluation, Evaluator, Progress, evaluator_for
+from tscobs.engine.evaluation import (
+    Evaluation,
+    Evaluator,
+    evaluator_for,
+    old_settings,
+    split_numbers,
+)
+from tscobs.engine.settings import (
+    BUDGET_KEYWORDS,
+    RUNTIME_KEYWORDS,
+    OldEvaluationKeywords,
+    OldForm,
+    Runtime,
+    TailTest,
+)
 from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError, SettingsError
 from tscobs.features import Mask
 from tscobs.problems.base import Problem
 
 if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
     from tscobs.studies.costs import SensorCosts
 
 __all__ = ["CATALOGUE", "GROUPS", "Entry", "RankRow", "Ranking", "rank"]
@@ -178,83 +195,91 @@ class Ranking:
         )
 
 
+class OldRankKeywords(OldEvaluationKeywords, total=False):
+    """The old keywords of :func:`rank` (issue 43)."""
+
+    test: str
+    confidence: float
+
+
+_OLD_FORM = OldForm(
+    "rank",
+    ("n_policies", "n_rollouts", "seed", "tail"),
+    {
+        "budget": BUDGET_KEYWORDS,
+        "runtime": RUNTIME_KEYWORDS,
+        "tail_test": ("test", "confidence"),
+    },
+)
+
+
 def rank(
     problem: Problem | Evaluator,
     entries: Sequence[Entry] = CATALOGUE,
-    n_policies: int | None = None,
-    n_rollouts: int | None = None,
-    seed: int | None = None,
-    tail: float | None = None,
-    *,
-    test: str = stats.DEFAULT_TEST,
-    confidence: float = 0.95,
+    budget: Budget | int | None = None,
+    *numbers: float,
+    runtime: Runtime | None = None,
+    tail_test: TailTest | None = None,
     costs: SensorCosts | None = None,
-    batch_size: int | None = None,
-    progress: Progress | None = None,
-    executor: Any = None,
-    store: Any = None,
-    cut: bool | None = None,
+    **old: Unpack[OldRankKeywords],
 ) -> Ranking:
     """Evaluate the catalogue's masks on the same policies and seeds, and rank them.
 
     Args:
         problem: a traffic problem whose groups include every entry's groups
             (e.g. ``make_problem("ingolstadt7", {"groups": "+".join(GROUPS)})``),
-            or an :class:`~tscobs.engine.evaluator.Evaluator` of one (then give none of
-            the budget's numbers, ``progress``, ``executor`` or ``store``).
+            or an :class:`~tscobs.engine.evaluator.Evaluator` of one (then give
+            neither ``budget`` nor ``runtime``).
         entries: the observation spaces to rank.
-        n_policies: random policies per mask (default 500).
-        n_rollouts: episodes per policy (default 1).
-        seed: the experiment seed (default 0).
-        tail: the right-tail fraction (default 0.15).
-        test: the test of each mask against the best.
-        confidence: level of the tail-mean bootstrap intervals.
+        budget: policies, rollouts, seed, tail and task size (default
+            :data:`DEFAULT_BUDGET`: 500 policies x 1 rollout, 10 per task).
+        *numbers: deprecated: the old form's n_policies, n_rollouts, seed and tail,
+            the first in ``budget``'s place.
+        runtime: where tasks run and are kept, and progress (as for
+            :func:`~tscobs.engine.evaluation.evaluate`); cutting must be left off:
+            the tail-mean intervals resample every policy.
+        tail_test: the test of each mask against the best (its alternative:
+            ``greater``) and the level of the tail-mean bootstrap intervals.
         costs: a :class:`~tscobs.studies.costs.SensorCosts` for a cost column.
-        batch_size: policies per task (default 10).
-        progress: called with the number of rollouts finished.
-        executor: where tasks run (as for :func:`evaluate`).
-        store: the result store (as for :func:`evaluate`).
-        cut: must be left off: the tail-mean intervals resample every policy.
+        **old: deprecated: the old form's keywords (``n_policies=``, ``test=``,
+            ``store=``, ...), read into the settings with a DeprecationWarning.
     """
-    stats.check_test(test)
-    if cut:
+    budget, given = split_numbers(budget, numbers)
+    if given or old:
+        news = {"budget": budget, "runtime": runtime, "tail_test": tail_test}
+        parts = _OLD_FORM.read(given, old, news)
+        if parts["tail_test"]:
+            tail_test = TailTest(**parts["tail_test"])
+        budget, runtime = old_settings(problem, parts, budget, runtime, DEFAULT_BUDGET)
+    asked = tail_test if tail_test is not None else TailTest()
+    if asked.alternative != "greater":
+        raise SettingsError(
+            "the ranking tests whether the best mask's tail is greater than each "
+            "other's: leave the alternative greater"
+        )
+    run = runtime if runtime is not None else Runtime()
+    if run.cut:
         raise SettingsError(
             "the ranking's intervals resample every policy, so they need whole "
             "episodes: the literature ranking does not cut them"
         )
     if not entries:
         raise SettingsError("no observation space to rank")
-    with evaluator_for(
-        problem,
-        n_policies,
-        n_rollouts,
-        seed,
-        tail,
-        batch_size=batch_size,
-        progress=progress,
-        executor=executor,
-        store=store,
-        cut=None if isinstance(problem, Evaluator) else False,
-        test=test,
-        defaults=DEFAULT_BUDGET,
-    ) as ev:
+    if not isinstance(problem, Evaluator):
+        budget = budget if budget is not None else DEFAULT_BUDGET
+        run = dataclasses.replace(run, cut=False)
+    with evaluator_for(problem, budget, run, asked.test) as ev:
         if ev.cutting:
             raise SettingsError(
                 "the ranking's intervals resample every policy: give it an Evaluator "
                 "made with cut=False"
             )
-        ev.budget.check(test)
+        ev.budget.check(asked.test)
         keys = _masks_of(ev.problem, entries)
         evaluations = ev.evaluate_many(list(keys))
     order = sorted(keys, key=lambda m: -evaluations[m].tail_mean)
-    rows = _rows(
-        [(keys[m], evaluations[m]) for m in order],
-        ev.budget,
-        test,
-        confidence,
-        costs,
-    )
-    return Ranking(tuple(rows), evaluations, test, confidence)
+    rows = _rows([(keys[m], evaluations[m]) for m in order], ev.budget, asked, costs)
+    return Ranking(tuple(rows), evaluations, asked.test, asked.confidence)
 
 
 def _masks_of(problem: Problem, entries: Sequence[Entry]) -> dict[Mask, list[str]]:
@@ -274,13 +299,13 @@ def _masks_of(problem: Problem, entries: Sequence[Entry]) -> dict[Mask, list[str
 
 def _rows(
     ranked: Sequence[tuple[list[str], Any]],
-    budget: Any,
-    test: str,
-    confidence: float,
+    budget: Budget,
+    asked: TailTest,
     costs: SensorCosts | None,
 ) -> list[RankRow]:
     """The rows, best first: intervals, and each mask tested against the best."""
     tail, seed = budget.tail, budget.seed
+    test, confidence = asked.test, asked.confidence
     best = ranked[0][1]
     rows = []
     for i, (keys, one) in enumerate(ranked):

@@ -152,19 +152,26 @@ def evaluate_family(
     ``quietly``: without progress and at the default batch size, as the replay that
     checks the store before training does.
     """
+    from tscobs.engine.budget import DEFAULT_BATCH, Budget
     from tscobs.engine.evaluation import evaluate_many
+    from tscobs.engine.settings import Runtime
 
+    batch = None if quietly else study.batch_size
     return evaluate_many(
         family.problem,
         dict.fromkeys(masks, family.n_policies),
-        family.n_rollouts,
-        study.seed,
-        family.tail,
-        executor=execution.executor,
-        store=execution.store,
-        progress=None if quietly else execution.progress,
-        cut=study.cut,  # off: the mean scorer needs every policy's whole return
-        batch_size=None if quietly else study.batch_size,
+        Budget(
+            n_rollouts=family.n_rollouts,
+            seed=study.seed,
+            tail=family.tail,
+            batch_size=DEFAULT_BATCH if batch is None else batch,
+        ),
+        runtime=Runtime(
+            executor=execution.executor,
+            store=execution.store,
+            progress=None if quietly else execution.progress,
+            cut=study.cut,  # off: the mean scorer needs every policy's whole return
+        ),
     )
 
 
@@ -206,21 +213,19 @@ def _tail_climb(
     study's masks (a ``--masks`` subset): the tail is then judged by the greedy
     climb on its scores within them, as point scorers are.
     """
+    from tscobs.engine.budget import Budget
+    from tscobs.engine.evaluator import Evaluator
     from tscobs.engine.search import hill_climb
+    from tscobs.engine.settings import Runtime
 
     if problem.space.all() not in evaluations:
         return None
+    budget = Budget(family.n_policies, family.n_rollouts, seed, family.tail)
     try:
-        climb = hill_climb(
-            family.problem,
-            "all",
-            n_policies=family.n_policies,
-            n_rollouts=family.n_rollouts,
-            seed=seed,
-            tail=family.tail,
-            executor="stored",
-            known=evaluations,
-        )
+        with Evaluator(
+            family.problem, budget, Runtime(executor="stored"), known=evaluations
+        ) as ev:
+            climb = hill_climb(ev, "all")
     except NotStoredError:
         return None
     return climb.best
