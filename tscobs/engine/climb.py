@@ -158,7 +158,8 @@ class Climber:
         if self.rule.strategy != "first":
             return [(n, self.p_better(n, current)) for n in untried]
         alpha = self.rule.alpha
-        level = alpha / len(untried) if self.rule.correction != "none" else alpha
+        m = max(1, len(untried))  # none untried: nothing tested, no division
+        level = alpha / m if self.rule.correction != "none" else alpha
         found = []
         for neighbour in untried:
             p = self.p_better(neighbour, current)
