@@ -8,6 +8,8 @@ the new form.
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import warnings
 
 import numpy as np
@@ -332,3 +334,17 @@ def test_a_climb_with_no_untried_neighbour_stops_under_strategy_first(landscape)
     result = tscobs.hill_climb(problem, "a", Budget(n_policies=100, n_rollouts=1), rule)
     assert [str(s.mask) for s in result.path] == ["a", "none"]
     assert result.path[-1].trials == ()
+
+
+def test_the_settings_module_is_light():
+    # The command line may build settings before it loads the engine.
+    code = (
+        "import sys; from tscobs.engine.settings import ClimbRule, Runtime, TailTest; "
+        "Runtime(store='a.sqlite'); "
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in "
+        "{'numpy', 'scipy', 'pandas', 'gymnasium', 'torch'}))"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
+    assert done.stdout.strip() == "[]"
