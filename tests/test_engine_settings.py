@@ -276,6 +276,9 @@ def test_an_old_call_that_python_would_refuse_is_refused_as_python_would(gridwor
         tscobs.evaluate(gridworld, "x", 10, 1, 0, 0.2, 5)
     with pytest.raises(TypeError, match="a Budget or the old numbers"):
         tscobs.evaluate(gridworld, "x", Budget(), 1)
+    # evaluate_many's policies were always the mapping's, never a keyword
+    with pytest.raises(TypeError, match="unexpected keyword argument 'n_policies'"):
+        evaluate_many(gridworld, {gridworld.space.mask("x"): 10}, n_policies=10)
 
 
 def test_a_setting_given_in_both_forms_is_refused(gridworld):

@@ -79,8 +79,13 @@ _BUDGET_AND_RUNTIME = {"budget": BUDGET_KEYWORDS, "runtime": RUNTIME_KEYWORDS}
 _EVALUATE = OldForm(
     "evaluate", ("n_policies", "n_rollouts", "seed", "tail"), _BUDGET_AND_RUNTIME
 )
-_EVALUATE_MANY = OldForm(
-    "evaluate_many", ("n_rollouts", "seed", "tail"), _BUDGET_AND_RUNTIME
+_EVALUATE_MANY = OldForm(  # its policies were always the mapping's
+    "evaluate_many",
+    ("n_rollouts", "seed", "tail"),
+    {
+        "budget": tuple(k for k in BUDGET_KEYWORDS if k != "n_policies"),
+        "runtime": RUNTIME_KEYWORDS,
+    },
 )
 _COMPARE = OldForm(
     "compare",
