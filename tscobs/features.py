@@ -120,25 +120,10 @@ class FeatureSpace:
                 )
             return spec
         if isinstance(spec, str):
-            text = spec.strip()
-            if not text:
-                raise InvalidMaskError(
-                    "empty mask; give group names joined by '+' "
-                    f"({'+'.join(self._groups)}), a bit string, 'all' or 'none'"
-                )
-            lowered = text.lower()
-            if lowered == "all":
-                return self.all()
-            if lowered == "none":
-                return self.none()
-            if set(text) <= {"0", "1"}:
-                if len(text) != len(self):
-                    raise InvalidMaskError(
-                        f"bit string {text!r} has {len(text)} digits; the space has "
-                        f"{len(self)} groups ({', '.join(self._groups)})"
-                    )
-                return Mask(self, tuple(c == "1" for c in text))
-            names: Iterable[str] = [part.strip() for part in text.split("+")]
+            parsed = self._parse_text(spec.strip())
+            if isinstance(parsed, Mask):
+                return parsed
+            names: Iterable[str] = parsed
         else:
             names = spec
         selected = [False] * len(self)
@@ -153,6 +138,27 @@ class FeatureSpace:
                 )
             selected[i] = True
         return Mask(self, tuple(selected))
+
+    def _parse_text(self, text: str) -> Mask | list[str]:
+        """``all``, ``none`` or a bit string as a mask; else the '+'-joined names."""
+        if not text:
+            raise InvalidMaskError(
+                "empty mask; give group names joined by '+' "
+                f"({'+'.join(self._groups)}), a bit string, 'all' or 'none'"
+            )
+        lowered = text.lower()
+        if lowered == "all":
+            return self.all()
+        if lowered == "none":
+            return self.none()
+        if set(text) <= {"0", "1"}:
+            if len(text) != len(self):
+                raise InvalidMaskError(
+                    f"bit string {text!r} has {len(text)} digits; the space has "
+                    f"{len(self)} groups ({', '.join(self._groups)})"
+                )
+            return Mask(self, tuple(c == "1" for c in text))
+        return [part.strip() for part in text.split("+")]
 
     def masks(self) -> list[Mask]:
         """Every mask of the space, ``2 ** len(self)`` of them, in bit-string order."""

@@ -112,19 +112,8 @@ def refuse_overwrite(
     named = [(f, Path(p)) for f, p in outputs.items() if p is not None]
     for flag, path in named:
         for other, source in (inputs or {}).items():
-            if source is not None and same_file(path, source):
-                raise OutputError(
-                    f"{flag} {str(path)!r} is {other} {str(source)!r}, which this "
-                    "command reads; writing it would destroy it: give another path"
-                )
-            if source is not None and _is_store(source):
-                for journal in journal_files(source):
-                    if same_file(path, journal):
-                        raise OutputError(
-                            f"{flag} {str(path)!r} is a journal file of {other} "
-                            f"{str(source)!r}, which holds part of its data; writing "
-                            "it would destroy the store: give another path"
-                        )
+            if source is not None:
+                _refuse_input((flag, path), (other, source))
         for other, folder in (folders or {}).items():
             if folder is not None and _inside(path, Path(folder)):
                 raise OutputError(
@@ -137,6 +126,26 @@ def refuse_overwrite(
                 raise OutputError(
                     f"{flag} and {other} both name {str(path)!r}: give each its own "
                     "path"
+                )
+
+
+def _refuse_input(
+    output: tuple[str, Path], source: tuple[str, str | os.PathLike[str]]
+) -> None:
+    """Refuse an output (flag, path) that is an input (flag, path) or its journal."""
+    (flag, path), (other, read) = output, source
+    if same_file(path, read):
+        raise OutputError(
+            f"{flag} {str(path)!r} is {other} {str(read)!r}, which this "
+            "command reads; writing it would destroy it: give another path"
+        )
+    if _is_store(read):
+        for journal in journal_files(read):
+            if same_file(path, journal):
+                raise OutputError(
+                    f"{flag} {str(path)!r} is a journal file of {other} "
+                    f"{str(read)!r}, which holds part of its data; writing "
+                    "it would destroy the store: give another path"
                 )
 
 

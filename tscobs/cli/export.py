@@ -35,22 +35,9 @@ from tscobs.outputs import Outputs
 )
 def export_command(db: str | None, fmt: str, out_dir: str) -> None:
     """Write the store's rollouts and searches as tables (CSV or Parquet)."""
-    from tscobs.store import Store, cache_dir, default_path
+    from tscobs.store import Store
 
-    path = Path(db) if db else default_path()
-    if not db and not path.is_file():
-        cache = cache_dir()
-        found = sorted(cache.glob("*.sqlite")) if cache.is_dir() else []
-        if len(found) == 1:
-            path = found[0]
-        elif found:
-            names = ", ".join(p.name for p in found)
-            raise StoreError(
-                f"{len(found)} result stores in {str(cache)!r} ({names}): give one "
-                "with --db"
-            )
-    if not path.is_file():
-        raise StoreError(f"no result store at {str(path)!r}")
+    path = _store_path(db)
     if fmt == "parquet":
         import importlib.util
 
@@ -86,3 +73,24 @@ def export_command(db: str | None, fmt: str, out_dir: str) -> None:
         ) from None
     for name, frame in tables.items():
         click.echo(f"{folder / f'{name}.{fmt}'}: {len(frame)} rows")
+
+
+def _store_path(db: str | None) -> Path:
+    """The store to export: ``--db``, else $TSCOBS_DB, else the only cached one."""
+    from tscobs.store import cache_dir, default_path
+
+    path = Path(db) if db else default_path()
+    if not db and not path.is_file():
+        cache = cache_dir()
+        found = sorted(cache.glob("*.sqlite")) if cache.is_dir() else []
+        if len(found) == 1:
+            path = found[0]
+        elif found:
+            names = ", ".join(p.name for p in found)
+            raise StoreError(
+                f"{len(found)} result stores in {str(cache)!r} ({names}): give one "
+                "with --db"
+            )
+    if not path.is_file():
+        raise StoreError(f"no result store at {str(path)!r}")
+    return path

@@ -222,19 +222,15 @@ def drive(
             )
             if poll is not None:
                 poll()
-            broken = False
             failed: list[tuple[int, BaseException]] = []
             for future in done:
                 i = pending.pop(future)
-                try:
-                    yield tasks[i], future.result()
-                except TscobsError:
-                    raise
-                except BrokenProcessPool as lost:
-                    broken = True
-                    failed.append((i, lost))
-                except Exception as crash:
-                    failed.append((i, crash))
+                result, error = _outcome(future)
+                if error is None:
+                    yield tasks[i], result
+                else:
+                    failed.append((i, error))
+            broken = any(isinstance(e, BrokenProcessPool) for _, e in failed)
             if broken and on_broken is not None:
                 # Every job still in the broken pool is lost with it.
                 for future in list(pending):
@@ -243,19 +239,34 @@ def drive(
                 on_broken()
             for i, error in failed:
                 tries[i] += 1
-                if tries[i] > retries:
-                    reason = (
-                        "its worker died"
-                        if isinstance(error, BrokenProcessPool)
-                        else error
-                    )
-                    raise TaskFailedError(tasks[i], tries[i], reason)
+                _give_up_after(retries, tasks[i], tries[i], error)
                 pending[submit(i, tasks[i])] = i
     finally:
         # Stopped early (a failure, Ctrl-C, a caller that stopped reading): jobs not
         # yet started are dropped, so that they hold up no later run.
         for future in pending:
             future.cancel()
+
+
+def _outcome(future: cf.Future[Any]) -> tuple[Any, BaseException | None]:
+    """A finished job's (result, None), or (None, why it failed) for a retry.
+
+    The project's own errors (bad settings, a refused store) are no crash to retry:
+    they are raised at once.
+    """
+    try:
+        return future.result(), None
+    except TscobsError:
+        raise
+    except Exception as crash:  # BrokenProcessPool too: its worker died
+        return None, crash
+
+
+def _give_up_after(retries: int, task: Any, tries: int, error: BaseException) -> None:
+    """Raise :class:`TaskFailedError` once ``task`` has failed ``retries`` + 1 times."""
+    if tries > retries:
+        reason = "its worker died" if isinstance(error, BrokenProcessPool) else error
+        raise TaskFailedError(task, tries, reason)
 
 
 class External:

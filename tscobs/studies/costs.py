@@ -181,34 +181,33 @@ def load_costs(path: str | os.PathLike[str]) -> SensorCosts:
             f"unknown key {unknown_keys[0]!r} in costs file {str(p)!r}; valid: "
             "free, sensors"
         )
-    sensors: dict[str, tuple[float, frozenset[str]]] = {}
-    for name, entry in data["sensors"].items():
-        if (
-            not isinstance(entry, dict)
-            or "cost" not in entry
-            or "provides" not in entry
-        ):
-            raise CostsError(
-                f"sensor {name!r} in {str(p)!r} needs 'cost' and 'provides'"
-            )
-        try:
-            cost = float(entry["cost"])
-        except (TypeError, ValueError):
-            raise CostsError(
-                f"sensor {name!r} in {str(p)!r}: cost {entry['cost']!r} is not a number"
-            ) from None
-        provides = entry["provides"]
-        if not isinstance(provides, list) or not all(
-            isinstance(g, str) for g in provides
-        ):
-            raise CostsError(
-                f"sensor {name!r} in {str(p)!r}: 'provides' must be a list of groups"
-            )
-        sensors[str(name)] = (cost, frozenset(provides))
+    sensors = {
+        str(name): _sensor(p, name, entry) for name, entry in data["sensors"].items()
+    }
     free = data.get("free", [])
     if not isinstance(free, list):
         raise CostsError(f"'free' in {str(p)!r} must be a list of groups")
     return SensorCosts(sensors, frozenset(str(g) for g in free))
+
+
+def _sensor(path: Path, name: Any, entry: Any) -> tuple[float, frozenset[str]]:
+    """One sensor's (cost, groups it provides) from its entry in a costs file."""
+    if not isinstance(entry, dict) or "cost" not in entry or "provides" not in entry:
+        raise CostsError(
+            f"sensor {name!r} in {str(path)!r} needs 'cost' and 'provides'"
+        )
+    try:
+        cost = float(entry["cost"])
+    except (TypeError, ValueError):
+        raise CostsError(
+            f"sensor {name!r} in {str(path)!r}: cost {entry['cost']!r} is not a number"
+        ) from None
+    provides = entry["provides"]
+    if not isinstance(provides, list) or not all(isinstance(g, str) for g in provides):
+        raise CostsError(
+            f"sensor {name!r} in {str(path)!r}: 'provides' must be a list of groups"
+        )
+    return cost, frozenset(provides)
 
 
 @dataclass(frozen=True)
