@@ -23,6 +23,15 @@ from tscobs.direction import Direction
 from tscobs.errors import NotStoredError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
+from tscobs.validity.registry import (
+    FEWER_GROUPS,
+    MEAN,
+    MORE_GROUPS,
+    RELEVANCE,
+    SHORT,
+    TAIL,
+    TRAINED,
+)
 from tscobs.validity.runs import Truth, run_dir, short_training, training_order
 from tscobs.validity.scorers import (
     Scored,
@@ -68,7 +77,7 @@ def score_study(
         values = relevance_scores(
             problem, study.masks, study.relevance_episodes, study.seed, study.root
         )
-        _add(board, [Scored("relevance", values, study.relevance_episodes)])
+        _add(board, [Scored(RELEVANCE.name(), values, study.relevance_episodes)])
     _add(board, _group_scorers(study.masks))
     _add(board, _trained_scorers(study, truth))
     for algo in study.algos:
@@ -98,12 +107,12 @@ def prepare_scorers(
     spent: dict[str, int] = {}
     for family in study.families:
         evaluate_family(family, scored, study, execution)
-        spent[f"tail[{family.label}]"] = len(scored) * family.budget
+        spent[TAIL.name(label=family.label)] = len(scored) * family.budget
     if study.relevance_episodes > 0:
         relevance_scores(
             problem, study.masks, study.relevance_episodes, study.seed, study.root
         )
-        spent["relevance"] = study.relevance_episodes
+        spent[RELEVANCE.name()] = study.relevance_episodes
     for algo in study.algos:
         for spec in study.oneshot:
             result = one_training(problem, study, execution, algo, spec)
@@ -173,8 +182,10 @@ def score_random_policies(
 ) -> dict[str, dict[Mask, float]]:
     """The random-policy scorers of one family's evaluations: tail mean and mean."""
     return {
-        f"tail[{label}]": {m: float(ev.tail_mean) for m, ev in evaluations.items()},
-        f"mean[{label}]": {
+        TAIL.name(label=label): {
+            m: float(ev.tail_mean) for m, ev in evaluations.items()
+        },
+        MEAN.name(label=label): {
             m: float(np.mean(ev.policy_means)) for m, ev in evaluations.items()
         },
     }
@@ -190,10 +201,11 @@ def _random_policy_scorers(
     # a whole one.
     cost = len(scored) * family.budget
     climb = _tail_climb(problem, family, study.seed, evaluations)
+    tail, mean = TAIL.name(label=family.label), MEAN.name(label=family.label)
     return [
-        Scored(name, values, cost, climb if name.startswith("tail[") else None)
+        Scored(name, values, cost, climb if name == tail else None)
         for name, values in score_random_policies(evaluations, family.label).items()
-        if not (study.cut and name.startswith("mean["))
+        if not (study.cut and name == mean)
     ]
 
 
@@ -247,15 +259,15 @@ def _short_training_scorers(study: StudySettings) -> list[Scored]:
             )
             oriented = {m: sign * v for m, v in values.items()}
             cost = len(study.masks) * len(study.seeds) * k
-            out.append(Scored(f"short-{k}[{algo}]", oriented, cost))
+            out.append(Scored(SHORT.name(k=k, learner=algo), oriented, cost))
     return out
 
 
 def _group_scorers(masks: Sequence[Mask]) -> list[Scored]:
     """Mask size, both ways: free baselines."""
     return [
-        Scored("groups (fewer first)", {m: -float(len(m)) for m in masks}, 0),
-        Scored("groups (more first)", {m: float(len(m)) for m in masks}, 0),
+        Scored(FEWER_GROUPS.name(), {m: -float(len(m)) for m in masks}, 0),
+        Scored(MORE_GROUPS.name(), {m: float(len(m)) for m in masks}, 0),
     ]
 
 
@@ -270,7 +282,7 @@ def _trained_scorers(
     sign = study.direction.sign
     return [
         Scored(
-            f"trained[{b}]",
+            TRAINED.name(learner=b),
             {m: sign * t.mean for m, t in truth[b].items()},
             study.training_episodes,
         )

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any
 from tscobs.direction import HIGHER_IS_BETTER, Direction
 from tscobs.errors import SettingsError, UnknownNameError
 from tscobs.features import Mask
+from tscobs.validity.registry import FINALISTS, ONESHOT
 
 if TYPE_CHECKING:
     from tscobs.train.settings import ProblemRecord
@@ -90,11 +91,18 @@ class OneshotScorer:
 
     def name(self, algo: str) -> str:
         """The scorer's name for ``algo``: ``oneshot[dqn, E=200, k=1]``."""
-        return f"oneshot[{algo}, E={self.episodes}, k={self.eval_episodes}]"
+        return ONESHOT.name(
+            learner=algo, episodes=self.episodes, eval=self.eval_episodes
+        )
 
     def halving_name(self, algo: str) -> str:
         """The name of its finalists' halving: ``... + halving of 3``."""
-        return f"{self.name(algo)} + halving of {self.finalists}"
+        return FINALISTS.name(
+            learner=algo,
+            episodes=self.episodes,
+            eval=self.eval_episodes,
+            finalists=self.finalists,
+        )
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ from typing import Any
 import pandas as pd
 
 from tscobs.features import Mask
+from tscobs.validity.registry import TRAINED, study_name
 from tscobs.validity.runs import Truth, check_runs, ground_truth, train_study
 from tscobs.validity.scorers import Judging, Scored, ScorerReport, judge
 from tscobs.validity.scoring import (
@@ -200,22 +201,14 @@ def _judged_for(
 ) -> bool:
     """Whether ``scored`` is judged for ``algo``.
 
-    A learner's own scorers (short training, one training, transfer) only for it;
-    another learner's trained values once they cover 3 of this one's masks and the
-    full space (where its climb starts), never its own; every other scorer for all.
+    As its name says (:meth:`tscobs.validity.registry.StudyName.judged_for`), and
+    another learner's trained values only once they cover 3 of this one's masks and
+    the full space (where its climb starts).
     """
-    name = scored.name
-    if name.startswith("oneshot["):
-        return name.startswith(f"oneshot[{algo}, ")
-    if name.startswith("short-"):
-        return name.endswith(f"[{algo}]")
-    if name.startswith("trained[") and ", " in name:
-        return name.startswith(f"trained[{algo}, ")
-    if name.startswith("trained["):
+    name = study_name(scored.name)
+    if not name.judged_for(algo):
+        return False
+    if name.pattern is TRAINED:
         other = scored.scores
-        return (
-            name != f"trained[{algo}]"
-            and sum(m in other for m in truth) >= 3
-            and problem.space.all() in other
-        )
+        return sum(m in other for m in truth) >= 3 and problem.space.all() in other
     return True

@@ -18,6 +18,7 @@ import numpy as np
 
 from tscobs.errors import SettingsError
 from tscobs.features import Mask
+from tscobs.validity.registry import TRANSFER
 from tscobs.validity.runs import check_runs, ground_truth
 from tscobs.validity.settings import StudyRuns, StudySettings
 
@@ -96,7 +97,9 @@ def transfer_scores(
         )
         if len(truth) >= 3:
             per_study[name] = {m: sign * t.mean for m, t in truth.items()}
-    out = {f"trained[{algo}, {name}]": v for name, v in per_study.items()}
+    out = {
+        TRANSFER.name(learner=algo, studies=name): v for name, v in per_study.items()
+    }
     if len(per_study) >= 2:
         common = [m for m in masks if all(m in v for v in per_study.values())]
         if len(common) >= 3:
@@ -104,7 +107,7 @@ def transfer_scores(
                 [rankdata([v[m] for m in common]) for v in per_study.values()],
                 axis=0,
             )
-            out[f"trained[{algo}, {'+'.join(per_study)}]"] = {
+            out[TRANSFER.name(learner=algo, studies="+".join(per_study))] = {
                 m: float(r) for m, r in zip(common, ranks, strict=True)
             }
     return out
