@@ -1,4 +1,8 @@
-"""The scorer `search` uses by default, and the validity figures it reports."""
+"""The scorer `search` uses by default, and the validity figures it reports.
+
+The figures are those of tscobs/kinds/*.json (``trust``), checked here against
+docs/validity.md's table, the prior's replay and grid4x4's judgment.
+"""
 
 import json
 from pathlib import Path
@@ -6,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from tscobs.cli import main
+from tscobs.kinds import judged, judged_kinds
 from tscobs.validity.trust import DEFAULT_SCORER, TRUST, default_scorer, trust
 
 TABLE = Path(__file__).parents[1] / "docs" / "validity.md"
@@ -23,15 +28,21 @@ def _row(name):
 COLUMN = {"tail": (2, 3), "train": (5, 6), "oneshot": (7, 7)}
 
 
-JUDGED = [k for k in TRUST if k[1] in COLUMN]
-REPLAYED = [k for k in TRUST if k[1] not in COLUMN]
+FIGURES = {
+    (kind, scorer, algo): figures
+    for kind, found in judged_kinds().items()
+    for (scorer, algo), figures in found.trust.items()
+}
+"""(kind, scorer, learner): the data files' figures."""
+JUDGED = [k for k in FIGURES if k[1] in COLUMN]
+REPLAYED = [k for k in FIGURES if k[1] not in COLUMN]
 REPLAY = Path(__file__).parents[1] / "docs" / "confirm_replay.json"
 
 
 @pytest.mark.parametrize("key", JUDGED, ids=lambda k: "-".join(map(str, k)))
 def test_every_figure_is_the_one_docs_validity_md_gives(key):
     _, scorer, _ = key
-    found = TRUST[key]
+    found = FIGURES[key]
     rho_col, regret_col = COLUMN[scorer]
     for i, name in enumerate(found["rows"]):
         cells = _row(name)
@@ -50,7 +61,7 @@ def _pct(share):
 def test_the_priors_figures_are_the_committed_replays(key):
     """The prior's figures are read against experiments/confirm_replay.py's output."""
     _, scorer, algo = key
-    found = TRUST[key]
+    found = FIGURES[key]
     replay = json.loads(REPLAY.read_text())
     if scorer == "prior":
         cases = replay["prior_rules"][replay["prior_rule"]]["cases"]
@@ -67,16 +78,22 @@ def test_the_priors_figures_are_the_committed_replays(key):
         assert found["regret"][i] == "-".join(shown) + " %", (study, behind)
 
 
+def test_the_old_names_are_the_data_files():
+    assert TRUST == FIGURES
+    assert {k: judged(k).default_scorer for k in judged_kinds()} == DEFAULT_SCORER
+
+
 def test_each_default_is_a_validated_scorer_the_studies_did_not_warn_about():
-    for kind, (scorer, algo) in DEFAULT_SCORER.items():
+    for kind, found in judged_kinds().items():
+        scorer, algo = found.default_scorer
         chosen = trust(kind, scorer, algo)
         assert chosen["validated"] and "warning" not in chosen, kind
     # Traffic: the one training costs under a third of halving's cheapest share.
-    assert TRUST["traffic", "oneshot", "dqn"]["cost_share"] < 0.14 / 2
-    assert TRUST["traffic", "train", "dqn"]["cost_share"].startswith("0.14")
+    assert FIGURES["traffic", "oneshot", "dqn"]["cost_share"] < 0.14 / 2
+    assert FIGURES["traffic", "train", "dqn"]["cost_share"].startswith("0.14")
     # The grid world: the tail correlates best with trained agents.
-    assert min(TRUST["gridworld", "tail", None]["spearman"]) > max(
-        TRUST["gridworld", "train", "dqn"]["spearman"]
+    assert min(FIGURES["gridworld", "tail", None]["spearman"]) > max(
+        FIGURES["gridworld", "train", "dqn"]["spearman"]
     )
     assert default_scorer("my-gym-env") == ("train", "dqn")
     assert not trust("my-gym-env", "train", "dqn")["validated"]
@@ -165,7 +182,7 @@ def test_the_blind_maps_figures_are_its_judgments_outputs(algo, key):
     rows = judged[judged["learner"] == algo].set_index("scorer")
     ranked = json.loads(rows.loc[f"oneshot[{algo}, E=200, k=1]", "spearman"])[0]
     chosen = rows.loc[f"oneshot[{algo}, E=200, k=1] + halving of 3"]
-    found = TRUST[key]
+    found = FIGURES[key]
     assert found["spearman"][2] == round(ranked, 2)
     assert found["regret"][2] == f"{100 * chosen['regret_share']:.1f} %"
     assert found["cost_share"] == round(chosen["cost_ratio"], 3)

@@ -611,15 +611,18 @@ def test_with_two_learners_each_is_judged_by_the_others_trained_ranking(
 
 def test_every_measured_reminder_belongs_to_a_problem_search_can_name():
     # search looks the line up by problem.name: a misspelt key would never print
-    from importlib import resources
-
+    from tscobs.kinds import judged_kinds
+    from tscobs.problems.kind import problem_kind
     from tscobs.problems.registry import make_problem, problem_names
     from tscobs.validity import measured
 
-    text = resources.files("tscobs.validity").joinpath("measured.json").read_text()
-    named = {*problem_names(), make_problem("paddle", {"variant": "hard"}).name}
-    keys = sorted(json.loads(text))
-    assert set(keys) <= named, sorted(set(keys) - named)
+    keys = sorted(k for found in judged_kinds().values() for k in found.measured)
+    named = {n: make_problem(n) for n in problem_names() if n in keys}
+    named["paddle-hard"] = make_problem("paddle", {"variant": "hard"})
+    assert len(keys) == 5
+    assert set(keys) <= set(named), sorted(set(keys) - set(named))
+    for kind, found in judged_kinds().items():  # each in its own kind's file
+        assert {problem_kind(named[k]) for k in found.measured} == {kind}
     for key in keys:
         line = str(measured(key))
         assert re.match(rf"validity \(docs/validity\.md\): on {re.escape(key)}\b", line)

@@ -32,6 +32,7 @@ import pandas as pd
 from tscobs.direction import Direction
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
+from tscobs.kinds import judged, judged_kinds
 from tscobs.outputs import Outputs
 from tscobs.train.jobs import TrainJob, run_jobs
 from tscobs.train.logs import (
@@ -60,27 +61,25 @@ __all__ = [
 
 
 VALIDATED = {
-    # problem kind: (min episodes, eta) of the schedule docs/validity.md judged
-    "traffic": (11, 3.0),
-    "paddle": (33, 3.0),
-    "gridworld": (25, 2.0),
+    kind: (j.halving.min_episodes, j.halving.eta) for kind, j in judged_kinds().items()
 }
-"""The halving schedules the validity studies judged, per kind of problem."""
+"""(min episodes, eta) of the halving schedule the validity studies judged, per kind of
+problem (``halving`` of :mod:`tscobs.kinds`'s files; kept for the callers
+of this name)."""
 
 
 def validated_schedule(problem: Any, algo: str, max_episodes: int) -> tuple[int, float]:
     """(min episodes, eta) of the schedule validated for ``problem``'s kind.
 
-    Grid world PPO starts at an eighth of its runs (125 of 1,000); elsewhere the
-    table's minimum, capped at ``max_episodes``.
+    The kind's first rung, capped at ``max_episodes``; where the learner's first rung
+    is a share of its runs' length (grid world PPO starts at an eighth: 125 of
+    1,000), that share of ``max_episodes``. Unstudied kinds: 25, eta 2
+    (:data:`tscobs.kinds.UNSTUDIED`).
     """
     from tscobs.problems.kind import problem_kind
 
-    kind = problem_kind(problem)
-    if kind == "gridworld" and algo == "ppo":
-        return max(1, max_episodes // 8), 2.0
-    low, eta = VALIDATED.get(kind, (25, 2.0))
-    return min(low, max_episodes), eta
+    schedule = judged(problem_kind(problem)).halving
+    return schedule.first_rung(algo, max_episodes), schedule.eta
 
 
 def rung_episodes(min_episodes: int, max_episodes: int, eta: float) -> list[int]:

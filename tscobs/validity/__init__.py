@@ -9,6 +9,7 @@ so ``tscobs train ... --run-dir ROOT/dqn-11011`` resumes the same run and
 stopped part way has a sample of masks that is not biased towards any group.
 """
 
+from tscobs.kinds import measured
 from tscobs.validity.runs import (
     HIGHER_IS_BETTER,
     Truth,
@@ -44,21 +45,6 @@ from tscobs.validity.study import (
     score_random_policies,
 )
 from tscobs.validity.transfer import check_transfer
-
-
-def measured(problem_name: str) -> str | None:
-    """One line on how far this problem's no-training answer held against training.
-
-    From the committed validity studies (docs/validity.md); ``None`` where none
-    exists yet.
-    """
-    import json
-    from importlib import resources
-
-    text = resources.files("tscobs.validity").joinpath("measured.json").read_text()
-    found = json.loads(text).get(problem_name)
-    return str(found) if found is not None else None
-
 
 __all__ = [
     "HIGHER_IS_BETTER",

@@ -20,6 +20,15 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from tscobs.kinds import judged as judged_kind
+from tscobs.validity.registry import (
+    EPISODES_PER_RUN,
+    FINALISTS,
+    TRANSFER,
+    study_name,
+)
+from tscobs.validity.registry import SCORERS as REGISTERED
+
 __all__ = [
     "BLIND_MAPS",
     "SCORERS",
@@ -32,57 +41,73 @@ __all__ = [
 BLIND_MAPS = ("grid4x4", "cologne1", "ingolstadt1", "cologne3", "grid3x3")
 """Every map judged blind or frozen to be, in the order of their protocols."""
 
-SCORERS = {
-    "prior": "the prior (0 runs)",
-    "prior-confirm": "prior + confirmation (1 run)",
-    "oneshot": "one training + 3 finalists (about 3 runs)",
-    "train": "halving 11/eta 3 (about 15 runs)",
-    "transfer": "transfer (0 runs)",
-}
-"""The scorers of the record, by the key ``search`` and the trust table use."""
+COLUMNS = ("prior", "prior-confirm", "oneshot", "train", "transfer")
+"""The record's scorers, in the order of docs/validity.md's columns."""
+
+SCORERS = {name: str(REGISTERED[name].record) for name in COLUMNS}
+"""The scorers of the record, by the key ``search`` and the trust table use, with
+their columns' heads (:data:`tscobs.validity.registry.SCORERS`)."""
 
 LEARNERS = {"dqn": "IDQN", "ppo": "IPPO"}
 """How the record names the learners (RESCO's names)."""
 
-EPISODES_PER_RUN = 100
-"""A training run's episodes: one mask, one seed, the studies' 100 episodes."""
 
-
-def _entry(chosen: str, regret_share: float, runs: float) -> dict[str, Any]:
+def _entry(
+    scorer: str, chosen: str, regret_share: float, spent: float
+) -> dict[str, Any]:
+    """One record cell; ``spent``: what the scorer counts its cost in."""
     return {
         "chosen": chosen,
         "regret_share": float(regret_share),
-        "training_runs": round(float(runs), 4),
+        "training_runs": round(REGISTERED[scorer].training_runs(spent), 4),
     }
 
 
 def _validate_scorers(judged: Mapping[str, Any], algo: str) -> dict[str, Any]:
-    """The one-training scorer and transfer from a validate JSON, for one learner."""
-    rows = [s for s in judged["scorers"] if s["learner"] == algo]
+    """The one-training scorer and transfer from a validate JSON, for one learner.
+
+    The one training is the row of the traffic default's finalists (3: ``oneshot[...]
+    + halving of 3``); transfer the row of the most other maps together.
+    """
+    rows = [
+        (study_name(s["scorer"]), s) for s in judged["scorers"] if s["learner"] == algo
+    ]
     found: dict[str, Any] = {}
-    oneshot = [s for s in rows if s["scorer"].startswith(f"oneshot[{algo},")]
-    finalists = [s for s in oneshot if s["scorer"].endswith("+ halving of 3")]
-    if finalists:
-        s = finalists[0]
-        found["oneshot"] = _entry(
-            s["top"], s["regret_share"], s["episodes"] / EPISODES_PER_RUN
-        )
-    transfers = [s for s in rows if s["scorer"].startswith(f"trained[{algo}, ")]
+    finalists = str(judged_kind("traffic").finalists)
+    oneshot = [
+        s
+        for name, s in rows
+        if name.pattern is FINALISTS
+        and name.learner == algo
+        and name.parts["finalists"] == finalists
+    ]
+    if oneshot:
+        s = oneshot[0]
+        found["oneshot"] = _entry("oneshot", s["top"], s["regret_share"], s["episodes"])
+    transfers = [
+        (len(name.parts["studies"].split("+")), s)
+        for name, s in rows
+        if name.pattern is TRANSFER and name.learner == algo
+    ]
     if transfers:  # the other maps together: the most maps in the name
-        s = max(transfers, key=lambda t: t["scorer"].count("+"))
-        found["transfer"] = _entry(s["top"], s["regret_share"], 0.0)
+        s = max(transfers, key=lambda t: t[0])[1]
+        found["transfer"] = _entry("transfer", s["top"], s["regret_share"], 0.0)
     return found
 
 
 def _halving(rows: list[Mapping[str, Any]], algo: str) -> dict[str, Any]:
-    """Halving's frozen schedule (11 episodes, eta 3) from the halving replay."""
+    """Halving's frozen schedule (traffic's validated one) from the halving replay."""
+    frozen = judged_kind("traffic").halving
     for study in rows:
         if study["learner"] != algo:
             continue
         for h in study["halvings"]:
-            if h["min_episodes"] == 11 and float(h["eta"]) == 3.0:
-                runs = h["episodes"] / EPISODES_PER_RUN
-                return {"train": _entry(h["chosen"], h["regret_share"], runs)}
+            if (h["min_episodes"], float(h["eta"])) == (
+                frozen.min_episodes,
+                frozen.eta,
+            ):
+                chosen, regret = h["chosen"], h["regret_share"]
+                return {"train": _entry("train", chosen, regret, h["episodes"])}
     return {}
 
 
@@ -93,6 +118,7 @@ def _prior(found: Mapping[str, Any], algo: str) -> dict[str, Any]:
     one = found[algo]
     return {
         key: _entry(
+            key,
             one[name]["chosen"],
             one[name]["regret_share"],
             one[name]["cost_training_runs"],
