@@ -90,6 +90,8 @@ def test_names_read_back_into_their_parts():
         "ingolstadt7+cologne8"
     )
     assert study_name("tail[paddle, 500 x 5]").parts == {"label": "paddle, 500 x 5"}
+    for label in ("", "a] + halving of 3", "x, y [z]"):  # any label reads back
+        assert study_name(TAIL.name(label=label)).parts == {"label": label}
     assert SHORT.name(k=20, learner="dqn") == "short-20[dqn]"
     assert TAIL.name(label="policy=softmax,temperature=50") == (
         "tail[policy=softmax,temperature=50]"

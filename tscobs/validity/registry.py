@@ -151,8 +151,10 @@ class Learner(Enum):
     """Another learner's trained values: judged for every learner but that one."""
 
 
-_FIELDS = {"learner": r"[^,\]]+", "k": r"\d+", "episodes": r"\d+", "eval": r"\d+"}
-"""What each field of a name may hold; any other field (a label, the studies): text."""
+_NUMBERS = ("k", "episodes", "eval", "finalists")
+_FIELDS = {"learner": r"[^,\]]+", **dict.fromkeys(_NUMBERS, r"\d+")}
+"""What each field of a name may hold; any other field (a label, the studies): any
+text, so that a name built from any label reads back."""
 
 
 @dataclass(frozen=True)
@@ -181,7 +183,7 @@ class NamePattern:
     def _pattern(self) -> re.Pattern[str]:
         pieces = re.split(r"\{(\w+)\}", self.template)
         text = "".join(
-            re.escape(p) if i % 2 == 0 else f"(?P<{p}>{_FIELDS.get(p, '.+')})"
+            re.escape(p) if i % 2 == 0 else f"(?P<{p}>{_FIELDS.get(p, '.*')})"
             for i, p in enumerate(pieces)
         )
         return re.compile(text)
