@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import csv
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import click
@@ -144,3 +146,18 @@ def test_search_offers_the_registrys_scorers():
     (option,) = [p for p in search_command.params if p.name == "scorer"]
     assert isinstance(option.type, click.Choice)
     assert tuple(option.type.choices) == search_scorers()
+
+
+def test_the_registry_and_the_trust_figures_import_no_heavy_library():
+    # So that the command line's help can offer the registry's scorers and defaults.
+    code = (
+        "import sys\n"
+        "import tscobs.kinds, tscobs.validity.registry, tscobs.validity.trust\n"
+        "tscobs.validity.trust.trust_line('traffic', 'oneshot', 'dqn', 'by default')\n"
+        "heavy = ('pandas', 'scipy', 'numpy', 'torch', 'gymnasium')\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] in heavy))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
+    assert done.stdout.splitlines()[-1] == "[]"
