@@ -98,20 +98,37 @@ SCORERS: Mapping[str, Scorer] = MappingProxyType(
     {
         s.name: s
         for s in (
-            Scorer("tail", False, Cost.NONE, searched=True),
+            Scorer("tail", per_learner=False, cost=Cost.NONE, searched=True),
             Scorer(
-                "train", True, Cost.EPISODES, "halving 11/eta 3 (about 15 runs)", True
+                "train",
+                per_learner=True,
+                cost=Cost.EPISODES,
+                record="halving 11/eta 3 (about 15 runs)",
+                searched=True,
             ),
             Scorer(
                 "oneshot",
-                True,
-                Cost.EPISODES,
-                "one training + 3 finalists (about 3 runs)",
-                True,
+                per_learner=True,
+                cost=Cost.EPISODES,
+                record="one training + 3 finalists (about 3 runs)",
+                searched=True,
             ),
-            Scorer("prior", True, Cost.RUNS, "the prior (0 runs)", True),
-            Scorer("prior-confirm", True, Cost.RUNS, "prior + confirmation (1 run)"),
-            Scorer("transfer", True, Cost.NONE, "transfer (0 runs)"),
+            Scorer(
+                "prior",
+                per_learner=True,
+                cost=Cost.RUNS,
+                record="the prior (0 runs)",
+                searched=True,
+            ),
+            Scorer(
+                "prior-confirm",
+                per_learner=True,
+                cost=Cost.RUNS,
+                record="prior + confirmation (1 run)",
+            ),
+            Scorer(
+                "transfer", per_learner=True, cost=Cost.NONE, record="transfer (0 runs)"
+            ),
         )
     }
 )
