@@ -1,23 +1,59 @@
-"""The settings of ``search --scorer train|oneshot``, read once from the command line.
+"""The settings of ``search --scorer train|oneshot``, read and checked once.
 
 ``search`` builds a :class:`HalvingSearch` or a :class:`OneshotSearch` from its
-parameters and hands that object down whole; nothing below reads click's parameter
-dict. The checks that need no problem (a learner given, an executor that can train)
-run here; defaults that depend on the problem's kind (the validated schedules) are
-filled in by :meth:`HalvingSearch.for_kind` and :meth:`OneshotSearch.for_kind`.
+parameters (:class:`tscobs.cli.search_settings.SearchCommand`) and hands that object
+down whole; nothing below reads click's parameter dict. Every refusal of the command
+line is raised while it is built, before a run is trained or a file written: first
+the checks that need no problem (a learner given, an executor that can train, the
+robust objective's flags), then those that need it (its kind, the masks, the
+metric, the schedule, the outputs and the run directory). The defaults that depend
+on the problem's kind are the settings docs/validity.md validates there
+(:data:`TRAIN_DEFAULTS`, :data:`ONESHOT_DEFAULTS`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
-from typing import Any
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from tscobs.cli.robust_objective import RobustSettings, robust_settings
-from tscobs.cli.scorers import ScorerChoice
+from tscobs.cli.common import check_output, load_sensor_costs, refuse_to_overwrite
+from tscobs.cli.problem_args import ProblemArgs
+from tscobs.cli.robust_objective import RobustSettings, robust_problem, robust_settings
+from tscobs.cli.scorers import ScorerChoice, kind_of
 from tscobs.errors import SettingsError
 
-__all__ = ["HalvingSearch", "LearnerSearch", "OneshotSearch", "Outputs"]
+if TYPE_CHECKING:
+    from tscobs.features import Mask
+
+__all__ = [
+    "ONESHOT_DEFAULTS",
+    "TRAIN_DEFAULTS",
+    "HalvingSearch",
+    "LearnerSearch",
+    "OneshotSearch",
+    "Outputs",
+]
+
+TRAIN_DEFAULTS: dict[tuple[str, str], dict[str, Any]] = {
+    # (problem kind, learner): the halving docs/validity.md validates there.
+    ("gridworld", "dqn"): {"min": 25, "max": 200, "eta": 2.0, "seeds": 5},
+    ("gridworld", "ppo"): {"min": 125, "max": 1000, "eta": 2.0, "seeds": 5},
+    ("paddle", "dqn"): {"min": 33, "max": 300, "eta": 3.0, "seeds": 3},
+    ("traffic", "dqn"): {"min": 11, "max": 100, "eta": 3.0, "seeds": 2},
+    ("traffic", "ppo"): {"min": 11, "max": 100, "eta": 3.0, "seeds": 2},
+}
+"""Halving's defaults where a study validated them (else 25, 200, eta 2, 1 seed)."""
+
+ONESHOT_DEFAULTS: dict[tuple[str, str], dict[str, int]] = {
+    ("gridworld", "dqn"): {"episodes": 400, "eval": 20},
+    ("gridworld", "ppo"): {"episodes": 1000, "eval": 20},
+    ("paddle", "dqn"): {"episodes": 600, "eval": 5},
+    ("traffic", "dqn"): {"episodes": 200, "eval": 1},
+    ("traffic", "ppo"): {"episodes": 200, "eval": 1},
+}
+"""The one-training scorer's defaults (else 200 episodes, 5 evaluation episodes)."""
 
 
 @dataclass(frozen=True)
@@ -28,6 +64,16 @@ class Outputs:
     pareto_csv: str | None
     pareto_plot: str | None
     costs: str | None
+
+    @classmethod
+    def from_params(cls, params: Mapping[str, Any]) -> Outputs:
+        """From ``search``'s parameters."""
+        return cls(
+            params["csv_path"],
+            params["pareto_csv"],
+            params["pareto_plot"],
+            params["costs_path"],
+        )
 
     def flags(self) -> dict[str, str | None]:
         """Output flag -> path, for the overwrite check."""
@@ -40,20 +86,44 @@ class Outputs:
 
 @dataclass(frozen=True)
 class LearnerSearch:
-    """What both learner-aware searches share: the problem, learner and where to run."""
+    """What both learner-aware searches share, built and checked.
 
-    problem_name: str
-    options: tuple[str, ...]
-    variant: str | None
-    controlled: str | None
+    The problem, the problem under sensor failures and the sensor costs are built
+    from the other fields, so they take no part in comparing two settings.
+
+    Attributes:
+        args: the problem as the command line named it.
+        problem: the problem built from ``args``.
+        failing: the problem under ``robust``'s sensor failures (None: no robust).
+        kind: the problem's kind (traffic, gridworld, ...), which picks defaults.
+        algo: the learner (dqn or ppo).
+        masks: the candidates given with --masks (none: the scorer's default).
+        metric: what ranks masks (--metric, else waiting time on traffic).
+        seed: the first seed.
+        root: the run directory.
+        objective: best, cheapest or robust.
+        margin: --objective cheapest's and robust's slack.
+        outputs: the files to write and the costs file.
+        sensor_costs: the sensor costs, where the objective or an output needs them.
+        executor, workers, address: where the runs train.
+        as_json, quiet: what is printed.
+        choice: which scorer runs, and why.
+        robust: what --objective robust scores under (None: another objective).
+    """
+
+    args: ProblemArgs
+    problem: Any = field(compare=False, repr=False)
+    failing: Any = field(compare=False, repr=False)
+    kind: str
     algo: str
-    masks: tuple[str, ...]
-    metric: str | None
+    masks: tuple[Mask, ...]
+    metric: str
     seed: int
-    run_dir: str | None
+    root: Path
     objective: str
     margin: float
     outputs: Outputs
+    sensor_costs: Any = field(compare=False, repr=False)
     executor: str
     workers: int | None
     address: str | None
@@ -62,124 +132,213 @@ class LearnerSearch:
     choice: ScorerChoice
     robust: RobustSettings | None
 
-    @staticmethod
-    def _common(params: Mapping[str, Any], scorer: str, ray: bool) -> dict[str, Any]:
-        """The shared fields, checked; ``ray``: whether this scorer runs on Ray."""
-        if params["algo"] is None:
-            raise SettingsError(f"--scorer {scorer} needs --algo (dqn or ppo)")
-        if params["executor"] == "stored":
-            raise SettingsError(
-                f"--scorer {scorer} trains, so --executor stored does not apply (use "
-                + ("process, serial or ray)" if ray else "process or serial)")
-            )
-        if ray and params.get("address") and params["executor"] != "ray":
-            raise SettingsError("--address needs --executor ray")
-        return {
-            "problem_name": params["problem_name"],
-            "options": tuple(params["options"]),
-            "variant": params["variant"],
-            "controlled": params["controlled"],
-            "algo": params["algo"],
-            "masks": tuple(params["masks"] or ()),
-            "metric": params["metric"],
-            "seed": int(params["seed"]),
-            "run_dir": params["run_dir"],
-            "objective": params["objective"],
-            "margin": float(params["margin"]),
-            "outputs": Outputs(
-                params["csv_path"],
-                params["pareto_csv"],
-                params["pareto_plot"],
-                params["costs_path"],
-            ),
-            "executor": params["executor"],
-            "workers": params.get("workers"),
-            "address": params.get("address"),
-            "as_json": bool(params["as_json"]),
-            "quiet": bool(params["quiet"]),
-            "choice": ScorerChoice.from_params(params),
-            "robust": robust_settings(params, scorer),
-        }
 
-    def metric_for(self, kind: str) -> str:
-        """The metric asked for, else the kind's: waiting time on traffic."""
-        return self.metric or ("waiting_time" if kind == "traffic" else "return")
+def _learner_fields(
+    params: Mapping[str, Any], choice: ScorerChoice, problem: Any, ray: bool
+) -> dict[str, Any]:
+    """The fields of both searches that need no default of the problem's kind.
+
+    ``problem``: the problem where choosing the scorer built it (else None);
+    ``ray``: whether this scorer trains on Ray.
+    """
+    scorer = choice.scorer
+    if choice.algo is None:
+        raise SettingsError(f"--scorer {scorer} needs --algo (dqn or ppo)")
+    if params["executor"] == "stored":
+        raise SettingsError(
+            f"--scorer {scorer} trains, so --executor stored does not apply (use "
+            + ("process, serial or ray)" if ray else "process or serial)")
+        )
+    if ray and params.get("address") and params["executor"] != "ray":
+        raise SettingsError("--address needs --executor ray")
+    robust = robust_settings(params, scorer)
+    from tscobs.train import make_settings  # noqa: F401  without torch: one line, exit 2
+
+    args = ProblemArgs.from_params(params)
+    problem = args.build() if problem is None else problem
+    kind = kind_of(problem)
+    return {
+        "args": args,
+        "problem": problem,
+        "failing": robust_problem(robust, args, kind),
+        "kind": kind,
+        "algo": choice.algo,
+        "seed": int(params["seed"]),
+        "objective": params["objective"],
+        "margin": float(params["margin"]),
+        "outputs": Outputs.from_params(params),
+        "executor": params["executor"],
+        "workers": params.get("workers"),
+        "address": params.get("address"),
+        "as_json": bool(params["as_json"]),
+        "quiet": bool(params["quiet"]),
+        "choice": choice,
+        "robust": robust,
+    }
+
+
+def _metric(given: str | None, kind: str) -> str:
+    """The metric asked for, else the kind's: waiting time on traffic."""
+    return given or ("waiting_time" if kind == "traffic" else "return")
+
+
+def _with_outputs(
+    fields: Mapping[str, Any], run_dir: str | None, default_root: str
+) -> dict[str, Any]:
+    """``fields`` with the run directory and the sensor costs, the outputs checked.
+
+    The sensor costs are loaded where the objective or an output needs them (else
+    None); ``default_root``: the run directory where --run-dir is not given.
+    """
+    from tscobs.plots import check_plot_path
+
+    out: Outputs = fields["outputs"]
+    for path in (out.csv, out.pareto_csv):
+        check_output(path)
+    if out.pareto_plot:
+        check_plot_path(out.pareto_plot)
+    sensor_costs = None
+    wanted = fields["objective"] in ("cheapest", "robust") or out.pareto_csv
+    if wanted or out.pareto_plot or out.costs:
+        sensor_costs = load_sensor_costs(out.costs)
+        sensor_costs.check(fields["problem"].space)
+    folder = Path(run_dir or default_root)
+    refuse_to_overwrite(
+        out.flags(),
+        {"--costs": out.costs},
+        {"the run directory (--run-dir)": folder},
+    )
+    return {**fields, "root": folder, "sensor_costs": sensor_costs}
 
 
 @dataclass(frozen=True)
 class HalvingSearch(LearnerSearch):
-    """``--scorer train``: successive halving (unset budgets: the validated ones)."""
+    """``--scorer train``: successive halving (unset budgets: the validated ones).
 
-    min_episodes: int | None
-    max_episodes: int | None
-    eta: float | None
-    n_seeds: int | None
+    Attributes:
+        min_episodes, max_episodes, eta: the schedule (docs/halving.md).
+        n_seeds: runs per mask.
+        last: a rung scores the mean of its last ``last`` episodes.
+        plan: each rung's (episodes, masks).
+    """
+
+    min_episodes: int
+    max_episodes: int
+    eta: float
+    n_seeds: int
     last: int
+    plan: tuple[tuple[int, int], ...]
 
     @classmethod
-    def from_params(cls, params: Mapping[str, Any]) -> HalvingSearch:
-        """From ``search``'s parameters.
+    def from_params(
+        cls, params: Mapping[str, Any], choice: ScorerChoice, problem: Any = None
+    ) -> HalvingSearch:
+        """From ``search``'s parameters, every check made.
+
+        ``problem``: the problem where choosing the scorer built it.
 
         Raises:
-            SettingsError: no learner, or an executor that cannot train.
+            TscobsError: one clear line, and nothing written.
         """
-        return cls(
-            **cls._common(params, "train", ray=True),
-            min_episodes=params["min_episodes"],
-            max_episodes=params["max_episodes"],
-            eta=params["eta"],
-            n_seeds=params["n_seeds"],
-            last=int(params["last"]),
-        )
+        fields = _learner_fields(params, choice, problem, ray=True)
+        from tscobs.train import halving
 
-    def for_kind(self, defaults: Mapping[str, Any]) -> HalvingSearch:
-        """Every unset budget filled from ``defaults`` (the kind's validated one)."""
-        return replace(
-            self,
-            min_episodes=self.min_episodes or int(defaults.get("min", 25)),
-            max_episodes=self.max_episodes or int(defaults.get("max", 200)),
-            eta=self.eta or float(defaults.get("eta", 2.0)),
-            n_seeds=self.n_seeds or int(defaults.get("seeds", 1)),
+        problem, kind = fields["problem"], fields["kind"]
+        defaults = TRAIN_DEFAULTS.get((kind, fields["algo"]), {})
+        budget = (
+            params["min_episodes"] or int(defaults.get("min", 25)),
+            params["max_episodes"] or int(defaults.get("max", 200)),
+            params["eta"] or float(defaults.get("eta", 2.0)),
+        )
+        masks = tuple(problem.space.mask(m) for m in params["masks"] or ())
+        plan = halving.schedule(len(masks) or 2 ** len(problem.space), *budget)
+        fields = _with_outputs(
+            fields, params["run_dir"], f"results/halving/{problem.name}"
+        )
+        return cls(
+            **fields,
+            masks=masks,
+            metric=_metric(params["metric"], kind),
+            min_episodes=budget[0],
+            max_episodes=budget[1],
+            eta=budget[2],
+            n_seeds=params["n_seeds"] or int(defaults.get("seeds", 1)),
+            last=int(params["last"]),
+            plan=tuple(plan),
         )
 
     @property
     def budget(self) -> tuple[int, int, float]:
-        """(minimum episodes, maximum episodes, eta), once :meth:`for_kind` ran."""
-        assert self.min_episodes and self.max_episodes and self.eta
+        """(minimum episodes, maximum episodes, eta)."""
         return self.min_episodes, self.max_episodes, self.eta
 
     @property
     def seeds(self) -> list[int]:
         """The seeds of every mask: --seed, --seed + 1, ..."""
-        return list(range(self.seed, self.seed + (self.n_seeds or 1)))
+        return list(range(self.seed, self.seed + self.n_seeds))
 
 
 @dataclass(frozen=True)
 class OneshotSearch(LearnerSearch):
-    """``--scorer oneshot``: one mask-conditioned training scores every mask."""
+    """``--scorer oneshot``: one mask-conditioned training scores every mask.
 
-    shared_episodes: int | None
-    eval_episodes: int | None
+    Attributes:
+        shared_episodes: the shared training's episodes.
+        eval_episodes: greedy evaluation episodes per mask.
+        finalists: then successive halving of the best M (None: no halving).
+        full: the episodes of one full training run (the unit of cost).
+        finalist_seeds: the seeds of the finalists' halving.
+    """
+
+    shared_episodes: int
+    eval_episodes: int
     finalists: int | None
+    full: int
+    finalist_seeds: int
 
     @classmethod
-    def from_params(cls, params: Mapping[str, Any]) -> OneshotSearch:
-        """From ``search``'s parameters.
+    def from_params(
+        cls, params: Mapping[str, Any], choice: ScorerChoice, problem: Any = None
+    ) -> OneshotSearch:
+        """From ``search``'s parameters, every check made.
+
+        ``problem``: the problem where choosing the scorer built it.
 
         Raises:
-            SettingsError: no learner, or an executor that cannot train.
+            TscobsError: one clear line, and nothing written.
         """
+        from tscobs.validity.runs import trainable
+
+        fields = _learner_fields(params, choice, problem, ray=False)
+        problem, kind = fields["problem"], fields["kind"]
+        defaults = ONESHOT_DEFAULTS.get((kind, fields["algo"]), {})
+        metric = _metric(params["metric"], kind)
+        if metric != "return" and kind != "traffic":
+            raise SettingsError(
+                f"--metric {metric} is for traffic problems; use return"
+            )
+        given = [problem.space.mask(m) for m in params["masks"] or ()]
+        masks = tuple(given or trainable(problem))
+        fields = _with_outputs(
+            fields,
+            params["run_dir"],
+            f"results/oneshot/{problem.name}-{fields['algo']}",
+        )
+        full = TRAIN_DEFAULTS.get((kind, fields["algo"]), {})
+        finalists = params["finalists"]
         return cls(
-            **cls._common(params, "oneshot", ray=False),
-            shared_episodes=params["shared_episodes"],
-            eval_episodes=params["eval_episodes"],
-            finalists=params["finalists"],
+            **fields,
+            masks=masks,
+            metric=metric,
+            shared_episodes=params["shared_episodes"]
+            or int(defaults.get("episodes", 200)),
+            eval_episodes=params["eval_episodes"] or int(defaults.get("eval", 5)),
+            finalists=choice.default_finalists if finalists is None else finalists,
+            full=int(full.get("max", 200)),
+            finalist_seeds=int(full.get("seeds", 1)),
         )
 
-    def for_kind(self, defaults: Mapping[str, Any]) -> OneshotSearch:
-        """The shared training's and evaluation's episodes filled from ``defaults``."""
-        return replace(
-            self,
-            shared_episodes=self.shared_episodes or int(defaults.get("episodes", 200)),
-            eval_episodes=self.eval_episodes or int(defaults.get("eval", 5)),
-        )
+    @property
+    def halves(self) -> bool:
+        """Whether a halving of the finalists chooses among the best scored."""
+        return bool(self.finalists and self.finalists > 1)

@@ -132,7 +132,7 @@ def robust_settings(params: Mapping[str, Any], scorer: str) -> RobustSettings | 
 
 
 class _Named(Protocol):
-    """A search's problem as the command line gave it."""
+    """A search's problem as the command line gave it (a ``ProblemArgs``)."""
 
     @property
     def problem_name(self) -> str: ...
@@ -144,12 +144,12 @@ class _Named(Protocol):
     def controlled(self) -> str | None: ...
 
 
-class _Runs(_Named, Protocol):
+class _Runs(Protocol):
     """A learner-aware search (or the prior's confirmation) as these functions read it.
 
     :class:`~tscobs.cli.learner.LearnerSearch` and
-    :class:`~tscobs.cli.prior.PriorSearch` are; a protocol, so that neither module
-    is imported here (they import this one).
+    :class:`~tscobs.cli.prior_settings.PriorSearch` are; a protocol, so that neither
+    module is imported here (they import this one).
     """
 
     @property

@@ -6,11 +6,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
-import click
-
-from tscobs.cli.common import setup_problem
-
 __all__ = [
+    "DEFAULT_FINALISTS",
     "TAIL_OPTIONS",
     "ScorerChoice",
     "kind_of",
@@ -27,6 +24,10 @@ TAIL_OPTIONS = (
 )
 """Options of the random-policy tail only (naming one implies --scorer tail)."""
 
+DEFAULT_FINALISTS = 3
+"""The finalists of the default one-training scorer (the setting docs/validity.md
+validates: oneshot with DQN and 3 finalists on traffic)."""
+
 
 def kind_of(problem: Any) -> str:
     """The kind of problem the validity studies group by: traffic, gridworld, ..."""
@@ -35,81 +36,80 @@ def kind_of(problem: Any) -> str:
     return problem_kind(problem)
 
 
-def resolve_scorer(ctx: Any, run: dict[str, Any]) -> None:
-    """Fill in ``--scorer`` (and its learner) where the user named none.
+def resolve_scorer(
+    named: str | None, problem: Any, given: Mapping[str, str], algo: str | None
+) -> ScorerChoice:
+    """The scorer ``search`` runs: the one named with ``--scorer``, else the default.
 
     The default is the scorer docs/validity.md trusts most for the problem's kind
-    (:func:`tscobs.validity.trust.default_scorer`); ``chosen_by`` says which rule
-    chose it, for the output.
+    (:func:`tscobs.validity.trust.default_scorer`), or the random-policy tail where
+    one of its own options was given; ``chosen_by`` says which rule chose it, for
+    the output.
+
+    Args:
+        named: ``--scorer`` (None: not given).
+        problem: the problem, built only where no scorer is named (None with a
+            --config file and no PROBLEM: the paper's method).
+        given: the options typed on the command line, name -> flag, in the order
+            of the command's options.
+        algo: ``--algo`` (None: not given; the default scorer brings its own).
     """
-    params = ctx.params
-    if params["scorer"] is not None:
-        params["chosen_by"] = "named with --scorer"
-        return
-    if not params.get("problem_name"):  # a --config file: the paper's method
-        params["scorer"], params["chosen_by"] = "tail", "the default with --config"
-        return
+    if named is not None:
+        return ScorerChoice(named, None if named == "tail" else algo)
+    if problem is None:
+        return ScorerChoice("tail", None, "the default with --config")
     from tscobs.validity.trust import DEFAULT_SCORER, default_scorer
 
-    problem, _, _ = setup_problem(
-        params["problem_name"],
-        params["options"],
-        None,
-        None,
-        params["variant"],
-        run.get("controlled"),
-    )
     kind = kind_of(problem)
-    scorer, algo = default_scorer(kind)
-    params["scorer"] = scorer
+    scorer, default_algo = default_scorer(kind)
     studied = kind in DEFAULT_SCORER
-    params["chosen_by"] = (
+    tail_flags = [flag for name, flag in given.items() if name in TAIL_OPTIONS]
+    if tail_flags and scorer != "tail":  # the paper's options name the paper's method
+        return ScorerChoice(
+            "tail",
+            None,
+            "the random-policy tail, whose options "
+            f"({', '.join(tail_flags)}) were given"
+            + (
+                f"; docs/validity.md trusts --scorer {scorer} most on {kind} problems"
+                if studied
+                else ""
+            ),
+        )
+    chosen_by = (
         f"the default on {kind} problems, the scorer docs/validity.md trusts most "
         "there (another: --scorer)"
         if studied
         else "the default where no study judged the problem: successive halving, "
         "which chose well on every kind of problem studied (another: --scorer)"
     )
-    given = [
-        p.opts[0]
-        for p in ctx.command.params
-        if p.name in TAIL_OPTIONS
-        and ctx.get_parameter_source(p.name) == click.core.ParameterSource.COMMANDLINE
-    ]
-    if given and scorer != "tail":  # the paper's options name the paper's method
-        params["scorer"] = "tail"
-        params["chosen_by"] = "the random-policy tail, whose options " + (
-            f"({', '.join(given)}) were given"
-            + (
-                f"; docs/validity.md trusts --scorer {scorer} most on {kind} problems"
-                if studied
-                else ""
-            )
-        )
-        return
-    if scorer != "tail" and params["algo"] is None:
-        params["algo"] = algo
-    if scorer == "oneshot" and params["finalists"] is None:
-        params["finalists"] = 3  # the validated setting: + halving of 3 finalists
+    if scorer == "tail":
+        return ScorerChoice("tail", None, chosen_by)
+    return ScorerChoice(
+        scorer,
+        algo or default_algo,
+        chosen_by,
+        # The validated setting: + halving of 3 finalists.
+        DEFAULT_FINALISTS if scorer == "oneshot" else None,
+    )
 
 
 @dataclass(frozen=True)
 class ScorerChoice:
-    """Which scorer a search runs, with which learner, and why."""
+    """Which scorer a search runs, with which learner, and why.
+
+    Attributes:
+        scorer: tail, train, oneshot or prior.
+        algo: the learner (None for the tail).
+        chosen_by: the rule that chose the scorer, for the output.
+        default_finalists: the finalists the scorer comes with where it was chosen
+            by default (--finalists, if given, wins).
+    """
 
     scorer: str
     algo: str | None
     chosen_by: str = "named with --scorer"
-
-    @classmethod
-    def from_params(cls, params: Mapping[str, Any]) -> ScorerChoice:
-        """From ``search``'s parameters, once :func:`resolve_scorer` filled them."""
-        scorer = params["scorer"]
-        return cls(
-            scorer,
-            None if scorer == "tail" else params.get("algo"),
-            params.get("chosen_by", "named with --scorer"),
-        )
+    default_finalists: int | None = None
 
     def as_scorer(self, scorer: str) -> ScorerChoice:
         """The same choice, looked up in the trust table under another key."""

@@ -15,23 +15,16 @@ from tscobs.cli.common import (
     STRATEGIES,
     alpha_option,
     budget_options,
-    check_distinct,
-    check_output,
     config_option,
     costs_option,
-    load_sensor_costs,
     not_nan,
     plan_runtime,
     progress_reporter,
-    refuse_to_overwrite,
     runtime,
-    setup_problem,
     test_option,
     write_tails,
 )
 from tscobs.cli.format import (
-    RolloutPlan,
-    budget_header,
     choice_json,
     fmt_number,
     mark_significant,
@@ -44,21 +37,21 @@ from tscobs.cli.format import (
     step_lines,
     text_table,
 )
-from tscobs.cli.halving import (
-    ONLY_FOR,
-    TAIL_ONLY,
-    TRAIN_ONLY,
-    oneshot_search,
-    train_options,
-    train_search,
-)
+from tscobs.cli.halving import train_options, train_search
 from tscobs.cli.learner import HalvingSearch, OneshotSearch
-from tscobs.cli.scorers import ScorerChoice, resolve_scorer, scorer_json, scorer_line
-from tscobs.errors import SettingsError, UnknownNameError
+from tscobs.cli.oneshot import oneshot_search
+from tscobs.cli.prior import PriorSearch, prior_search
+from tscobs.cli.scorers import scorer_json, scorer_line
+from tscobs.cli.search_settings import (
+    LiteratureCommand,
+    SearchCommand,
+    TailSearch,
+    given_flags,
+)
 from tscobs.outputs import Outputs
 
 if TYPE_CHECKING:
-    from tscobs.engine.search import Step
+    from tscobs.engine.search import SearchResult, Step
     from tscobs.features import Mask
 
 
@@ -145,31 +138,7 @@ if TYPE_CHECKING:
     "not worse (--scorer prior: a share of the best, default 0.05).",
 )
 @train_options
-def search_command(
-    problem_name: str,
-    starts: tuple[str, ...],
-    alpha: float,
-    strategy: str,
-    n_policies: int | None,
-    n_rollouts: int | None,
-    seed: int,
-    tail: float,
-    test: str,
-    correction: str,
-    design: str,
-    look_every: int,
-    options: tuple[str, ...],
-    batch_size: int,
-    as_json: bool,
-    quiet: bool,
-    variant: str | None,
-    csv_path: str | None,
-    paths_csv: str | None,
-    objective: str,
-    costs_path: str | None,
-    margin: float,
-    **run: Any,
-) -> None:
+def search_command(**params: Any) -> None:
     """Choose a mask with the scorer docs/validity.md trusts most for the problem.
 
     With no --scorer: one shared training (oneshot, DQN, 3 finalists) on traffic,
@@ -182,107 +151,88 @@ def search_command(
     ; tscobs search ingolstadt7 --objective cheapest ; tscobs search gridworld
     --scorer train --algo dqn
     """
-    for key in (*TRAIN_ONLY, "scorer"):
-        run.pop(key)
-    ctx = click.get_current_context()
-    typed = ctx.get_parameter_source("margin") == click.core.ParameterSource.COMMANDLINE
-    if typed and objective not in ("cheapest", "robust"):
-        raise SettingsError(
-            "--margin is the slack of --objective cheapest: add --objective cheapest, "
-            "or leave --margin out"
-        )
-    resolve_scorer(ctx, run)
-    scorer = ctx.params["scorer"]
-    if objective == "robust" and scorer not in ONLY_FOR:
-        raise SettingsError(
-            "--objective robust scores trained agents under sensor failures: use "
-            f"--scorer oneshot, train or prior --confirm K, not --scorer {scorer}"
-        )
-    learner = scorer in ONLY_FOR
-    others = [n for s, names in ONLY_FOR.items() if s != scorer for n in names]
-    for name in (*TAIL_ONLY, *others) if learner else TRAIN_ONLY:
-        if ctx.get_parameter_source(name) == click.core.ParameterSource.COMMANDLINE:
-            param = next(p for p in ctx.command.params if p.name == name)
-            needs = next(
-                (s for s, names in ONLY_FOR.items() if name in names),
-                "train, oneshot or prior",
-            )
-            raise SettingsError(
-                f"{param.opts[0]} "
-                + (f"does not apply to --scorer {scorer}" if learner else "needs")
-                + ("" if learner else f" --scorer {needs}")
-            )
-    if scorer == "train":
-        return train_search(HalvingSearch.from_params(ctx.params))
-    if scorer == "oneshot":
-        return oneshot_search(OneshotSearch.from_params(ctx.params))
-    if scorer == "prior":
-        from tscobs.cli.prior import PriorSearch, given_on_command_line, prior_search
+    given = given_flags(click.get_current_context())
+    run_search(SearchCommand.from_params(params, given))
 
-        given = given_on_command_line(ctx)
-        return prior_search(PriorSearch.from_params(ctx.params, given))
-    from tscobs.engine.evaluation import check_budget
+
+def run_search(command: SearchCommand) -> None:
+    """Run the scorer the command chose, with its settings."""
+    settings = command.settings
+    if isinstance(settings, HalvingSearch):
+        train_search(settings)
+    elif isinstance(settings, OneshotSearch):
+        oneshot_search(settings)
+    elif isinstance(settings, PriorSearch):
+        prior_search(settings)
+    else:
+        tail_search(settings)
+
+
+def tail_search(settings: TailSearch) -> None:
+    """The paper's Hill Climbing: climb, write the CSVs, choose, print."""
+    result = _climb(settings)
+    with Outputs() as out:
+        if settings.csv:
+            result.summary_frame().to_csv(out.temp(settings.csv), index=False)
+        if settings.paths_csv:
+            result.path_frame().to_csv(out.temp(settings.paths_csv), index=False)
+    choice = None
+    if settings.objective == "cheapest":
+        from tscobs.studies.costs import cheapest_adequate
+
+        assert settings.sensor_costs is not None
+        choice = cheapest_adequate(
+            result.evaluations,
+            settings.sensor_costs,
+            test=settings.climb.test,
+            alpha=settings.climb.alpha,
+            margin=settings.margin,
+            best=result.best,
+        )
+    problem = settings.plan.problem
+    if settings.as_json:
+        report = search_json(problem, result)
+        report["scorer_choice"] = scorer_json(settings.choice, problem)
+        if choice is not None:
+            report["objective"] = choice_json(choice, result)
+        print_json(report)
+        return
+    click.echo(scorer_line(settings.choice, problem))
+    if len(result.climbs) == 1:
+        print_best(result)
+    else:
+        click.echo(settings.header())
+        print_multistart(result)
+    from tscobs.validity import measured
+
+    note = measured(problem.name)
+    if note is not None:
+        click.echo(note)
+    if choice is not None:
+        print_choice(choice, result)
+
+
+def _climb(settings: TailSearch) -> SearchResult:
+    """Run the climbs, a one-start climb's steps printed as they are taken."""
     from tscobs.engine.search import hill_climb
 
-    problem, n_policies, n_rollouts = setup_problem(
-        problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
-    )
-    sensor_costs = None
-    if objective == "cheapest" or costs_path:
-        sensor_costs = load_sensor_costs(costs_path)
-        sensor_costs.check(problem.space)
-    start: Any
-    if any(s.strip().lower() == "every" for s in starts):
-        if len(starts) > 1:
-            raise SettingsError("--start every cannot be combined with other starts")
-        start = "every"
-    else:
-        start = [problem.space.mask(s) for s in starts]
-    check_output(csv_path)
-    check_output(paths_csv)
-    check_distinct(run, problem.name, csv=csv_path, paths_csv=paths_csv)
-    refuse_to_overwrite(
-        {"--csv": csv_path, "--paths-csv": paths_csv}, {"--costs": costs_path}
-    )
-    check_budget(n_policies, n_rollouts, tail, seed, test)
-    from tscobs.engine.search import check_design
-    from tscobs.stats.sequential import SequentialDesign
-
-    if objective == "cheapest" and design == "sequential":
-        # "Not significantly worse" needs every mask at the full budget: a mask that
-        # a race dropped early has too few policies to show that it is worse.
-        ctx = click.get_current_context()
-        if ctx.get_parameter_source("design") == click.core.ParameterSource.COMMANDLINE:
-            raise SettingsError(
-                "--objective cheapest judges every mask at the full budget: use "
-                "--design fixed with it"
-            )
-        design = "fixed"
-    race = SequentialDesign(batch=look_every)
-    check_design(design, race, test, strategy, n_policies, tail)
-    header = (
-        budget_header(problem, n_policies, n_rollouts, seed, tail)
-        + f"; {test} test, {correction} correction, alpha {alpha:g}, "
-        f"strategy {strategy}, "
-        + (
-            f"sequential design (looks every {look_every})"
-            if design == "sequential"
-            else "fixed design"
-        )
-    )
+    plan, climb = settings.plan, settings.climb
+    start: Any = "every" if climb.starts is None else list(climb.starts)
     single = start != "every" and len(start) == 1
-    live = not as_json and single
+    live = not settings.as_json and single
     if live:
-        click.echo(header)
-    width = mask_width(problem.space)
+        click.echo(settings.header())
+    width = mask_width(plan.problem.space)
+    result_starts = plan.problem.space.masks() if start == "every" else start
+    run = settings.backend.run_options()
     with (
-        runtime(run, problem.name) as (runner, db),
-        progress_reporter(0, quiet) as progress,
+        runtime(run, plan.problem.name) as (runner, db),
+        progress_reporter(0, settings.quiet) as progress,
     ):
         bar = progress.bar  # type: ignore[attr-defined]
 
         def on_plan(climb: int, step: int, n_masks: int) -> None:
-            bar.total += n_masks * n_policies * n_rollouts
+            bar.total += n_masks * plan.n_policies * plan.n_rollouts
             bar.refresh()
 
         def on_evaluate(climb: int, step: int, mask: Mask) -> None:
@@ -295,69 +245,28 @@ def search_command(
                 for line in step_lines(index, step, nxt, width):
                     bar.write(line, file=sys.stdout)
 
-        result_starts = problem.space.masks() if start == "every" else start
-        result = hill_climb(
-            problem,
+        return hill_climb(
+            plan.problem,
             start,
-            n_policies=n_policies,
-            n_rollouts=n_rollouts,
-            seed=seed,
-            tail=tail,
-            alpha=alpha,
-            test=test,
-            correction=correction,
-            strategy=strategy,  # type: ignore[arg-type]
-            design=design,
-            sequential=race,
-            batch_size=batch_size,
+            n_policies=plan.n_policies,
+            n_rollouts=plan.n_rollouts,
+            seed=plan.seed,
+            tail=plan.tail,
+            alpha=climb.alpha,
+            test=climb.test,
+            correction=climb.correction,
+            strategy=climb.strategy,  # type: ignore[arg-type]
+            design=climb.design,
+            sequential=climb.race,
+            batch_size=plan.batch_size,
             progress=progress,
             executor=runner,
             store=db,
-            cut=run.get("cut"),
+            cut=settings.cut,
             on_evaluate=on_evaluate,
             on_step=on_step,
             on_plan=on_plan,
         )
-    with Outputs() as out:
-        if csv_path:
-            result.summary_frame().to_csv(out.temp(csv_path), index=False)
-        if paths_csv:
-            result.path_frame().to_csv(out.temp(paths_csv), index=False)
-    choice = None
-    if objective == "cheapest":
-        from tscobs.studies.costs import cheapest_adequate
-
-        assert sensor_costs is not None
-        choice = cheapest_adequate(
-            result.evaluations,
-            sensor_costs,
-            test=test,
-            alpha=alpha,
-            margin=margin,
-            best=result.best,
-        )
-    if as_json:
-        report = search_json(problem, result)
-        report["scorer_choice"] = scorer_json(
-            ScorerChoice.from_params(ctx.params), problem
-        )
-        if choice is not None:
-            report["objective"] = choice_json(choice, result)
-        print_json(report)
-        return
-    click.echo(scorer_line(ScorerChoice.from_params(ctx.params), problem))
-    if len(result.climbs) == 1:
-        print_best(result)
-    else:
-        click.echo(header)
-        print_multistart(result)
-    from tscobs.validity import measured
-
-    note = measured(problem.name)
-    if note is not None:
-        click.echo(note)
-    if choice is not None:
-        print_choice(choice, result)
 
 
 LITERATURE_COLUMNS = [
@@ -392,83 +301,36 @@ LITERATURE_COLUMNS = [
     type=click.Path(dir_okay=False),
     help="Write the ranking as CSV.",
 )
-def literature_command(
-    map_name: str,
-    n_policies: int | None,
-    n_rollouts: int | None,
-    seed: int,
-    tail: float,
-    test: str,
-    alpha: float,
-    options: tuple[str, ...],
-    batch_size: int,
-    as_json: bool,
-    quiet: bool,
-    variant: str | None,
-    costs_path: str | None,
-    plot_path: str | None,
-    csv_path: str | None,
-    **run: Any,
-) -> None:
+def literature_command(**params: Any) -> None:
     """Rank the literature's observation spaces (Table 1 (A)-(K), RESCO, the paper's).
 
     Every space is evaluated under the same random policies and seeds; the p-value of
     each row is that of "the best space's tail is greater than this one's".
     Example: tscobs literature ingolstadt7 --policies 100 -o end_time=58200
     """
-    from tscobs.engine.evaluation import check_budget
-    from tscobs.envs.tsc.network import maps
-    from tscobs.problems.traffic import TrafficProblem
-    from tscobs.studies.literature import CATALOGUE, GROUPS
+    literature(LiteratureCommand.from_params(params))
 
-    if map_name not in maps():
-        raise UnknownNameError(
-            f"tscobs literature needs a traffic map, not {map_name!r}; valid: "
-            + ", ".join(maps())
-        )
-    if any(o.partition("=")[0].strip() == "groups" for o in options):
-        raise SettingsError(
-            "tscobs literature sets the groups itself (" + "+".join(GROUPS) + ")"
-        )
-    problem, n_policies, n_rollouts = setup_problem(
-        map_name,
-        (*options, "groups=" + "+".join(GROUPS)),
-        n_policies,
-        n_rollouts,
-        variant,
-        run.pop("controlled"),
-    )
-    assert isinstance(problem, TrafficProblem)
-    sensor_costs = load_sensor_costs(costs_path)
-    sensor_costs.check(problem.space)
-    if plot_path:
-        from tscobs.plots import check_plot_path
 
-        check_plot_path(plot_path)
-    check_output(csv_path)
-    check_distinct(
-        run, problem.name, {"--costs": costs_path}, csv=csv_path, plot=plot_path
-    )
-    n_masks = len({problem.space.mask(e.spec) for e in CATALOGUE})
-    check_budget(n_policies, n_rollouts, tail, seed, test)
-    plan = RolloutPlan(problem, n_policies, n_rollouts, seed, tail, batch_size)
-    ranking = _rank_literature(plan, (test, sensor_costs, n_masks), run, quiet)
+def literature(command: LiteratureCommand) -> None:
+    """Rank the catalogue, write the figure and the CSV, print the table or JSON."""
+    plan, alpha = command.plan, command.alpha
+    ranking = _rank_literature(command)
     p_values = [r.p_value for r in ranking.rows]
     frame = mark_significant(ranking.to_frame(), p_values, alpha)
     write_tails(
         [ranking.evaluations[r.mask] for r in ranking.rows],
         frame,
-        plot_path,
-        csv_path,
-        f"{problem.name}: the literature's observation spaces "
-        f"({tail:.0%} of {n_policies} policies, seed {seed})",
+        command.plot,
+        command.csv,
+        f"{plan.problem.name}: the literature's observation spaces "
+        f"({plan.tail:.0%} of {plan.n_policies} policies, seed {plan.seed})",
     )
-    if as_json:
+    if command.as_json:
         print_json(
             {
                 "command": "literature",
-                "problem": problem.name,
-                "test": test,
+                "problem": plan.problem.name,
+                "test": command.test,
                 "alpha": alpha,
                 **plan.as_json(),
                 "rows": frame.astype(object)
@@ -479,24 +341,23 @@ def literature_command(
         return
     click.echo(
         plan.header()
-        + f"; {test} test, H1: the best has the greater tail (* p < {alpha:g})"
+        + f"; {command.test} test, H1: the best has the greater tail (* p < {alpha:g})"
     )
     click.echo(_literature_table(ranking, alpha))
-    if plot_path:
-        click.echo(f"figure written to {plot_path}")
+    if command.plot:
+        click.echo(f"figure written to {command.plot}")
 
 
-def _rank_literature(
-    plan: RolloutPlan,
-    how: tuple[str, Any, int],
-    run: dict[str, Any],
-    quiet: bool,
-) -> Any:
-    """The catalogue ranked (``how``: test, sensor costs, distinct masks)."""
+def _rank_literature(command: LiteratureCommand) -> Any:
+    """The catalogue ranked under the command's budget, test and sensor costs."""
     from tscobs.studies.literature import CATALOGUE, rank
 
-    test, sensor_costs, n_masks = how
-    with plan_runtime(plan, n_masks, run, quiet) as (runner, db, progress):
+    plan, run = command.plan, command.backend.run_options()
+    with plan_runtime(plan, command.n_masks, run, command.quiet) as (
+        runner,
+        db,
+        progress,
+    ):
         return rank(
             plan.problem,
             CATALOGUE,
@@ -504,13 +365,13 @@ def _rank_literature(
             plan.n_rollouts,
             plan.seed,
             plan.tail,
-            test=test,
-            costs=sensor_costs,
+            test=command.test,
+            costs=command.sensor_costs,
             batch_size=plan.batch_size,
             progress=progress,
             executor=runner,
             store=db,
-            cut=run.get("cut"),
+            cut=command.cut,
         )
 
 
