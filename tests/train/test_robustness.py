@@ -240,3 +240,24 @@ def test_objective_robust_is_for_the_scorers_that_train(capsys, scorer, message)
         capsys, "search", "gridworld", "--scorer", "tail", "--failure-rate", "1"
     )
     assert code == 2 and "--failure-rate needs --scorer train, oneshot or prior" in err
+
+
+def test_the_old_keyword_form_warns_and_gives_the_same_rows(runs):
+    # evaluate_robustness(records, rates, minutes=..., ...) works for one release.
+    from tscobs.train.robustness import (
+        FailureModel,
+        RobustnessStudy,
+        evaluate_robustness,
+        read_run,
+    )
+
+    records = [read_run(runs[1])]
+    study = RobustnessStudy((0.0, 6.0), FailureModel(minutes=3.0), episodes=1, seed=1)
+    new = evaluate_robustness(records, study)
+    with pytest.warns(DeprecationWarning, match=r"RobustnessStudy\(rates") as record:
+        old = evaluate_robustness(records, [0, 6], minutes=3, episodes=1, seed=1)
+    assert record[0].filename == __file__  # the caller's line
+    assert json.dumps([r.to_dict() for r in old]) == json.dumps(
+        [r.to_dict() for r in new]
+    )  # (NaN bounds: one seed and one episode give no interval)
+    assert [r.failure_rate for r in new] == [0.0, 6.0]

@@ -7,7 +7,10 @@ output before any episode, runs it, and prints or writes the table. ``search
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -15,7 +18,11 @@ from tscobs.cli.common import check_output, refuse_to_overwrite
 from tscobs.cli.format import fmt_number, print_json, text_table
 from tscobs.errors import SettingsError
 
-__all__ = ["robustness_command"]
+if TYPE_CHECKING:
+    from tscobs.features import Mask
+    from tscobs.train.robustness import FailureModel, RobustnessStudy, RunRecord
+
+__all__ = ["RobustnessCommand", "robustness", "robustness_command"]
 
 
 @click.command("robustness")
@@ -87,20 +94,7 @@ __all__ = ["robustness_command"]
     metavar="PATH",
     help="Draw waiting time against failure rate (.png, .pdf, .svg).",
 )
-def robustness_command(
-    run_dirs: tuple[str, ...],
-    rates: tuple[float, ...],
-    failure_minutes: float,
-    failure_mode: str,
-    failure_noise: float,
-    failure_groups: str,
-    episodes: int,
-    seed: int,
-    masks: tuple[str, ...],
-    as_json: bool,
-    csv_path: str | None,
-    plot_path: str | None,
-) -> None:
+def robustness_command(**params: Any) -> None:
     """Evaluate trained agents (run folders) under sensor failures.
 
     RUN_DIR is the --run-dir of `tscobs train` or of a one-training search (`search
@@ -110,71 +104,133 @@ def robustness_command(
     is masked out while it is down. The table gives the mean waiting time per
     vehicle and its 95 % interval (over training seeds, else episodes).
     """
-    from tscobs.train.robustness import (
-        check_runs,
-        evaluate_robustness,
-        failure_options,
-        input_files,
-        read_run,
-        rows_to_dicts,
-    )
+    robustness(RobustnessCommand.from_params(params))
 
-    if len(set(rates)) != len(rates):
-        raise SettingsError(f"a --failure-rate is given twice in {list(rates)}")
-    for rate in rates:  # bad failure options: one line, before anything
-        failure_options(
-            rate, failure_minutes, failure_mode, failure_noise, failure_groups
+
+@dataclass(frozen=True)
+class RobustnessCommand:
+    """What ``tscobs robustness`` was asked to do, built and checked once.
+
+    Every refusal of the command line is raised while it is built (:meth:`from_params`),
+    before an episode runs or a file is written.
+
+    Attributes:
+        records: the runs (:func:`tscobs.train.robustness.read_run`).
+        masks: per run folder, the masks to evaluate.
+        study: the failure rates, the failure model and the evaluation episodes.
+        csv: where the table goes as CSV, if anywhere.
+        plot: where its figure goes, if anywhere.
+        as_json: print JSON instead of the table.
+    """
+
+    records: tuple[RunRecord, ...]
+    masks: Mapping[Path, Sequence[Mask]]
+    study: RobustnessStudy
+    csv: str | None
+    plot: str | None
+    as_json: bool
+
+    @classmethod
+    def from_params(cls, params: Mapping[str, Any]) -> RobustnessCommand:
+        """From the command's parameters, every check made (one line, exit code 2)."""
+        from tscobs.train.robustness import (
+            FailureModel,
+            RobustnessStudy,
+            check_runs,
+            read_run,
         )
-    if len(set(run_dirs)) != len(run_dirs):
-        raise SettingsError("a RUN_DIR is given twice")
-    records = [read_run(d) for d in run_dirs]
-    chosen = check_runs(records, masks)
+
+        rates: tuple[float, ...] = params["rates"]
+        if len(set(rates)) != len(rates):
+            raise SettingsError(f"a --failure-rate is given twice in {list(rates)}")
+        failures = FailureModel(
+            params["failure_minutes"],
+            params["failure_mode"],
+            params["failure_noise"],
+            params["failure_groups"],
+        )
+        for rate in rates:  # bad failure options: one line, before anything
+            failures.options(rate)
+        run_dirs: tuple[str, ...] = params["run_dirs"]
+        if len(set(run_dirs)) != len(run_dirs):
+            raise SettingsError("a RUN_DIR is given twice")
+        records = tuple(read_run(d) for d in run_dirs)
+        command = cls(
+            records,
+            check_runs(records, params["masks"]),
+            RobustnessStudy(
+                sorted(rates), failures, params["episodes"], params["seed"]
+            ),
+            params["csv_path"],
+            params["plot_path"],
+            bool(params["as_json"]),
+        )
+        _check_outputs(command, run_dirs)
+        return command
+
+
+def _check_outputs(command: RobustnessCommand, run_dirs: Sequence[str]) -> None:
+    """Refuse outputs that cannot be written or that would overwrite an input."""
+    from tscobs.train.robustness import input_files
+
+    csv_path, plot_path = command.csv, command.plot
     check_output(csv_path)
     if plot_path is not None:
         from tscobs.plots import check_plot_path
 
         check_plot_path(plot_path)
-    files = input_files(records)
+    files = input_files(command.records)
     refuse_to_overwrite(
         {"--csv": csv_path, "--plot": plot_path},
         {f"the network or demand file {i + 1}": f for i, f in enumerate(files)},
         {f"run directory {i + 1}": d for i, d in enumerate(run_dirs)},
     )
-    rows = evaluate_robustness(
-        records,
-        sorted(rates),
-        minutes=failure_minutes,
-        mode=failure_mode,
-        noise=failure_noise,
-        groups=failure_groups,
-        episodes=episodes,
-        seed=seed,
-        masks=chosen,
-    )
-    model = {
-        "failure_minutes": failure_minutes,
-        "failure_mode": failure_mode,
-        "failure_noise": failure_noise,
-        "failure_groups": failure_groups or "all",
-    }
+
+
+def robustness(command: RobustnessCommand) -> None:
+    """Evaluate, write the CSV and figure, and print the table or JSON."""
+    from tscobs.train.robustness import evaluate_robustness, rows_to_dicts
+
+    rows = evaluate_robustness(command.records, command.study, command.masks)
+    model = _model(command.study.failures)
     table = [{**r, **model} for r in rows_to_dicts(rows)]
-    _write(table, csv_path, plot_path)
-    if as_json:
+    _write(table, command.csv, command.plot)
+    if command.as_json:
+        study = command.study
         print_json(
             {
                 "metric": "waiting_time",
                 **model,
-                "episodes": episodes,
-                "seed": seed,
+                "episodes": study.episodes,
+                "seed": study.seed,
                 "rows": table,
             }
         )
         return
+    _print_table(table, command.study)
+    for path in (command.csv, command.plot):
+        if path:
+            click.echo(f"written: {path}")
+
+
+def _model(failures: FailureModel) -> dict[str, Any]:
+    """The failure model as each row and the JSON record it."""
+    return {
+        "failure_minutes": failures.minutes,
+        "failure_mode": failures.mode,
+        "failure_noise": failures.noise,
+        "failure_groups": failures.groups or "all",
+    }
+
+
+def _print_table(table: list[dict[str, Any]], study: RobustnessStudy) -> None:
+    """The heading line and one row per (run, mask, fallback, rate)."""
+    failures = study.failures
     click.echo(
         f"waiting time per vehicle (s) under sensor failures (mean outage "
-        f"{failure_minutes:g} min, failed inputs show {failure_mode}, failing "
-        f"{failure_groups or 'every group with a sensor'}); {episodes} "
-        f"episodes per seed, evaluation seed {seed}"
+        f"{failures.minutes:g} min, failed inputs show {failures.mode}, failing "
+        f"{failures.groups or 'every group with a sensor'}); {study.episodes} "
+        f"episodes per seed, evaluation seed {study.seed}"
     )
     click.echo(
         text_table(
@@ -203,9 +259,6 @@ def robustness_command(
             ],
         )
     )
-    for path in (csv_path, plot_path):
-        if path:
-            click.echo(f"written: {path}")
 
 
 def _write(table: list[dict[str, Any]], csv_path: str | None, plot: str | None) -> None:

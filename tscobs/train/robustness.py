@@ -36,7 +36,9 @@ from tscobs.train.settings import Oneshot
 
 __all__ = [
     "METRIC",
+    "FailureModel",
     "RobustnessRow",
+    "RobustnessStudy",
     "RunRecord",
     "evaluate_robustness",
     "failure_scores",
@@ -380,34 +382,115 @@ def _learner(
     return learner, env
 
 
+@dataclass(frozen=True)
+class FailureModel:
+    """A sensor failure model but for its rate: what the evaluation holds fixed.
+
+    Attributes:
+        minutes: the mean outage.
+        mode: what a failed input shows (``zero``, ``hold``, ``noise``).
+        noise: the noise's standard deviation with ``noise``.
+        groups: the failing groups joined by ``+`` ("": every group with a sensor).
+    """
+
+    minutes: float = 30.0
+    mode: str = "zero"
+    noise: float = 0.0
+    groups: str = ""
+
+    def options(self, rate: float) -> dict[str, str]:
+        """The problem options at failure rate ``rate`` (:func:`failure_options`)."""
+        return failure_options(rate, self.minutes, self.mode, self.noise, self.groups)
+
+
+@dataclass(frozen=True)
+class RobustnessStudy:
+    """What :func:`evaluate_robustness` measures, checked when built.
+
+    Attributes:
+        rates: failure rates per hour (0: no failure model), in the rows' order.
+        failures: the rest of the failure model.
+        episodes: evaluation episodes per (seed, mask, rate).
+        seed: the seed of the evaluation episodes' env seeds (and so of the
+            failure schedules): :func:`~tscobs.train.oneshot.eval_seed` (seed, j).
+
+    Raises:
+        SettingsError: fewer than one episode, or no rate.
+        ProblemError: a failure model that cannot be (one line).
+    """
+
+    rates: Sequence[float]
+    failures: FailureModel = field(default_factory=FailureModel)
+    episodes: int = 5
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "rates", tuple(float(r) for r in self.rates))
+        if self.episodes < 1:
+            raise SettingsError(f"episodes must be at least 1, got {self.episodes}")
+        if not self.rates:
+            raise SettingsError("give at least one --failure-rate")
+        self.options()
+
+    def options(self) -> dict[float, dict[str, str]]:
+        """Each rate's problem options (a rate given twice is measured once)."""
+        return {rate: self.failures.options(rate) for rate in self.rates}
+
+
+_OLD_KEYWORDS = ("minutes", "mode", "noise", "groups", "episodes", "seed")
+"""The keywords :func:`evaluate_robustness` took before :class:`RobustnessStudy`."""
+
+
+def _study(
+    given: RobustnessStudy | Sequence[float], old: dict[str, Any]
+) -> RobustnessStudy:
+    """The study of a call, new form or old (rates and keywords, deprecated)."""
+    if isinstance(given, RobustnessStudy):
+        if old:
+            raise TypeError(
+                "evaluate_robustness() got an unexpected keyword argument "
+                f"{next(iter(old))!r}"
+            )
+        return given
+    from tscobs.legacy import old_form
+
+    old_form(
+        "evaluate_robustness(records, rates, minutes=..., ...)",
+        "evaluate_robustness(records, RobustnessStudy(rates, FailureModel(minutes, "
+        "mode, noise, groups), episodes, seed))",
+        stacklevel=4,
+    )
+    for name in old:
+        if name not in _OLD_KEYWORDS:
+            raise TypeError(
+                f"evaluate_robustness() got an unexpected keyword argument {name!r}"
+            )
+    keys = ("minutes", "mode", "noise", "groups")
+    failures = FailureModel(**{k: old[k] for k in keys if k in old})
+    return RobustnessStudy(
+        given, failures, int(old.get("episodes", 5)), int(old.get("seed", 0))
+    )
+
+
 def evaluate_robustness(
     records: Sequence[RunRecord],
-    rates: Sequence[float],
-    *,
-    minutes: float = 30.0,
-    mode: str = "zero",
-    noise: float = 0.0,
-    groups: str = "",
-    episodes: int = 5,
-    seed: int = 0,
+    study: RobustnessStudy | Sequence[float],
     masks: Mapping[Path, Sequence[Mask]] | None = None,
     progress: Any = None,
+    **old: Any,
 ) -> list[RobustnessRow]:
     """Every run's masks under every failure rate, greedy, on the same episodes.
 
     Args:
         records: the runs (:func:`read_run`).
-        rates: failure rates per hour (0: no failure model).
-        minutes: the mean outage.
-        mode: what a failed input shows (``zero``, ``hold``, ``noise``).
-        noise: the noise's standard deviation with ``noise``.
-        groups: the failing groups joined by ``+`` ("": every group with a sensor).
-        episodes: evaluation episodes per (seed, mask, rate).
-        seed: the seed of the evaluation episodes' env seeds (and so of the
-            failure schedules): :func:`~tscobs.train.oneshot.eval_seed` (seed, j).
+        study: the rates, the failure model and the evaluation episodes (or, in
+            the old form, the rates).
         masks: per run folder, the masks to evaluate (:func:`check_runs`; default
             the run's own).
         progress: called with 1 after each episode.
+        **old: the old form's ``minutes``, ``mode``, ``noise``, ``groups``,
+            ``episodes`` and ``seed``, which work for one more release, with a
+            DeprecationWarning.
 
     Returns:
         One row per (run, mask, fallback, rate), in that order.
@@ -416,59 +499,83 @@ def evaluate_robustness(
 
     from tscobs.train.oneshot import eval_seed
 
-    if episodes < 1:
-        raise SettingsError(f"episodes must be at least 1, got {episodes}")
-    if not rates:
-        raise SettingsError("give at least one --failure-rate")
-    options = {
-        float(r): failure_options(float(r), minutes, mode, noise, groups) for r in rates
-    }
+    chosen_study = _study(study, old)
+    options = chosen_study.options()
     chosen = dict(masks) if masks is not None else check_runs(records)
     for record in records:  # a failing group the problem lacks: before any episode
         _problem(record, options[max(options)])
-    seeds = [eval_seed(int(seed), j) for j in range(int(episodes))]
+    seeds = [eval_seed(chosen_study.seed, j) for j in range(chosen_study.episodes)]
     torch.set_num_threads(1)
     rows: list[RobustnessRow] = []
     for record in records:
         run_masks = list(chosen[record.folder])
-        modes = (False, True) if record.kind == "oneshot" else (False,)
-        # (mask, fallback, rate) -> (n_seeds x n_episodes)
-        values: dict[tuple[str, bool, float], np.ndarray] = {}
-        for rate in options:
-            problem = _problem(record, options[rate])
-            for i, s in enumerate(record.seeds):
-                for fallback in modes:
-                    learner, env = _learner(record, problem, s, fallback)
-                    try:
-                        for m in run_masks:
-                            if record.kind == "oneshot":
-                                env.set_mask(m)
-                            key = (m.bitstring, fallback, rate)
-                            table = values.setdefault(
-                                key, np.full((len(record.seeds), len(seeds)), np.nan)
-                            )
-                            for j, env_seed in enumerate(seeds):
-                                table[i, j] = greedy_episode(env, learner, env_seed)
-                                if progress is not None:
-                                    progress(1)
-                    finally:
-                        env.close()
-        for m in run_masks:
-            for fallback in modes:
-                for rate in options:
-                    rows.append(
-                        RobustnessRow(
-                            run=str(record.folder),
-                            policy=record.policy,
-                            mask=str(m),
-                            bits=m.bitstring,
-                            fallback=fallback,
-                            failure_rate=rate,
-                            values=values[(m.bitstring, fallback, rate)],
-                            seeds=record.seeds,
-                        )
-                    )
+        values = _run_values(record, run_masks, options, seeds, progress)
+        rows += _run_rows(record, run_masks, list(options), values)
     return rows
+
+
+_Values = dict[tuple[str, bool, float], np.ndarray]
+"""(mask's bits, fallback, rate) -> (n_seeds x n_episodes) waiting times."""
+
+
+def _modes(record: RunRecord) -> tuple[bool, ...]:
+    """The fallbacks a run is evaluated with: both for a mask-conditioned network."""
+    return (False, True) if record.kind == "oneshot" else (False,)
+
+
+def _run_values(
+    record: RunRecord,
+    run_masks: Sequence[Mask],
+    options: Mapping[float, Mapping[str, str]],
+    seeds: Sequence[int],
+    progress: Any,
+) -> _Values:
+    """One run's waiting times: every rate, training seed, fallback and mask."""
+    values: _Values = {}
+    for rate in options:
+        problem = _problem(record, options[rate])
+        for i, s in enumerate(record.seeds):
+            for fallback in _modes(record):
+                learner, env = _learner(record, problem, s, fallback)
+                try:
+                    for m in run_masks:
+                        if record.kind == "oneshot":
+                            env.set_mask(m)
+                        table = values.setdefault(
+                            (m.bitstring, fallback, rate),
+                            np.full((len(record.seeds), len(seeds)), np.nan),
+                        )
+                        for j, env_seed in enumerate(seeds):
+                            table[i, j] = greedy_episode(env, learner, env_seed)
+                            if progress is not None:
+                                progress(1)
+                finally:
+                    env.close()
+    return values
+
+
+def _run_rows(
+    record: RunRecord,
+    run_masks: Sequence[Mask],
+    rates: Sequence[float],
+    values: _Values,
+) -> list[RobustnessRow]:
+    """One run's rows: per mask, fallback and rate."""
+    return [
+        RobustnessRow(
+            run=str(record.folder),
+            policy=record.policy,
+            mask=str(m),
+            bits=m.bitstring,
+            fallback=fallback,
+            failure_rate=rate,
+            values=values[(m.bitstring, fallback, rate)],
+            seeds=record.seeds,
+        )
+        for m in run_masks
+        for fallback in _modes(record)
+        for rate in rates
+    ]
 
 
 def rows_to_dicts(rows: Sequence[RobustnessRow]) -> list[dict[str, Any]]:
