@@ -7,8 +7,11 @@ the mean curves with confidence bands.
 from __future__ import annotations
 
 import json
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -31,6 +34,10 @@ from tscobs.cli.format import (
 )
 from tscobs.errors import OutputError, RunError, SettingsError
 from tscobs.outputs import Outputs
+
+if TYPE_CHECKING:
+    from tscobs.features import Mask
+    from tscobs.train.settings import TrainStudy
 
 TRAIN_METRICS = (
     "return",
@@ -145,26 +152,7 @@ TRAIN_METRICS = (
 )
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @click.option("--quiet", "-q", is_flag=True, help="No line per episode.")
-def train_command(
-    problem_name: str,
-    mask: str,
-    algo: str,
-    episodes: int,
-    n_seeds: int,
-    seed: int,
-    workers: int | None,
-    executor: str | None,
-    address: str | None,
-    run_dir: str | None,
-    sets: tuple[str, ...],
-    reward: str | None,
-    variant: str | None,
-    controlled: str | None,
-    options: tuple[str, ...],
-    checkpoint_seconds: float,
-    as_json: bool,
-    quiet: bool,
-) -> None:
+def train_command(**params: Any) -> None:
     """Train DQN or PPO agents on a mask (one per intersection on traffic).
 
     Each seed's per-episode return and metrics go to RUN_DIR/seed-N/log.csv, with the
@@ -172,54 +160,104 @@ def train_command(
 
     Example: tscobs train ingolstadt7 --mask phase+wait+queue --algo dqn --seeds 5
     """
-    import os
+    train(TrainCommand.from_params(params))
 
-    import pandas as pd
 
-    from tscobs.train import make_settings, run_seeds
-    from tscobs.train.settings import Execution, Learner, ProblemRecord, TrainStudy
-    from tscobs.train.summary import curve_summary
+@dataclass(frozen=True)
+class TrainCommand:
+    """What ``tscobs train`` was asked to do, built and checked once.
 
-    if address is not None and executor != "ray":
-        raise SettingsError("--address needs --executor ray")
-    problem, _, _ = setup_problem(
-        problem_name, options, None, None, variant, controlled
-    )
-    m = problem.space.mask(mask)
-    settings = make_settings(algo, parse_options(sets, "--set"))
+    Every refusal of the command line is raised while it is built (:meth:`from_params`),
+    before a run directory is made or an episode trained.
+
+    Attributes:
+        problem: the problem, built from its name and options.
+        mask: the mask trained on.
+        study: the learner, episodes, seeds, problem record and execution.
+        directory: the run directory.
+        as_json: print one JSON object instead of the summary.
+        quiet: no line per episode.
+    """
+
+    problem: Any
+    mask: Mask
+    study: TrainStudy
+    directory: Path
+    as_json: bool
+    quiet: bool
+
+    @classmethod
+    def from_params(cls, params: Mapping[str, Any]) -> TrainCommand:
+        """From the command's parameters, every check made (one line, exit code 2)."""
+        from tscobs.train import make_settings
+        from tscobs.train.settings import Execution, Learner, ProblemRecord, TrainStudy
+
+        executor, address = params["executor"], params["address"]
+        if address is not None and executor != "ray":
+            raise SettingsError("--address needs --executor ray")
+        name, options = params["problem_name"], params["options"]
+        variant, controlled = params["variant"], params["controlled"]
+        problem, _, _ = setup_problem(name, options, None, None, variant, controlled)
+        m = problem.space.mask(params["mask"])
+        algo, reward = params["algo"], params["reward"]
+        settings = make_settings(algo, parse_options(params["sets"], "--set"))
+        _check_reward(reward, problem, name)
+        directory = Path(
+            params["run_dir"] or f"results/train/{problem.name}-{m.bitstring}-{algo}"
+        )
+        if directory.exists() and not directory.is_dir():
+            raise RunError(f"cannot use {str(directory)!r} as a run directory: a file")
+        seed, n_seeds = params["seed"], params["n_seeds"]
+        n_workers = params["workers"] or min(n_seeds, os.cpu_count() or 1)
+        study = TrainStudy(
+            Learner(algo, settings, reward),
+            params["episodes"],
+            list(range(seed, seed + n_seeds)),
+            ProblemRecord(name, gather_problem_options(options, variant, controlled)),
+            Execution(executor, n_workers, address, params["checkpoint_seconds"]),
+        )
+        quiet = bool(params["quiet"])
+        return cls(problem, m, study, directory, bool(params["as_json"]), quiet)
+
+
+def _check_reward(reward: str | None, problem: Any, name: str) -> None:
+    """Refuse --reward for a problem that is not traffic (its env has its own)."""
     from tscobs.problems.traffic import TrafficProblem
 
     if reward is not None and not isinstance(problem, TrafficProblem):
         raise SettingsError(
-            f"--reward is for traffic problems; {problem_name} has its env's own reward"
+            f"--reward is for traffic problems; {name} has its env's own reward"
         )
-    directory = Path(run_dir or f"results/train/{problem.name}-{m.bitstring}-{algo}")
-    if directory.exists() and not directory.is_dir():
-        raise RunError(f"cannot use {str(directory)!r} as a run directory: a file")
-    seeds = list(range(seed, seed + n_seeds))
-    n_workers = workers or min(n_seeds, os.cpu_count() or 1)
-    parsed = gather_problem_options(options, variant, controlled)
 
-    def progress(s: int, row: dict[str, Any]) -> None:
-        if not quiet:
-            click.echo(episode_line(s, row, episodes), err=True)
 
+def train(command: TrainCommand) -> None:
+    """Train every seed (resuming), then print the summary or JSON."""
+    import pandas as pd
     import torch
 
+    from tscobs.train import run_seeds
+    from tscobs.train.summary import curve_summary
+
+    study, episodes = command.study, command.study.episodes
+
+    def progress(s: int, row: dict[str, Any]) -> None:
+        if not command.quiet:
+            click.echo(episode_line(s, row, episodes), err=True)
+
     torch.set_num_threads(1)
-    study = TrainStudy(
-        Learner(algo, settings, reward),
-        episodes,
-        seeds,
-        ProblemRecord(problem_name, parsed),
-        Execution(executor, n_workers, address, checkpoint_seconds),
-    )
-    logs = run_seeds(problem, m, study, directory, progress)
+    logs = run_seeds(command.problem, command.mask, study, command.directory, progress)
     frame = pd.concat(
         [log.assign(seed=s) for s, log in logs.items()], ignore_index=True
     )
     summary = curve_summary(frame, min(10, episodes))
-    if as_json:
+    _print_train(command, summary)
+
+
+def _print_train(command: TrainCommand, summary: Any) -> None:
+    """The run's summary: one JSON object, or a heading and the summary table."""
+    problem, m, study = command.problem, command.mask, command.study
+    algo, episodes, seeds = study.learner.algo, study.episodes, list(study.seeds)
+    if command.as_json:
         print_json(
             {
                 "problem": problem.name,
@@ -227,7 +265,7 @@ def train_command(
                 "algo": algo,
                 "episodes": episodes,
                 "seeds": seeds,
-                "run_dir": str(directory),
+                "run_dir": str(command.directory),
                 "summary": summary,
             }
         )
@@ -237,7 +275,7 @@ def train_command(
         f"{len(seeds)} seeds"
     )
     print_curve_summary(summary, min(10, episodes))
-    click.echo(f"logs, checkpoints and models in {directory}")
+    click.echo(f"logs, checkpoints and models in {command.directory}")
 
 
 @click.command("curves")
