@@ -52,11 +52,13 @@ def rate(test: str, x, y, tail: float) -> float | None:
             b,
             tail,
             test=test,
-            n_resamples=999,
-            # Only the paired bootstrap's p-value needs resamples; the others' CI
-            # does not enter the rate.
-            n_bootstrap=999 if test == "paired-bootstrap" else 0,
-            seed=i,
+            options=stats.ComparisonOptions(
+                n_resamples=999,
+                # Only the paired bootstrap's p-value needs resamples; the others'
+                # CI does not enter the rate.
+                n_bootstrap=999 if test == "paired-bootstrap" else 0,
+                seed=i,
+            ),
         ).p_value
         < 0.05
         for i, (a, b) in enumerate(zip(x, y, strict=True))

@@ -140,12 +140,13 @@ def test_compare_tails_uses_the_tails():
     # Same bulk, but a has a fatter right tail: tails differ, means barely.
     b = rng.normal(0.0, 1.0, 1000)
     a = np.where(rng.random(1000) < 0.1, rng.normal(3.0, 0.5, 1000), b)
+    options = stats.ComparisonOptions(n_resamples=2000)
     for test in stats.TESTS:
-        result = stats.compare_tails(a, b, 0.15, test=test, n_resamples=2000)
+        result = stats.compare_tails(a, b, 0.15, test=test, options=options)
         assert result.p_value < 0.001, test
         assert result.n_tail == (150, 150)
         assert result.difference > 0 and result.ci_low > 0
-        reverse = stats.compare_tails(b, a, 0.15, test=test, n_resamples=2000)
+        reverse = stats.compare_tails(b, a, 0.15, test=test, options=options)
         assert reverse.p_value > 0.99, test
 
 
@@ -263,12 +264,48 @@ def test_paired_bootstrap_is_seeded_and_finds_a_paired_shift():
     rng = np.random.default_rng(2)
     b = rng.normal(size=300)
     a = b + 0.2 + 0.05 * rng.normal(size=300)
-    first = stats.compare_tails(a, b, 0.15, test="paired-bootstrap", seed=3)
-    again = stats.compare_tails(a, b, 0.15, test="paired-bootstrap", seed=3)
+    seeded = stats.ComparisonOptions(seed=3)
+    first = stats.compare_tails(a, b, 0.15, test="paired-bootstrap", options=seeded)
+    again = stats.compare_tails(a, b, 0.15, test="paired-bootstrap", options=seeded)
     assert first == again
     assert first.p_value < 0.01 and first.ci_low < first.difference < first.ci_high
     null = stats.compare_tails(b, b.copy(), 0.15, test="paired-bootstrap")
     assert null.p_value == 1.0
+
+
+def test_the_old_keywords_warn_and_give_the_same_comparison():
+    # compare_tails(..., confidence=, n_resamples=, n_bootstrap=, seed=) and
+    # paired_bootstrap(..., confidence=, n_resamples=, seed=) work for one release.
+    rng = np.random.default_rng(5)
+    b = rng.normal(size=200)
+    a = b + 0.1 * rng.normal(size=200)
+    old = {"confidence": 0.9, "n_resamples": 500, "n_bootstrap": 1200, "seed": 4}
+    options = stats.ComparisonOptions(0.9, 500, 1200, 4)
+    for test in stats.TESTS:
+        new = stats.compare_tails(a, b, 0.2, test=test, options=options)
+        with pytest.warns(DeprecationWarning, match="ComparisonOptions") as record:
+            assert stats.compare_tails(a, b, 0.2, test=test, **old) == new
+        assert record[0].filename == __file__  # the caller's line
+        assert new.confidence == 0.9
+    with pytest.warns(DeprecationWarning, match=r"paired_bootstrap\(a, b, tail"):
+        before = stats.paired_bootstrap(a, b, 0.2, confidence=0.9, n_resamples=1200)
+    now = stats.paired_bootstrap(
+        a, b, 0.2, options=stats.ComparisonOptions(0.9, n_bootstrap=1200)
+    )
+    assert before == now
+
+
+def test_comparison_options_are_checked():
+    with pytest.raises(stats.StatsError, match=r"confidence must be in \(0, 1\)"):
+        stats.ComparisonOptions(confidence=1.0)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'seeds'"):
+        stats.compare_tails(np.zeros(50), np.zeros(50), seeds=3)
+    with (
+        pytest.warns(DeprecationWarning),
+        pytest.raises(TypeError, match="give options or the old keywords, not both"),
+    ):
+        options = stats.ComparisonOptions()
+        stats.compare_tails(np.zeros(50), np.zeros(50), options=options, seed=3)
 
 
 def test_holm_and_bonferroni_hand_computed():

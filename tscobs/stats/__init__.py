@@ -2,14 +2,15 @@
 
 - :mod:`~tscobs.stats.tails`: a sample's right tail, its mean and influence values;
 - :mod:`~tscobs.stats.comparisons`: the tests that compare two masks' tails (paired,
-  paired bootstrap, Welch, Mann-Whitney, permutation) and their corrections;
+  paired bootstrap, Welch, Mann-Whitney, permutation);
+- :mod:`~tscobs.stats.corrections`: the multiple-comparison corrections;
 - :mod:`~tscobs.stats.intervals`: confidence intervals of means and tail means;
 - :mod:`~tscobs.stats.sequential`: the group-sequential (racing) design;
 - :mod:`~tscobs.stats.power`: how many policies the paired test needs.
 
-The names of :mod:`~tscobs.stats.comparisons` (which re-exports the tail primitives
-and intervals) are this package's, so ``from tscobs.stats import welch`` works as it
-did when the statistics were one module.
+The names of :mod:`~tscobs.stats.comparisons` (which re-exports the tail primitives,
+intervals and corrections) are this package's, so ``from tscobs.stats import welch``
+works as it did when the statistics were one module.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from tscobs.stats.comparisons import (
     PAIRED_TESTS,
     TESTS,
     Alternative,
+    ComparisonOptions,
     StatsError,
     TailComparison,
     TestResult,
@@ -52,6 +54,7 @@ __all__ = [
     "PAIRED_TESTS",
     "TESTS",
     "Alternative",
+    "ComparisonOptions",
     "StatsError",
     "TailComparison",
     "TestResult",

@@ -33,14 +33,15 @@ Alternatives follow SciPy: ``greater`` (the default) tests whether the first sam
 tail is greater than the second's. :func:`adjust` corrects the p-values of the
 comparisons one search step makes (Holm's step-down by default).
 
-The tail primitives live in :mod:`tscobs.stats.tails` and the intervals in
-:mod:`tscobs.stats.intervals`; both are re-exported here.
+The tail primitives live in :mod:`tscobs.stats.tails`, the intervals in
+:mod:`tscobs.stats.intervals` and the corrections in :mod:`tscobs.stats.corrections`;
+all are re-exported here.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -48,6 +49,8 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs.errors import StatsError, UnknownNameError, unknown
+from tscobs.legacy import old_keywords
+from tscobs.stats.corrections import CORRECTIONS, adjust, check_correction
 from tscobs.stats.intervals import t_interval, tail_mean_ci
 from tscobs.stats.tails import (
     right_tail,
@@ -65,6 +68,7 @@ __all__ = [
     "PAIRED_TESTS",
     "TESTS",
     "Alternative",
+    "ComparisonOptions",
     "StatsError",
     "TailComparison",
     "TestResult",
@@ -103,8 +107,6 @@ bootstrap look at every policy's value and need uncut episodes."""
 
 MIN_PAIRED_TAIL = 5
 """The fewest policies a tail may hold for the paired tests."""
-CORRECTIONS = ("holm", "bonferroni", "none")
-"""Multiple-comparison corrections for one search step's p-values."""
 
 
 @dataclass(frozen=True)
@@ -144,16 +146,36 @@ class TailComparison:
     n_tail: tuple[int, int]
 
 
+@dataclass(frozen=True)
+class ComparisonOptions:
+    """How :func:`compare_tails` computes its interval and its resampling tests.
+
+    Attributes:
+        confidence: level of the interval of the tail-mean difference, in (0, 1).
+        n_resamples: the permutation test's resamples.
+        n_bootstrap: bootstrap resamples (the unpaired tests' interval and the
+            paired bootstrap, which takes at least 1,000); 0 skips the unpaired
+            tests' interval (NaN bounds).
+        seed: seed of the permutation test and the bootstrap.
+
+    Raises:
+        StatsError: a confidence outside (0, 1).
+    """
+
+    confidence: float = 0.95
+    n_resamples: int = 10_000
+    n_bootstrap: int = 2_000
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.confidence < 1.0:
+            raise StatsError(f"confidence must be in (0, 1), got {self.confidence}")
+
+
 def check_test(test: str) -> None:
     """Raise an UnknownNameError unless ``test`` is in :data:`TESTS`."""
     if test not in TESTS:
         raise UnknownNameError(unknown("test", test, TESTS))
-
-
-def check_correction(correction: str) -> None:
-    """Raise an UnknownNameError unless ``correction`` is in :data:`CORRECTIONS`."""
-    if correction not in CORRECTIONS:
-        raise UnknownNameError(unknown("correction", correction, CORRECTIONS))
 
 
 def _check_alternative(alternative: str) -> None:
@@ -263,9 +285,8 @@ def paired_bootstrap(
     tail: float,
     *,
     alternative: Alternative = "greater",
-    confidence: float = 0.95,
-    n_resamples: int = 2_000,
-    seed: int = 0,
+    options: ComparisonOptions | None = None,
+    **old: Any,
 ) -> tuple[TestResult, tuple[float, float]]:
     """A paired bootstrap of tail_mean(a) - tail_mean(b) (SciPy's, BCa interval).
 
@@ -273,10 +294,28 @@ def paired_bootstrap(
     differences, shifted to a null mean, at least as extreme as the observed one:
     ``(1 + #{d* - d >= d}) / (1 + B)`` for ``greater``.
 
+    Args:
+        a_means: (n,) per-policy mean returns under the first mask, in policy order.
+        b_means: (n,) the same policies' means under the second mask.
+        tail: the tail fraction, in (0, 1].
+        alternative: ``greater`` tests tail_mean(a) > tail_mean(b).
+        options: the interval's level (``confidence``), the resamples
+            (``n_bootstrap``) and their ``seed``.
+        **old: the old form's ``confidence``, ``n_resamples`` (now ``n_bootstrap``)
+            and ``seed``, which work for one more release, with a
+            DeprecationWarning.
+
     Returns:
         (the observed difference, p-value) and the BCa interval.
     """
     _check_alternative(alternative)
+    how = _options(
+        "paired_bootstrap",
+        options,
+        old,
+        ("confidence", "n_resamples", "seed"),
+        {"n_resamples": "n_bootstrap"},
+    )
     x, y = _paired(a_means, b_means, "paired-bootstrap")
     k = tail_size(len(x), tail)
 
@@ -293,10 +332,10 @@ def paired_bootstrap(
         statistic,
         paired=True,
         vectorized=True,
-        n_resamples=n_resamples,
-        confidence_level=confidence,
+        n_resamples=how.n_bootstrap,
+        confidence_level=how.confidence,
         method="BCa",
-        rng=np.random.default_rng(seed),
+        rng=np.random.default_rng(how.seed),
     )
     null = np.asarray(result.bootstrap_distribution) - observed
     slack = 1e-9 * max(1.0, abs(observed))
@@ -307,6 +346,24 @@ def paired_bootstrap(
         float(low),
         float(high),
     )
+
+
+def _options(
+    function: str,
+    options: ComparisonOptions | None,
+    old: dict[str, Any],
+    known: tuple[str, ...],
+    renamed: dict[str, str] | None = None,
+) -> ComparisonOptions:
+    """A function's options: as given, else from its old keywords (deprecated)."""
+    new = f"{function}(a, b, tail, ..., options=ComparisonOptions(...))"
+    given = old_keywords(function, old, known, new, stacklevel=4)
+    if options is None:
+        names = renamed or {}
+        return ComparisonOptions(**{names.get(k, k): v for k, v in given.items()})
+    if given:
+        raise TypeError(f"{function}(): give options or the old keywords, not both")
+    return options
 
 
 def welch(
@@ -451,10 +508,8 @@ def compare_tails(
     *,
     test: str = DEFAULT_TEST,
     alternative: Alternative = "greater",
-    confidence: float = 0.95,
-    n_resamples: int = 10_000,
-    n_bootstrap: int = 2_000,
-    seed: int = 0,
+    options: ComparisonOptions | None = None,
+    **old: Any,
 ) -> TailComparison:
     """Compare the right tails of two samples of per-policy mean returns.
 
@@ -465,56 +520,28 @@ def compare_tails(
         tail: the tail fraction, in (0, 1].
         test: one of :data:`TESTS` (default ``paired``).
         alternative: about the first sample's tail; ``greater`` by default.
-        confidence: level of the interval of the tail-mean difference.
-        n_resamples: permutation-test resamples.
-        n_bootstrap: bootstrap resamples (the unpaired tests' interval and the
-            paired bootstrap); 0 skips the unpaired tests' interval (NaN bounds).
-        seed: seed of the permutation test and the bootstrap.
+        options: the interval's level, the resamples and their seed
+            (:class:`ComparisonOptions`; default: its defaults).
+        **old: the old form's ``confidence``, ``n_resamples``, ``n_bootstrap`` and
+            ``seed``, which work for one more release, with a DeprecationWarning.
     """
     check_test(test)
     _check_alternative(alternative)
-    if not 0.0 < confidence < 1.0:
-        raise StatsError(f"confidence must be in (0, 1), got {confidence}")
+    known = ("confidence", "n_resamples", "n_bootstrap", "seed")
+    how = _options("compare_tails", options, old, known)
     ta, tb = right_tail(a_means, tail), right_tail(b_means, tail)
-    interval: tuple[float, float] | None = None
-    if test == "paired":
-        result, interval = paired_tail_test(
-            a_means, b_means, tail, alternative=alternative, confidence=confidence
-        )
-    elif test == "paired-bootstrap":
-        result, interval = paired_bootstrap(
-            a_means,
-            b_means,
-            tail,
-            alternative=alternative,
-            confidence=confidence,
-            n_resamples=max(n_bootstrap, 1_000),
-            seed=seed,
-        )
-    elif test == "welch":
-        result = welch(ta, tb, alternative)
-    elif test == "mannwhitney":
-        result = mann_whitney(ta, tb, alternative)
-    else:
-        result = permutation_test(
-            a_means,
-            b_means,
-            tail,
-            alternative=alternative,
-            n_resamples=n_resamples,
-            seed=seed,
-        )
+    result, interval = _test(a_means, b_means, tail, test, alternative, how)
     if interval is None:
         interval = (
             bootstrap_ci(
                 a_means,
                 b_means,
                 tail,
-                confidence=confidence,
-                n_resamples=n_bootstrap,
-                seed=seed,
+                confidence=how.confidence,
+                n_resamples=how.n_bootstrap,
+                seed=how.seed,
             )
-            if n_bootstrap > 0
+            if how.n_bootstrap > 0
             else (math.nan, math.nan)
         )
     return TailComparison(
@@ -525,30 +552,39 @@ def compare_tails(
         difference=float(ta.mean() - tb.mean()),
         ci_low=interval[0],
         ci_high=interval[1],
-        confidence=confidence,
+        confidence=how.confidence,
         n_tail=(len(ta), len(tb)),
     )
 
 
-def adjust(p_values: Sequence[float], correction: str = "holm") -> list[float]:
-    """Adjusted p-values of one family of comparisons (e.g. one search step's).
-
-    ``holm``: Holm's step-down (sorted p_(1) <= ... <= p_(m) get
-    ``max_{j <= i} min(1, (m - j + 1) p_(j))``); ``bonferroni``: ``min(1, m p)``;
-    ``none``: as given. Rejecting where the adjusted value is below alpha keeps the
-    family-wise error rate at alpha. Ties keep their given order.
-    """
-    check_correction(correction)
-    p = [float(v) for v in p_values]
-    m = len(p)
-    if correction == "none" or m == 0:
-        return p
-    if correction == "bonferroni":
-        return [min(1.0, m * v) for v in p]
-    order = sorted(range(m), key=lambda i: (p[i], i))
-    out = [0.0] * m
-    running = 0.0
-    for rank, i in enumerate(order):
-        running = max(running, min(1.0, (m - rank) * p[i]))
-        out[i] = running
-    return out
+def _test(
+    a_means: np.ndarray,
+    b_means: np.ndarray,
+    tail: float,
+    test: str,
+    alternative: Alternative,
+    how: ComparisonOptions,
+) -> tuple[TestResult, tuple[float, float] | None]:
+    """The test's result, and its interval where the test gives one."""
+    if test == "paired":
+        return paired_tail_test(
+            a_means, b_means, tail, alternative=alternative, confidence=how.confidence
+        )
+    if test == "paired-bootstrap":
+        bootstrap = dataclasses.replace(how, n_bootstrap=max(how.n_bootstrap, 1_000))
+        return paired_bootstrap(
+            a_means, b_means, tail, alternative=alternative, options=bootstrap
+        )
+    if test in ("welch", "mannwhitney"):
+        tails = right_tail(a_means, tail), right_tail(b_means, tail)
+        unpaired = welch if test == "welch" else mann_whitney
+        return unpaired(*tails, alternative), None
+    result = permutation_test(
+        a_means,
+        b_means,
+        tail,
+        alternative=alternative,
+        n_resamples=how.n_resamples,
+        seed=how.seed,
+    )
+    return result, None

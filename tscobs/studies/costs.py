@@ -291,8 +291,9 @@ def cheapest_adequate(
             p_values[m] = None
             continue
         shifted = np.asarray(evaluations[m].policy_means) + shift
+        no_interval = stats.ComparisonOptions(n_bootstrap=0)
         result = stats.compare_tails(
-            best_means, shifted, tail, test=test, n_bootstrap=0
+            best_means, shifted, tail, test=test, options=no_interval
         )
         p_values[m] = float(result.p_value)
     adequate = [m for m in masks if _not_worse(p_values[m], alpha)]

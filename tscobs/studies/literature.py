@@ -296,8 +296,7 @@ def _rows(
                     one.policy_means,
                     tail,
                     test=test,
-                    n_bootstrap=0,
-                    seed=seed,
+                    options=stats.ComparisonOptions(n_bootstrap=0, seed=seed),
                 ).p_value
             )
         )
