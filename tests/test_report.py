@@ -20,7 +20,7 @@ import pytest
 import tscobs
 from tscobs.cli import main
 from tscobs.errors import SettingsError, StoreError
-from tscobs.report import build_report, recorded_searches
+from tscobs.report import ReportInputs, build_report, recorded_searches
 from tscobs.store import Store
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -128,7 +128,9 @@ def fixed_grid_store(tmp_path_factory):
 
 def test_grid_world_report_with_training_runs(fixed_grid_store):
     runs = [ROOT / "runs/validity/gridworld"]  # a folder of run directories
-    page = Page(build_report(fixed_grid_store, runs=runs, figures=False))
+    page = Page(
+        build_report(fixed_grid_store, inputs=ReportInputs(runs), figures=False)
+    )
     assert "Training confirmation" in page.text
     assert "x+y (dqn) [dqn-110]" in page.text and "(the chosen mask)" in page.text
     assert "fixed, best" in page.text
@@ -159,13 +161,15 @@ def test_runs_of_another_configuration_are_refused_or_left_out(
         ),
     )
     with pytest.raises(RunError, match=r"config\.size is 4, not 10"):
-        build_report(fixed_grid_store, validity=tmp_path / "small", figures=False)
+        small = ReportInputs(validity=tmp_path / "small")
+        build_report(fixed_grid_store, inputs=small, figures=False)
     with pytest.raises(RunError, match="another configuration"):
-        build_report(
-            fixed_grid_store, runs=[tmp_path / "small" / "dqn-110"], figures=False
-        )
+        one = ReportInputs(runs=[tmp_path / "small" / "dqn-110"])
+        build_report(fixed_grid_store, inputs=one, figures=False)
     page = Page(
-        build_report(fixed_grid_store, runs=[tmp_path / "small"], figures=False)
+        build_report(
+            fixed_grid_store, inputs=ReportInputs([tmp_path / "small"]), figures=False
+        )
     )
     assert "2 run(s) of this problem with another configuration were left out" in (
         page.text
@@ -175,9 +179,8 @@ def test_runs_of_another_configuration_are_refused_or_left_out(
 
 @pytest.mark.slow
 def test_validity_numbers(grid_store):
-    text = build_report(
-        grid_store, validity=ROOT / "runs/validity/gridworld", figures=False
-    )
+    study = ReportInputs(validity=ROOT / "runs/validity/gridworld")
+    text = build_report(grid_store, inputs=study, figures=False)
     page = Page(text)
     assert "Validity" in page.text
     assert "dqn: 8 masks trained for 200 episodes" in page.text
@@ -191,7 +194,8 @@ def test_softmax50_store_report(tmp_path):
     before = _digest(SOFTMAX50)
     store = tmp_path / "softmax50.sqlite"
     shutil.copyfile(SOFTMAX50, store)
-    text = build_report(store, search=1, runs=[ROOT / "runs/train"], figures=True)
+    runs = ReportInputs([ROOT / "runs/train"])
+    text = build_report(store, search=1, inputs=runs, figures=True)
     page = _check_page(text)
     assert page.title == "tscobs report: ingolstadt7, search 1"
     words = page.text
@@ -258,6 +262,22 @@ def test_a_store_without_searches_and_a_missing_search(tmp_path, fixed_grid_stor
         build_report(tmp_path / "missing.sqlite")
     with pytest.raises(SettingsError, match="has no search 3; its searches: 1"):
         build_report(fixed_grid_store, search=3)
+
+
+def test_the_old_keywords_warn_and_give_the_same_page(fixed_grid_store):
+    # build_report(db, runs=..., validity=..., costs=...) works for one release.
+    study = ROOT / "runs/validity/gridworld"  # a folder of run directories
+    inputs = ReportInputs([study], study)
+    new = build_report(fixed_grid_store, inputs=inputs, figures=False)
+    assert "Training confirmation" in new and "Validity" in new
+    with pytest.warns(DeprecationWarning, match=r"inputs=ReportInputs\(") as record:
+        old = build_report(
+            fixed_grid_store, runs=[study], validity=study, figures=False
+        )
+    assert record[0].filename == __file__  # the caller's line
+    assert old == new
+    with pytest.raises(TypeError, match="unexpected keyword argument 'run'"):
+        build_report(fixed_grid_store, run=[study])
 
 
 def test_a_problem_defined_in_python_is_given(tmp_path):

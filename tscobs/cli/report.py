@@ -111,12 +111,11 @@ def report_command(
             "--validity": validity_dir,
         },
     )
-    from tscobs.report import build_report
+    from tscobs.report import ReportInputs, build_report
 
     costs = load_sensor_costs(costs_path) if costs_path else None
-    page = build_report(
-        db, search=search_id, runs=run_dirs, validity=validity_dir, costs=costs
-    )
+    inputs = ReportInputs(run_dirs, validity_dir, costs)
+    page = build_report(db, search=search_id, inputs=inputs)
     with Outputs() as out:
         out.temp(out_path).write_text(page, encoding="utf-8")
     click.echo(f"report written to {out_path}")

@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -40,7 +41,13 @@ from tscobs.report.records import (
 )
 from tscobs.store import Store, problem_fingerprint
 
-__all__ = ["RecordedSearch", "build_report", "recorded_searches", "replay"]
+__all__ = [
+    "RecordedSearch",
+    "ReportInputs",
+    "build_report",
+    "recorded_searches",
+    "replay",
+]
 
 
 # -- HTML ------------------------------------------------------------------------------
@@ -109,8 +116,9 @@ def _steps(result: SearchResult, number: int, figures: bool) -> str:
         for i, t in enumerate(st.trials):
             n = t.n_policies or int(s["n_policies"])
             a, b = ev[t.mask].first(n).policy_means, ev[st.mask].first(n).policy_means
+            options = stats.ComparisonOptions(seed=int(s["seed"]))
             c = stats.compare_tails(
-                a, b, float(s["tail"]), test=str(s["test"]), seed=int(s["seed"])
+                a, b, float(s["tail"]), test=str(s["test"]), options=options
             )
             row = [str(t.mask), t.mask.bitstring, t.tail_mean, c.difference]
             row += [_ci(c.ci_low, c.ci_high), t.p_value, t.p_adjusted, n, t.stop]
@@ -400,35 +408,51 @@ def _validity(folder: PathLike, problem: Problem, result: SearchResult) -> str:
     return out
 
 
+@dataclass(frozen=True)
+class ReportInputs:
+    """What a report shows besides its store's search.
+
+    Attributes:
+        runs: training run directories, or folders of them (those of the same
+            problem are taken), summarised as the choice's confirmation.
+        validity: a validity study folder (``runs/validity/STUDY``).
+        costs: :class:`~tscobs.studies.costs.SensorCosts` for the cheapest
+            adequate mask (default: the default costs, for traffic problems).
+    """
+
+    runs: Sequence[PathLike] = ()
+    validity: PathLike | None = None
+    costs: Any = None
+
+
 def build_report(
     db: PathLike,
     *,
     search: int | None = None,
-    runs: Sequence[PathLike] = (),
-    validity: PathLike | None = None,
-    costs: Any = None,
+    inputs: ReportInputs | None = None,
     problem: Problem | None = None,
     figures: bool = True,
+    **old: Any,
 ) -> str:
     """The HTML page of one search recorded in the store ``db``.
 
     Args:
         db: the result store (read-only; nothing is simulated or written).
         search: the search's id in the store (default: the last recorded).
-        runs: training run directories, or folders of them (those of the same
-            problem are taken), summarised as the choice's confirmation.
-        validity: a validity study folder (``runs/validity/STUDY``).
-        costs: :class:`~tscobs.studies.costs.SensorCosts` for the cheapest
-            adequate mask (default: the default costs, for traffic problems).
+        inputs: the training runs, validity study and sensor costs it shows
+            (:class:`ReportInputs`; default: none, and the default costs).
         problem: the problem, where the store's record cannot rebuild it (one
             defined in Python); its fingerprint must be the search's.
         figures: embed the figures (they need matplotlib).
+        **old: the old form's ``runs``, ``validity`` and ``costs``, which work for
+            one more release, with a DeprecationWarning.
 
     Raises:
         StoreError: no store, no recorded search, or a problem not rebuilt.
         SettingsError: no search ``search`` in the store.
         NotStoredError: the store lacks a rollout the replay needs.
     """
+    shown = _inputs(inputs, old)
     record = pick(db, search)
     if problem is None:
         problem = rebuild(record)
@@ -441,15 +465,29 @@ def build_report(
             _settings(record, db, result),
             _chosen(result, figures),
             _climbs(result, figures),
-            _costs(problem, result, store, costs),
+            _costs(problem, result, store, shown.costs),
         ]
-    if runs:
-        sections.append(_training(runs, problem, result.best, figures))
-    if validity is not None:
-        sections.append(_validity(validity, problem, result))
+    if shown.runs:
+        sections.append(_training(shown.runs, problem, result.best, figures))
+    if shown.validity is not None:
+        sections.append(_validity(shown.validity, problem, result))
     title = f"tscobs report: {result.settings['problem']}, search {record.id}"
     return (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         f"<title>{_e(title)}</title><style>{_STYLE}</style></head><body>"
         f"<h1>{_e(title)}</h1>{''.join(sections)}</body></html>\n"
     )
+
+
+def _inputs(inputs: ReportInputs | None, old: dict[str, Any]) -> ReportInputs:
+    """:func:`build_report`'s inputs: as given, else from its old keywords (warned)."""
+    from tscobs.legacy import old_keywords
+
+    new = "build_report(db, inputs=ReportInputs(runs=..., validity=..., costs=...))"
+    known = ("runs", "validity", "costs")
+    given = old_keywords("build_report", old, known, new, stacklevel=4)
+    if inputs is None:
+        return ReportInputs(**given)
+    if given:
+        raise TypeError("build_report(): give inputs or the old keywords, not both")
+    return inputs
