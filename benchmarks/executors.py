@@ -41,13 +41,14 @@ def timed(problem, runner, n_policies, n_rollouts, repeats):  # type: ignore[no-
 
 def traffic(n: int, no_ray: bool) -> None:
     """ingolstadt7 rollouts per second: each task is seconds of SUMO."""
+    from tscobs.problems.options import TrafficOptions
     from tscobs.problems.traffic import TrafficProblem
 
     problem = TrafficProblem(
         "ingolstadt7",
-        policy="softmax",
-        end_time=58200,
-        policy_options={"temperature": 10.0},
+        TrafficOptions(
+            policy="softmax", end_time=58200, policy_options={"temperature": 10.0}
+        ),
     )
     mask = problem.space.all()
     results = {}

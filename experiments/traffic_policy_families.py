@@ -18,6 +18,7 @@ import numpy as np
 
 from tscobs import seeding
 from tscobs.envs.tsc.controllers import simulate
+from tscobs.problems.options import TrafficOptions
 from tscobs.problems.traffic import TrafficProblem
 
 SETTINGS = [
@@ -55,10 +56,12 @@ def main() -> None:
         family = label.split(",")[0].split(" ")[0]
         problem = TrafficProblem(
             "ingolstadt7",
-            policy=family,
-            policy_options=options,
-            end_time=args.end,
-            max_green=max_green,
+            TrafficOptions(
+                policy=family,
+                policy_options=options,
+                end_time=args.end,
+                max_green=max_green or 0,  # 0: no limit
+            ),
         )
         t0 = time.perf_counter()
         rollouts = problem.rollout(

@@ -23,6 +23,7 @@ import tscobs
 from tscobs import stats
 from tscobs.features import FeatureSpace, Mask
 from tscobs.problems.base import Rollouts
+from tscobs.problems.options import PlantedOptions
 from tscobs.seeding import splitmix64
 from tscobs.stats import power
 from tscobs.testing import planted_problem
@@ -118,7 +119,7 @@ def test_paired_test_has_power_under_common_random_numbers():
 
 def test_planted_features_are_found():
     # Two informative groups, three of noise; the climb starts from all five.
-    problem = planted_problem(noise=2.0, noise_groups=3)
+    problem = planted_problem(PlantedOptions(noise=2.0, noise_groups=3))
     found = [
         str(
             tscobs.hill_climb(problem, "all", n_policies=500, n_rollouts=2, seed=s).best

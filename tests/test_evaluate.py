@@ -12,6 +12,7 @@ import tscobs
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.errors import ProblemError, TscobsError
 from tscobs.problems.base import GymProblem, MaskObservation
+from tscobs.problems.options import GymOptions
 
 
 @pytest.fixture
@@ -64,8 +65,8 @@ def test_plain_loop_is_the_same_whatever_the_batch_size():
     single = GymProblem(
         functools.partial(GridWorldEnv),
         GROUPS,
-        policy="mlp",
-        policy_options={"hidden": 4},
+        "mlp",
+        GymOptions(policy_options={"hidden": 4}),
     )
     ref = tscobs.evaluate(single, "all", 23, 2, seed=3, batch_size=23).returns
     np.testing.assert_array_equal(
@@ -105,7 +106,9 @@ def test_common_random_numbers_share_group_weights(gridworld):
 
 def test_gym_problem_on_a_gymnasium_env():
     problem = GymProblem(
-        lambda: gym.make("CartPole-v1"), {"cart": [0, 1], "pole": [2, 3]}, max_steps=200
+        lambda: gym.make("CartPole-v1"),
+        {"cart": [0, 1], "pole": [2, 3]},
+        options=GymOptions(max_steps=200),
     )
     assert problem.space.groups == ("cart", "pole")
     np.testing.assert_array_equal(problem.observed("pole"), [2, 3])

@@ -108,6 +108,7 @@ def test_env_seeds_depend_only_on_policy_and_rollout():
 @pytest.mark.parametrize("name", ["gridworld", "paddle", "planted"])
 def test_softmax_works_on_every_problem_and_batches_replay_single_episodes(name):
     from tscobs.problems.base import GymProblem
+    from tscobs.problems.options import GymOptions
     from tscobs.problems.registry import make_problem
 
     problem = make_problem(name, {"policy": "softmax", "temperature": "2"})
@@ -120,8 +121,7 @@ def test_softmax_works_on_every_problem_and_batches_replay_single_episodes(name)
         problem.env_fn,
         problem.groups,
         "softmax",
-        policy_options={"temperature": 2.0},
-        max_steps=problem.max_steps,
+        GymOptions(policy_options={"temperature": 2.0}, max_steps=problem.max_steps),
     )
     alone = tscobs.evaluate(single, "all", 12, 2, seed=3)
     np.testing.assert_array_equal(batched.returns, alone.returns)
@@ -132,11 +132,13 @@ def test_softmax_works_on_every_problem_and_batches_replay_single_episodes(name)
 def test_softmax_on_a_gymnasium_env():
     import gymnasium as gym
 
+    from tscobs.problems.options import GymOptions
+
     problem = tscobs.GymProblem(
         lambda: gym.make("CartPole-v1"),
         {"cart": [0, 1], "pole": [2, 3]},
-        policy="softmax",
-        policy_options={"temperature": 2.0},
+        "softmax",
+        GymOptions(policy_options={"temperature": 2.0}),
     )
     first = tscobs.evaluate(problem, "pole", 6, 2, seed=0)
     assert first.returns.min() >= 1

@@ -2,6 +2,7 @@ import pytest
 
 import tscobs
 from tscobs.errors import TscobsError, UnknownNameError
+from tscobs.problems.options import PlantedOptions
 from tscobs.testing import planted_problem
 
 BUDGET = {"n_policies": 200, "n_rollouts": 2, "seed": 0, "batch_size": 200}
@@ -136,7 +137,7 @@ def test_sanity_with_other_tests(test):
 
 @pytest.mark.slow
 def test_sanity_through_the_plain_gymnasium_loop_with_mlp_policies():
-    problem = planted_problem(policy="mlp", batched=False)
+    problem = planted_problem(PlantedOptions(policy="mlp"), batched=False)
     result = tscobs.hill_climb(problem, "all", n_policies=500, n_rollouts=2, seed=3)
     assert str(result.best) == "a+b"
 

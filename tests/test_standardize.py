@@ -13,6 +13,7 @@ from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.errors import NotStoredError, ProblemError
 from tscobs.fingerprint import problem_fingerprint
 from tscobs.problems.base import GymProblem
+from tscobs.problems.options import GymOptions
 from tscobs.problems.registry import make_problem
 from tscobs.problems.standardize import (
     Standardizer,
@@ -44,10 +45,8 @@ def _problem(factor=1.0, standardize=0, policy="linear"):
     return GymProblem(
         lambda: Scaled(GROUPS["x"], factor),
         GROUPS,
-        policy=policy,
-        name="scaled",
-        config={"factor": factor},
-        standardize=standardize,
+        policy,
+        GymOptions(name="scaled", config={"factor": factor}, standardize=standardize),
     )
 
 

@@ -27,15 +27,18 @@ pytestmark = pytest.mark.sumo
 DRIVER = r"""
 import json, random, sys
 from tscobs.envs.tsc.network import custom
+from tscobs.problems.options import TrafficOptions
 from tscobs.problems.traffic import TrafficProblem
 
 rows = []
 for case in json.loads(sys.argv[1]):
     if case.get("net"):
         where = custom(case["net"], [case["routes"]], end_time=case["end_time"])
-        problem = TrafficProblem(where, controlled=case.get("controlled"))
+        controlled = ",".join(case.get("controlled") or ())
+        problem = TrafficProblem(where, TrafficOptions(controlled=controlled))
     else:
-        problem = TrafficProblem(case["map"], end_time=case["end_time"])
+        options = TrafficOptions(end_time=case["end_time"])
+        problem = TrafficProblem(case["map"], options)
     env = problem.env
     step, reset = env.step, env.reset
     rng = random.Random(0)
@@ -155,9 +158,10 @@ def test_every_executor_gives_the_same_traffic_rollouts():
 
     from tscobs.executors import make_executor
     from tscobs.executors.tasks import Task
+    from tscobs.problems.options import TrafficOptions
     from tscobs.problems.traffic import TrafficProblem
 
-    problem = TrafficProblem("cologne1", end_time=26400)
+    problem = TrafficProblem("cologne1", TrafficOptions(end_time=26400))
     mask = problem.space.mask("all")
     work = [Task(mask, (13, 21), (0,), 0), Task(mask, (10, 14), (0,), 0)]
     results = {}

@@ -134,10 +134,11 @@ def test_batched_equals_single_step_for_step(variant):
 
 def test_paddle_problem_batched_matches_plain_loop():
     from tscobs.problems.base import GymProblem
+    from tscobs.problems.options import GymOptions
 
     batched = tscobs.make_problem("paddle", {"max_steps": "200"})
     plain = GymProblem(
-        lambda: PaddleEnv(max_steps=200), GROUPS, policy="mlp", max_steps=200
+        lambda: PaddleEnv(max_steps=200), GROUPS, "mlp", GymOptions(max_steps=200)
     )
     for mask in ("all", "01100"):
         a = tscobs.evaluate(batched, mask, 20, 2, seed=4).returns
@@ -221,17 +222,19 @@ def test_batched_returns_are_the_plain_loops(variant, n_policies, n_rollouts):
     # The fast path (advance/keep), the lockstep path (step) and the single env give
     # the same returns, at two task sizes and under masks that drop inputs.
     from tscobs.problems.base import GymProblem
+    from tscobs.problems.options import GymOptions
 
     options = {"variant": variant, "max_steps": "1000"}
     fast = tscobs.make_problem("paddle", options)
+    steps = GymOptions(max_steps=1000)
     lockstep = GymProblem(
         lambda: PaddleEnv(variant),
         GROUPS,
-        policy="mlp",
+        "mlp",
+        steps,
         batched_env_fn=lambda: _Lockstep(variant, 1000),
-        max_steps=1000,
     )
-    plain = GymProblem(lambda: PaddleEnv(variant), GROUPS, policy="mlp", max_steps=1000)
+    plain = GymProblem(lambda: PaddleEnv(variant), GROUPS, "mlp", steps)
     for mask in ("all", "01101"):
         a = tscobs.evaluate(fast, mask, n_policies, n_rollouts, seed=5).returns
         b = tscobs.evaluate(lockstep, mask, n_policies, n_rollouts, seed=5).returns
@@ -244,16 +247,17 @@ def test_batched_returns_are_the_plain_loops(variant, n_policies, n_rollouts):
 @pytest.mark.parametrize(("problem_steps", "env_steps"), [(120, 1000), (1000, 150)])
 def test_the_shorter_step_limit_cuts_the_episodes(problem_steps, env_steps):
     from tscobs.problems.base import GymProblem
+    from tscobs.problems.options import GymOptions
 
     def problem(batched):
         return GymProblem(
             lambda: PaddleEnv(max_steps=env_steps),
             GROUPS,
-            policy="softmax",
+            "softmax",
+            GymOptions(max_steps=problem_steps),
             batched_env_fn=(
                 (lambda: BatchedPaddle(max_steps=env_steps)) if batched else None
             ),
-            max_steps=problem_steps,
         )
 
     fast = tscobs.evaluate(problem(True), "all", 15, 2, seed=2, batch_size=4).returns

@@ -10,16 +10,20 @@ from tscobs.problems.base import (
     TrainableProblem,
     can_cut,
 )
+from tscobs.problems.options import GymOptions, PlantedOptions, TrafficOptions
 from tscobs.problems.registry import PROBLEMS, make_problem
 
 __all__ = [
     "PROBLEMS",
     "BatchedEnv",
     "CuttableProblem",
+    "GymOptions",
     "GymProblem",
     "MaskObservation",
+    "PlantedOptions",
     "Problem",
     "Rollouts",
+    "TrafficOptions",
     "TrainableProblem",
     "can_cut",
     "make_problem",

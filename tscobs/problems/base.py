@@ -18,6 +18,7 @@ import numpy as np
 from tscobs import seeding
 from tscobs.errors import ProblemError
 from tscobs.features import FeatureSpace, Mask, MaskLike
+from tscobs.problems.options import GymOptions, gym_options
 from tscobs.problems.policies import PolicyFamily, make_policy, repeat
 
 if TYPE_CHECKING:
@@ -226,6 +227,31 @@ def _describe(env: Any) -> dict[str, Any]:
     return out
 
 
+def _fixed(groups: Mapping[str, Sequence[int]], n_inputs: int) -> list[int]:
+    """The indices in no group (always observed); the groups checked against them.
+
+    Raises:
+        ProblemError: an empty group, an index outside the observation, or one in
+            two groups.
+    """
+    seen: dict[int, str] = {}
+    for group, indices in groups.items():
+        if not indices:
+            raise ProblemError(f"feature group {group!r} has no observation index")
+        for i in indices:
+            if not 0 <= i < n_inputs:
+                raise ProblemError(
+                    f"feature group {group!r} has index {i}, outside the "
+                    f"observation's {n_inputs} entries"
+                )
+            if i in seen:
+                raise ProblemError(
+                    f"observation index {i} is in groups {seen[i]!r} and {group!r}"
+                )
+            seen[i] = group
+    return [i for i in range(n_inputs) if i not in seen]
+
+
 class GymProblem(TrainableProblem):
     """Any Gymnasium env with a Box observation and a Discrete action, as a Problem.
 
@@ -235,26 +261,13 @@ class GymProblem(TrainableProblem):
             indices in no group are always observed.
         policy: a policy family name (:data:`tscobs.problems.policies.POLICY_FAMILIES`:
             ``linear``, ``sign``, ``mlp``, ``softmax``) or instance.
-        policy_options: options for a family given by name (its ``OPTIONS``), e.g.
-            ``{"hidden": 8}`` or ``{"temperature": 2.0}``.
+        options: the family's options, the episode limit, the name, config and
+            version that fingerprint the stores, standardization
+            (:class:`~tscobs.problems.options.GymOptions`; default: its defaults).
         batched_env_fn: optionally makes a :class:`BatchedEnv` of the same env; then a
             whole task (every policy and rollout) is stepped in one numpy pass.
-        max_steps: an episode still running after this many steps is cut there.
-        name: a short name for reports.
-        config: what else determines the returns (env settings), for fingerprints.
-        version: the trajectory version, part of the store's fingerprint: bump it
-            whenever a change to the env's code changes what a seed gives, so that
-            rollouts stored by the old code are not reused.
-        standardize: random policies see standardized inputs, by the statistics of
-            this many uniform-random pilot episodes (0: raw inputs;
-            :mod:`tscobs.problems.standardize`).
-        balance: with ``standardize``, each group's inputs scaled so that every
-            group carries the same total input variance.
-        describe_env: put the env's spec (id, kwargs, episode limit), class and
-            spaces in :meth:`config`, so that two envs, or one env made with other
-            arguments, never share stored rollouts. The named problems of the
-            registry pass False: their name and config say all of it, and their
-            stores keep the fingerprints they had.
+        **old: the old form's keywords (the fields of ``GymOptions``), which work
+            for one more release, with a DeprecationWarning.
 
     Example:
         >>> import gymnasium as gym
@@ -269,34 +282,37 @@ class GymProblem(TrainableProblem):
         env_fn: Callable[[], gym.Env[Any, Any]],
         groups: Mapping[str, Sequence[int]],
         policy: str | PolicyFamily = "linear",
+        options: GymOptions | None = None,
         *,
-        policy_options: Mapping[str, Any] | None = None,
         batched_env_fn: Callable[[], BatchedEnv] | None = None,
-        max_steps: int = 10_000,
-        name: str = "gym",
-        config: Mapping[str, Any] | None = None,
-        version: int = 1,
-        standardize: int = 0,
-        balance: bool = False,
-        describe_env: bool = True,
+        **old: Any,
     ) -> None:
         from tscobs.problems.standardize import check_pilot_episodes
 
-        self.standardize = check_pilot_episodes(standardize)
-        self.balance = bool(balance)
+        o = gym_options(options, old)
+        self.standardize = check_pilot_episodes(o.standardize)
+        self.balance = bool(o.balance)
         self._standardizer: Any = None
         self.env_fn = env_fn
-        self.version = int(version)
+        self.version = int(o.version)
         self.groups = {g: [int(i) for i in idx] for g, idx in groups.items()}
-        self.policy = make_policy(policy, **dict(policy_options or {}))
+        self.policy = make_policy(policy, **dict(o.policy_options or {}))
         self.batched_env_fn = batched_env_fn
-        self.max_steps = int(max_steps)
-        self._name = name
-        self._config = dict(config or {})
+        self.max_steps = int(o.max_steps)
+        self._name = o.name
+        self._config = dict(o.config or {})
         if self.max_steps < 1:
-            raise ProblemError(f"max_steps must be at least 1, got {max_steps}")
+            raise ProblemError(f"max_steps must be at least 1, got {o.max_steps}")
         self._space = FeatureSpace(list(self.groups))
         env = env_fn()
+        self._read_spaces(env)
+        self.fixed = _fixed(self.groups, self.n_inputs)
+        self._env_description = _describe(env) if o.describe_env else None
+        self._env: gym.Env[Any, Any] | None = env
+        self._batched: BatchedEnv | None = None
+
+    def _read_spaces(self, env: gym.Env[Any, Any]) -> None:
+        """The inputs and actions of ``env``: a Box and a Discrete space, checked."""
         obs_space, act_space = env.observation_space, env.action_space
         if not isinstance(obs_space, gym.spaces.Box):
             raise ProblemError(
@@ -309,25 +325,6 @@ class GymProblem(TrainableProblem):
         self.n_inputs = int(np.prod(obs_space.shape))
         self.n_actions = int(act_space.n)
         self.policy.check(self.n_actions)
-        seen: dict[int, str] = {}
-        for group, indices in self.groups.items():
-            if not indices:
-                raise ProblemError(f"feature group {group!r} has no observation index")
-            for i in indices:
-                if not 0 <= i < self.n_inputs:
-                    raise ProblemError(
-                        f"feature group {group!r} has index {i}, outside the "
-                        f"observation's {self.n_inputs} entries"
-                    )
-                if i in seen:
-                    raise ProblemError(
-                        f"observation index {i} is in groups {seen[i]!r} and {group!r}"
-                    )
-                seen[i] = group
-        self.fixed = [i for i in range(self.n_inputs) if i not in seen]
-        self._env_description = _describe(env) if describe_env else None
-        self._env: gym.Env[Any, Any] | None = env
-        self._batched: BatchedEnv | None = None
 
     @property
     def name(self) -> str:

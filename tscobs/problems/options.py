@@ -22,9 +22,11 @@ from tscobs.envs.tsc.observations import RESCO_GROUPS
 
 __all__ = [
     "GridworldOptions",
+    "GymOptions",
     "PaddleOptions",
     "PlantedOptions",
     "TrafficOptions",
+    "gym_options",
     "listed",
 ]
 
@@ -107,6 +109,62 @@ class TrafficOptions:
     failure_mode: str = "zero"
     failure_noise: float = 0.0
     failure_groups: str = ""
+
+
+@dataclass(frozen=True)
+class GymOptions:
+    """How :class:`~tscobs.problems.base.GymProblem` rolls out any Gymnasium env.
+
+    Not a named problem's options: what a problem made in Python gives with its env
+    and groups (the named problems' factories make theirs from their options).
+
+    Attributes:
+        policy_options: options for a policy family given by name (its
+            ``OPTIONS``), e.g. ``{"hidden": 8}`` or ``{"temperature": 2.0}``.
+        max_steps: an episode still running after this many steps is cut there.
+        name: a short name for reports.
+        config: what else determines the returns (env settings), for fingerprints.
+        version: the trajectory version, part of the store's fingerprint: bump it
+            whenever a change to the env's code changes what a seed gives, so that
+            rollouts stored by the old code are not reused.
+        standardize: random policies see standardized inputs, by the statistics of
+            this many uniform-random pilot episodes (0: raw inputs;
+            :mod:`tscobs.problems.standardize`).
+        balance: with ``standardize``, each group's inputs scaled so that every
+            group carries the same total input variance.
+        describe_env: put the env's spec (id, kwargs, episode limit), class and
+            spaces in the problem's config, so that two envs, or one env made with
+            other arguments, never share stored rollouts. The named problems of the
+            registry pass False: their name and config say all of it, and their
+            stores keep the fingerprints they had.
+    """
+
+    policy_options: Mapping[str, Any] | None = None
+    max_steps: int = 10_000
+    name: str = "gym"
+    config: Mapping[str, Any] | None = None
+    version: int = 1
+    standardize: int = 0
+    balance: bool = False
+    describe_env: bool = True
+
+
+def gym_options(options: GymOptions | None, old: dict[str, Any]) -> GymOptions:
+    """GymProblem's options: as given, else from its old keywords (warned).
+
+    Raises:
+        TypeError: a keyword it never had, or options and old keywords both.
+    """
+    from tscobs.legacy import old_keywords
+
+    known = [f.name for f in dataclasses.fields(GymOptions)]
+    new = "GymProblem(env_fn, groups, policy, GymOptions(...))"
+    given = old_keywords("GymProblem", old, known, new, stacklevel=4)
+    if options is None:
+        return GymOptions(**given)
+    if given:
+        raise TypeError("GymProblem(): give options or the old keywords, not both")
+    return options
 
 
 def listed(options: type) -> dict[str, Any]:

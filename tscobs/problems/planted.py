@@ -15,13 +15,13 @@ single env exactly.
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 from tscobs.problems.base import GymProblem
+from tscobs.problems.options import GymOptions, PlantedOptions
 from tscobs.seeding import splitmix64
 
 __all__ = ["GROUPS", "BatchedPlanted", "PlantedEnv", "groups", "planted_problem"]
@@ -135,34 +135,62 @@ class BatchedPlanted:
         return self._obs.copy(), rewards, done
 
 
+_OLD = (
+    "length",
+    "noise",
+    "policy",
+    "batched",
+    "hidden",
+    "noise_groups",
+    "policy_options",
+    "standardize",
+    "balance",
+)
+"""The parameters of :func:`planted_problem` before PlantedOptions, in order."""
+
+
 def planted_problem(
-    length: int = 20,
-    noise: float = 3.0,
-    policy: str = "linear",
+    options: PlantedOptions | None = None,
+    *legacy: Any,
     batched: bool = True,
-    hidden: int = 16,
-    noise_groups: int = 2,
-    policy_options: Mapping[str, Any] | None = None,
-    standardize: int = 0,
-    balance: bool = False,
+    **old: Any,
 ) -> GymProblem:
-    """The planted problem as a :class:`GymProblem` (batched by default)."""
-    if int(noise_groups) < 0:
-        raise ValueError(f"noise_groups must be >= 0, got {noise_groups}")
-    n_noise = int(noise_groups)
+    """The planted problem as a :class:`GymProblem` (batched by default).
+
+    Args:
+        options: its options (:class:`~tscobs.problems.options.PlantedOptions`: the
+            episode length, the noise's scale, the random policy family and its
+            options, the number of noise groups, standardization); an ``mlp``
+            family without options has 16 hidden units.
+        batched: step a whole task in one numpy pass (the same numbers).
+        *legacy: the old form's parameters, in its order (``length``, ``noise``,
+            ``policy``, ``batched``, ``hidden``, ...).
+        **old: the old form's keywords (``PlantedOptions``' fields, and ``hidden``:
+            the ``mlp`` family's hidden units), which work for one more release,
+            with a DeprecationWarning.
+    """
+    o, batched = _options(options, legacy, old, batched)
+    if int(o.noise_groups) < 0:
+        raise ValueError(f"noise_groups must be >= 0, got {o.noise_groups}")
+    n_noise = int(o.noise_groups)
+    length, noise = o.length, o.noise
     config: dict[str, Any] = {"length": length, "noise": noise}
     if n_noise != 2:  # the fingerprint of the two-noise problem is kept
         config["noise_groups"] = n_noise
+    policy_options = o.policy_options
+    if policy_options is None and o.policy == "mlp":
+        policy_options = {"hidden": 16}
     return GymProblem(
         functools.partial(PlantedEnv, length=length, noise=noise, noise_groups=n_noise),
         groups(n_noise),
-        policy=policy,
-        policy_options=(
-            policy_options
-            if policy_options is not None
-            else {"hidden": hidden}
-            if policy == "mlp"
-            else None
+        o.policy,
+        GymOptions(
+            policy_options=policy_options,
+            name="planted",
+            config=config,
+            standardize=o.standardize,
+            balance=o.balance,
+            describe_env=False,  # the name and config say it all (fingerprints kept)
         ),
         batched_env_fn=(
             functools.partial(
@@ -171,9 +199,44 @@ def planted_problem(
             if batched
             else None
         ),
-        name="planted",
-        config=config,
-        standardize=standardize,
-        balance=balance,
-        describe_env=False,  # the name and config say it all (fingerprints kept)
     )
+
+
+def _by_name(
+    function: str, names: tuple[str, ...], legacy: tuple[Any, ...], old: dict[str, Any]
+) -> dict[str, Any]:
+    """An old form's positional arguments by name, with its keywords."""
+    if len(legacy) > len(names):
+        raise TypeError(f"{function}() takes at most {len(names)} arguments")
+    given = dict(zip(names, legacy, strict=False))
+    for name in given:
+        if name in old:
+            raise TypeError(f"{function}() got multiple values for argument {name!r}")
+    return {**given, **old}
+
+
+def _options(
+    options: PlantedOptions | None,
+    legacy: tuple[Any, ...],
+    old: dict[str, Any],
+    batched: bool,
+) -> tuple[PlantedOptions, bool]:
+    """The options and ``batched`` of a call: new form, or old (warned)."""
+    from tscobs.legacy import old_keywords
+
+    if options is not None and not isinstance(options, PlantedOptions):
+        legacy, options = (options, *legacy), None  # the old form's length
+    given = _by_name("planted_problem", _OLD, legacy, old)
+    new = "planted_problem(PlantedOptions(...), batched=...)"
+    given = old_keywords("planted_problem", given, _OLD, new, stacklevel=4)
+    if options is not None:
+        if given:
+            raise TypeError(
+                "planted_problem(): give options or the old keywords, not both"
+            )
+        return options, batched
+    batched = bool(given.pop("batched", batched))
+    hidden = given.pop("hidden", 16)
+    if given.get("policy_options") is None and given.get("policy") == "mlp":
+        given["policy_options"] = {"hidden": hidden}
+    return PlantedOptions(**given), batched

@@ -21,6 +21,7 @@ from tscobs.errors import ProblemError, ScenarioError, UnknownNameError, unknown
 from tscobs.problems.base import GymProblem, Problem
 from tscobs.problems.options import (
     GridworldOptions,
+    GymOptions,
     PaddleOptions,
     PlantedOptions,
     TrafficOptions,
@@ -51,16 +52,18 @@ def gridworld(o: GridworldOptions) -> GymProblem:
     return GymProblem(
         functools.partial(GridWorldEnv, size=o.size, horizon=o.horizon),
         GROUPS,
-        policy=o.policy,
-        policy_options=o.policy_options,
+        o.policy,
+        GymOptions(
+            policy_options=o.policy_options,
+            name="gridworld",
+            config={"size": o.size, "horizon": o.horizon},
+            standardize=o.standardize,
+            balance=o.balance,
+            describe_env=False,  # the name and config say it all (fingerprints kept)
+        ),
         batched_env_fn=functools.partial(
             BatchedGridWorld, size=o.size, horizon=o.horizon
         ),
-        name="gridworld",
-        config={"size": o.size, "horizon": o.horizon},
-        standardize=o.standardize,
-        balance=o.balance,
-        describe_env=False,  # the name and config say it all (fingerprints kept)
     )
 
 
@@ -68,15 +71,7 @@ def planted(o: PlantedOptions) -> GymProblem:
     """A check problem: informative groups a, b and noise groups noise1, noise2, ..."""
     from tscobs.problems.planted import planted_problem
 
-    return planted_problem(
-        length=o.length,
-        noise=o.noise,
-        policy=o.policy,
-        noise_groups=o.noise_groups,
-        policy_options=o.policy_options,
-        standardize=o.standardize,
-        balance=o.balance,
-    )
+    return planted_problem(o)
 
 
 def paddle(o: PaddleOptions) -> GymProblem:
@@ -87,17 +82,19 @@ def paddle(o: PaddleOptions) -> GymProblem:
     return GymProblem(
         functools.partial(PaddleEnv, variant=o.variant, max_steps=o.max_steps),
         GROUPS,
-        policy=o.policy,
-        policy_options=o.policy_options,
+        o.policy,
+        GymOptions(
+            policy_options=o.policy_options,
+            max_steps=o.max_steps,
+            name="paddle" if o.variant == "baseline" else f"paddle-{o.variant}",
+            config={"variant": o.variant, "max_steps": o.max_steps},
+            standardize=o.standardize,
+            balance=o.balance,
+            describe_env=False,  # the name and config say it all (fingerprints kept)
+        ),
         batched_env_fn=functools.partial(
             BatchedPaddle, variant=o.variant, max_steps=o.max_steps
         ),
-        max_steps=o.max_steps,
-        name="paddle" if o.variant == "baseline" else f"paddle-{o.variant}",
-        config={"variant": o.variant, "max_steps": o.max_steps},
-        standardize=o.standardize,
-        balance=o.balance,
-        describe_env=False,  # the name and config say it all (fingerprints kept)
     )
 
 
@@ -139,40 +136,15 @@ def traffic(map: str, o: TrafficOptions) -> Problem:
     :class:`~tscobs.problems.options.TrafficOptions`. The ``controlled`` ids are
     checked against the map's net file.
     """
-    from tscobs.envs.tsc.failures import failure_settings
     from tscobs.envs.tsc.network import maps
-    from tscobs.envs.tsc.observations import GROUPS
+    from tscobs.problems.traffic import TrafficProblem, option_failures
 
-    names = [g.strip() for g in o.groups.split("+") if g.strip()]
-    failures = failure_settings(
-        o.failure_rate,
-        o.failure_minutes,
-        o.failure_mode,
-        o.failure_noise,
-        [g.strip() for g in o.failure_groups.split("+") if g.strip()],
-        [(g, bool(GROUPS[g].sensors)) for g in names if g in GROUPS],
-    )
-    from tscobs.problems.traffic import TrafficProblem
-
+    option_failures(o)  # a failure option that cannot be: before any file is read
     where: Any = map
     if map not in maps():  # a folder of one's own: the problem is named after it
         where = _folder_scenario(map, o.end_time)
-    ids = _controlled_ids(map, o.controlled)
-    return TrafficProblem(
-        where,
-        names,
-        ids or None,
-        o.policy,
-        policy_options=o.policy_options,
-        end_time=o.end_time or None,
-        max_green=o.max_green or None,
-        scale=o.scale,
-        cells=o.cells,
-        cell_length=o.cell_length,
-        standardize=o.standardize,
-        balance=o.balance,
-        failures=failures,
-    )
+    _check_controlled(map, o.controlled)
+    return TrafficProblem(where, o)
 
 
 def _folder_scenario(folder: str, end_time: int) -> Any:
@@ -196,20 +168,17 @@ def _folder_scenario(folder: str, end_time: int) -> Any:
     return sc
 
 
-def _controlled_ids(map_name: str, controlled: str) -> list[str]:
-    """The signal ids of ``controlled``, checked against the map's net file.
+def _check_controlled(map_name: str, controlled: str) -> None:
+    """Check the signal ids of ``controlled`` against the map's net file.
 
     The check reads the net file (a fraction of a second), so a typo is reported
     before SUMO spends seconds loading the network.
     """
-    if not controlled.strip():
-        return []
-    ids = [c.strip() for c in controlled.split(",")]
-    if not all(ids):
-        raise ProblemError(
-            f"controlled={controlled!r} has an empty signal id; give ids separated "
-            "by commas, e.g. controlled=ID1,ID2"
-        )
+    from tscobs.problems.traffic import controlled_ids
+
+    ids = controlled_ids(controlled)
+    if not ids:
+        return
     from tscobs.envs.tsc.network import find_scenario, signal_ids
 
     known = signal_ids(find_scenario(map_name).net)
@@ -219,7 +188,6 @@ def _controlled_ids(map_name: str, controlled: str) -> list[str]:
         raise ProblemError(
             f"unknown signal {unknown_ids[0]!r} on {map_name}; valid: {shown}"
         )
-    return ids
 
 
 def _traffic_spec(name: str) -> ProblemSpec:

@@ -15,7 +15,9 @@ and is kept between tasks; it is made on first use.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -26,10 +28,17 @@ from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError
 from tscobs.features import FeatureSpace, Mask, MaskLike
 from tscobs.problems.base import CuttableProblem, Rollouts, TrainableProblem
+from tscobs.problems.options import TrafficOptions
 from tscobs.problems.policies import PolicyFamily, make_policy
 from tscobs.problems.training import Step, TrainingEnv
 
-__all__ = ["METRICS", "TrafficProblem", "TrafficTrainingEnv"]
+__all__ = [
+    "METRICS",
+    "TrafficProblem",
+    "TrafficTrainingEnv",
+    "controlled_ids",
+    "option_failures",
+]
 
 METRICS = ("delay", "waiting_time", "trip_time", "queue", "trips")
 """The episode metrics stored with each rollout."""
@@ -38,33 +47,145 @@ NONPOSITIVE_REWARDS = ("wait", "wait_norm")
 """The env's rewards that are never positive (minus waiting time)."""
 
 
+def controlled_ids(text: str) -> list[str]:
+    """The signal ids of ``controlled`` (ids separated by commas; "": none).
+
+    Raises:
+        ProblemError: an empty id (``a,,b``).
+    """
+    if not text.strip():
+        return []
+    ids = [c.strip() for c in text.split(",")]
+    if not all(ids):
+        raise ProblemError(
+            f"controlled={text!r} has an empty signal id; give ids separated "
+            "by commas, e.g. controlled=ID1,ID2"
+        )
+    return ids
+
+
+def option_failures(options: TrafficOptions) -> Any:
+    """The failure model of ``options`` (``None``: off), checked against its groups.
+
+    Raises:
+        ProblemError: a failure option that cannot be (one line).
+    """
+    from tscobs.envs.tsc.failures import failure_settings
+    from tscobs.envs.tsc.observations import GROUPS
+
+    names = _names(options.groups)
+    return failure_settings(
+        options.failure_rate,
+        options.failure_minutes,
+        options.failure_mode,
+        options.failure_noise,
+        _names(options.failure_groups),
+        [(g, bool(GROUPS[g].sensors)) for g in names if g in GROUPS],
+    )
+
+
+def _names(joined: str) -> list[str]:
+    """The group names of ``a+b``."""
+    return [g.strip() for g in joined.split("+") if g.strip()]
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """What the constructor sets, in its old keywords' terms (``None``: the default).
+
+    Built from :class:`~tscobs.problems.options.TrafficOptions` (:meth:`of`) or, for
+    one more release, from the old keywords, as they were given.
+    """
+
+    groups: Sequence[str] = RESCO_GROUPS
+    controlled: Sequence[str] | None = None
+    policy: str | PolicyFamily = "linear"
+    policy_options: Mapping[str, Any] | None = None
+    end_time: int | None = None
+    max_green: int | None = None
+    scale: str | None = None
+    cells: int | None = None
+    cell_length: float | None = None
+    standardize: int = 0
+    balance: bool = False
+    failures: Any = None
+
+    @classmethod
+    def of(cls, o: TrafficOptions) -> _Settings:
+        """The settings of the problem options ``o`` (as ``tscobs -o`` gives them)."""
+        return cls(
+            _names(o.groups),
+            controlled_ids(o.controlled) or None,
+            o.policy,
+            o.policy_options,
+            o.end_time or None,
+            o.max_green or None,
+            o.scale,
+            o.cells,
+            o.cell_length,
+            o.standardize,
+            o.balance,
+            option_failures(o),
+        )
+
+
+_POSITIONAL = ("groups", "controlled", "policy")
+"""The constructor's old positional parameters after ``map``."""
+
+
+def _settings(
+    options: TrafficOptions | None, legacy: tuple[Any, ...], old: dict[str, Any]
+) -> _Settings:
+    """The settings of a call: from ``options``, else from the old form (warned)."""
+    from tscobs.legacy import old_keywords
+
+    if options is not None and not isinstance(options, TrafficOptions):
+        legacy, options = (options, *legacy), None  # the old form's groups
+    if len(legacy) > len(_POSITIONAL):
+        raise TypeError("TrafficProblem() takes at most 4 positional arguments")
+    given = dict(zip(_POSITIONAL, legacy, strict=False))
+    for name in given:
+        if name in old:
+            raise TypeError(
+                f"TrafficProblem() got multiple values for argument {name!r}"
+            )
+    given.update(old)
+    known = [f.name for f in dataclasses.fields(_Settings)]
+    new = "TrafficProblem(map, TrafficOptions(...), reward=..., name=...)"
+    given = old_keywords("TrafficProblem", given, known, new, stacklevel=4)
+    if options is None:
+        return _Settings(**given)
+    if given:
+        raise TypeError("TrafficProblem(): give options or the old keywords, not both")
+    return _Settings.of(options)
+
+
 class TrafficProblem(CuttableProblem, TrainableProblem):
     """Random-policy rollouts on the traffic env.
 
     Args:
         map: a RESCO map name or a :class:`~tscobs.envs.tsc.network.Scenario`.
-        groups: the feature groups to search over (default: RESCO's five).
-        controlled: the signals to control (default: the map's RESCO lights).
-        policy: ``linear``, ``mlp`` or ``softmax`` (or a PolicyFamily).
-        policy_options: options of a family given by name (``hidden``,
-            ``temperature``, ``bias``).
-        end_time: end episodes at this simulation second (a shorter horizon).
-        max_green: force a change after a green has been held this many seconds.
-        scale: feature scaling, ``drq_norm`` (default) or ``raw``.
+        options: the problem options
+            (:class:`~tscobs.problems.options.TrafficOptions`: the groups searched
+            over, the controlled signals, the random policy family and its options,
+            the horizon, ``max_green``, the scaling, the cells, standardization and
+            the sensor failure model), as ``make_problem`` takes them. ``None``: the
+            defaults, with the scaling recorded as not given (the config, and so
+            the stores' fingerprints, of the problems made so before).
         reward: the env's reward (``wait`` or ``wait_norm``).
         name: a short name for reports (default: the map's).
-        cells: cells per lane of the cell groups (``position``, ``spatial``).
-        cell_length: metres per cell of the cell groups.
-        standardize: random policies see each input standardized by the statistics
-            of this many uniform-random pilot episodes (0: the ``scale`` alone;
-            :mod:`tscobs.problems.standardize`). Trainers are not affected.
-        balance: with ``standardize``, each group's inputs scaled so that every
-            group carries the same total input variance.
-        failures: a sensor failure model
-            (:class:`~tscobs.envs.tsc.failures.FailureSettings`) for every env of
-            the problem, rollouts and training alike; ``None`` (the default): every
-            sensor always works, and the config is what it was before failures
-            existed.
+        *legacy: the old form's ``groups``, ``controlled`` and ``policy``.
+        **old: the old form's keywords (``groups``, ``controlled``, ``policy``,
+            ``policy_options``, ``end_time``, ``max_green``, ``scale``, ``cells``,
+            ``cell_length``, ``standardize``, ``balance`` and ``failures``: a
+            :class:`~tscobs.envs.tsc.failures.FailureSettings`), which work for one
+            more release, with a DeprecationWarning.
+
+    Example:
+        >>> from tscobs.problems.options import TrafficOptions
+        >>> problem = TrafficProblem("ingolstadt7", TrafficOptions(groups="phase+wait"))
+        >>> problem.space.groups
+        ('phase', 'wait')
 
     Attributes:
         version: the trajectory version of the traffic env, part of the store's
@@ -87,35 +208,50 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
     def __init__(
         self,
         map: Any = "ingolstadt7",
-        groups: Sequence[str] = RESCO_GROUPS,
-        controlled: Sequence[str] | None = None,
-        policy: str | PolicyFamily = "linear",
-        *,
-        policy_options: Mapping[str, Any] | None = None,
-        end_time: int | None = None,
-        max_green: int | None = None,
-        scale: str | None = None,
+        options: TrafficOptions | None = None,
+        *legacy: Any,
         reward: str = "wait",
         name: str | None = None,
-        cells: int | None = None,
-        cell_length: float | None = None,
-        standardize: int = 0,
-        balance: bool = False,
-        failures: Any = None,
+        **old: Any,
     ) -> None:
-        from tscobs.envs.tsc.failures import FailureSettings
         from tscobs.envs.tsc.network import Scenario, scenario
 
+        settings = _settings(options, legacy, old)
+        self._set_inputs(settings)
+        self._set_features(map, settings)
+        self.controlled = (
+            tuple(settings.controlled) if settings.controlled is not None else None
+        )
+        self.policy = make_policy(
+            settings.policy, **dict(settings.policy_options or {})
+        )
+        self.end_time = settings.end_time
+        self.max_green = settings.max_green
+        self.scale = settings.scale
+        self.reward = reward
+        sc = map if isinstance(map, Scenario) else scenario(map, end_time=self.end_time)
+        self._scenario_config = sc.config()
+        self._files = (sc.net, *sc.routes)
+        self._name = name or sc.name
+        self._env: Any = None
+
+    def _set_inputs(self, settings: _Settings) -> None:
+        """The failure model and the random policies' standardization."""
+        from tscobs.envs.tsc.failures import FailureSettings
+        from tscobs.problems.standardize import check_pilot_episodes
+
+        failures = settings.failures
         if failures is not None and not isinstance(failures, FailureSettings):
             raise ProblemError(
                 f"failures must be a FailureSettings or None, got {failures!r}"
             )
         self.failures: FailureSettings | None = failures
-        from tscobs.problems.standardize import check_pilot_episodes
-
-        self.standardize = check_pilot_episodes(standardize)
-        self.balance = bool(balance)
+        self.standardize = check_pilot_episodes(settings.standardize)
+        self.balance = bool(settings.balance)
         self._standardizer: Any = None
+
+    def _set_features(self, map: Any, settings: _Settings) -> None:
+        """The groups (unknown ones refused, listing the valid) and the cells."""
         from tscobs.envs.tsc.observations import (
             DEFAULT_CELL_LENGTH,
             DEFAULT_CELLS,
@@ -123,10 +259,10 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
         )
 
         self.map = map
-        self.groups = tuple(groups)
-        # Unknown groups fail here, listing the valid ones.
-        resolved, _ = resolve(list(self.groups), scale)
+        self.groups = tuple(settings.groups)
+        resolved, _ = resolve(list(self.groups), settings.scale)
         self.uses_cells = any(g.per_cell for g in resolved)
+        cells, cell_length = settings.cells, settings.cell_length
         self.cells = int(cells) if cells is not None else DEFAULT_CELLS
         self.cell_length = (
             float(cell_length) if cell_length is not None else DEFAULT_CELL_LENGTH
@@ -137,17 +273,6 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
                 f"cells={self.cells}, cell_length={self.cell_length}"
             )
         self._space = FeatureSpace(list(self.groups))
-        self.controlled = tuple(controlled) if controlled is not None else None
-        self.policy = make_policy(policy, **dict(policy_options or {}))
-        self.end_time = end_time
-        self.max_green = max_green
-        self.scale = scale
-        self.reward = reward
-        sc = map if isinstance(map, Scenario) else scenario(map, end_time=end_time)
-        self._scenario_config = sc.config()
-        self._files = (sc.net, *sc.routes)
-        self._name = name or sc.name
-        self._env: Any = None
 
     @property
     def name(self) -> str:

@@ -109,7 +109,10 @@ def test_settings_are_frozen_and_checked():
         FailureSettings(0.0)
     assert failure_settings(0.0) is None
     assert s.down_share == pytest.approx((0.5 / 3) / (1 + 0.5 / 3))
-    with pytest.raises(ProblemError, match="FailureSettings"):
+    with (  # the old keyword form (TrafficOptions' failure_* fields are checked)
+        pytest.warns(DeprecationWarning, match="TrafficOptions"),
+        pytest.raises(ProblemError, match="FailureSettings"),
+    ):
         TrafficProblem("ingolstadt7", failures={"rate": 1})
 
 

@@ -3,6 +3,7 @@ import pytest
 
 import tscobs
 from tscobs.envs.tsc.network import custom
+from tscobs.problems.options import TrafficOptions
 from tscobs.problems.traffic import TrafficProblem
 
 pytestmark = pytest.mark.sumo
@@ -59,9 +60,9 @@ def test_returns_are_the_summed_wait_and_come_with_metrics(ingolstadt7):
 def test_softmax_policies_replay_exactly(ingolstadt7):
     problem = TrafficProblem(
         "ingolstadt7",
-        policy="softmax",
-        end_time=57700,
-        policy_options={"temperature": 5.0},
+        TrafficOptions(
+            policy="softmax", end_time=57700, policy_options={"temperature": 5.0}
+        ),
     )
     try:
         a = tscobs.evaluate(problem, "all", 2, 1, seed=4).returns
@@ -75,7 +76,7 @@ def test_softmax_policies_replay_exactly(ingolstadt7):
 @pytest.mark.slow
 def test_end_to_end_search_on_a_generated_network(grid):
     sc = custom(grid.net, grid.routes, end_time=300)
-    problem = TrafficProblem(sc, groups=("phase", "queue", "speed"))
+    problem = TrafficProblem(sc, TrafficOptions(groups="phase+queue+speed"))
     try:
         result = tscobs.hill_climb(
             problem, "all", n_policies=12, n_rollouts=1, seed=0, tail=0.5, store=None
@@ -92,7 +93,7 @@ def test_traffic_problem_runs_in_worker_processes(grid):
     from tscobs.executors import Processes
 
     sc = custom(grid.net, grid.routes, end_time=200)
-    problem = TrafficProblem(sc, groups=("phase", "queue"))
+    problem = TrafficProblem(sc, TrafficOptions(groups="phase+queue"))
     serial = tscobs.evaluate(problem, "all", 4, 1, seed=1, batch_size=2)
     problem.env.close()
     runner = Processes(workers=2)

@@ -20,11 +20,12 @@ from tscobs.lazy import lazy_names
 
 if TYPE_CHECKING:
     from tscobs.envs.tsc.constructors import env, parallel_env, raw_env
-    from tscobs.envs.tsc.network import Scenario, custom, maps, scenario
+    from tscobs.envs.tsc.network import Clock, Scenario, custom, maps, scenario
     from tscobs.envs.tsc.settings import EnvSettings
     from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
 
 __all__ = [
+    "Clock",
     "EnvSettings",
     "Scenario",
     "TrafficSignalEnv",
@@ -42,6 +43,7 @@ _HOMES = {
     "env": "tscobs.envs.tsc.constructors",
     "parallel_env": "tscobs.envs.tsc.constructors",
     "raw_env": "tscobs.envs.tsc.constructors",
+    "Clock": "tscobs.envs.tsc.network",
     "Scenario": "tscobs.envs.tsc.network",
     "custom": "tscobs.envs.tsc.network",
     "maps": "tscobs.envs.tsc.network",

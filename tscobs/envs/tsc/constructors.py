@@ -11,7 +11,7 @@ import os
 from collections.abc import Sequence
 from typing import Any
 
-from tscobs.envs.tsc.network import Scenario, custom
+from tscobs.envs.tsc.network import Clock, Scenario, custom
 from tscobs.envs.tsc.traffic_env import TrafficSignalEnv
 from tscobs.errors import ScenarioError
 
@@ -70,11 +70,14 @@ def _custom_scenario(
         raise ScenarioError("give both net and routes for a custom scenario")
     route_list = [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
     end_time = options.pop("end_time", None)
-    return custom(
-        net,
-        route_list,
+    clock = Clock(
         step_length=options.pop("step_length", 10),
         yellow_length=options.pop("yellow_length", 3),
         start_time=options.pop("start_time", 0),
+    )
+    return custom(
+        net,
+        route_list,
         end_time=end_time if end_time is not None else 3600,
+        clock=clock,
     )

@@ -24,6 +24,7 @@ from tscobs.errors import ScenarioError, UnknownNameError, unknown
 __all__ = [
     "MAX_DRAIN",
     "MAX_EPISODE",
+    "Clock",
     "Demand",
     "Scenario",
     "ScenarioError",
@@ -403,18 +404,55 @@ def scenario(
     return sc
 
 
+@dataclass(frozen=True)
+class Clock:
+    """When a scenario's signals decide (checked with the scenario it makes).
+
+    Attributes:
+        step_length: seconds per decision.
+        yellow_length: seconds of yellow on a phase change (within the step).
+        start_time: simulation second of the first decision.
+    """
+
+    step_length: int = 10
+    yellow_length: int = 3
+    start_time: int = 0
+
+
 def custom(
     net: str | os.PathLike[str],
     routes: str | os.PathLike[str] | list[str | os.PathLike[str]],
     *,
     name: str | None = None,
-    step_length: int = 10,
-    yellow_length: int = 3,
-    start_time: int = 0,
     end_time: int = 3600,
     lights: tuple[str, ...] = (),
+    clock: Clock | None = None,
+    **old: Any,
 ) -> Scenario:
-    """A scenario from any SUMO net and route files (lanes from controlled links)."""
+    """A scenario from any SUMO net and route files (lanes from controlled links).
+
+    Args:
+        net: the ``.net.xml`` file.
+        routes: the demand file, or files (``.rou.xml``).
+        name: the scenario's name (default: the net file's, less ``.net.xml``).
+        end_time: simulation second at which the episode ends.
+        lights: the signals to control (empty: all of them).
+        clock: the decisions' step, yellow and start (default: :class:`Clock`'s).
+        **old: the old form's ``step_length``, ``yellow_length`` and
+            ``start_time``, which work for one more release, with a
+            DeprecationWarning.
+
+    Raises:
+        ScenarioError: missing files, timings that cannot be, or no demand.
+    """
+    from tscobs.legacy import old_keywords
+
+    new = "custom(net, routes, clock=Clock(step_length=..., ...))"
+    known = ("step_length", "yellow_length", "start_time")
+    given = old_keywords("custom", old, known, new)
+    if clock is not None and given:
+        raise TypeError("custom(): give clock or the old keywords, not both")
+    timing = clock if clock is not None else Clock(**given)
     route_list = [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
     net_path = Path(net)
     sc = Scenario(
@@ -422,9 +460,9 @@ def custom(
         net=net_path,
         routes=tuple(Path(r) for r in route_list),
         lights=tuple(lights),
-        step_length=step_length,
-        yellow_length=yellow_length,
-        start_time=start_time,
+        step_length=timing.step_length,
+        yellow_length=timing.yellow_length,
+        start_time=timing.start_time,
         end_time=end_time,
     )
     sc.check_files()
