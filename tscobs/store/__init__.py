@@ -44,7 +44,7 @@ import pandas as pd
 from tscobs.errors import StoreError, StoreWriteError
 from tscobs.fingerprint import canonical as _canonical
 from tscobs.fingerprint import fingerprint, problem_fingerprint, problem_version
-from tscobs.store.files import StoreFile, is_disk_failure, rollback
+from tscobs.store.files import FileFormat, StoreFile, is_disk_failure, rollback
 
 __all__ = [
     "APPLICATION_ID",
@@ -211,12 +211,10 @@ class Store:
     ) -> None:
         self.path = Path(path) if path is not None else default_path()
         self.readonly = bool(readonly)
+        layout = FileFormat(_SCHEMA, SCHEMA_VERSION, APPLICATION_ID, ADDED_TABLES)
         self._file = StoreFile(
             self.path,
-            _SCHEMA,
-            SCHEMA_VERSION,
-            APPLICATION_ID,
-            optional=ADDED_TABLES,
+            layout,
             readonly=self.readonly,
             audit=lambda db: _audit(self.path, db),
         )

@@ -21,12 +21,13 @@ import sqlite3
 import time
 from collections.abc import Callable, Set
 from contextlib import suppress
+from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
 from tscobs.errors import StoreError, StoreWriteError, TscobsError
 
-__all__ = ["TIMEOUT", "StoreFile", "is_disk_failure", "rollback"]
+__all__ = ["TIMEOUT", "FileFormat", "StoreFile", "is_disk_failure", "rollback"]
 
 _SQLITE_MAGIC = b"SQLite format 3\x00"
 _JOURNAL_MAGIC = bytes.fromhex("d9d505f920a163d7")
@@ -122,16 +123,30 @@ def _own_schema(schema: str) -> dict[str, str]:
         db.close()
 
 
-class StoreFile:
-    """The SQLite file of a store with ``schema``, its ``version`` and application id.
+@dataclass(frozen=True)
+class FileFormat:
+    """What a store's SQLite file holds: its schema, version and application id.
 
-    Args:
-        path: the file.
+    Attributes:
         schema: the store's CREATE statements (``IF NOT EXISTS``), ``;``-separated.
         version: the schema version a store of this tscobs has.
         application_id: the id in SQLite's header that marks the file as a store.
         optional: tables a store of an earlier version may lack: opening it does
             not add them (the store adds each where it first writes to it).
+    """
+
+    schema: str
+    version: int
+    application_id: int
+    optional: Set[str] = frozenset()
+
+
+class StoreFile:
+    """The SQLite file of a store of format ``layout``.
+
+    Args:
+        path: the file.
+        layout: its schema, version, application id and optional tables.
         readonly: open to read only: nothing is created or changed.
         audit: for a writer, a check of what the file holds (read-only, before the
             first write): the one-line reason it is damaged, or None. SQLite's own
@@ -142,19 +157,16 @@ class StoreFile:
     def __init__(
         self,
         path: Path,
-        schema: str,
-        version: int,
-        application_id: int,
+        layout: FileFormat,
         *,
-        optional: Set[str] = frozenset(),
         readonly: bool = False,
         audit: Callable[[sqlite3.Connection], str | None] | None = None,
     ) -> None:
         self.path = path
-        self.schema = schema
-        self.version = version
-        self.application_id = application_id
-        self.optional = frozenset(optional)
+        self.schema = layout.schema
+        self.version = layout.version
+        self.application_id = layout.application_id
+        self.optional = frozenset(layout.optional)
         self.readonly = readonly
         self.audit = audit
 
