@@ -31,7 +31,7 @@ from tscobs.direction import HIGHER_IS_BETTER, Direction
 from tscobs.errors import RunError, SettingsError
 from tscobs.features import Mask
 from tscobs.outputs import Outputs
-from tscobs.train.robustness import (
+from tscobs.train.agents import (
     greedy_episode,
     interval_samples,
     load_agent,
