@@ -25,6 +25,7 @@ import numpy as np
 import tscobs
 from tscobs.envs import gridworld, paddle
 from tscobs.problems.base import GymProblem
+from tscobs.problems.options import GymOptions
 
 STEPS = {"n": 0}
 
@@ -52,8 +53,8 @@ PLAIN = {
     "paddle": lambda: GymProblem(
         functools.partial(CountingPaddle),
         paddle.GROUPS,
-        policy="mlp",
-        max_steps=1000,
+        "mlp",
+        GymOptions(max_steps=1000),
     ),
 }
 DEFAULTS = {"gridworld": (1000, 10, "x+y+t"), "paddle": (200, 5, "all")}

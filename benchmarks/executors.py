@@ -25,6 +25,7 @@ import tscobs
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.executors import Processes, Serial, make_executor
 from tscobs.problems.base import GymProblem
+from tscobs.problems.options import GymOptions
 
 
 def timed(problem, runner, n_policies, n_rollouts, repeats):  # type: ignore[no-untyped-def]
@@ -100,7 +101,10 @@ def main() -> None:
         traffic(args.traffic, args.no_ray)
         return
     plain = GymProblem(
-        functools.partial(GridWorldEnv), GROUPS, policy="sign", name="gridworld-plain"
+        functools.partial(GridWorldEnv),
+        GROUPS,
+        "sign",
+        GymOptions(name="gridworld-plain"),
     )
     batched = tscobs.make_problem("gridworld")
     print(

@@ -108,8 +108,7 @@ class Climber:
                 b.tail,
                 test=self.rule.test,
                 alternative="greater",
-                seed=b.seed,
-                n_bootstrap=0,
+                options=stats.ComparisonOptions(n_bootstrap=0, seed=b.seed),
             )
             self._tested[key] = result.p_value
         return self._tested[key]

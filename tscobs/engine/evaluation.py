@@ -388,8 +388,9 @@ def _tested(
             budget.tail,
             test=asked.test,
             alternative=asked.alternative,
-            confidence=asked.confidence,
-            seed=budget.seed,
+            options=stats.ComparisonOptions(
+                confidence=asked.confidence, seed=budget.seed
+            ),
         )
         rows.append(ComparisonRow(other, result))
     return tuple(rows)
