@@ -25,6 +25,7 @@ import tscobs
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.executors import Processes, Serial, make_executor
 from tscobs.problems.base import GymProblem
+from tscobs.problems.options import GymOptions
 
 
 def timed(problem, runner, n_policies, n_rollouts, repeats):  # type: ignore[no-untyped-def]
@@ -41,13 +42,14 @@ def timed(problem, runner, n_policies, n_rollouts, repeats):  # type: ignore[no-
 
 def traffic(n: int, no_ray: bool) -> None:
     """ingolstadt7 rollouts per second: each task is seconds of SUMO."""
+    from tscobs.problems.options import TrafficOptions
     from tscobs.problems.traffic import TrafficProblem
 
     problem = TrafficProblem(
         "ingolstadt7",
-        policy="softmax",
-        end_time=58200,
-        policy_options={"temperature": 10.0},
+        TrafficOptions(
+            policy="softmax", end_time=58200, policy_options={"temperature": 10.0}
+        ),
     )
     mask = problem.space.all()
     results = {}
@@ -99,7 +101,10 @@ def main() -> None:
         traffic(args.traffic, args.no_ray)
         return
     plain = GymProblem(
-        functools.partial(GridWorldEnv), GROUPS, policy="sign", name="gridworld-plain"
+        functools.partial(GridWorldEnv),
+        GROUPS,
+        "sign",
+        GymOptions(name="gridworld-plain"),
     )
     batched = tscobs.make_problem("gridworld")
     print(
