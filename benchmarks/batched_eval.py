@@ -24,7 +24,7 @@ import numpy as np
 
 import tscobs
 from tscobs.envs import gridworld, paddle
-from tscobs.problems.base import GymProblem
+from tscobs.problems.gym import GymProblem
 from tscobs.problems.options import GymOptions
 
 STEPS = {"n": 0}

@@ -24,7 +24,7 @@ import time
 import tscobs
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.executors import Processes, Serial, make_executor
-from tscobs.problems.base import GymProblem
+from tscobs.problems.gym import GymProblem
 from tscobs.problems.options import GymOptions
 
 

@@ -11,7 +11,7 @@ from gymnasium.utils.env_checker import check_env
 import tscobs
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.errors import ProblemError, TscobsError
-from tscobs.problems.base import GymProblem, MaskObservation
+from tscobs.problems.gym import GymProblem, MaskObservation
 from tscobs.problems.options import GymOptions
 
 

@@ -17,7 +17,7 @@ import pytest
 
 from tscobs.envs.tsc.network import custom, scenario
 from tscobs.fingerprint import problem_fingerprint
-from tscobs.problems.base import GymProblem
+from tscobs.problems.gym import GymProblem
 from tscobs.problems.registry import make_problem, problem_names
 from tscobs.problems.traffic import TrafficProblem
 from tscobs.store import Store

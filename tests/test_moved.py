@@ -2,7 +2,8 @@
 
 The engine moved to ``tscobs/engine/``, the statistics to ``tscobs/stats/``, the unit
 of work to ``tscobs/executors/tasks.py``, and the policy families and the
-standardization to ``tscobs/problems/``; the old paths forward every name to the very
+standardization to ``tscobs/problems/``, a problem's kind to what a problem is
+(``problems/base.py``); the old paths forward every name to the very
 object of the new module, with a DeprecationWarning that names the new path at the
 caller's line. Nothing in the project uses them (tests/test_architecture.py).
 """
@@ -29,6 +30,7 @@ MOVED = {
     "tscobs.power": "tscobs.stats.power",
     "tscobs.sequential": "tscobs.stats.sequential",
     "tscobs.tails": "tscobs.stats.tails",
+    "tscobs.problems.kind": "tscobs.problems.base",
 }
 
 

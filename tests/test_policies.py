@@ -107,7 +107,7 @@ def test_env_seeds_depend_only_on_policy_and_rollout():
 
 @pytest.mark.parametrize("name", ["gridworld", "paddle", "planted"])
 def test_softmax_works_on_every_problem_and_batches_replay_single_episodes(name):
-    from tscobs.problems.base import GymProblem
+    from tscobs.problems.gym import GymProblem
     from tscobs.problems.options import GymOptions
     from tscobs.problems.registry import make_problem
 

@@ -12,7 +12,7 @@ from tscobs.engine.evaluation import evaluate
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.errors import NotStoredError, ProblemError
 from tscobs.fingerprint import problem_fingerprint
-from tscobs.problems.base import GymProblem
+from tscobs.problems.gym import GymProblem
 from tscobs.problems.options import GymOptions
 from tscobs.problems.registry import make_problem
 from tscobs.problems.standardize import (

@@ -612,7 +612,7 @@ def test_with_two_learners_each_is_judged_by_the_others_trained_ranking(
 def test_every_measured_reminder_belongs_to_a_problem_search_can_name():
     # search looks the line up by problem.name: a misspelt key would never print
     from tscobs.kinds import judged_kinds
-    from tscobs.problems.kind import problem_kind
+    from tscobs.problems.base import problem_kind
     from tscobs.problems.registry import make_problem, problem_names
     from tscobs.validity import measured
 

@@ -133,7 +133,7 @@ def test_batched_equals_single_step_for_step(variant):
 
 
 def test_paddle_problem_batched_matches_plain_loop():
-    from tscobs.problems.base import GymProblem
+    from tscobs.problems.gym import GymProblem
     from tscobs.problems.options import GymOptions
 
     batched = tscobs.make_problem("paddle", {"max_steps": "200"})
@@ -221,7 +221,7 @@ def test_advance_and_keep_replay_single_envs_with_hits(variant):
 def test_batched_returns_are_the_plain_loops(variant, n_policies, n_rollouts):
     # The fast path (advance/keep), the lockstep path (step) and the single env give
     # the same returns, at two task sizes and under masks that drop inputs.
-    from tscobs.problems.base import GymProblem
+    from tscobs.problems.gym import GymProblem
     from tscobs.problems.options import GymOptions
 
     options = {"variant": variant, "max_steps": "1000"}
@@ -246,7 +246,7 @@ def test_batched_returns_are_the_plain_loops(variant, n_policies, n_rollouts):
 
 @pytest.mark.parametrize(("problem_steps", "env_steps"), [(120, 1000), (1000, 150)])
 def test_the_shorter_step_limit_cuts_the_episodes(problem_steps, env_steps):
-    from tscobs.problems.base import GymProblem
+    from tscobs.problems.gym import GymProblem
     from tscobs.problems.options import GymOptions
 
     def problem(batched):

@@ -31,7 +31,7 @@ validates: oneshot with DQN and 3 finalists on traffic)."""
 
 def kind_of(problem: Any) -> str:
     """The kind of problem the validity studies group by: traffic, gridworld, ..."""
-    from tscobs.problems.kind import problem_kind
+    from tscobs.problems.base import problem_kind
 
     return problem_kind(problem)
 

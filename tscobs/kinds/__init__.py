@@ -1,7 +1,7 @@
 """What the validity studies judged on each kind of problem, one JSON file per kind.
 
 ``traffic.json``, ``gridworld.json`` and ``paddle.json`` beside this module each hold,
-for their kind (:func:`tscobs.problems.kind.problem_kind`):
+for their kind (:func:`tscobs.problems.base.problem_kind`):
 
 - ``default_scorer``: the scorer (and learner, and for ``oneshot`` the finalists)
   ``tscobs search`` uses when none is named, the one docs/validity.md trusts most;

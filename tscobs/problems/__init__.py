@@ -3,13 +3,12 @@
 from tscobs.problems.base import (
     BatchedEnv,
     CuttableProblem,
-    GymProblem,
-    MaskObservation,
     Problem,
     Rollouts,
     TrainableProblem,
     can_cut,
 )
+from tscobs.problems.gym import GymProblem, MaskObservation
 from tscobs.problems.options import GymOptions, PlantedOptions, TrafficOptions
 from tscobs.problems.registry import PROBLEMS, make_problem
 

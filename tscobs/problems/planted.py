@@ -20,7 +20,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from tscobs.problems.base import GymProblem
+from tscobs.problems.gym import GymProblem
 from tscobs.problems.options import GymOptions, PlantedOptions
 from tscobs.seeding import splitmix64
 

@@ -18,7 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from tscobs.errors import ProblemError, ScenarioError, UnknownNameError, unknown
-from tscobs.problems.base import GymProblem, Problem
+from tscobs.problems.base import Problem
+from tscobs.problems.gym import GymProblem
 from tscobs.problems.options import (
     GridworldOptions,
     GymOptions,

@@ -193,7 +193,7 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
     """
 
     kind = "traffic"
-    """The kind of problem (:func:`tscobs.problems.kind.problem_kind`)."""
+    """The kind of problem (:func:`tscobs.problems.base.problem_kind`)."""
     episode_metrics = ("delay", "waiting_time", "trip_time", "queue")
     """The episode metrics its training logs hold besides the return."""
 

@@ -76,7 +76,7 @@ def validated_schedule(problem: Any, algo: str, max_episodes: int) -> tuple[int,
     1,000), that share of ``max_episodes``. Unstudied kinds: 25, eta 2
     (:data:`tscobs.kinds.UNSTUDIED`).
     """
-    from tscobs.problems.kind import problem_kind
+    from tscobs.problems.base import problem_kind
 
     schedule = judged(problem_kind(problem)).halving
     return schedule.first_rung(algo, max_episodes), schedule.eta
@@ -248,7 +248,7 @@ def _candidates(
     candidates = [space.mask(m) for m in masks] if masks else trainable(problem)
     if len(set(candidates)) != len(candidates):
         raise SettingsError("a mask is listed twice in the candidates")
-    from tscobs.problems.kind import episode_metrics
+    from tscobs.problems.base import episode_metrics
 
     if metric != "return" and metric not in episode_metrics(problem):
         raise SettingsError(

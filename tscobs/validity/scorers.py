@@ -71,7 +71,7 @@ def uniform_rollouts(
 
 def observed_indices(problem: Any, mask: Mask) -> list[np.ndarray]:
     """Per agent, the indices of ``mask``'s entries in the full observation."""
-    from tscobs.problems.base import GymProblem
+    from tscobs.problems.gym import GymProblem
 
     if isinstance(problem, GymProblem):
         return [np.asarray(problem.observed(mask), dtype=np.intp)]
