@@ -16,7 +16,8 @@ and is kept between tasks; it is made on first use.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping, Sequence
+import functools
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -511,34 +512,57 @@ class TrafficProblem(CuttableProblem, TrainableProblem):
                     if self.policy.stochastic
                     else None
                 )
-                obs, _ = env.reset(seed=int(seeds[i, j]))
-                total = 0.0
-                infos: dict[str, dict[str, Any]] = {}
-                while env.agents:
-                    actions = {
-                        a: int(
-                            self.policy.act(
-                                batched[a], seen(a, obs[a]).reshape(1, -1), rng
-                            )[0]
-                        )
-                        for a in env.agents
-                    }
-                    obs, rewards, _, _, infos = env.step(actions)
-                    total += float(sum(rewards.values()))
-                    if floor is not None and done + total < floor and env.agents:
-                        env.stop_episode()
-                        cut[i, :] = 1.0
+                act = functools.partial(self._actions, batched, seen, rng)
+                limit = None if floor is None else (done, floor)
+                total, episode, stopped = self._episode(int(seeds[i, j]), act, limit)
                 returns[i, j] = total
-                if cut[i, j]:
+                if stopped:
+                    cut[i, :] = 1.0
                     break  # the rollouts not started keep 0, an upper bound
                 done += total
-                episode = next(iter(infos.values()), {}).get("metrics", {})
                 for name in METRICS:
                     if name in episode:
                         metrics[name][i, j] = episode[name]
         if floor is not None:
             metrics["cut"] = cut
         return Rollouts(returns=returns, metrics=metrics)
+
+    def _actions(
+        self,
+        batched: Mapping[str, dict[str, np.ndarray]],
+        seen: Callable[[str, np.ndarray], np.ndarray],
+        rng: np.random.Generator | None,
+        obs: Mapping[str, np.ndarray],
+    ) -> dict[str, int]:
+        """Every live agent's action under its policy, from what its mask shows."""
+        act = self.policy.act
+        return {
+            a: int(act(batched[a], seen(a, obs[a]).reshape(1, -1), rng)[0])
+            for a in self.env.agents
+        }
+
+    def _episode(
+        self,
+        env_seed: int,
+        act: Callable[[Mapping[str, np.ndarray]], dict[str, int]],
+        limit: tuple[float, float] | None,
+    ) -> tuple[float, dict[str, Any], bool]:
+        """One SUMO episode: its return, its metrics and whether it was stopped.
+
+        ``limit`` is (the policy's finished returns, the floor): the episode stops
+        once the two returns together fall below the floor.
+        """
+        env = self.env
+        obs, _ = env.reset(seed=env_seed)
+        total = 0.0
+        infos: dict[str, dict[str, Any]] = {}
+        while env.agents:
+            obs, rewards, _, _, infos = env.step(act(obs))
+            total += float(sum(rewards.values()))
+            if limit is not None and limit[0] + total < limit[1] and env.agents:
+                env.stop_episode()
+                return total, {}, True
+        return total, next(iter(infos.values()), {}).get("metrics", {}), False
 
 
 class TrafficTrainingEnv(TrainingEnv):
