@@ -128,7 +128,8 @@ def problems_command(as_json: bool) -> None:
     type=click.Path(dir_okay=False),
     help="Write every rollout's return (policy, rollout, return) as CSV.",
 )
-def evaluate_command(
+# A click callback: one parameter per option.
+def evaluate_command(  # noqa: PLR0913
     problem_name: str,
     mask: str,
     n_policies: int | None,
@@ -214,7 +215,8 @@ def evaluate_command(
 @click.option(
     "--csv", "csv_path", type=click.Path(dir_okay=False), help="Write the table as CSV."
 )
-def compare_command(
+# A click callback: one parameter per option.
+def compare_command(  # noqa: PLR0913
     problem_name: str,
     masks: tuple[str, ...],
     n_policies: int | None,
@@ -358,7 +360,8 @@ def _print_comparison(
     help="A tail-mean difference to size for, in return units (repeatable) "
     "[default: the observed one, and 1 %, 2 % and 5 % of the first mask's tail].",
 )
-def power_command(
+# A click callback: one parameter per option.
+def power_command(  # noqa: PLR0913
     problem_name: str,
     masks: tuple[str, str],
     n_policies: int | None,

@@ -62,7 +62,8 @@ from tscobs.outputs import Outputs
     type=click.Path(dir_okay=False),
     help="The HTML file to write (whole or not at all).",
 )
-def report_command(
+# A click callback: one parameter per option.
+def report_command(  # noqa: PLR0913
     db: str | None,
     search_dir: str | None,
     search_id: int | None,

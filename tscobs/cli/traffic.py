@@ -139,7 +139,8 @@ def networks_list(as_json: bool) -> None:
     help="Seed of netgenerate and randomTrips (0 or more).",
 )
 @click.option("--name", help="File stem [default: the layout].")
-def networks_generate(
+# A click callback: one parameter per option.
+def networks_generate(  # noqa: PLR0913
     layout: str,
     out_dir: str,
     size: int,

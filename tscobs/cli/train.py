@@ -312,7 +312,8 @@ def _print_train(command: TrainCommand, summary: Any) -> None:
     help="Write every run's episode logs as one CSV (with run and seed columns).",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
-def curves_command(
+# A click callback: one parameter per option.
+def curves_command(  # noqa: PLR0913
     run_dirs: tuple[str, ...],
     metric: str | None,
     labels: tuple[str, ...],

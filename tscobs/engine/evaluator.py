@@ -338,7 +338,7 @@ class Evaluator:
         returns = {mask: self._returns[mask].copy()}
         metrics = {mask: {k: v.copy() for k, v in self._metrics[mask].items()}}
         work = list(tasks(mask, rows, b.n_rollouts, b.seed, b.batch_size))
-        self._run_into(work, returns, metrics, self.store)
+        self._run_into(work, returns, metrics)
         self._returns[mask], self._metrics[mask] = returns[mask], metrics[mask]
 
     # -- evaluating -------------------------------------------------------------------
@@ -380,65 +380,82 @@ class Evaluator:
 
     def _extend(self, wanted: Mapping[Mask, int]) -> None:
         """Bring every mask to its number of policies: read, then roll out the rest."""
-        b = self.budget
-        rollouts = b.n_rollouts
         short = {m: n for m, n in wanted.items() if self.held(m) < n}
         if not short:
             return
-        db = self.store
         returns: dict[Mask, np.ndarray] = {}
         metrics: dict[Mask, dict[str, np.ndarray]] = {}
         todo: dict[Mask, list[int]] = {}
         for m, n in short.items():
-            have = self.held(m)
-            returns[m] = np.full((n, rollouts), np.nan)
-            metrics[m] = {}
-            if have:
-                returns[m][:have] = self._returns[m]
-                for name, values in self._metrics[m].items():
-                    metrics[m][name] = np.full((n, rollouts), np.nan)
-                    metrics[m][name][:have] = values
-            if db is not None:
-                stored, stored_metrics = db.load(self._fp, m.bitstring, n, rollouts)
-                if not self.cutting and "cut" in stored_metrics:
-                    # Cut rows hold bounds, not returns: computed again, whole.
-                    stored[(stored_metrics["cut"] == 1.0).any(axis=1)] = np.nan
-                returns[m][have:] = stored[have:]
-                for name, values in stored_metrics.items():
-                    metrics[m].setdefault(name, np.full((n, rollouts), np.nan))
-                    metrics[m][name][have:] = values[have:]
+            returns[m], metrics[m] = self._known_rows(m, n)
             todo[m] = [int(k) for k in np.flatnonzero(np.isnan(returns[m]).any(axis=1))]
-            found = n - have - len(todo[m])
+            found = n - self.held(m) - len(todo[m])
             if self.progress is not None and found > 0:
-                self.progress(found * rollouts)
+                self.progress(found * self.budget.n_rollouts)
         while any(todo.values()):
-            # One phase: every mask's next rows, with the cut its finished rows allow.
-            work: list[Task] = []
-            for m, rows in todo.items():
-                if not rows:
-                    continue
-                chunk, below = self._phase(returns[m], metrics[m], rows)
-                todo[m] = rows[len(chunk) :]
-                # A policy with rollouts stored whole is not cut: its task would
-                # replace them with bounds.
-                partial = [k for k in chunk if not np.isnan(returns[m][k]).all()]
-                fresh = [k for k in chunk if np.isnan(returns[m][k]).all()]
-                work.extend(tasks(m, partial, rollouts, b.seed, b.batch_size))
-                for task in tasks(m, fresh, rollouts, b.seed, b.batch_size):
-                    work.append(dataclasses.replace(task, cut_below=below))
-            self._run_into(work, returns, metrics, db)
+            self._run_into(self._phase_tasks(todo, returns, metrics), returns, metrics)
         for m in short:
             self._returns[m], self._metrics[m] = returns[m], metrics[m]
+
+    def _known_rows(self, m: Mask, n: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Mask ``m``'s first ``n`` policies as far as they are known (NaN: to run).
+
+        The rows held here first, then those the store holds; cut rows in the store
+        hold bounds, not returns, so an evaluator that does not cut runs them again.
+        """
+        rollouts, have = self.budget.n_rollouts, self.held(m)
+        returns = np.full((n, rollouts), np.nan)
+        metrics: dict[str, np.ndarray] = {}
+        if have:
+            returns[:have] = self._returns[m]
+            for name, values in self._metrics[m].items():
+                metrics[name] = np.full((n, rollouts), np.nan)
+                metrics[name][:have] = values
+        if self.store is not None:
+            stored, stored_metrics = self.store.load(self._fp, m.bitstring, n, rollouts)
+            if not self.cutting and "cut" in stored_metrics:
+                # Cut rows hold bounds, not returns: computed again, whole.
+                stored[(stored_metrics["cut"] == 1.0).any(axis=1)] = np.nan
+            returns[have:] = stored[have:]
+            for name, values in stored_metrics.items():
+                metrics.setdefault(name, np.full((n, rollouts), np.nan))
+                metrics[name][have:] = values[have:]
+        return returns, metrics
+
+    def _phase_tasks(
+        self,
+        todo: dict[Mask, list[int]],
+        returns: dict[Mask, np.ndarray],
+        metrics: dict[Mask, dict[str, np.ndarray]],
+    ) -> list[Task]:
+        """One phase: every mask's next rows, with the cut its finished rows allow.
+
+        Takes the phase's rows off ``todo``.
+        """
+        b = self.budget
+        work: list[Task] = []
+        for m, rows in todo.items():
+            if not rows:
+                continue
+            chunk, below = self._phase(returns[m], metrics[m], rows)
+            todo[m] = rows[len(chunk) :]
+            # A policy with rollouts stored whole is not cut: its task would
+            # replace them with bounds.
+            partial = [k for k in chunk if not np.isnan(returns[m][k]).all()]
+            fresh = [k for k in chunk if np.isnan(returns[m][k]).all()]
+            work.extend(tasks(m, partial, b.n_rollouts, b.seed, b.batch_size))
+            for task in tasks(m, fresh, b.n_rollouts, b.seed, b.batch_size):
+                work.append(dataclasses.replace(task, cut_below=below))
+        return work
 
     def _run_into(
         self,
         work: list[Task],
         returns: dict[Mask, np.ndarray],
         metrics: dict[Mask, dict[str, np.ndarray]],
-        db: Any,
     ) -> None:
         """Run tasks, filling the masks' arrays and the store as each task lands."""
-        rollouts = self.budget.n_rollouts
+        rollouts, db = self.budget.n_rollouts, self.store
         for task, result in self._run(work):
             m, rows = task.mask, np.array(task.policies)
             size = returns[m].shape[0]

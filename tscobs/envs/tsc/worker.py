@@ -140,7 +140,8 @@ def measure_lanes(
     return out
 
 
-def _measure_signal(
+# The env's hot loop, kept whole: no function call per vehicle.
+def _measure_signal(  # noqa: C901, PLR0912
     conn: Any, request: MeasureRequest, counters: dict[str, float], step_length: float
 ) -> Summary:
     """One signal's :data:`Summary` (see :func:`measure_lanes`)."""
