@@ -40,7 +40,7 @@ def new_form_only():
         yield
 
 
-def _old(match: str = "the old form, deprecated"):
+def _old(match: str = "is deprecated: write"):
     return pytest.warns(DeprecationWarning, match=match)
 
 
@@ -272,7 +272,7 @@ def test_an_old_call_that_python_would_refuse_is_refused_as_python_would(gridwor
         tscobs.hill_climb(gridworld, "all", npolicies=10)
     with pytest.raises(TypeError, match="multiple values for argument 'n_policies'"):
         tscobs.evaluate(gridworld, "x", 10, n_policies=10)
-    with pytest.raises(TypeError, match="at most 4 numbers"):
+    with pytest.raises(TypeError, match="at most 6 positional arguments"):
         tscobs.evaluate(gridworld, "x", 10, 1, 0, 0.2, 5)
     with pytest.raises(TypeError, match="a Budget or the old numbers"):
         tscobs.evaluate(gridworld, "x", Budget(), 1)
@@ -282,9 +282,9 @@ def test_an_old_call_that_python_would_refuse_is_refused_as_python_would(gridwor
 
 
 def test_a_setting_given_in_both_forms_is_refused(gridworld):
-    with pytest.raises(SettingsError, match="give budget= or its old keywords"):
+    with pytest.raises(TypeError, match="give budget= or its old keywords"):
         tscobs.hill_climb(gridworld, "all", Budget(n_policies=10), n_rollouts=1)
-    with pytest.raises(SettingsError, match="give rule= or its old keywords"):
+    with pytest.raises(TypeError, match="give rule= or its old keywords"):
         tscobs.hill_climb(gridworld, "all", rule=ClimbRule(), alpha=0.1)
 
 

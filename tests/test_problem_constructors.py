@@ -72,9 +72,8 @@ def test_gym_problem_old_keywords_give_the_same_problem():
 def test_gym_problem_old_form_refusals():
     with pytest.raises(TypeError, match="unexpected keyword argument 'max_step'"):
         GymProblem(GridWorldEnv, GROUPS, "sign", max_step=3)
-    with (
-        pytest.warns(DeprecationWarning),
-        pytest.raises(TypeError, match="give options or the old keywords, not both"),
+    with pytest.raises(
+        TypeError, match=r"give options= or its old keywords \(.*\), not both"
     ):
         GymProblem(GridWorldEnv, GROUPS, "sign", GymOptions(), max_steps=3)
     with pytest.raises(ProblemError, match="max_steps must be at least 1, got 0"):

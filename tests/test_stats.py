@@ -300,9 +300,8 @@ def test_comparison_options_are_checked():
         stats.ComparisonOptions(confidence=1.0)
     with pytest.raises(TypeError, match="unexpected keyword argument 'seeds'"):
         stats.compare_tails(np.zeros(50), np.zeros(50), seeds=3)
-    with (
-        pytest.warns(DeprecationWarning),
-        pytest.raises(TypeError, match="give options or the old keywords, not both"),
+    with pytest.raises(
+        TypeError, match=r"give options= or its old keywords \(.*\), not both"
     ):
         options = stats.ComparisonOptions()
         stats.compare_tails(np.zeros(50), np.zeros(50), options=options, seed=3)

@@ -40,12 +40,11 @@ def test_a_study_that_cannot_be_is_refused_when_built(make, error, message):
 
 
 def test_the_old_form_refuses_a_keyword_it_never_had():
-    with (
-        pytest.warns(DeprecationWarning, match="is deprecated"),
-        pytest.raises(TypeError, match="unexpected keyword argument 'minute'"),
-    ):
+    with pytest.raises(TypeError, match="unexpected keyword argument 'minute'"):
         evaluate_robustness([], [1.0], minute=3)
-    with pytest.raises(TypeError, match="unexpected keyword argument 'seed'"):
+    with pytest.raises(TypeError, match="unexpected keyword argument 'minute'"):
+        evaluate_robustness([], RobustnessStudy((1.0,)), minute=3)
+    with pytest.raises(TypeError, match=r"give study= or its old keywords \(seed\)"):
         evaluate_robustness([], RobustnessStudy((1.0,)), seed=3)
 
 

@@ -6,7 +6,7 @@ an :class:`~tscobs.engine.evaluator.Evaluator`: give them a problem with its set
 :class:`~tscobs.engine.settings.TailTest`), or an Evaluator that already holds them
 (and its runner, store and cache). The old form, each setting its own number or
 keyword, still works for one release, with a DeprecationWarning
-(:class:`~tscobs.engine.settings.OldForm`). Because every task's numbers depend only
+(:func:`~tscobs.engine.settings.engine_form`). Because every task's numbers depend only
 on its (mask, policy indices, rollout indices, seed), the result is the same however
 the work is cut.
 :func:`compare` evaluates several masks on the same policies and seeds and tests each
@@ -36,9 +36,9 @@ from tscobs.engine.settings import (
     BUDGET_KEYWORDS,
     RUNTIME_KEYWORDS,
     TAIL_TEST_KEYWORDS,
-    OldForm,
     Runtime,
     TailTest,
+    engine_form,
     old_budget,
 )
 from tscobs.errors import InvalidMaskError, SettingsError
@@ -76,21 +76,18 @@ __all__ = [
 
 
 _BUDGET_AND_RUNTIME = {"budget": BUDGET_KEYWORDS, "runtime": RUNTIME_KEYWORDS}
-_EVALUATE = OldForm(
-    "evaluate", ("n_policies", "n_rollouts", "seed", "tail"), _BUDGET_AND_RUNTIME
-)
-_EVALUATE_MANY = OldForm(  # its policies were always the mapping's
+_NUMBERS = ("n_policies", "n_rollouts", "seed", "tail")
+_EVALUATE = engine_form("evaluate", _BUDGET_AND_RUNTIME, _NUMBERS)
+_EVALUATE_MANY = engine_form(  # its policies were always the mapping's
     "evaluate_many",
-    ("n_rollouts", "seed", "tail"),
     {
         "budget": tuple(k for k in BUDGET_KEYWORDS if k != "n_policies"),
         "runtime": RUNTIME_KEYWORDS,
     },
+    _NUMBERS[1:],
 )
-_COMPARE = OldForm(
-    "compare",
-    ("n_policies", "n_rollouts", "seed", "tail"),
-    {**_BUDGET_AND_RUNTIME, "tail_test": TAIL_TEST_KEYWORDS},
+_COMPARE = engine_form(
+    "compare", {**_BUDGET_AND_RUNTIME, "tail_test": TAIL_TEST_KEYWORDS}, _NUMBERS
 )
 
 
@@ -173,7 +170,7 @@ def old_settings(
     runtime: Runtime | None,
     base: Budget | None = None,
 ) -> tuple[Budget | None, Runtime | None]:
-    """The budget and runtime of a call in the old form (:class:`OldForm`'s parts).
+    """The budget and runtime of a call in the old form (``OldForm.read``'s parts).
 
     The budget is ``base`` (default :class:`Budget`'s) with the numbers given; a
     number or runtime keyword given as ``None`` is not given, as before.

@@ -32,7 +32,7 @@ import numpy as np
 
 from tscobs import stats
 from tscobs.engine.budget import Budget, check_budget, tasks
-from tscobs.engine.settings import RUNTIME_KEYWORDS, OldForm, Progress, Runtime
+from tscobs.engine.settings import RUNTIME_KEYWORDS, Progress, Runtime, engine_form
 from tscobs.errors import SettingsError
 from tscobs.executors.tasks import Task
 from tscobs.features import Mask, MaskLike
@@ -46,7 +46,7 @@ if TYPE_CHECKING:
 
 __all__ = ["Evaluation", "Evaluator", "Progress", "Runtime"]
 
-_OLD_FORM = OldForm("Evaluator", (), {"runtime": RUNTIME_KEYWORDS})
+_OLD_FORM = engine_form("Evaluator", {"runtime": RUNTIME_KEYWORDS})
 
 FIRST_PHASE = 40
 """Policies of a mask rolled out whole before any is cut (half the budget's policies

@@ -42,10 +42,10 @@ from tscobs.engine.settings import (
     STRATEGIES,
     ClimbRule,
     OldEvaluationKeywords,
-    OldForm,
     Runtime,
     Strategy,
     check_design,
+    engine_form,
 )
 from tscobs.errors import InvalidMaskError
 from tscobs.features import Mask, MaskLike
@@ -86,9 +86,8 @@ class OldSearchKeywords(OldEvaluationKeywords, total=False):
     on_plan: Callable[[int, int, int], None] | None
 
 
-_OLD_FORM = OldForm(
+_OLD_FORM = engine_form(
     "hill_climb",
-    (),
     {
         "budget": BUDGET_KEYWORDS,
         "rule": ("alpha", "test", "correction", "strategy", "design", "sequential"),

@@ -27,8 +27,8 @@ command line can build settings before it loads the engine.
 
 Until issue 43 the one-call functions took every setting as its own keyword
 (``n_policies=``, ``store=``, ``alpha=``, ...). That form still works for one release:
-:class:`OldForm` reads it into these settings, with a ``DeprecationWarning`` that
-names the new form.
+:func:`engine_form` describes it (an :class:`~tscobs.legacy.OldForm`, which reads it
+into these settings with a ``DeprecationWarning`` that names the new form).
 """
 
 from __future__ import annotations
@@ -36,13 +36,13 @@ from __future__ import annotations
 import dataclasses
 import math
 import typing
-import warnings
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, TypedDict
 
 from tscobs.engine.budget import Budget
 from tscobs.errors import BudgetError, SettingsError, UnknownNameError, unknown
+from tscobs.legacy import OldForm
 
 if TYPE_CHECKING:
     from tscobs.stats import Alternative
@@ -50,6 +50,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "BUDGET_KEYWORDS",
+    "NEW_FORMS",
     "RUNTIME_KEYWORDS",
     "STRATEGIES",
     "TAIL_TEST_KEYWORDS",
@@ -57,13 +58,13 @@ __all__ = [
     "OldBudgetKeywords",
     "OldComparisonKeywords",
     "OldEvaluationKeywords",
-    "OldForm",
     "OldRuntimeKeywords",
     "Progress",
     "Runtime",
     "Strategy",
     "TailTest",
     "check_design",
+    "engine_form",
     "old_budget",
 ]
 
@@ -286,7 +287,7 @@ RUNTIME_KEYWORDS = tuple(OldRuntimeKeywords.__annotations__)
 TAIL_TEST_KEYWORDS = ("test", "alternative", "confidence")
 """The old keywords of a :class:`TailTest`."""
 
-_NEW_FORMS = {
+NEW_FORMS = {
     "budget": "budget=Budget({})",
     "runtime": "runtime=Runtime({})",
     "rule": "rule=ClimbRule({})",
@@ -294,91 +295,28 @@ _NEW_FORMS = {
     "hooks": "hooks=ClimbHooks({})",
     "known": "an Evaluator(problem, budget, runtime, {}) in place of the problem",
 }
+"""How an old form's warning writes each of the engine's new parameters."""
 
 
-@dataclass(frozen=True)
-class OldForm:
-    """A function's keyword form of before issue 43, and where its keywords go now.
+def engine_form(
+    function: str,
+    groups: Mapping[str, tuple[str, ...]],
+    numbers: tuple[str, ...] = (),
+) -> OldForm:
+    """The old form of one of the engine's one-call functions.
 
-    Attributes:
-        function: the function's name, for the messages.
-        numbers: the old positional parameters after the first two (the budget's
-            numbers, as ``evaluate(problem, mask, 1000, 10, 0, 0.15)`` gave them).
-        groups: each new parameter -> the old keywords that are its fields.
+    An :class:`~tscobs.legacy.OldForm` whose warning writes each new parameter as
+    :data:`NEW_FORMS` does.
+
+    Args:
+        function: the function's name.
+        groups: each new parameter (a key of :data:`NEW_FORMS`) -> the old keywords
+            that are its fields.
+        numbers: the old positional numbers after the first two arguments (the
+            budget's, as ``evaluate(problem, mask, 1000, 10, 0, 0.15)`` gave them).
     """
-
-    function: str
-    numbers: tuple[str, ...]
-    groups: Mapping[str, tuple[str, ...]]
-
-    def read(
-        self,
-        numbers: Sequence[Any],
-        keywords: Mapping[str, Any],
-        given: Mapping[str, Any],
-        stacklevel: int = 3,
-    ) -> dict[str, dict[str, Any]]:
-        """The old arguments of one call, by new parameter; warns when there are any.
-
-        Args:
-            numbers: the positional numbers given.
-            keywords: the old keywords given.
-            given: the new parameters given (``None``: not given).
-            stacklevel: where the warning points, counted from here: by default
-                the line that called the function that calls this.
-
-        Returns:
-            Each new parameter -> its old arguments given (empty where none was).
-
-        Raises:
-            TypeError: too many numbers, a number given twice, or a keyword that is
-                neither old nor new (as Python says it).
-            SettingsError: a new parameter given together with its old keywords.
-        """
-        f = self.function
-        if len(numbers) > len(self.numbers):
-            raise TypeError(
-                f"{f}() takes at most {len(self.numbers)} numbers after its first "
-                f"two arguments ({len(numbers)} given)"
-            )
-        named = dict(zip(self.numbers, numbers, strict=False))
-        twice = [k for k in keywords if k in named]
-        if twice:
-            raise TypeError(f"{f}() got multiple values for argument {twice[0]!r}")
-        old = {**named, **keywords}
-        known = {k for names in self.groups.values() for k in names}
-        strange = [k for k in old if k not in known]
-        if strange:
-            raise TypeError(f"{f}() got an unexpected keyword argument {strange[0]!r}")
-        parts = {
-            new: {k: old[k] for k in names if k in old}
-            for new, names in self.groups.items()
-        }
-        both = [
-            new for new, part in parts.items() if part and given.get(new) is not None
-        ]
-        if both:
-            raise SettingsError(
-                f"{f}: give {both[0]}= or its old keywords "
-                f"({', '.join(parts[both[0]])}), not both"
-            )
-        if old:
-            self._warn(parts, stacklevel + 1)
-        return parts
-
-    def _warn(self, parts: Mapping[str, Mapping[str, Any]], stacklevel: int) -> None:
-        form = ", ".join(
-            _NEW_FORMS[new].format(", ".join(f"{k}=..." for k in part))
-            for new, part in parts.items()
-            if part
-        )
-        old = ", ".join(k for part in parts.values() for k in part)
-        warnings.warn(
-            f"{self.function}() with {old} is the old form, deprecated: pass "
-            f"{form} (the old form goes in the next release)",
-            DeprecationWarning,
-            stacklevel=stacklevel,
-        )
+    new = {name: NEW_FORMS[name] for name in groups}
+    return OldForm(function, groups, new, numbers, before=2)
 
 
 def old_budget(numbers: Mapping[str, Any], base: Budget | None) -> Budget:

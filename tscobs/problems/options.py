@@ -155,16 +155,15 @@ def gym_options(options: GymOptions | None, old: dict[str, Any]) -> GymOptions:
     Raises:
         TypeError: a keyword it never had, or options and old keywords both.
     """
-    from tscobs.legacy import old_keywords
+    from tscobs.legacy import OldForm
 
-    known = [f.name for f in dataclasses.fields(GymOptions)]
-    new = "GymProblem(env_fn, groups, policy, GymOptions(...))"
-    given = old_keywords("GymProblem", old, known, new, stacklevel=4)
-    if options is None:
-        return GymOptions(**given)
-    if given:
-        raise TypeError("GymProblem(): give options or the old keywords, not both")
-    return options
+    form = OldForm(
+        "GymProblem",
+        {"options": tuple(f.name for f in dataclasses.fields(GymOptions))},
+        {"options": "GymProblem(env_fn, groups, policy, GymOptions(...))"},
+    )
+    given = form.read((), old, {"options": options}, stacklevel=4)["options"]
+    return options if options is not None else GymOptions(**given)
 
 
 def listed(options: type) -> dict[str, Any]:

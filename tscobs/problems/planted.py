@@ -202,19 +202,6 @@ def planted_problem(
     )
 
 
-def _by_name(
-    function: str, names: tuple[str, ...], legacy: tuple[Any, ...], old: dict[str, Any]
-) -> dict[str, Any]:
-    """An old form's positional arguments by name, with its keywords."""
-    if len(legacy) > len(names):
-        raise TypeError(f"{function}() takes at most {len(names)} arguments")
-    given = dict(zip(names, legacy, strict=False))
-    for name in given:
-        if name in old:
-            raise TypeError(f"{function}() got multiple values for argument {name!r}")
-    return {**given, **old}
-
-
 def _options(
     options: PlantedOptions | None,
     legacy: tuple[Any, ...],
@@ -222,18 +209,18 @@ def _options(
     batched: bool,
 ) -> tuple[PlantedOptions, bool]:
     """The options and ``batched`` of a call: new form, or old (warned)."""
-    from tscobs.legacy import old_keywords
+    from tscobs.legacy import OldForm
 
     if options is not None and not isinstance(options, PlantedOptions):
         legacy, options = (options, *legacy), None  # the old form's length
-    given = _by_name("planted_problem", _OLD, legacy, old)
-    new = "planted_problem(PlantedOptions(...), batched=...)"
-    given = old_keywords("planted_problem", given, _OLD, new, stacklevel=4)
+    form = OldForm(
+        "planted_problem",
+        {"options": _OLD},
+        {"options": "planted_problem(PlantedOptions(...), batched=...)"},
+        _OLD,
+    )
+    given = form.read(legacy, old, {"options": options}, stacklevel=4)["options"]
     if options is not None:
-        if given:
-            raise TypeError(
-                "planted_problem(): give options or the old keywords, not both"
-            )
         return options, batched
     batched = bool(given.pop("batched", batched))
     hidden = given.pop("hidden", 16)

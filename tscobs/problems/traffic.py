@@ -138,27 +138,19 @@ def _settings(
     options: TrafficOptions | None, legacy: tuple[Any, ...], old: dict[str, Any]
 ) -> _Settings:
     """The settings of a call: from ``options``, else from the old form (warned)."""
-    from tscobs.legacy import old_keywords
+    from tscobs.legacy import OldForm
 
     if options is not None and not isinstance(options, TrafficOptions):
         legacy, options = (options, *legacy), None  # the old form's groups
-    if len(legacy) > len(_POSITIONAL):
-        raise TypeError("TrafficProblem() takes at most 4 positional arguments")
-    given = dict(zip(_POSITIONAL, legacy, strict=False))
-    for name in given:
-        if name in old:
-            raise TypeError(
-                f"TrafficProblem() got multiple values for argument {name!r}"
-            )
-    given.update(old)
-    known = [f.name for f in dataclasses.fields(_Settings)]
-    new = "TrafficProblem(map, TrafficOptions(...), reward=..., name=...)"
-    given = old_keywords("TrafficProblem", given, known, new, stacklevel=4)
-    if options is None:
-        return _Settings(**given)
-    if given:
-        raise TypeError("TrafficProblem(): give options or the old keywords, not both")
-    return _Settings.of(options)
+    form = OldForm(
+        "TrafficProblem",
+        {"options": tuple(f.name for f in dataclasses.fields(_Settings))},
+        {"options": "TrafficProblem(map, TrafficOptions(...), reward=..., name=...)"},
+        _POSITIONAL,
+        before=1,
+    )
+    given = form.read(legacy, old, {"options": options}, stacklevel=4)["options"]
+    return _Settings.of(options) if options is not None else _Settings(**given)
 
 
 class TrafficProblem(CuttableProblem, TrainableProblem):

@@ -484,13 +484,11 @@ def build_report(
 
 def _inputs(inputs: ReportInputs | None, old: dict[str, Any]) -> ReportInputs:
     """:func:`build_report`'s inputs: as given, else from its old keywords (warned)."""
-    from tscobs.legacy import old_keywords
+    from tscobs.legacy import OldForm
 
     new = "build_report(db, inputs=ReportInputs(runs=..., validity=..., costs=...))"
-    known = ("runs", "validity", "costs")
-    given = old_keywords("build_report", old, known, new, stacklevel=4)
-    if inputs is None:
-        return ReportInputs(**given)
-    if given:
-        raise TypeError("build_report(): give inputs or the old keywords, not both")
-    return inputs
+    form = OldForm(
+        "build_report", {"inputs": ("runs", "validity", "costs")}, {"inputs": new}
+    )
+    given = form.read((), old, {"inputs": inputs}, stacklevel=4)["inputs"]
+    return inputs if inputs is not None else ReportInputs(**given)

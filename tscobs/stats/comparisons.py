@@ -49,7 +49,7 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs.errors import StatsError, UnknownNameError, unknown
-from tscobs.legacy import old_keywords
+from tscobs.legacy import OldForm
 from tscobs.stats.corrections import CORRECTIONS, adjust, check_correction
 from tscobs.stats.intervals import t_interval, tail_mean_ci
 from tscobs.stats.tails import (
@@ -356,14 +356,13 @@ def _options(
     renamed: dict[str, str] | None = None,
 ) -> ComparisonOptions:
     """A function's options: as given, else from its old keywords (deprecated)."""
-    new = f"{function}(a, b, tail, ..., options=ComparisonOptions(...))"
-    given = old_keywords(function, old, known, new, stacklevel=4)
-    if options is None:
-        names = renamed or {}
-        return ComparisonOptions(**{names.get(k, k): v for k, v in given.items()})
-    if given:
-        raise TypeError(f"{function}(): give options or the old keywords, not both")
-    return options
+    new = {"options": f"{function}(a, b, tail, ..., options=ComparisonOptions(...))"}
+    form = OldForm(function, {"options": known}, new)
+    given = form.read((), old, {"options": options}, stacklevel=4)["options"]
+    if options is not None:
+        return options
+    names = renamed or {}
+    return ComparisonOptions(**{names.get(k, k): v for k, v in given.items()})
 
 
 def welch(

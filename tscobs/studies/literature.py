@@ -35,9 +35,9 @@ from tscobs.engine.settings import (
     BUDGET_KEYWORDS,
     RUNTIME_KEYWORDS,
     OldEvaluationKeywords,
-    OldForm,
     Runtime,
     TailTest,
+    engine_form,
 )
 from tscobs.envs.tsc.observations import RESCO_GROUPS
 from tscobs.errors import ProblemError, SettingsError
@@ -202,14 +202,14 @@ class OldRankKeywords(OldEvaluationKeywords, total=False):
     confidence: float
 
 
-_OLD_FORM = OldForm(
+_OLD_FORM = engine_form(
     "rank",
-    ("n_policies", "n_rollouts", "seed", "tail"),
     {
         "budget": BUDGET_KEYWORDS,
         "runtime": RUNTIME_KEYWORDS,
         "tail_test": ("test", "confidence"),
     },
+    ("n_policies", "n_rollouts", "seed", "tail"),
 )
 
 

@@ -354,26 +354,22 @@ def _study(
     given: RobustnessStudy | Sequence[float], old: dict[str, Any]
 ) -> RobustnessStudy:
     """The study of a call, new form or old (rates and keywords, deprecated)."""
-    if isinstance(given, RobustnessStudy):
-        if old:
-            raise TypeError(
-                "evaluate_robustness() got an unexpected keyword argument "
-                f"{next(iter(old))!r}"
-            )
-        return given
-    from tscobs.legacy import old_form
+    from tscobs.legacy import OldForm
 
-    old_form(
-        "evaluate_robustness(records, rates, minutes=..., ...)",
-        "evaluate_robustness(records, RobustnessStudy(rates, FailureModel(minutes, "
-        "mode, noise, groups), episodes, seed))",
-        stacklevel=4,
+    form = OldForm(
+        "evaluate_robustness",
+        {"study": ("rates", *_OLD_KEYWORDS)},
+        {
+            "study": "evaluate_robustness(records, RobustnessStudy(rates, "
+            "FailureModel(minutes, mode, noise, groups), episodes, seed))"
+        },
+        ("rates",),
+        before=1,
     )
-    for name in old:
-        if name not in _OLD_KEYWORDS:
-            raise TypeError(
-                f"evaluate_robustness() got an unexpected keyword argument {name!r}"
-            )
+    if isinstance(given, RobustnessStudy):
+        form.read((), old, {"study": given}, stacklevel=4)
+        return given
+    form.read((given,), old, {}, stacklevel=4)
     keys = ("minutes", "mode", "noise", "groups")
     failures = FailureModel(**{k: old[k] for k in keys if k in old})
     return RobustnessStudy(

@@ -445,13 +445,14 @@ def custom(
     Raises:
         ScenarioError: missing files, timings that cannot be, or no demand.
     """
-    from tscobs.legacy import old_keywords
+    from tscobs.legacy import OldForm
 
-    new = "custom(net, routes, clock=Clock(step_length=..., ...))"
-    known = ("step_length", "yellow_length", "start_time")
-    given = old_keywords("custom", old, known, new)
-    if clock is not None and given:
-        raise TypeError("custom(): give clock or the old keywords, not both")
+    form = OldForm(
+        "custom",
+        {"clock": ("step_length", "yellow_length", "start_time")},
+        {"clock": "custom(net, routes, clock=Clock(step_length=..., ...))"},
+    )
+    given = form.read((), old, {"clock": clock})["clock"]
     timing = clock if clock is not None else Clock(**given)
     route_list = [routes] if isinstance(routes, (str, os.PathLike)) else list(routes)
     net_path = Path(net)
