@@ -25,6 +25,8 @@ from tscobs.cli.search_settings import (
     given_flags,
 )
 from tscobs.cli.study_settings import Backend
+from tscobs.engine.budget import Budget
+from tscobs.engine.settings import ClimbRule
 from tscobs.errors import TscobsError
 from tscobs.problems.registry import make_problem
 from tscobs.stats.sequential import SequentialDesign
@@ -56,15 +58,16 @@ def test_the_tail_settings_are_the_options_given(tmp_path):
     assert isinstance(settings, TailSearch)
     assert settings.climb == Climb(
         starts=(GRIDWORLD.mask("x"), GRIDWORLD.mask("011")),
-        alpha=0.1,
-        test="paired",
-        correction="none",
-        strategy="best",
-        design="sequential",
-        race=SequentialDesign(batch=20),
+        rule=ClimbRule(
+            alpha=0.1,
+            test="paired",
+            correction="none",
+            strategy="best",
+            design="sequential",
+            sequential=SequentialDesign(batch=20),
+        ),
     )
-    plan = settings.plan
-    assert (plan.n_policies, plan.n_rollouts, plan.seed, plan.tail) == (40, 2, 3, 0.15)
+    assert settings.plan.budget == Budget(40, 2, 3, 0.15, 100)
     assert settings.args == ProblemArgs("gridworld", (), None, None)
     assert settings.backend == Backend("serial", None, None, None, True)
     assert settings.csv == str(tmp_path / "t.csv") and settings.paths_csv is None
@@ -88,7 +91,7 @@ def test_the_cheapest_objective_races_nothing_and_every_start_is_none(tmp_path):
     ).settings
     assert isinstance(settings, TailSearch)
     assert settings.climb.starts is None
-    assert settings.climb.design == "fixed"  # every mask at the full budget
+    assert settings.climb.rule.design == "fixed"  # every mask at the full budget
     assert settings.margin == 2.0 and settings.sensor_costs is not None
     assert "fixed design" in settings.header()
 
@@ -195,12 +198,8 @@ def test_the_literature_settings_are_the_catalogue_on_the_map():
     with ctx:
         command = LiteratureCommand.from_params(ctx.params)
     plan = command.plan
-    assert (plan.n_policies, plan.tail, command.test, command.alpha) == (
-        4,
-        0.5,
-        "welch",
-        0.05,
-    )
+    assert (plan.budget.n_policies, plan.budget.tail) == (4, 0.5)
+    assert (command.test, command.alpha) == ("welch", 0.05)
     assert plan.problem.name == "ingolstadt7"
     assert command.n_masks == 12  # 13 entries, C and K share a mask
     # The catalogue's groups, whatever the map's own default observes.

@@ -457,7 +457,7 @@ def plan_runtime(
     plan: RolloutPlan, n_masks: int, run: dict[str, Any], quiet: bool
 ) -> Iterator[tuple[Any, Any, Progress]]:
     """The executor, store and progress bar for ``plan``'s rollouts of ``n_masks``."""
-    total = n_masks * plan.n_policies * plan.n_rollouts
+    total = n_masks * plan.budget.n_policies * plan.budget.n_rollouts
     with (
         runtime(run, plan.problem.name) as (runner, db),
         progress_reporter(total, quiet) as progress,

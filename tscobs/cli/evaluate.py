@@ -237,12 +237,11 @@ def compare_command(
     The p-value of each row is that of "the first mask's tail is greater than this
     mask's" under --test. Example: tscobs compare gridworld x+y x y none x+y+t
     """
-    from tscobs.engine.evaluation import check_budget
+    from tscobs.engine.evaluation import Budget, check_budget
 
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
-    plan = RolloutPlan(problem, n_policies, n_rollouts, seed, tail, batch_size)
     parsed = [problem.space.mask(m) for m in masks]
     if len(parsed) < 2:
         raise InvalidMaskError("compare needs at least two masks, e.g. x+y x")
@@ -253,6 +252,7 @@ def compare_command(
     check_output(csv_path)
     check_distinct(run, problem.name, csv=csv_path, plot=plot_path)
     check_budget(n_policies, n_rollouts, tail, seed, test)
+    plan = RolloutPlan(problem, Budget(n_policies, n_rollouts, seed, tail, batch_size))
     result = _compare(plan, parsed, test, run, quiet)
     frame = mark_significant(result.to_frame(), [r.p_value for r in result.rows], alpha)
     write_tails(
@@ -275,15 +275,13 @@ def _compare(
     plan: RolloutPlan, masks: list[Mask], test: str, run: dict[str, Any], quiet: bool
 ) -> Comparison:
     """The masks' comparison on the same policies and seeds, with progress."""
-    from tscobs.engine.evaluation import Budget, Runtime, TailTest, compare
+    from tscobs.engine.evaluation import Runtime, TailTest, compare
 
-    p = plan
-    budget = Budget(p.n_policies, p.n_rollouts, p.seed, p.tail, p.batch_size)
     with plan_runtime(plan, len(set(masks)), run, quiet) as (runner, db, progress):
         return compare(
             plan.problem,
             masks,
-            budget,
+            plan.budget,
             runtime=Runtime(runner, db, progress, run.get("cut")),
             tail_test=TailTest(test),
         )
@@ -384,13 +382,12 @@ def power_command(
     configs/resco_ingolstadt7_softmax50.yaml --db runs/ingolstadt7_softmax50.sqlite
     --executor stored
     """
-    from tscobs.engine.evaluation import check_budget
+    from tscobs.engine.evaluation import Budget, check_budget
     from tscobs.stats.power import measure
 
     problem, n_policies, n_rollouts = setup_problem(
         problem_name, options, n_policies, n_rollouts, variant, run.pop("controlled")
     )
-    plan = RolloutPlan(problem, n_policies, n_rollouts, seed, tail, batch_size)
     parsed = [problem.space.mask(m) for m in masks]
     if parsed[0] == parsed[1]:
         # A mask against itself: every paired difference is 0, and the power to
@@ -400,6 +397,7 @@ def power_command(
             "is no difference to detect; give two different masks"
         )
     check_budget(n_policies, n_rollouts, tail, seed, "paired")
+    plan = RolloutPlan(problem, Budget(n_policies, n_rollouts, seed, tail, batch_size))
     first, second = _pilot_means(plan, parsed, run, quiet)
     pilot = measure(first.policy_means, second.policy_means, tail)
     scale = abs(first.tail_mean)
@@ -431,15 +429,13 @@ def _pilot_means(
     plan: RolloutPlan, masks: list[Mask], run: dict[str, Any], quiet: bool
 ) -> tuple[Evaluation, Evaluation]:
     """The two masks' evaluations on the same policies (every policy's return)."""
-    from tscobs.engine.evaluation import Budget, Runtime, evaluate_many
+    from tscobs.engine.evaluation import Runtime, evaluate_many
 
-    p = plan
-    budget = Budget(p.n_policies, p.n_rollouts, p.seed, p.tail, p.batch_size)
     with plan_runtime(plan, len(set(masks)), run, quiet) as (runner, db, progress):
         done = evaluate_many(
             plan.problem,
-            dict.fromkeys(masks, plan.n_policies),
-            budget,
+            dict.fromkeys(masks, plan.budget.n_policies),
+            plan.budget,
             # No cutting: the pilot's correlation reads every policy's return.
             runtime=Runtime(runner, db, progress, cut=False),
         )
@@ -458,13 +454,17 @@ def _power_row(
 
     alpha, target = level
     try:
-        needed: int | None = policies_needed(effect, pilot.sd, plan.tail, alpha, target)
+        needed: int | None = policies_needed(
+            effect, pilot.sd, plan.budget.tail, alpha, target
+        )
     except TscobsError:
         needed = None
     return {
         "effect": effect,
         "relative": effect / scale if scale else None,
-        "power_now": paired_power(plan.n_policies, effect, pilot.sd, plan.tail, alpha),
+        "power_now": paired_power(
+            plan.budget.n_policies, effect, pilot.sd, plan.budget.tail, alpha
+        ),
         "policies_needed": needed,
     }
 
@@ -484,7 +484,12 @@ def _print_power(plan: RolloutPlan, masks: list[Mask], report: dict[str, Any]) -
     )
     click.echo(
         text_table(
-            ["effect", "of tail", f"power at {plan.n_policies}", "policies needed"],
+            [
+                "effect",
+                "of tail",
+                f"power at {plan.budget.n_policies}",
+                "policies needed",
+            ],
             [
                 [
                     fmt_number(r["effect"]),

@@ -19,6 +19,7 @@ import click
 if TYPE_CHECKING:
     import pandas as pd
 
+    from tscobs.engine.budget import Budget
     from tscobs.engine.evaluation import Evaluation
     from tscobs.engine.search import SearchResult, Step
     from tscobs.features import Mask
@@ -96,28 +97,29 @@ def budget_header(
 
 @dataclass(frozen=True)
 class RolloutPlan:
-    """The problem and the random-policy budget of compare, power and literature."""
+    """The problem and the random-policy budget of compare, power, search, literature.
+
+    Attributes:
+        problem: the problem whose masks are evaluated.
+        budget: policies, rollouts, seed, tail and task size, checked when made.
+    """
 
     problem: Problem
-    n_policies: int
-    n_rollouts: int
-    seed: int
-    tail: float
-    batch_size: int
+    budget: Budget
 
     def header(self) -> str:
         """The line that heads the output."""
-        return budget_header(
-            self.problem, self.n_policies, self.n_rollouts, self.seed, self.tail
-        )
+        b = self.budget
+        return budget_header(self.problem, b.n_policies, b.n_rollouts, b.seed, b.tail)
 
     def as_json(self) -> dict[str, Any]:
         """The budget's fields of a JSON report."""
+        b = self.budget
         return {
-            "n_policies": self.n_policies,
-            "n_rollouts": self.n_rollouts,
-            "seed": self.seed,
-            "tail": self.tail,
+            "n_policies": b.n_policies,
+            "n_rollouts": b.n_rollouts,
+            "seed": b.seed,
+            "tail": b.tail,
         }
 
 

@@ -184,8 +184,8 @@ def tail_search(settings: TailSearch) -> None:
         choice = cheapest_adequate(
             result.evaluations,
             settings.sensor_costs,
-            test=settings.climb.test,
-            alpha=settings.climb.alpha,
+            test=settings.climb.rule.test,
+            alpha=settings.climb.rule.alpha,
             margin=settings.margin,
             best=result.best,
         )
@@ -203,7 +203,7 @@ def tail_search(settings: TailSearch) -> None:
     else:
         click.echo(settings.header())
         print_multistart(result)
-    from tscobs.validity import measured
+    from tscobs.kinds import measured
 
     note = measured(problem.name)
     if note is not None:
@@ -214,7 +214,9 @@ def tail_search(settings: TailSearch) -> None:
 
 def _climb(settings: TailSearch) -> SearchResult:
     """Run the climbs, a one-start climb's steps printed as they are taken."""
+    from tscobs.engine.climb import ClimbHooks
     from tscobs.engine.search import hill_climb
+    from tscobs.engine.settings import Runtime
 
     plan, climb = settings.plan, settings.climb
     start: Any = "every" if climb.starts is None else list(climb.starts)
@@ -232,7 +234,7 @@ def _climb(settings: TailSearch) -> SearchResult:
         bar = progress.bar  # type: ignore[attr-defined]
 
         def on_plan(climb: int, step: int, n_masks: int) -> None:
-            bar.total += n_masks * plan.n_policies * plan.n_rollouts
+            bar.total += n_masks * plan.budget.n_policies * plan.budget.n_rollouts
             bar.refresh()
 
         def on_evaluate(climb: int, step: int, mask: Mask) -> None:
@@ -248,24 +250,10 @@ def _climb(settings: TailSearch) -> SearchResult:
         return hill_climb(
             plan.problem,
             start,
-            n_policies=plan.n_policies,
-            n_rollouts=plan.n_rollouts,
-            seed=plan.seed,
-            tail=plan.tail,
-            alpha=climb.alpha,
-            test=climb.test,
-            correction=climb.correction,
-            strategy=climb.strategy,  # type: ignore[arg-type]
-            design=climb.design,
-            sequential=climb.race,
-            batch_size=plan.batch_size,
-            progress=progress,
-            executor=runner,
-            store=db,
-            cut=settings.cut,
-            on_evaluate=on_evaluate,
-            on_step=on_step,
-            on_plan=on_plan,
+            plan.budget,
+            climb.rule,
+            Runtime(executor=runner, store=db, progress=progress, cut=settings.cut),
+            hooks=ClimbHooks(on_evaluate, on_step, on_plan),
         )
 
 
@@ -314,6 +302,7 @@ def literature_command(**params: Any) -> None:
 def literature(command: LiteratureCommand) -> None:
     """Rank the catalogue, write the figure and the CSV, print the table or JSON."""
     plan, alpha = command.plan, command.alpha
+    budget = plan.budget
     ranking = _rank_literature(command)
     p_values = [r.p_value for r in ranking.rows]
     frame = mark_significant(ranking.to_frame(), p_values, alpha)
@@ -323,7 +312,7 @@ def literature(command: LiteratureCommand) -> None:
         command.plot,
         command.csv,
         f"{plan.problem.name}: the literature's observation spaces "
-        f"({plan.tail:.0%} of {plan.n_policies} policies, seed {plan.seed})",
+        f"({budget.tail:.0%} of {budget.n_policies} policies, seed {budget.seed})",
     )
     if command.as_json:
         print_json(
@@ -350,6 +339,7 @@ def literature(command: LiteratureCommand) -> None:
 
 def _rank_literature(command: LiteratureCommand) -> Any:
     """The catalogue ranked under the command's budget, test and sensor costs."""
+    from tscobs.engine.settings import Runtime, TailTest
     from tscobs.studies.literature import CATALOGUE, rank
 
     plan, run = command.plan, command.backend.run_options()
@@ -361,17 +351,12 @@ def _rank_literature(command: LiteratureCommand) -> Any:
         return rank(
             plan.problem,
             CATALOGUE,
-            plan.n_policies,
-            plan.n_rollouts,
-            plan.seed,
-            plan.tail,
-            test=command.test,
+            plan.budget,
+            runtime=Runtime(
+                executor=runner, store=db, progress=progress, cut=command.cut
+            ),
+            tail_test=TailTest(command.test),
             costs=command.sensor_costs,
-            batch_size=plan.batch_size,
-            progress=progress,
-            executor=runner,
-            store=db,
-            cut=command.cut,
         )
 
 

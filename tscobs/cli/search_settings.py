@@ -23,7 +23,7 @@ from tscobs.cli.common import (
     load_sensor_costs,
     refuse_to_overwrite,
 )
-from tscobs.cli.format import RolloutPlan, budget_header
+from tscobs.cli.format import RolloutPlan
 from tscobs.cli.halving import ONLY_FOR, TAIL_ONLY, TRAIN_ONLY
 from tscobs.cli.learner import HalvingSearch, OneshotSearch
 from tscobs.cli.prior_settings import PriorSearch
@@ -33,8 +33,8 @@ from tscobs.cli.study_settings import Backend
 from tscobs.errors import SettingsError, UnknownNameError
 
 if TYPE_CHECKING:
+    from tscobs.engine.settings import ClimbRule
     from tscobs.features import Mask
-    from tscobs.stats.sequential import SequentialDesign
 
 __all__ = [
     "Climb",
@@ -61,34 +61,28 @@ def given_flags(ctx: click.Context) -> dict[str, str]:
 
 @dataclass(frozen=True)
 class Climb:
-    """How Hill Climbing moves: where it starts, the test of a move, the design.
+    """How Hill Climbing moves: where it starts, and how a step decides a move.
 
     Attributes:
         starts: the start masks (None: one climb from every mask, ``--start every``).
-        alpha: the significance level of a move.
-        test: the test comparing two tails.
-        correction: the multiple-comparison correction over a step's neighbours.
-        strategy: best or first.
-        design: sequential or fixed.
-        race: the sequential design's batches (``--look-every``).
+        rule: the test of a move, its level, the correction over a step's
+            neighbours, the strategy and the design, with the sequential design's
+            batches (``--look-every``) as ``rule.sequential``.
     """
 
     starts: tuple[Mask, ...] | None
-    alpha: float
-    test: str
-    correction: str
-    strategy: str
-    design: str
-    race: SequentialDesign
+    rule: ClimbRule
 
     def header(self) -> str:
         """The test, correction, strategy and design, as the output's header says."""
+        rule = self.rule
+        sequential = rule.sequential
         return (
-            f"; {self.test} test, {self.correction} correction, alpha "
-            f"{self.alpha:g}, strategy {self.strategy}, "
+            f"; {rule.test} test, {rule.correction} correction, alpha "
+            f"{rule.alpha:g}, strategy {rule.strategy}, "
             + (
-                f"sequential design (looks every {self.race.batch})"
-                if self.design == "sequential"
+                f"sequential design (looks every {sequential.batch})"
+                if rule.design == "sequential" and sequential is not None
                 else "fixed design"
             )
         )
@@ -137,7 +131,7 @@ class TailSearch:
         Raises:
             TscobsError: one clear line, and nothing written.
         """
-        from tscobs.engine.evaluation import check_budget
+        from tscobs.engine.evaluation import Budget, check_budget
 
         args = ProblemArgs.from_params(params)
         problem, n_policies, n_rollouts = args.with_budget(
@@ -161,9 +155,8 @@ class TailSearch:
         )
         tail, seed, test = params["tail"], params["seed"], params["test"]
         check_budget(n_policies, n_rollouts, tail, seed, test)
-        plan = RolloutPlan(
-            problem, n_policies, n_rollouts, seed, tail, params["batch_size"]
-        )
+        budget = Budget(n_policies, n_rollouts, seed, tail, params["batch_size"])
+        plan = RolloutPlan(problem, budget)
         return cls(
             args=args,
             plan=plan,
@@ -182,13 +175,7 @@ class TailSearch:
 
     def header(self) -> str:
         """The line that heads the output: the budget, the test and the design."""
-        plan = self.plan
-        return (
-            budget_header(
-                plan.problem, plan.n_policies, plan.n_rollouts, plan.seed, plan.tail
-            )
-            + self.climb.header()
-        )
+        return self.plan.header() + self.climb.header()
 
 
 def _starts(given: tuple[str, ...], problem: Any) -> tuple[Mask, ...] | None:
@@ -207,10 +194,10 @@ def _climb(
     plan: RolloutPlan,
 ) -> Climb:
     """How the climb moves, its design checked against the test and the budget."""
-    from tscobs.engine.search import check_design
+    from tscobs.engine.settings import ClimbRule
     from tscobs.stats.sequential import SequentialDesign
 
-    design, test, strategy = params["design"], params["test"], params["strategy"]
+    design = params["design"]
     if params["objective"] == "cheapest" and design == "sequential":
         # "Not significantly worse" needs every mask at the full budget: a mask that
         # a race dropped early has too few policies to show that it is worse.
@@ -220,17 +207,16 @@ def _climb(
                 "--design fixed with it"
             )
         design = "fixed"
-    race = SequentialDesign(batch=params["look_every"])
-    check_design(design, race, test, strategy, plan.n_policies, plan.tail)
-    return Climb(
-        starts=starts,
+    rule = ClimbRule(
         alpha=params["alpha"],
-        test=test,
+        test=params["test"],
         correction=params["correction"],
-        strategy=strategy,
+        strategy=params["strategy"],
         design=design,
-        race=race,
+        sequential=SequentialDesign(batch=params["look_every"]),
     )
+    rule.race(plan.budget)
+    return Climb(starts=starts, rule=rule)
 
 
 @dataclass(frozen=True)
@@ -340,7 +326,7 @@ class LiteratureCommand:
         Raises:
             TscobsError: one clear line, and nothing written.
         """
-        from tscobs.engine.evaluation import check_budget
+        from tscobs.engine.evaluation import Budget, check_budget
         from tscobs.studies.literature import CATALOGUE
 
         problem, n_policies, n_rollouts = _literature_problem(params)
@@ -359,7 +345,8 @@ class LiteratureCommand:
         check_budget(n_policies, n_rollouts, tail, seed, test)
         return cls(
             plan=RolloutPlan(
-                problem, n_policies, n_rollouts, seed, tail, params["batch_size"]
+                problem,
+                Budget(n_policies, n_rollouts, seed, tail, params["batch_size"]),
             ),
             test=test,
             alpha=params["alpha"],
