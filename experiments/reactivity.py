@@ -128,7 +128,7 @@ def persistence(name: str, family: str) -> dict[str, list[float]]:
 
 def tails(name: str, family: str, policies: int) -> dict[str, float]:
     """Each mask's tail mean, replayed from the committed store."""
-    from tscobs.engine.evaluation import evaluate_many
+    from tscobs.engine.evaluation import Budget, Runtime, evaluate_many
     from tscobs.store import Store
 
     problem = make_problem(name, _options(name, family))
@@ -136,12 +136,8 @@ def tails(name: str, family: str, policies: int) -> dict[str, float]:
         evs = evaluate_many(
             problem,
             dict.fromkeys(problem.space.masks(), policies),
-            1,
-            0,
-            0.15,
-            executor="stored",
-            store=store,
-            cut=True,
+            Budget(n_rollouts=1, seed=0, tail=0.15),
+            runtime=Runtime(executor="stored", store=store, cut=True),
         )
     return {m.bitstring: float(e.tail_mean) for m, e in evs.items()}
 

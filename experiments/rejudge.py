@@ -14,6 +14,7 @@ not hold is reported as such, never computed.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import shutil
 import tempfile
@@ -48,15 +49,9 @@ def _climb(problem: Any, start: Any, budget: dict[str, Any], store: str, runner:
                 result = tscobs.hill_climb(
                     problem,
                     start,
-                    n_policies=budget["policies"],
-                    n_rollouts=budget["rollouts"],
-                    seed=0,
-                    tail=tail,
-                    test=test,
-                    correction=correction,
-                    design="fixed",
-                    executor=runner,
-                    store=store,
+                    tscobs.Budget(budget["policies"], budget["rollouts"], 0, tail),
+                    tscobs.ClimbRule(test=test, correction=correction, design="fixed"),
+                    tscobs.Runtime(executor=runner, store=store),
                 )
             except TscobsError as error:
                 out[key] = {"error": str(error)}
@@ -91,13 +86,9 @@ def _compare(problem: Any, masks: list[str], budget: dict[str, Any], store, runn
                 comparison = tscobs.compare(
                     problem,
                     masks,
-                    budget["policies"],
-                    budget["rollouts"],
-                    0,
-                    tail,
-                    test=test,
-                    executor=runner,
-                    store=store,
+                    tscobs.Budget(budget["policies"], budget["rollouts"], 0, tail),
+                    runtime=tscobs.Runtime(executor=runner, store=store),
+                    tail_test=tscobs.TailTest(test),
                 )
             except TscobsError as error:
                 out[f"{rule} tail {tail:g}"] = {"error": str(error)}
@@ -116,7 +107,7 @@ def _compare(problem: Any, masks: list[str], budget: dict[str, Any], store, runn
 
 
 def _literature(store: str) -> dict[str, Any]:
-    from tscobs.studies.literature import CATALOGUE, GROUPS, rank
+    from tscobs.studies.literature import CATALOGUE, DEFAULT_BUDGET, GROUPS, rank
 
     problem = make_problem(
         "ingolstadt7",
@@ -136,13 +127,10 @@ def _literature(store: str) -> dict[str, Any]:
                 ranking = rank(
                     problem,
                     CATALOGUE,
-                    100,
-                    1,
-                    0,
-                    tail,
-                    test=test,
-                    executor="stored",
-                    store=store,
+                    # The old form's numbers on the ranking's own budget (10 a task).
+                    dataclasses.replace(DEFAULT_BUDGET, n_policies=100, tail=tail),
+                    runtime=tscobs.Runtime(executor="stored", store=store),
+                    tail_test=tscobs.TailTest(test),
                 )
             except TscobsError as error:
                 out[f"{rule} tail {tail:g}"] = {"error": str(error)}
@@ -165,16 +153,9 @@ def _cheapest(problem: Any, store: str) -> dict[str, Any]:
         result = tscobs.hill_climb(
             problem,
             "all",
-            n_policies=40,
-            n_rollouts=1,
-            seed=0,
-            tail=0.25,
-            test=test,
-            correction=correction,
-            design="fixed",
-            executor="stored",
-            store=store,
-            batch_size=5,
+            tscobs.Budget(40, 1, 0, 0.25, batch_size=5),
+            tscobs.ClimbRule(test=test, correction=correction, design="fixed"),
+            tscobs.Runtime(executor="stored", store=store),
         )
         choice = cheapest_adequate(
             result.evaluations, DEFAULT_SENSORS, test=test, best=result.best

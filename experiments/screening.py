@@ -30,7 +30,7 @@ import numpy as np
 from scipy import stats as sps
 
 from tscobs import stats
-from tscobs.engine.evaluation import compare
+from tscobs.engine.evaluation import Budget, Runtime, TailTest, compare
 from tscobs.problems.registry import make_problem
 from tscobs.stats.tails import tail_size
 
@@ -58,13 +58,9 @@ def step(horizon: str, n: int) -> dict[str, Any]:
         cmp = compare(
             problem,
             [nb, START],
-            n,
-            1,
-            0,
-            TAIL,
-            executor="stored",
-            store=path,
-            test="paired",
+            Budget(n, 1, 0, TAIL),
+            runtime=Runtime(executor="stored", store=path),
+            tail_test=TailTest("paired"),
         )
         first, other = cmp.rows
         r = other.test
@@ -85,7 +81,10 @@ def step(horizon: str, n: int) -> dict[str, Any]:
     best = max(significant, key=lambda row: row["diff"]) if significant else None
     move = best["mask"] if best else None
     start = compare(
-        problem, [START, NEIGHBOURS[0]], n, 1, 0, TAIL, executor="stored", store=path
+        problem,
+        [START, NEIGHBOURS[0]],
+        Budget(n, 1, 0, TAIL),
+        runtime=Runtime(executor="stored", store=path),
     ).rows[0]
     return {
         "horizon": horizon,
