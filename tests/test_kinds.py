@@ -158,12 +158,26 @@ def test_the_record_columns_costs_are_those_the_record_and_the_replay_give():
     assert f" + {finalists} finalists " in about["oneshot"]
 
 
-def test_cli_halvings_defaults_are_the_files_until_it_reads_them():
-    # tscobs/cli/halving.py still spells its defaults out: they must be the files'.
-    from tscobs.cli import halving
+def test_search_reads_its_defaults_from_the_files_and_falls_back_on_the_unstudied():
+    from tscobs.cli import halving, learner
 
     assert train_defaults() == halving.TRAIN_DEFAULTS
     assert oneshot_defaults() == halving.ONESHOT_DEFAULTS
+    assert learner.halving_defaults("traffic", "ppo") == {
+        "min": 11,
+        "max": 100,
+        "eta": 3.0,
+        "seeds": 2,
+    }
+    # A learner no study validated on a kind, and a kind no study judged: the same.
+    unstudied = {"min": 25, "max": 200, "eta": 2.0, "seeds": 1}
+    assert learner.halving_defaults("paddle", "ppo") == unstudied
+    assert learner.halving_defaults("my-gym-env", "dqn") == unstudied
+    assert learner.oneshot_defaults_for("paddle", "ppo") == {"episodes": 200, "eval": 5}
+    assert learner.oneshot_defaults_for("gridworld", "dqn") == {
+        "episodes": 400,
+        "eval": 20,
+    }
 
 
 @pytest.mark.parametrize(

@@ -26,6 +26,7 @@ from tscobs.cli.learner import (
 )
 from tscobs.cli.robust_objective import SEARCH_FAILURE_OPTIONS, finalist_choice
 from tscobs.cli.scorers import TAIL_OPTIONS, scorer_json, scorer_line
+from tscobs.validity.registry import search_scorers
 
 if TYPE_CHECKING:
     from tscobs.train.halving import HalvingResult
@@ -60,7 +61,7 @@ here so that the command line imports no pandas; a test checks they agree)."""
 _TRAIN_OPTIONS = [
     click.option(
         "--scorer",
-        type=click.Choice(["tail", "train", "oneshot", "prior"]),
+        type=click.Choice(search_scorers()),
         help="tail: the paper's climb on random policies' tails; train: successive "
         "halving of short training runs (docs/halving.md); oneshot: one "
         "mask-conditioned training scores every mask; prior: ranks masks by what "

@@ -23,6 +23,7 @@ from tscobs.cli.problem_args import ProblemArgs
 from tscobs.cli.robust_objective import RobustSettings, robust_problem, robust_settings
 from tscobs.cli.scorers import ScorerChoice, kind_of
 from tscobs.errors import SettingsError
+from tscobs.kinds import UNSTUDIED, oneshot_defaults, train_defaults
 
 if TYPE_CHECKING:
     from tscobs.features import Mask
@@ -34,26 +35,30 @@ __all__ = [
     "LearnerSearch",
     "OneshotSearch",
     "Outputs",
+    "halving_defaults",
+    "oneshot_defaults_for",
 ]
 
-TRAIN_DEFAULTS: dict[tuple[str, str], dict[str, Any]] = {
-    # (problem kind, learner): the halving docs/validity.md validates there.
-    ("gridworld", "dqn"): {"min": 25, "max": 200, "eta": 2.0, "seeds": 5},
-    ("gridworld", "ppo"): {"min": 125, "max": 1000, "eta": 2.0, "seeds": 5},
-    ("paddle", "dqn"): {"min": 33, "max": 300, "eta": 3.0, "seeds": 3},
-    ("traffic", "dqn"): {"min": 11, "max": 100, "eta": 3.0, "seeds": 2},
-    ("traffic", "ppo"): {"min": 11, "max": 100, "eta": 3.0, "seeds": 2},
-}
-"""Halving's defaults where a study validated them (else 25, 200, eta 2, 1 seed)."""
+TRAIN_DEFAULTS: dict[tuple[str, str], dict[str, Any]] = train_defaults()
+"""(problem kind, learner) -> the halving docs/validity.md validates there (min, max,
+eta, seeds), from :mod:`tscobs.kinds`'s files; elsewhere
+:data:`tscobs.kinds.UNSTUDIED`'s (25, 200, eta 2, 1 seed)."""
 
-ONESHOT_DEFAULTS: dict[tuple[str, str], dict[str, int]] = {
-    ("gridworld", "dqn"): {"episodes": 400, "eval": 20},
-    ("gridworld", "ppo"): {"episodes": 1000, "eval": 20},
-    ("paddle", "dqn"): {"episodes": 600, "eval": 5},
-    ("traffic", "dqn"): {"episodes": 200, "eval": 1},
-    ("traffic", "ppo"): {"episodes": 200, "eval": 1},
-}
-"""The one-training scorer's defaults (else 200 episodes, 5 evaluation episodes)."""
+ONESHOT_DEFAULTS: dict[tuple[str, str], dict[str, int]] = oneshot_defaults()
+"""(problem kind, learner) -> the one-training scorer's validated episodes and
+evaluation episodes; elsewhere :data:`tscobs.kinds.UNSTUDIED`'s (200, 5)."""
+
+
+def halving_defaults(kind: str, algo: str) -> dict[str, Any]:
+    """Halving's defaults for ``algo`` on ``kind`` (:data:`TRAIN_DEFAULTS`)."""
+    found = TRAIN_DEFAULTS.get((kind, algo))
+    return found if found is not None else UNSTUDIED.halving.budget(algo)
+
+
+def oneshot_defaults_for(kind: str, algo: str) -> dict[str, int]:
+    """The one-training scorer's defaults for ``algo`` on ``kind``."""
+    found = ONESHOT_DEFAULTS.get((kind, algo))
+    return found if found is not None else UNSTUDIED.oneshot[algo].budget()
 
 
 @dataclass(frozen=True)
@@ -244,11 +249,11 @@ class HalvingSearch(LearnerSearch):
         from tscobs.train import halving
 
         problem, kind = fields["problem"], fields["kind"]
-        defaults = TRAIN_DEFAULTS.get((kind, fields["algo"]), {})
+        defaults = halving_defaults(kind, fields["algo"])
         budget = (
-            params["min_episodes"] or int(defaults.get("min", 25)),
-            params["max_episodes"] or int(defaults.get("max", 200)),
-            params["eta"] or float(defaults.get("eta", 2.0)),
+            params["min_episodes"] or int(defaults["min"]),
+            params["max_episodes"] or int(defaults["max"]),
+            params["eta"] or float(defaults["eta"]),
         )
         masks = tuple(problem.space.mask(m) for m in params["masks"] or ())
         plan = halving.schedule(len(masks) or 2 ** len(problem.space), *budget)
@@ -262,7 +267,7 @@ class HalvingSearch(LearnerSearch):
             min_episodes=budget[0],
             max_episodes=budget[1],
             eta=budget[2],
-            n_seeds=params["n_seeds"] or int(defaults.get("seeds", 1)),
+            n_seeds=params["n_seeds"] or int(defaults["seeds"]),
             last=int(params["last"]),
             plan=tuple(plan),
         )
@@ -311,7 +316,7 @@ class OneshotSearch(LearnerSearch):
 
         fields = _learner_fields(params, choice, problem, ray=False)
         problem, kind = fields["problem"], fields["kind"]
-        defaults = ONESHOT_DEFAULTS.get((kind, fields["algo"]), {})
+        defaults = oneshot_defaults_for(kind, fields["algo"])
         metric = _metric(params["metric"], kind)
         if metric != "return" and kind != "traffic":
             raise SettingsError(
@@ -324,18 +329,17 @@ class OneshotSearch(LearnerSearch):
             params["run_dir"],
             f"results/oneshot/{problem.name}-{fields['algo']}",
         )
-        full = TRAIN_DEFAULTS.get((kind, fields["algo"]), {})
+        full = halving_defaults(kind, fields["algo"])
         finalists = params["finalists"]
         return cls(
             **fields,
             masks=masks,
             metric=metric,
-            shared_episodes=params["shared_episodes"]
-            or int(defaults.get("episodes", 200)),
-            eval_episodes=params["eval_episodes"] or int(defaults.get("eval", 5)),
+            shared_episodes=params["shared_episodes"] or int(defaults["episodes"]),
+            eval_episodes=params["eval_episodes"] or int(defaults["eval"]),
             finalists=choice.default_finalists if finalists is None else finalists,
-            full=int(full.get("max", 200)),
-            finalist_seeds=int(full.get("seeds", 1)),
+            full=int(full["max"]),
+            finalist_seeds=int(full["seeds"]),
         )
 
     @property

@@ -7,7 +7,6 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 __all__ = [
-    "DEFAULT_FINALISTS",
     "TAIL_OPTIONS",
     "ScorerChoice",
     "kind_of",
@@ -24,10 +23,6 @@ TAIL_OPTIONS = (
 )
 """Options of the random-policy tail only (naming one implies --scorer tail)."""
 
-DEFAULT_FINALISTS = 3
-"""The finalists of the default one-training scorer (the setting docs/validity.md
-validates: oneshot with DQN and 3 finalists on traffic)."""
-
 
 def kind_of(problem: Any) -> str:
     """The kind of problem the validity studies group by: traffic, gridworld, ..."""
@@ -41,10 +36,11 @@ def resolve_scorer(
 ) -> ScorerChoice:
     """The scorer ``search`` runs: the one named with ``--scorer``, else the default.
 
-    The default is the scorer docs/validity.md trusts most for the problem's kind
-    (:func:`tscobs.validity.trust.default_scorer`), or the random-policy tail where
-    one of its own options was given; ``chosen_by`` says which rule chose it, for
-    the output.
+    The default is the scorer docs/validity.md trusts most for the problem's kind,
+    with its learner and finalists (``default_scorer`` of :mod:`tscobs.kinds`'s
+    files; :data:`tscobs.kinds.UNSTUDIED`'s where no study judged the kind), or the
+    random-policy tail where one of its own options was given; ``chosen_by`` says
+    which rule chose it, for the output.
 
     Args:
         named: ``--scorer`` (None: not given).
@@ -54,15 +50,17 @@ def resolve_scorer(
             of the command's options.
         algo: ``--algo`` (None: not given; the default scorer brings its own).
     """
+    from tscobs.kinds import UNSTUDIED, judged
+    from tscobs.validity.registry import scorer as registered
+
     if named is not None:
-        return ScorerChoice(named, None if named == "tail" else algo)
+        return ScorerChoice(named, registered(named).learner(algo))
     if problem is None:
         return ScorerChoice("tail", None, "the default with --config")
-    from tscobs.validity.trust import DEFAULT_SCORER, default_scorer
-
     kind = kind_of(problem)
-    scorer, default_algo = default_scorer(kind)
-    studied = kind in DEFAULT_SCORER
+    found = judged(kind)
+    scorer, default_algo = found.default_scorer
+    studied = found is not UNSTUDIED
     tail_flags = [flag for name, flag in given.items() if name in TAIL_OPTIONS]
     if tail_flags and scorer != "tail":  # the paper's options name the paper's method
         return ScorerChoice(
@@ -83,14 +81,11 @@ def resolve_scorer(
         else "the default where no study judged the problem: successive halving, "
         "which chose well on every kind of problem studied (another: --scorer)"
     )
-    if scorer == "tail":
-        return ScorerChoice("tail", None, chosen_by)
     return ScorerChoice(
         scorer,
-        algo or default_algo,
+        registered(scorer).learner(algo or default_algo),
         chosen_by,
-        # The validated setting: + halving of 3 finalists.
-        DEFAULT_FINALISTS if scorer == "oneshot" else None,
+        found.finalists,  # the validated setting: traffic's oneshot halves 3
     )
 
 

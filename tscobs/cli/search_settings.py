@@ -270,12 +270,14 @@ class SearchCommand:
 
 def _check_applies(scorer: str, objective: str, given: Mapping[str, str]) -> None:
     """Refuse an objective or an option typed that the scorer has no use for."""
-    if objective == "robust" and scorer not in ONLY_FOR:
+    from tscobs.validity.registry import scorer as registered
+
+    learner = registered(scorer).per_learner
+    if objective == "robust" and not learner:
         raise SettingsError(
             "--objective robust scores trained agents under sensor failures: use "
             f"--scorer oneshot, train or prior --confirm K, not --scorer {scorer}"
         )
-    learner = scorer in ONLY_FOR
     others = [n for s, names in ONLY_FOR.items() if s != scorer for n in names]
     for name in (*TAIL_ONLY, *others) if learner else TRAIN_ONLY:
         if name in given:

@@ -103,6 +103,10 @@ class OneshotDefaults:
     episodes: int
     eval_episodes: int
 
+    def budget(self) -> dict[str, int]:
+        """The episodes and evaluation episodes, as ``search``'s defaults hold them."""
+        return {"episodes": self.episodes, "eval": self.eval_episodes}
+
 
 @dataclass(frozen=True)
 class Judged:
@@ -119,17 +123,23 @@ class Judged:
     """Problem name -> the line ``search`` prints on how far its answer held."""
 
 
+_LEARNERS = ("dqn", "ppo")
+
 UNSTUDIED = Judged(
     kind="",
     default_scorer=("train", "dqn"),
     finalists=None,
-    halving=Schedule(25, 2.0, MappingProxyType({})),
-    oneshot=MappingProxyType({}),
+    halving=Schedule(
+        25, 2.0, MappingProxyType(dict.fromkeys(_LEARNERS, LearnerSchedule(200, 1)))
+    ),
+    oneshot=MappingProxyType(dict.fromkeys(_LEARNERS, OneshotDefaults(200, 5))),
     trust=MappingProxyType({}),
     measured=MappingProxyType({}),
 )
-"""Where no study judged the kind: successive halving with DQN (the one scorer that
-chose well on every kind studied), from 25 episodes, eta 2, nothing measured."""
+"""Where no study judged the kind, or the learner on it: successive halving with DQN
+(the one scorer that chose well on every kind studied), from 25 episodes, eta 2, runs
+of 200 episodes on 1 seed; one training of 200 episodes, 5 evaluation episodes a mask;
+nothing measured. Not validated: what ``search`` falls back to."""
 
 
 def _read(kind: str, text: str) -> Judged:
@@ -191,7 +201,7 @@ def train_defaults() -> dict[tuple[str, str], dict[str, Any]]:
 def oneshot_defaults() -> dict[tuple[str, str], dict[str, int]]:
     """(kind, learner) -> the one-training scorer's validated episodes and eval."""
     return {
-        (kind, algo): {"episodes": o.episodes, "eval": o.eval_episodes}
+        (kind, algo): o.budget()
         for kind, found in judged_kinds().items()
         for algo, o in found.oneshot.items()
     }
