@@ -75,18 +75,19 @@ def main() -> None:
     batched = tscobs.make_problem(args.problem)
     plain = PLAIN[args.problem]()
     STEPS["n"] = 0
-    reference = tscobs.evaluate(plain, mask, n_p, n_r, 0)
+    budget = tscobs.Budget(n_p, n_r, 0)
+    reference = tscobs.evaluate(plain, mask, budget)
     steps = STEPS["n"]
-    check = tscobs.evaluate(batched, mask, n_p, n_r, 0)
+    check = tscobs.evaluate(batched, mask, budget)
     assert np.array_equal(reference.returns, check.returns), "batched != plain"
 
     t_batched, t_plain = [], []
     for _ in range(args.repeats):
         t0 = time.perf_counter()
-        tscobs.evaluate(batched, mask, n_p, n_r, 0, batch_size=n_p)
+        tscobs.evaluate(batched, mask, tscobs.Budget(n_p, n_r, 0, batch_size=n_p))
         t_batched.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
-        tscobs.evaluate(plain, mask, n_p, n_r, 0)
+        tscobs.evaluate(plain, mask, budget)
         t_plain.append(time.perf_counter() - t0)
     b, p = statistics.median(t_batched), statistics.median(t_plain)
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())

@@ -41,12 +41,8 @@ def main() -> None:
         evaluations[cut] = tscobs.evaluate(
             problem,
             args.mask,
-            args.policies,
-            1,
-            seed=0,
-            tail=args.tail,
-            batch_size=args.batch_size,
-            cut=cut,
+            tscobs.Budget(args.policies, 1, 0, args.tail, args.batch_size),
+            runtime=tscobs.Runtime(cut=cut),
         )
         times[cut] = time.perf_counter() - t0
     cut, whole = evaluations[True], evaluations[False]

@@ -28,13 +28,13 @@ from tscobs.problems.base import GymProblem
 
 
 def timed(problem, runner, n_policies, n_rollouts, repeats):  # type: ignore[no-untyped-def]
-    tscobs.evaluate(problem, "x+y+t", 20, 1, 0, executor=runner)  # warm up
+    on = tscobs.Runtime(executor=runner)
+    tscobs.evaluate(problem, "x+y+t", tscobs.Budget(20, 1, 0), runtime=on)  # warm up
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        tscobs.evaluate(
-            problem, "x+y+t", n_policies, n_rollouts, 0, executor=runner, batch_size=100
-        )
+        budget = tscobs.Budget(n_policies, n_rollouts, 0, batch_size=100)
+        tscobs.evaluate(problem, "x+y+t", budget, runtime=on)
         times.append(time.perf_counter() - t0)
     return statistics.median(times)
 
@@ -61,9 +61,12 @@ def traffic(n: int, no_ray: bool) -> None:
     reference = None
     for name, make in runners.items():
         runner = make()
-        tscobs.evaluate(problem, mask, 2, 1, 1, executor=runner, batch_size=1)  # warm
+        on = tscobs.Runtime(executor=runner)
+        tscobs.evaluate(problem, mask, tscobs.Budget(2, 1, 1, batch_size=1), runtime=on)
         t0 = time.perf_counter()
-        ev = tscobs.evaluate(problem, mask, n, 1, 0, executor=runner, batch_size=1)
+        ev = tscobs.evaluate(
+            problem, mask, tscobs.Budget(n, 1, 0, batch_size=1), runtime=on
+        )
         results[name] = time.perf_counter() - t0
         runner.close()
         if reference is None:
@@ -120,7 +123,8 @@ def main() -> None:
         for workers in (1, 2):
             t0 = time.perf_counter()
             runner = Processes(workers)
-            tscobs.evaluate(problem, "none", 2, 1, 0, executor=runner)
+            on = tscobs.Runtime(executor=runner)
+            tscobs.evaluate(problem, "none", tscobs.Budget(2, 1, 0), runtime=on)
             start = time.perf_counter() - t0
             results[f"process x{workers} (start {start:.1f} s)"] = timed(
                 problem, runner, n_p, n_r, args.repeats
@@ -129,7 +133,8 @@ def main() -> None:
         if not args.no_ray:
             t0 = time.perf_counter()
             ray = make_executor("ray", workers=2)
-            tscobs.evaluate(problem, "none", 2, 1, 0, executor=ray)
+            on = tscobs.Runtime(executor=ray)
+            tscobs.evaluate(problem, "none", tscobs.Budget(2, 1, 0), runtime=on)
             start = time.perf_counter() - t0
             results[f"ray local x2 (start {start:.1f} s)"] = timed(
                 problem, ray, n_p, n_r, args.repeats
@@ -145,13 +150,14 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         db = os.path.join(tmp, "store.sqlite")
         t0 = time.perf_counter()
-        tscobs.hill_climb(plain, "every", n_policies=300, n_rollouts=5, store=db)
+        budget, kept = tscobs.Budget(300, 5), tscobs.Runtime(store=db)
+        tscobs.hill_climb(plain, "every", budget, runtime=kept)
         first = time.perf_counter() - t0
         from tscobs.testing.faults import Flaky
 
         counting = Flaky(plain, os.path.join(tmp, "marks"), failures=0)
         t0 = time.perf_counter()
-        tscobs.hill_climb(counting, "every", n_policies=300, n_rollouts=5, store=db)
+        tscobs.hill_climb(counting, "every", budget, runtime=kept)
         rerun = time.perf_counter() - t0
         print(
             f"\nsearch --start every (plain grid world, 300 x 5): first run "
