@@ -132,7 +132,8 @@ def tails(name: str, family: str, policies: int) -> dict[str, float]:
     from tscobs.store import Store
 
     problem = make_problem(name, _options(name, family))
-    with Store(f"runs/{name}_{family}.sqlite") as store:
+    # Read only: a replay must not change a committed store (not even add a table).
+    with Store(f"runs/{name}_{family}.sqlite", readonly=True) as store:
         evs = evaluate_many(
             problem,
             dict.fromkeys(problem.space.masks(), policies),

@@ -33,6 +33,7 @@ from tscobs import stats
 from tscobs.engine.evaluation import Budget, Runtime, TailTest, compare
 from tscobs.problems.registry import make_problem
 from tscobs.stats.tails import tail_size
+from tscobs.store import Store
 
 OPTIONS = {
     "groups": "phase+approach+wait+queue+speed",
@@ -51,7 +52,13 @@ ALPHA = 0.05
 
 def step(horizon: str, n: int) -> dict[str, Any]:
     """The climb's first step at ``horizon`` on the first ``n`` policies."""
-    path, extra = HORIZONS[horizon]
+    # Read only: a replay must not change a committed store (not even add a table).
+    with Store(HORIZONS[horizon][0], readonly=True) as store:
+        return _step(horizon, n, store)
+
+
+def _step(horizon: str, n: int, store: Store) -> dict[str, Any]:
+    _, extra = HORIZONS[horizon]
     problem = make_problem("ingolstadt7", {**OPTIONS, **extra})
     rows = []
     for nb in NEIGHBOURS:
@@ -59,7 +66,7 @@ def step(horizon: str, n: int) -> dict[str, Any]:
             problem,
             [nb, START],
             Budget(n, 1, 0, TAIL),
-            runtime=Runtime(executor="stored", store=path),
+            runtime=Runtime(executor="stored", store=store),
             tail_test=TailTest("paired"),
         )
         first, other = cmp.rows
@@ -84,7 +91,7 @@ def step(horizon: str, n: int) -> dict[str, Any]:
         problem,
         [START, NEIGHBOURS[0]],
         Budget(n, 1, 0, TAIL),
-        runtime=Runtime(executor="stored", store=path),
+        runtime=Runtime(executor="stored", store=store),
     ).rows[0]
     return {
         "horizon": horizon,
