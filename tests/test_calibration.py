@@ -20,7 +20,7 @@ from scipy import optimize, special
 from scipy import stats as sps
 
 import tscobs
-from tscobs import stats
+from tscobs import Budget, ClimbRule, stats
 from tscobs.features import FeatureSpace, Mask
 from tscobs.problems.base import Rollouts
 from tscobs.problems.options import PlantedOptions
@@ -122,7 +122,9 @@ def test_planted_features_are_found():
     problem = planted_problem(PlantedOptions(noise=2.0, noise_groups=3))
     found = [
         str(
-            tscobs.hill_climb(problem, "all", n_policies=500, n_rollouts=2, seed=s).best
+            tscobs.hill_climb(
+                problem, "all", Budget(n_policies=500, n_rollouts=2, seed=s)
+            ).best
         )
         for s in range(10)
     ]
@@ -215,7 +217,10 @@ def _null_climbs(
     problem = NullProblem(groups, kind, rho)
     return [
         tscobs.hill_climb(
-            problem, "all", n_policies=POLICIES, n_rollouts=1, seed=s, alpha=alpha
+            problem,
+            "all",
+            Budget(n_policies=POLICIES, n_rollouts=1, seed=s),
+            ClimbRule(alpha=alpha),
         )
         for s in range(NULL_CLIMBS)
     ]
@@ -285,11 +290,8 @@ def test_the_race_finds_a_planted_effect_at_the_stated_power():
             tscobs.hill_climb(
                 planted,
                 "all",
-                n_policies=POLICIES,
-                n_rollouts=1,
-                seed=s,
-                alpha=ALPHA,
-                design=design,
+                Budget(n_policies=POLICIES, n_rollouts=1, seed=s),
+                ClimbRule(alpha=ALPHA, design=design),
             )
             for s in range(POWER_CLIMBS)
         ]

@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 
 import tscobs
+from tscobs import Budget
 from tscobs.cli import main
 
 
@@ -60,7 +61,11 @@ def test_evaluate_json_matches_the_library(capsys):
     )
     assert code == 0
     data = json.loads(out)
-    ev = tscobs.evaluate(tscobs.make_problem("gridworld"), "x+y", 200, 3, 4)
+    ev = tscobs.evaluate(
+        tscobs.make_problem("gridworld"),
+        "x+y",
+        Budget(n_policies=200, n_rollouts=3, seed=4),
+    )
     assert data["mask"] == "x+y" and data["bits"] == "110"
     assert data["tail_mean"] == pytest.approx(ev.tail_mean)
     assert data["rows"][0]["p_value"] is None
@@ -193,7 +198,7 @@ def test_problem_options(capsys):
     )
     assert code == 0
     problem = tscobs.make_problem("gridworld", {"size": "4", "horizon": "6"})
-    ev = tscobs.evaluate(problem, "x+y", 50, 2, 0)
+    ev = tscobs.evaluate(problem, "x+y", Budget(n_policies=50, n_rollouts=2, seed=0))
     assert json.loads(out)["tail_mean"] == pytest.approx(ev.tail_mean)
 
 
@@ -450,7 +455,9 @@ def test_config_file_and_flags_that_override_it(capsys, tmp_path):
     data = json.loads(out)
     assert data["settings"]["n_policies"] == 120 and data["settings"]["tail"] == 0.2
     problem = tscobs.make_problem("gridworld", {"size": "6", "horizon": "12"})
-    ev = tscobs.evaluate(problem, "all", 120, 2, 0, tail=0.2)
+    ev = tscobs.evaluate(
+        problem, "all", Budget(n_policies=120, n_rollouts=2, seed=0, tail=0.2)
+    )
     assert data["climbs"][0]["path"][0]["tail_mean"] == pytest.approx(ev.tail_mean)
     # A flag wins over the file; an -o flag wins for its own key only.
     code, out, _ = run(
@@ -468,7 +475,9 @@ def test_config_file_and_flags_that_override_it(capsys, tmp_path):
     data = json.loads(out)
     assert data["settings"]["n_policies"] == 60
     problem = tscobs.make_problem("gridworld", {"size": "6", "horizon": "8"})
-    ev = tscobs.evaluate(problem, "all", 60, 2, 0, tail=0.2)
+    ev = tscobs.evaluate(
+        problem, "all", Budget(n_policies=60, n_rollouts=2, seed=0, tail=0.2)
+    )
     assert data["climbs"][0]["path"][0]["tail_mean"] == pytest.approx(ev.tail_mean)
 
 

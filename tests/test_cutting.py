@@ -19,6 +19,7 @@ from tscobs.engine.budget import Budget
 from tscobs.engine.evaluation import compare, evaluate
 from tscobs.engine.evaluator import Evaluator
 from tscobs.engine.search import hill_climb
+from tscobs.engine.settings import Runtime, TailTest
 from tscobs.errors import SettingsError
 from tscobs.features import FeatureSpace, Mask
 from tscobs.problems.base import Rollouts
@@ -88,7 +89,7 @@ BUDGET = Budget(n_policies=200, n_rollouts=2, seed=4, tail=0.15, batch_size=20)
 
 def _evaluations(cut: bool, masks=("a+b", "b", "a")) -> tuple[dict, int]:
     problem = DrainProblem()
-    with Evaluator(problem, BUDGET, cut=cut) as ev:
+    with Evaluator(problem, BUDGET, Runtime(cut=cut)) as ev:
         done = ev.evaluate_many(list(masks))
     return {str(m): e for m, e in done.items()}, problem.steps
 
@@ -121,10 +122,10 @@ def test_cut_evaluations_have_the_uncut_tails_and_cost_less():
 def test_every_look_of_a_race_is_exact_and_the_climb_decides_the_same():
     # The sequential design looks at 100, 150, ... policies: every look's tail must
     # be that of whole episodes, so every decision and p-value is the same.
-    budget = dict(n_policies=300, n_rollouts=1, seed=2, tail=0.15, batch_size=25)
+    budget = Budget(n_policies=300, n_rollouts=1, seed=2, tail=0.15, batch_size=25)
     cut_problem, whole_problem = DrainProblem(), DrainProblem()
-    cut = hill_climb(cut_problem, "none", **budget, cut=True)
-    whole = hill_climb(whole_problem, "none", **budget, cut=False)
+    cut = hill_climb(cut_problem, "none", budget, runtime=Runtime(cut=True))
+    whole = hill_climb(whole_problem, "none", budget, runtime=Runtime(cut=False))
     assert cut.path == whole.path
     assert [c.best for c in cut.climbs] == [c.best for c in whole.climbs]
     assert str(cut.best) != "none"  # the climb moved: the race had something to see
@@ -134,11 +135,24 @@ def test_every_look_of_a_race_is_exact_and_the_climb_decides_the_same():
 @pytest.mark.slow
 def test_the_same_seed_cuts_the_same_episodes_on_any_runner():
     problem = DrainProblem()
-    serial = evaluate(problem, "a+b", 120, 1, seed=1, batch_size=10, cut=True)
-    pooled = evaluate(
-        problem, "a+b", 120, 1, seed=1, batch_size=10, cut=True, executor="process"
+    serial = evaluate(
+        problem,
+        "a+b",
+        Budget(n_policies=120, n_rollouts=1, seed=1, batch_size=10),
+        runtime=Runtime(cut=True),
     )
-    again = evaluate(problem, "a+b", 120, 1, seed=1, batch_size=30, cut=True)
+    pooled = evaluate(
+        problem,
+        "a+b",
+        Budget(n_policies=120, n_rollouts=1, seed=1, batch_size=10),
+        runtime=Runtime(cut=True, executor="process"),
+    )
+    again = evaluate(
+        problem,
+        "a+b",
+        Budget(n_policies=120, n_rollouts=1, seed=1, batch_size=30),
+        runtime=Runtime(cut=True),
+    )
     np.testing.assert_array_equal(serial.returns, pooled.returns)
     np.testing.assert_array_equal(serial.cut, pooled.cut)
     assert serial.n_cut > 0
@@ -148,45 +162,65 @@ def test_the_same_seed_cuts_the_same_episodes_on_any_runner():
 
 def test_a_store_keeps_cut_rows_marked_and_an_uncut_run_computes_them_again(tmp_path):
     path = tmp_path / "drain.sqlite"
-    cut = evaluate(DrainProblem(), "b", 100, 1, seed=0, cut=True, store=path)
+    budget = Budget(n_policies=100, n_rollouts=1, seed=0)
+    cutting, whole_runs = Runtime(cut=True, store=path), Runtime(cut=False, store=path)
+    cut = evaluate(DrainProblem(), "b", budget, runtime=cutting)
     assert cut.n_cut > 0
     with Store(path) as db:
         rows = db.count()
     assert rows == 100
     problem = DrainProblem()
-    whole = evaluate(problem, "b", 100, 1, seed=0, cut=False, store=path)
+    whole = evaluate(problem, "b", budget, runtime=whole_runs)
     assert whole.n_cut == 0
     assert problem.steps == cut.n_cut * STEPS  # only the cut policies, whole
-    fresh = evaluate(DrainProblem(), "b", 100, 1, seed=0, cut=False)
+    fresh = evaluate(DrainProblem(), "b", budget, runtime=Runtime(cut=False))
     np.testing.assert_array_equal(whole.returns, fresh.returns)
     # Read back with cutting on, the whole rows serve as they are.
     replay = DrainProblem()
-    again = evaluate(replay, "b", 100, 1, seed=0, cut=True, store=path)
+    again = evaluate(replay, "b", budget, runtime=cutting)
     assert replay.steps == 0 and again.n_cut == 0
 
 
 def test_a_look_beyond_the_budget_recomputes_what_its_tail_reaches():
     problem = DrainProblem()
-    with Evaluator(problem, Budget(n_policies=100, n_rollouts=1), cut=True) as ev:
+    with Evaluator(
+        problem, Budget(n_policies=100, n_rollouts=1), Runtime(cut=True)
+    ) as ev:
         small = ev.evaluate("b")
         assert small.n_cut > 0
         big = ev.evaluate("b", 400)  # a tail of 60: cut bounds may reach into it
         assert big.cut_outside_tail().size == 0
-    whole = evaluate(DrainProblem(), "b", 400, 1, cut=False)
+    whole = evaluate(
+        DrainProblem(),
+        "b",
+        Budget(n_policies=400, n_rollouts=1),
+        runtime=Runtime(cut=False),
+    )
     assert big.tail_mean == whole.tail_mean
 
 
 def test_cutting_where_it_is_not_exact_is_refused():
     with pytest.raises(SettingsError, match="cannot be cut"):
-        Evaluator(tscobs.make_problem("gridworld"), cut=True)
+        Evaluator(tscobs.make_problem("gridworld"), runtime=Runtime(cut=True))
     with pytest.raises(SettingsError, match="needs whole episodes"):
-        compare(DrainProblem(), ["a", "b"], 50, 1, test="permutation", cut=True)
+        compare(
+            DrainProblem(),
+            ["a", "b"],
+            Budget(n_policies=50, n_rollouts=1),
+            runtime=Runtime(cut=True),
+            tail_test=TailTest(test="permutation"),
+        )
     with Evaluator(DrainProblem(), Budget(n_policies=50, n_rollouts=1)) as ev:
         assert ev.cutting
         with pytest.raises(SettingsError, match="make it with cut=False"):
-            compare(ev, ["a", "b"], test="paired-bootstrap")
+            compare(ev, ["a", "b"], tail_test=TailTest(test="paired-bootstrap"))
     # By default a test that needs whole episodes just gets them.
-    result = compare(DrainProblem(), ["a", "b"], 50, 1, test="permutation")
+    result = compare(
+        DrainProblem(),
+        ["a", "b"],
+        Budget(n_policies=50, n_rollouts=1),
+        tail_test=TailTest(test="permutation"),
+    )
     assert all(row.evaluation.n_cut == 0 for row in result.rows)
 
 
@@ -235,13 +269,25 @@ def test_cut_where_it_cannot_work_is_one_line_and_exit_2(capsys, args, message):
 
 
 def test_an_evaluator_that_does_not_cut_recomputes_cut_rows_it_is_given():
-    cut = evaluate(DrainProblem(), "b", 100, 1, seed=0, cut=True)
+    cut = evaluate(
+        DrainProblem(),
+        "b",
+        Budget(n_policies=100, n_rollouts=1, seed=0),
+        runtime=Runtime(cut=True),
+    )
     assert cut.n_cut > 0
     budget = Budget(n_policies=100, n_rollouts=1, seed=0)
-    with Evaluator(DrainProblem(), budget, cut=False, known={cut.mask: cut}) as ev:
+    with Evaluator(
+        DrainProblem(), budget, Runtime(cut=False), known={cut.mask: cut}
+    ) as ev:
         whole = ev.evaluate("b")
     assert whole.n_cut == 0
-    fresh = evaluate(DrainProblem(), "b", 100, 1, seed=0, cut=False)
+    fresh = evaluate(
+        DrainProblem(),
+        "b",
+        Budget(n_policies=100, n_rollouts=1, seed=0),
+        runtime=Runtime(cut=False),
+    )
     np.testing.assert_array_equal(whole.returns, fresh.returns)
 
 
@@ -249,11 +295,29 @@ def test_rollouts_stored_whole_are_never_replaced_by_bounds(tmp_path):
     # A store holds one whole rollout per policy; a two-rollout run that cuts must
     # not overwrite them with bounds when it computes the second rollouts.
     path = tmp_path / "drain.sqlite"
-    one = evaluate(DrainProblem(), "b", 100, 1, seed=3, cut=False, store=path)
-    two = evaluate(DrainProblem(), "b", 100, 2, seed=3, cut=True, store=path)
-    assert two.tail_mean == evaluate(DrainProblem(), "b", 100, 2, seed=3).tail_mean
+    one = evaluate(
+        DrainProblem(),
+        "b",
+        Budget(n_policies=100, n_rollouts=1, seed=3),
+        runtime=Runtime(cut=False, store=path),
+    )
+    two = evaluate(
+        DrainProblem(),
+        "b",
+        Budget(n_policies=100, n_rollouts=2, seed=3),
+        runtime=Runtime(cut=True, store=path),
+    )
+    assert (
+        two.tail_mean
+        == evaluate(
+            DrainProblem(), "b", Budget(n_policies=100, n_rollouts=2, seed=3)
+        ).tail_mean
+    )
     again = evaluate(
-        DrainProblem(), "b", 100, 1, seed=3, cut=False, store=path, executor="stored"
+        DrainProblem(),
+        "b",
+        Budget(n_policies=100, n_rollouts=1, seed=3),
+        runtime=Runtime(cut=False, store=path, executor="stored"),
     )
     np.testing.assert_array_equal(again.returns, one.returns)
     assert again.n_cut == 0

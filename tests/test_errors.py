@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import tscobs
-from tscobs import errors
+from tscobs import Budget, ClimbRule, errors
 
 PACKAGE = Path(tscobs.__file__).parent
 BUILTINS = (ValueError, OSError, ImportError, RuntimeError, LookupError)
@@ -55,9 +55,9 @@ def test_each_class_is_also_the_builtin_a_caller_expects(name):
 def test_a_bad_budget_is_a_value_error_for_a_python_caller():
     problem = tscobs.make_problem("gridworld")
     with pytest.raises(ValueError, match="number of policies"):
-        tscobs.evaluate(problem, "x", n_policies=0)
+        tscobs.evaluate(problem, "x", Budget(n_policies=0))
     with pytest.raises(ValueError, match="alpha"):
-        tscobs.hill_climb(problem, "all", n_policies=50, alpha=2.0)
+        tscobs.hill_climb(problem, "all", Budget(n_policies=50), ClimbRule(alpha=2.0))
 
 
 def test_an_output_that_cannot_be_written_is_an_os_error(tmp_path):

@@ -9,6 +9,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import tscobs
+from tscobs import Budget, Runtime, TailTest
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.errors import ProblemError, TscobsError
 from tscobs.problems.gym import GymProblem, MaskObservation
@@ -36,7 +37,7 @@ def test_the_module_and_the_function_have_different_names():
 
 
 def test_evaluation_shapes_and_tail(gridworld):
-    ev = tscobs.evaluate(gridworld, "x+y", n_policies=40, n_rollouts=5, seed=0)
+    ev = tscobs.evaluate(gridworld, "x+y", Budget(n_policies=40, n_rollouts=5, seed=0))
     assert ev.returns.shape == (40, 5)
     assert set(np.unique(ev.returns)) <= {-10.0, 10.0}
     np.testing.assert_array_equal(ev.policy_means, ev.returns.mean(axis=1))
@@ -47,17 +48,19 @@ def test_evaluation_shapes_and_tail(gridworld):
 
 
 def test_same_seed_identical_arrays_whatever_the_batch_size(gridworld):
-    ref = tscobs.evaluate(gridworld, "all", 97, 3, seed=5, batch_size=1000).returns
+    ref = tscobs.evaluate(gridworld, "all", Budget(97, 3, 5, batch_size=1000)).returns
     for batch_size in (1, 7, 50):
-        again = tscobs.evaluate(gridworld, "all", 97, 3, seed=5, batch_size=batch_size)
+        again = tscobs.evaluate(
+            gridworld, "all", Budget(97, 3, 5, batch_size=batch_size)
+        )
         np.testing.assert_array_equal(again.returns, ref)
-    other = tscobs.evaluate(gridworld, "all", 97, 3, seed=6).returns
+    other = tscobs.evaluate(gridworld, "all", Budget(97, 3, seed=6)).returns
     assert not np.array_equal(other, ref)
 
 
 def test_policy_k_is_policy_k_in_any_budget(gridworld):
-    small = tscobs.evaluate(gridworld, "x+y", 30, 4, seed=2).returns
-    large = tscobs.evaluate(gridworld, "x+y", 120, 4, seed=2).returns
+    small = tscobs.evaluate(gridworld, "x+y", Budget(30, 4, seed=2)).returns
+    large = tscobs.evaluate(gridworld, "x+y", Budget(120, 4, seed=2)).returns
     np.testing.assert_array_equal(small, large[:30])
 
 
@@ -68,9 +71,9 @@ def test_plain_loop_is_the_same_whatever_the_batch_size():
         "mlp",
         GymOptions(policy_options={"hidden": 4}),
     )
-    ref = tscobs.evaluate(single, "all", 23, 2, seed=3, batch_size=23).returns
+    ref = tscobs.evaluate(single, "all", Budget(23, 2, 3, batch_size=23)).returns
     np.testing.assert_array_equal(
-        tscobs.evaluate(single, "all", 23, 2, seed=3, batch_size=5).returns, ref
+        tscobs.evaluate(single, "all", Budget(23, 2, 3, batch_size=5)).returns, ref
     )
 
 
@@ -90,8 +93,8 @@ def test_batched_and_single_env_give_the_same_returns():
     batched = tscobs.make_problem("gridworld")
     single = GymProblem(functools.partial(GridWorldEnv), GROUPS, policy="sign")
     for mask in ("x+y", "t", "none"):
-        a = tscobs.evaluate(batched, mask, 60, 3, seed=1).returns
-        b = tscobs.evaluate(single, mask, 60, 3, seed=1).returns
+        a = tscobs.evaluate(batched, mask, Budget(60, 3, seed=1)).returns
+        b = tscobs.evaluate(single, mask, Budget(60, 3, seed=1)).returns
         np.testing.assert_array_equal(a, b)
 
 
@@ -113,8 +116,9 @@ def test_gym_problem_on_a_gymnasium_env():
     assert problem.space.groups == ("cart", "pole")
     np.testing.assert_array_equal(problem.observed("pole"), [2, 3])
     np.testing.assert_array_equal(problem.observed("none"), [])
-    ev = tscobs.evaluate(problem, "pole", n_policies=30, n_rollouts=2, seed=0)
-    blind = tscobs.evaluate(problem, "none", n_policies=30, n_rollouts=2, seed=0)
+    budget = Budget(n_policies=30, n_rollouts=2, seed=0)
+    ev = tscobs.evaluate(problem, "pole", budget)
+    blind = tscobs.evaluate(problem, "none", budget)
     assert ev.returns.min() >= 8 and ev.returns.max() <= 200
     # Watching the pole keeps it up longer than acting blind.
     assert ev.tail_mean > blind.tail_mean + 20
@@ -157,8 +161,9 @@ def test_mask_observation_wrapper():
 
 def test_problem_pickles_and_gives_the_same_numbers(gridworld):
     clone = pickle.loads(pickle.dumps(gridworld))
-    a = tscobs.evaluate(gridworld, "x", 20, 2, seed=0).returns
-    np.testing.assert_array_equal(a, tscobs.evaluate(clone, "x", 20, 2, seed=0).returns)
+    budget = Budget(20, 2, seed=0)
+    a = tscobs.evaluate(gridworld, "x", budget).returns
+    np.testing.assert_array_equal(a, tscobs.evaluate(clone, "x", budget).returns)
 
 
 @pytest.mark.parametrize(
@@ -175,13 +180,16 @@ def test_problem_pickles_and_gives_the_same_numbers(gridworld):
 def test_bad_budgets(gridworld, kwargs, match):
     args = {"n_policies": 10, "n_rollouts": 1, "seed": 0, **kwargs}
     with pytest.raises(TscobsError, match=match):
-        tscobs.evaluate(gridworld, "x", **args)
+        tscobs.evaluate(gridworld, "x", Budget(**args))
 
 
 def test_progress_reports_every_rollout(gridworld):
     seen = []
     tscobs.evaluate(
-        gridworld, "x", 250, 3, seed=0, batch_size=100, progress=seen.append
+        gridworld,
+        "x",
+        Budget(250, 3, seed=0, batch_size=100),
+        runtime=Runtime(progress=seen.append),
     )
     assert seen == [300, 300, 150]
 
@@ -189,16 +197,15 @@ def test_progress_reports_every_rollout(gridworld):
 def test_a_tail_too_small_for_the_test_says_so_before_work(gridworld):
     paired = "paired test needs at least 5 policies in each tail; 6 policies with "
     paired += "tail 0.15 give 1: use at least 34 policies or a tail of at least 0.84"
+    six = Budget(n_policies=6, n_rollouts=1)
     with pytest.raises(TscobsError, match=paired):
-        tscobs.compare(gridworld, ["x", "y"], n_policies=6, n_rollouts=1)
+        tscobs.compare(gridworld, ["x", "y"], six)
     with pytest.raises(TscobsError, match=paired):
-        tscobs.hill_climb(gridworld, "all", n_policies=6, n_rollouts=1)
+        tscobs.hill_climb(gridworld, "all", six)
     with pytest.raises(TscobsError, match="at least 2 policies in each tail"):
-        tscobs.compare(gridworld, ["x", "y"], n_policies=6, n_rollouts=1, test="welch")
+        tscobs.compare(gridworld, ["x", "y"], six, tail_test=TailTest(test="welch"))
     # Other tests can work with a tail of one.
-    tscobs.compare(
-        gridworld, ["x", "y"], n_policies=6, n_rollouts=1, test="mannwhitney"
-    )
+    tscobs.compare(gridworld, ["x", "y"], six, tail_test=TailTest(test="mannwhitney"))
 
 
 def test_compare_needs_two_masks(gridworld):
@@ -210,7 +217,7 @@ def test_compare_needs_two_masks(gridworld):
 def test_fig3_x_plus_y_beats_every_other_mask(gridworld, seed):
     # The paper's Fig. 3 at its budget: 1000 policies x 10 rollouts, tail 15%.
     result = tscobs.compare(
-        gridworld, ["x+y", "x", "y", "none", "x+y+t"], 1000, 10, seed
+        gridworld, ["x+y", "x", "y", "none", "x+y+t"], Budget(1000, 10, seed)
     )
     assert result.reference == gridworld.space.mask("x+y")
     for row in result.rows[1:]:
@@ -228,13 +235,11 @@ def test_evaluate_many_gives_what_evaluate_gives_mask_by_mask(gridworld, tmp_pat
     both = evaluate_many(
         gridworld,
         {gridworld.space.mask("x"): 40, gridworld.space.mask("y"): 70},
-        3,
-        seed=2,
-        batch_size=25,
-        store=db,
+        Budget(n_rollouts=3, seed=2, batch_size=25),
+        runtime=Runtime(store=db),
     )
     for mask, n in (("x", 40), ("y", 70)):
-        alone = tscobs.evaluate(gridworld, mask, n, 3, seed=2)
+        alone = tscobs.evaluate(gridworld, mask, Budget(n, 3, seed=2))
         np.testing.assert_array_equal(
             both[gridworld.space.mask(mask)].returns, alone.returns
         )
@@ -243,13 +248,11 @@ def test_evaluate_many_gives_what_evaluate_gives_mask_by_mask(gridworld, tmp_pat
     more = evaluate_many(
         gridworld,
         {gridworld.space.mask("x"): 60},
-        3,
-        seed=2,
-        store=db,
-        progress=calls.append,
+        Budget(n_rollouts=3, seed=2),
+        runtime=Runtime(store=db, progress=calls.append),
     )
     assert calls == [40 * 3, 20 * 3]
     np.testing.assert_array_equal(
         more[gridworld.space.mask("x")].returns,
-        tscobs.evaluate(gridworld, "x", 60, 3, seed=2).returns,
+        tscobs.evaluate(gridworld, "x", Budget(60, 3, seed=2)).returns,
     )

@@ -10,6 +10,7 @@ from tscobs.engine.budget import Budget
 from tscobs.engine.evaluation import compare, evaluate
 from tscobs.engine.evaluator import Evaluator
 from tscobs.engine.search import hill_climb
+from tscobs.engine.settings import ClimbRule, Runtime
 from tscobs.errors import TscobsError
 from tscobs.store import Store
 
@@ -34,14 +35,14 @@ def test_extending_a_mask_computes_only_the_new_policies(landscape):
     np.testing.assert_array_equal(more.returns[:100], first.returns)
     np.testing.assert_array_equal(again.returns, more.returns[:120])
     # The same numbers as one evaluation of 300 policies at once.
-    fresh = evaluate(landscape, mask, 300, 2, seed=3)
+    fresh = evaluate(landscape, mask, Budget(n_policies=300, n_rollouts=2, seed=3))
     np.testing.assert_array_equal(whole.returns, fresh.returns)
 
 
 def test_progress_counts_every_rollout_once(gridworld):
     done: list[int] = []
     budget = Budget(n_policies=60, n_rollouts=3, batch_size=25)
-    with Evaluator(gridworld, budget, progress=done.append) as ev:
+    with Evaluator(gridworld, budget, Runtime(progress=done.append)) as ev:
         ev.evaluate_many({"x": 20, "x+y": 60})
         ev.evaluate_many(["x", "x+y"])  # x from 20 to 60, x+y held
     assert sum(done) == 2 * 60 * 3
@@ -50,19 +51,19 @@ def test_progress_counts_every_rollout_once(gridworld):
 def test_a_store_serves_what_it_holds_and_the_rest_is_computed(gridworld, tmp_path):
     path = tmp_path / "s.sqlite"
     budget = Budget(n_policies=50, n_rollouts=2, seed=1)
-    with Evaluator(gridworld, budget, store=path) as ev:
+    with Evaluator(gridworld, budget, Runtime(store=path)) as ev:
         part = ev.evaluate("x+y", 30)
     # Policies 0-29 are stored; 30-49 are new: the "stored" runner cannot make them.
     with (
-        Evaluator(gridworld, budget, store=path, executor="stored") as ev,
+        Evaluator(gridworld, budget, Runtime(store=path, executor="stored")) as ev,
         pytest.raises(TscobsError),
     ):
         ev.evaluate("x+y")
-    with Evaluator(gridworld, budget, store=path, executor="stored") as ev:
+    with Evaluator(gridworld, budget, Runtime(store=path, executor="stored")) as ev:
         np.testing.assert_array_equal(ev.evaluate("x+y", 30).returns, part.returns)
-    with Evaluator(gridworld, budget, store=path) as ev:
+    with Evaluator(gridworld, budget, Runtime(store=path)) as ev:
         whole = ev.evaluate("x+y")
-    fresh = evaluate(gridworld, "x+y", 50, 2, 1)
+    fresh = evaluate(gridworld, "x+y", Budget(n_policies=50, n_rollouts=2, seed=1))
     np.testing.assert_array_equal(whole.returns, fresh.returns)
     with Store(path) as db:
         assert db.count() == 50 * 2
@@ -71,12 +72,10 @@ def test_a_store_serves_what_it_holds_and_the_rest_is_computed(gridworld, tmp_pa
 def test_one_evaluator_serves_a_search_and_then_a_comparison(landscape):
     landscape = landscape(["a", "b", "c"], {"a+b": 1.0, "a": 0.5, "b": 0.5})
     budget = Budget(n_policies=200, n_rollouts=1, seed=0)
-    by_arguments = hill_climb(
-        landscape, "all", n_policies=200, n_rollouts=1, seed=0, design="fixed"
-    )
+    by_arguments = hill_climb(landscape, "all", budget, ClimbRule(design="fixed"))
     calls_before = dict(landscape.calls)
     with Evaluator(landscape, budget) as ev:
-        result = hill_climb(ev, "all", design="fixed")
+        result = hill_climb(ev, "all", rule=ClimbRule(design="fixed"))
         assert result.best == by_arguments.best
         assert result.path == by_arguments.path
         calls_after_search = dict(landscape.calls)
@@ -89,10 +88,10 @@ def test_one_evaluator_serves_a_search_and_then_a_comparison(landscape):
 
 def test_budget_numbers_belong_to_the_evaluator(gridworld):
     with Evaluator(gridworld, Budget(n_policies=20, n_rollouts=1)) as ev:
-        with pytest.raises(TscobsError, match="n_policies belong to the Evaluator"):
-            evaluate(ev, "x", n_policies=10)
+        with pytest.raises(TscobsError, match="a budget belongs to the Evaluator"):
+            evaluate(ev, "x", Budget(n_policies=10))
         with pytest.raises(TscobsError, match="store belong to the Evaluator"):
-            hill_climb(ev, "all", store="elsewhere.sqlite")
+            hill_climb(ev, "all", runtime=Runtime(store="elsewhere.sqlite"))
 
 
 @pytest.mark.parametrize(
@@ -117,7 +116,7 @@ def test_a_budget_too_small_for_its_test_says_so():
 
 
 def test_evaluations_from_another_seed_are_refused(gridworld):
-    other = evaluate(gridworld, "x", 10, 1, seed=1)
+    other = evaluate(gridworld, "x", Budget(n_policies=10, n_rollouts=1, seed=1))
     with (
         Evaluator(gridworld, Budget(n_policies=10, n_rollouts=1, seed=0)) as ev,
         pytest.raises(TscobsError, match="cannot join"),

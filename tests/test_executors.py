@@ -7,6 +7,7 @@ import pandas as pd
 import pytest
 
 import tscobs
+from tscobs import Budget, ClimbRule, Runtime
 from tscobs.cli import main
 from tscobs.executors import Processes, TaskFailedError, make_executor
 from tscobs.store import Store, StoreError, fingerprint
@@ -20,7 +21,9 @@ def gridworld():
 
 @pytest.fixture(scope="module")
 def reference(gridworld):
-    return tscobs.evaluate(gridworld, "x+y", 240, 3, seed=2).returns
+    return tscobs.evaluate(
+        gridworld, "x+y", Budget(n_policies=240, n_rollouts=3, seed=2)
+    ).returns
 
 
 def test_process_executor_gives_the_same_numbers(gridworld, reference):
@@ -28,7 +31,10 @@ def test_process_executor_gives_the_same_numbers(gridworld, reference):
     try:
         for batch_size in (7, 50):
             ev = tscobs.evaluate(
-                gridworld, "x+y", 240, 3, seed=2, executor=runner, batch_size=batch_size
+                gridworld,
+                "x+y",
+                Budget(n_policies=240, n_rollouts=3, seed=2, batch_size=batch_size),
+                runtime=Runtime(executor=runner),
             )
             np.testing.assert_array_equal(ev.returns, reference)
     finally:
@@ -38,7 +44,10 @@ def test_process_executor_gives_the_same_numbers(gridworld, reference):
 def test_thread_pool_gives_the_same_numbers(gridworld, reference):
     with ThreadPoolExecutor(2) as pool:
         ev = tscobs.evaluate(
-            gridworld, "x+y", 240, 3, seed=2, executor=pool, batch_size=20
+            gridworld,
+            "x+y",
+            Budget(n_policies=240, n_rollouts=3, seed=2, batch_size=20),
+            runtime=Runtime(executor=pool),
         )
     np.testing.assert_array_equal(ev.returns, reference)
 
@@ -49,7 +58,10 @@ def test_local_ray_cluster_gives_the_same_numbers(gridworld, reference):
     runner = make_executor("ray", workers=2)
     try:
         ev = tscobs.evaluate(
-            gridworld, "x+y", 240, 3, seed=2, executor=runner, batch_size=40
+            gridworld,
+            "x+y",
+            Budget(n_policies=240, n_rollouts=3, seed=2, batch_size=40),
+            runtime=Runtime(executor=runner),
         )
     finally:
         runner.close()
@@ -68,22 +80,22 @@ def test_dask_local_cluster_executor_gives_the_same_numbers(gridworld, reference
         ev = tscobs.evaluate(
             gridworld,
             "x+y",
-            240,
-            3,
-            seed=2,
-            executor=client.get_executor(),
-            batch_size=40,
+            Budget(n_policies=240, n_rollouts=3, seed=2, batch_size=40),
+            runtime=Runtime(executor=client.get_executor()),
         )
     np.testing.assert_array_equal(ev.returns, reference)
 
 
 @pytest.mark.slow
 def test_search_is_the_same_on_processes(gridworld):
-    serial = tscobs.hill_climb(gridworld, "every", n_policies=200, n_rollouts=3)
+    serial = tscobs.hill_climb(gridworld, "every", Budget(n_policies=200, n_rollouts=3))
     runner = Processes(workers=2)
     try:
         parallel = tscobs.hill_climb(
-            gridworld, "every", n_policies=200, n_rollouts=3, executor=runner
+            gridworld,
+            "every",
+            Budget(n_policies=200, n_rollouts=3),
+            runtime=Runtime(executor=runner),
         )
     finally:
         runner.close()
@@ -93,11 +105,14 @@ def test_search_is_the_same_on_processes(gridworld):
 @pytest.mark.slow
 def test_a_killed_worker_is_retried_and_the_search_finishes(gridworld, tmp_path):
     flaky = Flaky(gridworld, tmp_path / "marks", policy=60, failures=2, mode="exit")
-    expected = tscobs.hill_climb(gridworld, "all", n_policies=120, n_rollouts=2)
+    expected = tscobs.hill_climb(gridworld, "all", Budget(n_policies=120, n_rollouts=2))
     runner = Processes(workers=2)
     try:
         result = tscobs.hill_climb(
-            flaky, "all", n_policies=120, n_rollouts=2, executor=runner, batch_size=20
+            flaky,
+            "all",
+            Budget(n_policies=120, n_rollouts=2, batch_size=20),
+            runtime=Runtime(executor=runner),
         )
     finally:
         runner.close()
@@ -112,7 +127,9 @@ def test_a_task_that_always_fails_names_mask_policy_and_seed(gridworld, tmp_path
         match=r"failed 4 times: mask x\+y \(110\), policies 20\.\.39, "
         r"seed 5: injected failure on policy 30",
     ):
-        tscobs.evaluate(flaky, "x+y", 60, 1, seed=5, batch_size=20)
+        tscobs.evaluate(
+            flaky, "x+y", Budget(n_policies=60, n_rollouts=1, seed=5, batch_size=20)
+        )
 
 
 def test_a_worker_that_always_dies_ends_the_run(gridworld, tmp_path):
@@ -120,7 +137,12 @@ def test_a_worker_that_always_dies_ends_the_run(gridworld, tmp_path):
     runner = Processes(workers=1, retries=1)
     try:
         with pytest.raises(TaskFailedError, match="its worker died"):
-            tscobs.evaluate(flaky, "x", 40, 1, seed=0, executor=runner, batch_size=20)
+            tscobs.evaluate(
+                flaky,
+                "x",
+                Budget(n_policies=40, n_rollouts=1, seed=0, batch_size=20),
+                runtime=Runtime(executor=runner),
+            )
     finally:
         runner.close()
 
@@ -128,12 +150,27 @@ def test_a_worker_that_always_dies_ends_the_run(gridworld, tmp_path):
 def test_store_reuses_everything_stored(gridworld, tmp_path):
     flaky = Flaky(gridworld, tmp_path / "marks", failures=0)
     db = tmp_path / "store.sqlite"
-    first = tscobs.evaluate(flaky, "x+y", 100, 2, seed=1, batch_size=25, store=db)
+    first = tscobs.evaluate(
+        flaky,
+        "x+y",
+        Budget(n_policies=100, n_rollouts=2, seed=1, batch_size=25),
+        runtime=Runtime(store=db),
+    )
     assert flaky.calls == 4
-    again = tscobs.evaluate(flaky, "x+y", 100, 2, seed=1, batch_size=25, store=db)
+    again = tscobs.evaluate(
+        flaky,
+        "x+y",
+        Budget(n_policies=100, n_rollouts=2, seed=1, batch_size=25),
+        runtime=Runtime(store=db),
+    )
     assert flaky.calls == 4  # nothing recomputed
     np.testing.assert_array_equal(again.returns, first.returns)
-    more = tscobs.evaluate(flaky, "x+y", 150, 2, seed=1, batch_size=25, store=db)
+    more = tscobs.evaluate(
+        flaky,
+        "x+y",
+        Budget(n_policies=150, n_rollouts=2, seed=1, batch_size=25),
+        runtime=Runtime(store=db),
+    )
     assert flaky.calls == 6  # only the 50 new policies
     np.testing.assert_array_equal(more.returns[:100], first.returns)
     with Store(db) as store:
@@ -144,7 +181,10 @@ def test_store_reuses_everything_stored(gridworld, tmp_path):
 def test_an_interrupted_search_resumes_without_recomputing(gridworld, tmp_path):
     db = tmp_path / "store.sqlite"
     expected = tscobs.hill_climb(
-        gridworld, "every", n_policies=150, n_rollouts=2, design="fixed"
+        gridworld,
+        "every",
+        Budget(n_policies=150, n_rollouts=2),
+        ClimbRule(design="fixed"),
     )
     # The run dies in the middle of the search: after 11 tasks, the next task holding
     # policy 0 (the first task of the 5th mask, 3 tasks per mask) fails for good.
@@ -155,22 +195,18 @@ def test_an_interrupted_search_resumes_without_recomputing(gridworld, tmp_path):
         tscobs.hill_climb(
             crashing,
             "every",
-            n_policies=150,
-            n_rollouts=2,
-            batch_size=50,
-            store=db,
-            design="fixed",
+            Budget(n_policies=150, n_rollouts=2, batch_size=50),
+            ClimbRule(design="fixed"),
+            Runtime(store=db),
         )
     assert crashing.calls == 12
     resumed = Flaky(gridworld, tmp_path / "b", failures=0)
     result = tscobs.hill_climb(
         resumed,
         "every",
-        n_policies=150,
-        n_rollouts=2,
-        batch_size=50,
-        store=db,
-        design="fixed",
+        Budget(n_policies=150, n_rollouts=2, batch_size=50),
+        ClimbRule(design="fixed"),
+        Runtime(store=db),
     )
     assert result.path_frame().equals(expected.path_frame())
     assert resumed.calls == 3 * result.n_evaluated - 12  # only what was missing
@@ -178,11 +214,9 @@ def test_an_interrupted_search_resumes_without_recomputing(gridworld, tmp_path):
     tscobs.hill_climb(
         rerun,
         "every",
-        n_policies=150,
-        n_rollouts=2,
-        batch_size=50,
-        store=db,
-        design="fixed",
+        Budget(n_policies=150, n_rollouts=2, batch_size=50),
+        ClimbRule(design="fixed"),
+        Runtime(store=db),
     )
     assert rerun.calls == 0
 
@@ -282,7 +316,11 @@ def test_cli_process_executor(capsys):
     )
     assert code == 0
     rows = json.loads(capsys.readouterr().out)["rows"]
-    ev = tscobs.evaluate(tscobs.make_problem("gridworld"), "x", 100, 2, 0)
+    ev = tscobs.evaluate(
+        tscobs.make_problem("gridworld"),
+        "x",
+        Budget(n_policies=100, n_rollouts=2, seed=0),
+    )
     assert rows[1]["tail_mean"] == pytest.approx(ev.tail_mean)
 
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import tscobs
-from tscobs import seeding
+from tscobs import Budget, seeding
 from tscobs.errors import ProblemError, UnknownNameError
 from tscobs.problems.policies import (
     MLP,
@@ -113,8 +113,12 @@ def test_softmax_works_on_every_problem_and_batches_replay_single_episodes(name)
 
     problem = make_problem(name, {"policy": "softmax", "temperature": "2"})
     assert problem.config()["policy_options"] == {"temperature": 2.0}
-    batched = tscobs.evaluate(problem, "all", 12, 2, seed=3, batch_size=5)
-    again = tscobs.evaluate(problem, "all", 12, 2, seed=3, batch_size=12)
+    batched = tscobs.evaluate(
+        problem, "all", Budget(n_policies=12, n_rollouts=2, seed=3, batch_size=5)
+    )
+    again = tscobs.evaluate(
+        problem, "all", Budget(n_policies=12, n_rollouts=2, seed=3, batch_size=12)
+    )
     np.testing.assert_array_equal(batched.returns, again.returns)
     assert isinstance(problem, GymProblem)
     single = GymProblem(
@@ -123,9 +127,9 @@ def test_softmax_works_on_every_problem_and_batches_replay_single_episodes(name)
         "softmax",
         GymOptions(policy_options={"temperature": 2.0}, max_steps=problem.max_steps),
     )
-    alone = tscobs.evaluate(single, "all", 12, 2, seed=3)
+    alone = tscobs.evaluate(single, "all", Budget(n_policies=12, n_rollouts=2, seed=3))
     np.testing.assert_array_equal(batched.returns, alone.returns)
-    other = tscobs.evaluate(problem, "all", 12, 2, seed=4)
+    other = tscobs.evaluate(problem, "all", Budget(n_policies=12, n_rollouts=2, seed=4))
     assert not np.array_equal(batched.returns, other.returns)
 
 
@@ -140,10 +144,13 @@ def test_softmax_on_a_gymnasium_env():
         "softmax",
         GymOptions(policy_options={"temperature": 2.0}),
     )
-    first = tscobs.evaluate(problem, "pole", 6, 2, seed=0)
+    first = tscobs.evaluate(problem, "pole", Budget(n_policies=6, n_rollouts=2, seed=0))
     assert first.returns.min() >= 1
     np.testing.assert_array_equal(
-        first.returns, tscobs.evaluate(problem, "pole", 6, 2, seed=0).returns
+        first.returns,
+        tscobs.evaluate(
+            problem, "pole", Budget(n_policies=6, n_rollouts=2, seed=0)
+        ).returns,
     )
 
 
@@ -173,8 +180,10 @@ def test_a_new_family_is_one_class_and_its_options_are_every_problems(
     problem = make_problem(name, {"policy": "constant", "action": "1"})
     assert problem.config()["policy_options"] == {"action": 1}
     # The family ignores what it observes: every mask gives the same returns.
-    seen = tscobs.evaluate(problem, "all", 4, 2).returns
-    blind = tscobs.evaluate(problem, problem.space.mask([]), 4, 2).returns
+    seen = tscobs.evaluate(problem, "all", Budget(n_policies=4, n_rollouts=2)).returns
+    blind = tscobs.evaluate(
+        problem, problem.space.mask([]), Budget(n_policies=4, n_rollouts=2)
+    ).returns
     np.testing.assert_array_equal(seen, blind)
     # Another family's option is accepted and changes nothing for this one.
     again = make_problem(name, {"policy": "constant", "action": "1", "hidden": "3"})

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import tscobs
-from tscobs import stats
+from tscobs import Budget, Runtime, stats
 from tscobs.cli import main
 from tscobs.executors import NotStoredError
 from tscobs.stats import power
@@ -45,10 +45,14 @@ def test_policies_needed_is_the_first_budget_with_the_power():
 def test_stored_executor_replays_and_never_computes(tmp_path):
     gridworld = tscobs.make_problem("gridworld")
     db = tmp_path / "s.sqlite"
+    budget, stored = (
+        Budget(n_policies=50, n_rollouts=1),
+        Runtime(executor="stored", store=db),
+    )
     with pytest.raises(NotStoredError, match="does not hold mask x"):
-        tscobs.evaluate(gridworld, "x", 50, 1, executor="stored", store=db)
-    computed = tscobs.evaluate(gridworld, "x", 50, 1, store=db)
-    replayed = tscobs.evaluate(gridworld, "x", 50, 1, executor="stored", store=db)
+        tscobs.evaluate(gridworld, "x", budget, runtime=stored)
+    computed = tscobs.evaluate(gridworld, "x", budget, runtime=Runtime(store=db))
+    replayed = tscobs.evaluate(gridworld, "x", budget, runtime=stored)
     np.testing.assert_array_equal(computed.returns, replayed.returns)
 
 
@@ -69,7 +73,12 @@ def test_power_command_from_a_store(capsys, tmp_path):
     assert main([*args, "--executor", "stored", "--json", "--effect", "0.5"]) == 0
     report = json.loads(capsys.readouterr().out)
     ev = [
-        tscobs.evaluate(tscobs.make_problem("gridworld"), m, 200, 10, store=db)
+        tscobs.evaluate(
+            tscobs.make_problem("gridworld"),
+            m,
+            Budget(n_policies=200, n_rollouts=10),
+            runtime=Runtime(store=db),
+        )
         for m in ("x+y", "x")
     ]
     pilot = power.measure(ev[0].policy_means, ev[1].policy_means, 0.15)

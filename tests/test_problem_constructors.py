@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import tscobs
+from tscobs import Budget
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.envs.tsc.failures import failure_settings
 from tscobs.envs.tsc.network import Clock, custom, scenario
@@ -65,8 +66,11 @@ def test_gym_problem_old_keywords_give_the_same_problem():
     )
     _same(new, old)
     assert new.max_steps == 30 and new.version == 2 and new.name == "grid6"
-    a = tscobs.evaluate(new, "all", 8, 1, seed=2).returns
-    np.testing.assert_array_equal(a, tscobs.evaluate(old, "all", 8, 1, seed=2).returns)
+    a = tscobs.evaluate(new, "all", Budget(n_policies=8, n_rollouts=1, seed=2)).returns
+    np.testing.assert_array_equal(
+        a,
+        tscobs.evaluate(old, "all", Budget(n_policies=8, n_rollouts=1, seed=2)).returns,
+    )
 
 
 def test_gym_problem_old_form_refusals():

@@ -18,6 +18,7 @@ from pathlib import Path
 import pytest
 
 import tscobs
+from tscobs import Budget, ClimbRule, Runtime
 from tscobs.cli import main
 from tscobs.errors import SettingsError, StoreError
 from tscobs.report import ReportInputs, build_report, recorded_searches
@@ -95,7 +96,12 @@ def grid_store(tmp_path_factory):
     # A quick grid-world search; the odd name checks that the path is escaped.
     path = tmp_path_factory.mktemp("grid") / 'a<b>&"c.sqlite'
     problem = tscobs.make_problem("gridworld")
-    tscobs.hill_climb(problem, "all", n_policies=200, n_rollouts=2, store=path)
+    tscobs.hill_climb(
+        problem,
+        "all",
+        Budget(n_policies=200, n_rollouts=2),
+        runtime=Runtime(store=path),
+    )
     return path
 
 
@@ -121,7 +127,11 @@ def fixed_grid_store(tmp_path_factory):
     path = tmp_path_factory.mktemp("fixed") / "grid.sqlite"
     problem = tscobs.make_problem("gridworld")
     tscobs.hill_climb(
-        problem, "all", n_policies=200, n_rollouts=2, design="fixed", store=path
+        problem,
+        "all",
+        Budget(n_policies=200, n_rollouts=2),
+        ClimbRule(design="fixed"),
+        Runtime(store=path),
     )
     return path
 
@@ -220,7 +230,12 @@ def test_a_store_made_now_replays_its_problem_by_its_record(tmp_path, monkeypatc
 
     path = tmp_path / "grid.sqlite"
     problem = tscobs.make_problem("gridworld", {"size": "6", "policy": "linear"})
-    tscobs.hill_climb(problem, "all", n_policies=100, n_rollouts=1, store=path)
+    tscobs.hill_climb(
+        problem,
+        "all",
+        Budget(n_policies=100, n_rollouts=1),
+        runtime=Runtime(store=path),
+    )
     (record,) = recorded_searches(path)
     assert record.recipe == {
         "name": "gridworld",
@@ -249,7 +264,9 @@ def test_a_store_without_recipes_still_reports_and_gets_them_when_written(
     db.close()
     # Evaluating into it again (a writer) adds the table and records the recipe.
     problem = tscobs.make_problem("gridworld")
-    tscobs.hill_climb(problem, "all", n_policies=200, n_rollouts=2, store=old)
+    tscobs.hill_climb(
+        problem, "all", Budget(n_policies=200, n_rollouts=2), runtime=Runtime(store=old)
+    )
     assert recorded_searches(old)[-1].recipe == {"name": "gridworld", "options": {}}
 
 
@@ -283,7 +300,12 @@ def test_the_old_keywords_warn_and_give_the_same_page(fixed_grid_store):
 def test_a_problem_defined_in_python_is_given(tmp_path):
     path = tmp_path / "planted.sqlite"
     problem = tscobs.make_problem("planted")
-    tscobs.hill_climb(problem, "all", n_policies=100, n_rollouts=1, store=path)
+    tscobs.hill_climb(
+        problem,
+        "all",
+        Budget(n_policies=100, n_rollouts=1),
+        runtime=Runtime(store=path),
+    )
     text = build_report(path, problem=problem, figures=False)
     assert "tscobs report: planted, search 1" in text
     other = tscobs.make_problem("gridworld")

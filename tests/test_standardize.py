@@ -8,6 +8,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
+from tscobs import Budget, Runtime
 from tscobs.engine.evaluation import evaluate
 from tscobs.envs.gridworld import GROUPS, GridWorldEnv
 from tscobs.errors import NotStoredError, ProblemError
@@ -112,10 +113,18 @@ def test_the_same_seed_gives_the_same_pilot_in_any_process_and_executor(tmp_path
             check=True,
         )
         assert out.stdout.strip() == here
-    serial = evaluate(problem, "x+y", 40, 2, executor="serial", store=None)
+    serial = evaluate(
+        problem,
+        "x+y",
+        Budget(n_policies=40, n_rollouts=2),
+        runtime=Runtime(executor="serial", store=None),
+    )
     fresh = make_problem("gridworld", {"standardize": 5})
     pooled = evaluate(
-        fresh, "x+y", 40, 2, executor="process", store=None, batch_size=10
+        fresh,
+        "x+y",
+        Budget(n_policies=40, n_rollouts=2, batch_size=10),
+        runtime=Runtime(executor="process", store=None),
     )
     np.testing.assert_array_equal(serial.returns, pooled.returns)
 
@@ -135,10 +144,12 @@ def test_a_store_made_without_standardization_is_never_read_as_standardized(
     assert "standardize" not in raw.config()
     store = Store(tmp_path / "s.sqlite")
     try:
-        evaluate(raw, "x+y", 40, 1, executor="serial", store=store)
+        budget = Budget(n_policies=40, n_rollouts=1)
+        stored = Runtime(executor="stored", store=store)
+        evaluate(raw, "x+y", budget, runtime=Runtime(executor="serial", store=store))
         with pytest.raises(NotStoredError):
-            evaluate(std, "x+y", 40, 1, executor="stored", store=store)
-        again = evaluate(raw, "x+y", 40, 1, executor="stored", store=store)
+            evaluate(std, "x+y", budget, runtime=stored)
+        again = evaluate(raw, "x+y", budget, runtime=stored)
         assert again.returns.shape == (40, 1)
     finally:
         store.close()

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import tscobs
+from tscobs import Budget, Runtime
 from tscobs.executors import NotStoredError
 from tscobs.problems.registry import make_problem
 from tscobs.store import Store, fingerprint, problem_fingerprint
@@ -29,13 +30,15 @@ def test_version_1_keeps_the_fingerprints_of_the_committed_stores():
 def test_a_new_version_does_not_reuse_old_rollouts(tmp_path):
     db = tmp_path / "s.sqlite"
     old = make_problem("gridworld")
-    first = tscobs.evaluate(old, "x", 30, 2, store=db)
+    budget, kept = Budget(n_policies=30, n_rollouts=2), Runtime(store=db)
+    stored = Runtime(store=db, executor="stored")
+    first = tscobs.evaluate(old, "x", budget, runtime=kept)
     new = make_problem("gridworld")
     new.version = 2
     with pytest.raises(NotStoredError):  # version 1's rollouts are not version 2's
-        tscobs.evaluate(new, "x", 30, 2, store=db, executor="stored")
-    tscobs.evaluate(old, "x", 30, 2, store=db, executor="stored")  # still there
-    again = tscobs.evaluate(new, "x", 30, 2, store=db)
+        tscobs.evaluate(new, "x", budget, runtime=stored)
+    tscobs.evaluate(old, "x", budget, runtime=stored)  # still there
+    again = tscobs.evaluate(new, "x", budget, runtime=kept)
     np.testing.assert_array_equal(first.returns, again.returns)
     with Store(db) as store:
         rollouts = store.tables()["rollouts"]

@@ -3,6 +3,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import tscobs
+from tscobs import Budget
 from tscobs.envs.paddle import (
     GROUPS,
     LEFT,
@@ -141,15 +142,22 @@ def test_paddle_problem_batched_matches_plain_loop():
         lambda: PaddleEnv(max_steps=200), GROUPS, "mlp", GymOptions(max_steps=200)
     )
     for mask in ("all", "01100"):
-        a = tscobs.evaluate(batched, mask, 20, 2, seed=4).returns
-        b = tscobs.evaluate(plain, mask, 20, 2, seed=4).returns
+        a = tscobs.evaluate(
+            batched, mask, Budget(n_policies=20, n_rollouts=2, seed=4)
+        ).returns
+        b = tscobs.evaluate(
+            plain, mask, Budget(n_policies=20, n_rollouts=2, seed=4)
+        ).returns
         np.testing.assert_array_equal(a, b)
 
 
 def test_paddle_is_deterministic():
     p = tscobs.make_problem("paddle", {"variant": "hard", "max_steps": "300"})
-    a = tscobs.evaluate(p, "all", 50, 2, seed=7).returns
-    np.testing.assert_array_equal(a, tscobs.evaluate(p, "all", 50, 2, seed=7).returns)
+    a = tscobs.evaluate(p, "all", Budget(n_policies=50, n_rollouts=2, seed=7)).returns
+    np.testing.assert_array_equal(
+        a,
+        tscobs.evaluate(p, "all", Budget(n_policies=50, n_rollouts=2, seed=7)).returns,
+    )
 
 
 def test_unknown_variant():
@@ -236,9 +244,15 @@ def test_batched_returns_are_the_plain_loops(variant, n_policies, n_rollouts):
     )
     plain = GymProblem(lambda: PaddleEnv(variant), GROUPS, "mlp", steps)
     for mask in ("all", "01101"):
-        a = tscobs.evaluate(fast, mask, n_policies, n_rollouts, seed=5).returns
-        b = tscobs.evaluate(lockstep, mask, n_policies, n_rollouts, seed=5).returns
-        c = tscobs.evaluate(plain, mask, n_policies, n_rollouts, seed=5).returns
+        a = tscobs.evaluate(
+            fast, mask, Budget(n_policies=n_policies, n_rollouts=n_rollouts, seed=5)
+        ).returns
+        b = tscobs.evaluate(
+            lockstep, mask, Budget(n_policies=n_policies, n_rollouts=n_rollouts, seed=5)
+        ).returns
+        c = tscobs.evaluate(
+            plain, mask, Budget(n_policies=n_policies, n_rollouts=n_rollouts, seed=5)
+        ).returns
         np.testing.assert_array_equal(a, c)
         np.testing.assert_array_equal(b, c)
         assert len(np.unique(a)) > n_policies // 2  # varied, not a lucky constant
@@ -260,8 +274,12 @@ def test_the_shorter_step_limit_cuts_the_episodes(problem_steps, env_steps):
             ),
         )
 
-    fast = tscobs.evaluate(problem(True), "all", 15, 2, seed=2, batch_size=4).returns
-    plain = tscobs.evaluate(problem(False), "all", 15, 2, seed=2).returns
+    fast = tscobs.evaluate(
+        problem(True), "all", Budget(n_policies=15, n_rollouts=2, seed=2, batch_size=4)
+    ).returns
+    plain = tscobs.evaluate(
+        problem(False), "all", Budget(n_policies=15, n_rollouts=2, seed=2)
+    ).returns
     np.testing.assert_array_equal(fast, plain)
 
 

@@ -1,6 +1,7 @@
 import pytest
 
 import tscobs
+from tscobs import Budget
 from tscobs.errors import TscobsError
 from tscobs.features import FeatureSpace
 from tscobs.studies.costs import (
@@ -58,7 +59,9 @@ def test_cheapest_adequate_finds_the_known_answer(landscape):
     )
     masks = ["phase+wait+occupancy+speed", "phase+wait", "phase+occupancy", "phase"]
     evaluations = {
-        problem.space.mask(m): tscobs.evaluate(problem, m, 400, 1, seed=0)
+        problem.space.mask(m): tscobs.evaluate(
+            problem, m, Budget(n_policies=400, n_rollouts=1, seed=0)
+        )
         for m in masks
     }
     choice = cheapest_adequate(evaluations, DEFAULT_SENSORS)

@@ -1,5 +1,6 @@
 import numpy as np
 
+from tscobs import Budget
 from tscobs.studies.costs import DEFAULT_SENSORS
 from tscobs.studies.literature import CATALOGUE, GROUPS, rank
 
@@ -31,7 +32,11 @@ def test_rank_orders_by_tail_and_merges_equal_masks(landscape):
         list(GROUPS),
         {"phase+occupancy+position+speed+spatial": 4.0, "phase+wait+queue": 2.0},
     )
-    ranking = rank(problem, n_policies=300, n_rollouts=1, costs=DEFAULT_SENSORS)
+    ranking = rank(
+        problem,
+        budget=Budget(n_policies=300, n_rollouts=1, batch_size=10),
+        costs=DEFAULT_SENSORS,
+    )
     first, second = ranking.rows[0], ranking.rows[1]
     assert first.keys == ("D",) and first.p_value is None
     assert second.keys == ("paper",) and second.p_value < 1e-6

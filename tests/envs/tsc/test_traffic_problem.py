@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 import tscobs
+from tscobs import Budget, Runtime
 from tscobs.envs.tsc.network import custom
 from tscobs.problems.options import TrafficOptions
 from tscobs.problems.traffic import TrafficProblem
@@ -49,11 +50,17 @@ def test_common_random_numbers_across_masks(ingolstadt7):
 
 
 def test_returns_are_the_summed_wait_and_come_with_metrics(ingolstadt7):
-    ev = tscobs.evaluate(ingolstadt7, "phase+wait+queue", 3, 1, seed=0)
+    ev = tscobs.evaluate(
+        ingolstadt7, "phase+wait+queue", Budget(n_policies=3, n_rollouts=1, seed=0)
+    )
     assert ev.returns.shape == (3, 1) and (ev.returns < 0).all()
     assert set(ev.metrics) >= {"delay", "waiting_time", "trip_time", "queue", "trips"}
     assert np.isfinite(ev.metrics["delay"]).all()
-    again = tscobs.evaluate(ingolstadt7, "phase+wait+queue", 3, 1, seed=0, batch_size=1)
+    again = tscobs.evaluate(
+        ingolstadt7,
+        "phase+wait+queue",
+        Budget(n_policies=3, n_rollouts=1, seed=0, batch_size=1),
+    )
     np.testing.assert_array_equal(again.returns, ev.returns)
 
 
@@ -65,8 +72,12 @@ def test_softmax_policies_replay_exactly(ingolstadt7):
         ),
     )
     try:
-        a = tscobs.evaluate(problem, "all", 2, 1, seed=4).returns
-        b = tscobs.evaluate(problem, "all", 2, 1, seed=4).returns
+        a = tscobs.evaluate(
+            problem, "all", Budget(n_policies=2, n_rollouts=1, seed=4)
+        ).returns
+        b = tscobs.evaluate(
+            problem, "all", Budget(n_policies=2, n_rollouts=1, seed=4)
+        ).returns
         np.testing.assert_array_equal(a, b)
         assert problem.config()["policy_options"] == {"temperature": 5.0}
     finally:
@@ -79,7 +90,10 @@ def test_end_to_end_search_on_a_generated_network(grid):
     problem = TrafficProblem(sc, TrafficOptions(groups="phase+queue+speed"))
     try:
         result = tscobs.hill_climb(
-            problem, "all", n_policies=12, n_rollouts=1, seed=0, tail=0.5, store=None
+            problem,
+            "all",
+            Budget(n_policies=12, n_rollouts=1, seed=0, tail=0.5),
+            runtime=Runtime(store=None),
         )
         assert result.best in problem.space.masks()
         assert result.n_evaluated >= 4
@@ -94,12 +108,17 @@ def test_traffic_problem_runs_in_worker_processes(grid):
 
     sc = custom(grid.net, grid.routes, end_time=200)
     problem = TrafficProblem(sc, TrafficOptions(groups="phase+queue"))
-    serial = tscobs.evaluate(problem, "all", 4, 1, seed=1, batch_size=2)
+    serial = tscobs.evaluate(
+        problem, "all", Budget(n_policies=4, n_rollouts=1, seed=1, batch_size=2)
+    )
     problem.env.close()
     runner = Processes(workers=2)
     try:
         parallel = tscobs.evaluate(
-            problem, "all", 4, 1, seed=1, batch_size=2, executor=runner
+            problem,
+            "all",
+            Budget(n_policies=4, n_rollouts=1, seed=1, batch_size=2),
+            runtime=Runtime(executor=runner),
         )
     finally:
         runner.close()
@@ -142,7 +161,9 @@ def test_cli_controlled_subset_of_ingolstadt21(capsys):
     )
     try:
         assert problem.agents() == two.split(",")
-        ev = tscobs.evaluate(problem, "phase+queue", 2, 1, 0)
+        ev = tscobs.evaluate(
+            problem, "phase+queue", Budget(n_policies=2, n_rollouts=1, seed=0)
+        )
         assert data["tail_mean"] == pytest.approx(ev.tail_mean)
     finally:
         problem.env.close()
@@ -173,10 +194,10 @@ def test_cut_traffic_episodes_leave_tails_and_tests_unchanged():
     problem = tscobs.make_problem(
         "ingolstadt7", {"end_time": "58200", "policy": "softmax", "temperature": "50"}
     )
-    budget = dict(n_policies=20, n_rollouts=1, seed=0, tail=0.25, batch_size=5)
+    budget = Budget(n_policies=20, n_rollouts=1, seed=0, tail=0.25, batch_size=5)
     masks = ["all", "phase+queue"]
-    cut = tscobs.compare(problem, masks, **budget, cut=True)
-    whole = tscobs.compare(problem, masks, **budget, cut=False)
+    cut = tscobs.compare(problem, masks, budget, runtime=Runtime(cut=True))
+    whole = tscobs.compare(problem, masks, budget, runtime=Runtime(cut=False))
     assert sum(row.evaluation.n_cut for row in cut.rows) > 0
     for a, b in zip(cut.rows, whole.rows, strict=True):
         assert a.evaluation.n_cut + b.evaluation.n_cut == a.evaluation.n_cut
@@ -211,8 +232,18 @@ def test_standardized_traffic_policies_see_every_group_on_one_scale():
         table = s.group_table([std.env.layout(a) for a in std.env.possible_agents])
         assert set(table) == set(std.space.groups)
         assert table["wait"]["std"] > 10 * table["speed"]["std"]  # drq_norm's scales
-        one = tscobs.evaluate(std, "phase+wait+queue", 2, 1, seed=0, store=None)
-        two = tscobs.evaluate(std, "phase+wait+queue", 2, 1, seed=0, store=None)
+        one = tscobs.evaluate(
+            std,
+            "phase+wait+queue",
+            Budget(n_policies=2, n_rollouts=1, seed=0),
+            runtime=Runtime(store=None),
+        )
+        two = tscobs.evaluate(
+            std,
+            "phase+wait+queue",
+            Budget(n_policies=2, n_rollouts=1, seed=0),
+            runtime=Runtime(store=None),
+        )
         np.testing.assert_array_equal(one.returns, two.returns)
         assert problem_fingerprint(std, 0) != problem_fingerprint(raw, 0)
         assert "standardize" not in raw.config()
