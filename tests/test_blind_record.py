@@ -84,9 +84,11 @@ def test_a_round_two_judgment_enters_the_record(tmp_path):
 def test_the_line_search_prints():
     line = record_line("oneshot", "dqn")
     assert line is not None
-    assert "regret grid4x4 4.5 %; worst 4.5 % over 1 blind map" in line
+    assert "regret cologne1 9.2 %, grid4x4 4.5 %; worst 9.2 % over 2 blind maps" in line
     assert "at most 2.97 training runs" in line
-    assert "no blind map judged it yet" in str(record_line("prior", "ppo"))
+    # The prior was replayed on grid4x4, not judged there: cologne1 is its first map.
+    prior = str(record_line("prior", "ppo"))
+    assert "regret cologne1 1.1 %; worst 1.1 % over 1 blind map" in prior
     assert record_line("tail", None) is None
     from tscobs.validity.trust import trust
 
